@@ -1,0 +1,25 @@
+# Two entry points: `make demo` runs the main job, `make test` runs the suite.
+# Each creates .venv and installs the project with its dev extra on first use.
+PY ?= python3
+VENV := .venv
+BIN := $(VENV)/bin
+
+.PHONY: demo test lint install
+
+$(BIN)/quad: pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e ".[dev]"
+	touch $(BIN)/quad
+
+install: $(BIN)/quad
+
+demo: install
+	$(BIN)/quad demo --out out/demo
+
+test: install
+	$(BIN)/ruff check .
+	$(BIN)/python -m pytest -q
+
+lint: install
+	$(BIN)/ruff check .

@@ -1,0 +1,190 @@
+"""``models.load(name) -> Robot`` and ``models.available()``."""
+
+from __future__ import annotations
+
+import functools
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from models import erd
+from models.errors import DescriptionFileError, FrameNotFound, ModelError, UnknownRobot
+from models.robot import LimitSources, Robot
+from models.spec import RobotSpec
+from models.srdf import read_group_state
+
+#: Largest height difference allowed between the four feet of a standing pose [m].
+STANDING_TOLERANCE = 1e-3
+
+
+def _specs() -> dict[str, RobotSpec]:
+    from models.bionic16 import bionic16_spec
+    from models.registry import SPECS
+
+    return {**SPECS, "bionic16": bionic16_spec()}
+
+
+def available() -> tuple[str, ...]:
+    """Names accepted by :func:`load`, in registry order."""
+    return tuple(_specs())
+
+
+def load(name: str) -> Robot:
+    """Load a robot of the registry.
+
+    The returned ``Robot`` is cached and shared: do not mutate its model; create
+    your own ``pin.Data`` with ``robot.new_data()``.
+
+    Args:
+        name: One of :func:`available`.
+
+    Raises:
+        UnknownRobot: ``name`` is not in the registry (the error lists the names).
+        DescriptionFileError: A description file is missing or malformed.
+    """
+    specs = _specs()
+    if name not in specs:
+        raise UnknownRobot(name, tuple(specs))
+    return _load_cached(name)
+
+
+@functools.cache
+def _load_cached(name: str) -> Robot:
+    return build(_specs()[name])
+
+
+def _urdf_path(spec: RobotSpec) -> Path:
+    p = Path(spec.urdf)
+    return p if p.is_absolute() else erd.robots_dir() / p
+
+
+def build_models(urdf: Path) -> tuple[pin.Model, pin.GeometryModel, pin.GeometryModel]:
+    """Parse a URDF into a free-flyer model and its collision and visual geometry.
+
+    Raises:
+        DescriptionFileError: The file is missing or Pinocchio cannot parse it.
+    """
+    if not urdf.is_file():
+        raise DescriptionFileError(str(urdf), "URDF file not found")
+    try:
+        model, collision, visual = pin.buildModelsFromUrdf(
+            str(urdf), package_dirs=erd.package_dirs(), root_joint=pin.JointModelFreeFlyer()
+        )
+    except (RuntimeError, ValueError) as exc:
+        raise DescriptionFileError(str(urdf), f"malformed URDF: {exc}") from exc
+    if model.njoints < 2 or model.joints[1].shortname() != "JointModelFreeFlyer":
+        raise DescriptionFileError(str(urdf), "no floating base could be attached")
+    return model, collision, visual
+
+
+def _leg_joints(model: pin.Model, foot_id: int) -> list[int]:
+    """Joint ids from the root's child down to the foot's parent joint."""
+    chain = []
+    j = model.frames[foot_id].parentJoint
+    while j > 1:
+        chain.append(j)
+        j = model.parents[j]
+    return chain[::-1]
+
+
+def _standing_joints(spec: RobotSpec, model: pin.Model, legs: list[list[int]]) -> np.ndarray:
+    q = pin.neutral(model)
+    if spec.srdf is not None:
+        path = Path(spec.srdf)
+        path = path if path.is_absolute() else erd.robots_dir() / path
+        values = read_group_state(path, spec.srdf_state or "standing")
+        for jid in range(2, model.njoints):
+            name = model.names[jid]
+            if name not in values:
+                raise DescriptionFileError(str(path), f"standing pose lacks joint {name!r}")
+            q[model.joints[jid].idx_q] = values[name][0]
+    else:
+        if spec.q_joints_standing is None:
+            raise ModelError(f"{spec.name}: neither an SRDF nor standing joint angles")
+        for chain, pattern in zip(legs, spec.q_joints_standing):
+            for k, jid in enumerate(chain):
+                q[model.joints[jid].idx_q] = pattern[k]
+    return q
+
+
+def _place_on_ground(model: pin.Model, q: np.ndarray, foot_ids, radius: float, urdf: Path):
+    """Set the base height so the lowest foot sphere touches z = 0."""
+    q = q.copy()
+    q[:3] = 0.0
+    q[3:7] = [0.0, 0.0, 0.0, 1.0]
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    z = np.array([data.oMf[f].translation[2] for f in foot_ids]) - radius
+    if z.max() - z.min() > STANDING_TOLERANCE:
+        raise DescriptionFileError(
+            str(urdf),
+            f"standing pose does not put the four feet at one height (spread "
+            f"{1e3 * (z.max() - z.min()):.2f} mm > {1e3 * STANDING_TOLERANCE:.0f} mm)",
+        )
+    q[2] = -z.min()
+    return q
+
+
+def _limits(model, legs, override_values, urdf_values_v):
+    out = np.empty(model.nv - 6)
+    for chain in legs:
+        for k, jid in enumerate(chain):
+            i = model.joints[jid].idx_v - 6
+            out[i] = urdf_values_v[i] if override_values is None else override_values[k]
+    return out
+
+
+def build(spec: RobotSpec) -> Robot:
+    """Build a ``Robot`` from a spec (see :mod:`models.registry`).
+
+    Raises:
+        DescriptionFileError: Missing or malformed description files.
+        FrameNotFound: A foot frame of the spec is not in the model.
+    """
+    urdf = _urdf_path(spec)
+    model, collision, visual = build_models(urdf)
+    frame_names = [f.name for f in model.frames]
+    foot_ids = []
+    for f in spec.foot_frames:
+        if not model.existFrame(f):
+            raise FrameNotFound(f, frame_names)
+        foot_ids.append(model.getFrameId(f))
+    legs = [_leg_joints(model, fid) for fid in foot_ids]
+    if sum(len(c) for c in legs) != model.nv - 6:
+        raise ModelError(f"{spec.name}: the legs do not cover all {model.nv - 6} joints")
+    q_nom = _place_on_ground(model, _standing_joints(spec, model, legs), foot_ids,
+                             spec.foot_radius, urdf)
+
+    lo = model.lowerPositionLimit[7:].copy()
+    hi = model.upperPositionLimit[7:].copy()
+    if spec.position_limits is not None:
+        lo = _limits(model, legs, spec.position_limits[0], None)
+        hi = _limits(model, legs, spec.position_limits[1], None)
+    v_max = _limits(model, legs, spec.velocity.values, model.velocityLimit[6:])
+    tau_max = _limits(model, legs, spec.torque.values, model.effortLimit[6:])
+    if np.any(q_nom[7:] < lo - 1e-9) or np.any(q_nom[7:] > hi + 1e-9):
+        raise ModelError(f"{spec.name}: standing pose violates the joint position limits")
+
+    return Robot(
+        name=spec.name,
+        model=model,
+        visual_model=visual,
+        collision_model=collision,
+        foot_frames=tuple(spec.foot_frames),
+        foot_frame_ids=tuple(int(i) for i in foot_ids),
+        foot_radius=float(spec.foot_radius),
+        leg_joint_names=tuple(tuple(model.names[j] for j in c) for c in legs),
+        leg_v_indices=tuple(tuple(int(model.joints[j].idx_v) for j in c) for c in legs),
+        q_nominal=q_nom,
+        mass=float(sum(i.mass for i in model.inertias)),
+        q_min=lo,
+        q_max=hi,
+        v_max=v_max,
+        tau_max=tau_max,
+        limit_sources=LimitSources(
+            position=spec.position_source, velocity=spec.velocity.source, torque=spec.torque.source
+        ),
+        source=f"{spec.origin}: {urdf}",
+        actuated=np.ones(model.nv - 6, dtype=bool),
+    )

@@ -1,0 +1,1 @@
+"""quadwbc trajopt package."""

@@ -1,0 +1,1 @@
+"""quadwbc wbc package."""
