@@ -1,0 +1,1 @@
+"""Sub-commands of ``quad``; each module exposes ``register(subparsers)``."""
