@@ -22,7 +22,7 @@ class LinkParams:
     """One row of a parameter table.
 
     Attributes:
-        name: Link name (the joint is named ``<name>_joint``).
+        name: Link name.
         parent: Parent link name.
         a: Joint axis, unit vector in the parent frame.
         b: Joint frame origin in the parent frame [m].
@@ -33,6 +33,8 @@ class LinkParams:
         q_max: Upper position limit [rad].
         v_max: Velocity limit [rad/s].
         tau_max: Torque limit [N·m].
+        joint: Joint name (default ``<name>_joint``). Pinocchio orders sibling
+            subtrees by joint name, so a table fixes its joint order through it.
     """
 
     name: str
@@ -46,6 +48,12 @@ class LinkParams:
     q_max: float
     v_max: float
     tau_max: float
+    joint: str = ""
+
+    @property
+    def joint_name(self) -> str:
+        """The joint's name in the URDF."""
+        return self.joint or f"{self.name}_joint"
 
 
 @dataclass(frozen=True)
@@ -154,7 +162,7 @@ def to_urdf(
         out.append(f'  <link name="{L.name}">\n{_inertial(L.m, L.c, L.I)}{visual(L.name)}'
                    f'  </link>\n')
         out.append(
-            f'  <joint name="{L.name}_joint" type="revolute">\n'
+            f'  <joint name="{L.joint_name}" type="revolute">\n'
             f'    <parent link="{L.parent}"/>\n    <child link="{L.name}"/>\n'
             f'    <origin xyz="{_vec(L.b)}" rpy="0 0 0"/>\n    <axis xyz="{_vec(L.a)}"/>\n'
             f'    <limit lower="{L.q_min:.9g}" upper="{L.q_max:.9g}" effort="{L.tau_max:.9g}" '

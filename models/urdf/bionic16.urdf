@@ -21,7 +21,7 @@
       <geometry><sphere radius="0.045"/></geometry>
     </visual>
   </link>
-  <joint name="LF_hip_joint" type="revolute">
+  <joint name="q01_LF_hip_aa" type="revolute">
     <parent link="base"/>
     <child link="LF_hip"/>
     <origin xyz="0.3 0.1 0" rpy="0 0 0"/>
@@ -35,7 +35,7 @@
       <inertia ixx="0.0065" ixy="0" ixz="0" iyy="0.0065" iyz="0" izz="0.0005"/>
     </inertial>
   </link>
-  <joint name="LF_thigh_joint" type="revolute">
+  <joint name="q02_LF_hip_fe" type="revolute">
     <parent link="LF_hip"/>
     <child link="LF_thigh"/>
     <origin xyz="0 0.08 0" rpy="0 0 0"/>
@@ -49,7 +49,7 @@
       <inertia ixx="0.0023775" ixy="0" ixz="0" iyy="0.0023775" iyz="0" izz="6.75e-05"/>
     </inertial>
   </link>
-  <joint name="LF_shank_joint" type="revolute">
+  <joint name="q03_LF_knee" type="revolute">
     <parent link="LF_thigh"/>
     <child link="LF_shank"/>
     <origin xyz="0 0 -0.25" rpy="0 0 0"/>
@@ -66,7 +66,7 @@
       <geometry><sphere radius="0.02"/></geometry>
     </visual>
   </link>
-  <joint name="LF_ankle_joint" type="revolute">
+  <joint name="q04_LF_ankle" type="revolute">
     <parent link="LF_shank"/>
     <child link="LF_ankle"/>
     <origin xyz="0 0 -0.25" rpy="0 0 0"/>
@@ -83,7 +83,7 @@
       <geometry><sphere radius="0.045"/></geometry>
     </visual>
   </link>
-  <joint name="RF_hip_joint" type="revolute">
+  <joint name="q05_RF_hip_aa" type="revolute">
     <parent link="base"/>
     <child link="RF_hip"/>
     <origin xyz="0.3 -0.1 0" rpy="0 0 0"/>
@@ -97,7 +97,7 @@
       <inertia ixx="0.0065" ixy="0" ixz="0" iyy="0.0065" iyz="0" izz="0.0005"/>
     </inertial>
   </link>
-  <joint name="RF_thigh_joint" type="revolute">
+  <joint name="q06_RF_hip_fe" type="revolute">
     <parent link="RF_hip"/>
     <child link="RF_thigh"/>
     <origin xyz="0 -0.08 0" rpy="0 0 0"/>
@@ -111,7 +111,7 @@
       <inertia ixx="0.0023775" ixy="0" ixz="0" iyy="0.0023775" iyz="0" izz="6.75e-05"/>
     </inertial>
   </link>
-  <joint name="RF_shank_joint" type="revolute">
+  <joint name="q07_RF_knee" type="revolute">
     <parent link="RF_thigh"/>
     <child link="RF_shank"/>
     <origin xyz="0 0 -0.25" rpy="0 0 0"/>
@@ -128,7 +128,7 @@
       <geometry><sphere radius="0.02"/></geometry>
     </visual>
   </link>
-  <joint name="RF_ankle_joint" type="revolute">
+  <joint name="q08_RF_ankle" type="revolute">
     <parent link="RF_shank"/>
     <child link="RF_ankle"/>
     <origin xyz="0 0 -0.25" rpy="0 0 0"/>
@@ -145,7 +145,7 @@
       <geometry><sphere radius="0.045"/></geometry>
     </visual>
   </link>
-  <joint name="LH_hip_joint" type="revolute">
+  <joint name="q09_LH_hip_aa" type="revolute">
     <parent link="base"/>
     <child link="LH_hip"/>
     <origin xyz="-0.3 0.1 0" rpy="0 0 0"/>
@@ -159,7 +159,7 @@
       <inertia ixx="0.0065" ixy="0" ixz="0" iyy="0.0065" iyz="0" izz="0.0005"/>
     </inertial>
   </link>
-  <joint name="LH_thigh_joint" type="revolute">
+  <joint name="q10_LH_hip_fe" type="revolute">
     <parent link="LH_hip"/>
     <child link="LH_thigh"/>
     <origin xyz="0 0.08 0" rpy="0 0 0"/>
@@ -173,7 +173,7 @@
       <inertia ixx="0.0023775" ixy="0" ixz="0" iyy="0.0023775" iyz="0" izz="6.75e-05"/>
     </inertial>
   </link>
-  <joint name="LH_shank_joint" type="revolute">
+  <joint name="q11_LH_knee" type="revolute">
     <parent link="LH_thigh"/>
     <child link="LH_shank"/>
     <origin xyz="0 0 -0.25" rpy="0 0 0"/>
@@ -190,7 +190,7 @@
       <geometry><sphere radius="0.02"/></geometry>
     </visual>
   </link>
-  <joint name="LH_ankle_joint" type="revolute">
+  <joint name="q12_LH_ankle" type="revolute">
     <parent link="LH_shank"/>
     <child link="LH_ankle"/>
     <origin xyz="0 0 -0.25" rpy="0 0 0"/>
@@ -207,7 +207,7 @@
       <geometry><sphere radius="0.045"/></geometry>
     </visual>
   </link>
-  <joint name="RH_hip_joint" type="revolute">
+  <joint name="q13_RH_hip_aa" type="revolute">
     <parent link="base"/>
     <child link="RH_hip"/>
     <origin xyz="-0.3 -0.1 0" rpy="0 0 0"/>
@@ -221,7 +221,7 @@
       <inertia ixx="0.0065" ixy="0" ixz="0" iyy="0.0065" iyz="0" izz="0.0005"/>
     </inertial>
   </link>
-  <joint name="RH_thigh_joint" type="revolute">
+  <joint name="q14_RH_hip_fe" type="revolute">
     <parent link="RH_hip"/>
     <child link="RH_thigh"/>
     <origin xyz="0 -0.08 0" rpy="0 0 0"/>
@@ -235,7 +235,7 @@
       <inertia ixx="0.0023775" ixy="0" ixz="0" iyy="0.0023775" iyz="0" izz="6.75e-05"/>
     </inertial>
   </link>
-  <joint name="RH_shank_joint" type="revolute">
+  <joint name="q15_RH_knee" type="revolute">
     <parent link="RH_thigh"/>
     <child link="RH_shank"/>
     <origin xyz="0 0 -0.25" rpy="0 0 0"/>
@@ -252,7 +252,7 @@
       <geometry><sphere radius="0.02"/></geometry>
     </visual>
   </link>
-  <joint name="RH_ankle_joint" type="revolute">
+  <joint name="q16_RH_ankle" type="revolute">
     <parent link="RH_shank"/>
     <child link="RH_ankle"/>
     <origin xyz="0 0 -0.25" rpy="0 0 0"/>

@@ -8,6 +8,7 @@ import argparse
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``robots`` sub-command."""
     p = sub.add_parser("robots", help="list the robots of the registry")
+    p.add_argument("names", nargs="*", metavar="NAME", help="only these robots (default: all)")
     p.set_defaults(func=run)
 
 
@@ -17,8 +18,9 @@ def run(args: argparse.Namespace) -> int:
     from models.kinematics import leg_length
 
     rows = [("name", "joints", "mass [kg]", "base height [m]", "leg length [m]", "source")]
-    for name in models.available():
-        r = models.load(name)
+    robots = [models.load(name) for name in (args.names or models.available())]
+    for r in robots:
+        name = r.name
         rows.append((name, str(int(r.actuated.sum())), f"{r.mass:.2f}",
                      f"{r.base_height_nominal:.3f}", f"{leg_length(r):.3f}",
                      r.source.split(":")[0]))
