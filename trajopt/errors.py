@@ -1,0 +1,113 @@
+"""Exceptions of the ``trajopt`` package: one root, each carrying what explains it."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+
+class TrajoptError(Exception):
+    """Root of every error raised by ``trajopt``."""
+
+
+class UnknownGait(TrajoptError):
+    """A gait name that :meth:`trajopt.GaitSchedule.named` does not know.
+
+    Attributes:
+        name: The requested name.
+        available: The gait names that exist.
+    """
+
+    def __init__(self, name: str, available: Sequence[str]):
+        self.name = name
+        self.available = tuple(available)
+        super().__init__(f"unknown gait {name!r}; available: {', '.join(self.available)}")
+
+
+class InvalidGaitParameter(TrajoptError):
+    """A gait parameter outside its allowed range.
+
+    Attributes:
+        field: The parameter (``frequency``, ``duty_factor``, ``phase_offsets``).
+        value: The value given.
+        allowed: What is allowed, as a sentence fragment.
+    """
+
+    def __init__(self, field: str, value: object, allowed: str):
+        self.field = field
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"gait {field} = {value!r} is invalid; {allowed}")
+
+
+class InvalidReference(TrajoptError):
+    """Arrays or parameters of a :class:`trajopt.Reference` that do not fit together.
+
+    Attributes:
+        field: The offending field.
+        reason: What is wrong and what is expected.
+    """
+
+    def __init__(self, field: str, reason: str):
+        self.field = field
+        self.reason = reason
+        super().__init__(f"reference field {field!r}: {reason}")
+
+
+class ReferenceFileError(TrajoptError):
+    """A reference ``.npz`` file that cannot be read or written.
+
+    Attributes:
+        path: The file concerned.
+        reason: What was wrong with it.
+    """
+
+    def __init__(self, path: str, reason: str):
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"{self.path}: {reason}")
+
+
+class InvalidHeuristicParameter(TrajoptError):
+    """A bad argument of :func:`trajopt.heuristic.generate`.
+
+    Attributes:
+        field: The argument.
+        reason: What is wrong and what is allowed.
+    """
+
+    def __init__(self, field: str, reason: str):
+        self.field = field
+        self.reason = reason
+        super().__init__(f"heuristic reference: {field}: {reason}")
+
+
+class UnsupportedJoint(TrajoptError):
+    """A joint type that :mod:`trajopt.symbolic` cannot generate (message lists those it can)."""
+
+
+class InvalidSolveParameter(TrajoptError):
+    """A bad argument of :func:`trajopt.solve` (message says what is allowed).
+
+    Attributes:
+        field: The argument.
+        reason: What is wrong and what is allowed.
+    """
+
+    def __init__(self, field: str, reason: str):
+        self.field = field
+        self.reason = reason
+        super().__init__(f"trajopt.solve: {field}: {reason}")
+
+
+class TrajoptFailed(TrajoptError):
+    """IPOPT did not find a feasible optimum.
+
+    Attributes:
+        report: The :class:`trajopt.report.SolverReport` (status, iterations, violation).
+    """
+
+    def __init__(self, report, hint: str = ""):
+        self.report = report
+        msg = (f"IPOPT failed: status {report.status} after {report.iterations} iterations, "
+               f"constraint violation {report.constraint_violation:.2e}")
+        super().__init__(msg + (f"; {hint}" if hint else ""))

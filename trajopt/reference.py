@@ -1,0 +1,410 @@
+"""The ``Reference``: time-sampled targets that a controller tracks.
+
+Produced by the heuristic generator (:mod:`trajopt.heuristic`, seed 000's method)
+and by the optimizer; consumed by the whole-body controller and the RNEA-PD
+baseline. Knots are at times ``t`` (N,); between knots :meth:`Reference.sample`
+interpolates:
+
+- joint positions and base position by cubic Hermite splines that use the stored
+  derivatives (the base position's world-frame derivative is ``R(q) v_lin``),
+- base orientation by quaternion slerp (Pinocchio's ``Quaternion.slerp``, the
+  rotation part of ``pin.interpolate`` on the free flyer),
+- ``v`` by cubic Hermite with ``a`` as derivative, ``p_feet`` by Hermite with
+  ``v_feet``, ``v_feet`` by Hermite with ``a_feet``,
+- ``a``, ``a_feet``, ``f_feet`` and ``tau`` linearly, ``contact`` from the knot at
+  or before ``t``.
+
+A periodic reference (``period > 0``) repeats beyond its horizon: the state at
+``t + k·period`` is the state at ``t`` moved by the planar rigid motion ``G^k``,
+where ``G`` maps the base's planar pose at ``t[0]`` to its pose one period later
+(``stride = (dx, dy, dyaw)`` in the world frame): positions are rotated about z by
+``k·dyaw`` around the fixed point of ``G`` and translated, world-frame vectors
+(foot velocities, accelerations, forces) are rotated, base-frame velocities and
+joint values are unchanged. A non-periodic reference holds its first/last knot
+outside the horizon.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from dataclasses import dataclass, fields
+
+import numpy as np
+import pinocchio as pin
+
+from trajopt.errors import InvalidReference, ReferenceFileError
+
+#: Version of the ``.npz`` layout written by :meth:`Reference.save`.
+FILE_FORMAT_VERSION = 1
+
+_ARRAYS = ("t", "q", "v", "a", "p_feet", "v_feet", "a_feet", "contact", "f_feet", "tau")
+
+
+@dataclass(frozen=True)
+class ReferenceSample:
+    """The reference at one instant (same meaning and frames as :class:`Reference`).
+
+    Attributes:
+        t: Time [s].
+        q: Configuration ``(nq,)``.
+        v: Velocity ``(nv,)`` (base part in the base frame).
+        a: Acceleration ``(nv,)`` (Pinocchio's ``a``, base part in the base frame).
+        p_feet: Foot-centre positions in the world [m], ``(4, 3)``.
+        v_feet: Foot velocities in the world [m/s], ``(4, 3)``.
+        a_feet: Classical foot accelerations in the world [m/s²], ``(4, 3)``.
+        contact: Feet in stance, ``(4,)`` bool.
+        f_feet: Ground reaction force on each foot, world frame [N], ``(4, 3)``.
+        tau: Joint torques [N·m], ``(nj,)``.
+    """
+
+    t: float
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    p_feet: np.ndarray
+    v_feet: np.ndarray
+    a_feet: np.ndarray
+    contact: np.ndarray
+    f_feet: np.ndarray
+    tau: np.ndarray
+
+
+def _rot_z(angle: float) -> np.ndarray:
+    c, s = math.cos(angle), math.sin(angle)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _yaw_of_quat(qxyzw: np.ndarray) -> float:
+    x, y, z, w = qxyzw
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+@dataclass(frozen=True, eq=False)
+class Reference:
+    """Time-sampled motion targets for one robot.
+
+    Attributes:
+        robot_name: Registry name of the robot.
+        gait: Gait name (``"trot"``, ...).
+        frequency: Gait frequency [Hz].
+        t: Knot times [s], ``(N,)`` strictly increasing.
+        q: Configurations ``[p_base_world, quat xyzw, joints]``, ``(N, nq)``.
+        v: Velocities ``[v_base_in_base, omega_base_in_base, joints]``, ``(N, nv)``.
+        a: Accelerations (Pinocchio's ``a = dv/dt``), ``(N, nv)``.
+        p_feet: Foot-centre positions in the world [m], ``(N, 4, 3)``.
+        v_feet: Foot velocities in the world [m/s], ``(N, 4, 3)``.
+        a_feet: Classical foot accelerations in the world [m/s²], ``(N, 4, 3)``.
+        contact: Feet in stance, ``(N, 4)`` bool.
+        f_feet: Ground reaction force on each foot (on the robot), world [N], ``(N, 4, 3)``.
+        tau: Joint torques from Pinocchio RNEA with ``f_feet`` as external forces
+            [N·m], ``(N, nj)``.
+        period: Repetition period [s]; 0 if the reference is not periodic.
+        stride: Base displacement per period in the world frame ``(dx, dy, dyaw)``
+            [m, m, rad]; zeros if not periodic.
+        duty_factor: Duty factor of the gait (NaN if unknown).
+        phase_offsets: Phase offsets of the gait (LF, RF, LH, RH), empty if unknown.
+        speed: Commanded ``(vx, vy, yaw_rate)`` in the heading frame [m/s, m/s, rad/s].
+        source: Who produced it (``"heuristic"``, ``"trajopt"``, ...).
+
+    Raises:
+        InvalidReference: Inconsistent shapes, non-increasing or non-finite times,
+            a negative period, or a periodic reference shorter than one period.
+    """
+
+    robot_name: str
+    gait: str
+    frequency: float
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+    p_feet: np.ndarray
+    v_feet: np.ndarray
+    a_feet: np.ndarray
+    contact: np.ndarray
+    f_feet: np.ndarray
+    tau: np.ndarray
+    period: float = 0.0
+    stride: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    duty_factor: float = float("nan")
+    phase_offsets: tuple[float, ...] = ()
+    speed: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    source: str = ""
+
+    def __post_init__(self):
+        for name in _ARRAYS:
+            dtype = bool if name == "contact" else float
+            arr = np.array(getattr(self, name), dtype=dtype)  # a private copy
+            arr.setflags(write=False)
+            object.__setattr__(self, name, arr)
+        t = self.t
+        if t.ndim != 1 or len(t) < 2:
+            raise InvalidReference("t", f"need a 1-D array of >= 2 times, got shape {t.shape}")
+        if not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+            raise InvalidReference("t", "times must be finite and strictly increasing")
+        n = len(t)
+        if self.q.ndim != 2 or self.q.shape[0] != n or self.q.shape[1] < 7:
+            raise InvalidReference("q", f"expected shape ({n}, nq >= 7), got {self.q.shape}")
+        nq = self.q.shape[1]
+        nv = nq - 1
+        shapes = {
+            "v": (n, nv), "a": (n, nv), "p_feet": (n, 4, 3), "v_feet": (n, 4, 3),
+            "a_feet": (n, 4, 3), "contact": (n, 4), "f_feet": (n, 4, 3), "tau": (n, nv - 6),
+        }
+        for name, shape in shapes.items():
+            if getattr(self, name).shape != shape:
+                raise InvalidReference(
+                    name, f"expected shape {shape} (N = {n}, nq = {nq}), "
+                    f"got {getattr(self, name).shape}"
+                )
+        for name in _ARRAYS:
+            if name != "contact" and not np.all(np.isfinite(getattr(self, name))):
+                raise InvalidReference(name, "contains NaN or infinite values")
+        quat_norm = np.linalg.norm(self.q[:, 3:7], axis=1)
+        if np.any(np.abs(quat_norm - 1.0) > 1e-6):
+            raise InvalidReference("q", "base quaternions (q[:, 3:7]) must have unit norm")
+        if not (math.isfinite(self.frequency) and self.frequency > 0):
+            raise InvalidReference("frequency", f"must be > 0 [Hz], got {self.frequency}")
+        if not (math.isfinite(self.period) and self.period >= 0):
+            raise InvalidReference("period", f"must be >= 0 [s] (0: not periodic), "
+                                   f"got {self.period}")
+        stride = tuple(float(s) for s in self.stride)
+        if len(stride) != 3 or not all(math.isfinite(s) for s in stride):
+            raise InvalidReference("stride", f"expected 3 finite values (dx, dy, dyaw), "
+                                   f"got {self.stride}")
+        if self.period > 0 and t[-1] - t[0] < self.period * (1 - 1e-9):
+            raise InvalidReference(
+                "period", f"a periodic reference must span at least one period "
+                f"({self.period:g} s); it spans {t[-1] - t[0]:g} s"
+            )
+        object.__setattr__(self, "stride", stride)
+        object.__setattr__(self, "speed", tuple(float(s) for s in self.speed))
+        object.__setattr__(self, "phase_offsets", tuple(float(s) for s in self.phase_offsets))
+        object.__setattr__(self, "frequency", float(self.frequency))
+        object.__setattr__(self, "period", float(self.period))
+        object.__setattr__(self, "duty_factor", float(self.duty_factor))
+        # Base velocity in the world frame at every knot (for the position Hermite).
+        R = np.array([pin.Quaternion(*qq[[3, 0, 1, 2]]).matrix() for qq in self.q[:, 3:7]])
+        object.__setattr__(self, "_v_base_world", np.einsum("nij,nj->ni", R, self.v[:, :3]))
+        object.__setattr__(self, "_G", self._stride_motion())
+
+    # ------------------------------------------------------------------ basics
+    @property
+    def n(self) -> int:
+        """Number of knots."""
+        return len(self.t)
+
+    @property
+    def nq(self) -> int:
+        """Configuration size."""
+        return self.q.shape[1]
+
+    @property
+    def nv(self) -> int:
+        """Velocity size."""
+        return self.v.shape[1]
+
+    @property
+    def duration(self) -> float:
+        """Horizon length ``t[-1] − t[0]`` [s]."""
+        return float(self.t[-1] - self.t[0])
+
+    @property
+    def periodic(self) -> bool:
+        """Whether :meth:`sample` extends the reference periodically."""
+        return self.period > 0
+
+    def gait_schedule(self):
+        """The :class:`trajopt.GaitSchedule` this reference was made with.
+
+        Raises:
+            InvalidReference: The duty factor or phase offsets were not recorded.
+        """
+        from trajopt.gait import GaitSchedule
+
+        if not math.isfinite(self.duty_factor) or len(self.phase_offsets) != 4:
+            raise InvalidReference("duty_factor", "this reference carries no gait parameters")
+        return GaitSchedule(self.gait, self.frequency, self.duty_factor, self.phase_offsets)
+
+    # ------------------------------------------------------------- periodicity
+    def _stride_motion(self) -> tuple[float, np.ndarray, np.ndarray]:
+        """``G``: rotation angle, 2-D fixed point (or translation), per period."""
+        dx, dy, dyaw = self.stride
+        p0 = self.q[0, :2]
+        d = np.array([dx, dy])
+        if abs(dyaw) < 1e-12:
+            return 0.0, d, p0
+        # p' = R (p − p0) + p0 + d = R (p − c) + c  with (I − R) c = p0 + d − R p0.
+        R2 = _rot_z(dyaw)[:2, :2]
+        c = np.linalg.solve(np.eye(2) - R2, p0 + d - R2 @ p0)
+        return dyaw, c, p0
+
+    def _apply_motion(self, k: int, points: np.ndarray) -> np.ndarray:
+        """Apply ``G^k`` to world points ``(..., 3)``."""
+        dyaw, c_or_d, _ = self._G
+        out = np.array(points, dtype=float)
+        if dyaw == 0.0:
+            out[..., :2] += k * c_or_d
+            return out
+        R2 = _rot_z(k * dyaw)[:2, :2]
+        out[..., :2] = (out[..., :2] - c_or_d) @ R2.T + c_or_d
+        return out
+
+    def _wrap(self, t: float) -> tuple[float, int]:
+        """Time inside the horizon and the number of periods shifted."""
+        t0, t1 = float(self.t[0]), float(self.t[-1])
+        if t0 <= t <= t1:
+            return t, 0
+        if self.period <= 0:
+            return (t0 if t < t0 else t1), 0
+        P = self.period
+        if t > t1:
+            k = math.ceil((t - t1) / P - 1e-12)
+        else:
+            k = -math.ceil((t0 - t) / P - 1e-12)
+        tw = min(max(t - k * P, t0), t1)
+        return tw, k
+
+    # ----------------------------------------------------------------- sample
+    def sample(self, t: float) -> ReferenceSample:
+        """The reference at time ``t`` (see the module docstring for the scheme).
+
+        Args:
+            t: Time [s]; any real value (periodic extension or hold outside the horizon).
+        """
+        tw, k = self._wrap(float(t))
+        T = self.t
+        i = int(np.searchsorted(T, tw, side="right")) - 1
+        i = min(max(i, 0), len(T) - 2)
+        h = float(T[i + 1] - T[i])
+        s = (tw - float(T[i])) / h
+        s = min(max(s, 0.0), 1.0)
+        # Cubic Hermite basis on [t_i, t_i+1].
+        s2, s3 = s * s, s * s * s
+        h00, h10, h01, h11 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2
+
+        def herm(x, dx):
+            return h00 * x[i] + h10 * h * dx[i] + h01 * x[i + 1] + h11 * h * dx[i + 1]
+
+        def lerp(x):
+            return (1.0 - s) * x[i] + s * x[i + 1]
+
+        q = np.empty(self.nq)
+        q[:3] = herm(self.q[:, :3], self._v_base_world)
+        qa = pin.Quaternion(*self.q[i, [6, 3, 4, 5]])
+        qb = pin.Quaternion(*self.q[i + 1, [6, 3, 4, 5]])
+        q[3:7] = qa.slerp(s, qb).coeffs()
+        q[7:] = herm(self.q[:, 7:], self.v[:, 6:])
+        v = herm(self.v, self.a)
+        a = lerp(self.a)
+        p_feet = herm(self.p_feet, self.v_feet)
+        v_feet = herm(self.v_feet, self.a_feet)
+        a_feet = lerp(self.a_feet)
+        f_feet = lerp(self.f_feet)
+        tau = lerp(self.tau)
+        j = i + 1 if s >= 1.0 else i
+        contact = self.contact[j].copy()
+        if k != 0:
+            q[:3] = self._apply_motion(k, q[:3])
+            p_feet = self._apply_motion(k, p_feet)
+            dyaw = self._G[0]
+            if dyaw != 0.0:
+                Rk = _rot_z(k * dyaw)
+                qz = pin.Quaternion(Rk)
+                qb_ = pin.Quaternion(*q[[6, 3, 4, 5]])
+                q[3:7] = (qz * qb_).coeffs()
+                v_feet = v_feet @ Rk.T
+                a_feet = a_feet @ Rk.T
+                f_feet = f_feet @ Rk.T
+        return ReferenceSample(
+            t=float(t), q=q, v=v, a=a, p_feet=p_feet, v_feet=v_feet, a_feet=a_feet,
+            contact=contact, f_feet=f_feet, tau=tau,
+        )
+
+    # ------------------------------------------------------------------ files
+    def metadata(self) -> dict:
+        """The scalar fields as a JSON-serializable dict (floats round-trip exactly)."""
+        return {
+            "format": "quadwbc.Reference",
+            "version": FILE_FORMAT_VERSION,
+            "robot_name": self.robot_name,
+            "gait": self.gait,
+            "frequency": self.frequency,
+            "period": self.period,
+            "stride": list(self.stride),
+            "duty_factor": None if math.isnan(self.duty_factor) else self.duty_factor,
+            "phase_offsets": list(self.phase_offsets),
+            "speed": list(self.speed),
+            "source": self.source,
+        }
+
+    def save(self, path: str | os.PathLike) -> None:
+        """Write an ``.npz`` (no pickle): the arrays plus JSON metadata.
+
+        Raises:
+            ReferenceFileError: The file cannot be written.
+        """
+        arrays = {name: getattr(self, name) for name in _ARRAYS}
+        arrays["metadata"] = np.array(json.dumps(self.metadata()))
+        try:
+            with open(path, "wb") as fh:
+                np.savez(fh, **arrays)
+        except OSError as exc:
+            raise ReferenceFileError(str(path), f"cannot write: {exc.strerror or exc}") from exc
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> Reference:
+        """Read a file written by :meth:`save` (with ``allow_pickle=False``).
+
+        Raises:
+            ReferenceFileError: Missing, unreadable or not a reference file.
+        """
+        path = str(path)
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                if "metadata" not in z.files:
+                    raise ReferenceFileError(path, "not a quadwbc reference (no metadata)")
+                meta = json.loads(str(z["metadata"]))
+                missing = [k for k in _ARRAYS if k not in z.files]
+                if missing:
+                    raise ReferenceFileError(path, f"missing arrays: {', '.join(missing)}")
+                arrays = {k: z[k] for k in _ARRAYS}
+        except FileNotFoundError as exc:
+            raise ReferenceFileError(path, "no such file") from exc
+        except (OSError, ValueError) as exc:
+            raise ReferenceFileError(path, f"cannot read as .npz: {exc}") from exc
+        if meta.get("format") != "quadwbc.Reference":
+            raise ReferenceFileError(path, "not a quadwbc reference (wrong format tag)")
+        if meta.get("version") != FILE_FORMAT_VERSION:
+            raise ReferenceFileError(
+                path, f"file format version {meta.get('version')} is not supported "
+                f"(this code reads {FILE_FORMAT_VERSION})"
+            )
+        try:
+            duty = meta["duty_factor"]
+            kwargs = dict(
+                robot_name=meta["robot_name"], gait=meta["gait"], frequency=meta["frequency"],
+                period=meta["period"], stride=tuple(meta["stride"]),
+                duty_factor=float("nan") if duty is None else duty,
+                phase_offsets=tuple(meta["phase_offsets"]), speed=tuple(meta["speed"]),
+                source=meta["source"],
+            )
+        except KeyError as exc:
+            raise ReferenceFileError(path, f"metadata lacks the key {exc}") from exc
+        return cls(**kwargs, **arrays)
+
+    def equals(self, other: Reference) -> bool:
+        """Exact equality of every field (arrays bit for bit)."""
+        for f in fields(self):
+            a, b = getattr(self, f.name), getattr(other, f.name)
+            if isinstance(a, np.ndarray):
+                if a.shape != b.shape or a.dtype != b.dtype or not np.array_equal(a, b):
+                    return False
+            elif isinstance(a, float) and math.isnan(a):
+                if not (isinstance(b, float) and math.isnan(b)):
+                    return False
+            elif a != b:
+                return False
+        return True
