@@ -20,9 +20,10 @@ STANDING_TOLERANCE = 1e-3
 
 def _specs() -> dict[str, RobotSpec]:
     from models.bionic16 import bionic16_spec
+    from models.fivebar12 import fivebar12_spec
     from models.registry import SPECS
 
-    return {**SPECS, "bionic16": bionic16_spec()}
+    return {**SPECS, "bionic16": bionic16_spec(), "fivebar12": fivebar12_spec()}
 
 
 def available() -> tuple[str, ...]:
@@ -51,7 +52,8 @@ def load(name: str) -> Robot:
 
 @functools.cache
 def _load_cached(name: str) -> Robot:
-    return build(_specs()[name])
+    spec = _specs()[name]
+    return spec.build_robot() if hasattr(spec, "build_robot") else build(spec)
 
 
 def _urdf_path(spec: RobotSpec) -> Path:

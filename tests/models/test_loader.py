@@ -16,7 +16,8 @@ NAMES = models.available()
 
 
 def test_registry_names():
-    assert set(NAMES) == {"solo12", "a1", "go1", "go2", "anymal_c", "hyq", "bionic16"}
+    assert set(NAMES) == {"solo12", "a1", "go1", "go2", "anymal_c", "hyq", "bionic16",
+                          "fivebar12"}
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -61,7 +62,8 @@ def test_leg_order_by_name_lf_is_front_left(name):
 def test_limits_are_physical_and_documented(name):
     robot = models.load(name)
     for arr in (robot.v_max, robot.tau_max):
-        assert arr.shape == (robot.nj,) and np.all(arr > 0) and np.all(arr < 999)
+        assert arr.shape == (robot.nj,) and np.all(arr[robot.actuated] > 0) and np.all(arr < 999)
+    assert np.all(robot.tau_max[~robot.actuated] == 0)  # passive joints carry no torque
     assert np.all(robot.q_min < robot.q_max)
     for text in (robot.limit_sources.position, robot.limit_sources.velocity,
                  robot.limit_sources.torque):
