@@ -1,0 +1,180 @@
+"""Joint drives: torque saturation, a joint PD evaluated at physics rate, a motor model.
+
+Every actuator maps the controller's ``Command`` and the joint state to the applied joint
+torque ``tau`` ``(nj,)``; the simulator calls :meth:`Actuator.torque` at every force
+evaluation (every physics step, every RK4 stage) and :meth:`Actuator.advance` once per
+physics step (for internal states such as the motor torque lag).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from models import Robot
+from sim.errors import InvalidParameter
+
+
+class Actuator:
+    """Ideal drive: ``tau = clip(tau_ff + kp (q_des - q) + kd (v_des - v), -tau_max, tau_max)``.
+
+    Passive joints (``robot.actuated`` False) always get 0.
+
+    Args:
+        robot: The robot (``tau_max`` and ``actuated``).
+        saturate: Clip at ``robot.tau_max`` (default True).
+    """
+
+    name = "ideal"
+
+    def __init__(self, robot: Robot, saturate: bool = True):
+        self.robot = robot
+        self.nj = robot.nj
+        act = np.asarray(robot.actuated, dtype=bool)
+        if act.shape != (self.nj,):
+            act = np.ones(self.nj, dtype=bool)
+        self.tau_max = np.where(act, np.asarray(robot.tau_max, dtype=float), 0.0)
+        self.saturate = bool(saturate)
+        self._tau = np.zeros(self.nj)
+        self.applied = np.zeros(self.nj)
+
+    def reset(self) -> None:
+        """Clear internal states."""
+        self.applied.fill(0.0)
+
+    def demanded(self, cmd, q_j: np.ndarray, v_j: np.ndarray) -> np.ndarray:
+        """``tau_ff + kp (q_des - q) + kd (v_des - v)`` (unsaturated)."""
+        tau_ff, q_des, v_des, kp, kd = cmd
+        out = self._tau
+        out[:] = tau_ff
+        if kp is not None:
+            out += kp * (q_des - q_j)
+        if kd is not None:
+            out -= kd * (v_j - v_des) if v_des is not None else kd * v_j
+        return out
+
+    def torque(self, cmd, q_j: np.ndarray, v_j: np.ndarray) -> np.ndarray:
+        """Applied joint torque ``(nj,)`` for a normalised command tuple."""
+        tau = self.demanded(cmd, q_j, v_j)
+        if self.saturate:
+            np.clip(tau, -self.tau_max, self.tau_max, out=tau)
+        else:
+            tau *= self.tau_max != 0.0
+        return tau
+
+    def advance(self, dt: float, q_j: np.ndarray, v_j: np.ndarray) -> None:
+        """Advance internal states by one physics step (nothing for the ideal drive)."""
+
+    def describe(self) -> dict:
+        """JSON-able description."""
+        return {"kind": self.name, "saturate": self.saturate}
+
+
+@dataclass(frozen=True)
+class MotorParameters:
+    """Motor-and-gearbox parameters, per joint or scalar (broadcast).
+
+    The available torque follows a linear torque-speed envelope:
+    ``|tau| <= tau_max * clip(1 - |v| / v_no_load, 0, 1)`` when accelerating
+    (``tau v > 0``), ``|tau| <= tau_max`` when braking; the delivered torque lags the
+    demand with a first-order bandwidth, ``d tau / dt = 2 pi f_c (tau_dem - tau)``, and joint
+    friction ``tau_f = -b v - tau_c tanh(v / v_eps)`` (viscous + smoothed Coulomb) is added.
+
+    Attributes:
+        v_no_load: No-load joint speed [rad/s] (inf: no envelope). None: 2 x ``robot.v_max``.
+        bandwidth_hz: Torque bandwidth ``f_c`` [Hz] (inf: instantaneous).
+        viscous: Viscous friction ``b`` [N·m·s/rad].
+        coulomb: Coulomb friction ``tau_c`` [N·m].
+        coulomb_velocity: Smoothing velocity ``v_eps`` of the Coulomb term [rad/s].
+    """
+
+    v_no_load: float | None = None
+    bandwidth_hz: float = math.inf
+    viscous: float = 0.0
+    coulomb: float = 0.0
+    coulomb_velocity: float = 0.01
+
+    def __post_init__(self):
+        if self.v_no_load is not None and not self.v_no_load > 0:
+            raise InvalidParameter("MotorParameters.v_no_load", self.v_no_load, "> 0 rad/s or None")
+        if not self.bandwidth_hz > 0:
+            raise InvalidParameter("MotorParameters.bandwidth_hz", self.bandwidth_hz, "> 0 Hz")
+        for name in ("viscous", "coulomb"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value >= 0):
+                raise InvalidParameter(f"MotorParameters.{name}", value, "finite and >= 0")
+        if not self.coulomb_velocity > 0:
+            raise InvalidParameter("MotorParameters.coulomb_velocity", self.coulomb_velocity,
+                                   "> 0 rad/s")
+
+
+class MotorModel(Actuator):
+    """A drive with torque-speed envelope, torque bandwidth and joint friction.
+
+    See :class:`MotorParameters` for the equations. The PD part is evaluated at physics
+    rate like the ideal drive; saturation at ``robot.tau_max`` and the envelope apply to
+    the demand, the lag to the delivered torque, then friction is added.
+
+    Args:
+        robot: The robot.
+        params: Motor parameters.
+    """
+
+    name = "motor"
+
+    def __init__(self, robot: Robot, params: MotorParameters | None = None):
+        super().__init__(robot, saturate=True)
+        self.params = MotorParameters() if params is None else params
+        p = self.params
+        v_nl = 2.0 * np.asarray(robot.v_max, dtype=float) if p.v_no_load is None else p.v_no_load
+        self.v_no_load = np.broadcast_to(np.asarray(v_nl, dtype=float), (self.nj,)).copy()
+        self.state = np.zeros(self.nj)  # delivered (lagged) torque
+        self._out = np.zeros(self.nj)
+        self._alpha = 1.0
+
+    def reset(self) -> None:
+        """Delivered torque back to 0."""
+        super().reset()
+        self.state.fill(0.0)
+
+    def _envelope(self, tau: np.ndarray, v_j: np.ndarray) -> np.ndarray:
+        finite = np.isfinite(self.v_no_load)
+        frac = np.where(finite, np.clip(1.0 - np.abs(v_j) / self.v_no_load, 0.0, 1.0), 1.0)
+        lim = np.where(tau * v_j > 0.0, self.tau_max * frac, self.tau_max)
+        return np.clip(tau, -lim, lim, out=tau)
+
+    def torque(self, cmd, q_j, v_j) -> np.ndarray:
+        """Delivered torque plus friction."""
+        tau = self.demanded(cmd, q_j, v_j)
+        np.clip(tau, -self.tau_max, self.tau_max, out=tau)
+        self._envelope(tau, v_j)
+        p = self.params
+        if math.isinf(p.bandwidth_hz):
+            out = self._out
+            out[:] = tau
+            self.state[:] = tau
+        else:
+            self._pending = tau.copy()
+            out = self._out
+            out[:] = self.state
+        if p.viscous:
+            out -= p.viscous * v_j
+        if p.coulomb:
+            out -= p.coulomb * np.tanh(v_j / p.coulomb_velocity)
+        return out
+
+    def advance(self, dt, q_j, v_j) -> None:
+        """Exact first-order lag update: ``tau += (1 - exp(-2 pi f_c dt)) (tau_dem - tau)``."""
+        p = self.params
+        if math.isinf(p.bandwidth_hz) or not hasattr(self, "_pending"):
+            return
+        a = 1.0 - math.exp(-2.0 * math.pi * p.bandwidth_hz * dt)
+        self.state += a * (self._pending - self.state)
+
+    def describe(self) -> dict:
+        """JSON-able description."""
+        p = self.params
+        return {"kind": self.name, "v_no_load": p.v_no_load, "bandwidth_hz": p.bandwidth_hz,
+                "viscous": p.viscous, "coulomb": p.coulomb}

@@ -1,0 +1,113 @@
+"""Forward dynamics of the floating-base robot behind a small interface.
+
+``TreeDynamics`` serves tree-structured robots with Pinocchio: one
+``computeJointJacobians`` per evaluation gives the joint placements and the world-frame
+joint Jacobian ``J = data.J`` (``6 x nv``, spatial velocities at the world origin), from
+which the velocity of any point ``c`` on the body of foot ``i`` is
+``v_c = J_lin v_i + (J_ang v_i) x c`` with ``v_i = v`` masked to foot ``i``'s support, and
+a force ``F`` applied at ``c`` maps to the generalized force
+``tau_c = J_lin^T F + J_ang^T (c x F)`` (the same as Pinocchio external forces, cheaper).
+The acceleration is Pinocchio's ABA, ``a = ABA(q, v, tau + sum_i tau_c,i)``.
+
+A robot with closed chains (``robot.loop_closures``) needs a constrained solve; another
+``ForwardDynamics`` implementing the same four methods can be passed to ``Simulator``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from models import Robot
+
+
+class ForwardDynamics:
+    """Interface the simulator uses: foot kinematics, force mapping and ABA."""
+
+    def update(self, q: np.ndarray) -> np.ndarray:
+        """Kinematics at ``q``; return the foot sphere centres ``(4, 3)`` in the world."""
+        raise NotImplementedError
+
+    def point_velocities(self, v: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """World velocity ``(4, 3)`` of the material point of each foot's body at ``points``."""
+        raise NotImplementedError
+
+    def generalized_force(self, points: np.ndarray, forces: np.ndarray) -> np.ndarray:
+        """Generalized force ``(nv,)`` of world ``forces`` ``(4, 3)`` applied at ``points``."""
+        raise NotImplementedError
+
+    def acceleration(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """``a = M^-1 (tau - h)`` for the generalized force ``tau`` ``(nv,)``."""
+        raise NotImplementedError
+
+
+class TreeDynamics(ForwardDynamics):
+    """Pinocchio ABA for a tree robot; contact forces mapped by the world joint Jacobian.
+
+    Args:
+        robot: The robot (its ``model`` is shared and never mutated; a private ``Data``).
+    """
+
+    def __init__(self, robot: Robot):
+        if robot.loop_closures:
+            from sim.errors import InvalidParameter
+
+            raise InvalidParameter(
+                "dynamics", "TreeDynamics", f"a closed-chain ForwardDynamics for {robot.name} "
+                f"({len(robot.loop_closures)} loop closures)"
+            )
+        self.robot = robot
+        self.model = robot.model
+        self.data = robot.new_data()
+        m = self.model
+        nv = m.nv
+        k = len(robot.foot_frame_ids)
+        self._parents = [m.frames[f].parentJoint for f in robot.foot_frame_ids]
+        self._offsets = [m.frames[f].placement.translation.copy() for f in robot.foot_frame_ids]
+        mask = np.zeros((k, nv))
+        for i, jid in enumerate(self._parents):
+            for s in m.supports[jid]:
+                if s == 0:
+                    continue
+                j = m.joints[s]
+                mask[i, j.idx_v:j.idx_v + j.nv] = 1.0
+        self.mask = mask
+        self._P = np.zeros((k, 3))
+        self._vm = np.zeros((k, nv))
+        self._Vs = np.zeros((6, k))
+        self._V = np.zeros((k, 3))
+        self._W = np.zeros((6, k))
+        self._T = np.zeros((nv, k))
+        self._tau = np.zeros(nv)
+
+    def update(self, q: np.ndarray) -> np.ndarray:
+        """``computeJointJacobians(q)``; the foot centres ``oMi[parent] * offset``."""
+        pin.computeJointJacobians(self.model, self.data, q)
+        oMi = self.data.oMi
+        P = self._P
+        for i, (j, off) in enumerate(zip(self._parents, self._offsets)):
+            P[i] = oMi[j].act(off)
+        self._J = self.data.J
+        return P
+
+    def point_velocities(self, v: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """``v_c = J_lin v_i + (J_ang v_i) x c``."""
+        np.multiply(self.mask, v, out=self._vm)
+        np.dot(self._J, self._vm.T, out=self._Vs)
+        Vs = self._Vs
+        V = self._V
+        V[:] = np.cross(Vs[3:].T, points)
+        V += Vs[:3].T
+        return V
+
+    def generalized_force(self, points: np.ndarray, forces: np.ndarray) -> np.ndarray:
+        """``sum_i mask_i * (J_lin^T F_i + J_ang^T (c_i x F_i))``."""
+        W = self._W
+        W[:3] = forces.T
+        W[3:] = np.cross(points, forces).T
+        np.dot(self._J.T, W, out=self._T)
+        return np.einsum("ji,ij->j", self._T, self.mask, out=self._tau)
+
+    def acceleration(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+        """Pinocchio ABA."""
+        return pin.aba(self.model, self.data, q, v, tau)

@@ -1,0 +1,210 @@
+"""``Log``: the time series of one run, saved as ``.npz`` (no pickle) with JSON metadata.
+
+Row ``k`` describes control tick ``k``: the state ``q, v`` at ``t[k]``, the sensor readings
+the controller saw then, and over the tick ``[t[k], t[k] + control_dt)`` the mean applied
+joint torque ``tau``, the mean contact force ``f_contact`` (force on the robot, world frame,
+so ``sum_k f_contact[k] control_dt`` is the contact impulse), and ``contact`` (the foot
+touched the ground at some physics step of the tick); controller diagnostics are named
+float columns.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from sim.errors import SimError
+
+LEG_NAMES = ("LF", "RF", "LH", "RH")
+_ARRAYS = ("t", "q", "v", "tau", "f_contact", "contact", "sensor_q_joints", "sensor_v_joints",
+           "imu_angular_velocity", "imu_specific_force", "imu_orientation_xyzw",
+           "foot_force_normal", "contact_switch", "diagnostics")
+
+
+@dataclass(frozen=True, eq=False)
+class Log:
+    """One run, per control tick (N rows).
+
+    Attributes:
+        t: Tick times [s], ``(N,)``.
+        q: Configurations, ``(N, nq)``.
+        v: Velocities, ``(N, nv)``.
+        tau: Mean applied joint torques over the tick [N·m], ``(N, nj)``.
+        f_contact: Mean contact force on the robot per foot [N], world, ``(N, 4, 3)``.
+        contact: Foot in contact during the tick, ``(N, 4)`` bool.
+        sensor_q_joints: Encoder positions [rad], ``(N, nj)``.
+        sensor_v_joints: Encoder velocities [rad/s], ``(N, nj)``.
+        imu_angular_velocity: Gyroscope [rad/s], IMU frame, ``(N, 3)``.
+        imu_specific_force: Accelerometer [m/s^2], IMU frame, ``(N, 3)``.
+        imu_orientation_xyzw: Attitude estimate, ``(N, 4)``.
+        foot_force_normal: Foot force sensors [N], ``(N, 4)``.
+        contact_switch: Contact switches, ``(N, 4)`` bool.
+        diagnostics: Controller diagnostics, ``(N, k)`` (columns ``diagnostic_names``).
+        diagnostic_names: Names of the diagnostic columns.
+        metadata: Robot, surface, terrain, dts, seed, versions, stop reason (JSON-able).
+        path: Where the log was saved (None if not saved; not part of the data).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    tau: np.ndarray
+    f_contact: np.ndarray
+    contact: np.ndarray
+    sensor_q_joints: np.ndarray
+    sensor_v_joints: np.ndarray
+    imu_angular_velocity: np.ndarray
+    imu_specific_force: np.ndarray
+    imu_orientation_xyzw: np.ndarray
+    foot_force_normal: np.ndarray
+    contact_switch: np.ndarray
+    diagnostics: np.ndarray
+    diagnostic_names: tuple[str, ...] = ()
+    metadata: dict[str, Any] = field(default_factory=dict)
+    path: str | None = None
+
+    def __len__(self) -> int:
+        return int(self.t.shape[0])
+
+    @property
+    def stop_reason(self) -> str:
+        """Why the run ended (``"completed"``, ``"diverged: ..."``, ``"interrupted"``, ...)."""
+        return str(self.metadata.get("stop_reason", "unknown"))
+
+    @property
+    def interrupted(self) -> bool:
+        """True when the run was stopped by Ctrl-C."""
+        return self.stop_reason == "interrupted"
+
+    def diagnostic(self, name: str) -> np.ndarray:
+        """One diagnostics column ``(N,)``."""
+        if name not in self.diagnostic_names:
+            raise SimError(f"no diagnostic {name!r} in the log; available: "
+                           f"{', '.join(self.diagnostic_names) or '(none)'}")
+        return self.diagnostics[:, self.diagnostic_names.index(name)]
+
+    def equals(self, other: Log) -> bool:
+        """Bit-for-bit equality of every array, the names and the metadata."""
+        if self.diagnostic_names != other.diagnostic_names or self.metadata != other.metadata:
+            return False
+        return all(
+            np.array_equal(getattr(self, a), getattr(other, a)) for a in _ARRAYS
+        )
+
+    def save(self, path: str | Path) -> Log:
+        """Write an ``.npz`` (arrays + ``metadata_json``); returns the log with ``path`` set."""
+        path = Path(path)
+        if path.suffix != ".npz":
+            path = path.with_suffix(path.suffix + ".npz") if path.suffix else \
+                path.with_suffix(".npz")
+        path.parent.mkdir(parents=True, exist_ok=True)
+        arrays = {a: getattr(self, a) for a in _ARRAYS}
+        arrays["diagnostic_names"] = np.array(self.diagnostic_names, dtype=np.str_)
+        arrays["metadata_json"] = np.array(json.dumps(self.metadata, sort_keys=True))
+        tmp = path.with_name(path.name + ".tmp.npz")
+        np.savez(tmp, **arrays)
+        tmp.replace(path)
+        return _with_path(self, str(path))
+
+    @classmethod
+    def load(cls, path: str | Path) -> Log:
+        """Read a log written by :meth:`save` (``allow_pickle=False``)."""
+        path = Path(path)
+        if not path.exists():
+            raise SimError(f"log file {path} does not exist")
+        try:
+            with np.load(path, allow_pickle=False) as z:
+                kw = {a: z[a] for a in _ARRAYS}
+                names = tuple(str(s) for s in z["diagnostic_names"])
+                meta = json.loads(str(z["metadata_json"]))
+        except (KeyError, ValueError, OSError) as exc:
+            raise SimError(f"{path} is not a sim.Log .npz file ({exc})") from exc
+        return cls(**kw, diagnostic_names=names, metadata=meta, path=str(path))
+
+    def to_csv(self, path: str | Path) -> Path:
+        """Ground contact force per leg as CSV.
+
+        Columns: ``t``, then per leg ``<leg>_fx, <leg>_fy, <leg>_fz`` [N] (force on the
+        robot, world frame) and ``<leg>_contact`` (0/1).
+        """
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        cols = ["t"]
+        data = [self.t[:, None]]
+        for i, leg in enumerate(LEG_NAMES):
+            cols += [f"{leg}_fx", f"{leg}_fy", f"{leg}_fz", f"{leg}_contact"]
+            data += [self.f_contact[:, i, :], self.contact[:, i, None].astype(float)]
+        table = np.hstack(data) if len(self) else np.zeros((0, len(cols)))
+        fmt = ["%.6f"] + ["%.9g", "%.9g", "%.9g", "%d"] * 4
+        np.savetxt(path, table, delimiter=",", header=",".join(cols), comments="", fmt=fmt)
+        return path
+
+
+def _with_path(log: Log, path: str) -> Log:
+    kw = {f.name: getattr(log, f.name) for f in fields(log)}
+    kw["path"] = path
+    return Log(**kw)
+
+
+class LogRecorder:
+    """Preallocated per-tick buffers that become a :class:`Log`.
+
+    Args:
+        n_max: Capacity in ticks.
+        nq: Configuration size.
+        nv: Velocity size.
+        nj: Joint count.
+        diagnostic_names: Diagnostics columns (fixed at the first tick).
+    """
+
+    def __init__(self, n_max: int, nq: int, nv: int, nj: int,
+                 diagnostic_names: tuple[str, ...] = ()):
+        self.n = 0
+        self.n_max = int(n_max)
+        N = self.n_max
+        self.buf = {
+            "t": np.zeros(N), "q": np.zeros((N, nq)), "v": np.zeros((N, nv)),
+            "tau": np.zeros((N, nj)), "f_contact": np.zeros((N, 4, 3)),
+            "contact": np.zeros((N, 4), dtype=bool), "sensor_q_joints": np.zeros((N, nj)),
+            "sensor_v_joints": np.zeros((N, nj)), "imu_angular_velocity": np.zeros((N, 3)),
+            "imu_specific_force": np.zeros((N, 3)), "imu_orientation_xyzw": np.zeros((N, 4)),
+            "foot_force_normal": np.zeros((N, 4)), "contact_switch": np.zeros((N, 4), dtype=bool),
+            "diagnostics": np.zeros((N, len(diagnostic_names))),
+        }
+        self.diagnostic_names = tuple(diagnostic_names)
+
+    def set_diagnostic_names(self, names: tuple[str, ...]) -> None:
+        """Fix the diagnostic columns (before the first row)."""
+        self.diagnostic_names = tuple(names)
+        self.buf["diagnostics"] = np.zeros((self.n_max, len(names)))
+
+    def append(self, t, q, v, readings, tau, f_contact, contact, diagnostics=None) -> None:
+        """Record one tick."""
+        k = self.n
+        b = self.buf
+        b["t"][k] = t
+        b["q"][k] = q
+        b["v"][k] = v
+        b["tau"][k] = tau
+        b["f_contact"][k] = f_contact
+        b["contact"][k] = contact
+        b["sensor_q_joints"][k] = readings.q_joints
+        b["sensor_v_joints"][k] = readings.v_joints
+        b["imu_angular_velocity"][k] = readings.imu_angular_velocity_in_imu
+        b["imu_specific_force"][k] = readings.imu_specific_force_in_imu
+        b["imu_orientation_xyzw"][k] = readings.imu_orientation_xyzw
+        b["foot_force_normal"][k] = readings.foot_force_normal
+        b["contact_switch"][k] = readings.contact
+        if diagnostics is not None and self.diagnostic_names:
+            b["diagnostics"][k] = diagnostics
+        self.n = k + 1
+
+    def to_log(self, metadata: dict[str, Any]) -> Log:
+        """The recorded rows as a :class:`Log` (copies)."""
+        n = self.n
+        kw = {a: self.buf[a][:n].copy() for a in _ARRAYS}
+        return Log(**kw, diagnostic_names=self.diagnostic_names, metadata=dict(metadata))

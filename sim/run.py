@@ -1,0 +1,240 @@
+"""``run``: the seed's System Supervisor loop.
+
+Per control tick: sensors -> controller -> actuators (held command, PD at physics rate)
+-> ``control_dt / physics_dt`` physics substeps (pushes applied at physics rate) -> log ->
+divergence check. As fast as possible, or paced to wall-clock time with ``realtime=True``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import platform
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from models import Command
+from sim.errors import InvalidParameter, SimulationDiverged
+from sim.log import Log, LogRecorder
+from sim.progress import Progress
+from sim.push import Push
+from sim.sensors import SensorSuite
+
+logger = logging.getLogger(__name__)
+
+
+@dataclass(frozen=True)
+class DivergenceLimits:
+    """When a run counts as diverged (checked after every control tick).
+
+    Attributes:
+        base_speed: Largest base linear speed [m/s].
+        base_rate: Largest base angular rate [rad/s].
+        joint_speed_factor: Largest joint speed as a multiple of ``robot.v_max``.
+        energy_factor: Largest energy rise above the start, in units of
+            ``m g h_nominal`` (robot weight times nominal base height).
+    """
+
+    base_speed: float = 20.0
+    base_rate: float = 100.0
+    joint_speed_factor: float = 10.0
+    energy_factor: float = 50.0
+
+
+def _versions() -> dict[str, str]:
+    import numpy
+    import pinocchio
+
+    out = {"python": platform.python_version(), "numpy": numpy.__version__,
+           "pinocchio": pinocchio.__version__}
+    try:
+        from importlib.metadata import version
+
+        out["quadwbc"] = version("quadwbc")
+    except Exception:  # noqa: BLE001 - metadata missing in a source checkout
+        out["quadwbc"] = "unknown"
+    return out
+
+
+def _check(sim, limits: DivergenceLimits, e0: float, e_scale: float, v_joint_max) -> str | None:
+    q, v = sim._q, sim._v
+    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+        return "NaN/Inf in the state"
+    speed = float(np.linalg.norm(v[:3]))
+    if speed > limits.base_speed:
+        return f"runaway velocity: base speed {speed:.3g} m/s > {limits.base_speed:g} m/s"
+    rate = float(np.linalg.norm(v[3:6]))
+    if rate > limits.base_rate:
+        return f"runaway velocity: base rate {rate:.3g} rad/s > {limits.base_rate:g} rad/s"
+    vj = np.abs(v[6:])
+    bad = vj > v_joint_max
+    if np.any(bad):
+        j = int(np.argmax(vj - v_joint_max))
+        return (f"runaway velocity: joint {sim.robot.joint_names[j]} at {vj[j]:.3g} rad/s > "
+                f"{v_joint_max[j]:.3g} rad/s")
+    h = float(sim.terrain.height(q[0], q[1]))
+    if q[2] < h:
+        return f"base below the terrain (z = {q[2]:.4f} m < h = {h:.4f} m)"
+    e = sim.energy()
+    if not math.isfinite(e) or e - e0 > limits.energy_factor * e_scale:
+        return (f"runaway energy: E - E0 = {e - e0:.4g} J > {limits.energy_factor:g} x "
+                f"m g h = {limits.energy_factor * e_scale:.4g} J")
+    return None
+
+
+def run(simulator, controller, duration: float, control_dt: float, realtime: bool = False,
+        pushes: Sequence[Push] = (), progress: bool | None = None,
+        sensors: SensorSuite | None = None, log_path: str | Path | None = None,
+        limits: DivergenceLimits | None = None) -> Log:
+    """Run ``controller`` on ``simulator`` for ``duration`` seconds.
+
+    The simulator continues from its current state (call ``simulator.reset`` first).
+
+    Args:
+        simulator: A ``sim.Simulator``.
+        controller: ``reset()`` and ``__call__(t, readings) -> models.Command``; optional
+            ``diagnostics() -> Mapping[str, float]`` (same keys every tick), logged.
+        duration: Simulated time [s] (> 0).
+        control_dt: Controller period [s], an integer multiple of ``physics_dt``.
+        realtime: Pace the loop to wall-clock time.
+        pushes: Scheduled ``sim.Push`` forces on the base.
+        progress: Progress bar on stderr; None: only on a TTY.
+        sensors: A ``SensorSuite`` (default: ideal sensors).
+        log_path: Where to save the log (also when the run diverges, is interrupted or
+            the controller raises).
+        limits: Divergence thresholds.
+
+    Returns:
+        The ``Log``; ``log.metadata["stop_reason"]`` is ``"completed"`` or ``"interrupted"``
+        (Ctrl-C ends the run early, saves and returns the log so far).
+
+    Raises:
+        InvalidParameter: Bad duration or control_dt.
+        SimulationDiverged: NaN/Inf, runaway velocity or energy, base below the terrain;
+            raised after the log so far is saved (``exc.log``).
+    """
+    dt = simulator.physics_dt
+    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+        raise InvalidParameter("duration", duration, "a finite time > 0 s")
+    if not (isinstance(control_dt, (int, float)) and math.isfinite(control_dt)
+            and control_dt > 0):
+        raise InvalidParameter("control_dt", control_dt, "a finite period > 0 s")
+    ratio = control_dt / dt
+    n_sub = int(round(ratio))
+    if n_sub < 1 or abs(ratio - n_sub) > 1e-6 * max(1.0, ratio):
+        raise InvalidParameter("control_dt", control_dt,
+                               f"an integer multiple >= 1 of physics_dt = {dt:g} s")
+    pushes = tuple(pushes)
+    for p in pushes:
+        if not isinstance(p, Push):
+            raise InvalidParameter("pushes", p, "a sequence of sim.Push")
+    if not (callable(controller) and hasattr(controller, "reset")):
+        raise InvalidParameter("controller", type(controller).__name__,
+                               "an object with reset() and __call__(t, readings) -> Command")
+    limits = DivergenceLimits() if limits is None else limits
+    robot = simulator.robot
+    sensors = SensorSuite(robot, seed=simulator.seed) if sensors is None else sensors
+    n_ticks = int(math.floor(duration / control_dt + 1e-9))
+    rec = LogRecorder(n_ticks, robot.nq, robot.nv, robot.nj)
+    diag_fn = getattr(controller, "diagnostics", None)
+    meta = {
+        **simulator.describe(),
+        "control_dt": float(control_dt),
+        "duration": float(duration),
+        "controller": type(controller).__name__,
+        "sensors": sensors.describe(),
+        "pushes": [p.describe() for p in pushes],
+        "realtime": bool(realtime),
+        "versions": _versions(),
+    }
+    bar = Progress(duration, enabled=progress)
+    e0 = simulator.energy()
+    e_scale = robot.mass * float(np.linalg.norm(robot.gravity)) * max(robot.base_height_nominal,
+                                                                        0.1)
+    v_joint_max = limits.joint_speed_factor * np.asarray(robot.v_max, dtype=float)
+    controller.reset()
+    sensors.reset()
+    wall0 = time.perf_counter()
+    t_start = simulator.t
+    stop = "completed"
+    diverged: tuple[float, str] | None = None
+    error: BaseException | None = None
+    try:
+        for k in range(n_ticks):
+            t = simulator.t
+            q0, v0 = simulator._q.copy(), simulator._v.copy()
+            readings = sensors.read(simulator)
+            cmd = controller(t, readings)
+            if not isinstance(cmd, Command):
+                cmd = np.asarray(cmd, dtype=float)
+            simulator.set_command(cmd)
+            diag = None
+            if diag_fn is not None:
+                d = diag_fn()
+                if k == 0:
+                    rec.set_diagnostic_names(tuple(d.keys()))
+                diag = [float(d[name]) for name in rec.diagnostic_names]
+            t_end = t + control_dt
+            if pushes and any(p.t_start < t_end and p.t_end > t for p in pushes):
+                _advance_with_pushes(simulator, pushes, n_sub)
+            else:
+                simulator.external_force = None
+                simulator.advance(n_sub)
+            rec.append(t, q0, v0, readings, simulator.tick_tau, simulator.tick_force,
+                       simulator.tick_contact, diag)
+            reason = _check(simulator, limits, e0, e_scale, v_joint_max)
+            if reason is not None:
+                diverged = (simulator.t, reason)
+                stop = f"diverged: {reason}"
+                break
+            bar.update(simulator.t - t_start)
+            if realtime:
+                lag = (simulator.t - t_start) - (time.perf_counter() - wall0)
+                if lag > 0:
+                    time.sleep(lag)
+    except KeyboardInterrupt:
+        stop = "interrupted"
+        logger.warning("run interrupted at t = %.4f s; keeping the log so far", simulator.t)
+    except Exception as exc:  # the controller or the simulator raised: keep the log
+        stop = f"error: {type(exc).__name__}: {exc}"
+        error = exc
+    finally:
+        simulator.external_force = None
+        bar.close(simulator.t - t_start)
+    meta["stop_reason"] = stop
+    meta["ticks"] = rec.n
+    meta["wall_time_s"] = time.perf_counter() - wall0
+    log = rec.to_log(meta)
+    if log_path is not None:
+        log = log.save(log_path)
+        if stop != "completed":
+            logger.warning("log so far saved to %s", log.path)
+    if error is not None:
+        raise error
+    if diverged is not None:
+        raise SimulationDiverged(diverged[0], diverged[1], log)
+    return log
+
+
+def _advance_with_pushes(sim, pushes, n_sub: int) -> None:
+    """Physics substeps with the active pushes' generalized force at each step."""
+    fsum = np.zeros_like(sim.tick_force)
+    tsum = np.zeros_like(sim.tick_tau)
+    csum = np.zeros_like(sim.tick_contact)
+    for _ in range(n_sub):
+        active = [p for p in pushes if p.active(sim.t)]
+        if active:
+            sim.external_force = sum(p.generalized_force(sim._q, sim.robot.nv) for p in active)
+        else:
+            sim.external_force = None
+        sim.advance(1)
+        fsum += sim.tick_force
+        tsum += sim.tick_tau
+        csum |= sim.tick_contact
+    sim.tick_force[:] = fsum / n_sub
+    sim.tick_tau[:] = tsum / n_sub
+    sim.tick_contact[:] = csum
