@@ -1,0 +1,110 @@
+"""Stack tasks and constraints into one :class:`Problem`, in preallocated arrays."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from wbc.constraint import EqualityConstraint, InequalityConstraint
+from wbc.context import TickContext
+from wbc.layout import VariableLayout
+from wbc.problem import Problem
+from wbc.task import Task
+
+
+class ProblemBuilder:
+    """Owns the QP arrays; each task/constraint writes its own block every tick.
+
+    The tasks' rows are stacked into ``T`` (``m × n``), targets ``t`` and per-row
+    weights ``w``; the cost is ``Σ_k w_k (T_k x - t_k)²``, i.e. ``H = Tᵀ W T`` and
+    ``g = -Tᵀ W t``. Equalities and inequalities are written directly into
+    ``A, b`` and ``C, l, u``. Constant blocks are written once by ``setup``.
+
+    Args:
+        layout: Decision-vector layout.
+        tasks: Cost terms.
+        equalities: Equality constraints.
+        inequalities: Inequality constraints.
+    """
+
+    def __init__(self, layout: VariableLayout, tasks: Sequence[Task],
+                 equalities: Sequence[EqualityConstraint],
+                 inequalities: Sequence[InequalityConstraint]):
+        self.layout = layout
+        self.tasks = tuple(tasks)
+        self.equalities = tuple(equalities)
+        self.inequalities = tuple(inequalities)
+        n = layout.n
+        m = sum(t.dim for t in self.tasks)
+        n_eq = sum(c.dim for c in self.equalities)
+        n_in = sum(c.dim for c in self.inequalities)
+        self.T = np.zeros((m, n))
+        self.t = np.zeros(m)
+        self.w = np.zeros(m)
+        self._Tw = np.zeros((m, n))
+        self._sw = np.zeros(m)
+        self._tw = np.zeros(m)
+        H, g = np.zeros((n, n)), np.zeros(n)
+        A, b = np.zeros((n_eq, n)), np.zeros(n_eq)
+        C, l, u = np.zeros((n_in, n)), np.zeros(n_in), np.zeros(n_in)
+        task_rows, eq_rows, in_rows = {}, {}, {}
+        soft_eq = np.zeros(n_eq, bool)
+        soft_in = np.zeros(n_in, bool)
+        self._task_views = []
+        k = 0
+        for task in self.tasks:
+            r = slice(k, k + task.dim)
+            task_rows[task.name] = r
+            views = (self.T[r], self.t[r], self.w[r])
+            task.setup(layout, *views)
+            self._task_views.append((task, views))
+            k += task.dim
+        self._eq_views = []
+        k = 0
+        for c in self.equalities:
+            r = slice(k, k + c.dim)
+            eq_rows[c.name] = r
+            soft_eq[r] = c.soft_in_fallback
+            views = (A[r], b[r])
+            c.setup(layout, *views)
+            self._eq_views.append((c, views))
+            k += c.dim
+        self._in_views = []
+        k = 0
+        for c in self.inequalities:
+            r = slice(k, k + c.dim)
+            in_rows[c.name] = r
+            soft_in[r] = c.soft_in_fallback
+            views = (C[r], l[r], u[r])
+            c.setup(layout, *views)
+            self._in_views.append((c, views))
+            k += c.dim
+        self.problem = Problem(H=H, g=g, A=A, b=b, C=C, l=l, u=u, layout=layout,
+                               eq_rows=eq_rows, in_rows=in_rows, task_rows=task_rows,
+                               soft_eq=soft_eq, soft_in=soft_in)
+
+    def build(self, ctx: TickContext) -> Problem:
+        """Let every term write its rows for this tick, then form ``H`` and ``g``."""
+        for task, views in self._task_views:
+            task.update(ctx, *views)
+        for c, views in self._eq_views:
+            c.update(ctx, *views)
+        for c, views in self._in_views:
+            c.update(ctx, *views)
+        p = self.problem
+        np.sqrt(self.w, out=self._sw)
+        np.multiply(self.T, self._sw[:, None], out=self._Tw)
+        np.multiply(self.t, self._sw, out=self._tw)
+        np.dot(self._Tw.T, self._Tw, out=p.H)
+        np.dot(self._Tw.T, self._tw, out=p.g)
+        np.negative(p.g, out=p.g)
+        return p
+
+    def fallback_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Copies of ``l, u`` with each inequality's fallback loosening applied."""
+        l, u = self.problem.l.copy(), self.problem.u.copy()
+        for c in self.inequalities:
+            r = self.problem.in_rows[c.name]
+            c.fallback_bounds(l[r], u[r])
+        return l, u

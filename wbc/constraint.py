@@ -1,0 +1,62 @@
+"""Base classes of QP constraints: equalities ``A x = b`` and inequalities ``l <= C x <= u``."""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+
+import numpy as np
+
+from wbc.context import TickContext
+from wbc.layout import VariableLayout
+
+#: Stand-in for an infinite bound (ProxQP and the qpsolvers conversion treat it as none).
+INF = 1e20
+
+
+class EqualityConstraint(ABC):
+    """Rows ``A x = b``.
+
+    Attributes:
+        name: Short name used in the problem's row map.
+        dim: Number of rows.
+        soft_in_fallback: Whether the relaxed fallback QP puts slacks on these rows.
+    """
+
+    name: str = "equality"
+    soft_in_fallback: bool = True
+
+    def __init__(self, dim: int):
+        self.dim = dim
+
+    def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray) -> None:  # noqa: B027
+        """Write the constant part (default: nothing)."""
+
+    @abstractmethod
+    def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray) -> None:
+        """Write the rows of this tick."""
+
+
+class InequalityConstraint(ABC):
+    """Rows ``l <= C x <= u``.
+
+    Attributes:
+        name: Short name used in the problem's row map.
+        dim: Number of rows.
+        soft_in_fallback: Whether the relaxed fallback QP puts slacks on these rows.
+    """
+
+    name: str = "inequality"
+    soft_in_fallback: bool = True
+
+    def __init__(self, dim: int):
+        self.dim = dim
+
+    def setup(self, layout: VariableLayout, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:  # noqa: B027
+        """Write the constant part (default: nothing)."""
+
+    @abstractmethod
+    def update(self, ctx: TickContext, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
+        """Write the rows and bounds of this tick."""
+
+    def fallback_bounds(self, l: np.ndarray, u: np.ndarray) -> None:  # noqa: B027
+        """Loosen hard rows' bounds in place for the relaxed fallback QP (default: keep)."""

@@ -1,0 +1,67 @@
+"""Linearized Coulomb friction: a pyramid inscribed in the cone."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from wbc.constraint import INF, InequalityConstraint
+from wbc.context import TickContext
+from wbc.layout import VariableLayout
+
+
+def pyramid_rows(mu: float, facets: int, normal: np.ndarray | None = None) -> np.ndarray:
+    """Facet rows ``G`` with ``G f <= 0`` ⇔ ``f`` inside the inscribed pyramid.
+
+    For facet directions ``d_k`` (unit tangents at angles ``2πk/N``) the rows are
+    ``d_kᵀ f - μ cos(π/N) nᵀ f <= 0``: the polygon of ``N`` sides inscribed in the
+    circle of radius ``μ f_n``, so every admissible force is inside the true cone.
+
+    Args:
+        mu: Friction coefficient used (already including any margin).
+        facets: Number of facets, 4 or 8.
+        normal: Unit contact normal (world z by default).
+
+    Returns:
+        ``(facets, 3)`` array.
+    """
+    n = np.array([0.0, 0.0, 1.0]) if normal is None else np.asarray(normal, float)
+    n = n / np.linalg.norm(n)
+    t1 = np.cross(n, [0.0, 1.0, 0.0]) if abs(n[1]) < 0.9 else np.cross(n, [1.0, 0.0, 0.0])
+    t1 = -t1 / np.linalg.norm(t1)
+    t2 = np.cross(n, t1)
+    rows = []
+    for k in range(facets):
+        a = 2.0 * math.pi * k / facets
+        d = math.cos(a) * t1 + math.sin(a) * t2
+        rows.append(d - mu * math.cos(math.pi / facets) * n)
+    return np.array(rows)
+
+
+class FrictionPyramid(InequalityConstraint):
+    """``G f_i <= 0`` for every foot (``facets`` rows per foot, constant).
+
+    Flat ground (normal world z). A swing foot's force is bounded to zero by
+    :class:`NormalForceBounds`, which makes its facet rows force the tangential part
+    to zero too. Kept hard in the fallback QP (``f = 0`` always satisfies it).
+    """
+
+    name = "friction"
+    soft_in_fallback = False
+
+    def __init__(self, mu: float, facets: int):
+        super().__init__(4 * facets)
+        self.mu, self.facets = mu, facets
+        self.G = pyramid_rows(mu, facets)
+
+    def setup(self, layout: VariableLayout, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
+        """Constant rows and bounds."""
+        k = self.facets
+        for i in range(4):
+            C[k * i:k * (i + 1), layout.force(i)] = self.G
+        l[:] = -INF
+        u[:] = 0.0
+
+    def update(self, ctx: TickContext, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
+        """Nothing changes."""

@@ -1,0 +1,249 @@
+"""``WholeBodyController``: readings + reference sample → QP → RNEA torques."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from models import LEG_NAMES, Command, Robot, SensorReadings
+from wbc.builder import ProblemBuilder
+from wbc.config import WBCConfig
+from wbc.constraints import (
+    FloatingBaseDynamics,
+    FrictionPyramid,
+    NormalForceBounds,
+    StanceFootConstraint,
+    TorqueLimits,
+)
+from wbc.contact_schedule import ContactBlender
+from wbc.context import TickContext
+from wbc.errors import MissingGroundTruth, WBCConfigError
+from wbc.fallback import relaxed_problem
+from wbc.layout import VariableLayout
+from wbc.problem import Problem
+from wbc.robot_state import RobotState
+from wbc.solvers import ProxSuiteBackend, QPSolution, make_backend
+from wbc.tasks import (
+    BaseTask,
+    ContactAccelerationTask,
+    ForceTask,
+    PostureTask,
+    RegularizationTask,
+    SwingFootTask,
+)
+from wbc.torques import InverseDynamics
+
+#: Outcome codes of a tick (the ``qp_status`` diagnostic).
+SOLVED, RELAXED, HELD = 0, 1, 2
+
+DIAGNOSTIC_KEYS: tuple[str, ...] = (
+    "qp_status", "qp_iterations", "qp_solve_time_us", "tick_time_us", "qp_violation",
+    "active_constraints", "fallback_count", "relaxed_count", "held_count",
+    "err_base_position", "err_base_orientation", "err_swing", "err_posture",
+    "base_wrench_residual",
+    *(f"f_{leg}_{c}" for leg in LEG_NAMES for c in "xyz"),
+    *(f"activation_{leg}" for leg in LEG_NAMES),
+)
+
+
+class WholeBodyController:
+    """Torque-level whole-body QP controller (a ``sim.run`` controller).
+
+    Every tick: read the state (``readings.ground_truth`` — the seam for an
+    estimator), update Pinocchio terms once (:class:`RobotState`), sample the
+    reference, let tasks and constraints write their blocks (:class:`ProblemBuilder`),
+    solve (warm-started ProxQP by default), and compute torques by RNEA with the
+    solved ``v̇`` and foot forces (:class:`InverseDynamics`). Decision vector
+    ``x = [v̇ (nv), f_LF, f_RF, f_LH, f_RH]`` (world-frame forces on the robot).
+
+    Fallback: if the QP is not solved (or its answer violates the constraints), a
+    relaxed QP with slacks on the soft rows is solved; if that fails too, or the
+    readings are not finite, the last good command is repeated (zero torques before
+    any). Each case is counted (``fallback_count``, ``relaxed_count``,
+    ``held_count``); torques are always finite and clipped to the limits.
+
+    Args:
+        robot: The robot.
+        config: Gains, weights, contact and solver settings.
+        reference: A ``trajopt.Reference`` (anything with ``sample(t)``, ``t``,
+            ``contact``, ``period`` and ``robot_name``).
+
+    Raises:
+        WBCConfigError: Passive joints, non-positive torque limits, a reference for
+            another robot or with a flight phase when ``allow_flight_phase`` is off.
+    """
+
+    def __init__(self, robot: Robot, config: WBCConfig | None = None, reference: Any = None):
+        config = WBCConfig() if config is None else config
+        if reference is None:
+            raise WBCConfigError("reference", "a trajopt.Reference is required (got None)")
+        self.robot, self.config, self.reference = robot, config, reference
+        self._validate()
+        self.layout = VariableLayout(robot.nv)
+        self.weight = float(robot.mass * np.linalg.norm(robot.gravity))
+        self.tau_max = self._tau_max()
+        self.state = RobotState(robot)
+        self.ctx = TickContext(state=self.state, layout=self.layout, weight=self.weight)
+        c = config
+        self.base_task = BaseTask(c.base_kp_lin, c.base_kd_lin, c.base_kp_ang, c.base_kd_ang,
+                                  c.w_base_lin, c.w_base_ang)
+        self.swing_task = SwingFootTask(c.swing_kp, c.swing_kd, c.w_swing)
+        self.posture_task = PostureTask(robot.nj, c.posture_kp, c.posture_kd, c.w_posture)
+        tasks = [self.base_task, self.swing_task, self.posture_task, ForceTask(c.w_force),
+                 RegularizationTask(self.layout.n, c.w_reg_dv, c.w_reg_f, self.weight)]
+        equalities = [FloatingBaseDynamics()]
+        if c.contact_mode == "hard":
+            equalities.append(StanceFootConstraint())
+        else:
+            tasks.append(ContactAccelerationTask(c.w_contact))
+        inequalities = [
+            FrictionPyramid(c.mu_effective, c.friction_facets),
+            NormalForceBounds(c.f_min_per_weight * self.weight, c.f_max_per_weight * self.weight),
+            TorqueLimits(self.tau_max),
+        ]
+        self.builder = ProblemBuilder(self.layout, tasks, equalities, inequalities)
+        self.backend = make_backend(c.solver, eps_abs=c.eps_abs, max_iter=c.max_iter)
+        self._fallback_backend = ProxSuiteBackend(eps_abs=1e-6, max_iter=2000, warm_start=False)
+        self.blender = ContactBlender(reference.t, reference.contact,
+                                      float(getattr(reference, "period", 0.0)), c.blend_time)
+        self.ctx.stance = self.blender.stance
+        self.ctx.activation = self.blender.activation
+        self.inverse_dynamics = InverseDynamics(robot)
+        self._diag = dict.fromkeys(DIAGNOSTIC_KEYS, 0.0)
+        # A "solved" answer must meet the constraints to this absolute accuracy
+        # (equality rows are in N, N·m and m/s²).
+        self._violation_tol = 1e-4
+        self.last_solution: QPSolution | None = None
+        self.reset()
+
+    # -- validation -------------------------------------------------------------------
+    def _validate(self) -> None:
+        robot, ref, c = self.robot, self.reference, self.config
+        if not np.all(robot.actuated):
+            raise WBCConfigError(
+                "robot", f"{robot.name} has passive joints; the WBC supports fully actuated "
+                "legs only")
+        name = getattr(ref, "robot_name", robot.name)
+        if name != robot.name:
+            raise WBCConfigError("reference", f"made for robot {name!r}, not {robot.name!r}")
+        for attr in ("t", "contact", "sample"):
+            if not hasattr(ref, attr):
+                raise WBCConfigError("reference", f"has no {attr!r}; pass a trajopt.Reference")
+        if c.tau_max is not None and len(c.tau_max) != robot.nj:
+            raise WBCConfigError(
+                "tau_max", f"needs {robot.nj} limits for {robot.name}, got {len(c.tau_max)}")
+        tau = np.asarray(c.tau_max if c.tau_max is not None else robot.tau_max, float)
+        bad = np.nonzero(~(tau > 0))[0]
+        if len(bad):
+            j = int(bad[0])
+            raise WBCConfigError(
+                "tau_max", f"joint {robot.joint_names[j]!r} of {robot.name} has torque limit "
+                f"{tau[j]!r} N·m; every limit must be > 0")
+        contact = np.asarray(ref.contact, bool)
+        flight = ~np.any(contact, axis=1)
+        if np.any(flight) and not c.allow_flight_phase:
+            t_f = float(np.asarray(ref.t)[np.argmax(flight)])
+            raise WBCConfigError(
+                "reference", f"all four feet are in swing at t = {t_f:.3f} s (a flight "
+                "phase) but allow_flight_phase is False; use a gait with a foot on the "
+                "ground at all times or set WBCConfig(allow_flight_phase=True)")
+
+    def _tau_max(self) -> np.ndarray:
+        c = self.config
+        return np.asarray(c.tau_max if c.tau_max is not None else self.robot.tau_max, float)
+
+    # -- controller protocol ----------------------------------------------------------
+    def reset(self) -> None:
+        """Forget warm starts, the last command and the counters."""
+        self.backend.reset()
+        self._last_tau = np.zeros(self.robot.nj)
+        self._has_last = False
+        self._fallbacks = self._relaxed = self._held = 0
+        for k in self._diag:
+            self._diag[k] = 0.0
+
+    def __call__(self, t: float, readings: SensorReadings) -> Command:
+        """One control tick: torques for the state in ``readings`` at time ``t`` [s]."""
+        t0 = time.perf_counter()
+        gt = readings.ground_truth
+        if gt is None:
+            raise MissingGroundTruth()
+        d = self._diag
+        q, v = gt.q, gt.v
+        if not (math.isfinite(float(q @ q)) and math.isfinite(float(v @ v))):
+            tau = self._hold()
+            self._finish(d, t0, None, None, HELD)
+            return Command(tau=tau)
+        self.state.update(q, v)
+        self.ctx.t = t
+        self.ctx.ref = self.reference.sample(t)
+        self.blender.update(t)
+        problem = self.builder.build(self.ctx)
+        sol = self.backend.solve(problem)
+        status = SOLVED
+        viol = sol.primal_residual if sol.found else math.inf
+        if not viol <= self._violation_tol:
+            sol, viol = self._solve_relaxed(problem)
+            status = RELAXED if sol is not None else HELD
+        if sol is None:
+            tau = self._hold()
+            self._finish(d, t0, None, problem, HELD)
+            return Command(tau=tau)
+        x = sol.x[: self.layout.n]
+        forces = x[self.layout.forces].reshape(4, 3)
+        tau_full = self.inverse_dynamics.compute(self.state, x[self.layout.dv], forces)
+        tau = np.clip(tau_full[6:], -self.tau_max, self.tau_max)
+        if not np.all(np.isfinite(tau)):
+            tau = self._hold()
+            self._finish(d, t0, None, problem, HELD)
+            return Command(tau=tau)
+        self._last_tau[:] = tau
+        self._has_last = True
+        self.last_solution = sol
+        d["qp_iterations"] = float(sol.iterations)
+        d["qp_solve_time_us"] = sol.solve_time * 1e6
+        d["qp_violation"] = float(viol)
+        d["active_constraints"] = float(sol.n_active)
+        d["base_wrench_residual"] = float(np.linalg.norm(tau_full[:6]))
+        for i, leg in enumerate(LEG_NAMES):
+            d[f"f_{leg}_x"], d[f"f_{leg}_y"], d[f"f_{leg}_z"] = (float(f) for f in forces[i])
+        self._finish(d, t0, sol, problem, status)
+        return Command(tau=tau)
+
+    def diagnostics(self) -> Mapping[str, float]:
+        """Per-tick scalars (same keys every tick, see ``DIAGNOSTIC_KEYS``)."""
+        return dict(self._diag)
+
+    # -- helpers ------------------------------------------------------------------------
+    def _solve_relaxed(self, problem: Problem) -> tuple[QPSolution | None, float]:
+        l, u = self.builder.fallback_bounds()
+        relaxed = relaxed_problem(problem, l, u, self.config.fallback_slack_weight)
+        self._fallback_backend.reset()
+        sol = self._fallback_backend.solve(relaxed)
+        if not sol.found:
+            return None, np.inf
+        self._relaxed += 1
+        return sol, relaxed.violation(sol.x)
+
+    def _hold(self) -> np.ndarray:
+        self._held += 1
+        return self._last_tau.copy()
+
+    def _finish(self, d: dict, t0: float, sol, problem, status: int) -> None:
+        if status != SOLVED:
+            self._fallbacks += 1
+        d["qp_status"] = float(status)
+        d["fallback_count"] = float(self._fallbacks)
+        d["relaxed_count"] = float(self._relaxed)
+        d["held_count"] = float(self._held)
+        d["err_base_position"] = self.base_task.position_error
+        d["err_base_orientation"] = self.base_task.orientation_error
+        d["err_swing"] = self.swing_task.error
+        d["err_posture"] = self.posture_task.error
+        for i, leg in enumerate(LEG_NAMES):
+            d[f"activation_{leg}"] = float(self.blender.activation[i])
+        d["tick_time_us"] = (time.perf_counter() - t0) * 1e6

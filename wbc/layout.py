@@ -1,0 +1,44 @@
+"""The fixed layout of the QP decision vector ``x = [v̇ (nv), f_LF, f_RF, f_LH, f_RH]``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+N_FEET = 4
+
+
+@dataclass(frozen=True)
+class VariableLayout:
+    """Where each quantity sits in the decision vector.
+
+    The layout never changes with the contact state: a swing foot keeps its three
+    force variables, bounded to zero, so the QP dimension is constant and the
+    solver can be warm-started across contact switches.
+
+    Attributes:
+        nv: Size of ``v̇`` (6 base + joints).
+        n_feet: Number of feet (always 4, leg order LF, RF, LH, RH).
+    """
+
+    nv: int
+    n_feet: int = N_FEET
+
+    @property
+    def n(self) -> int:
+        """Number of decision variables, ``nv + 3 n_feet``."""
+        return self.nv + 3 * self.n_feet
+
+    @property
+    def dv(self) -> slice:
+        """Slice of ``v̇`` in ``x``."""
+        return slice(0, self.nv)
+
+    @property
+    def forces(self) -> slice:
+        """Slice of all foot forces in ``x`` (world frame, on the robot) [N]."""
+        return slice(self.nv, self.n)
+
+    def force(self, foot: int) -> slice:
+        """Slice of the force of one foot in ``x``."""
+        start = self.nv + 3 * foot
+        return slice(start, start + 3)

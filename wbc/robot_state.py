@@ -1,0 +1,84 @@
+"""The controller's view of the robot at one tick: Pinocchio terms computed once."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from models import Robot
+
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+class RobotState:
+    """Model, data and every dynamic quantity the tasks and constraints read.
+
+    :meth:`update` runs Pinocchio's ``computeAllTerms`` (kinematics, ``M``, ``h``,
+    joint Jacobians, and the zero-``v̇`` accelerations) once, then reads the four
+    foot Jacobians ``J_i`` (``LOCAL_WORLD_ALIGNED``, linear rows) and
+    ``J̇_i v`` = ``getFrameClassicalAcceleration`` at ``v̇ = 0``. Arrays are
+    preallocated and overwritten in place.
+
+    Attributes:
+        robot: The robot.
+        data: Pinocchio data owned by this object.
+        q: Configuration, ``(nq,)``.
+        v: Velocity, ``(nv,)``.
+        M: Joint-space inertia matrix, full symmetric, ``(nv, nv)``.
+        h: Nonlinear effects ``C(q, v) v + g(q)``, ``(nv,)``.
+        J_feet: Foot Jacobians ``d p_foot_world / dv``, ``(4, 3, nv)``.
+        dJv_feet: ``J̇ v`` of each foot (classical acceleration at ``v̇ = 0``), ``(4, 3)``.
+        p_feet: Foot-sphere centres in the world [m], ``(4, 3)``.
+        v_feet: Foot velocities in the world [m/s], ``(4, 3)``.
+        R_base: Base orientation ``R_base_to_world``, ``(3, 3)``.
+        p_base: Base position in the world [m], ``(3,)``.
+    """
+
+    def __init__(self, robot: Robot):
+        self.robot = robot
+        self.model = robot.model
+        self.data = robot.new_data()
+        nv = robot.nv
+        self.q = robot.q_nominal.copy()
+        self.v = np.zeros(nv)
+        self.M = np.zeros((nv, nv))
+        self.h = np.zeros(nv)
+        self.J_feet = np.zeros((4, 3, nv))
+        self.dJv_feet = np.zeros((4, 3))
+        self.p_feet = np.zeros((4, 3))
+        self.v_feet = np.zeros((4, 3))
+        self.R_base = np.eye(3)
+        self.p_base = np.zeros(3)
+        self._iu = np.triu_indices(nv, 1)
+        self._J6 = np.zeros((6, nv))
+
+    def update(self, q: np.ndarray, v: np.ndarray) -> None:
+        """Recompute every quantity at ``(q, v)``."""
+        m, d = self.model, self.data
+        self.q[:] = q
+        self.v[:] = v
+        pin.computeAllTerms(m, d, self.q, self.v)
+        # crba fills the upper triangle only: mirror it.
+        M = self.M
+        M[:] = d.M
+        iu = self._iu
+        M.T[iu] = M[iu]
+        self.h[:] = d.nle
+        for i, fid in enumerate(self.robot.foot_frame_ids):
+            J6 = pin.getFrameJacobian(m, d, fid, LWA)
+            self.J_feet[i] = J6[:3]
+            self.dJv_feet[i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
+            self.v_feet[i] = pin.getFrameVelocity(m, d, fid, LWA).linear
+            self.p_feet[i] = d.oMf[fid].translation
+        self.R_base[:] = d.oMi[1].rotation
+        self.p_base[:] = d.oMi[1].translation
+
+    @property
+    def v_base_world(self) -> np.ndarray:
+        """Linear velocity of the base origin in the world [m/s]."""
+        return self.R_base @ self.v[:3]
+
+    @property
+    def omega_base_world(self) -> np.ndarray:
+        """Angular velocity of the base in the world [rad/s]."""
+        return self.R_base @ self.v[3:6]

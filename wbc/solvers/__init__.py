@@ -1,0 +1,42 @@
+"""QP backends behind one small interface, chosen by name."""
+
+from __future__ import annotations
+
+from wbc.errors import UnknownSolver
+from wbc.solvers.backend import QPBackend, QPSolution
+from wbc.solvers.proxsuite_backend import ProxSuiteBackend
+from wbc.solvers.qpsolvers_backend import QpsolversBackend, available_names, to_qpsolvers
+
+
+def make_backend(name: str, eps_abs: float = 1e-7, max_iter: int = 200) -> QPBackend:
+    """The backend called ``name``.
+
+    Args:
+        name: ``"proxsuite"`` (persistent warm-started dense ProxQP) or a qpsolvers
+            backend name (``"proxqp"``, ``"osqp"``, ``"daqp"``, ``"quadprog"``...).
+        eps_abs: Tolerance for ``proxsuite`` (and for qpsolvers' proxqp/osqp).
+        max_iter: Iteration cap for ``proxsuite``.
+
+    Raises:
+        UnknownSolver: ``name`` is not available.
+    """
+    if name == "proxsuite":
+        return ProxSuiteBackend(eps_abs=eps_abs, max_iter=max_iter)
+    if name not in available_names():
+        raise UnknownSolver(name, available_names())
+    options = {}
+    if name in ("proxqp", "osqp"):
+        options = {"eps_abs": eps_abs, "eps_rel": 0.0}
+    return QpsolversBackend(name, **options)
+
+
+__all__ = [
+    "ProxSuiteBackend",
+    "QPBackend",
+    "QPSolution",
+    "QpsolversBackend",
+    "UnknownSolver",
+    "available_names",
+    "make_backend",
+    "to_qpsolvers",
+]

@@ -1,0 +1,31 @@
+"""Joint posture tracking (low weight: resolves the legs' null space)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wbc.context import TickContext
+from wbc.layout import VariableLayout
+from wbc.task import Task
+
+
+class PostureTask(Task):
+    """Rows ``v̇_j = a_ref_j + kp (q_ref_j - q_j) + kd (v_ref_j - v_j)`` for every joint."""
+
+    name = "posture"
+
+    def __init__(self, nj: int, kp: float, kd: float, weight: float):
+        super().__init__(nj)
+        self.kp, self.kd, self.weight = kp, kd, weight
+
+    def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
+        """Identity on the joint accelerations."""
+        A[:, 6:layout.nv] = np.eye(self.dim)
+        w[:] = self.weight
+
+    def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
+        """Desired joint accelerations of this tick."""
+        s, ref = ctx.state, ctx.ref
+        e = ref.q[7:] - s.q[7:]
+        b[:] = ref.a[6:] + self.kp * e + self.kd * (ref.v[6:] - s.v[6:])
+        self.error = float(np.linalg.norm(e))
