@@ -1,0 +1,228 @@
+"""Replays in meshcat: a recorded motion as a meshcat animation, and its standalone HTML.
+
+A ``Replay`` is the part of a run the viewer needs (times, configurations,
+contact forces, optional targets). ``animate`` turns it into one meshcat
+animation (keyframes of every robot mesh and overlay, at ``fps``), which the
+browser plays with meshcat's controls (Open Controls -> Animations: play,
+pause, reset, the time slider, timeScale). ``write_html`` writes meshcat's
+static export of that scene: one file, the viewer's JavaScript inlined, that
+replays offline from disk.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim.viz import ROBOT_NODE, Viewer, VizStyle
+from sim.viz_server import VizServerError
+
+
+@dataclass(frozen=True)
+class Replay:
+    """A motion to replay.
+
+    Attributes:
+        robot_name: Registry name of the robot.
+        t: Sample times (N,) [s], strictly increasing.
+        q: Configurations (N, nq).
+        f_contact: Ground reaction forces on the robot, world frame (N, 4, 3) [N].
+        contact: Contact flags (N, 4).
+        p_feet_target: Foot targets, world frame (N, 4, 3) [m].
+        q_base_ref: Base reference poses ``[p, quat xyzw]`` (N, 7).
+        terrain: The terrain to draw (a ``sim`` terrain) or None for flat ground.
+        surface: The ground's ``sim.Surface`` or its name, or None.
+    """
+
+    robot_name: str
+    t: np.ndarray
+    q: np.ndarray
+    f_contact: np.ndarray | None = None
+    contact: np.ndarray | None = None
+    p_feet_target: np.ndarray | None = None
+    q_base_ref: np.ndarray | None = None
+    terrain: object | None = None
+    surface: object | None = None
+
+    def __post_init__(self):
+        t = np.asarray(self.t, dtype=float)
+        q = np.asarray(self.q, dtype=float)
+        if t.ndim != 1 or t.size < 1:
+            raise VizServerError(f"Replay.t must be a non-empty 1-D array, got shape {t.shape}")
+        if q.ndim != 2 or q.shape[0] != t.size:
+            raise VizServerError(
+                f"Replay.q must have shape (N={t.size}, nq), got {q.shape}")
+        if t.size > 1 and not np.all(np.diff(t) > 0):
+            raise VizServerError("Replay.t must be strictly increasing")
+        for name, shape in (("f_contact", (t.size, 4, 3)), ("contact", (t.size, 4)),
+                            ("p_feet_target", (t.size, 4, 3)), ("q_base_ref", (t.size, 7))):
+            val = getattr(self, name)
+            if val is not None and np.shape(val) != shape:
+                raise VizServerError(
+                    f"Replay.{name} must have shape {shape}, got {np.shape(val)}")
+
+    @classmethod
+    def from_log(cls, log) -> Replay:
+        """The replay of a ``sim.Log`` (robot, q, contact forces and flags, terrain)."""
+        meta = dict(getattr(log, "metadata", {}) or {})
+        terrain = None
+        surface = meta.get("surface")
+        try:
+            from sim.viz_terrain import terrain_from_metadata
+
+            terrain = terrain_from_metadata(meta)
+        except (ImportError, ValueError, TypeError, KeyError):
+            terrain = None
+        return cls(
+            robot_name=str(meta.get("robot", getattr(log, "robot_name", ""))),
+            t=np.asarray(log.t), q=np.asarray(log.q),
+            f_contact=None if getattr(log, "f_contact", None) is None
+            else np.asarray(log.f_contact),
+            contact=None if getattr(log, "contact", None) is None else np.asarray(log.contact),
+            p_feet_target=_optional(log, "p_feet_target"),
+            q_base_ref=_optional(log, "q_base_ref"),
+            terrain=terrain, surface=surface)
+
+    @property
+    def duration(self) -> float:
+        """Length of the replay [s]."""
+        return float(self.t[-1] - self.t[0])
+
+    def frame_indices(self, fps: float) -> np.ndarray:
+        """Indices of the samples shown at ``fps`` frames per second (nearest earlier sample)."""
+        n = int(np.floor(self.duration * fps + 1e-9)) + 1
+        times = self.t[0] + np.arange(n) / fps
+        idx = np.searchsorted(self.t, times + 1e-9, side="right") - 1
+        return np.clip(idx, 0, self.t.size - 1)
+
+
+def _optional(log, name):
+    val = getattr(log, name, None)
+    return None if val is None else np.asarray(val)
+
+
+def _decompose(T: np.ndarray) -> tuple[list[float], list[float], list[float]]:
+    """Position, quaternion [x, y, z, w] and scale of a 4x4 transform ``R diag(s)``."""
+    import pinocchio as pin
+
+    A = T[:3, :3]
+    s = np.linalg.norm(A, axis=0)
+    R = A / np.where(s > 0, s, 1.0)
+    if np.any(s < 1e-12):
+        R = np.eye(3)
+    # Re-orthonormalize (numerical noise) before the quaternion.
+    U, _, Vt = np.linalg.svd(R)
+    R = U @ Vt
+    quat = pin.Quaternion(R).coeffs()  # x, y, z, w
+    return list(map(float, T[:3, 3])), list(map(float, quat)), list(map(float, s))
+
+
+def animate(viewer: Viewer, replay: Replay, *, follow: bool = True) -> int:
+    """Load ``replay`` into ``viewer`` as one meshcat animation; returns the frame count.
+
+    Every visual geometry of the robot gets position/quaternion keyframes from
+    Pinocchio's ``updateGeometryPlacements``; every overlay node gets
+    position/quaternion/scale keyframes from ``Viewer.overlay_transforms``.
+
+    Args:
+        viewer: The viewer (robot already loaded, terrain drawn).
+        replay: The motion.
+        follow: Move the camera's orbit centre with the base (x, y).
+    """
+    import pinocchio as pin
+    from meshcat.animation import Animation
+
+    robot = viewer.robot
+    if replay.q.shape[1] != robot.nq:
+        raise VizServerError(
+            f"replay has nq={replay.q.shape[1]} but robot {robot.name} has nq={robot.nq}")
+    fps = viewer.style.fps
+    idx = replay.frame_indices(fps)
+    anim = Animation(default_framerate=fps)
+    model, vmodel = robot.model, robot.visual_model
+    data, vdata = robot.new_data(), pin.GeometryData(vmodel)
+    names = [f"{ROBOT_NODE}/visuals/{g.name}" for g in vmodel.geometryObjects]
+    scales = [np.asarray(g.meshScale, dtype=float) for g in vmodel.geometryObjects]
+    viewer._build_overlays()
+    # The camera orbit centre follows a smoothed base position.
+    p0 = replay.q[idx[0], :3].copy()
+    viewer.set_camera([p0[0], p0[1], 0.5 * robot.base_height_nominal],
+                      offset=_camera_offset(viewer))
+    cam = np.array([p0[0], p0[1], 0.5 * robot.base_height_nominal])
+    for frame, i in enumerate(idx):
+        q = replay.q[i]
+        pin.forwardKinematics(model, data, q)
+        pin.updateGeometryPlacements(model, data, vmodel, vdata)
+        for k, name in enumerate(names):
+            T = vdata.oMg[k].homogeneous
+            fv = anim.at_frame(viewer.vis, frame)[name]
+            pos, quat, _ = _decompose(T)
+            fv.set_property("position", "vector3", pos)
+            fv.set_property("quaternion", "quaternion", quat)
+            if not np.allclose(scales[k], 1.0):
+                fv.set_property("scale", "vector3", list(map(float, scales[k])))
+        ov = viewer.overlay_transforms(
+            q,
+            None if replay.f_contact is None else replay.f_contact[i],
+            None if replay.contact is None else replay.contact[i],
+            None if replay.p_feet_target is None else replay.p_feet_target[i],
+            None if replay.q_base_ref is None else replay.q_base_ref[i])
+        for path, T in ov.items():
+            fv = anim.at_frame(viewer.vis, frame)[path]
+            pos, quat, scale = _decompose(T)
+            fv.set_property("position", "vector3", pos)
+            fv.set_property("quaternion", "quaternion", quat)
+            fv.set_property("scale", "vector3", scale)
+        if follow:
+            alpha = min(1.0, 2.0 / fps)
+            cam[:2] += alpha * (q[:2] - cam[:2])
+            fv = anim.at_frame(viewer.vis, frame)["/Cameras/default"]
+            fv.set_property("position", "vector3", list(map(float, cam)))
+    # Show the first frame before play starts (and for pages that never play).
+    viewer._pin.display(replay.q[idx[0]])
+    viewer.vis.set_animation(anim, play=True, repetitions=1000)
+    return int(idx.size)
+
+
+def _camera_offset(viewer: Viewer) -> tuple[float, float, float]:
+    L = viewer._leg_length
+    return (1.0 * L, -3.2 * L, 1.2 * L)
+
+
+def build_replay_viewer(robot, replay: Replay, *, live: bool = False, port: int | None = None,
+                        exact_port: bool = False, style: VizStyle | None = None) -> Viewer:
+    """A viewer with ``replay``'s terrain drawn and its animation loaded."""
+    if replay.robot_name and replay.robot_name != robot.name:
+        raise VizServerError(
+            f"the replay is of robot {replay.robot_name!r}, not {robot.name!r}")
+    viewer = Viewer.live(robot, port=port, exact_port=exact_port, style=style)
+    try:
+        x = replay.q[:, 0]
+        y = replay.q[:, 1]
+        L = viewer._leg_length
+        margin = 6.0 * L
+        extent = (float(x.min() - margin), float(x.max() + margin),
+                  float(y.min() - margin), float(y.max() + margin))
+        viewer.draw_terrain(replay.terrain, replay.surface, extent=extent)
+        animate(viewer, replay)
+    except BaseException:
+        viewer.close()
+        raise
+    return viewer
+
+
+def write_html(robot, replay: Replay, path: str | os.PathLike,
+               style: VizStyle | None = None) -> int:
+    """Write the replay as one standalone HTML file; returns its size in bytes.
+
+    The file is meshcat's static export (viewer JavaScript and three.js inlined,
+    meshes and the animation embedded), so it replays offline from disk.
+    """
+    with build_replay_viewer(robot, replay, style=style) as viewer:
+        html = viewer.static_html()
+    data = html.encode("utf-8")
+    with open(path, "wb") as fh:
+        fh.write(data)
+    return len(data)
