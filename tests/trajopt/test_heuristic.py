@@ -1,0 +1,198 @@
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import models
+from models.kinematics import FootKinematics, foot_positions, hip_positions_in_base
+from trajopt import GaitSchedule, InvalidHeuristicParameter
+from trajopt.heuristic import HeuristicOptions, generate
+
+G = 9.81
+
+
+@pytest.fixture(scope="module")
+def solo():
+    return models.load("solo12")
+
+
+@pytest.fixture(scope="module")
+def trot(solo):
+    return generate(solo, GaitSchedule.named("trot"), (0.3, 0.0, 0.0), dt=0.005)
+
+
+def test_periodic_with_the_commanded_stride(solo, trot):
+    P = 1 / 1.5
+    assert trot.period == pytest.approx(P) and trot.periodic
+    np.testing.assert_allclose(trot.stride, (0.3 * P, 0.0, 0.0), atol=1e-9)
+    # the state one period later is the first one advanced by the stride
+    s0, s1 = trot.sample(0.0), trot.sample(P)
+    np.testing.assert_allclose(s1.q[7:], s0.q[7:], atol=1e-5)
+    np.testing.assert_allclose(s1.q[0], s0.q[0] + 0.3 * P, atol=1e-9)
+    np.testing.assert_allclose(s1.p_feet[:, 0] - s0.p_feet[:, 0], 0.3 * P, atol=1e-9)
+
+
+def test_contact_follows_the_gait_and_stance_feet_do_not_move(trot):
+    g = GaitSchedule.named("trot")
+    for k, tk in enumerate(trot.t):
+        np.testing.assert_array_equal(trot.contact[k], g.in_stance(tk + 1e-9))
+    for leg in range(4):
+        c = trot.contact[:, leg]
+        np.testing.assert_array_equal(trot.v_feet[c, leg], 0.0)
+        np.testing.assert_array_equal(trot.f_feet[~c, leg], 0.0)
+        # within one stance the foothold is constant
+        idx = np.flatnonzero(c)
+        runs = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
+        for run in runs:
+            np.testing.assert_allclose(np.ptp(trot.p_feet[run, leg], axis=0), 0.0, atol=1e-12)
+
+
+def test_swing_clearance_and_soft_touchdown(solo, trot):
+    from models.kinematics import leg_length
+
+    apex = solo.foot_radius + 0.15 * leg_length(solo)
+    assert trot.p_feet[:, :, 2].max() == pytest.approx(apex, abs=1e-4)
+    assert trot.p_feet[:, :, 2].min() == pytest.approx(solo.foot_radius, abs=1e-9)
+    # foot speed goes to zero at touchdown/lift-off (continuous through the switch)
+    for leg in range(4):
+        sw = np.flatnonzero(np.diff(trot.contact[:, leg].astype(int)) != 0)
+        for k in sw:
+            assert np.linalg.norm(trot.v_feet[k, leg]) < 0.02
+            assert np.linalg.norm(trot.v_feet[k + 1, leg]) < 0.02
+
+
+def test_raibert_footholds_centre_the_stance_under_the_hip(solo, trot):
+    # at mid-stance the stance foot is at its nominal lateral and fore-aft place
+    # relative to the base: the stance sweeps symmetrically under the hip
+    p_nom_rel = foot_positions(solo, solo.q_nominal) - solo.q_nominal[:3]
+    g = GaitSchedule.named("trot")
+    for leg in range(4):
+        for td in g.touchdown_times(leg, 0.0, trot.duration - g.stance_duration):
+            s = trot.sample(td + 0.5 * g.stance_duration)
+            rel = s.p_feet[leg] - s.q[:3]
+            np.testing.assert_allclose(rel[:2], p_nom_rel[leg, :2], atol=1e-4)
+    hips = hip_positions_in_base(solo)
+    assert np.all(np.sign(p_nom_rel[:, 0]) == np.sign(hips[:, 0]))
+
+
+def test_ik_reaches_every_foot_target_and_rates_are_consistent(solo, trot):
+    fk = FootKinematics(solo)
+    for k in range(0, trot.n, 7):
+        fk.update(trot.q[k], trot.v[k])
+        np.testing.assert_allclose(fk.positions(), trot.p_feet[k], atol=1e-7)
+        np.testing.assert_allclose(fk.velocities(), trot.v_feet[k], atol=1e-8)
+    # v is the time derivative of q and a that of v (central differences, dt = 5 ms)
+    dq = np.gradient(trot.q[:, 7:], trot.t, axis=0)[2:-2]
+    np.testing.assert_allclose(dq, trot.v[2:-2, 6:], atol=0.03 * np.abs(trot.v[:, 6:]).max())
+    dv = np.gradient(trot.v[:, 6:], trot.t, axis=0)[2:-2]
+    np.testing.assert_allclose(dv, trot.a[2:-2, 6:], atol=0.03 * np.abs(trot.a[:, 6:]).max())
+
+
+def test_forces_balance_weight_and_base_acceleration(solo, trot):
+    # over whole periods the vertical impulse is m g T (momentum is periodic)
+    assert trot.duration == pytest.approx(2 * trot.period)
+    impulse = np.trapezoid(trot.f_feet[:, :, 2].sum(axis=1), trot.t)
+    assert impulse == pytest.approx(solo.mass * G * trot.duration, rel=1e-3)
+    assert np.all(trot.f_feet[:, :, 2][trot.contact] > 0)
+    # the linear floating-base rows of M a + h - sum J^T f vanish exactly
+    d = solo.new_data()
+    for k in range(0, trot.n, 5):
+        q, v, a = trot.q[k], trot.v[k], trot.a[k]
+        M = pin.crba(solo.model, d, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        nle = pin.nonLinearEffects(solo.model, d, q, v)
+        pin.computeJointJacobians(solo.model, d, q)
+        pin.updateFramePlacements(solo.model, d)
+        JtF = sum(pin.getFrameJacobian(solo.model, d, f, pin.LOCAL_WORLD_ALIGNED)[:3].T
+                  @ trot.f_feet[k, i] for i, f in enumerate(solo.foot_frame_ids))
+        gen = M @ a + nle - JtF
+        np.testing.assert_allclose(gen[:3], 0.0, atol=1e-9)
+        # and tau is the joint part of the same expression (seed 000's u)
+        np.testing.assert_allclose(trot.tau[k], gen[6:], atol=1e-9)
+
+
+def test_standing_forces_carry_the_weight_exactly(solo):
+    ref = generate(solo, GaitSchedule.named("stand"), (0, 0, 0), duration=0.1, dt=0.05)
+    assert ref.contact.all()
+    np.testing.assert_allclose(ref.f_feet[:, :, 2].sum(axis=1), solo.mass * G, rtol=1e-9)
+    np.testing.assert_allclose(ref.v, 0.0, atol=1e-12)
+    np.testing.assert_allclose(ref.q[0], solo.q_nominal, atol=1e-6)
+
+
+def test_turning_reference_extends_periodically(solo):
+    g = GaitSchedule.named("trot")
+    speed = (0.2, 0.05, 0.4)
+    one = generate(solo, g, speed, duration=g.period, dt=g.period / 60)
+    three = generate(solo, g, speed, duration=3 * g.period, dt=g.period / 60)
+    assert one.stride[2] == pytest.approx(0.4 * g.period)
+    for k in range(0, three.n, 9):
+        s = one.sample(three.t[k])
+        np.testing.assert_allclose(s.q[:3], three.q[k, :3], atol=1e-6)
+        np.testing.assert_allclose(s.p_feet, three.p_feet[k], atol=1e-6)
+        np.testing.assert_allclose(s.f_feet, three.f_feet[k], atol=1e-6 * solo.mass * G)
+        dR = (pin.Quaternion(s.q[3:7]).matrix().T
+              @ pin.Quaternion(three.q[k, 3:7]).matrix())
+        assert np.linalg.norm(pin.log3(dR)) < 1e-6
+
+
+def test_stand_then_ramp_start(solo):
+    opt = HeuristicOptions(stand_time=0.3, ramp_time=0.4)
+    ref = generate(solo, GaitSchedule.named("trot"), (0.3, 0, 0), duration=1.5, dt=0.01,
+                   options=opt)
+    assert not ref.periodic
+    before = ref.t < 0.3
+    assert ref.contact[before].all()
+    np.testing.assert_allclose(ref.v[before], 0.0, atol=1e-12)
+    assert ref.v[-1, 0] == pytest.approx(0.3)
+    assert (~ref.contact[ref.t > 0.35]).any()
+
+
+def test_bionic16_redundant_legs(solo):
+    bio = models.load("bionic16")
+    g = GaitSchedule.named("trot")
+    ref = generate(bio, g, (0.4, 0.0, 0.0), duration=g.period, dt=0.004)
+    assert ref.tau.shape[1] == 16
+    fk = FootKinematics(bio)
+    for k in range(0, ref.n, 11):
+        fk.update(ref.q[k], ref.v[k])
+        np.testing.assert_allclose(fk.positions(), ref.p_feet[k], atol=1e-7)
+        np.testing.assert_allclose(fk.velocities(), ref.v_feet[k], atol=1e-7)
+    dq = np.gradient(ref.q[:, 7:], ref.t, axis=0)[2:-2]
+    np.testing.assert_allclose(dq, ref.v[2:-2, 6:], atol=0.03 * np.abs(ref.v[:, 6:]).max())
+
+
+def test_bad_arguments_are_clear(solo):
+    g = GaitSchedule.named("trot")
+    with pytest.raises(InvalidHeuristicParameter, match=r"speed: expected 3 finite numbers"):
+        generate(solo, g, (0.3, 0.0))
+    with pytest.raises(InvalidHeuristicParameter, match=r"duration: must be > 0"):
+        generate(solo, g, duration=0.0)
+    with pytest.raises(InvalidHeuristicParameter, match=r"dt: must be in \(0, duration\]"):
+        generate(solo, g, duration=1.0, dt=-0.1)
+    with pytest.raises(InvalidHeuristicParameter, match="never lifts a foot"):
+        generate(solo, GaitSchedule.named("stand"), (0.1, 0, 0), duration=1.0)
+    with pytest.raises(InvalidHeuristicParameter, match="needs ramp_time > 0"):
+        generate(solo, g, duration=1.0, options=HeuristicOptions(stand_time=1.0))
+    with pytest.raises(InvalidHeuristicParameter, match="stand_time: must be >= 0"):
+        HeuristicOptions(stand_time=-1.0)
+    with pytest.raises(InvalidHeuristicParameter, match="expected a trajopt.GaitSchedule"):
+        generate(solo, "trot")
+
+
+def test_unreachable_speed_names_the_leg(solo):
+    with pytest.raises(InvalidHeuristicParameter, match=r"leg (LF|RF|LH|RH) cannot reach .* mm"):
+        generate(solo, GaitSchedule.named("trot"), (5.0, 0, 0), duration=0.2, dt=0.02)
+
+
+def test_every_gait_generates(solo):
+    for name in ("pace", "bound", "walk"):
+        g = GaitSchedule.named(name)
+        ref = generate(solo, g, (0.2, 0, 0), duration=g.period, dt=0.02)
+        assert math.isclose(ref.period, g.period)
+        f = ref.f_feet[ref.contact]
+        assert np.all(f[:, 2] >= -1e-9)
+        assert np.all(np.abs(f[:, :2]) <= 0.5 * f[:, 2:] + 1e-9)  # default mu = 0.5
+        # the vertical balance is never given up for the cone
+        np.testing.assert_allclose(np.trapezoid(ref.f_feet[:, :, 2].sum(1), ref.t),
+                                   solo.mass * G * ref.duration, rtol=2e-2)

@@ -1,0 +1,45 @@
+"""Foot forces as Pinocchio external forces (seed 000's ``F^e_i`` for RNEA).
+
+A force ``f`` (world frame) acting at the foot-centre point ``p`` is the spatial force
+``(f, p × f)`` about the world origin; in the frame of the foot's parent joint ``i``
+it is ``oMi⁻¹ · (f, p × f)``, which is what ``pin.rnea(model, data, q, v, a, fext)``
+expects per joint. Then ``rnea(q, v, a, fext) = M a + h − Σ J_iᵀ f_i``, seed 000's
+``u = ... − Jᵀ F_grf``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from models.robot import Robot
+
+
+def foot_parent_joints(robot: Robot) -> tuple[int, int, int, int]:
+    """Pinocchio joint id carrying each foot frame (leg order)."""
+    return tuple(int(robot.model.frames[f].parentJoint) for f in robot.foot_frame_ids)
+
+
+def external_forces(
+    robot: Robot, data: pin.Data, p_feet_world: np.ndarray, f_feet_world: np.ndarray
+) -> list[pin.Force]:
+    """Per-joint external forces for RNEA from the four foot forces.
+
+    Args:
+        robot: The robot.
+        data: Pinocchio data whose joint placements ``oMi`` are up to date for the
+            configuration RNEA will use (``pin.forwardKinematics``).
+        p_feet_world: Points of application (foot centres) [m], ``(4, 3)``.
+        f_feet_world: Forces on the robot, world frame [N], ``(4, 3)``.
+
+    Returns:
+        ``model.njoints`` forces, each in its joint's local frame.
+    """
+    fext = [pin.Force.Zero() for _ in range(robot.model.njoints)]
+    for leg, jid in enumerate(foot_parent_joints(robot)):
+        f = np.asarray(f_feet_world[leg], float)
+        if not f.any():
+            continue
+        p = np.asarray(p_feet_world[leg], float)
+        fext[jid] = fext[jid] + data.oMi[jid].actInv(pin.Force(f, np.cross(p, f)))
+    return fext

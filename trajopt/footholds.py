@@ -1,0 +1,152 @@
+"""Commanded base path, stance intervals and Raibert-style footholds.
+
+The base follows a commanded body twist ``(vx, vy, yaw_rate)`` scaled by a ramp
+``r(t)``: ``r = 0`` before ``t_start``, a quintic smoothstep over ``ramp_time``, then
+1 (``r ≡ 1`` for a steady, periodic reference). The planar pose integrates
+
+    ψ̇ = r ω,   ṗ_xy = R(ψ) r (vx, vy),
+
+(RK4 on a fine grid; a query between grid points takes one RK4 step from the grid).
+
+Footholds (Raibert's rule, feed-forward part): a foot lands where its neutral point
+— the nominal stance position of the foot under its hip, fixed in the base frame —
+will be at the middle of the coming stance, plus the centrifugal term
+``½ √(h/g) (v × ω)``. For a constant velocity this is the classic
+``p_hip(t_td) + v T_stance / 2``, and the stance foot sweeps symmetrically under
+its hip; for a turning base it follows the arc.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from trajopt.gait import GaitSchedule
+from trajopt.swing import smoothstep5
+
+
+@dataclass(frozen=True)
+class SpeedProfile:
+    """Commanded body twist as a function of time.
+
+    Attributes:
+        speed: ``(vx, vy, yaw_rate)`` [m/s, m/s, rad/s] in the heading frame.
+        t_start: Time the ramp begins [s] (``-inf`` for a steady command).
+        ramp_time: Ramp duration [s] (0: a step at ``t_start``).
+    """
+
+    speed: tuple[float, float, float]
+    t_start: float = -math.inf
+    ramp_time: float = 0.0
+
+    def scale(self, t: float) -> tuple[float, float]:
+        """Ramp value ``r(t)`` and its derivative."""
+        if t < self.t_start:
+            return 0.0, 0.0
+        if self.ramp_time <= 0.0 or t >= self.t_start + self.ramp_time:
+            return 1.0, 0.0
+        s, ds, _ = smoothstep5((t - self.t_start) / self.ramp_time)
+        return s, ds / self.ramp_time
+
+    def twist(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """Body twist ``(vx, vy, ω)`` at ``t`` and its time derivative."""
+        r, dr = self.scale(t)
+        s = np.asarray(self.speed, float)
+        return r * s, dr * s
+
+
+class BasePath:
+    """Planar base pose ``(x, y, ψ)`` integrated from a :class:`SpeedProfile`."""
+
+    def __init__(self, profile: SpeedProfile, xy0: np.ndarray, yaw0: float,
+                 t0: float, t1: float, h: float = 1e-3):
+        """Integrate from ``t = 0`` (pose ``xy0, yaw0``) backwards to ``t0`` and on to ``t1``."""
+        self.profile = profile
+        self.h = h
+        self.t_grid = np.arange(math.floor(t0 / h) - 1, math.ceil(t1 / h) + 2) * h
+        i0 = int(np.argmin(np.abs(self.t_grid)))
+        self.t_grid = self.t_grid - self.t_grid[i0]  # exact 0 on the grid
+        X = np.zeros((len(self.t_grid), 3))
+        X[i0] = [xy0[0], xy0[1], yaw0]
+        for i in range(i0, len(X) - 1):
+            X[i + 1] = self._rk4(X[i], self.t_grid[i], h)
+        for i in range(i0, 0, -1):
+            X[i - 1] = self._rk4(X[i], self.t_grid[i], -h)
+        self.X = X
+
+    def _f(self, x: np.ndarray, t: float) -> np.ndarray:
+        tw, _ = self.profile.twist(t)
+        c, s = math.cos(x[2]), math.sin(x[2])
+        return np.array([c * tw[0] - s * tw[1], s * tw[0] + c * tw[1], tw[2]])
+
+    def _rk4(self, x: np.ndarray, t: float, h: float) -> np.ndarray:
+        k1 = self._f(x, t)
+        k2 = self._f(x + 0.5 * h * k1, t + 0.5 * h)
+        k3 = self._f(x + 0.5 * h * k2, t + 0.5 * h)
+        k4 = self._f(x + h * k3, t + h)
+        return x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+
+    def pose(self, t: float) -> np.ndarray:
+        """``(x, y, ψ)`` at time ``t``."""
+        i = int(math.floor((t - self.t_grid[0]) / self.h))
+        i = min(max(i, 0), len(self.t_grid) - 2)
+        dt = t - self.t_grid[i]
+        if abs(dt) < 1e-15:
+            return self.X[i].copy()
+        return self._rk4(self.X[i], self.t_grid[i], dt)
+
+
+@dataclass(frozen=True)
+class StanceInterval:
+    """One stance of one foot: ``[t_touchdown, t_liftoff]`` at ``foothold``."""
+
+    t_touchdown: float
+    t_liftoff: float
+    foothold: np.ndarray
+
+
+def stance_intervals(
+    gait: GaitSchedule, leg: int, t0: float, t1: float, t_start: float | None
+) -> list[tuple[float, float]]:
+    """Stance intervals of ``leg`` covering ``[t0, t1]``, in time order.
+
+    With ``t_start`` given (a reference that starts from standing), the foot is in
+    stance from ``-inf`` until its first lift-off at or after ``t_start`` — a leg
+    that the schedule would have in mid-swing at ``t_start`` waits on the ground
+    for its next swing, so every foot starts on the ground.
+    """
+    if gait.duty_factor >= 1.0:
+        return [(-math.inf, math.inf)]
+    P = gait.period
+    tds = gait.touchdown_times(leg, t0 - 2 * P, t1 + 2 * P)
+    out = [(td, td + gait.stance_duration) for td in tds]
+    if t_start is not None:
+        first_lo = min(lo for _, lo in out if lo >= t_start - 1e-12)
+        out = [(-math.inf, first_lo)] + [(td, lo) for td, lo in out if td > first_lo]
+    return out
+
+
+def raibert_foothold(
+    path: BasePath, neutral_in_base: np.ndarray, t_mid: float, height: float,
+    gravity: float, ground_z: float,
+) -> np.ndarray:
+    """Where a foot lands: its neutral point at mid-stance plus the centrifugal term.
+
+    Args:
+        path: The base path.
+        neutral_in_base: Nominal foot position in the base frame (x, y used) [m].
+        t_mid: Middle of the coming stance [s].
+        height: Base height above the ground [m].
+        gravity: |g| [m/s²].
+        ground_z: Height of the foot centre when standing [m].
+    """
+    x, y, yaw = path.pose(t_mid)
+    c, s = math.cos(yaw), math.sin(yaw)
+    nx, ny = neutral_in_base[0], neutral_in_base[1]
+    p = np.array([x + c * nx - s * ny, y + s * nx + c * ny, ground_z])
+    tw, _ = path.profile.twist(t_mid)
+    v_world = np.array([c * tw[0] - s * tw[1], s * tw[0] + c * tw[1], 0.0])
+    p[:2] += 0.5 * math.sqrt(height / gravity) * np.cross(v_world, [0.0, 0.0, tw[2]])[:2]
+    return p

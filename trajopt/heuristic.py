@@ -1,0 +1,344 @@
+"""Seed 000's reference generator: gait + swing ellipses + Raibert footholds + IK + RNEA.
+
+For a commanded body twist ``(vx, vy, yaw_rate)`` and a :class:`GaitSchedule`:
+
+1. **Base** — height and attitude hold: constant height ``h``, zero roll and pitch,
+   yaw and planar position integrated from the command (:mod:`trajopt.footholds`).
+2. **Feet** — stance feet stay at their foothold; footholds follow Raibert's rule
+   (the foot's neutral point under its hip at mid-stance, plus the centrifugal
+   term); swing feet follow an ellipse relative to the hip's ground track, from
+   lift-off to touch-down with a ground clearance and zero end velocity
+   (:mod:`trajopt.swing`).
+3. **Joints** — ``q`` by whole-body IK (``models.ik.whole_body_ik``, seeded with the
+   previous knot); ``q̇`` from ``J_leg q̇_leg = v_foot − J_base v_base`` and ``q̈``
+   from ``J_leg q̈_leg = a_foot − J̇v − J_base a_base`` (Pinocchio's Jacobians and
+   classical accelerations). For a redundant leg (bionic16's four joints) the
+   null-space part of ``q̇``/``q̈`` is taken from finite differences of the IK path,
+   so ``q̇`` is the derivative of ``q``.
+4. **Ground forces** — the six floating-base rows of RNEA, ``b = [M a + h]_base``,
+   are the wrench the stance feet must supply: ``Σ J_{i,base}ᵀ f_i = b`` (that is
+   ``m (a_com − g)`` and the rate of angular momentum). A small QP meets the
+   linear rows exactly and the moment rows in least squares (two feet cannot make
+   a moment about the line joining them; three cannot hold a CoM outside their
+   triangle with pushing forces), keeping the forces near an equal share
+   ``R b_lin / n_stance`` and inside the friction pyramid with ``f_z ≥ 0``. Swing
+   feet carry no force; with no foot down (flight phases) the forces are zero.
+5. **Torques** — ``tau = rnea(q, v, a, F^e)`` with the foot forces as external
+   forces (seed 000's ``u = s_iᵀ[I q̈ + C q̇ + g − Jᵀ F_grf]``), joint rows.
+
+A steady command (no stand time, no ramp) gives a periodic reference: period =
+gait period, stride = base displacement per period.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from models.legs import LEG_NAMES
+from models.robot import Robot
+from trajopt.errors import InvalidHeuristicParameter
+from trajopt.external_forces import external_forces
+from trajopt.footholds import BasePath, SpeedProfile, raibert_foothold, stance_intervals
+from trajopt.gait import GaitSchedule
+from trajopt.reference import Reference
+from trajopt.swing import elliptical_swing
+
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+@dataclass(frozen=True)
+class HeuristicOptions:
+    """Settings of :func:`generate`.
+
+    Attributes:
+        base_height: Base height to hold [m]; None: the robot's nominal height.
+        clearance: Swing apex above the ground [m]; None: ``clearance_ratio`` × leg
+            length.
+        clearance_ratio: Default clearance as a fraction of the leg length.
+        stand_time: Time standing on four feet before the gait starts [s].
+        ramp_time: Time over which the speed ramps from 0 to the command after
+            ``stand_time`` [s] (quintic smoothstep).
+        moment_weight: Weight of the moment rows against staying near an equal force
+            share in the force distribution.
+        friction_coefficient: μ of the friction pyramid the reference forces respect
+            (choose it below the surface's μ, as a margin).
+    """
+
+    base_height: float | None = None
+    clearance: float | None = None
+    clearance_ratio: float = 0.15
+    stand_time: float = 0.0
+    ramp_time: float = 0.0
+    moment_weight: float = 1e3
+    friction_coefficient: float = 0.5
+
+    def __post_init__(self):
+        for name in ("stand_time", "ramp_time"):
+            val = getattr(self, name)
+            if not (math.isfinite(val) and val >= 0):
+                raise InvalidHeuristicParameter(name, f"must be >= 0 [s], got {val!r}")
+        for name in ("base_height", "clearance"):
+            val = getattr(self, name)
+            if val is not None and not (math.isfinite(val) and val > 0):
+                raise InvalidHeuristicParameter(name, f"must be > 0 [m] or None, got {val!r}")
+        if not (math.isfinite(self.clearance_ratio) and self.clearance_ratio > 0):
+            raise InvalidHeuristicParameter("clearance_ratio", "must be > 0")
+        if not (math.isfinite(self.friction_coefficient) and self.friction_coefficient > 0):
+            raise InvalidHeuristicParameter(
+                "friction_coefficient", f"must be > 0, got {self.friction_coefficient!r}"
+            )
+        if not self.moment_weight > 0:
+            raise InvalidHeuristicParameter("moment_weight", "must be > 0")
+
+
+def _validate(gait, speed, duration, dt, opt: HeuristicOptions) -> tuple[float, float, float]:
+    if not isinstance(gait, GaitSchedule):
+        raise InvalidHeuristicParameter(
+            "gait", f"expected a trajopt.GaitSchedule, got {type(gait).__name__}"
+        )
+    try:
+        sp = tuple(float(s) for s in speed)
+    except (TypeError, ValueError):
+        sp = ()
+    if len(sp) != 3 or not all(math.isfinite(s) for s in sp):
+        raise InvalidHeuristicParameter(
+            "speed", f"expected 3 finite numbers (vx [m/s], vy [m/s], yaw_rate [rad/s]), "
+            f"got {speed!r}"
+        )
+    if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
+        raise InvalidHeuristicParameter("duration", f"must be > 0 [s], got {duration!r}")
+    if not (isinstance(dt, (int, float)) and math.isfinite(dt) and 0 < dt <= duration):
+        raise InvalidHeuristicParameter("dt", f"must be in (0, duration] [s], got {dt!r}")
+    if gait.duty_factor >= 1.0 and any(sp):
+        raise InvalidHeuristicParameter(
+            "speed", f"the {gait.name!r} schedule never lifts a foot, so it cannot move; "
+            f"give speed (0, 0, 0) or a stepping gait (got {sp})"
+        )
+    if opt.stand_time > 0 and opt.ramp_time == 0 and any(sp):
+        raise InvalidHeuristicParameter(
+            "ramp_time", "starting to move after stand_time needs ramp_time > 0 "
+            "(a step in the commanded speed is not a smooth reference)"
+        )
+    return sp
+
+
+def generate(
+    robot: Robot,
+    gait: GaitSchedule,
+    speed: Sequence[float] = (0.3, 0.0, 0.0),
+    duration: float | None = None,
+    dt: float = 0.01,
+    options: HeuristicOptions | None = None,
+) -> Reference:
+    """Build a seed-000 reference (see the module docstring for the method).
+
+    Args:
+        robot: Any registry robot.
+        gait: Contact schedule.
+        speed: Commanded ``(vx, vy, yaw_rate)`` in the heading frame [m/s, m/s, rad/s].
+        duration: Horizon [s]; None: two gait periods.
+        dt: Knot spacing [s] (adjusted so that knots fall on 0 and ``duration``).
+        options: Heights, clearance, start-up (stand and ramp times).
+
+    Returns:
+        The reference; periodic (period = gait period) when the command is steady.
+
+    Raises:
+        InvalidHeuristicParameter: Bad arguments, or a foot target out of the leg's
+            reach (the message names the leg, time and residual).
+    """
+    opt = options or HeuristicOptions()
+    if duration is None and isinstance(gait, GaitSchedule):
+        duration = 2 * gait.period
+    sp = _validate(gait, speed, duration, dt, opt)
+    from models.ik import whole_body_ik
+    from models.kinematics import foot_positions, leg_length
+
+    data = robot.new_data()
+    periodic = opt.stand_time == 0 and opt.ramp_time == 0
+    h = robot.base_height_nominal if opt.base_height is None else opt.base_height
+    clearance = opt.clearance if opt.clearance is not None else (
+        opt.clearance_ratio * leg_length(robot))
+    g = float(np.linalg.norm(robot.gravity))
+
+    # Neutral foot positions in the base frame (nominal stance) and the ground height.
+    qn = robot.q_nominal
+    Rn = pin.Quaternion(qn[3:7]).matrix()
+    p_nom = foot_positions(robot, qn)
+    neutral = (p_nom - qn[:3]) @ Rn
+    ground_z = p_nom[:, 2]
+
+    n = max(int(round(duration / dt)), 1) + 1
+    t = np.linspace(0.0, float(duration), n)
+    P = gait.period
+    profile = SpeedProfile(sp, -math.inf if periodic else opt.stand_time, opt.ramp_time)
+    path = BasePath(profile, qn[:2], 0.0, -3 * P, float(duration) + 3 * P)
+
+    # Stance intervals and footholds per leg.
+    legs = []
+    for leg in range(4):
+        ints = stance_intervals(gait, leg, 0.0, float(duration),
+                                None if periodic else opt.stand_time)
+        holds = []
+        for td, lo in ints:
+            if math.isinf(td):
+                t_mid = opt.stand_time if math.isfinite(lo) else 0.0
+            else:
+                t_mid = 0.5 * (td + lo)
+            holds.append(raibert_foothold(path, neutral[leg], t_mid, h, g, ground_z[leg]))
+        legs.append((ints, holds))
+
+    nq, nv = robot.nq, robot.nv
+    Q = np.zeros((n, nq))
+    V = np.zeros((n, nv))
+    A = np.zeros((n, nv))
+    PF = np.zeros((n, 4, 3))
+    VF = np.zeros((n, 4, 3))
+    AF = np.zeros((n, 4, 3))
+    C = np.zeros((n, 4), dtype=bool)
+    for k, tk in enumerate(t):
+        x, y, yaw = path.pose(tk)
+        tw, dtw = profile.twist(tk)
+        Q[k, :3] = (x, y, h)
+        Q[k, 3:7] = (0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw))
+        V[k, :6] = (tw[0], tw[1], 0.0, 0.0, 0.0, tw[2])
+        A[k, :6] = (dtw[0], dtw[1], 0.0, 0.0, 0.0, dtw[2])
+        for leg, (ints, holds) in enumerate(legs):
+            PF[k, leg], VF[k, leg], AF[k, leg], C[k, leg] = _foot_at(
+                ints, holds, clearance, tk)
+
+    # Joint positions by IK, seeded with the previous knot.
+    q_seed = np.array(qn)
+    for k in range(n):
+        res = whole_body_ik(robot, Q[k, :7], PF[k], q_seed=q_seed)
+        if not res.success:
+            leg = int(np.argmax(res.residuals))
+            raise InvalidHeuristicParameter(
+                "speed", f"leg {LEG_NAMES[leg]} cannot reach its foot target at t = "
+                f"{t[k]:.3f} s (residual {res.residuals[leg] * 1e3:.1f} mm) for speed {sp}, "
+                f"clearance {clearance:.3f} m, base height {h:.3f} m; lower the speed, "
+                "the clearance or raise the gait frequency"
+            )
+        Q[k, 7:] = res.q[7:]
+        q_seed = res.q
+    # Finite-difference joint rates (only used in the null space of redundant legs).
+    dq_fd = np.gradient(Q[:, 7:], t, axis=0)
+    ddq_fd = np.gradient(dq_fd, t, axis=0)
+    for k in range(n):
+        _joint_rates(robot, data, Q[k], V[k], A[k], VF[k], AF[k], dq_fd[k], ddq_fd[k])
+
+    F, TAU = _forces_and_torques(robot, data, Q, V, A, PF, C, opt.moment_weight,
+                                  opt.friction_coefficient)
+    period, stride = 0.0, (0.0, 0.0, 0.0)
+    if periodic and duration >= P * (1 - 1e-9):
+        x0, y0, yaw0 = path.pose(0.0)
+        x1, y1, yaw1 = path.pose(P)
+        period, stride = P, (x1 - x0, y1 - y0, yaw1 - yaw0)
+    return Reference(
+        robot_name=robot.name, gait=gait.name, frequency=gait.frequency, t=t, q=Q, v=V, a=A,
+        p_feet=PF, v_feet=VF, a_feet=AF, contact=C, f_feet=F, tau=TAU, period=period,
+        stride=stride, duty_factor=gait.duty_factor, phase_offsets=gait.phase_offsets,
+        speed=sp, source="heuristic",
+    )
+
+
+def _foot_at(ints, holds, clearance, t):
+    """Foot position, velocity, acceleration and contact flag of one leg at ``t``."""
+    zero = np.zeros(3)
+    for j, (td, lo) in enumerate(ints):
+        if td - 1e-12 <= t < lo or (math.isinf(lo) and t >= td):
+            return holds[j], zero, zero, True
+        if t < td:  # in the swing that ends at this touchdown
+            if j == 0:
+                return holds[0], zero, zero, True
+            p, v, a = elliptical_swing(holds[j - 1], holds[j], clearance, ints[j - 1][1], td, t)
+            return p, v, a, False
+    return holds[-1], zero, zero, True
+
+
+def _joint_rates(robot, data, q, v, a, v_feet, a_feet, dq_fd, ddq_fd) -> None:
+    """Fill the joint parts of ``v`` and ``a`` (in place) from the foot motion."""
+    model = robot.model
+    a0 = np.array(a)
+    a0[6:] = 0.0
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    Js = [pin.getFrameJacobian(model, data, f, LWA)[:3] for f in robot.foot_frame_ids]
+    for leg in range(4):
+        iv = list(robot.leg_v_indices[leg])
+        J = Js[leg]
+        Jl = J[:, iv]
+        Jp = np.linalg.pinv(Jl)
+        N = np.eye(len(iv)) - Jp @ Jl
+        ij = [i - 6 for i in iv]
+        v[iv] = Jp @ (v_feet[leg] - J[:, :6] @ v[:6]) + N @ dq_fd[ij]
+    # Classical foot accelerations with zero joint acceleration give J̇v + J_base a_base.
+    pin.forwardKinematics(model, data, q, v, a0)
+    for leg, fid in enumerate(robot.foot_frame_ids):
+        iv = list(robot.leg_v_indices[leg])
+        Jl = Js[leg][:, iv]
+        Jp = np.linalg.pinv(Jl)
+        N = np.eye(len(iv)) - Jp @ Jl
+        drift = pin.getFrameClassicalAcceleration(model, data, fid, LWA).linear
+        ij = [i - 6 for i in iv]
+        a[iv] = Jp @ (a_feet[leg] - drift) + N @ ddq_fd[ij]
+
+
+def _forces_and_torques(robot, data, Q, V, A, PF, C, w, mu):
+    """Distribute the RNEA base wrench over stance feet; RNEA torques with those forces."""
+    model = robot.model
+    n = len(Q)
+    F = np.zeros((n, 4, 3))
+    TAU = np.zeros((n, robot.nj))
+    for k in range(n):
+        q, v, a = Q[k], V[k], A[k]
+        b = pin.rnea(model, data, q, v, a)[:6].copy()
+        stance = np.flatnonzero(C[k])
+        if len(stance):
+            pin.computeJointJacobians(model, data, q)
+            pin.updateFramePlacements(model, data)
+            Jb = [pin.getFrameJacobian(model, data, robot.foot_frame_ids[i], LWA)[:3, :6]
+                  for i in stance]
+            A_lin = np.hstack([J[:, :3].T for J in Jb])  # (3, 3 ns)
+            A_ang = np.hstack([J[:, 3:].T for J in Jb])
+            F[k, stance] = _distribute(A_lin, A_ang, b, q, len(stance), w, mu)
+        pin.forwardKinematics(model, data, q)
+        fext = external_forces(robot, data, PF[k], F[k])
+        TAU[k] = pin.rnea(model, data, q, v, a, fext)[6:]
+    return F, TAU
+
+
+def _distribute(A_lin, A_ang, b, q, ns, w, mu):
+    """Stance forces ``(ns, 3)``: a small QP (quadprog).
+
+    ``min w |A_ang f − b_ang|² + |f − f_equal|²`` s.t. ``A_lin f = b_lin``,
+    ``f_z ≥ 0`` and the friction pyramid ``|f_x|, |f_y| ≤ μ f_z`` (flat ground). If
+    the constraints cannot all hold (a base acceleration beyond friction), the
+    equality-only solution is returned.
+    """
+    import quadprog
+
+    m = 3 * ns
+    R = pin.Quaternion(q[3:7]).matrix()
+    prior = np.tile(R @ b[:3] / ns, ns)
+    H = 2.0 * (w * A_ang.T @ A_ang + np.eye(m))
+    lin = 2.0 * (w * A_ang.T @ b[3:] + prior)
+    rows = []
+    for i in range(ns):
+        for row in ((0, 0, 1), (-1, 0, mu), (1, 0, mu), (0, -1, mu), (0, 1, mu)):
+            r = np.zeros(m)
+            r[3 * i: 3 * i + 3] = row
+            rows.append(r)
+    Cmat = np.vstack([A_lin, np.array(rows)]).T
+    bvec = np.concatenate([b[:3], np.zeros(len(rows))])
+    try:
+        f = quadprog.solve_qp(H, lin, Cmat, bvec, meq=3)[0]
+    except ValueError:  # inconsistent constraints: keep the balance, drop the cone
+        K = np.block([[H, A_lin.T], [A_lin, np.zeros((3, 3))]])
+        f = np.linalg.solve(K, np.concatenate([lin, b[:3]]))[:m]
+    return f.reshape(ns, 3)
