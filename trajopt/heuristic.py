@@ -26,8 +26,11 @@ For a commanded body twist ``(vx, vy, yaw_rate)`` and a :class:`GaitSchedule`:
 5. **Torques** — ``tau = rnea(q, v, a, F^e)`` with the foot forces as external
    forces (seed 000's ``u = s_iᵀ[I q̈ + C q̇ + g − Jᵀ F_grf]``), joint rows.
 
-A steady command (no stand time, no ramp) gives a periodic reference: period =
-gait period, stride = base displacement per period.
+A steady command (no stand time, no ramp) gives a reference periodic over its
+whole horizon (period = gait period, stride = base displacement per period). With
+a start-up (stand, then ramp) the reference is still marked periodic when its last
+period is steady (``duration >= stand_time + ramp_time + 2 periods``), so that
+:meth:`Reference.sample` repeats that period; otherwise ``period = 0``.
 """
 
 from __future__ import annotations
@@ -235,10 +238,18 @@ def generate(
     F, TAU = _forces_and_torques(robot, data, Q, V, A, PF, C, opt.moment_weight,
                                   opt.friction_coefficient)
     period, stride = 0.0, (0.0, 0.0, 0.0)
-    if periodic and duration >= P * (1 - 1e-9):
-        x0, y0, yaw0 = path.pose(0.0)
-        x1, y1, yaw1 = path.pose(P)
-        period, stride = P, (x1 - x0, y1 - y0, yaw1 - yaw0)
+    t_steady = 0.0 if periodic else opt.stand_time + opt.ramp_time + P
+    steady_tail = periodic or (gait.duty_factor < 1.0 and duration - P >= t_steady - 1e-9)
+    if steady_tail and duration >= P * (1 - 1e-9):
+        # G maps the base pose at t1 - P to that at t1 (the last, steady period);
+        # the stride is G applied to the first knot's base position.
+        xa, ya, yawa = path.pose(float(duration) - P)
+        xb, yb, yawb = path.pose(float(duration))
+        dyaw = yawb - yawa
+        c, s_ = math.cos(dyaw), math.sin(dyaw)
+        dx0, dy0 = Q[0, 0] - xa, Q[0, 1] - ya
+        g0 = (c * dx0 - s_ * dy0 + xb, s_ * dx0 + c * dy0 + yb)
+        period, stride = P, (g0[0] - Q[0, 0], g0[1] - Q[0, 1], dyaw)
     return Reference(
         robot_name=robot.name, gait=gait.name, frequency=gait.frequency, t=t, q=Q, v=V, a=A,
         p_feet=PF, v_feet=VF, a_feet=AF, contact=C, f_feet=F, tau=TAU, period=period,

@@ -14,14 +14,16 @@ interpolates:
 - ``a``, ``a_feet``, ``f_feet`` and ``tau`` linearly, ``contact`` from the knot at
   or before ``t``.
 
-A periodic reference (``period > 0``) repeats beyond its horizon: the state at
-``t + k·period`` is the state at ``t`` moved by the planar rigid motion ``G^k``,
-where ``G`` maps the base's planar pose at ``t[0]`` to its pose one period later
-(``stride = (dx, dy, dyaw)`` in the world frame): positions are rotated about z by
-``k·dyaw`` around the fixed point of ``G`` and translated, world-frame vectors
-(foot velocities, accelerations, forces) are rotated, base-frame velocities and
-joint values are unchanged. A non-periodic reference holds its first/last knot
-outside the horizon.
+A periodic reference (``period > 0``) repeats its last period beyond the horizon:
+for ``t`` in ``[t[-1] − period, t[-1]]`` the state at ``t + k·period`` is the state
+at ``t`` moved by the planar rigid motion ``G^k``. ``G`` is the rotation about z by
+``dyaw`` and translation that moves the base's planar position at the first knot by
+``stride = (dx, dy, dyaw)`` (world frame) — for a reference periodic over its whole
+horizon, the base displacement over its first period. Positions are rotated about
+the fixed point of ``G`` and translated, world-frame vectors (foot velocities,
+accelerations, forces) are rotated, base-frame velocities and joint values are
+unchanged. Before ``t[0]``, and after the horizon of a non-periodic reference, the
+nearest end knot is held.
 """
 
 from __future__ import annotations
@@ -101,8 +103,9 @@ class Reference:
         tau: Joint torques from Pinocchio RNEA with ``f_feet`` as external forces
             [N·m], ``(N, nj)``.
         period: Repetition period [s]; 0 if the reference is not periodic.
-        stride: Base displacement per period in the world frame ``(dx, dy, dyaw)``
-            [m, m, rad]; zeros if not periodic.
+        stride: Planar motion per period ``(dx, dy, dyaw)`` [m, m, rad], world frame,
+            as applied to the first knot's base pose (module docstring); zeros if
+            not periodic.
         duty_factor: Duty factor of the gait (NaN if unknown).
         phase_offsets: Phase offsets of the gait (LF, RF, LH, RH), empty if unknown.
         speed: Commanded ``(vx, vy, yaw_rate)`` in the heading frame [m/s, m/s, rad/s].
@@ -257,13 +260,10 @@ class Reference:
         t0, t1 = float(self.t[0]), float(self.t[-1])
         if t0 <= t <= t1:
             return t, 0
-        if self.period <= 0:
+        if t < t0 or self.period <= 0:
             return (t0 if t < t0 else t1), 0
         P = self.period
-        if t > t1:
-            k = math.ceil((t - t1) / P - 1e-12)
-        else:
-            k = -math.ceil((t0 - t) / P - 1e-12)
+        k = math.ceil((t - t1) / P - 1e-12)
         tw = min(max(t - k * P, t0), t1)
         return tw, k
 

@@ -140,7 +140,7 @@ def test_stand_then_ramp_start(solo):
     opt = HeuristicOptions(stand_time=0.3, ramp_time=0.4)
     ref = generate(solo, GaitSchedule.named("trot"), (0.3, 0, 0), duration=1.5, dt=0.01,
                    options=opt)
-    assert not ref.periodic
+    assert not ref.periodic  # 1.5 s < stand + ramp + 2 periods: no steady last period
     before = ref.t < 0.3
     assert ref.contact[before].all()
     np.testing.assert_allclose(ref.v[before], 0.0, atol=1e-12)
@@ -196,3 +196,19 @@ def test_every_gait_generates(solo):
         # the vertical balance is never given up for the cone
         np.testing.assert_allclose(np.trapezoid(ref.f_feet[:, :, 2].sum(1), ref.t),
                                    solo.mass * G * ref.duration, rtol=2e-2)
+
+
+def test_start_up_reference_repeats_its_steady_last_period(solo):
+    g = GaitSchedule.named("trot")
+    opt = HeuristicOptions(stand_time=0.2, ramp_time=0.3)
+    speed = (0.25, 0.0, 0.3)
+    dur = 0.5 + 3 * g.period
+    short = generate(solo, g, speed, duration=dur, dt=g.period / 40, options=opt)
+    long = generate(solo, g, speed, duration=dur + 2 * g.period, dt=g.period / 40, options=opt)
+    assert short.periodic and short.period == pytest.approx(g.period)
+    for k in range(short.n, long.n, 7):
+        s = short.sample(long.t[k])
+        np.testing.assert_allclose(s.q[:3], long.q[k, :3], atol=1e-6)
+        np.testing.assert_allclose(s.q[7:], long.q[k, 7:], atol=1e-5)
+        np.testing.assert_allclose(s.p_feet, long.p_feet[k], atol=1e-6)
+        np.testing.assert_array_equal(s.contact, long.contact[k])

@@ -108,8 +108,8 @@ def test_periodic_extension_advances_base_and_feet_by_the_stride(ref):
     # extension must reproduce it far beyond the 2-cycle horizon, turning included
     for t in list(rng.uniform(ref.duration, 12.0, 15)) + [ref.duration + 1e-3, 7 * P + 0.01]:
         check_close(ref.sample(t), t)
-    for t in rng.uniform(-3.0, 0.0, 5):
-        check_close(ref.sample(t), t)
+    # before the horizon the first knot is held
+    np.testing.assert_array_equal(ref.sample(-2.0).q, ref.q[0])
 
 
 def test_sample_is_continuous_across_the_horizon_end(ref):
