@@ -13,7 +13,7 @@ import logging
 import sys
 
 #: Sub-command modules under ``sim.commands``, in ``quad --help`` order.
-COMMANDS = ("robots",)
+COMMANDS = ("robots", "view", "plot")
 
 
 class CLIError(Exception):

@@ -64,26 +64,28 @@ class Replay:
                     f"Replay.{name} must have shape {shape}, got {np.shape(val)}")
 
     @classmethod
-    def from_log(cls, log) -> Replay:
-        """The replay of a ``sim.Log`` (robot, q, contact forces and flags, terrain)."""
-        meta = dict(getattr(log, "metadata", {}) or {})
-        terrain = None
-        surface = meta.get("surface")
-        try:
-            from sim.viz_terrain import terrain_from_metadata
+    def from_log(cls, log, reference=None) -> Replay:
+        """The replay of a ``sim.Log``: robot, q, contact forces and flags, terrain, surface.
 
-            terrain = terrain_from_metadata(meta)
-        except (ImportError, ValueError, TypeError, KeyError):
-            terrain = None
-        return cls(
-            robot_name=str(meta.get("robot", getattr(log, "robot_name", ""))),
-            t=np.asarray(log.t), q=np.asarray(log.q),
-            f_contact=None if getattr(log, "f_contact", None) is None
-            else np.asarray(log.f_contact),
-            contact=None if getattr(log, "contact", None) is None else np.asarray(log.contact),
-            p_feet_target=_optional(log, "p_feet_target"),
-            q_base_ref=_optional(log, "q_base_ref"),
-            terrain=terrain, surface=surface)
+        Args:
+            log: A ``sim.Log``.
+            reference: Optional ``trajopt.Reference`` tracked in the run; its foot
+                positions and base pose, sampled at the log's times, become the
+                foot targets and the base reference.
+        """
+        from sim.viz_terrain import surface_from_metadata, terrain_from_metadata
+
+        meta = dict(log.metadata or {})
+        t = np.asarray(log.t, dtype=float)
+        p_target = q_ref = None
+        if reference is not None:
+            samples = [reference.sample(float(tk)) for tk in t]
+            p_target = np.array([s.p_feet for s in samples])
+            q_ref = np.array([np.asarray(s.q)[:7] for s in samples])
+        return cls(robot_name=str(meta.get("robot", "")), t=t, q=np.asarray(log.q),
+                   f_contact=np.asarray(log.f_contact), contact=np.asarray(log.contact),
+                   p_feet_target=p_target, q_base_ref=q_ref,
+                   terrain=terrain_from_metadata(meta), surface=surface_from_metadata(meta))
 
     @property
     def duration(self) -> float:
@@ -96,11 +98,6 @@ class Replay:
         times = self.t[0] + np.arange(n) / fps
         idx = np.searchsorted(self.t, times + 1e-9, side="right") - 1
         return np.clip(idx, 0, self.t.size - 1)
-
-
-def _optional(log, name):
-    val = getattr(log, name, None)
-    return None if val is None else np.asarray(val)
 
 
 def _decompose(T: np.ndarray) -> tuple[list[float], list[float], list[float]]:

@@ -288,6 +288,22 @@ def terrain_from_metadata(meta: dict):
     return terrain_from_description(spec)
 
 
+def surface_from_metadata(meta: dict):
+    """The default ``sim.Surface`` recorded in a log's metadata (``surfaces[0]``), or None."""
+    surfaces = meta.get("surfaces") or []
+    if not surfaces:
+        return meta.get("surface")
+    first = surfaces[0]
+    if isinstance(first, str):
+        return first
+    from sim.surface import Surface
+
+    try:
+        return Surface(**first)
+    except (TypeError, ValueError):
+        return first.get("name")
+
+
 def terrain_from_description(spec: dict):
     """A ``sim`` terrain from its ``describe()`` dictionary."""
     from sim.terrain import make_terrain
