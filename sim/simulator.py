@@ -16,6 +16,7 @@ import pinocchio as pin
 
 from models import Command, Robot, State
 from sim.actuators import Actuator
+from sim.closure import ClosedChainDynamics
 from sim.contact import ContactModel
 from sim.dynamics import ForwardDynamics, TreeDynamics
 from sim.errors import (
@@ -100,7 +101,9 @@ class Simulator:
         self.seed = int(seed)
         self.rng = np.random.default_rng(self.seed)
         self.actuator = Actuator(robot) if actuator is None else actuator
-        self.dynamics = TreeDynamics(robot) if dynamics is None else dynamics
+        if dynamics is None:  # closed chains (robot.loop_closures) need the constrained solve
+            dynamics = ClosedChainDynamics(robot) if robot.loop_closures else TreeDynamics(robot)
+        self.dynamics = dynamics
         self.contact = ContactModel(len(robot.foot_frame_ids), robot.foot_radius,
                                     self.surfaces, self.physics_dt)
         self._energy_data = robot.new_data()
@@ -128,7 +131,7 @@ class Simulator:
         self.tick_tau = np.zeros(nj)
         self.tick_contact = np.zeros(len(robot.foot_frame_ids), dtype=bool)
         self.n_steps = 0
-        self.reset(robot.q_nominal)
+        self.reset()
 
     # -- setup -----------------------------------------------------------------------
     def _foot_effective_masses(self) -> np.ndarray:
@@ -170,7 +173,10 @@ class Simulator:
     # -- state -----------------------------------------------------------------------
     def reset(self, q: np.ndarray | None = None, v: np.ndarray | None = None,
               t: float = 0.0) -> None:
-        """Set the state (default ``robot.q_nominal`` at rest) and clear contact anchors.
+        """Set the state and clear contact anchors.
+
+        Default ``q``: ``robot.q_nominal`` raised until no foot penetrates the terrain;
+        default ``v``: at rest.
 
         Raises:
             InvalidState: Wrong shape, non-finite or zero quaternion.
@@ -178,7 +184,7 @@ class Simulator:
                 than half the foot radius.
         """
         r = self.robot
-        q = np.array(r.q_nominal if q is None else q, dtype=float)
+        q = self.default_configuration() if q is None else np.array(q, dtype=float)
         v = np.zeros(r.nv) if v is None else np.array(v, dtype=float)
         if q.shape != (r.nq,):
             raise InvalidState(f"q has shape {q.shape}; {r.name} needs ({r.nq},) = "
@@ -211,6 +217,15 @@ class Simulator:
         self._a_last.fill(0.0)
         self.actuator.reset()
         self.n_steps = 0
+
+    def default_configuration(self) -> np.ndarray:
+        """``robot.q_nominal`` raised so that no foot sphere penetrates the terrain."""
+        q = np.array(self.robot.q_nominal, dtype=float)
+        P = self.dynamics.update(q)
+        self.contact.geometry(P, self.terrain)
+        lift = float(np.max(self.contact.delta / np.maximum(self.contact.normal[:, 2], 1e-6)))
+        q[2] += max(lift, 0.0)
+        return q
 
     @property
     def t(self) -> float:
@@ -322,6 +337,7 @@ class Simulator:
             self._cmd = (self._zero_j, None, None, None, None)
         self._q, self._v = self._step_fn(self.model, self._accel, self._q, self._v,
                                          self.physics_dt)
+        self._q, self._v = self.dynamics.constrain(self._q, self._v)
         self.contact.advance()
         self.actuator.advance(self.physics_dt, self._q[7:], self._v[6:])
         self.n_steps += 1
@@ -345,6 +361,7 @@ class Simulator:
         for _ in range(n):
             self._q, self._v = self._step_fn(self.model, self._accel, self._q, self._v,
                                              self.physics_dt)
+            self._q, self._v = self.dynamics.constrain(self._q, self._v)
             self.contact.advance()
             self.actuator.advance(self.physics_dt, self._q[7:], self._v[6:])
             self.n_steps += 1
