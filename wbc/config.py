@@ -69,10 +69,10 @@ class WBCConfig:
     w_contact: float = 1e3
     blend_time: float = 0.02
     allow_flight_phase: bool = False
-    base_kp_lin: float = 100.0
-    base_kd_lin: float = 20.0
-    base_kp_ang: float = 150.0
-    base_kd_ang: float = 25.0
+    base_kp_lin: float = 400.0
+    base_kd_lin: float = 40.0
+    base_kp_ang: float = 400.0
+    base_kd_ang: float = 40.0
     swing_kp: float = 900.0
     swing_kd: float = 60.0
     posture_kp: float = 50.0

@@ -41,7 +41,8 @@ from wbc.torques import InverseDynamics
 SOLVED, RELAXED, HELD = 0, 1, 2
 
 DIAGNOSTIC_KEYS: tuple[str, ...] = (
-    "qp_status", "qp_iterations", "qp_solve_time_us", "tick_time_us", "qp_violation",
+    "qp_status", "qp_iterations", "qp_cold_retries", "qp_solve_time_us", "tick_time_us",
+    "qp_violation",
     "active_constraints", "fallback_count", "relaxed_count", "held_count",
     "err_base_position", "err_base_orientation", "err_swing", "err_posture",
     "base_wrench_residual",
@@ -162,7 +163,7 @@ class WholeBodyController:
         self.backend.reset()
         self._last_tau = np.zeros(self.robot.nj)
         self._has_last = False
-        self._fallbacks = self._relaxed = self._held = 0
+        self._fallbacks = self._relaxed = self._held = self._cold_retries = 0
         for k in self._diag:
             self._diag[k] = 0.0
 
@@ -204,6 +205,9 @@ class WholeBodyController:
         self._last_tau[:] = tau
         self._has_last = True
         self.last_solution = sol
+        if sol.cold_retry:
+            self._cold_retries += 1
+        d["qp_cold_retries"] = float(self._cold_retries)
         d["qp_iterations"] = float(sol.iterations)
         d["qp_solve_time_us"] = sol.solve_time * 1e6
         d["qp_violation"] = float(viol)

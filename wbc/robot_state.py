@@ -44,13 +44,18 @@ class RobotState:
         self.M = np.zeros((nv, nv))
         self.h = np.zeros(nv)
         self.J_feet = np.zeros((4, 3, nv))
+        #: The same Jacobians stacked ``(12, nv)`` (a view of ``J_feet``).
+        self.J_stack = self.J_feet.reshape(12, nv)
         self.dJv_feet = np.zeros((4, 3))
         self.p_feet = np.zeros((4, 3))
         self.v_feet = np.zeros((4, 3))
         self.R_base = np.eye(3)
         self.p_base = np.zeros(3)
-        self._iu = np.triu_indices(nv, 1)
-        self._J6 = np.zeros((6, nv))
+        iu = np.triu_indices(nv, 1)
+        self._upper = np.ravel_multi_index(iu, (nv, nv))
+        self._lower = np.ravel_multi_index((iu[1], iu[0]), (nv, nv))
+        self._buf = np.zeros(len(self._upper))
+        self._fids = tuple(robot.foot_frame_ids)
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Recompute every quantity at ``(q, v)``."""
@@ -61,17 +66,20 @@ class RobotState:
         # crba fills the upper triangle only: mirror it.
         M = self.M
         M[:] = d.M
-        iu = self._iu
-        M.T[iu] = M[iu]
+        Mf = M.reshape(-1)
+        np.take(Mf, self._upper, out=self._buf)
+        Mf[self._lower] = self._buf
         self.h[:] = d.nle
-        for i, fid in enumerate(self.robot.foot_frame_ids):
-            J6 = pin.getFrameJacobian(m, d, fid, LWA)
-            self.J_feet[i] = J6[:3]
-            self.dJv_feet[i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
-            self.v_feet[i] = pin.getFrameVelocity(m, d, fid, LWA).linear
-            self.p_feet[i] = d.oMf[fid].translation
-        self.R_base[:] = d.oMi[1].rotation
-        self.p_base[:] = d.oMi[1].translation
+        J, dJv, p = self.J_feet, self.dJv_feet, self.p_feet
+        oMf = d.oMf
+        for i, fid in enumerate(self._fids):
+            J[i] = pin.getFrameJacobian(m, d, fid, LWA)[:3]  # also updates oMf[fid]
+            dJv[i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
+            p[i] = oMf[fid].translation
+        np.dot(self.J_stack, self.v, out=self.v_feet.reshape(12))
+        base = d.oMi[1]
+        self.R_base[:] = base.rotation
+        self.p_base[:] = base.translation
 
     @property
     def v_base_world(self) -> np.ndarray:

@@ -22,6 +22,10 @@ class StanceFootConstraint(EqualityConstraint):
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray) -> None:
         """Write stance rows, zero the swing ones."""
         s, nv = ctx.state, ctx.layout.nv
+        if ctx.stance.all():
+            A[:, :nv] = s.J_stack
+            np.negative(s.dJv_feet.reshape(12), out=b)
+            return
         for i in range(4):
             r = slice(3 * i, 3 * i + 3)
             if ctx.stance[i]:

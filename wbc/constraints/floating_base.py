@@ -26,6 +26,5 @@ class FloatingBaseDynamics(EqualityConstraint):
         """Copy ``M_b``, ``-J_bᵀ`` and ``-h_b``."""
         s, lay = ctx.state, ctx.layout
         A[:, :lay.nv] = s.M[:6]
-        for i in range(4):
-            A[:, lay.force(i)] = -s.J_feet[i, :, :6].T
-        b[:] = -s.h[:6]
+        np.negative(s.J_stack[:, :6].T, out=A[:, lay.forces])
+        np.negative(s.h[:6], out=b)

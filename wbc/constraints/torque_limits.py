@@ -25,8 +25,7 @@ class TorqueLimits(InequalityConstraint):
         """Copy ``M_a``, ``-J_aᵀ`` and shift the bounds by ``h_a``."""
         s, lay = ctx.state, ctx.layout
         C[:, :lay.nv] = s.M[6:]
-        for i in range(4):
-            C[:, lay.force(i)] = -s.J_feet[i, :, 6:].T
+        np.negative(s.J_stack[:, 6:].T, out=C[:, lay.forces])
         h_a = s.h[6:]
         np.subtract(-self.tau_max, h_a, out=l)
         np.subtract(self.tau_max, h_a, out=u)

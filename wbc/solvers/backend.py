@@ -22,6 +22,7 @@ class QPSolution:
         solve_time: Wall time of the backend call [s] (update + solve).
         primal_residual: Largest constraint violation of ``x`` (∞-norm).
         n_active: Number of inequality rows with a nonzero multiplier (-1: unknown).
+        cold_retry: Whether a failed warm-started solve was redone cold.
     """
 
     found: bool
@@ -31,6 +32,7 @@ class QPSolution:
     solve_time: float
     primal_residual: float = float("inf")
     n_active: int = -1
+    cold_retry: bool = False
 
 
 class QPBackend(ABC):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
@@ -9,10 +11,6 @@ from wbc._fast import cross
 from wbc.context import TickContext
 from wbc.layout import VariableLayout
 from wbc.task import Task
-
-
-def _quat_to_rot(quat_xyzw: np.ndarray) -> np.ndarray:
-    return pin.Quaternion(quat_xyzw).matrix()
 
 
 class BaseTask(Task):
@@ -38,6 +36,9 @@ class BaseTask(Task):
         self.w_lin, self.w_ang = w_lin, w_ang
         self.position_error = 0.0
         self.orientation_error = 0.0
+        self._kp = np.array([kp_lin, kp_ang])
+        self._kd = np.array([kd_lin, kd_ang])
+        self._err = np.zeros((3, 2))
 
     def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Identity on the six base accelerations."""
@@ -46,20 +47,26 @@ class BaseTask(Task):
         w[3:] = self.w_ang
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
-        """Desired base accelerations of this tick (see class docstring)."""
+        """Desired base accelerations of this tick (see class docstring).
+
+        Linear and angular parts are handled together as the two columns of a
+        ``(3, 2)`` array (one numpy call per operation instead of two).
+        """
         s, ref = ctx.state, ctx.ref
         R = s.R_base
-        v_b, w_b = s.v[:3], s.v[3:6]
-        R_ref = _quat_to_rot(ref.q[3:7])
-        vr_b, wr_b = ref.v[:3], ref.v[3:6]
-        ar_b, alr_b = ref.a[:3], ref.a[3:6]
-        e_p = ref.q[:3] - s.p_base
-        e_R = pin.log3(R_ref @ R.T)
-        a_ref_world = R_ref @ (ar_b + cross(wr_b, vr_b))
-        a_des = a_ref_world + self.kp_lin * e_p + self.kd_lin * (R_ref @ vr_b - R @ v_b)
-        al_des = R_ref @ alr_b + self.kp_ang * e_R + self.kd_ang * (R_ref @ wr_b - R @ w_b)
-        b[:3] = R.T @ a_des - cross(w_b, v_b)
-        b[3:] = R.T @ al_des
-        self.position_error = float(np.linalg.norm(e_p))
-        self.orientation_error = float(np.linalg.norm(e_R))
+        R_ref = pin.Quaternion(ref.q[3:7]).matrix()
+        V = R @ s.v[:6].reshape(2, 3).T  # world [ṗ, ω]
+        V_ref = R_ref @ ref.v[:6].reshape(2, 3).T
+        acc_ref_b = ref.a[:6].reshape(2, 3).T.copy()
+        acc_ref_b[:, 0] += cross(ref.v[3:6], ref.v[:3])
+        err = self._err
+        err[:, 0] = ref.q[:3] - s.p_base
+        err[:, 1] = pin.log3(R_ref @ R.T)
+        a_des = R_ref @ acc_ref_b + self._kp * err + self._kd * (V_ref - V)
+        out = R.T @ a_des
+        out[:, 0] -= cross(s.v[3:6], s.v[:3])
+        b.reshape(2, 3).T[:] = out
+        ep, eR = err[:, 0], err[:, 1]
+        self.position_error = math.sqrt(float(ep @ ep))
+        self.orientation_error = math.sqrt(float(eR @ eR))
         self.error = self.position_error + self.orientation_error
