@@ -27,7 +27,8 @@ foot chord        92.24 mm      seed 001 "curved extension", on coupler 2
 foot chord angle  30°           **our choice**: from coupler 2's direction
 hip axes          (±0.19, ±0.105, 0) m   corner brackets inside the torso
 leg planes        0.04 m outside the hip axes (y = ±0.145 m, clear of the torso)
-standing          foot 0.24 m below the motors, midway between a and e
+standing          foot 0.26 m below the motors, midway between a and e (base 0.28 m):
+                  trot torque ≈ 0.68 N·m at 13 N per foot, 63 % of stall
 ================  ============  ==============================================
 
 Mass estimate (not tuned to the paper's forces). ABS at 1.04 g/cm³ and printed
@@ -78,7 +79,7 @@ LEG_Y = 0.04
 GEOMETRY = FiveBarGeometry(l1=0.100, l2=0.100, l3=0.088, l4=0.100, l5=0.028,
                            foot=0.09224, foot_angle=math.radians(30.0))
 FOOT_RADIUS = 0.02
-STANDING_FOOT = (0.5 * GEOMETRY.l5, 0.24)  # planar frame (x fwd, y down) from motor a [m]
+STANDING_FOOT = (0.5 * GEOMETRY.l5, 0.26)  # planar frame (x fwd, y down) from motor a [m]
 
 ABS_DENSITY = 1040.0  # kg/m³
 SERVO_MASS = 0.055  # MG996R [kg]

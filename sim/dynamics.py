@@ -40,6 +40,10 @@ class ForwardDynamics:
         """``a = M^-1 (tau - h)`` for the generalized force ``tau`` ``(nv,)``."""
         raise NotImplementedError
 
+    def constrain(self, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The state after a step, projected onto any closures (trees: unchanged)."""
+        return q, v
+
 
 class TreeDynamics(ForwardDynamics):
     """Pinocchio ABA for a tree robot; contact forces mapped by the world joint Jacobian.

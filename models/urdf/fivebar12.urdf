@@ -40,7 +40,7 @@
     <child link="LF_crank1"/>
     <origin xyz="-0.014 0.04 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0.747152407" upper="3.88874506" effort="1.08" velocity="7.5"/>
+    <limit lower="0.534829444" upper="3.6764221" effort="1.08" velocity="7.5"/>
   </joint>
   <link name="LF_coupler2">
     <inertial>
@@ -68,7 +68,7 @@
     <child link="LF_crank3"/>
     <origin xyz="0.014 0.04 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.468153406" upper="2.67343925" effort="1.08" velocity="7.5"/>
+    <limit lower="-0.34996281" upper="2.79162984" effort="1.08" velocity="7.5"/>
   </joint>
   <link name="LF_coupler4">
     <inertial>
@@ -113,7 +113,7 @@
     <child link="RF_crank1"/>
     <origin xyz="-0.014 -0.04 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0.747152407" upper="3.88874506" effort="1.08" velocity="7.5"/>
+    <limit lower="0.534829444" upper="3.6764221" effort="1.08" velocity="7.5"/>
   </joint>
   <link name="RF_coupler2">
     <inertial>
@@ -141,7 +141,7 @@
     <child link="RF_crank3"/>
     <origin xyz="0.014 -0.04 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.468153406" upper="2.67343925" effort="1.08" velocity="7.5"/>
+    <limit lower="-0.34996281" upper="2.79162984" effort="1.08" velocity="7.5"/>
   </joint>
   <link name="RF_coupler4">
     <inertial>
@@ -186,7 +186,7 @@
     <child link="LH_crank1"/>
     <origin xyz="-0.014 0.04 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0.747152407" upper="3.88874506" effort="1.08" velocity="7.5"/>
+    <limit lower="0.534829444" upper="3.6764221" effort="1.08" velocity="7.5"/>
   </joint>
   <link name="LH_coupler2">
     <inertial>
@@ -214,7 +214,7 @@
     <child link="LH_crank3"/>
     <origin xyz="0.014 0.04 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.468153406" upper="2.67343925" effort="1.08" velocity="7.5"/>
+    <limit lower="-0.34996281" upper="2.79162984" effort="1.08" velocity="7.5"/>
   </joint>
   <link name="LH_coupler4">
     <inertial>
@@ -259,7 +259,7 @@
     <child link="RH_crank1"/>
     <origin xyz="-0.014 -0.04 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="0.747152407" upper="3.88874506" effort="1.08" velocity="7.5"/>
+    <limit lower="0.534829444" upper="3.6764221" effort="1.08" velocity="7.5"/>
   </joint>
   <link name="RH_coupler2">
     <inertial>
@@ -287,7 +287,7 @@
     <child link="RH_crank3"/>
     <origin xyz="0.014 -0.04 0" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
-    <limit lower="-0.468153406" upper="2.67343925" effort="1.08" velocity="7.5"/>
+    <limit lower="-0.34996281" upper="2.79162984" effort="1.08" velocity="7.5"/>
   </joint>
   <link name="RH_coupler4">
     <inertial>

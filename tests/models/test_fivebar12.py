@@ -58,7 +58,7 @@ def test_standing_pose_closed_feet_on_ground_under_hips(robot):
     np.testing.assert_allclose(P[:, 2], robot.foot_radius, atol=1e-12)
     H = hip_positions_in_base(robot) + robot.q_nominal[:3]
     np.testing.assert_allclose(P[:, 0], H[:, 0], atol=1e-9)  # feet below the hip axes
-    assert robot.base_height_nominal == pytest.approx(0.26, abs=1e-6)
+    assert robot.base_height_nominal == pytest.approx(0.28, abs=1e-6)
 
 
 def test_closure_jacobian_matches_finite_differences(robot):

@@ -132,8 +132,9 @@ def test_static_torques_match_constrained_equilibrium(robot, ck):
         sol = np.linalg.solve(A, -(Jfoot[:, leg_v].T @ F_grf))
         tau_pin = sol[1:3]  # motors a, e
         F_on_ground = -np.array([F_grf[0], -F_grf[2]])
+        # the URDF stores lengths to 9 significant digits: ~1e-9 N·m at 20 N
         np.testing.assert_allclose(static_torques(GEOMETRY, t1, t3, F_on_ground), tau_pin,
-                                   atol=1e-10)
+                                   atol=1e-8)
 
 
 def test_inverse_kinematics_round_trip():
