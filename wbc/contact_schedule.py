@@ -25,7 +25,7 @@ class ContactBlender:
         s(t) = smoothstep(min(t - t_touchdown, t_liftoff - t) / T)   in stance, else 0
 
     (``smoothstep(x) = 3x² - 2x³`` clipped to [0, 1], so ``s`` and ``ṡ`` are
-    continuous). A periodic reference (``period > 0``) repeats its first period; a
+    continuous). A periodic reference (``period > 0``) repeats its last period; a
     non-periodic one holds its first/last contact state outside its horizon.
 
     Args:
@@ -41,12 +41,11 @@ class ContactBlender:
         self.blend_time = float(blend_time)
         self.period = float(period)
         self.t0 = float(t[0])
-        if self.period > 0:
-            sel = t < self.t0 + self.period - 1e-12
-            ts, cs = t[sel], contact[sel]
-            p = self.period
-            ts = np.concatenate([ts - p, ts, ts + p])
-            cs = np.concatenate([cs, cs, cs])
+        self.t1 = float(t[-1])
+        if self.period > 0:  # the last period repeats (as in trajopt.Reference.sample)
+            sel = t > self.t1 - self.period + 1e-12
+            ts = np.concatenate([t, t[sel] + self.period])
+            cs = np.concatenate([contact, contact[sel]])
         else:
             ts, cs = t, contact
         self._intervals: list[np.ndarray] = []
@@ -67,8 +66,8 @@ class ContactBlender:
         self._k = [-1, -1, -1, -1]
 
     def _local_time(self, t: float) -> float:
-        if self.period > 0:
-            return self.t0 + math.fmod(t - self.t0, self.period) % self.period
+        if self.period > 0 and t > self.t1:
+            return t - math.ceil((t - self.t1) / self.period - 1e-12) * self.period
         return t
 
     def update(self, t: float) -> None:
