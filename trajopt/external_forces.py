@@ -14,10 +14,18 @@ import pinocchio as pin
 
 from models.robot import Robot
 
+_ZERO = pin.Force.Zero()
+_PARENTS: dict[int, tuple[pin.Model, tuple[int, int, int, int]]] = {}
+
 
 def foot_parent_joints(robot: Robot) -> tuple[int, int, int, int]:
     """Pinocchio joint id carrying each foot frame (leg order)."""
-    return tuple(int(robot.model.frames[f].parentJoint) for f in robot.foot_frame_ids)
+    hit = _PARENTS.get(id(robot.model))
+    if hit is None or hit[0] is not robot.model:
+        hit = (robot.model, tuple(int(robot.model.frames[f].parentJoint)
+                                  for f in robot.foot_frame_ids))
+        _PARENTS[id(robot.model)] = hit
+    return hit[1]
 
 
 def external_forces(
@@ -35,11 +43,13 @@ def external_forces(
     Returns:
         ``model.njoints`` forces, each in its joint's local frame.
     """
-    fext = [pin.Force.Zero() for _ in range(robot.model.njoints)]
+    fext = [_ZERO] * robot.model.njoints  # entries are replaced, never mutated
     for leg, jid in enumerate(foot_parent_joints(robot)):
-        f = np.asarray(f_feet_world[leg], float)
-        if not f.any():
+        f = f_feet_world[leg]
+        if not (f[0] or f[1] or f[2]):
             continue
-        p = np.asarray(p_feet_world[leg], float)
-        fext[jid] = fext[jid] + data.oMi[jid].actInv(pin.Force(f, np.cross(p, f)))
+        p = p_feet_world[leg]
+        moment = np.array([p[1] * f[2] - p[2] * f[1], p[2] * f[0] - p[0] * f[2],
+                           p[0] * f[1] - p[1] * f[0]])
+        fext[jid] = fext[jid] + data.oMi[jid].actInv(pin.Force(np.asarray(f, float), moment))
     return fext

@@ -192,6 +192,19 @@ class Reference:
         R = np.array([pin.Quaternion(*qq[[3, 0, 1, 2]]).matrix() for qq in self.q[:, 3:7]])
         object.__setattr__(self, "_v_base_world", np.einsum("nij,nj->ni", R, self.v[:, :3]))
         object.__setattr__(self, "_G", self._stride_motion())
+        # Packed columns for sample(): Hermite values / derivatives, and linear ones.
+        n_ = len(t)
+        vbw = self._v_base_world
+        object.__setattr__(self, "_herm_x", np.hstack([
+            self.q[:, :3], self.q[:, 7:], self.v, self.p_feet.reshape(n_, 12),
+            self.v_feet.reshape(n_, 12)]))
+        object.__setattr__(self, "_herm_dx", np.hstack([
+            vbw, self.v[:, 6:], self.a, self.v_feet.reshape(n_, 12),
+            self.a_feet.reshape(n_, 12)]))
+        object.__setattr__(self, "_lin", np.hstack([
+            self.a, self.a_feet.reshape(n_, 12), self.f_feet.reshape(n_, 12), self.tau]))
+        object.__setattr__(self, "_quats", [pin.Quaternion(qq) for qq in self.q[:, 3:7]])
+        object.__setattr__(self, "_last_i", 0)
 
     # ------------------------------------------------------------------ basics
     @property
@@ -276,34 +289,35 @@ class Reference:
         """
         tw, k = self._wrap(float(t))
         T = self.t
-        i = int(np.searchsorted(T, tw, side="right")) - 1
-        i = min(max(i, 0), len(T) - 2)
+        i = self._last_i
+        if not (T[i] <= tw < T[i + 1]):
+            i = int(np.searchsorted(T, tw, side="right")) - 1
+            i = min(max(i, 0), len(T) - 2)
+            object.__setattr__(self, "_last_i", i)
         h = float(T[i + 1] - T[i])
         s = (tw - float(T[i])) / h
         s = min(max(s, 0.0), 1.0)
-        # Cubic Hermite basis on [t_i, t_i+1].
+        # Cubic Hermite basis on [t_i, t_i+1], applied to all packed columns at once.
         s2, s3 = s * s, s * s * s
-        h00, h10, h01, h11 = 2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2
-
-        def herm(x, dx):
-            return h00 * x[i] + h10 * h * dx[i] + h01 * x[i + 1] + h11 * h * dx[i + 1]
-
-        def lerp(x):
-            return (1.0 - s) * x[i] + s * x[i + 1]
-
-        q = np.empty(self.nq)
-        q[:3] = herm(self.q[:, :3], self._v_base_world)
-        qa = pin.Quaternion(*self.q[i, [6, 3, 4, 5]])
-        qb = pin.Quaternion(*self.q[i + 1, [6, 3, 4, 5]])
+        X, DX, L = self._herm_x, self._herm_dx, self._lin
+        x = ((2 * s3 - 3 * s2 + 1) * X[i] + (s3 - 2 * s2 + s) * h * DX[i]
+             + (-2 * s3 + 3 * s2) * X[i + 1] + (s3 - s2) * h * DX[i + 1])
+        lin = (1.0 - s) * L[i] + s * L[i + 1]
+        nq, nv, nj = self.nq, self.nv, self.nv - 6
+        q = np.empty(nq)
+        q[:3] = x[:3]
+        qa = pin.Quaternion(self._quats[i])
+        qb = pin.Quaternion(self._quats[i + 1])
         q[3:7] = qa.slerp(s, qb).coeffs()
-        q[7:] = herm(self.q[:, 7:], self.v[:, 6:])
-        v = herm(self.v, self.a)
-        a = lerp(self.a)
-        p_feet = herm(self.p_feet, self.v_feet)
-        v_feet = herm(self.v_feet, self.a_feet)
-        a_feet = lerp(self.a_feet)
-        f_feet = lerp(self.f_feet)
-        tau = lerp(self.tau)
+        q[7:] = x[3:3 + nj]
+        o = 3 + nj
+        v = x[o:o + nv]
+        p_feet = x[o + nv:o + nv + 12].reshape(4, 3)
+        v_feet = x[o + nv + 12:o + nv + 24].reshape(4, 3)
+        a = lin[:nv]
+        a_feet = lin[nv:nv + 12].reshape(4, 3)
+        f_feet = lin[nv + 12:nv + 24].reshape(4, 3)
+        tau = lin[nv + 24:]
         j = i + 1 if s >= 1.0 else i
         contact = self.contact[j].copy()
         if k != 0:
@@ -313,7 +327,7 @@ class Reference:
             if dyaw != 0.0:
                 Rk = _rot_z(k * dyaw)
                 qz = pin.Quaternion(Rk)
-                qb_ = pin.Quaternion(*q[[6, 3, 4, 5]])
+                qb_ = pin.Quaternion(q[3:7])
                 q[3:7] = (qz * qb_).coeffs()
                 v_feet = v_feet @ Rk.T
                 a_feet = a_feet @ Rk.T

@@ -1,0 +1,110 @@
+"""``quad sim``: run a controller on a reference in the simulator and summarize the run."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+
+
+def _speed(text: str) -> tuple[float, float, float]:
+    parts = text.split(",")
+    if len(parts) not in (1, 3):
+        raise argparse.ArgumentTypeError(
+            f"{text!r}: give vx [m/s] or vx,vy,yaw_rate [m/s,m/s,rad/s]")
+    try:
+        vals = [float(p) for p in parts]
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a number (vx or vx,vy,yaw_rate)") from None
+    if not all(math.isfinite(v) for v in vals):
+        raise argparse.ArgumentTypeError(f"{text!r}: speeds must be finite")
+    return (vals[0], 0.0, 0.0) if len(vals) == 1 else tuple(vals)
+
+
+def _push(text: str):
+    from sim.push import Push
+
+    usage = "use T:FX,FY,FZ:DURATION, e.g. 3.0:0,12.5,0:0.1 (s, N in the world frame, s)"
+    parts = text.split(":")
+    if len(parts) != 3:
+        raise argparse.ArgumentTypeError(f"{text!r}: {usage}")
+    try:
+        t = float(parts[0])
+        force = tuple(float(x) for x in parts[1].split(","))
+        dur = float(parts[2])
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: not numbers; {usage}") from None
+    if len(force) != 3:
+        raise argparse.ArgumentTypeError(f"{text!r}: the force needs 3 components; {usage}")
+    if not (math.isfinite(t) and t >= 0 and math.isfinite(dur) and dur > 0
+            and all(math.isfinite(f) for f in force)):
+        raise argparse.ArgumentTypeError(f"{text!r}: need T >= 0, DURATION > 0; {usage}")
+    return Push(t, dur, force)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``sim`` sub-command."""
+    p = sub.add_parser(
+        "sim", help="simulate a robot tracking a gait (or a saved reference) and summarize",
+        description="Simulate a robot with the whole-body QP controller (or the seed-000 "
+                    "RNEA-PD baseline) tracking a heuristic gait reference or a saved "
+                    "trajopt reference; print a summary and save the log.")
+    p.add_argument("--robot", default="solo12", help="registry name (quad robots)")
+    p.add_argument("--gait", default="trot", help="trot, pace, walk, bound or stand")
+    p.add_argument("--frequency", type=float, default=1.5, help="gait frequency [Hz]")
+    p.add_argument("--duty-factor", type=float, default=None,
+                   help="stance fraction in (0, 1) (default: the gait's)")
+    p.add_argument("--speed", type=_speed, default=(0.3, 0.0, 0.0),
+                   help="vx [m/s] or vx,vy,yaw_rate (default 0.3)")
+    p.add_argument("--duration", type=float, default=10.0, help="simulated time [s]")
+    p.add_argument("--surface", default="hard", help="seed001, hard, soft or ice")
+    p.add_argument("--terrain", default="flat",
+                   help="NAME or NAME:key=value,... (e.g. slope:slope_deg=5)")
+    p.add_argument("--controller", default="wbc", help="wbc (QP) or rnea-pd (baseline)")
+    p.add_argument("--push", type=_push, action="append", default=[],
+                   metavar="T:FX,FY,FZ:DURATION", help="push the base (repeatable)")
+    p.add_argument("--reference", default=None, metavar="FILE.npz",
+                   help="track a saved reference (quad trajopt --out) instead of a gait")
+    p.add_argument("--stand-time", type=float, default=0.5,
+                   help="stand before walking (generated reference) [s]")
+    p.add_argument("--ramp-time", type=float, default=1.0,
+                   help="speed ramp after standing (generated reference) [s]")
+    p.add_argument("--physics-dt", type=float, default=5e-4, help="physics step [s]")
+    p.add_argument("--control-dt", type=float, default=1e-3, help="control period [s]")
+    p.add_argument("--integrator", default="euler", help="euler or rk4")
+    p.add_argument("--seed", type=int, default=0, help="simulator seed")
+    p.add_argument("--out", default=None, help="save the log here (.npz)")
+    p.add_argument("--progress", action="store_true", default=None,
+                   help="show a progress bar even when not on a terminal")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Validate, build, simulate, print the summary; exit 1 if the run diverged."""
+    from sim.scenario import ScenarioOptions, run_scenario
+
+    opt = ScenarioOptions(
+        robot=args.robot, gait=args.gait, frequency=args.frequency,
+        duty_factor=args.duty_factor, speed=args.speed, duration=args.duration,
+        surface=args.surface, terrain=args.terrain, controller=args.controller,
+        pushes=tuple(args.push), reference_path=args.reference, stand_time=args.stand_time,
+        ramp_time=args.ramp_time, physics_dt=args.physics_dt, control_dt=args.control_dt,
+        integrator=args.integrator, seed=args.seed, out=args.out,
+    )
+    what = f"reference {opt.reference_path}" if opt.reference_path else (
+        f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")
+    print(f"quad sim: {opt.robot}, {what}, {opt.controller}, {opt.duration:g} s on "
+          f"{opt.surface}/{opt.terrain}", file=sys.stderr)
+    res = run_scenario(opt, progress=args.progress)
+    print(res.summary.format())
+    if res.diverged is not None:
+        where = res.log.path if getattr(res.log, "path", None) else "not saved (no --out)"
+        print(f"quad sim: error: the simulation diverged at t = {res.diverged.t:.4f} s: "
+              f"{res.diverged.reason}; partial log: {where}", file=sys.stderr)
+        return 1
+    if res.summary.stop_reason == "interrupted":
+        print("quad sim: interrupted; partial log: "
+              f"{res.log.path or 'not saved (no --out)'}", file=sys.stderr)
+        return 130
+    return 0
