@@ -56,7 +56,8 @@ def screenshot(url: str, out_png: str | os.PathLike, *, budget_ms: int = 3000,
     out_png = Path(out_png).resolve()
     if out_png.exists():
         out_png.unlink()
-    with tempfile.TemporaryDirectory(prefix="quadwbc-chromium-") as profile:
+    with tempfile.TemporaryDirectory(prefix="quadwbc-chromium-",
+                                     ignore_cleanup_errors=True) as profile:
         cmd = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
                "--disable-background-networking", "--disable-component-update",
                "--disable-sync", "--hide-scrollbars", f"--user-data-dir={profile}",
@@ -97,7 +98,8 @@ class HeadlessPage:
         if exe is None:
             raise BrowserNotFound(
                 "no chromium on PATH (install Debian's package: apt-get install chromium)")
-        self._profile = tempfile.TemporaryDirectory(prefix="quadwbc-chromium-")
+        self._profile = tempfile.TemporaryDirectory(prefix="quadwbc-chromium-",
+                                                    ignore_cleanup_errors=True)
         cmd = [exe, "--headless", "--no-sandbox", "--disable-gpu", "--no-first-run",
                "--disable-background-networking", "--disable-component-update",
                "--disable-sync", "--hide-scrollbars", "--remote-debugging-address=127.0.0.1",
@@ -115,8 +117,8 @@ class HeadlessPage:
         port = int(port_file.read_text().split()[0])
         with urllib.request.urlopen(f"http://127.0.0.1:{port}/json/list", timeout=10) as r:
             pages = [p for p in json.load(r) if p.get("type") == "page"]
-        self._ws = connect(pages[0]["webSocketDebuggerUrl"], max_size=None,
-                           open_timeout=10)
+        self._cm = connect(pages[0]["webSocketDebuggerUrl"], max_size=None, open_timeout=10)
+        self._ws = self._cm.__enter__()
         self._id = 0
         self._json = json
         self.call("Emulation.setDeviceMetricsOverride", width=width, height=height,
@@ -157,6 +159,27 @@ class HeadlessPage:
             time.sleep(poll)
         return False
 
+    def wait_stable(self, expression: str, minimum: float, settle: float = 1.0,
+                    timeout: float = 60.0, poll: float = 0.1) -> bool:
+        """Poll until the numeric ``expression`` is >= ``minimum`` and unchanged for ``settle`` s.
+
+        A live meshcat page receives its scene as a stream of messages; it is
+        complete when the number of meshes stops growing.
+        """
+        import time
+
+        deadline = time.monotonic() + timeout
+        last, since = None, time.monotonic()
+        while time.monotonic() < deadline:
+            val = self.evaluate(expression)
+            now = time.monotonic()
+            if val != last:
+                last, since = val, now
+            elif val is not None and val >= minimum and now - since >= settle:
+                return True
+            time.sleep(poll)
+        return False
+
     def screenshot(self, out_png: str | os.PathLike) -> Path:
         """Write the current viewport as a PNG."""
         import base64
@@ -168,9 +191,8 @@ class HeadlessPage:
 
     def close(self) -> None:
         """Close the tab and stop Chromium."""
-        ws = getattr(self, "_ws", None)
-        if ws is not None:
-            ws.close()
+        if getattr(self, "_ws", None) is not None:
+            self._cm.__exit__(None, None, None)
             self._ws = None
         if self._proc.poll() is None:
             self._proc.kill()
