@@ -1,0 +1,133 @@
+"""``quad demo --out DIR``: the main job on embedded defaults, end to end.
+
+1. optimize a solo12 trot with CasADi/IPOPT (``trajopt.solve``: 2 cycles at
+   1.5 Hz, 0.3 m/s) and save it (``trot.npz``);
+2. simulate the whole-body controller tracking it on hard ground (``run.npz``);
+3. write the seeds' figures (``figs/*.png`` and ``.pdf``);
+4. write the standalone meshcat replay (``run.html``, opens offline);
+
+then print where everything is and how to open the live view.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+#: The embedded defaults of the demo.
+ROBOT = "solo12"
+GAIT = "trot"
+FREQUENCY = 1.5
+CYCLES = 2
+SPEED = (0.3, 0.0, 0.0)
+SURFACE = "hard"
+DURATION = 4.0
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``demo`` sub-command."""
+    p = sub.add_parser("demo", help="optimize a solo12 trot, track it with the WBC in the "
+                       "simulator, write the log, figures and an HTML replay",
+                       description=__doc__.splitlines()[0])
+    p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
+    p.add_argument("--duration", type=float, default=DURATION,
+                   help=f"simulated time [s] (default {DURATION:g})")
+    p.set_defaults(func=run)
+
+
+def _step(k: int, text: str) -> float:
+    print(f"[{k}/4] {text}", flush=True)
+    return time.perf_counter()
+
+
+def _done(t0: float, text: str = "") -> None:
+    extra = f": {text}" if text else ""
+    print(f"      done in {time.perf_counter() - t0:.1f} s{extra}", flush=True)
+
+
+def optimize(robot, out_dir: Path):
+    """Step 1: the optimized trot (``trajopt.solve``); returns (reference, description)."""
+    import trajopt
+
+    solve = getattr(trajopt, "solve", None)
+    if solve is None:
+        # Degrade clearly while the optimizer is not part of this version.
+        from sim.scenario import ScenarioOptions, make_reference
+
+        print("      note: trajopt.solve (CasADi/IPOPT) is not in this version; using the "
+              "seed-000 heuristic reference instead", flush=True)
+        opt = ScenarioOptions(robot=ROBOT, gait=GAIT, frequency=FREQUENCY, speed=SPEED)
+        return make_reference(opt, robot), "heuristic reference (no optimizer)"
+    ref, report = solve(robot, gait=GAIT, frequency=FREQUENCY, cycles=CYCLES, speed=SPEED)
+    desc = _report_text(report)
+    return ref, desc
+
+
+def _report_text(report) -> str:
+    parts = []
+    for name, fmt in (("status", "{}"), ("iterations", "{} iterations"),
+                      ("wall_time", "{:.2f} s"), ("solve_time", "{:.2f} s solve"),
+                      ("constraint_violation", "violation {:.1e}")):
+        val = getattr(report, name, None)
+        if val is not None:
+            parts.append(fmt.format(val))
+    return ", ".join(parts) if parts else str(report)
+
+
+def run(args: argparse.Namespace) -> int:
+    """The four steps; exit 0 when the robot trotted the whole run, 1 if it fell."""
+    from sim.cli import CLIError
+    from sim.commands.view import writable_dir
+
+    if not (math.isfinite(args.duration) and 0.5 <= args.duration <= 60.0):
+        raise CLIError(f"--duration {args.duration:g} is out of range; allowed: 0.5 to 60 s")
+    out = writable_dir(args.out, "output directory").resolve()
+    t_all = time.perf_counter()
+
+    import models
+
+    robot = models.load(ROBOT)
+    t0 = _step(1, f"optimizing a {ROBOT} {GAIT} with CasADi/IPOPT ({CYCLES} cycles at "
+               f"{FREQUENCY:g} Hz, {SPEED[0]:g} m/s)")
+    ref, desc = optimize(robot, out)
+    ref_path = out / "trot.npz"
+    ref.save(ref_path)
+    _done(t0, f"{desc}; saved {ref_path.name}")
+
+    from sim.scenario import ScenarioOptions, run_scenario
+
+    t0 = _step(2, f"simulating the whole-body controller tracking it on {SURFACE} ground "
+               f"for {args.duration:g} s")
+    opt = ScenarioOptions(robot=ROBOT, reference_path=str(ref_path), duration=args.duration,
+                          surface=SURFACE, controller="wbc", out=str(out / "run.npz"))
+    res = run_scenario(opt)
+    log = res.log
+    s = res.summary
+    _done(t0, f"{s.distance:.2f} m at {s.mean_speed:.2f} m/s mean, base height "
+          f"{s.base_height_range[0]:.3f}-{s.base_height_range[1]:.3f} m, {s.stop_reason}")
+
+    from sim import plots
+
+    t0 = _step(3, "writing the figures")
+    files = plots.write_all(log, robot, out / "figs")
+    _done(t0, f"{len(files)} files in figs/")
+
+    from sim.viz_replay import Replay, write_html
+
+    t0 = _step(4, "writing the standalone meshcat replay")
+    size = write_html(robot, Replay.from_log(log, ref), out / "run.html")
+    _done(t0, f"run.html, {size / 1e6:.1f} MB")
+
+    print(f"\ndemo finished in {time.perf_counter() - t_all:.0f} s; outputs in {out}:")
+    print(f"  trot.npz   optimized reference ({desc})")
+    print(f"  run.npz    simulation log ({len(log)} ticks, {s.stop_reason})")
+    print("  figs/      joint angles/torques, actuator torques, contact forces (PNG + PDF)")
+    print(f"  run.html   replay, opens offline: file://{out / 'run.html'}")
+    print(f"live view:   quad view {out / 'run.npz'} --reference {ref_path}")
+    if res.diverged is not None:
+        print(f"quad demo: the simulation stopped early: {res.diverged}", file=sys.stderr)
+        return 1
+    return 0
