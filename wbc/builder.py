@@ -8,6 +8,7 @@ import numpy as np
 
 from wbc.constraint import EqualityConstraint, InequalityConstraint
 from wbc.context import TickContext
+from wbc.errors import WBCError
 from wbc.layout import VariableLayout
 from wbc.problem import Problem
 from wbc.task import Task
@@ -18,7 +19,8 @@ class ProblemBuilder:
 
     The tasks' rows are stacked into ``T`` (``m × n``), targets ``t`` and per-row
     weights ``w``; the cost is ``Σ_k w_k (T_k x - t_k)²``, i.e. ``H = Tᵀ W T`` and
-    ``g = -Tᵀ W t``. Equalities and inequalities are written directly into
+    ``g = -Tᵀ W t``; the rows of diagonal tasks (see :class:`Task`) go straight to
+    the diagonal of ``H``. Equalities and inequalities are written directly into
     ``A, b`` and ``C, l, u``. Constant blocks are written once by ``setup``.
 
     Args:
@@ -32,6 +34,8 @@ class ProblemBuilder:
                  equalities: Sequence[EqualityConstraint],
                  inequalities: Sequence[InequalityConstraint]):
         self.layout = layout
+        # Dense tasks first: their rows form the block T[:m_dense] multiplied out.
+        tasks = sorted(tasks, key=lambda task: task.diagonal)
         self.tasks = tuple(tasks)
         self.equalities = tuple(equalities)
         self.inequalities = tuple(inequalities)
@@ -42,9 +46,10 @@ class ProblemBuilder:
         self.T = np.zeros((m, n))
         self.t = np.zeros(m)
         self.w = np.zeros(m)
-        self._Tw = np.zeros((m, n))
-        self._sw = np.zeros(m)
-        self._tw = np.zeros(m)
+        m_dense = sum(t.dim for t in self.tasks if not t.diagonal)
+        self._Tw = np.zeros((m_dense, n))
+        self._sw = np.zeros(m_dense)
+        self._tw = np.zeros(m_dense)
         H, g = np.zeros((n, n)), np.zeros(n)
         A, b = np.zeros((n_eq, n)), np.zeros(n_eq)
         C, l, u = np.zeros((n_in, n)), np.zeros(n_in), np.zeros(n_in)
@@ -60,6 +65,18 @@ class ProblemBuilder:
             task.setup(layout, *views)
             self._task_views.append((task, views))
             k += task.dim
+        self._m_dense = sum(t.dim for t in self.tasks if not t.diagonal)
+        md = self._m_dense
+        D = self.T[md:]
+        nz = D != 0.0
+        if md < m and not np.all(nz.sum(axis=1) == 1):
+            bad = [t.name for t in self.tasks if t.diagonal
+                   and not np.all((self.T[task_rows[t.name]] != 0).sum(axis=1) == 1)]
+            raise WBCError(f"wbc: diagonal task(s) {bad} must have one nonzero per row")
+        self._diag_cols = np.argmax(nz, axis=1) if md < m else np.zeros(0, int)
+        self._diag_coef = D[np.arange(m - md), self._diag_cols] if md < m else np.zeros(0)
+        self._diag_coef2 = self._diag_coef ** 2
+        self._diag_idx = self._diag_cols * (n + 1)
         self._eq_views = []
         k = 0
         for c in self.equalities:
@@ -93,12 +110,21 @@ class ProblemBuilder:
         for c, views in self._in_views:
             c.update(ctx, *views)
         p = self.problem
-        np.sqrt(self.w, out=self._sw)
-        np.multiply(self.T, self._sw[:, None], out=self._Tw)
-        np.multiply(self.t, self._sw, out=self._tw)
-        np.dot(self._Tw.T, self._Tw, out=p.H)
-        np.dot(self._Tw.T, self._tw, out=p.g)
-        np.negative(p.g, out=p.g)
+        md, n = self._m_dense, self.layout.n
+        sw, Tw, tw = self._sw, self._Tw, self._tw
+        np.sqrt(self.w[:md], out=sw)
+        np.multiply(self.T[:md], sw[:, None], out=Tw)
+        np.multiply(self.t[:md], sw, out=tw)
+        np.dot(Tw.T, Tw, out=p.H)
+        np.dot(Tw.T, tw, out=p.g)
+        wd = self.w[md:]
+        hd = np.bincount(self._diag_cols, weights=wd * self._diag_coef2, minlength=n)
+        gd = np.bincount(self._diag_cols, weights=wd * self._diag_coef * self.t[md:],
+                         minlength=n)
+        H, g = p.H, p.g
+        H.reshape(-1)[:: n + 1] += hd
+        np.add(g, gd, out=g)
+        np.negative(g, out=g)
         return p
 
     def fallback_bounds(self) -> tuple[np.ndarray, np.ndarray]:

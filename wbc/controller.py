@@ -94,7 +94,8 @@ class WholeBodyController:
                                   c.w_base_lin, c.w_base_ang)
         self.swing_task = SwingFootTask(c.swing_kp, c.swing_kd, c.w_swing)
         self.posture_task = PostureTask(robot.nj, c.posture_kp, c.posture_kd, c.w_posture)
-        tasks = [self.base_task, self.swing_task, self.posture_task, ForceTask(c.w_force),
+        tasks = [self.base_task, self.swing_task, self.posture_task,
+                 ForceTask(c.w_force, self.weight),
                  RegularizationTask(self.layout.n, c.w_reg_dv, c.w_reg_f, self.weight)]
         equalities = [FloatingBaseDynamics()]
         if c.contact_mode == "hard":

@@ -18,13 +18,19 @@ class Task(ABC):
     weights ``w`` (e.g. zero for a foot not in swing). ``error`` holds the norm of the
     task's tracking error after ``update`` (for diagnostics).
 
+    A task whose rows each have a single constant nonzero entry (written in ``setup``)
+    sets ``diagonal = True``: the builder then adds ``w c²`` to the diagonal of ``H``
+    instead of multiplying its rows out.
+
     Attributes:
         name: Short name used in diagnostics and in the problem's row map.
+        diagonal: Whether every row is ``c_k x_{j_k}`` with constant ``c_k, j_k``.
         dim: Number of rows.
         error: Norm of the task error at the last update.
     """
 
     name: str = "task"
+    diagonal: bool = False
 
     def __init__(self, dim: int):
         self.dim = dim

@@ -28,6 +28,7 @@ class BaseTask(Task):
     """
 
     name = "base"
+    diagonal = True
 
     def __init__(self, kp_lin: float, kd_lin: float, kp_ang: float, kd_ang: float,
                  w_lin: float, w_ang: float):

@@ -13,22 +13,18 @@ class ForceTask(Task):
     """Rows ``f_i / (m g) = f_ref_i / (m g)``, weight ``w · activation_i`` (blended)."""
 
     name = "force"
+    diagonal = True
 
-    def __init__(self, weight: float):
+    def __init__(self, weight: float, weight_scale: float):
         super().__init__(12)
         self.weight = weight
-        self._scale = 1.0
+        self.weight_scale = weight_scale
 
     def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
-        """Identity on the forces (scaled in update)."""
-        self._A = A
-        self._layout = layout
+        """Scaled identity on the forces."""
+        A[:, layout.forces] = np.eye(12) / self.weight_scale
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Write targets and the blended weights."""
-        if ctx.weight != self._scale:
-            self._scale = ctx.weight
-            A[:, ctx.layout.forces] = np.eye(12) / ctx.weight
-        b[:] = ctx.ref.f_feet.reshape(12) / ctx.weight
-        w[:] = np.repeat(ctx.activation, 3) * self.weight
-        self.error = 0.0
+        np.divide(ctx.ref.f_feet.reshape(12), self.weight_scale, out=b)
+        w.reshape(4, 3)[:] = (ctx.activation * self.weight)[:, None]

@@ -13,6 +13,7 @@ class PostureTask(Task):
     """Rows ``v̇_j = a_ref_j + kp (q_ref_j - q_j) + kd (v_ref_j - v_j)`` for every joint."""
 
     name = "posture"
+    diagonal = True
 
     def __init__(self, nj: int, kp: float, kd: float, weight: float):
         super().__init__(nj)

@@ -13,6 +13,7 @@ class RegularizationTask(Task):
     """Rows ``v̇ = 0`` (weight ``w_dv``) and ``f / (m g) = 0`` (weight ``w_f``)."""
 
     name = "regularization"
+    diagonal = True
 
     def __init__(self, n: int, w_dv: float, w_f: float, weight_scale: float):
         super().__init__(n)

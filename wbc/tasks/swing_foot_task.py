@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from wbc.context import TickContext
@@ -21,19 +23,25 @@ class SwingFootTask(Task):
         super().__init__(12)
         self.kp, self.kd, self.weight = kp, kd, weight
 
+    def setup(self, layout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
+        """Per-row masks, one per contact pattern, are cached as they appear."""
+        self._masks: dict[tuple[bool, ...], np.ndarray] = {}
+
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
-        """Write the four feet's rows; stance feet get weight 0."""
+        """Write all four feet's rows at once; stance feet get weight 0."""
         s, ref, nv = ctx.state, ctx.ref, ctx.layout.nv
-        err = 0.0
-        for i in range(4):
-            r = slice(3 * i, 3 * i + 3)
-            if ctx.stance[i]:
-                w[r] = 0.0
-                continue
-            A[r, :nv] = s.J_feet[i]
-            e = ref.p_feet[i] - s.p_feet[i]
-            b[r] = (ref.a_feet[i] + self.kp * e + self.kd * (ref.v_feet[i] - s.v_feet[i])
-                    - s.dJv_feet[i])
-            w[r] = self.weight
-            err = max(err, float(np.linalg.norm(e)))
-        self.error = err
+        key = tuple(ctx.stance)
+        mask = self._masks.get(key)
+        if mask is None:
+            mask = np.repeat(~ctx.stance, 3).astype(float) * self.weight
+            self._masks[key] = mask
+        w[:] = mask
+        if not mask.any():
+            self.error = 0.0
+            return
+        A[:, :nv] = s.J_stack
+        e = ref.p_feet - s.p_feet
+        acc = ref.a_feet + self.kp * e + self.kd * (ref.v_feet - s.v_feet) - s.dJv_feet
+        b[:] = acc.reshape(12)
+        err2 = np.einsum("ij,ij->i", e, e)
+        self.error = math.sqrt(float(np.max(err2 * ~ctx.stance)))
