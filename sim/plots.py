@@ -66,11 +66,32 @@ def leg_index(leg: str) -> int:
     return LEG_NAMES.index(leg)
 
 
-def touchdown_times(log, leg: str) -> np.ndarray:
-    """Times [s] where ``leg``'s contact flag switches from False to True."""
-    c = np.asarray(log.contact[:, leg_index(leg)], dtype=bool)
+def _debounced(t: np.ndarray, c: np.ndarray, min_duration: float) -> np.ndarray:
+    """Contact flags with stance/swing runs shorter than ``min_duration`` [s] removed.
+
+    A foot that bounces for a tick at touchdown, or brushes the ground in
+    swing, does not start a new cycle.
+    """
+    c = c.copy()
+    for value in (False, True):  # first fill short gaps, then drop short blips
+        k = 0
+        n = c.size
+        while k < n:
+            j = k
+            while j < n and c[j] == c[k]:
+                j += 1
+            if c[k] == value and k > 0 and j < n and t[j - 1] - t[k] < min_duration:
+                c[k:j] = not value
+            k = j
+    return c
+
+
+def touchdown_times(log, leg: str, min_duration: float = 0.03) -> np.ndarray:
+    """Times [s] where ``leg`` touches down (contact False -> True, debounced)."""
+    t = np.asarray(log.t)
+    c = _debounced(t, np.asarray(log.contact[:, leg_index(leg)], dtype=bool), min_duration)
     k = np.flatnonzero(~c[:-1] & c[1:]) + 1
-    return np.asarray(log.t)[k]
+    return t[k]
 
 
 def gait_window(log, leg: str, cycles: int = DEFAULT_CYCLES) -> Window:

@@ -164,9 +164,8 @@ class Viewer:
         Raises:
             VizServerError: If the server cannot listen.
         """
-        import meshcat
-
         proc, info = start_server(port, exact=exact_port)
+        meshcat = _import_meshcat()
         with _quiet():
             vis = meshcat.Visualizer(zmq_url=info.zmq_url)
         return cls(robot, vis, info, style, _proc=proc)
@@ -352,6 +351,17 @@ class Viewer:
         included) is inlined, so the file opens from disk with no network.
         """
         return self.vis.static_html()
+
+
+def _import_meshcat():
+    """``import meshcat`` without its pyzmq-17 deprecation warning (an import-time notice)."""
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", category=DeprecationWarning, module="meshcat")
+        warnings.filterwarnings("ignore", message=".*zmq.eventloop.ioloop is deprecated.*")
+        import meshcat
+    return meshcat
 
 
 @contextlib.contextmanager
