@@ -126,7 +126,7 @@ def terrain_items(terrain, surface=None, *, extent=None) -> list[TerrainItem]:
     x0, x1, y0, y1 = DEFAULT_EXTENT if extent is None else extent
     color = surface_color(surface)
     plane = None if terrain is None else _plane_fit(terrain, (x0, x1, y0, y1))
-    if terrain is None or (plane is not None and getattr(terrain, "surface_at", None) is None):
+    if terrain is None or (plane is not None and not _has_patches(terrain)):
         a, b, c = (0.0, 0.0, 0.0) if plane is None else plane
         # The plane z = a + b x + c y: a thin box whose top face lies on it.
         n = np.array([-b, -c, 1.0]) / math.sqrt(1.0 + b * b + c * c)
@@ -140,6 +140,17 @@ def terrain_items(terrain, surface=None, *, extent=None) -> list[TerrainItem]:
         size = [(x1 - x0) * stretch, (y1 - y0) * stretch, thick]
         return [TerrainItem("ground", mg.Box(size), _material(color), T)]
     return [_sampled(terrain, surface, (x0, x1, y0, y1))]
+
+
+def _has_patches(terrain) -> bool:
+    """Whether parts of the terrain carry their own surface (``Patches``)."""
+    return bool(getattr(terrain, "patch_surfaces", ())) and hasattr(terrain, "surface_at")
+
+
+def _patch_color(terrain, surface, x, y) -> np.ndarray:
+    """RGB of the surface at ``(x, y)``: the patch's, else the ground's."""
+    s = terrain.surface_at(float(x), float(y))
+    return _rgb(surface_color(surface if s is None else s))
 
 
 def _rotation_z_to(n: np.ndarray) -> np.ndarray:
@@ -185,11 +196,9 @@ def _sampled(terrain, surface, extent) -> TerrainItem:
     xc, yc = 0.5 * (xs[:-1] + xs[1:]), 0.5 * (ys[:-1] + ys[1:])
     Z = _heights(terrain, *np.meshgrid(xc, yc, indexing="ij"))  # (nx, ny)
     base_rgb = _rgb(surface_color(surface))
-    surf_at = getattr(terrain, "surface_at", None)
+    patches = _has_patches(terrain)
     verts, faces, cols = [], [], []
-    jumps = max(np.abs(np.diff(Z, axis=0)).max(initial=0.0),
-                np.abs(np.diff(Z, axis=1)).max(initial=0.0))
-    if jumps <= 0.5 * (xs[1] - xs[0]):
+    if not _has_jumps(terrain, Z, xc, yc):
         return _smooth(terrain, surface, xs, ys)
 
     def quad(p00, p10, p11, p01, rgb):
@@ -201,8 +210,8 @@ def _sampled(terrain, surface, extent) -> TerrainItem:
     rgb_cells = np.empty((nx, ny, 3))
     for i in range(nx):
         for j in range(ny):
-            rgb_cells[i, j] = (base_rgb if surf_at is None
-                               else _rgb(surface_color(surf_at(xc[i], yc[j]))))
+            rgb_cells[i, j] = (_patch_color(terrain, surface, xc[i], yc[j]) if patches
+                               else base_rgb)
     for i in range(nx):
         # Cells of one column with equal height and colour merge into one quad.
         j = 0
@@ -216,21 +225,59 @@ def _sampled(terrain, surface, extent) -> TerrainItem:
                  [xs[i], ys[k], z], rgb_cells[i, j])
             j = k
     shade = 0.6
-    for i in range(nx):
-        for j in range(ny):
-            z = Z[i, j]
-            if i + 1 < nx and abs(Z[i + 1, j] - z) > 1e-6:
-                za, zb = z, Z[i + 1, j]
-                quad([xs[i + 1], ys[j], za], [xs[i + 1], ys[j + 1], za],
-                     [xs[i + 1], ys[j + 1], zb], [xs[i + 1], ys[j], zb],
-                     shade * rgb_cells[i, j])
-            if j + 1 < ny and abs(Z[i, j + 1] - z) > 1e-6:
-                za, zb = z, Z[i, j + 1]
-                quad([xs[i], ys[j + 1], za], [xs[i + 1], ys[j + 1], za],
-                     [xs[i + 1], ys[j + 1], zb], [xs[i], ys[j + 1], zb],
-                     shade * rgb_cells[i, j])
+    # Risers between columns i and i+1 (faces normal to x), merged along y.
+    for i in range(nx - 1):
+        j = 0
+        while j < ny:
+            za, zb = Z[i, j], Z[i + 1, j]
+            if abs(zb - za) <= 1e-6:
+                j += 1
+                continue
+            k = j + 1
+            while k < ny and Z[i, k] == za and Z[i + 1, k] == zb:
+                k += 1
+            quad([xs[i + 1], ys[j], za], [xs[i + 1], ys[k], za], [xs[i + 1], ys[k], zb],
+                 [xs[i + 1], ys[j], zb], shade * rgb_cells[i, j])
+            j = k
+    # Risers between rows j and j+1 (faces normal to y), merged along x.
+    for j in range(ny - 1):
+        i = 0
+        while i < nx:
+            za, zb = Z[i, j], Z[i, j + 1]
+            if abs(zb - za) <= 1e-6:
+                i += 1
+                continue
+            k = i + 1
+            while k < nx and Z[k, j] == za and Z[k, j + 1] == zb:
+                k += 1
+            quad([xs[i], ys[j + 1], za], [xs[k], ys[j + 1], za], [xs[k], ys[j + 1], zb],
+                 [xs[i], ys[j + 1], zb], shade * rgb_cells[i, j])
+            i = k
     geom = mg.TriangularMeshGeometry(np.array(verts), np.array(faces), color=np.array(cols))
     return TerrainItem("ground", geom, _material(0xFFFFFF, vertex_colors=True), np.eye(4))
+
+
+def _has_jumps(terrain, Z, xc, yc) -> bool:
+    """Whether the height has steps (discontinuities) on the grid.
+
+    Between neighbouring samples a continuous height changes 4 times less over a
+    quarter of the spacing; across a step the change stays the same.
+    """
+    dx = np.abs(np.diff(Z, axis=0)).max(initial=0.0)
+    dy = np.abs(np.diff(Z, axis=1)).max(initial=0.0)
+    big = max(dx, dy)
+    if big < 1e-6:
+        return False
+    hx, hy = (xc[1] - xc[0]) / 4, (yc[1] - yc[0]) / 4
+    fine = []
+    for ox, oy in ((hx, 0.0), (2 * hx, 0.0), (3 * hx, 0.0), (0.0, hy), (0.0, 2 * hy),
+                   (0.0, 3 * hy)):
+        gx, gy = np.meshgrid(xc + ox, yc + oy, indexing="ij")
+        fine.append(_heights(terrain, gx, gy))
+    quarter = max(np.abs(fine[0] - Z).max(), np.abs(fine[1] - fine[0]).max(),
+                  np.abs(fine[2] - fine[1]).max(), np.abs(fine[3] - Z).max(),
+                  np.abs(fine[4] - fine[3]).max(), np.abs(fine[5] - fine[4]).max())
+    return quarter > 0.6 * big
 
 
 def _smooth(terrain, surface, xs, ys) -> TerrainItem:
@@ -240,11 +287,10 @@ def _smooth(terrain, surface, xs, ys) -> TerrainItem:
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     gz = _heights(terrain, gx, gy)
     verts = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
-    surf_at = getattr(terrain, "surface_at", None)
-    if surf_at is None:
-        cols = np.tile(_rgb(surface_color(surface)), (verts.shape[0], 1))
+    if _has_patches(terrain):
+        cols = np.array([_patch_color(terrain, surface, x, y) for x, y, _ in verts])
     else:
-        cols = np.array([_rgb(surface_color(surf_at(x, y))) for x, y, _ in verts])
+        cols = np.tile(_rgb(surface_color(surface)), (verts.shape[0], 1))
     # Shade by height so relief reads under flat lighting.
     span = max(float(np.ptp(gz)), 1e-9)
     cols = cols * (0.8 + 0.2 * ((gz.ravel() - gz.min()) / span))[:, None]
