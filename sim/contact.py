@@ -13,10 +13,14 @@ unit normal ``n`` at ``(p_x, p_y)``:
   deflection (integrated from the slip velocity ``v_t`` of the material point, so a
   rolling foot does not stretch it) and ``v_t = v_c - (v_c . n) n``; clipped to the
   Coulomb cone ``|F_t| <= mu F_n``. While clipped the anchor slides: ``e`` is reset to
-  ``-F_t / K_t`` so the spring alone carries the friction force (stick/slip).
+  ``-F_t / K_t`` so the spring alone carries the friction force (stick/slip). Each step
+  the deflection then follows the slip motion, ``e <- e + v_t dt``.
 
 The force returned is the force ON the robot, ``F = F_n n + F_t``, in the world frame.
-Everything is vectorised over the feet with preallocated buffers.
+Everything is vectorised over the feet with preallocated buffers. ``fused_kernel()``
+returns the same law compiled with numba (if installed), fused with the joint-space
+mapping of ``sim.dynamics`` and the ideal joint drive, for speed; the numpy methods here are
+its reference implementation (the tests compare them).
 """
 
 from __future__ import annotations
@@ -49,17 +53,17 @@ class ContactModel:
             [[s.K, s.B, s.m, s.K_t, s.B_t, s.mu] for s in self.surfaces], dtype=float
         )
         self.uniform = len(self.surfaces) == 1
-        self.K = np.empty(n)
-        self.B = np.empty(n)
-        self.m = np.empty(n)
-        self.K_t = np.empty(n)
-        self.B_t = np.empty(n)
-        self.mu = np.empty(n)
+        #: Per-foot law parameters, columns K, B, m, K_t, B_t, mu (the attributes are views).
+        self.par = np.zeros((n, 6))
+        self.K, self.B, self.m = self.par[:, 0], self.par[:, 1], self.par[:, 2]
+        self.K_t, self.B_t, self.mu = self.par[:, 3], self.par[:, 4], self.par[:, 5]
         self._surface_index = np.full(n, -1, dtype=np.intp)
         self.set_surface_index(np.zeros(n, dtype=np.intp))
         # geometry
-        self.h = np.zeros(n)
-        self.normal = np.tile([0.0, 0.0, 1.0], (n, 1))
+        #: Terrain under each foot, columns n_x, n_y, n_z, h (``normal``/``h`` are views).
+        self.geo = np.zeros((n, 4))
+        self.geo[:, 2] = 1.0
+        self.normal, self.h = self.geo[:, :3], self.geo[:, 3]
         self.delta = np.zeros(n)
         self.points = np.zeros((n, 3))
         self.active = np.zeros(n, dtype=bool)
@@ -85,9 +89,7 @@ class ContactModel:
         if np.array_equal(idx, self._surface_index):
             return
         self._surface_index[:] = idx
-        p = self._params[idx]
-        self.K[:], self.B[:], self.m[:] = p[:, 0], p[:, 1], p[:, 2]
-        self.K_t[:], self.B_t[:], self.mu[:] = p[:, 3], p[:, 4], p[:, 5]
+        self.par[:] = self._params[idx]
 
     def reset(self) -> None:
         """Forget every anchor (all feet in the air)."""
@@ -148,6 +150,7 @@ class ContactModel:
         ft_norm = np.sqrt(np.einsum("ij,ij->i", ft, ft))
         limit = self.mu * F_n
         slip = np.greater(ft_norm, limit, out=self.slipping)
+        slip &= active
         scale = np.where(slip, limit / np.maximum(ft_norm, 1e-300), 1.0)
         scale *= active
         ft *= scale[:, None]
@@ -155,11 +158,12 @@ class ContactModel:
         np.multiply(n, F_n[:, None], out=F)
         F += ft
         if commit:
-            # stick: e <- e_t + v_t dt ; slip: anchor slides so that -K_t e = F_t
-            stick_e = et + vt * self.dt
+            # e <- e' + v_t dt, e' = e_t (stick) or -F_t / K_t (slip: the anchor slides so
+            # that the spring alone carries the clipped force)
             Kt = self.K_t
             slip_e = np.divide(-ft, Kt[:, None], out=np.zeros_like(ft), where=Kt[:, None] > 0)
-            self._e_next[:] = np.where(slip[:, None], slip_e, stick_e) * active[:, None]
+            e1 = np.where(slip[:, None], slip_e, et) + vt * self.dt
+            self._e_next[:] = e1 * active[:, None]
             self._in_next[:] = active
         return F
 
@@ -176,3 +180,172 @@ class ContactModel:
         d = np.where(self.active, self.delta, 0.0)
         e2 = np.einsum("ij,ij->i", self.e, self.e) * self.in_contact
         return float(0.5 * np.dot(self.K, d * d) + 0.5 * np.dot(self.K_t, e2))
+
+
+_KERNEL = None
+
+
+def numba_available() -> bool:
+    """Whether numba can be imported (the fast contact kernel needs it)."""
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def fused_kernel():
+    """The compiled per-evaluation kernel (numba ``njit``, cached on disk), built on first use.
+
+    ``kernel(p0, p1, p2, p3, J, q, v, sup, geo, par, sc, e, in_contact, commit, F, pts,
+    delta, active, slip, e_next, in_next, gen, tau_ff, q_des, v_des, kp, kd, tau_max,
+    tau_j)`` with the foot centres ``p0..p3``, ``geo``/``par`` as in ``ContactModel`` and
+    ``sc = [radius, dt, do_pd, saturate]``, writes the contact forces ``F`` (the law
+    of :meth:`ContactModel.forces`), the generalized force
+    ``gen = sum_i J_c,i^T F_i (+ [0, tau_j])`` and, if ``do_pd``, the ideal drive torque
+    ``tau_j = clip(tau_ff + kp (q_des - q) + kd (v_des - v), -tau_max, tau_max)``.
+    ``sup[i]`` lists the velocity indices of foot ``i``'s support (-1 padded); ``J`` is
+    Pinocchio's world joint Jacobian ``data.J`` (see ``sim.dynamics``).
+    """
+    global _KERNEL
+    if _KERNEL is None:
+        from numba import njit
+
+        _KERNEL = njit(cache=True, nogil=True)(_kernel_py)
+    return _KERNEL
+
+
+def _kernel_py(p0, p1, p2, p3, J, q, v, sup, geo, par, sc, e, in_contact, commit, F, pts,
+               delta, active, slip, e_next, in_next, gen, tau_ff, q_des, v_des, kp, kd,
+               tau_max, tau_j):  # pragma: no cover - compiled
+    radius = sc[0]
+    dt = sc[1]
+    do_pd = sc[2] != 0.0
+    saturate = sc[3] != 0.0
+    nv = v.shape[0]
+    for j in range(nv):
+        gen[j] = 0.0
+    ns = sup.shape[1]
+    for i in range(4):
+        if i == 0:
+            p = p0
+        elif i == 1:
+            p = p1
+        elif i == 2:
+            p = p2
+        else:
+            p = p3
+        nx = geo[i, 0]
+        ny = geo[i, 1]
+        nz = geo[i, 2]
+        d = radius - (p[2] - geo[i, 3]) * nz
+        delta[i] = d
+        cx = p[0] - radius * nx
+        cy = p[1] - radius * ny
+        cz = p[2] - radius * nz
+        pts[i, 0] = cx
+        pts[i, 1] = cy
+        pts[i, 2] = cz
+        if d <= 0.0:
+            active[i] = False
+            slip[i] = False
+            F[i, 0] = 0.0
+            F[i, 1] = 0.0
+            F[i, 2] = 0.0
+            if commit:
+                e_next[i, 0] = 0.0
+                e_next[i, 1] = 0.0
+                e_next[i, 2] = 0.0
+                in_next[i] = False
+            continue
+        active[i] = True
+        # material-point velocity v_c = J_lin v_i + (J_ang v_i) x c
+        lx = ly = lz = ax = ay = az = 0.0
+        for k in range(ns):
+            j = sup[i, k]
+            if j < 0:
+                break
+            vj = v[j]
+            lx += J[0, j] * vj
+            ly += J[1, j] * vj
+            lz += J[2, j] * vj
+            ax += J[3, j] * vj
+            ay += J[4, j] * vj
+            az += J[5, j] * vj
+        vx = lx + ay * cz - az * cy
+        vy = ly + az * cx - ax * cz
+        vz = lz + ax * cy - ay * cx
+        vn = vx * nx + vy * ny + vz * nz
+        # normal: F_n = max(0, K d + B d^m d_dot), d_dot = -v_n
+        if par[i, 2] != 0.0:
+            damp = par[i, 1] * d ** par[i, 2] * vn
+        else:
+            damp = par[i, 1] * vn
+        fn = par[i, 0] * d - damp
+        if fn < 0.0:
+            fn = 0.0
+        # tangential: spring deflection e (tangent plane) and slip velocity v_t
+        tvx = vx - vn * nx
+        tvy = vy - vn * ny
+        tvz = vz - vn * nz
+        if in_contact[i]:
+            en = e[i, 0] * nx + e[i, 1] * ny + e[i, 2] * nz
+            ex = e[i, 0] - en * nx
+            ey = e[i, 1] - en * ny
+            ez = e[i, 2] - en * nz
+        else:
+            ex = ey = ez = 0.0
+        fx = -par[i, 3] * ex - par[i, 4] * tvx
+        fy = -par[i, 3] * ey - par[i, 4] * tvy
+        fz = -par[i, 3] * ez - par[i, 4] * tvz
+        fnorm = (fx * fx + fy * fy + fz * fz) ** 0.5
+        lim = par[i, 5] * fn
+        slipping = fnorm > lim
+        slip[i] = slipping
+        if slipping:
+            sc = lim / fnorm
+            fx *= sc
+            fy *= sc
+            fz *= sc
+        Fx = fn * nx + fx
+        Fy = fn * ny + fy
+        Fz = fn * nz + fz
+        F[i, 0] = Fx
+        F[i, 1] = Fy
+        F[i, 2] = Fz
+        if commit:
+            if slipping:
+                if par[i, 3] > 0.0:
+                    ex = -fx / par[i, 3]
+                    ey = -fy / par[i, 3]
+                    ez = -fz / par[i, 3]
+                else:
+                    ex = ey = ez = 0.0
+            e_next[i, 0] = ex + tvx * dt
+            e_next[i, 1] = ey + tvy * dt
+            e_next[i, 2] = ez + tvz * dt
+            in_next[i] = True
+        # generalized force J_lin^T F + J_ang^T (c x F)
+        wx = cy * Fz - cz * Fy
+        wy = cz * Fx - cx * Fz
+        wz = cx * Fy - cy * Fx
+        for k in range(ns):
+            j = sup[i, k]
+            if j < 0:
+                break
+            gen[j] += (J[0, j] * Fx + J[1, j] * Fy + J[2, j] * Fz
+                       + J[3, j] * wx + J[4, j] * wy + J[5, j] * wz)
+    if do_pd:
+        nj = tau_j.shape[0]
+        for j in range(nj):
+            t = tau_ff[j] + kp[j] * (q_des[j] - q[7 + j]) + kd[j] * (v_des[j] - v[6 + j])
+            lim_j = tau_max[j]
+            if saturate:
+                if t > lim_j:
+                    t = lim_j
+                elif t < -lim_j:
+                    t = -lim_j
+            elif lim_j == 0.0:
+                t = 0.0
+            tau_j[j] = t
+            gen[6 + j] += t

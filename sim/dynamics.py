@@ -76,6 +76,22 @@ class TreeDynamics(ForwardDynamics):
                 j = m.joints[s]
                 mask[i, j.idx_v:j.idx_v + j.nv] = 1.0
         self.mask = mask
+        #: Per foot the velocity indices of its support chain, -1 padded, ``(4, n_max)``.
+        n_sup = int(mask.sum(axis=1).max())
+        self.support = np.full((k, n_sup), -1, dtype=np.int64)
+        for i in range(k):
+            idx = np.flatnonzero(mask[i])
+            self.support[i, :idx.size] = idx
+        self._fids = [int(f) for f in robot.foot_frame_ids]
+        #: World joint Jacobian ``data.J`` (a view, valid after :meth:`update`).
+        self.J = self.data.J
+        #: Views of ``data.oMf[foot].translation`` (valid after :meth:`update_kinematics`).
+        self.foot_views = tuple(self.data.oMf[f].translation for f in self._fids)
+        pin.framesForwardKinematics(self.model, self.data, robot.q_nominal)
+        self._views_ok = all(
+            v.base is None and np.array_equal(v, self.data.oMf[f].translation)
+            and not v.flags.owndata for v, f in zip(self.foot_views, self._fids)
+        )
         self._P = np.zeros((k, 3))
         self._vm = np.zeros((k, nv))
         self._Vs = np.zeros((6, k))
@@ -85,19 +101,30 @@ class TreeDynamics(ForwardDynamics):
         self._tau = np.zeros(nv)
 
     def update(self, q: np.ndarray) -> np.ndarray:
-        """``computeJointJacobians(q)``; the foot centres ``oMi[parent] * offset``."""
-        pin.computeJointJacobians(self.model, self.data, q)
-        oMi = self.data.oMi
+        """``computeJointJacobians(q)``; the foot centres from ``updateFramePlacement``."""
+        m, d = self.model, self.data
+        pin.computeJointJacobians(m, d, q)
         P = self._P
-        for i, (j, off) in enumerate(zip(self._parents, self._offsets)):
-            P[i] = oMi[j].act(off)
-        self._J = self.data.J
+        upd = pin.updateFramePlacement
+        f0, f1, f2, f3 = self._fids
+        P[0] = upd(m, d, f0).translation
+        P[1] = upd(m, d, f1).translation
+        P[2] = upd(m, d, f2).translation
+        P[3] = upd(m, d, f3).translation
         return P
+
+    def update_kinematics(self, q: np.ndarray) -> tuple:
+        """``computeJointJacobians`` + ``updateFramePlacements``; returns ``foot_views``."""
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.updateFramePlacements(self.model, self.data)
+        if self._views_ok:
+            return self.foot_views
+        return tuple(self.data.oMf[f].translation.copy() for f in self._fids)
 
     def point_velocities(self, v: np.ndarray, points: np.ndarray) -> np.ndarray:
         """``v_c = J_lin v_i + (J_ang v_i) x c``."""
         np.multiply(self.mask, v, out=self._vm)
-        np.dot(self._J, self._vm.T, out=self._Vs)
+        np.dot(self.J, self._vm.T, out=self._Vs)
         Vs = self._Vs
         V = self._V
         V[:] = np.cross(Vs[3:].T, points)
@@ -109,7 +136,7 @@ class TreeDynamics(ForwardDynamics):
         W = self._W
         W[:3] = forces.T
         W[3:] = np.cross(points, forces).T
-        np.dot(self._J.T, W, out=self._T)
+        np.dot(self.J.T, W, out=self._T)
         return np.einsum("ji,ij->j", self._T, self.mask, out=self._tau)
 
     def acceleration(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:

@@ -70,6 +70,9 @@ class Simulator:
         dynamics: A ``ForwardDynamics`` (default ``TreeDynamics``; closed-chain robots need
             their own).
         check_timestep: Raise ``TimestepTooLarge`` above the stability bound (default True).
+        kernel: ``"auto"`` (the compiled numba contact kernel when numba is installed and the
+            dynamics is ``TreeDynamics``), ``"numba"`` or ``"numpy"`` (the reference
+            implementation, same equations).
 
     Raises:
         InvalidParameter: A bad physics_dt, integrator or argument type.
@@ -80,7 +83,8 @@ class Simulator:
     def __init__(self, robot: Robot, terrain: Terrain | str | None = None,
                  surface: Surface | str = "hard", physics_dt: float = 5e-4,
                  integrator: str = "euler", actuator: Actuator | None = None, seed: int = 0,
-                 dynamics: ForwardDynamics | None = None, check_timestep: bool = True):
+                 dynamics: ForwardDynamics | None = None, check_timestep: bool = True,
+                 kernel: str = "auto"):
         if not isinstance(robot, Robot):
             raise InvalidParameter("robot", type(robot).__name__, "a models.Robot")
         if not isinstance(physics_dt, (int, float)) or not math.isfinite(physics_dt) \
@@ -131,9 +135,41 @@ class Simulator:
         self.tick_tau = np.zeros(nj)
         self.tick_contact = np.zeros(len(robot.foot_frame_ids), dtype=bool)
         self.n_steps = 0
+        self._init_kernel(kernel)
         self.reset()
 
     # -- setup -----------------------------------------------------------------------
+    def _init_kernel(self, kernel: str) -> None:
+        from sim.contact import fused_kernel, numba_available
+
+        kernels = ("auto", "numba", "numpy")
+        if kernel not in kernels:
+            raise UnknownName("kernel", kernel, kernels)
+        tree = type(self.dynamics) is TreeDynamics
+        self._tree = tree
+        if kernel == "numba" and not (numba_available() and tree):
+            raise InvalidParameter("kernel", kernel, "'numba' needs numba installed and "
+                                   "TreeDynamics; use 'auto' or 'numpy'")
+        use = kernel == "numba" or (kernel == "auto" and tree and numba_available())
+        self.kernel = "numba" if use else "numpy"
+        self._kernel = fused_kernel() if use else None
+        self._ideal_drive = type(self.actuator) is Actuator
+        nj, nv = self.robot.nj, self.robot.nv
+        self._flat = isinstance(self.terrain, Flat)
+        self._gen = np.zeros(nv)
+        self._F_scratch = np.zeros_like(self._F)
+        self._active_scratch = np.zeros(len(self._flags), dtype=bool)
+        self._tau_scratch = np.zeros(nj)
+        self._pd_zero = np.zeros(nj)
+        self._cmd_full = (self._pd_zero, self._pd_zero, self._pd_zero, self._pd_zero,
+                          self._pd_zero)
+        self._last_cmd = None
+        self._sc = np.array([self.contact.radius, self.physics_dt, float(self._ideal_drive),
+                             float(self.actuator.saturate)])
+        if self._flat:
+            self.terrain.query(np.zeros((len(self._flags), 2)), self.contact.h,
+                               self.contact.normal)
+
     def _foot_effective_masses(self) -> np.ndarray:
         """Operational-space mass of each foot at ``q_nominal`` along z and x, y: ``(4, 3)``.
 
@@ -214,7 +250,7 @@ class Simulator:
         self._F.fill(0.0)
         self._flags[:] = self.contact.active
         self._tau_applied.fill(0.0)
-        self._a_last.fill(0.0)
+        self._a_last = np.zeros(r.nv)
         self.actuator.reset()
         self.n_steps = 0
 
@@ -302,6 +338,40 @@ class Simulator:
         return tau, None, None, None, None
 
     def _accel(self, q: np.ndarray, v: np.ndarray, commit: bool) -> np.ndarray:
+        if self._kernel is None:
+            return self._accel_numpy(q, v, commit)
+        dyn, con = self.dynamics, self.contact
+        f0, f1, f2, f3 = dyn.update_kinematics(q)
+        if not self._flat:
+            xy = con._xy
+            xy[0], xy[1], xy[2], xy[3] = f0[:2], f1[:2], f2[:2], f3[:2]
+            self.terrain.query(xy, con.h, con.normal)
+            if not con.uniform:
+                con.set_surface_index(self.terrain.surface_index(xy[:, 0], xy[:, 1]))
+        if commit:
+            F, active, tau_j = self._F, self._flags, self._tau_applied
+        else:
+            F, active, tau_j = self._F_scratch, self._active_scratch, self._tau_scratch
+        tau_ff, q_des, v_des, kp, kd = self._cmd_full
+        gen = self._gen
+        ideal = self._ideal_drive
+        act = self.actuator
+        self._kernel(f0, f1, f2, f3, dyn.J, q, v, dyn.support, con.geo, con.par, self._sc,
+                     con.e, con.in_contact, commit, F, con.points, con.delta, active,
+                     con.slipping, con._e_next, con._in_next, gen, tau_ff, q_des, v_des, kp, kd,
+                     act.tau_max, tau_j)
+        if not ideal:
+            tau_j[:] = act.torque(self._cmd, q[7:], v[6:])
+            gen[6:] += tau_j
+        if self.external_force is not None:
+            gen += self.external_force
+        a = pin.aba(self.model, dyn.data, q, v, gen)
+        if commit:
+            self._a_last = a
+        return a
+
+    def _accel_numpy(self, q: np.ndarray, v: np.ndarray, commit: bool) -> np.ndarray:
+        """The reference evaluation (numpy contact law, ``ForwardDynamics`` interface)."""
         dyn, con = self.dynamics, self.contact
         P = dyn.update(q)
         con.geometry(P, self.terrain)
@@ -318,7 +388,7 @@ class Simulator:
             self._F[:] = F
             self._flags[:] = con.active
             self._tau_applied[:] = tau_j
-            self._a_last[:] = a
+            self._a_last = a.copy()
         return a
 
     def step(self, cmd=None) -> None:
@@ -326,27 +396,44 @@ class Simulator:
 
         Args:
             cmd: Joint torques ``(nj,)`` or a ``models.Command`` (feed-forward + joint PD,
-                evaluated at physics rate). None: zero torque.
+                evaluated at physics rate). None: zero torque. The same ``Command`` object
+                passed again is not re-validated.
 
         Raises:
             InvalidCommand: Wrong length or non-finite entries.
         """
-        if cmd is not None:
-            self._cmd = self._normalise(cmd)
-        else:
-            self._cmd = (self._zero_j, None, None, None, None)
-        self._q, self._v = self._step_fn(self.model, self._accel, self._q, self._v,
-                                         self.physics_dt)
-        self._q, self._v = self.dynamics.constrain(self._q, self._v)
-        self.contact.advance()
-        self.actuator.advance(self.physics_dt, self._q[7:], self._v[6:])
-        self.n_steps += 1
+        if cmd is not self._last_cmd or cmd is None:
+            self.set_command(cmd)
+        self._step_once()
         self._t = self._t0 + self.n_steps * self.physics_dt
 
+    def _step_once(self) -> None:
+        dt = self.physics_dt
+        if self.integrator == "euler":
+            v = self._v
+            v += dt * self._accel(self._q, v, True)
+            self._q = pin.integrate(self.model, self._q, dt * v)
+        else:
+            self._q, self._v = rk4_step(self.model, self._accel, self._q, self._v, dt)
+        if not self._tree:
+            self._q, self._v = self.dynamics.constrain(self._q, self._v)
+        con = self.contact
+        con.e, con._e_next = con._e_next, con.e
+        con.in_contact, con._in_next = con._in_next, con.in_contact
+        if not self._ideal_drive:
+            self.actuator.advance(dt, self._q[7:], self._v[6:])
+        self.n_steps += 1
+
     def set_command(self, cmd) -> None:
-        """Validate and hold ``cmd`` for the following :meth:`advance` calls."""
-        self._cmd = self._normalise(cmd) if cmd is not None else \
-            (self._zero_j, None, None, None, None)
+        """Validate and hold ``cmd`` for the following :meth:`step` / :meth:`advance` calls."""
+        if cmd is None:
+            self._cmd = (self._zero_j, None, None, None, None)
+        else:
+            self._cmd = self._normalise(cmd)
+        z = self._pd_zero
+        self._cmd_full = tuple(z if x is None else x for x in self._cmd)
+        # a Command object is validated once (it is frozen); arrays are re-validated
+        self._last_cmd = cmd if isinstance(cmd, Command) else None
 
     def advance(self, n: int = 1) -> None:
         """``n`` physics steps under the held command (no re-validation).
@@ -358,17 +445,13 @@ class Simulator:
         fsum.fill(0.0)
         tsum.fill(0.0)
         csum.fill(False)
+        step = self._step_once
         for _ in range(n):
-            self._q, self._v = self._step_fn(self.model, self._accel, self._q, self._v,
-                                             self.physics_dt)
-            self._q, self._v = self.dynamics.constrain(self._q, self._v)
-            self.contact.advance()
-            self.actuator.advance(self.physics_dt, self._q[7:], self._v[6:])
-            self.n_steps += 1
-            self._t = self._t0 + self.n_steps * self.physics_dt
+            step()
             fsum += self._F
             tsum += self._tau_applied
             csum |= self._flags
+        self._t = self._t0 + self.n_steps * self.physics_dt
         if n:
             fsum /= n
             tsum /= n

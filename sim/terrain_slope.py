@@ -54,8 +54,7 @@ class Slope(Terrain):
 
     def query(self, xy, h_out, n_out) -> None:
         """Heights of the plane and its constant normal."""
-        np.dot(xy, (self._gx, self._gy), out=h_out)
-        h_out += self.height0
+        h_out[:] = self.height0 + self._gx * xy[:, 0] + self._gy * xy[:, 1]
         n_out[:] = self._n
 
     def describe(self) -> dict[str, Any]:

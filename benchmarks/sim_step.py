@@ -1,0 +1,227 @@
+"""Speed of ``sim.Simulator.step`` vs MuJoCo ``mj_step`` on the same robot (same run).
+
+Both simulate the robot standing on four sphere feet on a plane under a joint PD posture
+hold at physics_dt = 0.5 ms, single thread:
+
+* ``sim``: ``Simulator.step(Command(q_des, kp, kd))`` (PD evaluated inside the step) and
+  ``Simulator.advance(n)`` with the command held (what ``sim.run`` does between ticks);
+* ``mujoco (py PD)``: PD torques computed in Python into ``qfrc_applied``, then ``mj_step``
+  (the same work per step as ``sim``);
+* ``mujoco (native PD)``: the PD as MuJoCo position actuators, bare ``mj_step`` loop.
+
+The MuJoCo model is converted from the robot's own URDF (MuJoCo's URDF importer): visual
+and collision geometry stripped, joint friction/damping removed (``sim`` has none),
+non-positive-definite dummy inertias replaced by 1e-6 diagonals, a free joint on the root
+link, a sphere of ``robot.foot_radius`` at each foot frame, a plane, joints mapped by name.
+
+Usage: ``.venv/bin/python benchmarks/sim_step.py [--steps 20000] [--robots solo12 go1]``
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+import xml.etree.ElementTree as ET
+
+import numpy as np
+
+import models
+import sim
+from models import Command
+
+GAINS = {"solo12": (5.0, 0.1), "go1": (40.0, 2.0)}
+
+
+def urdf_path(robot) -> str:
+    """The URDF file recorded in ``robot.source`` (``"...: /path/file.urdf"``)."""
+    path = robot.source.rsplit(": ", 1)[-1].strip()
+    if not path.endswith(".urdf"):
+        raise SystemExit(f"{robot.name}: no URDF path in robot.source ({robot.source!r})")
+    return path
+
+
+def urdf_for_mujoco(path: str) -> str:
+    """The URDF text cleaned for MuJoCo's importer (see the module docstring)."""
+    tree = ET.parse(path)
+    root = tree.getroot()
+    for link in root.iter("link"):
+        for tag in ("visual", "collision"):
+            for el in link.findall(tag):
+                link.remove(el)
+        inertial = link.find("inertial")
+        if inertial is not None:
+            I_el = inertial.find("inertia")
+            if I_el is not None:
+                keys = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
+                v = {k: float(I_el.get(k, "0")) for k in keys}
+                I = np.array([[v["ixx"], v["ixy"], v["ixz"]], [v["ixy"], v["iyy"], v["iyz"]],
+                              [v["ixz"], v["iyz"], v["izz"]]])
+                if np.linalg.eigvalsh(I).min() <= 1e-9:
+                    for k in keys:
+                        I_el.set(k, "1e-6" if k in ("ixx", "iyy", "izz") else "0")
+    for joint in root.iter("joint"):
+        for el in joint.findall("dynamics"):
+            joint.remove(el)
+    mj = ET.SubElement(root, "mujoco")
+    ET.SubElement(mj, "compiler", discardvisual="true", fusestatic="false",
+                  balanceinertia="true")
+    return ET.tostring(root, encoding="unicode")
+
+
+class MujocoScene:
+    """The robot in MuJoCo: sphere feet on a plane, joints mapped by name.
+
+    Args:
+        robot: The robot.
+        physics_dt: Time step [s].
+        mu: Foot friction coefficient.
+        native_pd: ``(kp, kd)`` to add MuJoCo position actuators, or None (torques through
+            ``qfrc_applied``).
+    """
+
+    def __init__(self, robot, physics_dt=5e-4, mu=0.8, native_pd=None):
+        import mujoco
+
+        self.mujoco = mujoco
+        self.robot = robot
+        spec = mujoco.MjSpec.from_string(urdf_for_mujoco(urdf_path(robot)))
+        spec.option.timestep = physics_dt
+        base = spec.worldbody.first_body()
+        base.add_freejoint()
+        spec.worldbody.add_geom(type=mujoco.mjtGeom.mjGEOM_PLANE, size=[0, 0, 0.05],
+                                friction=[mu, 0.005, 0.0001])
+        m_pin = robot.model
+        for fid in robot.foot_frame_ids:
+            frame = m_pin.frames[fid]
+            body = spec.body(frame.name)
+            if body is None:  # the foot frame is not a link: put the sphere in its joint's body
+                body = spec.joint(m_pin.names[frame.parentJoint]).parent
+                pos = frame.placement.translation
+            else:
+                pos = [0.0, 0.0, 0.0]
+            body.add_geom(type=mujoco.mjtGeom.mjGEOM_SPHERE, size=[robot.foot_radius, 0, 0],
+                          pos=list(pos), friction=[mu, 0.005, 0.0001], condim=3)
+        if native_pd is not None:
+            kp, kd = native_pd
+            for name, tmax in zip(robot.joint_names, robot.tau_max):
+                spec.add_actuator(
+                    name=name, target=name, trntype=mujoco.mjtTrn.mjTRN_JOINT,
+                    gaintype=mujoco.mjtGain.mjGAIN_FIXED, gainprm=[kp] + [0] * 9,
+                    biastype=mujoco.mjtBias.mjBIAS_AFFINE, biasprm=[0, -kp, -kd] + [0] * 7,
+                    forcelimited=1, forcerange=[-tmax, tmax],
+                )
+        self.model = spec.compile()
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self.qadr = np.array([m.joint(n).qposadr[0] for n in robot.joint_names])
+        self.vadr = np.array([m.joint(n).dofadr[0] for n in robot.joint_names])
+
+    def set_state(self, q, v=None):
+        """Pinocchio ``q`` (xyzw, base-frame twist) into MuJoCo (wxyz, world linear)."""
+        import pinocchio as pin
+
+        d = self.data
+        d.qpos[:3] = q[:3]
+        d.qpos[3:7] = (q[6], q[3], q[4], q[5])
+        d.qpos[self.qadr] = q[7:]
+        d.qvel[:] = 0.0
+        if v is not None:
+            R = pin.Quaternion(q[3:7]).toRotationMatrix()
+            d.qvel[:3] = R @ v[:3]
+            d.qvel[3:6] = v[3:6]
+            d.qvel[self.vadr] = v[6:]
+        self.mujoco.mj_forward(self.model, d)
+
+    def total_contact_force_z(self) -> float:
+        """Sum of the normal contact forces on the robot [N] (world z, flat plane)."""
+        mj, m, d = self.mujoco, self.model, self.data
+        f = np.zeros(6)
+        total = 0.0
+        for i in range(d.ncon):
+            mj.mj_contactForce(m, d, i, f)
+            total += abs(f[0]) * abs(d.contact[i].frame[2])
+        return total
+
+
+def time_sim(robot, steps, kp, kd):
+    s = sim.Simulator(robot, surface="hard", physics_dt=5e-4)
+    cmd = Command(tau=np.zeros(robot.nj), q_des=robot.q_nominal[7:].copy(),
+                  v_des=np.zeros(robot.nj), kp=np.full(robot.nj, kp), kd=np.full(robot.nj, kd))
+    for _ in range(2000):  # settle onto four feet
+        s.step(cmd)
+    assert s.contact_flags.all(), "not standing on four feet"
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        s.step(cmd)
+    t_step = (time.perf_counter() - t0) / steps
+    s.set_command(cmd)
+    t0 = time.perf_counter()
+    s.advance(steps)
+    t_adv = (time.perf_counter() - t0) / steps
+    assert s.contact_flags.all()
+    fz = s.contact_forces[:, 2].sum()
+    return t_step, t_adv, fz
+
+
+def time_mujoco(robot, steps, kp, kd):
+    mj = __import__("mujoco")
+    scene = MujocoScene(robot)
+    q = robot.q_nominal.copy()
+    q[2] += 0.002
+    scene.set_state(q)
+    d, m = scene.data, scene.model
+    qadr, vadr = scene.qadr, scene.vadr
+    q_des = robot.q_nominal[7:].copy()
+    tmax = np.asarray(robot.tau_max)
+
+    def loop(n):
+        for _ in range(n):
+            tau = kp * (q_des - d.qpos[qadr]) - kd * d.qvel[vadr]
+            d.qfrc_applied[vadr] = np.clip(tau, -tmax, tmax)
+            mj.mj_step(m, d)
+
+    loop(2000)
+    t0 = time.perf_counter()
+    loop(steps)
+    t_py = (time.perf_counter() - t0) / steps
+    fz_py = scene.total_contact_force_z()
+    native = MujocoScene(robot, native_pd=(kp, kd))
+    native.set_state(q)
+    native.data.ctrl[:] = q_des[[robot.joint_names.index(native.model.actuator(i).name)
+                                 for i in range(native.model.nu)]]
+    for _ in range(2000):
+        mj.mj_step(native.model, native.data)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        mj.mj_step(native.model, native.data)
+    t_native = (time.perf_counter() - t0) / steps
+    return t_py, t_native, fz_py, d.ncon
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--steps", type=int, default=20000)
+    p.add_argument("--robots", nargs="+", default=["solo12", "go1"])
+    args = p.parse_args(argv)
+    rows = []
+    for name in args.robots:
+        robot = models.load(name)
+        kp, kd = GAINS.get(name, (40.0, 2.0))
+        t_step, t_adv, fz = time_sim(robot, args.steps, kp, kd)
+        t_py, t_nat, fz_mj, ncon = time_mujoco(robot, args.steps, kp, kd)
+        rows.append((name, t_step, t_adv, t_py, t_nat, fz, fz_mj, ncon, robot.mass * 9.81))
+    print(f"physics_dt = 0.5 ms, {args.steps} steps standing on 4 feet, single thread\n")
+    print("| robot | sim step µs (k/s) | sim advance µs (k/s) | mujoco py-PD µs (k/s) | "
+          "mujoco native-PD µs (k/s) | step / mj py-PD | step / mj native | "
+          "ΣFz sim / mj / m·g [N] |")
+    print("|---|---|---|---|---|---|---|---|")
+    for name, ts, ta, tp, tn, fz, fzm, ncon, w in rows:
+        def c(t):
+            return f"{t * 1e6:.1f} ({1e-3 / t:.0f})"
+        print(f"| {name} | {c(ts)} | {c(ta)} | {c(tp)} | {c(tn)} | {tp / ts:.2f}× | "
+              f"{tn / ts:.2f}× | {fz:.2f} / {fzm:.2f} ({ncon} contacts) / {w:.2f} |")
+    print("\nratio = MuJoCo time per step / sim time per step (steps/s of sim over MuJoCo's)")
+
+
+if __name__ == "__main__":
+    main()
