@@ -85,7 +85,9 @@ class ScenarioOptions:
         stand_time: Standing time before the gait (generated reference) [s].
         ramp_time: Speed ramp after standing (generated reference) [s].
         reference_dt: Knot spacing of the generated reference [s].
-        physics_dt: Physics step [s].
+        physics_dt: Physics step [s]; None: the largest ``control_dt / n`` that is at
+            most 0.5 ms and at most ``sim.simulator.STABILITY_SAFETY`` times the
+            contact stability bound of the robot on the chosen surface.
         control_dt: Control period [s].
         integrator: ``"euler"`` or ``"rk4"``.
         seed: Simulator seed.
@@ -106,7 +108,7 @@ class ScenarioOptions:
     stand_time: float = 0.5
     ramp_time: float = 1.0
     reference_dt: float = 0.01
-    physics_dt: float = 5e-4
+    physics_dt: float | None = None
     control_dt: float = 1e-3
     integrator: str = "euler"
     seed: int = 0
@@ -143,6 +145,8 @@ class ScenarioOptions:
         for name, lo in (("duration", 0.0), ("reference_dt", 0.0), ("physics_dt", 0.0),
                          ("control_dt", 0.0)):
             val = getattr(self, name)
+            if name == "physics_dt" and val is None:
+                continue
             if not (_finite(val) and val > lo):
                 raise ScenarioError(f"{name} must be > 0 s, got {val!r}")
         for name in ("stand_time", "ramp_time"):
@@ -242,6 +246,22 @@ def make_controller(opt: ScenarioOptions, robot, reference):
     return wbc.WholeBodyController(robot, config, reference)
 
 
+def auto_physics_dt(robot, terrain, surface: str, control_dt: float,
+                    largest: float = 5e-4) -> float:
+    """A physics step for a control period: ``control_dt / n`` with the smallest ``n``.
+
+    The step is at most ``largest`` and at most ``STABILITY_SAFETY`` times the
+    simulator's contact stability bound for this robot and surface [s].
+    """
+    import sim
+    from sim.simulator import STABILITY_SAFETY
+
+    probe = sim.Simulator(robot, terrain=terrain, surface=surface, physics_dt=largest,
+                          check_timestep=False)
+    cap = min(largest, STABILITY_SAFETY * probe.stability_dt)
+    return control_dt / math.ceil(control_dt / cap - 1e-9)
+
+
 def build_scenario(opt: ScenarioOptions) -> Scenario:
     """Load the robot, make the reference, the simulator and the controller."""
     import models
@@ -251,8 +271,11 @@ def build_scenario(opt: ScenarioOptions) -> Scenario:
     robot = models.load(opt.robot)
     ref = make_reference(opt, robot)
     terrain = parse_terrain(opt.terrain)
+    physics_dt = opt.physics_dt
+    if physics_dt is None:
+        physics_dt = auto_physics_dt(robot, terrain, opt.surface, opt.control_dt)
     simulator = sim.Simulator(robot, terrain=terrain, surface=opt.surface,
-                              physics_dt=opt.physics_dt, integrator=opt.integrator,
+                              physics_dt=physics_dt, integrator=opt.integrator,
                               seed=opt.seed)
     s0 = ref.sample(float(ref.t[0]))
     q0 = np.array(s0.q)

@@ -50,7 +50,8 @@ class RneaPdConfig:
 
     Default gains scale with the robot: ``kp = kp_scale · m g L`` [N·m/rad] with ``m``
     the mass, ``L`` the leg length, and ``kd = kd_ratio · kp`` [N·m·s/rad] — about
-    5 / 0.15 for solo12 and 35 / 1.0 for go1.
+    8 / 0.24 for solo12 and 55 / 1.6 for go1. (Tuned on a 1.5 Hz trot on ``hard``
+    ground: 0.65 × m g L let go1 fall; with ``kd_ratio = 0.06`` bionic16 fell.)
 
     Attributes:
         kp: Position gain per joint [N·m/rad] (scalar or ``(nj,)``); None: scaled.
@@ -64,7 +65,7 @@ class RneaPdConfig:
 
     kp: float | tuple[float, ...] | None = None
     kd: float | tuple[float, ...] | None = None
-    kp_scale: float = 0.65
+    kp_scale: float = 1.0
     kd_ratio: float = 0.03
     feedforward: str = "desired"
     use_reference_forces: bool = True

@@ -70,7 +70,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="stand before walking (generated reference) [s]")
     p.add_argument("--ramp-time", type=float, default=1.0,
                    help="speed ramp after standing (generated reference) [s]")
-    p.add_argument("--physics-dt", type=float, default=5e-4, help="physics step [s]")
+    p.add_argument("--physics-dt", type=float, default=None,
+                   help="physics step [s] (default: <= 0.5 ms and well inside the contact "
+                        "stability bound)")
     p.add_argument("--control-dt", type=float, default=1e-3, help="control period [s]")
     p.add_argument("--integrator", default="euler", help="euler or rk4")
     p.add_argument("--seed", type=int, default=0, help="simulator seed")
