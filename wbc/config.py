@@ -130,7 +130,7 @@ class WBCConfig:
                 if not (math.isfinite(t) and t > 0):
                     raise WBCConfigError(
                         "tau_max",
-                        f"torque limit of joint {i} is {t!r}; every limit must be > 0 N·m "
+                        f"torque limit of joint {i} is {float(t)!r}; every limit must be > 0 N·m "
                         "(a zero limit leaves the joint unable to carry any load)",
                     )
 

@@ -144,7 +144,7 @@ class WholeBodyController:
             j = int(bad[0])
             raise WBCConfigError(
                 "tau_max", f"joint {robot.joint_names[j]!r} of {robot.name} has torque limit "
-                f"{tau[j]!r} N·m; every limit must be > 0")
+                f"{float(tau[j])!r} N·m; every limit must be > 0")
         contact = np.asarray(ref.contact, bool)
         flight = ~np.any(contact, axis=1)
         if np.any(flight) and not c.allow_flight_phase:

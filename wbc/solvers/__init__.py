@@ -24,9 +24,14 @@ def make_backend(name: str, eps_abs: float = 1e-7, max_iter: int = 200) -> QPBac
         return ProxSuiteBackend(eps_abs=eps_abs, max_iter=max_iter)
     if name not in available_names():
         raise UnknownSolver(name, available_names())
-    options = {}
-    if name in ("proxqp", "osqp"):
+    options: dict = {}
+    if name == "proxqp":
         options = {"eps_abs": eps_abs, "eps_rel": 0.0}
+    elif name == "osqp":
+        # ADMM: tolerances below ~1e-5 are out of reach on these ill-conditioned
+        # problems within 20000 iterations; polishing then refines the active set.
+        options = {"eps_abs": max(eps_abs, 1e-5), "eps_rel": 1e-5, "max_iter": 20000,
+                   "polishing": True}
     return QpsolversBackend(name, **options)
 
 

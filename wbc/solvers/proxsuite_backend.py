@@ -28,13 +28,16 @@ class ProxSuiteBackend(QPBackend):
         max_iter: Iteration cap.
         warm_start: Start each solve from the previous solution.
         eps_infeasible: Tolerance of ProxQP's primal/dual infeasibility tests.
+        complementarity_tol: Largest accepted ``z_k × (distance of row k to its bound)``
+            of a warm-started answer before it is re-solved.
     """
 
     name = "proxsuite"
 
     def __init__(self, eps_abs: float = 1e-7, max_iter: int = 200, warm_start: bool = True,
-                 eps_infeasible: float = 1e-10):
+                 eps_infeasible: float = 1e-10, complementarity_tol: float = 1e-4):
         self.eps_abs = eps_abs
+        self.complementarity_tol = complementarity_tol
         self.eps_infeasible = eps_infeasible
         self.max_iter = max_iter
         self.warm_start = warm_start
@@ -63,12 +66,28 @@ class ProxSuiteBackend(QPBackend):
         self._qp = qp
         self._dims = (p.n, p.n_eq, p.n_in)
 
-    def solve(self, problem: Problem) -> QPSolution:
-        """Update and solve warm; on failure re-solve once cold (fresh ``init``).
+    def _complementarity(self, p: Problem) -> float:
+        """``max_k z_k⁺ (u_k - C_k x), z_k⁻ (C_k x - l_k)``: 0 at a true optimum."""
+        res = self._qp.results
+        z = res.z
+        cx = p.C @ res.x
+        return max(float(np.max(z * (p.u - cx))), float(np.max(-z * (cx - p.l))), 0.0)
 
-        A warm start from the previous tick can stall when the contact set changes
-        (new stance rows); a cold solve of the same problem is then tried before the
-        caller's fallback. ``QPSolution.cold_retry`` says it happened.
+    def _resolve_without_warm_start(self) -> None:
+        st = self._qp.settings
+        st.initial_guess = proxsuite.proxqp.InitialGuess.EQUALITY_CONSTRAINED_INITIAL_GUESS
+        self._qp.solve()
+        st.initial_guess = proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
+
+    def solve(self, problem: Problem) -> QPSolution:
+        """Update and solve warm; re-solve without the warm start when it went wrong.
+
+        Two failure modes of a warm start are caught here: the solve fails (a contact
+        switch can stall it), or it reports SOLVED with multipliers on rows that are not
+        at their bound (complementarity above ``complementarity_tol``): measured on
+        solo12 trot problems, such answers had forces up to 4 N off the optimum even at
+        eps_abs = 1e-9. The re-solve starts from the equality-constrained guess, keeping
+        the factorization. ``QPSolution.cold_retry`` says it happened.
         """
         p = problem
         t0 = time.perf_counter()
@@ -83,11 +102,9 @@ class ProxSuiteBackend(QPBackend):
         iterations = int(res.info.iter)
         found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))
         retried = False
-        if not found and not cold:
+        if not cold and (not found or self._complementarity(p) > self.complementarity_tol):
             retried = True
-            self._make(p)
-            self._warm = False
-            self._qp.solve()
+            self._resolve_without_warm_start()
             res = self._qp.results
             iterations += int(res.info.iter)
             found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))

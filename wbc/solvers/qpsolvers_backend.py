@@ -6,6 +6,7 @@ import time
 
 import numpy as np
 import qpsolvers
+from scipy import sparse
 
 from wbc.constraint import INF
 from wbc.errors import UnknownSolver
@@ -13,20 +14,45 @@ from wbc.problem import Problem
 from wbc.solvers.backend import QPBackend, QPSolution
 
 
+#: Backends that want scipy sparse matrices.
+_SPARSE = ("osqp",)
+
+
 def to_qpsolvers(problem: Problem) -> qpsolvers.Problem:
     """Convert to qpsolvers' form ``min ½xᵀPx + qᵀx, Gx <= h, Ax = b``.
 
-    Double-sided rows become one-sided rows (infinite sides dropped); all-zero
-    equality rows (swing feet's ``0 = 0``) are removed, since active-set solvers
-    need linearly independent equalities.
+    Double-sided rows become one-sided rows (infinite sides dropped), rows with
+    ``l = u`` become equalities; all-zero equality rows (swing feet's ``0 = 0``) are removed, since active-set solvers
+    need linearly independent equalities. A foot whose normal force is bounded to
+    zero gets ``f_x = f_y = 0`` instead of its (then degenerate) facet rows: the same
+    feasible set.
     """
     p = problem
     keep_eq = np.any(p.A != 0.0, axis=1) | (p.b != 0.0)
-    up = p.u < INF / 2
-    lo = p.l > -INF / 2
+    fixed = p.l == p.u  # a swing foot's f_z in [0, 0]: an equality
+    drop = np.zeros(p.n_in, bool)
+    extra_A = []
+    if "friction" in p.in_rows and "normal_force" in p.in_rows:
+        # A foot with f_z = 0 has all its facet rows active at f = 0, a degenerate
+        # active set that quadprog rejects: replace them by f_x = f_y = 0.
+        fr, nf = p.in_rows["friction"], p.in_rows["normal_force"]
+        k = (fr.stop - fr.start) // 4
+        for foot in range(4):
+            row = nf.start + foot
+            if p.l[row] == 0.0 and p.u[row] == 0.0:
+                drop[fr.start + k * foot: fr.start + k * (foot + 1)] = True
+                cols = p.layout.force(foot)
+                for j in (cols.start, cols.start + 1):
+                    e = np.zeros(p.n)
+                    e[j] = 1.0
+                    extra_A.append(e)
+    up = (p.u < INF / 2) & ~fixed & ~drop
+    lo = (p.l > -INF / 2) & ~fixed & ~drop
     G = np.vstack([p.C[up], -p.C[lo]])
     h = np.concatenate([p.u[up], -p.l[lo]])
-    return qpsolvers.Problem(P=p.H, q=p.g, G=G, h=h, A=p.A[keep_eq], b=p.b[keep_eq])
+    A = np.vstack([p.A[keep_eq], p.C[fixed], *([np.array(extra_A)] if extra_A else [])])
+    b = np.concatenate([p.b[keep_eq], p.u[fixed], np.zeros(len(extra_A))])
+    return qpsolvers.Problem(P=p.H, q=p.g, G=G, h=h, A=A, b=b)
 
 
 class QpsolversBackend(QPBackend):
@@ -47,6 +73,9 @@ class QpsolversBackend(QPBackend):
         """Convert and solve (no warm start)."""
         t0 = time.perf_counter()
         qp = to_qpsolvers(problem)
+        if self.name in _SPARSE:
+            qp = qpsolvers.Problem(P=sparse.csc_matrix(qp.P), q=qp.q, G=sparse.csc_matrix(qp.G),
+                                   h=qp.h, A=sparse.csc_matrix(qp.A), b=qp.b)
         try:
             sol = qpsolvers.solve_problem(qp, solver=self.name, **self.options)
             x = sol.x

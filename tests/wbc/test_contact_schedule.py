@@ -1,0 +1,39 @@
+"""Stance activations: 0 in swing, 1 mid-stance, continuous ramps of the blend time."""
+
+import numpy as np
+
+from wbc import ContactBlender
+
+
+def test_activation_ramps_and_is_continuous(solo12_trot_reference):
+    ref = solo12_trot_reference
+    T = 0.02
+    bl = ContactBlender(ref.t, ref.contact, ref.period, T)
+    ts = np.arange(0.0, 3 * ref.period, 1e-4)
+    act = np.zeros((len(ts), 4))
+    stance = np.zeros((len(ts), 4), bool)
+    for k, t in enumerate(ts):
+        bl.update(t)
+        act[k], stance[k] = bl.activation, bl.stance
+    assert np.all(act[~stance] == 0.0)
+    assert np.all((act >= 0) & (act <= 1))
+    # smoothstep over T: slope at most 1.5 / T
+    assert np.max(np.abs(np.diff(act, axis=0))) <= 1.5 / T * 1e-4 + 1e-9
+    # mid-stance fully loaded; the reference's own flags agree away from switches
+    assert np.mean(act[stance] == 1.0) > 0.8
+    for t in (0.11, 0.5, 0.9, 1.7):
+        bl.update(t)
+        np.testing.assert_array_equal(bl.stance, ref.sample(t).contact)
+    # periodic: one period later the same
+    bl.update(0.123)
+    a0 = bl.activation.copy()
+    bl.update(0.123 + 5 * ref.period)
+    np.testing.assert_allclose(bl.activation, a0, atol=1e-9)
+
+
+def test_zero_blend_time_switches_instantly(solo12_trot_reference):
+    ref = solo12_trot_reference
+    bl = ContactBlender(ref.t, ref.contact, ref.period, 0.0)
+    for t in np.linspace(0, 1, 57):
+        bl.update(t)
+        np.testing.assert_array_equal(bl.activation, bl.stance.astype(float))

@@ -1,0 +1,46 @@
+"""RobotState against Pinocchio's own algorithms and finite differences."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from wbc_helpers import random_state
+
+import models
+from models.kinematics import FootKinematics
+from wbc import RobotState
+
+
+@pytest.mark.parametrize("name", ["solo12", "bionic16"])
+def test_terms_match_pinocchio(name):
+    robot = models.load(name)
+    rng = np.random.default_rng(3)
+    st = RobotState(robot)
+    fk = FootKinematics(robot)
+    d = robot.new_data()
+    for _ in range(3):
+        q, v = random_state(robot, rng)
+        st.update(q, v)
+        M = pin.crba(robot.model, d, q)
+        M = np.triu(M) + np.triu(M, 1).T
+        np.testing.assert_allclose(st.M, M, atol=1e-12)
+        np.testing.assert_allclose(st.M, st.M.T, atol=0)
+        np.testing.assert_allclose(st.h, pin.nonLinearEffects(robot.model, d, q, v), atol=1e-10)
+        fk.update(q, v)
+        np.testing.assert_allclose(st.J_feet, fk.jacobians(), atol=1e-12)
+        np.testing.assert_allclose(st.p_feet, fk.positions(), atol=1e-12)
+        np.testing.assert_allclose(st.v_feet, fk.velocities(), atol=1e-10)
+
+
+def test_dJv_is_the_derivative_of_foot_velocity_at_zero_acceleration(solo12):
+    """d/dt (J v) along q(t) = q ⊕ v t with v̇ = 0 is J̇ v (central differences)."""
+    rng = np.random.default_rng(7)
+    q, v = random_state(solo12, rng)
+    st = RobotState(solo12)
+    st.update(q, v)
+    dJv = st.dJv_feet.copy()
+    eps = 1e-6
+    vel = []
+    for s in (-eps, eps):
+        st.update(pin.integrate(solo12.model, q, v * s), v)
+        vel.append(st.v_feet.copy())
+    np.testing.assert_allclose((vel[1] - vel[0]) / (2 * eps), dJv, atol=1e-5)
