@@ -13,7 +13,6 @@ from wbc.errors import UnknownSolver
 from wbc.problem import Problem
 from wbc.solvers.backend import QPBackend, QPSolution
 
-
 #: Backends that want scipy sparse matrices.
 _SPARSE = ("osqp",)
 
@@ -22,10 +21,10 @@ def to_qpsolvers(problem: Problem) -> qpsolvers.Problem:
     """Convert to qpsolvers' form ``min ½xᵀPx + qᵀx, Gx <= h, Ax = b``.
 
     Double-sided rows become one-sided rows (infinite sides dropped), rows with
-    ``l = u`` become equalities; all-zero equality rows (swing feet's ``0 = 0``) are removed, since active-set solvers
-    need linearly independent equalities. A foot whose normal force is bounded to
-    zero gets ``f_x = f_y = 0`` instead of its (then degenerate) facet rows: the same
-    feasible set.
+    ``l = u`` become equalities; all-zero equality rows (swing feet's ``0 = 0``) are
+    removed, since active-set solvers need linearly independent equalities. A foot
+    whose normal force is bounded to zero gets ``f_x = f_y = 0`` instead of its (then
+    degenerate) facet rows: the same feasible set.
     """
     p = problem
     keep_eq = np.any(p.A != 0.0, axis=1) | (p.b != 0.0)
