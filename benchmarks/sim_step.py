@@ -143,84 +143,108 @@ class MujocoScene:
         return total
 
 
-def time_sim(robot, steps, kp, kd):
+def _sim(robot, kp, kd):
     s = sim.Simulator(robot, surface="hard", physics_dt=5e-4)
     cmd = Command(tau=np.zeros(robot.nj), q_des=robot.q_nominal[7:].copy(),
                   v_des=np.zeros(robot.nj), kp=np.full(robot.nj, kp), kd=np.full(robot.nj, kd))
     for _ in range(2000):  # settle onto four feet
         s.step(cmd)
-    assert s.contact_flags.all(), "not standing on four feet"
-    t0 = time.perf_counter()
-    for _ in range(steps):
-        s.step(cmd)
-    t_step = (time.perf_counter() - t0) / steps
-    s.set_command(cmd)
-    t0 = time.perf_counter()
-    s.advance(steps)
-    t_adv = (time.perf_counter() - t0) / steps
-    assert s.contact_flags.all()
-    fz = s.contact_forces[:, 2].sum()
-    return t_step, t_adv, fz
+    if not s.contact_flags.all():
+        raise SystemExit(f"{robot.name}: sim is not standing on four feet")
+
+    def step(n):
+        for _ in range(n):
+            s.step(cmd)
+
+    def advance(n):
+        s.set_command(cmd)
+        s.advance(n)
+
+    return s, step, advance
 
 
-def time_mujoco(robot, steps, kp, kd):
+def _mujoco(robot, kp, kd):
     mj = __import__("mujoco")
-    scene = MujocoScene(robot)
     q = robot.q_nominal.copy()
     q[2] += 0.002
+    scene = MujocoScene(robot)
     scene.set_state(q)
     d, m = scene.data, scene.model
     qadr, vadr = scene.qadr, scene.vadr
     q_des = robot.q_nominal[7:].copy()
     tmax = np.asarray(robot.tau_max)
 
-    def loop(n):
+    def py_pd(n):
         for _ in range(n):
             tau = kp * (q_des - d.qpos[qadr]) - kd * d.qvel[vadr]
             d.qfrc_applied[vadr] = np.clip(tau, -tmax, tmax)
             mj.mj_step(m, d)
 
-    loop(2000)
-    t0 = time.perf_counter()
-    loop(steps)
-    t_py = (time.perf_counter() - t0) / steps
-    fz_py = scene.total_contact_force_z()
     native = MujocoScene(robot, native_pd=(kp, kd))
     native.set_state(q)
-    native.data.ctrl[:] = q_des[[robot.joint_names.index(native.model.actuator(i).name)
-                                 for i in range(native.model.nu)]]
-    for _ in range(2000):
-        mj.mj_step(native.model, native.data)
+    nm, nd = native.model, native.data
+    nd.ctrl[:] = q_des[[robot.joint_names.index(nm.actuator(i).name) for i in range(nm.nu)]]
+
+    def native_pd(n):
+        for _ in range(n):
+            mj.mj_step(nm, nd)
+
+    py_pd(2000)
+    native_pd(2000)
+    return scene, py_pd, native_pd
+
+
+def _time(fn, n):
     t0 = time.perf_counter()
-    for _ in range(steps):
-        mj.mj_step(native.model, native.data)
-    t_native = (time.perf_counter() - t0) / steps
-    return t_py, t_native, fz_py, d.ncon
+    fn(n)
+    return (time.perf_counter() - t0) / n
+
+
+def measure(robot, steps, rounds, kp, kd):
+    """Interleaved rounds (sim, mujoco, sim, ...): per-case median µs/step and ratios."""
+    s, step, advance = _sim(robot, kp, kd)
+    scene, py_pd, native_pd = _mujoco(robot, kp, kd)
+    n = max(steps // rounds, 1)
+    per = {"step": [], "advance": [], "py_pd": [], "native_pd": []}
+    for _ in range(rounds):
+        for name, fn in (("step", step), ("py_pd", py_pd), ("advance", advance),
+                         ("native_pd", native_pd)):
+            per[name].append(_time(fn, n))
+    if not s.contact_flags.all():
+        raise SystemExit(f"{robot.name}: sim fell over during the benchmark")
+    t = {k: float(np.median(v)) for k, v in per.items()}
+    ratio_py = float(np.median(np.array(per["py_pd"]) / np.array(per["step"])))
+    ratio_nat = float(np.median(np.array(per["native_pd"]) / np.array(per["step"])))
+    fz = float(s.contact_forces[:, 2].sum())
+    return t, ratio_py, ratio_nat, fz, scene.total_contact_force_z(), scene.data.ncon
 
 
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=20000)
     p.add_argument("--robots", nargs="+", default=["solo12", "go1"])
+    p.add_argument("--rounds", type=int, default=10)
     args = p.parse_args(argv)
     rows = []
     for name in args.robots:
         robot = models.load(name)
         kp, kd = GAINS.get(name, (40.0, 2.0))
-        t_step, t_adv, fz = time_sim(robot, args.steps, kp, kd)
-        t_py, t_nat, fz_mj, ncon = time_mujoco(robot, args.steps, kp, kd)
-        rows.append((name, t_step, t_adv, t_py, t_nat, fz, fz_mj, ncon, robot.mass * 9.81))
-    print(f"physics_dt = 0.5 ms, {args.steps} steps standing on 4 feet, single thread\n")
+        rows.append((name, robot.mass * 9.81,
+                     *measure(robot, args.steps, args.rounds, kp, kd)))
+    print(f"physics_dt = 0.5 ms, {args.steps} steps per case standing on 4 feet, single "
+          f"thread, {args.rounds} interleaved rounds (medians)\n")
     print("| robot | sim step µs (k/s) | sim advance µs (k/s) | mujoco py-PD µs (k/s) | "
-          "mujoco native-PD µs (k/s) | step / mj py-PD | step / mj native | "
-          "ΣFz sim / mj / m·g [N] |")
+          "mujoco native-PD µs (k/s) | ratio vs py-PD | ratio vs native | "
+          "ΣFz sim / mujoco / m·g [N] |")
     print("|---|---|---|---|---|---|---|---|")
-    for name, ts, ta, tp, tn, fz, fzm, ncon, w in rows:
-        def c(t):
-            return f"{t * 1e6:.1f} ({1e-3 / t:.0f})"
-        print(f"| {name} | {c(ts)} | {c(ta)} | {c(tp)} | {c(tn)} | {tp / ts:.2f}× | "
-              f"{tn / ts:.2f}× | {fz:.2f} / {fzm:.2f} ({ncon} contacts) / {w:.2f} |")
-    print("\nratio = MuJoCo time per step / sim time per step (steps/s of sim over MuJoCo's)")
+    for name, w, t, r_py, r_nat, fz, fzm, ncon in rows:
+        def c(x):
+            return f"{x * 1e6:.1f} ({1e-3 / x:.0f})"
+        print(f"| {name} | {c(t['step'])} | {c(t['advance'])} | {c(t['py_pd'])} | "
+              f"{c(t['native_pd'])} | {r_py:.2f}× | {r_nat:.2f}× | "
+              f"{fz:.2f} / {fzm:.2f} ({ncon} contacts) / {w:.2f} |")
+    print("\nratio = MuJoCo time per step / sim.step time per step (sim steps/s over MuJoCo's),"
+          " median over rounds")
 
 
 if __name__ == "__main__":

@@ -31,6 +31,13 @@ import numpy as np
 
 from sim.surface import Surface
 
+# column layout of ContactModel.fa / .ba (shared with the compiled kernel)
+FA_N, FA_H, FA_PAR, FA_E, FA_EN, FA_F, FA_FS, FA_C, FA_D = 0, 3, 4, 10, 13, 16, 19, 22, 25
+FA_FSUM = 26
+FA_COLS = 29
+BA_IN, BA_INN, BA_ACT, BA_ACTS, BA_SLIP, BA_GEO, BA_ANY = 0, 1, 2, 3, 4, 5, 6
+BA_COLS = 7
+
 
 class ContactModel:
     """Stateful penalty contact for ``n_feet`` spheres.
@@ -53,29 +60,35 @@ class ContactModel:
             [[s.K, s.B, s.m, s.K_t, s.B_t, s.mu] for s in self.surfaces], dtype=float
         )
         self.uniform = len(self.surfaces) == 1
-        #: Per-foot law parameters, columns K, B, m, K_t, B_t, mu (the attributes are views).
-        self.par = np.zeros((n, 6))
+        # All per-foot arrays are column views of two arenas, so the compiled kernel takes
+        # few arguments: ``fa`` (float) and ``ba`` (bool), one row per foot.
+        self.fa = np.zeros((n, FA_COLS))
+        self.ba = np.zeros((n, BA_COLS), dtype=bool)
+        fa, ba = self.fa, self.ba
+        #: Terrain normal under each foot and its height (set by ``geometry``).
+        self.normal, self.h = fa[:, FA_N:FA_N + 3], fa[:, FA_H]
+        fa[:, FA_N + 2] = 1.0
+        #: Per-foot law parameters, columns K, B, m, K_t, B_t, mu.
+        self.par = fa[:, FA_PAR:FA_PAR + 6]
         self.K, self.B, self.m = self.par[:, 0], self.par[:, 1], self.par[:, 2]
         self.K_t, self.B_t, self.mu = self.par[:, 3], self.par[:, 4], self.par[:, 5]
+        #: Tangential spring deflection (state) and its value after the current step.
+        self.e, self._e_next = fa[:, FA_E:FA_E + 3], fa[:, FA_EN:FA_EN + 3]
+        #: Force on the robot from the last committed evaluation, and a scratch slot.
+        self.force, self.force_scratch = fa[:, FA_F:FA_F + 3], fa[:, FA_FS:FA_FS + 3]
+        #: Contact points (sphere bottoms along the normal) and penetrations.
+        self.points, self.delta = fa[:, FA_C:FA_C + 3], fa[:, FA_D]
+        self.in_contact, self._in_next = ba[:, BA_IN], ba[:, BA_INN]
+        #: Penetrating at the last committed evaluation (``Simulator.contact_flags``).
+        self.active_committed, self.active_scratch = ba[:, BA_ACT], ba[:, BA_ACTS]
+        self.slipping = ba[:, BA_SLIP]
+        #: Accumulators over committed evaluations (the kernel adds the force, ORs contact).
+        self.force_sum, self.any_contact = fa[:, FA_FSUM:FA_FSUM + 3], ba[:, BA_ANY]
+        #: Penetrating at the last ``geometry`` call (numpy path).
+        self.active = ba[:, BA_GEO]
         self._surface_index = np.full(n, -1, dtype=np.intp)
         self.set_surface_index(np.zeros(n, dtype=np.intp))
-        # geometry
-        #: Terrain under each foot, columns n_x, n_y, n_z, h (``normal``/``h`` are views).
-        self.geo = np.zeros((n, 4))
-        self.geo[:, 2] = 1.0
-        self.normal, self.h = self.geo[:, :3], self.geo[:, 3]
-        self.delta = np.zeros(n)
-        self.points = np.zeros((n, 3))
-        self.active = np.zeros(n, dtype=bool)
-        # state
-        self.e = np.zeros((n, 3))
-        self.in_contact = np.zeros(n, dtype=bool)
-        self._e_next = np.zeros((n, 3))
-        self._in_next = np.zeros(n, dtype=bool)
-        # outputs / scratch
-        self.force = np.zeros((n, 3))
         self.F_n = np.zeros(n)
-        self.slipping = np.zeros(n, dtype=bool)
         self._xy = np.zeros((n, 2))
         self._s = np.zeros(n)
         self._s2 = np.zeros(n)
@@ -98,6 +111,8 @@ class ContactModel:
         self._e_next.fill(0.0)
         self._in_next.fill(False)
         self.force.fill(0.0)
+        self.force_scratch.fill(0.0)
+        self.active_committed.fill(False)
         self.F_n.fill(0.0)
 
     def geometry(self, p_centres: np.ndarray, terrain) -> None:
@@ -154,9 +169,10 @@ class ContactModel:
         scale = np.where(slip, limit / np.maximum(ft_norm, 1e-300), 1.0)
         scale *= active
         ft *= scale[:, None]
-        F = self.force
+        F = self.force if commit else self.force_scratch
         np.multiply(n, F_n[:, None], out=F)
         F += ft
+        (self.active_committed if commit else self.active_scratch)[:] = active
         if commit:
             # e <- e' + v_t dt, e' = e_t (stick) or -F_t / K_t (slip: the anchor slides so
             # that the spring alone carries the clipped force)
@@ -197,10 +213,11 @@ def numba_available() -> bool:
 def fused_kernel():
     """The compiled per-evaluation kernel (numba ``njit``, cached on disk), built on first use.
 
-    ``kernel(p0, p1, p2, p3, J, q, v, sup, geo, par, sc, e, in_contact, commit, F, pts,
-    delta, active, slip, e_next, in_next, gen, tau_ff, q_des, v_des, kp, kd, tau_max,
-    tau_j)`` with the foot centres ``p0..p3``, ``geo``/``par`` as in ``ContactModel`` and
-    ``sc = [radius, dt, do_pd, saturate]``, writes the contact forces ``F`` (the law
+    ``kernel(p0, p1, p2, p3, J, q, v, sup, fa, ba, sc, ta, gen, tau_ff, q_des, v_des, kp,
+    kd, mode)`` with the foot centres ``p0..p3``, the arenas ``fa``/``ba`` of
+    ``ContactModel``, ``sc = [radius, dt, do_pd, saturate]`` and ``ta = [tau_j (committed),
+    tau_j (scratch), tau_max, sum of committed tau_j]`` ``(4, nj)``, writes the contact
+    forces ``F`` (the law
     of :meth:`ContactModel.forces`), the generalized force
     ``gen = sum_i J_c,i^T F_i (+ [0, tau_j])`` and, if ``do_pd``, the ideal drive torque
     ``tau_j = clip(tau_ff + kp (q_des - q) + kd (v_des - v), -tau_max, tau_max)``.
@@ -215,13 +232,19 @@ def fused_kernel():
     return _KERNEL
 
 
-def _kernel_py(p0, p1, p2, p3, J, q, v, sup, geo, par, sc, e, in_contact, commit, F, pts,
-               delta, active, slip, e_next, in_next, gen, tau_ff, q_des, v_des, kp, kd,
-               tau_max, tau_j):  # pragma: no cover - compiled
+def _kernel_py(p0, p1, p2, p3, J, q, v, sup, fa, ba, sc, ta, gen, tau_ff, q_des, v_des, kp,
+               kd, mode):  # pragma: no cover - compiled
+    # mode 0: intermediate stage (scratch slots, state untouched); 1: commit, next state into
+    # e_next/in_next; 2: commit and update e/in_contact in place (one evaluation per step)
     radius = sc[0]
     dt = sc[1]
     do_pd = sc[2] != 0.0
     saturate = sc[3] != 0.0
+    commit = mode != 0
+    fcol = FA_F if commit else FA_FS
+    acol = BA_ACT if commit else BA_ACTS
+    ecol = FA_E if mode == 2 else FA_EN
+    icol = BA_IN if mode == 2 else BA_INN
     nv = v.shape[0]
     for j in range(nv):
         gen[j] = 0.0
@@ -235,30 +258,36 @@ def _kernel_py(p0, p1, p2, p3, J, q, v, sup, geo, par, sc, e, in_contact, commit
             p = p2
         else:
             p = p3
-        nx = geo[i, 0]
-        ny = geo[i, 1]
-        nz = geo[i, 2]
-        d = radius - (p[2] - geo[i, 3]) * nz
-        delta[i] = d
+        nx = fa[i, FA_N]
+        ny = fa[i, FA_N + 1]
+        nz = fa[i, FA_N + 2]
+        d = radius - (p[2] - fa[i, FA_H]) * nz
+        fa[i, FA_D] = d
         cx = p[0] - radius * nx
         cy = p[1] - radius * ny
         cz = p[2] - radius * nz
-        pts[i, 0] = cx
-        pts[i, 1] = cy
-        pts[i, 2] = cz
+        fa[i, FA_C] = cx
+        fa[i, FA_C + 1] = cy
+        fa[i, FA_C + 2] = cz
         if d <= 0.0:
-            active[i] = False
-            slip[i] = False
-            F[i, 0] = 0.0
-            F[i, 1] = 0.0
-            F[i, 2] = 0.0
+            ba[i, acol] = False  # (the force sum and any-contact flag are unchanged)
+            ba[i, BA_SLIP] = False
+            fa[i, fcol] = 0.0
+            fa[i, fcol + 1] = 0.0
+            fa[i, fcol + 2] = 0.0
             if commit:
-                e_next[i, 0] = 0.0
-                e_next[i, 1] = 0.0
-                e_next[i, 2] = 0.0
-                in_next[i] = False
+                fa[i, ecol] = 0.0
+                fa[i, ecol + 1] = 0.0
+                fa[i, ecol + 2] = 0.0
+                ba[i, icol] = False
             continue
-        active[i] = True
+        ba[i, acol] = True
+        K = fa[i, FA_PAR]
+        B = fa[i, FA_PAR + 1]
+        m = fa[i, FA_PAR + 2]
+        Kt = fa[i, FA_PAR + 3]
+        Bt = fa[i, FA_PAR + 4]
+        mu = fa[i, FA_PAR + 5]
         # material-point velocity v_c = J_lin v_i + (J_ang v_i) x c
         lx = ly = lz = ax = ay = az = 0.0
         for k in range(ns):
@@ -277,54 +306,61 @@ def _kernel_py(p0, p1, p2, p3, J, q, v, sup, geo, par, sc, e, in_contact, commit
         vz = lz + ax * cy - ay * cx
         vn = vx * nx + vy * ny + vz * nz
         # normal: F_n = max(0, K d + B d^m d_dot), d_dot = -v_n
-        if par[i, 2] != 0.0:
-            damp = par[i, 1] * d ** par[i, 2] * vn
+        if m != 0.0:
+            damp = B * d ** m * vn
         else:
-            damp = par[i, 1] * vn
-        fn = par[i, 0] * d - damp
+            damp = B * vn
+        fn = K * d - damp
         if fn < 0.0:
             fn = 0.0
         # tangential: spring deflection e (tangent plane) and slip velocity v_t
         tvx = vx - vn * nx
         tvy = vy - vn * ny
         tvz = vz - vn * nz
-        if in_contact[i]:
-            en = e[i, 0] * nx + e[i, 1] * ny + e[i, 2] * nz
-            ex = e[i, 0] - en * nx
-            ey = e[i, 1] - en * ny
-            ez = e[i, 2] - en * nz
+        if ba[i, BA_IN]:
+            e0 = fa[i, FA_E]
+            e1 = fa[i, FA_E + 1]
+            e2 = fa[i, FA_E + 2]
+            en = e0 * nx + e1 * ny + e2 * nz
+            ex = e0 - en * nx
+            ey = e1 - en * ny
+            ez = e2 - en * nz
         else:
             ex = ey = ez = 0.0
-        fx = -par[i, 3] * ex - par[i, 4] * tvx
-        fy = -par[i, 3] * ey - par[i, 4] * tvy
-        fz = -par[i, 3] * ez - par[i, 4] * tvz
+        fx = -Kt * ex - Bt * tvx
+        fy = -Kt * ey - Bt * tvy
+        fz = -Kt * ez - Bt * tvz
         fnorm = (fx * fx + fy * fy + fz * fz) ** 0.5
-        lim = par[i, 5] * fn
+        lim = mu * fn
         slipping = fnorm > lim
-        slip[i] = slipping
+        ba[i, BA_SLIP] = slipping
         if slipping:
-            sc = lim / fnorm
-            fx *= sc
-            fy *= sc
-            fz *= sc
+            sc_ = lim / fnorm
+            fx *= sc_
+            fy *= sc_
+            fz *= sc_
         Fx = fn * nx + fx
         Fy = fn * ny + fy
         Fz = fn * nz + fz
-        F[i, 0] = Fx
-        F[i, 1] = Fy
-        F[i, 2] = Fz
+        fa[i, fcol] = Fx
+        fa[i, fcol + 1] = Fy
+        fa[i, fcol + 2] = Fz
         if commit:
+            fa[i, FA_FSUM] += Fx
+            fa[i, FA_FSUM + 1] += Fy
+            fa[i, FA_FSUM + 2] += Fz
+            ba[i, BA_ANY] = True
             if slipping:
-                if par[i, 3] > 0.0:
-                    ex = -fx / par[i, 3]
-                    ey = -fy / par[i, 3]
-                    ez = -fz / par[i, 3]
+                if Kt > 0.0:
+                    ex = -fx / Kt
+                    ey = -fy / Kt
+                    ez = -fz / Kt
                 else:
                     ex = ey = ez = 0.0
-            e_next[i, 0] = ex + tvx * dt
-            e_next[i, 1] = ey + tvy * dt
-            e_next[i, 2] = ez + tvz * dt
-            in_next[i] = True
+            fa[i, ecol] = ex + tvx * dt
+            fa[i, ecol + 1] = ey + tvy * dt
+            fa[i, ecol + 2] = ez + tvz * dt
+            ba[i, icol] = True
         # generalized force J_lin^T F + J_ang^T (c x F)
         wx = cy * Fz - cz * Fy
         wy = cz * Fx - cx * Fz
@@ -336,10 +372,11 @@ def _kernel_py(p0, p1, p2, p3, J, q, v, sup, geo, par, sc, e, in_contact, commit
             gen[j] += (J[0, j] * Fx + J[1, j] * Fy + J[2, j] * Fz
                        + J[3, j] * wx + J[4, j] * wy + J[5, j] * wz)
     if do_pd:
-        nj = tau_j.shape[0]
+        row = 0 if commit else 1
+        nj = ta.shape[1]
         for j in range(nj):
             t = tau_ff[j] + kp[j] * (q_des[j] - q[7 + j]) + kd[j] * (v_des[j] - v[6 + j])
-            lim_j = tau_max[j]
+            lim_j = ta[2, j]
             if saturate:
                 if t > lim_j:
                     t = lim_j
@@ -347,5 +384,7 @@ def _kernel_py(p0, p1, p2, p3, J, q, v, sup, geo, par, sc, e, in_contact, commit
                     t = -lim_j
             elif lim_j == 0.0:
                 t = 0.0
-            tau_j[j] = t
+            ta[row, j] = t
+            if commit:
+                ta[3, j] += t
             gen[6 + j] += t

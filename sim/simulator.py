@@ -125,9 +125,12 @@ class Simulator:
         self._tau_full = np.zeros(nv)
         self._zero_j = np.zeros(nj)
         self._cmd = (self._zero_j, None, None, None, None)
-        self._F = np.zeros((len(robot.foot_frame_ids), 3))
-        self._flags = np.zeros(len(robot.foot_frame_ids), dtype=bool)
-        self._tau_applied = np.zeros(nj)
+        # views into the contact arenas (written by the committed evaluation of each step)
+        self._F = self.contact.force
+        self._flags = self.contact.active_committed
+        #: Joint torque rows: applied at the committed evaluation, scratch, tau_max, sum.
+        self._ta = np.zeros((4, nj))
+        self._tau_applied = self._ta[0]
         self._a_last = np.zeros(nv)
         #: Extra generalized force ``(nv,)`` added at every evaluation (pushes), or None.
         self.external_force: np.ndarray | None = None
@@ -153,13 +156,13 @@ class Simulator:
         use = kernel == "numba" or (kernel == "auto" and tree and numba_available())
         self.kernel = "numba" if use else "numpy"
         self._kernel = fused_kernel() if use else None
+        self._views_ok = bool(getattr(self.dynamics, "_views_ok", False))
         self._ideal_drive = type(self.actuator) is Actuator
         nj, nv = self.robot.nj, self.robot.nv
         self._flat = isinstance(self.terrain, Flat)
         self._gen = np.zeros(nv)
-        self._F_scratch = np.zeros_like(self._F)
-        self._active_scratch = np.zeros(len(self._flags), dtype=bool)
-        self._tau_scratch = np.zeros(nj)
+        self._ta[2] = self.actuator.tau_max
+        self._kargs = None
         self._pd_zero = np.zeros(nj)
         self._cmd_full = (self._pd_zero, self._pd_zero, self._pd_zero, self._pd_zero,
                           self._pd_zero)
@@ -247,6 +250,7 @@ class Simulator:
         # feet already touching start stuck where they are
         self.contact.in_contact[:] = self.contact.active
         self._q, self._v, self._t, self._t0 = q, v, float(t), float(t)
+        self._rebuild()
         self._F.fill(0.0)
         self._flags[:] = self.contact.active
         self._tau_applied.fill(0.0)
@@ -337,35 +341,41 @@ class Simulator:
             raise InvalidCommand("tau has non-finite entries (NaN/Inf)")
         return tau, None, None, None, None
 
-    def _accel(self, q: np.ndarray, v: np.ndarray, commit: bool) -> np.ndarray:
-        if self._kernel is None:
+    def _kernel_args(self, q: np.ndarray, v: np.ndarray, mode: int) -> tuple:
+        dyn, con = self.dynamics, self.contact
+        return (*dyn.foot_views, dyn.J, q, v, dyn.support, con.fa, con.ba, self._sc, self._ta,
+                self._gen, *self._cmd_full, mode)
+
+    def _terrain_query(self, con, P) -> None:
+        xy = con._xy
+        xy[0], xy[1], xy[2], xy[3] = P[0][:2], P[1][:2], P[2][:2], P[3][:2]
+        self.terrain.query(xy, con.h, con.normal)
+        if not con.uniform:
+            con.set_surface_index(self.terrain.surface_index(xy[:, 0], xy[:, 1]))
+
+    def _accel(self, q: np.ndarray, v: np.ndarray, commit: bool, mode: int | None = None
+               ) -> np.ndarray:
+        """``dv/dt`` at ``(q, v)``; ``commit`` marks the evaluation at the step start."""
+        if self._kernel is None or not self._views_ok:
             return self._accel_numpy(q, v, commit)
         dyn, con = self.dynamics, self.contact
-        f0, f1, f2, f3 = dyn.update_kinematics(q)
+        P = dyn.update_kinematics(q)
         if not self._flat:
-            xy = con._xy
-            xy[0], xy[1], xy[2], xy[3] = f0[:2], f1[:2], f2[:2], f3[:2]
-            self.terrain.query(xy, con.h, con.normal)
-            if not con.uniform:
-                con.set_surface_index(self.terrain.surface_index(xy[:, 0], xy[:, 1]))
-        if commit:
-            F, active, tau_j = self._F, self._flags, self._tau_applied
-        else:
-            F, active, tau_j = self._F_scratch, self._active_scratch, self._tau_scratch
-        tau_ff, q_des, v_des, kp, kd = self._cmd_full
+            self._terrain_query(con, P)
+        if mode is None:
+            mode = 1 if commit else 0
+        self._kernel(*self._kernel_args(q, v, mode))
+        return self._finish(q, v, commit)
+
+    def _finish(self, q, v, commit) -> np.ndarray:
         gen = self._gen
-        ideal = self._ideal_drive
-        act = self.actuator
-        self._kernel(f0, f1, f2, f3, dyn.J, q, v, dyn.support, con.geo, con.par, self._sc,
-                     con.e, con.in_contact, commit, F, con.points, con.delta, active,
-                     con.slipping, con._e_next, con._in_next, gen, tau_ff, q_des, v_des, kp, kd,
-                     act.tau_max, tau_j)
-        if not ideal:
-            tau_j[:] = act.torque(self._cmd, q[7:], v[6:])
+        if not self._ideal_drive:
+            tau_j = self._ta[0 if commit else 1]
+            tau_j[:] = self.actuator.torque(self._cmd, q[7:], v[6:])
             gen[6:] += tau_j
         if self.external_force is not None:
             gen += self.external_force
-        a = pin.aba(self.model, dyn.data, q, v, gen)
+        a = pin.aba(self.model, self.dynamics.data, q, v, gen)
         if commit:
             self._a_last = a
         return a
@@ -385,8 +395,6 @@ class Simulator:
             tau += self.external_force
         a = dyn.acceleration(q, v, tau)
         if commit:
-            self._F[:] = F
-            self._flags[:] = con.active
             self._tau_applied[:] = tau_j
             self._a_last = a.copy()
         return a
@@ -409,20 +417,42 @@ class Simulator:
 
     def _step_once(self) -> None:
         dt = self.physics_dt
-        if self.integrator == "euler":
-            v = self._v
-            v += dt * self._accel(self._q, v, True)
-            self._q = pin.integrate(self.model, self._q, dt * v)
-        else:
-            self._q, self._v = rk4_step(self.model, self._accel, self._q, self._v, dt)
-        if not self._tree:
-            self._q, self._v = self.dynamics.constrain(self._q, self._v)
         con = self.contact
-        con.e, con._e_next = con._e_next, con.e
-        con.in_contact, con._in_next = con._in_next, con.in_contact
+        if self.integrator == "euler":
+            q, v = self._q, self._v
+            if self._kargs is not None:  # compiled path, one evaluation updating in place
+                dyn = self.dynamics
+                pin.computeJointJacobians(self.model, dyn.data, q)
+                pin.updateFramePlacements(self.model, dyn.data)
+                if not self._flat:
+                    self._terrain_query(con, dyn.foot_views)
+                self._kernel(*self._kargs)
+                a = self._finish(q, v, True)
+            else:
+                a = self._accel(q, v, True)
+                con.e[:] = con._e_next
+                con.in_contact[:] = con._in_next
+            a *= dt
+            v += a
+            q[:] = pin.integrate(self.model, q, dt * v)
+        else:
+            q1, v1 = rk4_step(self.model, self._accel, self._q, self._v, dt)
+            self._q[:] = q1
+            self._v[:] = v1
+            con.e[:] = con._e_next
+            con.in_contact[:] = con._in_next
+        if not self._tree:
+            q1, v1 = self.dynamics.constrain(self._q, self._v)
+            self._q[:] = q1
+            self._v[:] = v1
         if not self._ideal_drive:
             self.actuator.advance(dt, self._q[7:], self._v[6:])
         self.n_steps += 1
+
+    def _rebuild(self) -> None:
+        """Precompute the kernel arguments of the Euler fast path (state buffers are fixed)."""
+        fast = (self._kernel is not None and self._views_ok and self.integrator == "euler")
+        self._kargs = self._kernel_args(self._q, self._v, 2) if fast else None
 
     def set_command(self, cmd) -> None:
         """Validate and hold ``cmd`` for the following :meth:`step` / :meth:`advance` calls."""
@@ -434,6 +464,7 @@ class Simulator:
         self._cmd_full = tuple(z if x is None else x for x in self._cmd)
         # a Command object is validated once (it is frozen); arrays are re-validated
         self._last_cmd = cmd if isinstance(cmd, Command) else None
+        self._rebuild()
 
     def advance(self, n: int = 1) -> None:
         """``n`` physics steps under the held command (no re-validation).
@@ -441,20 +472,31 @@ class Simulator:
         Fills ``tick_force`` / ``tick_tau`` (means over the ``n`` steps) and
         ``tick_contact`` (any contact during them).
         """
-        fsum, tsum, csum = self.tick_force, self.tick_tau, self.tick_contact
+        con = self.contact
+        fsum, tsum, csum = con.force_sum, self._ta[3], con.any_contact
         fsum.fill(0.0)
         tsum.fill(0.0)
         csum.fill(False)
         step = self._step_once
-        for _ in range(n):
-            step()
-            fsum += self._F
-            tsum += self._tau_applied
-            csum |= self._flags
+        compiled = self._kernel is not None and self._views_ok
+        if compiled and self._ideal_drive:
+            for _ in range(n):  # the compiled kernel accumulates the sums
+                step()
+        elif compiled:
+            for _ in range(n):
+                step()
+                tsum += self._tau_applied
+        else:
+            for _ in range(n):
+                step()
+                fsum += self._F
+                tsum += self._tau_applied
+                csum |= self._flags
         self._t = self._t0 + self.n_steps * self.physics_dt
         if n:
-            fsum /= n
-            tsum /= n
+            np.divide(fsum, n, out=self.tick_force)
+            np.divide(tsum, n, out=self.tick_tau)
+            self.tick_contact[:] = csum
 
     # -- energy ------------------------------------------------------------------------
     def energy(self) -> float:

@@ -88,3 +88,20 @@ def test_compiled_kernel_matches_numpy_reference(solo, terrain, integrator):
                                        s.applied_torque]))
         logs.append(np.array(out))
     np.testing.assert_allclose(logs[0], logs[1], rtol=0, atol=1e-9)
+
+
+@pytest.mark.skipif(not numba_available(), reason="numba not installed")
+def test_tick_means_of_compiled_and_numpy_paths_agree(solo):
+    out = []
+    for kernel in ("numba", "numpy"):
+        s = sim.Simulator(solo, kernel=kernel)
+        s.reset(raised(s.default_configuration(), 0.004))
+        s.set_command(pd_hold(solo, 5.0, 0.1))
+        rows = []
+        for _ in range(40):
+            s.advance(4)
+            rows.append(np.concatenate([s.tick_force.ravel(), s.tick_tau,
+                                        s.tick_contact.astype(float)]))
+        out.append(np.array(rows))
+    assert out[0][:, -4:].any() and not out[0][:4, -4:].all()  # touchdown inside the run
+    np.testing.assert_allclose(out[0], out[1], rtol=0, atol=1e-9)
