@@ -47,9 +47,7 @@ class Window:
 
 
 def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg", force=False)
+    # No backend is forced: headless machines get Agg, notebooks keep inline display.
     import matplotlib.pyplot as plt
 
     return plt
