@@ -415,3 +415,45 @@ def build_robot(spec: RobotSpec | None = None) -> Robot:
 
 if __name__ == "__main__":
     print(write_urdf())
+
+
+def leg_geometry(robot: Robot, leg: int = 0) -> tuple[FiveBarGeometry, np.ndarray]:
+    """The five-bar geometry and standing foot point of a leg, read from the model.
+
+    Lengths are the joint and frame offsets of the tree (so they are what Pinocchio
+    simulates); the standing foot is ``q_nominal``'s foot in the leg plane
+    (``x`` forward, ``y`` down from motor ``a``).
+
+    Args:
+        robot: A robot with the leg layout of :func:`table` (hip, a, b, e, d) and
+            closure frames ``<leg>_C2``, ``<leg>_C4``.
+        leg: Leg index (0 = LF).
+
+    Returns:
+        ``(geometry, standing_foot (2,))``.
+
+    Raises:
+        ModelError: The robot does not have this layout.
+    """
+    m = robot.model
+    names = robot.leg_joint_names[leg]
+    if len(names) != 5 or [n.split("_", 2)[-1] for n in names] != list(ROLES):
+        raise ModelError(f"{robot.name}: leg {leg} is not a five-bar leg "
+                         f"(joints {', '.join(names)}; need roles {', '.join(ROLES)})")
+    ja, jb, je, jd = (m.getJointId(names[k]) for k in (1, 2, 3, 4))
+    pa, pe = m.jointPlacements[ja].translation, m.jointPlacements[je].translation
+    tag = robot.leg_names[leg]
+    c2 = m.frames[m.getFrameId(f"{tag}_C2")].placement.translation
+    c4 = m.frames[m.getFrameId(f"{tag}_C4")].placement.translation
+    foot = m.frames[robot.foot_frame_ids[leg]].placement.translation - c2
+    g = FiveBarGeometry(
+        l1=float(m.jointPlacements[jb].translation[0]), l2=float(c2[0]),
+        l3=float(m.jointPlacements[jd].translation[0]), l4=float(c4[0]),
+        l5=float(pe[0] - pa[0]), foot=float(np.hypot(foot[0], foot[2])),
+        foot_angle=float(math.atan2(-foot[2], foot[0])),
+    )
+    d = robot.new_data()
+    pin.framesForwardKinematics(m, d, robot.q_nominal)
+    motor_a = d.oMi[m.parents[ja]] * m.jointPlacements[ja]  # motor a's frame at angle 0
+    rel = motor_a.actInv(d.oMf[robot.foot_frame_ids[leg]].translation)
+    return g, np.array([rel[0], -rel[2]])

@@ -111,3 +111,14 @@ def test_tree_robots_have_no_closures():
     robot = models.load("solo12")
     ck = ClosureKinematics(robot)
     assert ck.size == 0 and ck.jacobian(robot.q_nominal).shape == (0, robot.nv)
+
+
+def test_leg_geometry_read_from_the_model(robot):
+    for leg in range(4):
+        g, foot = fivebar12.leg_geometry(robot, leg)
+        for name in ("l1", "l2", "l3", "l4", "l5", "foot", "foot_angle"):
+            # the URDF keeps 9 significant digits
+            assert getattr(g, name) == pytest.approx(getattr(fivebar12.GEOMETRY, name), abs=1e-8)
+        np.testing.assert_allclose(foot, fivebar12.STANDING_FOOT, atol=1e-9)
+    with pytest.raises(models.ModelError, match="not a five-bar leg"):
+        fivebar12.leg_geometry(models.load("solo12"))

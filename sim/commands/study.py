@@ -1,0 +1,98 @@
+"""``quad study surfaces``: seed 001's hard-vs-soft ground-contact-force study."""
+
+from __future__ import annotations
+
+import argparse
+import os
+from pathlib import Path
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``study`` sub-command."""
+    p = sub.add_parser("study", help="seed 001's studies (surfaces: GCF on hard vs soft ground)")
+    kinds = p.add_subparsers(dest="study", metavar="STUDY")
+    kinds.required = True
+    s = kinds.add_parser(
+        "surfaces", help="trot on each surface; GCF peaks per leg, torques, figures, table",
+        description="Run the gait on each surface and write per-leg ground-contact-force "
+                    "traces (true and sensor), per-cycle peak statistics, actuator torque "
+                    "peaks in N·cm, seed-001 figures (Figs. 5-8) and summary.txt/json.")
+    s.add_argument("--robot", default="fivebar12", help="registry name (default fivebar12)")
+    s.add_argument("--surfaces", default="hard,soft",
+                   help="comma-separated surface names (default hard,soft)")
+    s.add_argument("--gait", default="trot", help="gait name (default trot)")
+    s.add_argument("--frequency", type=float, default=1.5, help="gait frequency [Hz]")
+    s.add_argument("--speed", type=float, default=0.1, help="forward speed [m/s]")
+    s.add_argument("--duration", type=float, default=10.0, help="simulated time per surface [s]")
+    s.add_argument("--settle", type=float, default=2.0,
+                   help="cycles starting before this time are not analysed [s]")
+    s.add_argument("--controller", default="servo",
+                   help="servo (five-bar position servos, default), wbc or rnea-pd")
+    s.add_argument("--seed", type=int, default=0, help="simulator seed")
+    s.add_argument("--physics-dt", type=float, default=5e-4, help="physics step [s]")
+    s.add_argument("--control-dt", type=float, default=2e-3, help="control period [s]")
+    s.add_argument("--measured", action="append", default=[], metavar="[SURFACE=]FILE.csv",
+                   help="measured forces (columns time, LF, RF, LH, RH [N]) to compare with; "
+                        "FILE alone applies to the first surface; repeatable")
+    s.add_argument("--out", default="study_surfaces", help="output directory")
+    s.add_argument("--no-figures", action="store_true", help="skip the figures")
+    s.set_defaults(func=run)
+
+
+def parse_measured(items: list[str], surfaces: tuple[str, ...]) -> dict[str, str]:
+    """``[SURFACE=]FILE`` items → surface → file.
+
+    Raises:
+        sim.cli.CLIError: A surface given twice.
+    """
+    from sim.cli import CLIError
+
+    out: dict[str, str] = {}
+    for item in items:
+        surf, eq, path = item.partition("=")
+        if not eq:
+            surf, path = surfaces[0], item
+        surf = surf.strip()
+        if surf in out:
+            raise CLIError(f"--measured: two files for surface {surf!r}")
+        out[surf] = path
+    return out
+
+
+def run(args: argparse.Namespace) -> int:
+    """Validate everything, run the study, print the summary and the outputs."""
+    from sim.cli import CLIError
+    from sim.measured import load_measured
+    from sim.study import StudyCase, run_surfaces
+
+    surfaces = tuple(s.strip() for s in args.surfaces.split(",") if s.strip())
+    if not surfaces:
+        raise CLIError("--surfaces is empty; e.g. --surfaces hard,soft")
+    if len(set(surfaces)) != len(surfaces):
+        raise CLIError(f"--surfaces lists a surface twice: {args.surfaces}")
+    base = StudyCase(robot=args.robot, surface=surfaces[0], gait=args.gait,
+                     frequency=args.frequency, speed=args.speed, duration=args.duration,
+                     seed=args.seed, controller=args.controller, physics_dt=args.physics_dt,
+                     control_dt=args.control_dt, settle_time=args.settle)
+    from dataclasses import replace
+
+    for s in surfaces[1:]:
+        replace(base, surface=s)  # validates the name before any work
+    measured = parse_measured(args.measured, surfaces)
+    for s, path in measured.items():
+        if s not in surfaces:
+            raise CLIError(f"--measured for surface {s!r}, which is not in --surfaces "
+                           f"({', '.join(surfaces)})")
+        load_measured(path)  # malformed files fail before the simulation
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise CLIError(f"--out {out} exists and is not a directory")
+    out.mkdir(parents=True, exist_ok=True)
+    if not os.access(out, os.W_OK):
+        raise CLIError(f"--out {out} is not writable")
+    study = run_surfaces(base, surfaces, out, measured=measured, progress=None,
+                         figures=not args.no_figures)
+    print(study.table)
+    print(f"\nwrote {len(study.files)} files to {out}/ (summary.txt, summary.json, logs, "
+          f"GCF CSVs{'' if args.no_figures else ', figures'})")
+    return 0

@@ -1,0 +1,89 @@
+"""``quad sweep``: study cases over surfaces × frequency × speed × robot × seed on dask."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def _floats(text: str, name: str) -> tuple[float, ...]:
+    from sim.cli import CLIError
+
+    try:
+        vals = tuple(float(x) for x in text.split(",") if x.strip())
+    except ValueError:
+        raise CLIError(f"--{name} must be comma-separated numbers, got {text!r}") from None
+    if not vals:
+        raise CLIError(f"--{name} is empty")
+    return vals
+
+
+def _names(text: str, name: str) -> tuple[str, ...]:
+    from sim.cli import CLIError
+
+    vals = tuple(x.strip() for x in text.split(",") if x.strip())
+    if not vals:
+        raise CLIError(f"--{name} is empty")
+    return vals
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``sweep`` sub-command."""
+    p = sub.add_parser(
+        "sweep", help="many study cases in parallel on dask.distributed",
+        description="Run the study case for every combination of the comma-separated "
+                    "values, in parallel on an embedded dask LocalCluster (default) or an "
+                    "existing scheduler. A failed case is reported; the others are saved.")
+    p.add_argument("--robots", default="fivebar12", help="robot names (default fivebar12)")
+    p.add_argument("--surfaces", default="hard,soft", help="surface names (default hard,soft)")
+    p.add_argument("--frequencies", default="1.5", help="gait frequencies [Hz] (default 1.5)")
+    p.add_argument("--speeds", default="0.1", help="forward speeds [m/s] (default 0.1)")
+    p.add_argument("--seeds", default="0", help="simulator seeds (default 0)")
+    p.add_argument("--gait", default="trot", help="gait name (default trot)")
+    p.add_argument("--duration", type=float, default=4.0, help="simulated time per case [s]")
+    p.add_argument("--settle", type=float, default=1.0, help="analysis starts after this [s]")
+    p.add_argument("--controller", default="servo", help="servo (default), wbc or rnea-pd")
+    p.add_argument("--physics-dt", type=float, default=5e-4, help="physics step [s]")
+    p.add_argument("--control-dt", type=float, default=2e-3, help="control period [s]")
+    p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
+                   help="an existing dask scheduler (default: an embedded LocalCluster)")
+    p.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes")
+    p.add_argument("--serial", action="store_true", help="run in this process, no dask")
+    p.add_argument("--out", default="sweep", help="output directory (logs, sweep.txt/json)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    """Validate every case, run the sweep, print the table; exit 1 if a case failed."""
+    from sim.cli import CLIError
+    from sim.study import StudyCase
+    from sim.sweep import SweepError, SweepSpec, run_sweep
+
+    try:
+        seeds = tuple(int(x) for x in args.seeds.split(",") if x.strip())
+    except ValueError:
+        raise CLIError(f"--seeds must be comma-separated integers, got {args.seeds!r}") from None
+    if not seeds:
+        raise CLIError("--seeds is empty")
+    if args.workers < 1:
+        raise CLIError(f"--workers must be >= 1, got {args.workers}")
+    if args.scheduler is not None and "://" not in args.scheduler:
+        raise SweepError(f"scheduler address {args.scheduler!r} has no protocol; use "
+                         "tcp://HOST:PORT")
+    robots = _names(args.robots, "robots")
+    base = StudyCase(robot=robots[0], gait=args.gait, duration=args.duration,
+                     controller=args.controller, physics_dt=args.physics_dt,
+                     control_dt=args.control_dt, settle_time=args.settle)
+    spec = SweepSpec(robots=robots, surfaces=_names(args.surfaces, "surfaces"),
+                     frequencies=_floats(args.frequencies, "frequencies"),
+                     speeds=_floats(args.speeds, "speeds"), seeds=seeds, base=base)
+    cases = spec.cases()  # validates every combination before any work
+    out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise CLIError(f"--out {out} exists and is not a directory")
+    print(f"sweep: {len(cases)} cases -> {out}/")
+    outcomes, table = run_sweep(spec, out, scheduler=args.scheduler, n_workers=args.workers,
+                                serial=args.serial)
+    print(table)
+    print(f"wrote {out}/sweep.txt, {out}/sweep.json and the logs of the cases that ran")
+    return 0 if all(o.ok for o in outcomes) else 1

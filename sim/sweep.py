@@ -1,0 +1,188 @@
+"""Parameter sweeps of the study on dask.distributed (or serially, for reference).
+
+A :class:`SweepSpec` is the product surfaces × gait frequency × speed × robot × seed
+of :class:`sim.study.StudyCase`. Each case runs in a worker process through
+:func:`run_case_safe`, which saves its log (when given an output directory) and
+returns the :class:`~sim.study.CaseResult` — or, when the case raises, the error as
+one line, so a failed case is reported and the others still finish and are saved.
+Every case is deterministic (seeded), so the distributed results equal a serial run
+field for field (wall time and file paths aside).
+
+Scheduler: an embedded ``LocalCluster`` (worker processes, one thread each) by
+default, or an existing cluster at ``tcp://HOST:PORT``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import time
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+
+from sim.errors import SimError
+from sim.study import CaseResult, StudyCase
+
+
+class SweepError(SimError):
+    """Bad sweep input or an unusable scheduler: one line saying what and what to do."""
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """The grid of a sweep; ``base`` supplies every other setting.
+
+    Attributes:
+        robots: Robot names.
+        surfaces: Surface names.
+        frequencies: Gait frequencies [Hz].
+        speeds: Forward speeds [m/s].
+        seeds: Simulator seeds.
+        base: The other settings (gait, duration, controller, dts, settle time).
+    """
+
+    robots: tuple[str, ...] = ("fivebar12",)
+    surfaces: tuple[str, ...] = ("hard", "soft")
+    frequencies: tuple[float, ...] = (1.5,)
+    speeds: tuple[float, ...] = (0.1,)
+    seeds: tuple[int, ...] = (0,)
+    base: StudyCase = field(default_factory=lambda: StudyCase(duration=4.0, settle_time=1.0))
+
+    def cases(self) -> list[StudyCase]:
+        """All cases (validated), in the order robots, surfaces, frequencies, speeds, seeds.
+
+        Raises:
+            SweepError: An empty axis.
+            sim.study.StudyError: A bad value on an axis.
+        """
+        for name in ("robots", "surfaces", "frequencies", "speeds", "seeds"):
+            if not getattr(self, name):
+                raise SweepError(f"sweep axis {name!r} is empty; give at least one value")
+        return [replace(self.base, robot=r, surface=s, frequency=f, speed=v, seed=k)
+                for r, s, f, v, k in itertools.product(self.robots, self.surfaces,
+                                                       self.frequencies, self.speeds,
+                                                       self.seeds)]
+
+
+@dataclass(frozen=True)
+class CaseOutcome:
+    """One case of a sweep: its result, or the error that stopped it."""
+
+    case: StudyCase
+    result: CaseResult | None
+    error: str | None = None
+
+    @property
+    def ok(self) -> bool:
+        """The case ran (it may still have fallen: see ``result.fell``)."""
+        return self.error is None
+
+
+def run_case_safe(case: StudyCase, out_dir: str | None = None) -> CaseOutcome:
+    """Run one case; any exception becomes ``CaseOutcome.error`` (``Type: message``)."""
+    from sim.study import run_case
+
+    try:
+        result, _ = run_case(case, out_dir, progress=False)
+        return CaseOutcome(case, result)
+    except Exception as exc:  # noqa: BLE001 - reported per case, the sweep goes on
+        return CaseOutcome(case, None, f"{type(exc).__name__}: {exc}")
+
+
+def run_serial(cases: list[StudyCase], out_dir: str | Path | None = None) -> list[CaseOutcome]:
+    """Every case in this process, in order."""
+    out = None if out_dir is None else str(out_dir)
+    return [run_case_safe(c, out) for c in cases]
+
+
+def connect(scheduler: str | None, n_workers: int = 2, timeout: float = 5.0):
+    """A ``dask.distributed.Client``: to ``scheduler`` or to an embedded ``LocalCluster``.
+
+    Raises:
+        SweepError: Malformed address or a scheduler that cannot be reached.
+    """
+    from dask.distributed import Client, LocalCluster
+
+    if scheduler is None:
+        if not isinstance(n_workers, int) or n_workers < 1:
+            raise SweepError(f"workers must be an integer >= 1, got {n_workers!r}")
+        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None, silence_logs=40)
+        return Client(cluster)
+    if "://" not in scheduler:
+        raise SweepError(f"scheduler address {scheduler!r} has no protocol; use "
+                         "tcp://HOST:PORT")
+    try:
+        return Client(scheduler, timeout=f"{timeout}s")
+    except (OSError, TimeoutError) as exc:
+        raise SweepError(
+            f"cannot reach the dask scheduler at {scheduler} within {timeout:g} s ({exc}); "
+            "start one with `dask scheduler` (and workers with `dask worker ADDRESS`), or "
+            "omit --scheduler to use an embedded LocalCluster") from None
+
+
+def run_distributed(cases: list[StudyCase], out_dir: str | Path | None = None,
+                    scheduler: str | None = None, n_workers: int = 2,
+                    timeout: float = 5.0) -> list[CaseOutcome]:
+    """Every case on dask.distributed; outcomes in the order of ``cases``.
+
+    A case whose worker dies is reported with the dask error; the others still finish.
+    """
+    client = connect(scheduler, n_workers, timeout)
+    out = None if out_dir is None else str(Path(out_dir).resolve())
+    try:
+        futures = client.map(run_case_safe, cases, out_dir=out, pure=False)
+        outcomes = []
+        for case, fut in zip(cases, futures):
+            try:
+                outcomes.append(fut.result())
+            except Exception as exc:  # noqa: BLE001 - a lost worker: report, continue
+                outcomes.append(CaseOutcome(case, None, f"{type(exc).__name__}: {exc}"))
+        return outcomes
+    finally:
+        cluster = getattr(client, "cluster", None)
+        client.close()
+        if scheduler is None and cluster is not None:
+            cluster.close()
+
+
+def sweep_table(outcomes: list[CaseOutcome]) -> str:
+    """One line per case: settings, mean stance peak, impact peak, fell, or the error."""
+    lines = [f"{'robot':<10}{'surface':<9}{'f [Hz]':>7}{'v [m/s]':>8}{'seed':>5}"
+             f"{'peak [N]':>10}{'impact [N]':>11}{'walked [m]':>11}  status"]
+    for o in outcomes:
+        c = o.case
+        head = (f"{c.robot:<10}{c.surface:<9}{c.frequency:>7g}{c.speed:>8g}{c.seed:>5d}")
+        if o.ok and o.result is not None:
+            r = o.result
+            imp = sum(r.impact_peak) / 4
+            status = ("fell" if r.fell else "ok") + ("" if r.stop_reason == "completed"
+                                                      else f" ({r.stop_reason})")
+            lines.append(f"{head}{r.peak_true_mean:>10.2f}{imp:>11.2f}{r.distance:>11.3f}"
+                         f"  {status}")
+        else:
+            lines.append(f"{head}{'-':>10}{'-':>11}{'-':>11}  FAILED: {o.error}")
+    n_bad = sum(not o.ok for o in outcomes)
+    lines.append(f"{len(outcomes)} cases, {len(outcomes) - n_bad} ran, {n_bad} failed")
+    return "\n".join(lines)
+
+
+def run_sweep(spec: SweepSpec, out_dir: str | Path, scheduler: str | None = None,
+              n_workers: int = 2, serial: bool = False) -> tuple[list[CaseOutcome], str]:
+    """Run a sweep, save ``sweep.json`` and ``sweep.txt`` in ``out_dir``; return the table."""
+    cases = spec.cases()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    if serial:
+        outcomes = run_serial(cases, out)
+    else:
+        outcomes = run_distributed(cases, out, scheduler, n_workers)
+    wall = time.perf_counter() - t0
+    where = "serial" if serial else (scheduler or f"LocalCluster({n_workers} workers)")
+    table = sweep_table(outcomes) + f"\nwall time {wall:.1f} s on {where}"
+    (out / "sweep.txt").write_text(table + "\n")
+    (out / "sweep.json").write_text(json.dumps(
+        [{"case": asdict(o.case), "result": None if o.result is None else o.result.to_dict(),
+          "error": o.error} for o in outcomes], indent=2, default=float))
+    return outcomes, table
