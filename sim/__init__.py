@@ -22,7 +22,7 @@ from sim.errors import (
 from sim.log import Log
 from sim.push import Push
 from sim.run import DivergenceLimits, run
-from sim.sensors import SensorSuite
+from sim.sensors import ContactSwitch, EncoderModel, FootForceSensor, ImuModel, SensorSuite
 from sim.simulator import Simulator, SimWarning
 from sim.surface import SURFACE_NAMES, Surface
 from sim.terrain import TERRAIN_NAMES, Flat, Terrain, make_terrain
@@ -34,10 +34,14 @@ from sim.terrain_steps import Steps
 __all__ = [
     "Actuator",
     "ContactModel",
+    "ContactSwitch",
     "DivergenceLimits",
+    "EncoderModel",
     "Flat",
+    "FootForceSensor",
     "ForwardDynamics",
     "Heightfield",
+    "ImuModel",
     "InvalidCommand",
     "InvalidParameter",
     "InvalidState",

@@ -55,8 +55,12 @@ class Actuator:
             out -= kd * (v_j - v_des) if v_des is not None else kd * v_j
         return out
 
-    def torque(self, cmd, q_j: np.ndarray, v_j: np.ndarray) -> np.ndarray:
-        """Applied joint torque ``(nj,)`` for a normalised command tuple."""
+    def torque(self, cmd, q_j: np.ndarray, v_j: np.ndarray, commit: bool = True) -> np.ndarray:
+        """Applied joint torque ``(nj,)`` for a normalised command tuple.
+
+        ``commit`` is False for intermediate integrator stages (internal states must not
+        take those demands).
+        """
         tau = self.demanded(cmd, q_j, v_j)
         if self.saturate:
             np.clip(tau, -self.tau_max, self.tau_max, out=tau)
@@ -145,7 +149,7 @@ class MotorModel(Actuator):
         lim = np.where(tau * v_j > 0.0, self.tau_max * frac, self.tau_max)
         return np.clip(tau, -lim, lim, out=tau)
 
-    def torque(self, cmd, q_j, v_j) -> np.ndarray:
+    def torque(self, cmd, q_j, v_j, commit: bool = True) -> np.ndarray:
         """Delivered torque plus friction."""
         tau = self.demanded(cmd, q_j, v_j)
         np.clip(tau, -self.tau_max, self.tau_max, out=tau)
@@ -154,9 +158,11 @@ class MotorModel(Actuator):
         if math.isinf(p.bandwidth_hz):
             out = self._out
             out[:] = tau
-            self.state[:] = tau
+            if commit:
+                self.state[:] = tau
         else:
-            self._pending = tau.copy()
+            if commit:
+                self._pending = tau.copy()
             out = self._out
             out[:] = self.state
         if p.viscous:

@@ -161,6 +161,7 @@ class Simulator:
         nj, nv = self.robot.nj, self.robot.nv
         self._flat = isinstance(self.terrain, Flat)
         self._gen = np.zeros(nv)
+        self._dv = np.zeros(nv)
         self._ta[2] = self.actuator.tau_max
         self._kargs = None
         self._pd_zero = np.zeros(nj)
@@ -371,7 +372,7 @@ class Simulator:
         gen = self._gen
         if not self._ideal_drive:
             tau_j = self._ta[0 if commit else 1]
-            tau_j[:] = self.actuator.torque(self._cmd, q[7:], v[6:])
+            tau_j[:] = self.actuator.torque(self._cmd, q[7:], v[6:], commit)
             gen[6:] += tau_j
         if self.external_force is not None:
             gen += self.external_force
@@ -387,7 +388,7 @@ class Simulator:
         con.geometry(P, self.terrain)
         V = dyn.point_velocities(v, con.points)
         F = con.forces(V, commit)
-        tau_j = self.actuator.torque(self._cmd, q[7:], v[6:])
+        tau_j = self.actuator.torque(self._cmd, q[7:], v[6:], commit)
         tau = self._tau_full
         tau[:] = dyn.generalized_force(con.points, F)
         tau[6:] += tau_j
@@ -432,8 +433,8 @@ class Simulator:
                 a = self._accel(q, v, True)
                 con.e[:] = con._e_next
                 con.in_contact[:] = con._in_next
-            a *= dt
-            v += a
+            dv = np.multiply(a, dt, out=self._dv)
+            v += dv
             q[:] = pin.integrate(self.model, q, dt * v)
         else:
             q1, v1 = rk4_step(self.model, self._accel, self._q, self._v, dt)
