@@ -205,7 +205,10 @@ class Viewer:
         self.vis[TERRAIN_NODE].delete()
         for item in viz_terrain.terrain_items(terrain, surface, extent=extent):
             node = self.vis[f"{TERRAIN_NODE}/{item.name}"]
-            node.set_object(item.geometry, item.material)
+            if item.material is None:  # a complete meshcat object (grid lines)
+                node.set_object(item.geometry)
+            else:
+                node.set_object(item.geometry, item.material)
             node.set_transform(item.transform)
         self._mu = viz_terrain.friction_coefficient(surface)
 

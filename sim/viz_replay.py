@@ -143,11 +143,15 @@ def animate(viewer: Viewer, replay: Replay, *, follow: bool = True) -> int:
     names = [f"{ROBOT_NODE}/visuals/{g.name}" for g in vmodel.geometryObjects]
     scales = [np.asarray(g.meshScale, dtype=float) for g in vmodel.geometryObjects]
     viewer._build_overlays()
-    # The camera orbit centre follows a smoothed base position.
-    p0 = replay.q[idx[0], :3].copy()
-    viewer.set_camera([p0[0], p0[1], 0.5 * robot.base_height_nominal],
-                      offset=_camera_offset(viewer))
-    cam = np.array([p0[0], p0[1], 0.5 * robot.base_height_nominal])
+    # The camera orbit centre follows the base: a centred 1 s moving average of its x, y
+    # (the replay is offline, so no lag), at half the nominal base height.
+    xy = replay.q[idx, :2]
+    half = max(1, int(round(0.5 * fps)))
+    pad = np.pad(xy, ((half, half), (0, 0)), mode="edge")
+    kernel = np.ones(2 * half + 1) / (2 * half + 1)
+    cam_xy = np.column_stack([np.convolve(pad[:, k], kernel, mode="valid") for k in range(2)])
+    z_cam = 0.5 * robot.base_height_nominal
+    viewer.set_camera([cam_xy[0, 0], cam_xy[0, 1], z_cam], offset=_camera_offset(viewer))
     for frame, i in enumerate(idx):
         q = replay.q[i]
         pin.forwardKinematics(model, data, q)
@@ -173,10 +177,9 @@ def animate(viewer: Viewer, replay: Replay, *, follow: bool = True) -> int:
             fv.set_property("quaternion", "quaternion", quat)
             fv.set_property("scale", "vector3", scale)
         if follow:
-            alpha = min(1.0, 2.0 / fps)
-            cam[:2] += alpha * (q[:2] - cam[:2])
             fv = anim.at_frame(viewer.vis, frame)["/Cameras/default"]
-            fv.set_property("position", "vector3", list(map(float, cam)))
+            fv.set_property("position", "vector3",
+                            [float(cam_xy[frame, 0]), float(cam_xy[frame, 1]), z_cam])
     # Show the first frame before play starts (and for pages that never play).
     viewer._pin.display(replay.q[idx[0]])
     viewer.vis.set_animation(anim, play=True, repetitions=1000)

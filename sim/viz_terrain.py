@@ -18,6 +18,8 @@ import numpy as np
 DEFAULT_EXTENT = (-2.0, 4.0, -2.0, 2.0)
 #: Grid spacing [m] of sampled terrains (and the cap on their vertex count).
 GRID_SPACING = 0.025
+#: Spacing [m] of the lines drawn on planar ground.
+GRID_LINE_SPACING = 0.25
 MAX_GRID_CELLS = 40_000
 
 #: Surface type -> colour (0xRRGGBB). The type comes from ``surface_kind``.
@@ -138,8 +140,34 @@ def terrain_items(terrain, surface=None, *, extent=None) -> list[TerrainItem]:
         T[:3, :3] = R
         T[:3, 3] = np.array([xm, ym, a + b * xm + c * ym]) - 0.5 * thick * n
         size = [(x1 - x0) * stretch, (y1 - y0) * stretch, thick]
-        return [TerrainItem("ground", mg.Box(size), _material(color), T)]
+        return [TerrainItem("ground", mg.Box(size), _material(color), T),
+                _grid_lines((x0, x1, y0, y1), (a, b, c), color)]
     return [_sampled(terrain, surface, (x0, x1, y0, y1))]
+
+
+def _grid_lines(extent, plane, color: int, spacing: float = GRID_LINE_SPACING) -> TerrainItem:
+    """Thin lines every ``spacing`` m on the plane ``z = a + b x + c y`` (1 mm above it).
+
+    They make the motion over a uniform ground readable. The item's ``material``
+    is None: ``geometry`` is a whole meshcat ``LineSegments`` object.
+    """
+    import meshcat.geometry as mg
+
+    x0, x1, y0, y1 = extent
+    a, b, c = plane
+    pts = []
+    for x in np.arange(np.ceil(x0 / spacing) * spacing, x1 + 1e-9, spacing):
+        pts += [[x, y0], [x, y1]]
+    for y in np.arange(np.ceil(y0 / spacing) * spacing, y1 + 1e-9, spacing):
+        pts += [[x0, y], [x1, y]]
+    P = np.array(pts, dtype=float)
+    z = a + b * P[:, 0] + c * P[:, 1] + 1e-3
+    verts = np.column_stack([P, z]).T  # meshcat takes (3, n)
+    line_color = int(0.82 * ((color >> 16) & 255)) << 16 | int(0.82 * ((color >> 8) & 255)) << 8 \
+        | int(0.82 * (color & 255))
+    obj = mg.LineSegments(mg.PointsGeometry(verts.astype(np.float32)),
+                          mg.LineBasicMaterial(color=line_color))
+    return TerrainItem("grid", obj, None, np.eye(4))
 
 
 def _has_patches(terrain) -> bool:

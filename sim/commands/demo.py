@@ -69,7 +69,7 @@ def optimize(robot, out_dir: Path):
 def _report_text(report) -> str:
     parts = []
     for name, fmt in (("status", "{}"), ("iterations", "{} iterations"),
-                      ("wall_time", "{:.2f} s"), ("solve_time", "{:.2f} s solve"),
+                      ("build_time", "build {:.2f} s"), ("solve_time", "solve {:.2f} s"),
                       ("constraint_violation", "violation {:.1e}")):
         val = getattr(report, name, None)
         if val is not None:

@@ -133,3 +133,23 @@ def test_view_html_writes_one_file(log_path, tmp_path, capsys):
     printed = capsys.readouterr().out
     assert f"wrote {out}" in printed and "works offline" in printed
     assert out.stat().st_size > 1_000_000
+
+
+def test_demo_runs_the_whole_pipeline(tmp_path, capsys):
+    """``quad demo``: reference, WBC run, figures and the HTML replay, all written."""
+    import sim as sim_pkg
+    from trajopt.reference import Reference
+
+    out = tmp_path / "demo"
+    assert main(["demo", "--out", str(out), "--duration", "0.6"]) == 0
+    printed = capsys.readouterr().out
+    for name in ("trot.npz", "run.npz", "run.html", "figs/contact_forces.png",
+                 "figs/contact_forces.pdf", "figs/joint_angles_LF.png"):
+        assert (out / name).is_file(), name
+        assert name.split("/")[-1].split(".")[0] in printed or name.startswith("figs")
+    assert f"quad view {out / 'run.npz'}" in printed
+    log = sim_pkg.Log.load(out / "run.npz")
+    assert log.metadata["robot"] == "solo12" and log.stop_reason == "completed"
+    assert log.t[-1] == pytest.approx(0.6, abs=2e-3)
+    ref = Reference.load(out / "trot.npz")
+    assert ref.robot_name == "solo12" and ref.gait == "trot"

@@ -74,7 +74,12 @@ def test_friction_cone_half_angle_is_atan_mu(solo):
 
 def test_flat_and_slope_are_one_box_on_the_terrain_plane():
     for terrain in (None, sim.Flat(0.05), sim.Slope(slope_deg=12.0, direction_deg=30.0)):
-        (item,) = viz_terrain.terrain_items(terrain, "hard", extent=(-1, 2, -1, 1))
+        item, grid = viz_terrain.terrain_items(terrain, "hard", extent=(-1, 2, -1, 1))
+        # Grid lines 1 mm above the ground, every 0.25 m.
+        P = grid.geometry.geometry.position
+        h = 0.0 if terrain is None else terrain.height(P[0], P[1])
+        np.testing.assert_allclose(P[2], h + 1e-3, atol=1e-6)
+        assert P.shape[1] == 2 * (13 + 9)
         T = item.transform
         lx, ly, lz = item.geometry.lengths
         # The four top corners lie on the terrain.
