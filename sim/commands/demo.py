@@ -122,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     _done(t0, f"run.html, {size / 1e6:.1f} MB")
 
     print(f"\ndemo finished in {time.perf_counter() - t_all:.0f} s; outputs in {out}:")
-    print(f"  trot.npz   optimized reference ({desc})")
+    print(f"  trot.npz   trot reference ({desc})")
     print(f"  run.npz    simulation log ({len(log)} ticks, {s.stop_reason})")
     print("  figs/      joint angles/torques, actuator torques, contact forces (PNG + PDF)")
     print(f"  run.html   replay, opens offline: file://{out / 'run.html'}")
