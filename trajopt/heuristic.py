@@ -3,7 +3,9 @@
 For a commanded body twist ``(vx, vy, yaw_rate)`` and a :class:`GaitSchedule`:
 
 1. **Base** — height and attitude hold: constant height ``h``, zero roll and pitch,
-   yaw and planar position integrated from the command (:mod:`trajopt.footholds`).
+   yaw and planar position integrated from the command (:mod:`trajopt.footholds`),
+   plus a horizontal sway from the linear inverted pendulum that keeps the centre
+   of pressure on the support polygon (:mod:`trajopt.sway`; none for a trot).
 2. **Feet** — stance feet stay at their foothold; footholds follow Raibert's rule
    (the foot's neutral point under its hip at mid-stance, plus the centrifugal
    term); swing feet follow an ellipse relative to the hip's ground track, from
@@ -17,12 +19,12 @@ For a commanded body twist ``(vx, vy, yaw_rate)`` and a :class:`GaitSchedule`:
    so ``q̇`` is the derivative of ``q``.
 4. **Ground forces** — the six floating-base rows of RNEA, ``b = [M a + h]_base``,
    are the wrench the stance feet must supply: ``Σ J_{i,base}ᵀ f_i = b`` (that is
-   ``m (a_com − g)`` and the rate of angular momentum). A small QP meets the
-   linear rows exactly and the moment rows in least squares (two feet cannot make
-   a moment about the line joining them; three cannot hold a CoM outside their
-   triangle with pushing forces), keeping the forces near an equal share
-   ``R b_lin / n_stance`` and inside the friction pyramid with ``f_z ≥ 0``. Swing
-   feet carry no force; with no foot down (flight phases) the forces are zero.
+   ``m (a_com − g)`` and the rate of angular momentum). A small QP keeps every
+   force inside the friction pyramid with ``f_z ≥ 0`` and matches the linear rows
+   (heavily weighted: exact whenever friction allows) and the moment rows in least
+   squares (two feet cannot make a moment about the line joining them), staying
+   near an equal share ``R b_lin / n_stance``. Swing feet carry no force; with no
+   foot down (flight phases) the forces are zero.
 5. **Torques** — ``tau = rnea(q, v, a, F^e)`` with the foot forces as external
    forces (seed 000's ``u = s_iᵀ[I q̈ + C q̇ + g − Jᵀ F_grf]``), joint rows.
 
@@ -49,7 +51,8 @@ from trajopt.external_forces import external_forces
 from trajopt.footholds import BasePath, SpeedProfile, raibert_foothold, stance_intervals
 from trajopt.gait import GaitSchedule
 from trajopt.reference import Reference
-from trajopt.swing import elliptical_swing
+from trajopt.sway import PeriodicSway
+from trajopt.swing import elliptical_swing, smoothstep5
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -70,6 +73,11 @@ class HeuristicOptions:
             share in the force distribution.
         friction_coefficient: μ of the friction pyramid the reference forces respect
             (choose it below the surface's μ, as a margin).
+        sway: Sway the base so the centre of pressure stays on the support polygon
+            (:mod:`trajopt.sway`; zero for a trot, lateral for a pace, fore-aft for a
+            bound); False: the base follows the commanded path exactly.
+        sway_blend_ratio: Weight ramp of a foot in the centre of pressure at touchdown
+            and lift-off, as a fraction of the gait period.
     """
 
     base_height: float | None = None
@@ -79,6 +87,8 @@ class HeuristicOptions:
     ramp_time: float = 0.0
     moment_weight: float = 1e3
     friction_coefficient: float = 0.5
+    sway: bool = True
+    sway_blend_ratio: float = 0.1
 
     def __post_init__(self):
         for name in ("stand_time", "ramp_time"):
@@ -196,6 +206,15 @@ def generate(
             holds.append(raibert_foothold(path, neutral[leg], t_mid, h, g, ground_z[leg]))
         legs.append((ints, holds))
 
+    sway, sway_ramp = None, None
+    if opt.sway and gait.duty_factor < 1.0:
+        t_a = 0.0 if periodic else max(float(duration) - P, opt.stand_time)
+        nxy = neutral[:, :2] - neutral[:, :2].mean(axis=0)
+        sway = PeriodicSway([ints for ints, _ in legs], nxy, t_a, P, g / h,
+                            opt.sway_blend_ratio * P)
+        if not periodic:
+            sway_ramp = SpeedProfile((1.0, 0.0, 0.0), opt.stand_time, max(opt.ramp_time, P))
+
     nq, nv = robot.nq, robot.nv
     Q = np.zeros((n, nq))
     V = np.zeros((n, nv))
@@ -211,6 +230,20 @@ def generate(
         Q[k, 3:7] = (0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw))
         V[k, :6] = (tw[0], tw[1], 0.0, 0.0, 0.0, tw[2])
         A[k, :6] = (dtw[0], dtw[1], 0.0, 0.0, 0.0, dtw[2])
+        if sway is not None:
+            d, dd, ddd = sway(tk)
+            if sway_ramp is not None:
+                s0, s1, s2 = _ramp(sway_ramp, tk)
+                d, dd, ddd = s0 * d, s0 * dd + s1 * d, s0 * ddd + 2 * s1 * dd + s2 * d
+            c, sn = math.cos(yaw), math.sin(yaw)
+            Q[k, 0] += c * d[0] - sn * d[1]
+            Q[k, 1] += sn * d[0] + c * d[1]
+            # body-frame velocity v = v_cmd + Δ̇ + ω × Δ and its derivative (planar)
+            w, dw = tw[2], dtw[2]
+            V[k, 0] += dd[0] - w * d[1]
+            V[k, 1] += dd[1] + w * d[0]
+            A[k, 0] += ddd[0] - dw * d[1] - w * dd[1]
+            A[k, 1] += ddd[1] + dw * d[0] + w * dd[0]
         for leg, (ints, holds) in enumerate(legs):
             PF[k, leg], VF[k, leg], AF[k, leg], C[k, leg] = _foot_at(
                 ints, holds, clearance, tk)
@@ -256,6 +289,17 @@ def generate(
         stride=stride, duty_factor=gait.duty_factor, phase_offsets=gait.phase_offsets,
         speed=sp, source="heuristic",
     )
+
+
+def _ramp(profile: SpeedProfile, t: float) -> tuple[float, float, float]:
+    """A start-up ramp ``s(t)`` and its first two derivatives."""
+    if t < profile.t_start:
+        return 0.0, 0.0, 0.0
+    T = profile.ramp_time
+    if t >= profile.t_start + T:
+        return 1.0, 0.0, 0.0
+    s, ds, dds = smoothstep5((t - profile.t_start) / T)
+    return s, ds / T, dds / (T * T)
 
 
 def _foot_at(ints, holds, clearance, t):
@@ -325,12 +369,14 @@ def _forces_and_torques(robot, data, Q, V, A, PF, C, w, mu):
 
 
 def _distribute(A_lin, A_ang, b, q, ns, w, mu):
-    """Stance forces ``(ns, 3)``: a small QP (quadprog).
+    """Stance forces ``(ns, 3)`` from a small QP (quadprog).
 
-    ``min w |A_ang f − b_ang|² + |f − f_equal|²`` s.t. ``A_lin f = b_lin``,
-    ``f_z ≥ 0`` and the friction pyramid ``|f_x|, |f_y| ≤ μ f_z`` (flat ground). If
-    the constraints cannot all hold (a base acceleration beyond friction), the
-    equality-only solution is returned.
+    ``min w |A_ang f − b_ang|² + |f − f_equal|²`` subject to ``A_lin f = b_lin``,
+    ``f_z ≥ 0`` and the friction pyramid ``|f_x|, |f_y| ≤ μ f_z`` (flat ground), with
+    ``f_equal = R b_lin / ns``. When friction cannot supply the horizontal part of
+    ``R b_lin`` (world frame), the vertical total stays an equality and the
+    horizontal one becomes a cost with weight ``10⁶``: the forces stay in the cone and
+    what they cannot make remains as a residual of the base rows.
     """
     import quadprog
 
@@ -339,17 +385,19 @@ def _distribute(A_lin, A_ang, b, q, ns, w, mu):
     prior = np.tile(R @ b[:3] / ns, ns)
     H = 2.0 * (w * A_ang.T @ A_ang + np.eye(m))
     lin = 2.0 * (w * A_ang.T @ b[3:] + prior)
-    rows = []
+    rows = np.zeros((5 * ns, m))
     for i in range(ns):
-        for row in ((0, 0, 1), (-1, 0, mu), (1, 0, mu), (0, -1, mu), (0, 1, mu)):
-            r = np.zeros(m)
-            r[3 * i: 3 * i + 3] = row
-            rows.append(r)
-    Cmat = np.vstack([A_lin, np.array(rows)]).T
-    bvec = np.concatenate([b[:3], np.zeros(len(rows))])
+        for j, row in enumerate(((0, 0, 1), (-1, 0, mu), (1, 0, mu), (0, -1, mu), (0, 1, mu))):
+            rows[5 * i + j, 3 * i: 3 * i + 3] = row
     try:
-        f = quadprog.solve_qp(H, lin, Cmat, bvec, meq=3)[0]
-    except ValueError:  # inconsistent constraints: keep the balance, drop the cone
-        K = np.block([[H, A_lin.T], [A_lin, np.zeros((3, 3))]])
-        f = np.linalg.solve(K, np.concatenate([lin, b[:3]]))[:m]
+        C = np.vstack([A_lin, rows]).T
+        f = quadprog.solve_qp(H, lin, C, np.concatenate([b[:3], np.zeros(5 * ns)]), meq=3)[0]
+    except ValueError:  # the cone cannot supply the horizontal force: least squares
+        W = 1e6
+        F_world = R @ b[:3]
+        S = np.tile(np.eye(3), ns)  # Σ f (world)
+        Sxy, Sz = S[:2], S[2:]
+        f = quadprog.solve_qp(H + 2.0 * W * Sxy.T @ Sxy, lin + 2.0 * W * Sxy.T @ F_world[:2],
+                              np.vstack([Sz, rows]).T,
+                              np.concatenate([F_world[2:], np.zeros(5 * ns)]), meq=1)[0]
     return f.reshape(ns, 3)

@@ -212,3 +212,48 @@ def test_start_up_reference_repeats_its_steady_last_period(solo):
         np.testing.assert_allclose(s.q[7:], long.q[k, 7:], atol=1e-5)
         np.testing.assert_allclose(s.p_feet, long.p_feet[k], atol=1e-6)
         np.testing.assert_array_equal(s.contact, long.contact[k])
+
+
+def _base_moment_residual(robot, ref):
+    from trajopt.external_forces import external_forces
+
+    d = robot.new_data()
+    out = []
+    for k in range(ref.n):
+        pin.forwardKinematics(robot.model, d, ref.q[k])
+        fext = external_forces(robot, d, ref.p_feet[k], ref.f_feet[k])
+        out.append(pin.rnea(robot.model, d, ref.q[k], ref.v[k], ref.a[k], fext)[3:6])
+    return np.sqrt(np.mean(np.square(out)))
+
+
+def test_sway_keeps_the_pace_balanced_and_leaves_the_trot_alone(solo):
+    pace = GaitSchedule.named("pace")
+    held = generate(solo, pace, (0.2, 0, 0), duration=pace.period, dt=0.01,
+                    options=HeuristicOptions(sway=False))
+    swayed = generate(solo, pace, (0.2, 0, 0), duration=pace.period, dt=0.01)
+    # the feet can now make the base moment: the residual drops several-fold
+    assert _base_moment_residual(solo, swayed) < 0.3 * _base_moment_residual(solo, held)
+    lateral = swayed.q[:, 1]
+    assert 0.03 < np.ptp(lateral) < 0.2  # a lateral sway of a few cm
+    trot = GaitSchedule.named("trot")
+    ref = generate(solo, trot, (0.2, 0, 0), duration=trot.period, dt=0.01)
+    np.testing.assert_allclose(ref.q[:, 1], 0.0, atol=1e-12)
+
+
+def test_periodic_sway_solves_the_pendulum():
+    from trajopt.sway import PeriodicSway, center_of_pressure
+
+    P, w2 = 0.5, 40.0
+    ints = [[(td, td + 0.3) for td in np.arange(-1.0, 2.0, P) + off]
+            for off in (0.0, 0.25, 0.0, 0.25)]
+    nxy = np.array([[0.2, 0.1], [0.2, -0.1], [-0.2, 0.1], [-0.2, -0.1]])
+    sway = PeriodicSway(ints, nxy, 0.0, P, w2, blend=0.05, samples=2048)
+    for t in np.linspace(0.0, P, 13):
+        d, dd, ddd = sway(t)
+        z = center_of_pressure(ints, nxy, t, 0.05)
+        np.testing.assert_allclose(ddd, w2 * (d - z), atol=0.05 * w2 * 0.2)
+        np.testing.assert_allclose(sway(t + P)[0], d, atol=1e-12)
+    # derivative consistency
+    h = 1e-5
+    np.testing.assert_allclose((sway(0.1 + h)[0] - sway(0.1 - h)[0]) / (2 * h), sway(0.1)[1],
+                               rtol=1e-5, atol=1e-8)
