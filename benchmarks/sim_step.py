@@ -11,8 +11,9 @@ hold at physics_dt = 0.5 ms, single thread:
 
 The MuJoCo model is converted from the robot's own URDF (MuJoCo's URDF importer): visual
 and collision geometry stripped, joint friction/damping removed (``sim`` has none),
-non-positive-definite dummy inertias replaced by 1e-6 diagonals, a free joint on the root
-link, a sphere of ``robot.foot_radius`` at each foot frame, a plane, joints mapped by name.
+non-positive-definite dummy inertias replaced by 1e-6 diagonals, joint limits off (``sim``
+has no joint-limit forces), a free joint on the root link, a sphere of
+``robot.foot_radius`` at each foot frame, a plane, joints mapped by name.
 
 Usage: ``.venv/bin/python benchmarks/sim_step.py [--steps 20000] [--robots solo12 go1]``
 """
@@ -111,6 +112,7 @@ class MujocoScene:
                     forcelimited=1, forcerange=[-tmax, tmax],
                 )
         self.model = spec.compile()
+        self.model.jnt_limited[:] = 0  # sim models no joint-limit forces: same physics
         self.data = mujoco.MjData(self.model)
         m = self.model
         self.qadr = np.array([m.joint(n).qposadr[0] for n in robot.joint_names])
