@@ -135,9 +135,12 @@ class PeakStats:
     n_cycles: int
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class CaseResult:
     """What one study run measured (all plain numbers; JSON-able with :meth:`to_dict`).
+
+    Two results are equal when every field but ``wall_time`` and ``log_path`` is
+    (NaN, for a leg without touchdowns in the window, equals NaN).
 
     Attributes:
         case: The case.
@@ -170,8 +173,8 @@ class CaseResult:
     loading_rate: tuple[float, ...]
     closure_error_max: float
     distance: float
-    wall_time: float = field(default=0.0, compare=False)
-    log_path: str | None = field(default=None, compare=False)
+    wall_time: float = 0.0
+    log_path: str | None = None
 
     @property
     def peak_true_mean(self) -> float:
@@ -181,6 +184,19 @@ class CaseResult:
     def to_dict(self) -> dict:
         """JSON-able form."""
         return asdict(self)
+
+    def _key(self) -> str:
+        d = asdict(self)
+        d.pop("wall_time")
+        d.pop("log_path")
+        return json.dumps(d, sort_keys=True)
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, CaseResult):
+            return NotImplemented
+        return self._key() == other._key()
+
+    __hash__ = None  # type: ignore[assignment]
 
 
 def _peak_stats(t, f, period, t0, t1) -> PeakStats:

@@ -1,0 +1,171 @@
+"""Seed 001's surfaces study on fivebar12: the 10-s trot on hard and soft ground, the
+summary, figures and the --measured comparison; the servo gait; bad input."""
+
+import json
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import models
+from sim.cli import main
+from sim.measured import save_measured
+from sim.servo_trot import ServoGaitConfig, ServoTrotController
+from sim.study import StudyCase, StudyError, impact_metrics, run_case, run_surfaces
+from trajopt.gait import GaitSchedule
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return models.load("fivebar12")
+
+
+@pytest.fixture(scope="module")
+def study(tmp_path_factory):
+    """The must-show run: 10 s of trot at 1.5 Hz on hard and on soft ground."""
+    out = tmp_path_factory.mktemp("study")
+    return run_surfaces(StudyCase(duration=10.0), ("hard", "soft"), out), out
+
+
+def test_trots_10s_on_hard_and_soft_without_falling_closure_below_1um(study, robot):
+    st, _ = study
+    for r in st.results:
+        assert r.stop_reason == "completed" and not r.fell
+        assert r.closure_error_max < 1e-6
+        assert r.distance > 0.3  # 0.1 m/s commanded, 1 s ramp: it walks forward
+        assert all(p.n_cycles >= 11 for p in r.peak_true)
+        # servo saturation is respected
+        assert max(r.torque_peak_ncm) <= 100 * 1.08 + 1e-9
+
+
+def test_mean_vertical_force_equals_weight(study, robot):
+    """Over whole cycles the vertical ground force balances gravity (momentum balance)."""
+    st, _ = study
+    weight = robot.mass * 9.81
+    for log in st.logs:
+        t = np.asarray(log.t)
+        period = 1 / 1.5
+        sel = (t >= 2.0) & (t < 2.0 + 11 * period)
+        fz = np.asarray(log.f_contact)[sel, :, 2].sum(axis=1)
+        assert fz.mean() == pytest.approx(weight, rel=0.02)
+
+
+def test_peaks_are_about_half_the_weight_and_reported_with_the_paper(study, robot):
+    st, out = study
+    half = robot.mass * 9.81 / 2
+    for r in st.results:
+        for p in r.peak_true:
+            assert half < p.mean < 1.4 * half  # diagonal pairs carry m g / 2, plus dynamics
+            assert p.min <= p.mean <= p.max
+    table = (out / "summary.txt").read_text()
+    assert "12-14 N" in table and f"mass {robot.mass:.3f} kg" in table
+    assert "soft vs hard: mean stance peak" in table
+    data = json.loads((out / "summary.json").read_text())
+    assert {r["case"]["surface"] for r in data["results"]} == {"hard", "soft"}
+
+
+def test_figures_and_logs_written(study):
+    st, out = study
+    for name in ("fig5_joint_angles_LF_hard", "fig6_actuator_torques_LF_soft", "fig7_gcf_hard",
+                 "fig8_surface_comparison", "gcf_true_vs_sensor_soft"):
+        assert (out / f"{name}.png").stat().st_size > 10_000
+        assert (out / f"{name}.pdf").is_file()
+    for r in st.results:
+        assert r.log_path and (out / f"{r.case.name}_gcf.csv").is_file()
+
+
+def test_measured_comparison_through_the_study(tmp_path):
+    """A measured file equal to a hard run divided by 1.0389 reads back +3.89 %; the
+    re-run with --measured reproduces the first run exactly (seeded)."""
+    case = StudyCase(duration=3.0, settle_time=1.0)
+    first = run_surfaces(case, ("hard",), tmp_path / "a", figures=False)
+    log = first.logs[0]
+    csv = save_measured(tmp_path / "hard.csv", log.t, log.f_contact[:, :, 2] / 1.0389)
+    again = run_surfaces(case, ("hard",), tmp_path / "b", measured={"hard": str(csv)},
+                         figures=False)
+    for row in again.comparisons["hard"]:
+        assert row.peak_difference_pct == pytest.approx(3.89, abs=1e-6)
+        assert row.phase_lag == pytest.approx(0.0, abs=1e-9)
+    assert "mean peak difference +3.89 %" in again.table
+    assert again.results[0] == first.results[0]
+
+
+def test_impact_metrics_on_a_known_pulse():
+    t = np.arange(0, 1, 0.001)
+    c = (t >= 0.2) & (t < 0.6)
+    fz = np.where(c, np.minimum((t - 0.2) * 500, 10.0), 0.0)
+    peak, rate = impact_metrics(t, fz, c, 0.0, window=0.04)
+    assert peak == pytest.approx(10.0) and rate == pytest.approx(500.0, rel=1e-6)
+
+
+def test_servo_targets_continuous_and_ik_matches_pinocchio(robot):
+    gait = GaitSchedule.named("trot", 1.5)
+    ctrl = ServoTrotController(robot, gait, ServoGaitConfig(ramp_time=0.0))
+    ts = np.linspace(0.0, 2.0, 4001)
+    P = np.array([ctrl.foot_targets(t) for t in ts])
+    assert np.max(np.abs(np.diff(P, axis=0))) < 2e-4  # no jumps at touchdown/lift-off
+    # the motor set-points put the Pinocchio closed chain's foot on the target
+    from models.closure import ClosureKinematics
+    from models.fivebar12 import leg_geometry
+
+    ck = ClosureKinematics(robot)
+    m, d = robot.model, robot.new_data()
+    q = np.array(robot.q_nominal)
+    q[7:] = ctrl._q_des
+    for i in range(4):
+        th1, th3 = ctrl._ik(i, P[700, i])
+        q[m.joints[m.getJointId(robot.leg_joint_names[i][1])].idx_q] = th1
+        q[m.joints[m.getJointId(robot.leg_joint_names[i][3])].idx_q] = th3
+    q = ck.project(q).q
+    pin.framesForwardKinematics(m, d, q)
+    for i in range(4):
+        ja = m.getJointId(robot.leg_joint_names[i][1])
+        frame = d.oMi[m.parents[ja]] * m.jointPlacements[ja]
+        rel = frame.actInv(d.oMf[robot.foot_frame_ids[i]].translation)
+        np.testing.assert_allclose([rel[0], -rel[2]], P[700, i], atol=1e-8)
+    assert leg_geometry(robot, 0)[1][1] == pytest.approx(0.26, abs=1e-9)
+
+
+@pytest.mark.parametrize("kw, message", [
+    ({"surface": "mud"}, "unknown surface 'mud'; available: seed001, hard, soft, ice"),
+    ({"robot": "nope"}, "unknown robot 'nope'"),
+    ({"controller": "pid"}, "unknown controller 'pid'; available: servo, wbc, rnea-pd"),
+    ({"gait": "stand"}, "unknown gait 'stand'"),
+    ({"duration": 1.0}, "leaves no whole gait cycle"),
+    ({"speed": float("nan")}, "speed must be a finite number"),
+    ({"frequency": 0.0}, "frequency must be a finite number > 0"),
+])
+def test_bad_case_one_clear_message(kw, message):
+    with pytest.raises(StudyError, match=message):
+        StudyCase(**kw)
+
+
+def test_servo_controller_rejects_tree_robots():
+    from sim.errors import InvalidParameter
+
+    with pytest.raises(InvalidParameter, match="a five-bar quadruped"):
+        ServoTrotController(models.load("solo12"), GaitSchedule.named("trot", 1.5))
+
+
+def test_wbc_on_fivebar_fails_with_one_line(tmp_path):
+    from wbc.errors import WBCError
+
+    with pytest.raises(WBCError, match="passive joints"):
+        run_case(StudyCase(controller="wbc", duration=3.0), tmp_path)
+
+
+def test_cli_bad_input_one_line_each(tmp_path, capsys):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time,LF,RF,LH,RH\n0,1,2,3,4\n0.2,1,2,3,4\n0.1,1,2,3,4\n")
+    cases = [
+        (["study", "surfaces", "--surfaces", "hard,mud"], "unknown surface 'mud'"),
+        (["study", "surfaces", "--surfaces", ""], "--surfaces is empty"),
+        (["study", "surfaces", "--surfaces", "hard,hard"], "lists a surface twice"),
+        (["study", "surfaces", "--measured", str(bad)], "time must increase strictly"),
+        (["study", "surfaces", "--measured", f"ice={bad}"], "not in --surfaces"),
+        (["study", "surfaces", "--measured", str(tmp_path / "none.csv")], "file not found"),
+    ]
+    for argv, message in cases:
+        assert main(argv + ["--out", str(tmp_path / "o")]) == 2
+        err = capsys.readouterr().err.strip()
+        assert message in err and len(err.splitlines()) == 1, err
