@@ -9,7 +9,9 @@ The reference is either loaded from a file (``reference_path``, e.g. the output 
 then the speed ramps to the command over ``ramp_time``; its last gait period is
 steady and repeats for the rest of the run. The simulation starts at the
 reference's first configuration (at rest for a generated reference; with the
-reference's velocity for a loaded one).
+reference's velocity for a loaded one). On a terrain other than flat ground at
+z = 0 the generated reference covers the whole run (footholds on the terrain, base
+height following it) instead of repeating a period.
 """
 
 from __future__ import annotations
@@ -217,6 +219,7 @@ class Scenario:
 
 def make_reference(opt: ScenarioOptions, robot):
     """The reference for a scenario: loaded and checked, or generated."""
+    from sim.terrain import Flat
     from trajopt.gait import GaitSchedule
     from trajopt.heuristic import HeuristicOptions, generate
     from trajopt.reference import Reference
@@ -230,8 +233,13 @@ def make_reference(opt: ScenarioOptions, robot):
     if moving and stand > 0 and ramp == 0:
         raise ScenarioError("ramp_time must be > 0 to start moving after standing")
     horizon = stand + ramp + 2 * gait.period
+    terrain = parse_terrain(opt.terrain)
+    flat = isinstance(terrain, Flat) and terrain.height(0.0, 0.0) == 0.0
+    if not flat:  # footholds and base height follow the terrain: no periodic tail
+        horizon = max(horizon, opt.duration + opt.control_dt)
     return generate(robot, gait, opt.speed, duration=horizon, dt=opt.reference_dt,
-                    options=HeuristicOptions(stand_time=stand, ramp_time=ramp))
+                    options=HeuristicOptions(stand_time=stand, ramp_time=ramp,
+                                             terrain=None if flat else terrain))
 
 
 def make_controller(opt: ScenarioOptions, robot, reference):
@@ -483,7 +491,7 @@ def run_scenario(opt: ScenarioOptions, progress: bool | None = None,
         log = exc.log
     mu = float(sc.simulator.surface.mu)
     t_steady = float(sc.reference.t[0])
-    if sc.reference.periodic and opt.reference_path is None:
+    if opt.reference_path is None:
         t_steady += opt.stand_time + (opt.ramp_time if any(opt.speed) else 0.0)
     mu_wbc = 0.54
     cfg = getattr(sc.controller, "config", None)

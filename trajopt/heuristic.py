@@ -78,6 +78,12 @@ class HeuristicOptions:
             bound); False: the base follows the commanded path exactly.
         sway_blend_ratio: Weight ramp of a foot in the centre of pressure at touchdown
             and lift-off, as a fraction of the gait period.
+        terrain: Anything with ``height(x, y)`` (e.g. a ``sim`` terrain); None: flat
+            ground at z = 0. Footholds land on it; the base height follows the mean
+            ground height under the four neutral foot points, smoothed twice by a
+            moving average over one gait period (C¹, velocity and acceleration by
+            finite differences). The base attitude stays level. A reference on
+            terrain is not periodic.
     """
 
     base_height: float | None = None
@@ -89,6 +95,7 @@ class HeuristicOptions:
     friction_coefficient: float = 0.5
     sway: bool = True
     sway_blend_ratio: float = 0.1
+    terrain: object | None = None
 
     def __post_init__(self):
         for name in ("stand_time", "ramp_time"):
@@ -173,7 +180,7 @@ def generate(
     from models.kinematics import foot_positions, leg_length
 
     data = robot.new_data()
-    periodic = opt.stand_time == 0 and opt.ramp_time == 0
+    periodic = opt.stand_time == 0 and opt.ramp_time == 0 and opt.terrain is None
     h = robot.base_height_nominal if opt.base_height is None else opt.base_height
     clearance = opt.clearance if opt.clearance is not None else (
         opt.clearance_ratio * leg_length(robot))
@@ -203,7 +210,10 @@ def generate(
                 t_mid = opt.stand_time if math.isfinite(lo) else 0.0
             else:
                 t_mid = 0.5 * (td + lo)
-            holds.append(raibert_foothold(path, neutral[leg], t_mid, h, g, ground_z[leg]))
+            p = raibert_foothold(path, neutral[leg], t_mid, h, g, ground_z[leg])
+            if opt.terrain is not None:
+                p[2] += float(opt.terrain.height(p[0], p[1]))
+            holds.append(p)
         legs.append((ints, holds))
 
     sway, sway_ramp = None, None
@@ -214,6 +224,8 @@ def generate(
                             opt.sway_blend_ratio * P)
         if not periodic:
             sway_ramp = SpeedProfile((1.0, 0.0, 0.0), opt.stand_time, max(opt.ramp_time, P))
+
+    z_ground = _ground_profile(opt.terrain, path, neutral, t, P)
 
     nq, nv = robot.nq, robot.nv
     Q = np.zeros((n, nq))
@@ -226,10 +238,10 @@ def generate(
     for k, tk in enumerate(t):
         x, y, yaw = path.pose(tk)
         tw, dtw = profile.twist(tk)
-        Q[k, :3] = (x, y, h)
+        Q[k, :3] = (x, y, h + z_ground[0][k])
         Q[k, 3:7] = (0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw))
-        V[k, :6] = (tw[0], tw[1], 0.0, 0.0, 0.0, tw[2])
-        A[k, :6] = (dtw[0], dtw[1], 0.0, 0.0, 0.0, dtw[2])
+        V[k, :6] = (tw[0], tw[1], z_ground[1][k], 0.0, 0.0, tw[2])
+        A[k, :6] = (dtw[0], dtw[1], z_ground[2][k], 0.0, 0.0, dtw[2])
         if sway is not None:
             d, dd, ddd = sway(tk)
             if sway_ramp is not None:
@@ -272,7 +284,8 @@ def generate(
                                   opt.friction_coefficient)
     period, stride = 0.0, (0.0, 0.0, 0.0)
     t_steady = 0.0 if periodic else opt.stand_time + opt.ramp_time + P
-    steady_tail = periodic or (gait.duty_factor < 1.0 and duration - P >= t_steady - 1e-9)
+    steady_tail = periodic or (gait.duty_factor < 1.0 and opt.terrain is None
+                               and duration - P >= t_steady - 1e-9)
     if steady_tail and duration >= P * (1 - 1e-9):
         # G maps the base pose at t1 - P to that at t1 (the last, steady period);
         # the stride is G applied to the first knot's base position.
@@ -289,6 +302,31 @@ def generate(
         stride=stride, duty_factor=gait.duty_factor, phase_offsets=gait.phase_offsets,
         speed=sp, source="heuristic",
     )
+
+
+def _ground_profile(terrain, path: BasePath, neutral: np.ndarray, t: np.ndarray, P: float):
+    """Base height offset over the terrain at the knots ``t``: value, rate, acceleration.
+
+    Mean ground height under the four neutral foot points, averaged twice over a
+    window of one gait period (a triangle filter), on a 1 ms grid.
+    """
+    n = len(t)
+    if terrain is None:
+        return np.zeros(n), np.zeros(n), np.zeros(n)
+    h = 1e-3
+    tg = np.arange(t[0] - P - 2 * h, t[-1] + P + 2 * h, h)
+    g = np.zeros(len(tg))
+    for k, tk in enumerate(tg):
+        x, y, yaw = path.pose(tk)
+        c, s = math.cos(yaw), math.sin(yaw)
+        g[k] = np.mean([terrain.height(x + c * p[0] - s * p[1], y + s * p[0] + c * p[1])
+                        for p in neutral])
+    w = max(int(round(P / h)), 1)
+    box = np.ones(w) / w
+    gs = np.convolve(np.convolve(np.pad(g, w, mode="edge"), box, "same"), box, "same")[w:-w]
+    dg = np.gradient(gs, h)
+    ddg = np.gradient(dg, h)
+    return np.interp(t, tg, gs), np.interp(t, tg, dg), np.interp(t, tg, ddg)
 
 
 def _ramp(profile: SpeedProfile, t: float) -> tuple[float, float, float]:
@@ -311,7 +349,10 @@ def _foot_at(ints, holds, clearance, t):
         if t < td:  # in the swing that ends at this touchdown
             if j == 0:
                 return holds[0], zero, zero, True
-            p, v, a = elliptical_swing(holds[j - 1], holds[j], clearance, ints[j - 1][1], td, t)
+            A, B = holds[j - 1], holds[j]
+            # apex `clearance` above the higher end (a step up or down)
+            hc = clearance + 0.5 * abs(B[2] - A[2])
+            p, v, a = elliptical_swing(A, B, hc, ints[j - 1][1], td, t)
             return p, v, a, False
     return holds[-1], zero, zero, True
 

@@ -257,3 +257,52 @@ def test_periodic_sway_solves_the_pendulum():
     h = 1e-5
     np.testing.assert_allclose((sway(0.1 + h)[0] - sway(0.1 - h)[0]) / (2 * h), sway(0.1)[1],
                                rtol=1e-5, atol=1e-8)
+
+
+class _Slope:
+    """h = x tan(5°)."""
+
+    k = math.tan(math.radians(5.0))
+
+    def height(self, x, y):
+        return self.k * x
+
+
+class _Step:
+    """A 4 cm step at x = 0.25 m."""
+
+    def height(self, x, y):
+        return 0.04 if x > 0.25 else 0.0
+
+
+def test_footholds_and_base_follow_the_terrain(solo):
+    g = GaitSchedule.named("trot")
+    opt = HeuristicOptions(terrain=_Slope())
+    ref = generate(solo, g, (0.3, 0, 0), duration=2 * g.period, dt=0.01, options=opt)
+    assert not ref.periodic
+    for leg in range(4):
+        c = ref.contact[:, leg]
+        np.testing.assert_allclose(ref.p_feet[c, leg, 2],
+                                   solo.foot_radius + _Slope.k * ref.p_feet[c, leg, 0],
+                                   atol=1e-9)
+    # the base climbs with the mean ground height under the feet (smoothed)
+    rise = ref.q[-1, 2] - ref.q[0, 2]
+    assert rise == pytest.approx(_Slope.k * (ref.q[-1, 0] - ref.q[0, 0]), rel=0.2)
+    dz = np.gradient(ref.q[:, 2], ref.t)
+    np.testing.assert_allclose(dz[2:-2], ref.v[2:-2, 2], atol=2e-3)
+
+
+def test_swing_clears_a_step_up(solo):
+    g = GaitSchedule.named("trot")
+    opt = HeuristicOptions(terrain=_Step())
+    ref = generate(solo, g, (0.3, 0, 0), duration=3 * g.period, dt=0.005, options=opt)
+    clearance = 0.15 * 0.3245242570961189
+    for leg in range(4):
+        sw = ~ref.contact[:, leg]
+        p = ref.p_feet[sw, leg]
+        ground = np.array([_Step().height(x, 0) for x in p[:, 0]])
+        assert np.all(p[:, 2] >= ground + solo.foot_radius - 1e-9)  # never inside the step
+    # the apex of a step-up swing is (at least) `clearance` above the upper level; a
+    # slanted ellipse peaks a little higher than its midpoint (sqrt(u_z^2 + h^2))
+    top = ref.p_feet[:, 0, 2].max() - (0.04 + solo.foot_radius)
+    assert clearance - 1e-6 <= top <= clearance + 0.005
