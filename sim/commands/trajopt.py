@@ -1,0 +1,95 @@
+"""``quad trajopt``: optimize a periodic gait reference with CasADi/IPOPT and save it."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import tempfile
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    """Add the ``trajopt`` sub-command."""
+    p = sub.add_parser(
+        "trajopt", help="optimize a gait reference (CasADi + IPOPT) and save it as .npz",
+        description="Optimize a periodic gait reference (kinodynamic or single-rigid-body "
+        "model, IPOPT with MUMPS) and write it as a trajopt.Reference .npz.")
+    p.add_argument("--robot", default="solo12", help="registry name (see `quad robots`)")
+    p.add_argument("--gait", default="trot", help="trot, pace, walk, bound or stand")
+    p.add_argument("--frequency", type=float, default=1.5, help="gait frequency [Hz]")
+    p.add_argument("--cycles", type=int, default=2, help="gait cycles in the horizon (>= 1)")
+    p.add_argument("--speed", type=float, nargs="+", default=[0.3], metavar="V",
+                   help="commanded vx [m/s] (and optionally vy [m/s], yaw rate [rad/s])")
+    p.add_argument("--mode", default="kinodynamic", help="kinodynamic or srbd")
+    p.add_argument("--duty-factor", type=float, default=None, help="stance fraction")
+    p.add_argument("--clearance", type=float, default=None, help="swing apex height [m]")
+    p.add_argument("--mu", type=float, default=0.6, help="friction coefficient")
+    p.add_argument("--quiet", action="store_true", help="no IPOPT iteration log")
+    p.add_argument("--out", required=True, help="output .npz (written only on success)")
+    p.set_defaults(func=run)
+
+
+def _validate(args: argparse.Namespace) -> tuple[float, float, float]:
+    import models
+    from sim.cli import CLIError
+    from trajopt import GAIT_NAMES
+    from trajopt.solve import MODES
+
+    if args.robot not in models.available():
+        raise CLIError(f"unknown robot {args.robot!r}; available: {', '.join(models.available())}")
+    if args.gait not in GAIT_NAMES:
+        raise CLIError(f"unknown gait {args.gait!r}; available: {', '.join(GAIT_NAMES)}")
+    if args.mode not in MODES:
+        raise CLIError(f"unknown mode {args.mode!r}; available: {', '.join(MODES)}")
+    if not (math.isfinite(args.frequency) and args.frequency > 0):
+        raise CLIError(f"--frequency must be > 0 [Hz], got {args.frequency}")
+    if args.cycles < 1:
+        raise CLIError(f"--cycles must be an integer >= 1, got {args.cycles}")
+    if not 1 <= len(args.speed) <= 3 or not all(math.isfinite(s) for s in args.speed):
+        raise CLIError("--speed takes 1 to 3 finite numbers: vx [m/s] [vy [m/s] [yaw rate "
+                       "[rad/s]]]")
+    out_dir = os.path.dirname(os.path.abspath(args.out))
+    if not os.path.isdir(out_dir):
+        raise CLIError(f"--out: directory {out_dir!r} does not exist")
+    if not os.access(out_dir, os.W_OK):
+        raise CLIError(f"--out: directory {out_dir!r} is not writable")
+    if os.path.isdir(args.out):
+        raise CLIError(f"--out: {args.out!r} is a directory; give a file name")
+    speed = list(args.speed) + [0.0] * (3 - len(args.speed))
+    return speed[0], speed[1], speed[2]
+
+
+def run(args: argparse.Namespace) -> int:
+    """Validate, build, solve (IPOPT log on stdout), save atomically, print the report."""
+    speed = _validate(args)
+    import sys
+
+    import trajopt
+
+    print(f"quad trajopt: {args.robot} {args.gait} at {args.frequency:g} Hz, {args.cycles} "
+          f"cycle(s), speed {speed}, {args.mode} model; building the problem...", flush=True)
+    opt = trajopt.TrajectoryOptimizer(args.robot, args.gait, args.cycles, mode=args.mode,
+                                      duty_factor=args.duty_factor)
+    print(f"built in {opt.build_time:.2f} s ({opt.problem.n_variables} variables, "
+          f"{opt.problem.n_constraints} constraints); solving with IPOPT (MUMPS)...",
+          flush=True)
+    try:
+        ref, report = opt.solve(args.frequency, speed, clearance=args.clearance, mu=args.mu,
+                                verbose=not args.quiet)
+    except trajopt.TrajoptFailed as exc:
+        sys.stdout.flush()
+        print(exc.report.summary(), flush=True)
+        raise
+    out_dir = os.path.dirname(os.path.abspath(args.out))
+    fd, tmp = tempfile.mkstemp(prefix=".trajopt-", suffix=".npz", dir=out_dir)
+    os.close(fd)
+    try:
+        ref.save(tmp)
+        os.replace(tmp, args.out)
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    print(report.summary())
+    print(f"wrote {args.out}: {ref.n} knots over {ref.duration:.3f} s, period {ref.period:.3f} s, "
+          f"stride ({ref.stride[0]:.3f} m, {ref.stride[1]:.3f} m, {ref.stride[2]:.3f} rad)")
+    return 0

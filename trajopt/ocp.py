@@ -1,0 +1,105 @@
+"""The kinodynamic trot problem: whole-body centroidal dynamics + full kinematics.
+
+:func:`build_kinodynamic` wires the contributions (one file each):
+
+========================  ==============================================================
+constraint                rows
+========================  ==============================================================
+Integration               ``x_{k+1} = x_k + dt (u_k + u_{k+1}) / 2``
+CentroidalMomentum        ``h_k = A_G(q_k) v_k / m`` (symbolic, from the pin.Model)
+CentroidalDynamics        ``m c̈ = Σ f + m g``, ``L̇ = Σ (p_i − c) × f_i``
+StanceContact             stance feet on the ground, no slip
+SwingClearance            swing feet above ground, ``clearance`` at mid-swing
+FrictionPyramid           ``|f_t| ≤ μ f_z``, ``0 ≤ f_z ≤ f_max``
+ConfigurationLimits       joint position/velocity limits, base tilt
+TorqueLimits              ``|RNEA(q, v, a, F)_j| ≤ τ_max``
+Periodicity               knot N = knot 0 advanced by the stride
+========================  ==============================================================
+
+costs: VelocityTracking, Smoothness, ForceRegularization, Posture.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from models.robot import Robot
+from trajopt.gait import GaitSchedule
+from trajopt.ocp_centroidal import CentroidalDynamics
+from trajopt.ocp_configuration_limits import ConfigurationLimits
+from trajopt.ocp_contact import StanceContact
+from trajopt.ocp_context import PARAMETER_NAMES, OCPContext
+from trajopt.ocp_cost_force import ForceRegularization
+from trajopt.ocp_cost_posture import Posture
+from trajopt.ocp_cost_smoothness import Smoothness
+from trajopt.ocp_cost_velocity import VelocityTracking
+from trajopt.ocp_friction import FrictionPyramid
+from trajopt.ocp_integration import Integration
+from trajopt.ocp_momentum import CentroidalMomentum
+from trajopt.ocp_periodicity import Periodicity
+from trajopt.ocp_problem import OCPProblem, OCPResult
+from trajopt.ocp_schedule import KnotSchedule
+from trajopt.ocp_swing import SwingClearance
+from trajopt.ocp_torque_limits import TorqueLimits
+from trajopt.symbolic import SymbolicModel
+
+__all__ = [
+    "PARAMETER_NAMES",
+    "KinodynamicSettings",
+    "KnotSchedule",
+    "OCPProblem",
+    "OCPResult",
+    "build_kinodynamic",
+]
+
+
+@dataclass(frozen=True)
+class KinodynamicSettings:
+    """Structure and weights of the kinodynamic problem (everything not a parameter).
+
+    Attributes:
+        knots_per_cycle: Intervals per gait cycle.
+        fz_max: Largest normal force per foot, in robot weights.
+        max_tilt: Largest base roll/pitch [rad].
+        torque_margin: Fraction of the documented torque limit allowed.
+        w_velocity: Weight of the velocity tracking cost [1/(m/s)²].
+        w_smoothness: Weight of the acceleration cost.
+        w_force: Weight of the force regularization.
+        w_posture: Weight of the posture cost.
+        tol: IPOPT's tolerance.
+        max_iter: IPOPT's iteration cap.
+    """
+
+    knots_per_cycle: int = 20
+    fz_max: float = 2.0
+    max_tilt: float = 0.6
+    torque_margin: float = 1.0
+    w_velocity: float = 10.0
+    w_smoothness: float = 1e-4
+    w_force: float = 1.0
+    w_posture: float = 0.1
+    tol: float = 1e-6
+    max_iter: int = 300
+
+
+def build_kinodynamic(robot: Robot, gait: GaitSchedule, cycles: int,
+                      settings: KinodynamicSettings | None = None,
+                      symbolic: SymbolicModel | None = None) -> OCPProblem:
+    """Build the kinodynamic NLP for ``cycles`` gait cycles (parameters left free).
+
+    The knot interval, commanded velocity, stride, clearance, friction coefficient and
+    nominal height are parameters (``PARAMETER_NAMES``): changing them re-solves the
+    same problem without rebuilding it.
+    """
+    s = settings or KinodynamicSettings()
+    schedule = KnotSchedule.build(gait, cycles, s.knots_per_cycle)
+    ctx = OCPContext(robot, schedule, symbolic or SymbolicModel(robot.model))
+    constraints = [
+        Integration(), CentroidalMomentum(), CentroidalDynamics(), StanceContact(),
+        SwingClearance(), FrictionPyramid(s.fz_max), ConfigurationLimits(s.max_tilt),
+        TorqueLimits(s.torque_margin), Periodicity(),
+    ]
+    costs = [VelocityTracking(s.w_velocity), Smoothness(s.w_smoothness),
+             ForceRegularization(s.w_force), Posture(s.w_posture)]
+    return OCPProblem(ctx, constraints, costs,
+                      {"ipopt.tol": s.tol, "ipopt.max_iter": s.max_iter})

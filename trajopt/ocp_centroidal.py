@@ -1,0 +1,40 @@
+"""Whole-body centroidal dynamics (Newton–Euler about the centre of mass)."""
+
+from __future__ import annotations
+
+import casadi as ca
+
+from trajopt.ocp_context import OCPContext
+from trajopt.ocp_contribution import Constraint, ConstraintRows
+
+
+class CentroidalDynamics(Constraint):
+    """``m c̈ = Σ f_i + m g`` and ``L̇ = Σ (p_i − c) × f_i``, trapezoidal in time.
+
+    In the scaled variables (``h = h_G / m``, ``f = F / (m g)``):
+    ``h_{k+1} − h_k = dt/2 (ḣ_k + ḣ_{k+1})`` with
+    ``ḣ = [g Σ f_i + g_vec ; g Σ (p_i − c) × f_i]``.
+    """
+
+    name = "centroidal_dynamics"
+
+    def _rate(self, ctx: OCPContext, k: int) -> ca.SX:
+        f = ctx.scaled_forces(k)
+        g = ctx.g
+        lin = g * ca.sum2(f) + ca.DM(ctx.robot.gravity)
+        ang = ca.SX.zeros(3)
+        for i in range(4):
+            if ctx.schedule.contact[k, i]:
+                ang += g * ca.cross(ctx.feet[k][:, i] - ctx.com[k], f[:, i])
+        return ca.vertcat(lin, ang)
+
+    def rows(self, ctx: OCPContext) -> list[ConstraintRows]:
+        """``h_{k+1} − h_k − dt (ḣ_k + ḣ_{k+1}) / 2 = 0`` for ``k < N``."""
+        dt = ctx.param("dt")
+        rates = [self._rate(ctx, k) for k in range(ctx.n_intervals + 1)]
+        h = ctx.h
+        return [
+            ConstraintRows.equal(f"centroidal[{k}]",
+                                 h[k + 1] - h[k] - dt * (rates[k] + rates[k + 1]) / 2)
+            for k in range(ctx.n_intervals)
+        ]

@@ -1,0 +1,159 @@
+"""The symbolic state of the problem that every cost and constraint reads.
+
+Like pink's ``Configuration``: it holds the robot, the schedule, the decision
+variables, the parameters and the per-knot kinematic expressions (generated once by
+:class:`trajopt.symbolic.SymbolicModel`), so each contribution is a few lines.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from models.robot import Robot
+from trajopt.ocp_schedule import KnotSchedule
+from trajopt.ocp_variables import OCPVariables
+from trajopt.symbolic import SymbolicModel
+
+#: Names of the problem parameters, in the order of the parameter vector.
+PARAMETER_NAMES = (
+    "dt",  # knot interval [s]
+    "vx", "vy", "yaw_rate",  # commanded velocity in the heading frame
+    "dx", "dy", "dyaw",  # stride over the horizon, world frame
+    "clearance",  # swing-foot apex above the terrain [m]
+    "mu",  # friction-pyramid coefficient (inner pyramid of the cone)
+    "height",  # nominal base height [m]
+)
+
+
+def rot_z(angle) -> ca.SX:
+    """Rotation about the world z axis by ``angle``."""
+    c, s = ca.cos(angle), ca.sin(angle)
+    return ca.vertcat(ca.horzcat(c, -s, 0), ca.horzcat(s, c, 0), ca.horzcat(0, 0, 1))
+
+
+def rotation_rpy(rpy) -> ca.SX:
+    """``R = Rz(yaw) Ry(pitch) Rx(roll)`` (``pinocchio.rpy.rpyToMatrix``)."""
+    r, p, y = rpy[0], rpy[1], rpy[2]
+    cr, sr, cp, sp, cy, sy = ca.cos(r), ca.sin(r), ca.cos(p), ca.sin(p), ca.cos(y), ca.sin(y)
+    return ca.vertcat(
+        ca.horzcat(cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr),
+        ca.horzcat(sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr),
+        ca.horzcat(-sp, cp * sr, cp * cr),
+    )
+
+
+def quaternion_rpy(rpy) -> ca.SX:
+    """Unit quaternion ``(x, y, z, w)`` of ``Rz(yaw) Ry(pitch) Rx(roll)``."""
+    hr, hp, hy = rpy[0] / 2, rpy[1] / 2, rpy[2] / 2
+    cr, sr, cp, sp, cy, sy = ca.cos(hr), ca.sin(hr), ca.cos(hp), ca.sin(hp), ca.cos(hy), ca.sin(hy)
+    return ca.vertcat(
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+        cr * cp * cy + sr * sp * sy,
+    )
+
+
+def omega_world_rpy(rpy, rpy_dot) -> ca.SX:
+    """``w_world = yaw_dot e_z + pitch_dot Rz e_y + roll_dot Rz Ry e_x``."""
+    p, y = rpy[1], rpy[2]
+    return ca.vertcat(
+        ca.cos(y) * ca.cos(p) * rpy_dot[0] - ca.sin(y) * rpy_dot[1],
+        ca.sin(y) * ca.cos(p) * rpy_dot[0] + ca.cos(y) * rpy_dot[1],
+        -ca.sin(p) * rpy_dot[0] + rpy_dot[2],
+    )
+
+
+def pinocchio_state(x, u) -> tuple[ca.SX, ca.SX]:
+    """Pinocchio ``(q, v)`` of coordinates ``x`` and their derivative ``u``.
+
+    ``q = [p, quat(rpy), joints]``, ``v = [R^T p_dot, R^T w_world, joints_dot]``.
+    """
+    R = rotation_rpy(x[3:6])
+    q = ca.vertcat(x[0:3], quaternion_rpy(x[3:6]), x[6:])
+    v = ca.vertcat(R.T @ u[0:3], R.T @ omega_world_rpy(x[3:6], u[3:6]), u[6:])
+    return q, v
+
+
+class OCPContext:
+    """Variables, parameters and per-knot expressions of one problem.
+
+    Attributes:
+        robot: The robot.
+        schedule: Contact schedule at the knots.
+        var: Decision variables (knots 0..N−1).
+        x, u, h: Coordinates, rates and momentum per knot ``0..N`` (knot N expressed
+            through knot 0 and the stride parameters: periodic by construction).
+        p: Parameter vector (``PARAMETER_NAMES`` order); ``param(name)`` picks one.
+        q, v: Pinocchio configuration/velocity expressions per knot.
+        a: Pinocchio acceleration per interval ``(v_{k+1} − v_k) / dt``.
+        feet: Foot-centre positions per knot, (3, 4) each.
+        feet_velocity: Their world velocities ``∂p/∂x · u``, (3, 4) each.
+        com: Centre of mass per knot.
+        hg: Centroidal momentum over mass ``h_G / m`` per knot (kinematic side).
+        weight: ``m g`` [N]; physical force = ``weight * f``.
+    """
+
+    def __init__(self, robot: Robot, schedule: KnotSchedule, symbolic: SymbolicModel):
+        self.robot = robot
+        self.schedule = schedule
+        self.symbolic = symbolic
+        self.mass = symbolic.mass
+        self.g = float(np.linalg.norm(robot.gravity))
+        self.weight = self.mass * self.g
+        N = schedule.n_intervals
+        self.var = OCPVariables(robot.nv, schedule.contact[:N])
+        self.p = ca.SX.sym("p", len(PARAMETER_NAMES))
+        # Knot N = G(knot 0): the planar stride about the first base position (which
+        # the Periodicity gauge puts at the origin with zero yaw).
+        Rz = rot_z(self.param("dyaw"))
+        x0, u0 = self.var.x[0], self.var.u[0]
+        shift = ca.vertcat(self.param("dx"), self.param("dy"), 0, 0, 0, self.param("dyaw"))
+        self.x = [*self.var.x, ca.vertcat(x0[:6] + shift, x0[6:])]
+        self.u = [*self.var.u, ca.vertcat(Rz @ u0[:3], u0[3:])]
+        self.h = [*self.var.h, ca.vertcat(Rz @ self.var.h[0][:3], Rz @ self.var.h[0][3:])]
+        self._f = [self.var.force(k) for k in range(N)]
+        self._f.append(Rz @ self._f[0])
+        nv = robot.nv
+        xs, us = ca.SX.sym("x", nv), ca.SX.sym("u", nv)
+        qs, vs = pinocchio_state(xs, us)
+        feet = symbolic.frame_positions(robot.foot_frames)(qs)
+        kin = ca.Function(
+            "knot_kinematics", [xs, us],
+            [qs, vs, feet, ca.jtimes(feet, xs, us), symbolic.com()(qs),
+             symbolic.centroidal_momentum()(qs, vs) / self.mass],
+        )
+        self._rnea = symbolic.rnea(robot.foot_frames)
+        self.q, self.v, self.feet, self.feet_velocity, self.com, self.hg = [], [], [], [], [], []
+        for k in range(N + 1):
+            qk, vk, pk, vfk, ck, hk = kin(self.x[k], self.u[k])
+            self.q.append(qk)
+            self.v.append(vk)
+            self.feet.append(pk)
+            self.feet_velocity.append(vfk)
+            self.com.append(ck)
+            self.hg.append(hk)
+        dt = self.param("dt")
+        self.a = [(self.v[k + 1] - self.v[k]) / dt for k in range(self.n_intervals)]
+
+    @property
+    def n_intervals(self) -> int:
+        """``N``."""
+        return self.schedule.n_intervals
+
+    def param(self, name: str) -> ca.SX:
+        """The parameter called ``name`` (one of ``PARAMETER_NAMES``)."""
+        return self.p[PARAMETER_NAMES.index(name)]
+
+    def scaled_forces(self, k: int) -> ca.SX:
+        """``F / (m g)`` at knot ``k = 0..N``, (3, 4), zero columns in swing."""
+        return self._f[k]
+
+    def forces(self, k: int) -> ca.SX:
+        """Physical ground reaction forces [N] at knot ``k``, (3, 4), zero in swing."""
+        return self.weight * self._f[k]
+
+    def tau(self, k: int) -> ca.SX:
+        """RNEA joint torques at knot ``k < N`` with the stance forces as external forces."""
+        return self._rnea(self.q[k], self.v[k], self.a[k], self.forces(k))[6:]

@@ -1,0 +1,47 @@
+"""Friction pyramid and bounded, unilateral normal forces."""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from trajopt.ocp_context import OCPContext
+from trajopt.ocp_contribution import Constraint, ConstraintRows
+
+
+class FrictionPyramid(Constraint):
+    """``|f_x| ≤ μ f_z``, ``|f_y| ≤ μ f_z`` and ``0 ≤ f_z ≤ f_max`` (flat ground).
+
+    ``μ`` is the ``mu`` parameter; :func:`trajopt.solve` passes ``μ_cone / √2`` so the
+    pyramid lies inside the Coulomb cone ``‖f_t‖ ≤ μ_cone f_z``.
+
+    Args:
+        fz_max: Largest normal force per foot, in units of the robot's weight.
+    """
+
+    name = "friction"
+
+    def __init__(self, fz_max: float):
+        self.fz_max = float(fz_max)
+
+    def rows(self, ctx: OCPContext) -> list[ConstraintRows]:
+        """Four rows per stance force."""
+        mu = ctx.param("mu")
+        out = []
+        for k in range(ctx.var.n_knots):
+            for i, f in enumerate(ctx.var.f[k]):
+                if f is not None:
+                    out.append(ConstraintRows.positive(
+                        f"friction[{k},{i}]",
+                        ca.vertcat(mu * f[2] - f[0], mu * f[2] + f[0],
+                                   mu * f[2] - f[1], mu * f[2] + f[1])))
+        return out
+
+    def bounds(self, ctx: OCPContext, lbw: np.ndarray, ubw: np.ndarray) -> None:
+        """``0 ≤ f_z ≤ fz_max`` as variable bounds."""
+        for k in range(ctx.var.n_knots):
+            for i in range(4):
+                if ctx.schedule.contact[k, i]:
+                    sl = ctx.var.index("f", k, i)
+                    lbw[sl.start + 2] = 0.0
+                    ubw[sl.start + 2] = self.fz_max

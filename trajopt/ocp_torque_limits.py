@@ -1,0 +1,30 @@
+"""Joint torque limits through the inverse dynamics (RNEA) of the motion."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from trajopt.ocp_context import OCPContext
+from trajopt.ocp_contribution import Constraint, ConstraintRows
+
+
+class TorqueLimits(Constraint):
+    """``|τ_j| ≤ τ_max`` with ``τ = RNEA(q_k, v_k, a_k, F_k)[6:]`` at knots ``k < N``.
+
+    ``a_k = (v_{k+1} − v_k) / dt`` and ``F_k`` the stance forces as external forces at
+    the foot frames (``τ = M a + C v + g − Σ J_iᵀ F_i``, seed 000's equation for u_i).
+
+    Args:
+        margin: Fraction of ``tau_max`` allowed (1 = the full documented limit).
+    """
+
+    name = "torque_limits"
+
+    def __init__(self, margin: float = 1.0):
+        self.margin = float(margin)
+
+    def rows(self, ctx: OCPContext) -> list[ConstraintRows]:
+        """``nj`` rows per interval."""
+        lim = self.margin * np.asarray(ctx.robot.tau_max, dtype=float)
+        return [ConstraintRows(f"torque[{k}]", ctx.tau(k), -lim, lim)
+                for k in range(ctx.n_intervals)]

@@ -1,0 +1,289 @@
+"""``trajopt.solve``: optimal periodic gait references with CasADi + IPOPT (MUMPS).
+
+Two problem modes:
+
+- ``"kinodynamic"`` (default): whole-body centroidal dynamics coupled to the full
+  kinematics generated from the robot's ``pin.Model`` (:mod:`trajopt.ocp`);
+- ``"srbd"``: a single rigid body with point-foot forces and footholds
+  (:mod:`trajopt.srbd`), joints by inverse kinematics afterwards — for speed.
+
+:class:`TrajectoryOptimizer` builds a problem once and re-solves it with new
+parameters (frequency, speed, clearance, friction), warm-starting IPOPT from its
+previous primal-dual solution. :func:`solve` is the one-shot form.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import replace
+
+import numpy as np
+
+import models
+from models.kinematics import leg_length
+from models.robot import Robot
+from trajopt.errors import InvalidSolveParameter, TrajoptFailed
+from trajopt.gait import GaitSchedule
+from trajopt.ocp import KinodynamicSettings, build_kinodynamic
+from trajopt.ocp_output import build_reference, guess_from_reference, simple_guess
+from trajopt.reference import Reference
+from trajopt.report import SolverReport
+
+log = logging.getLogger(__name__)
+
+MODES = ("kinodynamic", "srbd")
+
+#: Constraint violation above which a solve counts as failed (issue 5).
+VIOLATION_TOLERANCE = 1e-6
+
+_WARM_OPTIONS = {
+    "ipopt.warm_start_init_point": "yes",
+    "ipopt.mu_init": 1e-5,
+    "ipopt.warm_start_bound_push": 1e-6,
+    "ipopt.warm_start_slack_bound_push": 1e-6,
+    "ipopt.warm_start_mult_bound_push": 1e-6,
+}
+
+
+def stride_of(speed: Sequence[float], duration: float) -> tuple[float, float, float]:
+    """Planar displacement ``(dx, dy, dyaw)`` of a constant heading-frame twist.
+
+    ``d = ∫_0^T Rz(ω t) (vx, vy) dt``, ``dyaw = ω T``.
+    """
+    vx, vy, w = (float(s) for s in speed)
+    T = float(duration)
+    if abs(w * T) < 1e-9:
+        return vx * T, vy * T, w * T
+    s, c = math.sin(w * T) / w, (1.0 - math.cos(w * T)) / w
+    return s * vx - c * vy, c * vx + s * vy, w * T
+
+
+def _check_speed(speed) -> tuple[float, float, float]:
+    try:
+        values = tuple(float(s) for s in speed)
+    except (TypeError, ValueError):
+        values = ()
+    if len(values) != 3 or not all(math.isfinite(s) for s in values):
+        raise InvalidSolveParameter(
+            "speed", f"expected 3 finite numbers (vx [m/s], vy [m/s], yaw_rate [rad/s]), "
+            f"got {speed!r}")
+    return values
+
+
+def _check_request(frequency, speed, clearance, mu) -> tuple[float, float, float]:
+    """Validate the per-solve arguments; returns the speed as 3 floats."""
+    if isinstance(frequency, bool) or not (
+            isinstance(frequency, (int, float)) and math.isfinite(frequency) and frequency > 0):
+        raise InvalidSolveParameter("frequency", f"must be a finite number > 0 [Hz], "
+                                    f"got {frequency!r}")
+    speed = _check_speed(speed)
+    if clearance is not None and not (isinstance(clearance, (int, float))
+                                      and math.isfinite(clearance) and clearance >= 0):
+        raise InvalidSolveParameter("clearance", f"must be a number >= 0 [m], got {clearance!r}")
+    if not (isinstance(mu, (int, float)) and math.isfinite(mu) and mu > 0):
+        raise InvalidSolveParameter("mu", f"must be a number > 0, got {mu!r}")
+    return speed
+
+
+def _check_schedule(gait: GaitSchedule, knots: int) -> None:
+    """The contact switches must fall on knots: ``duty·n`` and ``offset·n`` integers."""
+    vals = [gait.duty_factor, *gait.phase_offsets]
+    if any(abs(v * knots - round(v * knots)) > 1e-9 for v in vals):
+        raise InvalidSolveParameter(
+            "knots_per_cycle", f"{knots} knots per cycle do not put the contact switches of "
+            f"{gait.name} (duty {gait.duty_factor:g}, offsets {gait.phase_offsets}) on "
+            "knots; choose a multiple of the denominators (e.g. 20)")
+
+
+class TrajectoryOptimizer:
+    """A gait problem built once for one robot, gait pattern and number of cycles.
+
+    Args:
+        robot: A :class:`models.Robot` or a registry name.
+        gait: Gait name (``trot``, ``pace``, ``walk``, ``bound``, ``stand``).
+        cycles: Gait cycles in the horizon (the reference's period), integer >= 1.
+        mode: ``"kinodynamic"`` or ``"srbd"``.
+        duty_factor: Stance fraction; the gait's default when None.
+        settings: Structure and weights of the problem.
+
+    Raises:
+        InvalidSolveParameter: A bad argument (message says what is allowed).
+        UnknownGait: ``gait`` is not a named gait.
+    """
+
+    def __init__(self, robot: Robot | str, gait: str = "trot", cycles: int = 2,
+                 mode: str = "kinodynamic", duty_factor: float | None = None,
+                 settings: KinodynamicSettings | None = None):
+        if isinstance(robot, str):
+            robot = models.load(robot)
+        if mode not in MODES:
+            raise InvalidSolveParameter("mode", f"unknown mode {mode!r}; allowed: "
+                                        f"{', '.join(MODES)}")
+        if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
+            raise InvalidSolveParameter("cycles", f"must be an integer >= 1, got {cycles!r}")
+        self.robot = robot
+        self.mode = mode
+        self.cycles = int(cycles)
+        self.settings = settings or KinodynamicSettings()
+        self._pattern = GaitSchedule.named(gait, 1.0, duty_factor)
+        _check_schedule(self._pattern, self.settings.knots_per_cycle)
+        t0 = time.perf_counter()
+        if mode == "kinodynamic":
+            self.problem = build_kinodynamic(robot, self._pattern, self.cycles, self.settings)
+        else:
+            from trajopt.srbd import build_srbd
+
+            self.problem = build_srbd(robot, self._pattern, self.cycles, self.settings)
+        self.build_time = time.perf_counter() - t0
+        self._last = None
+        self._warm_solver = None
+        self._verbose_solver = None
+
+    @property
+    def schedule(self):
+        """The knot schedule (contact pattern) of the problem."""
+        return self.problem.ctx.schedule
+
+    def default_clearance(self) -> float:
+        """Swing apex above the ground when none is given: 15 % of the leg length [m]."""
+        return 0.15 * leg_length(self.robot)
+
+    def solve(self, frequency: float = 1.5, speed: Sequence[float] = (0.3, 0.0, 0.0), *,
+              clearance: float | None = None, mu: float = 0.6,
+              initial_guess: Reference | None = None, warm: bool = True,
+              verbose: bool = False) -> tuple[Reference, SolverReport]:
+        """Solve for one frequency and commanded velocity.
+
+        Args:
+            frequency: Gait frequency [Hz].
+            speed: Commanded ``(vx, vy, yaw_rate)`` in the heading frame.
+            clearance: Swing apex above the terrain [m] (default :meth:`default_clearance`).
+            mu: Coulomb friction coefficient; forces are kept in the inscribed pyramid
+                ``|f_x|, |f_y| ≤ μ/√2 f_z``, hence inside the cone.
+            initial_guess: A reference to start from (e.g. the heuristic one); the
+                previous solution of this optimizer (primal-dual) when None and
+                ``warm``, else the heuristic generator (or a standing guess).
+            warm: Warm-start IPOPT from the previous solution when there is one.
+            verbose: Print IPOPT's iteration log (iterations, objective, violation).
+
+        Returns:
+            ``(reference, report)``.
+
+        Raises:
+            InvalidSolveParameter: Bad frequency, speed, clearance or mu.
+            TrajoptFailed: IPOPT did not converge to a point within the violation
+                tolerance (the exception carries the report).
+        """
+        speed = _check_request(frequency, speed, clearance, mu)
+        clearance = self.default_clearance() if clearance is None else clearance
+        gait = replace(self._pattern, frequency=float(frequency))
+        schedule = replace(self.schedule, gait=gait)
+        N = schedule.n_intervals
+        T = self.cycles / float(frequency)
+        dt = T / N
+        stride = stride_of(speed, T)
+        p = self.problem.parameters(
+            dt=dt, vx=speed[0], vy=speed[1], yaw_rate=speed[2], dx=stride[0], dy=stride[1],
+            dyaw=stride[2], clearance=clearance, mu=mu / math.sqrt(2.0),
+            height=self.robot.q_nominal[2])
+        var = self.problem.ctx.var
+        lam_w = lam_g = None
+        solver = None
+        use_warm = False
+        if initial_guess is not None:
+            w0 = var.pack(**guess_from_reference(self.robot, initial_guess, schedule, dt))
+        elif warm and self._last is not None:
+            w0, lam_w, lam_g = self._last.w, self._last.lam_w, self._last.lam_g
+            use_warm = True
+            if self._warm_solver is None:
+                self._warm_solver = self.problem.with_options(_WARM_OPTIONS)
+            solver = self._warm_solver
+        else:
+            w0 = var.pack(**self._default_guess(schedule, dt, speed, gait))
+        if verbose:
+            opts = {"ipopt.print_level": 5, "ipopt.print_frequency_iter": 1}
+            if use_warm:
+                opts.update(_WARM_OPTIONS)
+            solver = self.problem.with_options(opts)
+        result = self.problem.solve(p, w0, lam_w, lam_g, solver=solver)
+        viol, worst = self.problem.violation(result.w, p)
+        ok = result.success and viol <= VIOLATION_TOLERANCE
+        report = SolverReport(
+            mode=self.mode, status=result.status, success=ok, iterations=result.iterations,
+            build_time=self.build_time if self._last is None else 0.0,
+            solve_time=result.solve_time, constraint_violation=viol, worst_constraint=worst,
+            objective=result.objective, n_variables=self.problem.n_variables,
+            n_constraints=self.problem.n_constraints, warm_start=use_warm,
+            violation_tolerance=VIOLATION_TOLERANCE,
+        )
+        if not ok:
+            raise TrajoptFailed(report, self._hint(frequency, speed))
+        self._last = result
+        sol = var.unpack(result.w)
+        ref = self.problem.to_reference(sol, schedule, dt, stride, speed, p) if hasattr(
+            self.problem, "to_reference") else build_reference(
+            self.robot, schedule, sol["x"], sol["u"], sol["f"], dt, stride, speed,
+            source=f"trajopt.{self.mode}")
+        return ref, report
+
+    def _default_guess(self, schedule, dt, speed, gait) -> dict:
+        """Heuristic reference (seed 000's generator) when available, else standing."""
+        if self.mode == "kinodynamic":
+            try:
+                from trajopt import heuristic
+
+                ref = heuristic.generate(self.robot, gait, speed=speed,
+                                         duration=schedule.n_intervals * dt, dt=dt)
+                return guess_from_reference(self.robot, ref, schedule, dt)
+            except ImportError:
+                pass
+            except Exception as exc:  # a heuristic that cannot serve: fall back
+                log.debug("heuristic initial guess unavailable: %s", exc)
+            return simple_guess(self.robot, schedule, dt, speed)
+        return self.problem.guess(schedule, dt, speed)
+
+    def _hint(self, frequency: float, speed) -> str:
+        v = math.hypot(speed[0], speed[1])
+        return (f"no feasible {self._pattern.name} found for {self.robot.name} at "
+                f"{frequency:g} Hz and {v:g} m/s within its joint, torque and friction "
+                "limits; try a lower frequency or speed")
+
+
+def solve(robot: Robot | str, gait: str = "trot", frequency: float = 1.5, cycles: int = 2,
+          speed: Sequence[float] = (0.3, 0.0, 0.0), *, mode: str = "kinodynamic",
+          duty_factor: float | None = None, clearance: float | None = None, mu: float = 0.6,
+          warm_start: Reference | None = None, settings: KinodynamicSettings | None = None,
+          verbose: bool = False) -> tuple[Reference, SolverReport]:
+    """Optimize a periodic gait reference (builds the problem, then solves it once).
+
+    Args:
+        robot: A :class:`models.Robot` or a registry name.
+        gait: ``trot``, ``pace``, ``walk``, ``bound`` (or ``stand``).
+        frequency: Gait frequency [Hz].
+        cycles: Gait cycles in the horizon, >= 1; the reference's period.
+        speed: Commanded ``(vx, vy, yaw_rate)`` [m/s, m/s, rad/s], heading frame.
+        mode: ``"kinodynamic"`` or ``"srbd"``.
+        duty_factor: Stance fraction (the gait's default when None).
+        clearance: Swing apex height above the terrain [m].
+        mu: Friction coefficient of the cone.
+        warm_start: A previous solution (or any reference) to start IPOPT from;
+            default: the heuristic reference generator.
+        settings: Structure and weights of the problem.
+        verbose: Print IPOPT's iteration log.
+
+    Returns:
+        ``(Reference, SolverReport)``; the reference is periodic (``period`` = the
+        horizon, ``stride`` = the commanded displacement over it).
+
+    Raises:
+        InvalidSolveParameter, UnknownGait: Bad input (before any work).
+        TrajoptFailed: No feasible optimum (the message has the IPOPT status).
+    """
+    _check_request(frequency, speed, clearance, mu)
+    opt = TrajectoryOptimizer(robot, gait, cycles, mode=mode, duty_factor=duty_factor,
+                              settings=settings)
+    return opt.solve(frequency, speed, clearance=clearance, mu=mu, initial_guess=warm_start,
+                     verbose=verbose)
