@@ -13,7 +13,7 @@ import logging
 import sys
 
 #: Sub-command modules under ``sim.commands``, in ``quad --help`` order.
-COMMANDS = ("robots", "sim", "view", "plot", "demo", "study", "sweep")
+COMMANDS = ("robots", "trajopt", "sim", "view", "plot", "demo", "study", "sweep")
 
 
 class CLIError(Exception):

@@ -4,12 +4,18 @@ from trajopt.errors import (
     InvalidGaitParameter,
     InvalidHeuristicParameter,
     InvalidReference,
+    InvalidSolveParameter,
     ReferenceFileError,
     TrajoptError,
+    TrajoptFailed,
     UnknownGait,
+    UnsupportedJoint,
 )
 from trajopt.gait import GAIT_NAMES, GaitSchedule
 from trajopt.reference import Reference, ReferenceSample
+from trajopt.report import SolverReport
+from trajopt.solve import TrajectoryOptimizer, solve  # the function shadows the module
+from trajopt.symbolic import SymbolicModel
 
 __all__ = [
     "GAIT_NAMES",
@@ -20,6 +26,13 @@ __all__ = [
     "Reference",
     "ReferenceFileError",
     "ReferenceSample",
+    "InvalidSolveParameter",
+    "SolverReport",
+    "SymbolicModel",
+    "TrajectoryOptimizer",
     "TrajoptError",
+    "TrajoptFailed",
+    "UnsupportedJoint",
+    "solve",
     "UnknownGait",
 ]
