@@ -124,3 +124,16 @@ def test_divergence_is_returned_with_the_partial_log(tmp_path):
     assert res.summary.stop_reason.startswith("diverged")
     assert out.exists() and len(sim.Log.load(out)) == len(res.log)
     assert res.summary.duration < 1.0
+
+
+def test_terrain_run_gets_a_full_length_terrain_aware_reference():
+    opt = ScenarioOptions(controller="rnea-pd", duration=3.0, terrain="steps:x_start=0.3")
+    sc = build_scenario(opt)
+    ref = sc.reference
+    assert not ref.periodic and ref.t[-1] >= opt.duration
+    terrain = sc.simulator.terrain
+    stance = ref.contact
+    z_ground = np.array([[terrain.height(*p[:2]) for p in feet] for feet in ref.p_feet])
+    expected = z_ground + sc.robot.foot_radius
+    np.testing.assert_allclose(ref.p_feet[..., 2][stance], expected[stance], atol=1e-9)
+    assert z_ground.max() > 0.0  # the feet do reach the first step within 3 s
