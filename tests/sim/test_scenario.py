@@ -59,12 +59,14 @@ def test_push_after_the_end_and_bad_terrain():
 
 
 def test_reference_for_another_robot_is_rejected(tmp_path):
+    from dataclasses import replace
+
     import models
 
-    go1 = models.load("go1")
-    ref = generate(go1, GaitSchedule.named("stand"), (0, 0, 0), duration=0.1, dt=0.05)
+    solo = models.load("solo12")
+    ref = generate(solo, GaitSchedule.named("stand"), (0, 0, 0), duration=0.1, dt=0.05)
     path = tmp_path / "go1.npz"
-    ref.save(path)
+    replace(ref, robot_name="go1").save(path)  # only the name matters for this check
     with pytest.raises(ScenarioError, match="made for 'go1', not 'solo12'; pass --robot go1"):
         ScenarioOptions(robot="solo12", reference_path=str(path))
 

@@ -118,8 +118,10 @@ def test_bad_inputs_are_clear(solo, trot_ref):
         RneaPdConfig(kd=-0.1)
     with pytest.raises(WBCConfigError, match=r"give a scalar or 12 values, got shape \(3,\)"):
         RneaPdController(solo, trot_ref, RneaPdConfig(kp=(1.0, 2.0, 3.0)))
-    with pytest.raises(WBCConfigError, match="made for robot 'solo12', not 'go1'"):
-        RneaPdController(models.load("go1"), trot_ref)
+    from dataclasses import replace as dc_replace
+
+    with pytest.raises(WBCConfigError, match="made for robot 'go1', not 'solo12'"):
+        RneaPdController(solo, dc_replace(trot_ref, robot_name="go1"))
     with pytest.raises(WBCError, match="a trajopt.Reference is required"):
         RneaPdController(solo, None)
     c = RneaPdController(solo, trot_ref, RneaPdConfig(feedforward="measured"))
