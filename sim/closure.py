@@ -16,10 +16,11 @@ with the out-of-plane row that the planar tree already satisfies).
 ``models.closure`` (the independent check used by the tests).
 
 Baumgarte alone leaves an error of order ``dt² |v|² |∂²φ|`` per step (a few µm at a
-foot impact with 12 rad/s at dt = 0.5 ms), so after every physics step
-:meth:`ClosedChainDynamics.constrain` projects the state back: one Newton step on
-the passive joints, ``q_p ← q_p − J_p⁻¹ φ``, and ``v_p ← v_p − J_p⁻¹ J v`` (``p``
-the passive joints; the base and motors are left as they are). Foot kinematics and the
+foot impact with 12 rad/s at dt = 0.5 ms), so after every physics step whose gap
+exceeds ``project_tol`` (1 nm) :meth:`ClosedChainDynamics.constrain` projects the
+state back: one Newton step on the passive joints, ``q_p ← q_p − J_p⁻¹ φ``, and
+``v_p ← v_p − J_p⁻¹ J v`` (``p`` the passive joints; the base and motors are left as
+they are). Foot kinematics and the
 contact-force mapping are those of the cut tree (:class:`sim.dynamics.TreeDynamics`):
 the feet sit on tree bodies, so the tree's Jacobians are exact for them.
 """
@@ -69,14 +70,17 @@ class ClosedChainDynamics(ForwardDynamics):
         robot: A robot with ``loop_closures`` (each a point-on-point closure whose
             unconstrained directions the tree already fixes, e.g. a planar linkage).
         omega: Baumgarte natural frequency ``ω`` [rad/s] (> 0).
-        project: Project ``(q, v)`` back onto the closures after every step (default).
+        project: Project ``(q, v)`` back onto the closures after a step whose closure
+            gap exceeds ``project_tol`` (default on).
+        project_tol: Gap that triggers the projection [m] (default 1e-9).
 
     Raises:
         InvalidParameter: ``omega`` not finite and positive, a robot without closures,
             or a closure that a 3-D point constraint would over-constrain.
     """
 
-    def __init__(self, robot: Robot, omega: float = BAUMGARTE_OMEGA, project: bool = True):
+    def __init__(self, robot: Robot, omega: float = BAUMGARTE_OMEGA, project: bool = True,
+                 project_tol: float = 1e-9):
         if not isinstance(omega, (int, float)) or not math.isfinite(omega) or omega <= 0:
             raise InvalidParameter("omega", omega, "a finite Baumgarte frequency > 0 rad/s")
         if not robot.loop_closures:
@@ -87,6 +91,10 @@ class ClosedChainDynamics(ForwardDynamics):
         self.data = m.createData()
         self.omega = float(omega)
         self.project = bool(project)
+        if not (isinstance(project_tol, (int, float)) and math.isfinite(project_tol)
+                and project_tol > 0):
+            raise InvalidParameter("project_tol", project_tol, "a finite gap > 0 m")
+        self.project_tol = float(project_tol)
         self.tree = TreeDynamics(replace(robot, loop_closures=()))
         self.closure = ClosureKinematics(robot)
         self._cms = pin.StdVec_RigidConstraintModel()
@@ -160,22 +168,22 @@ class ClosedChainDynamics(ForwardDynamics):
 
         ``φ`` and ``J`` come from Pinocchio's constraint models (``calc`` gives
         ``c1Mc2``, whose translation is ``−R_aᵀ (p_a − p_b)``; the 3-D constraint
-        Jacobian rows are projected on each closure's axes). Skipped when
-        ``|φ|_∞ < 1e-13 m`` and ``|J v|_∞ < 1e-13 m/s``.
+        Jacobian rows are projected on each closure's axes). Skipped while
+        ``|φ|_∞ < project_tol`` (one forward-kinematics pass decides).
         """
         if not self.project:
             return q, v
         m, d = self.model, self._pdata
-        pin.computeJointJacobians(m, d, q)
+        pin.forwardKinematics(m, d, q)
         for cm, cd in zip(self._cms, self._pcds):
             cm.calc(m, d, cd)
-        J = self._axes @ pin.getConstraintsJacobian(m, d, self._cms, self._pcds)
         phi = -self._axes @ np.concatenate([cd.c1Mc2.translation for cd in self._pcds])
-        Jv = J @ v
-        if np.max(np.abs(phi)) < 1e-13 and np.max(np.abs(Jv)) < 1e-13:
+        if np.max(np.abs(phi)) < self.project_tol:
             return q, v
+        pin.computeJointJacobians(m, d, q)
+        J = self._axes @ pin.getConstraintsJacobian(m, d, self._cms, self._pcds)
         p = self.closure.passive_v
-        corr = np.linalg.solve(J[:, p], np.column_stack([phi, Jv]))
+        corr = np.linalg.solve(J[:, p], np.column_stack([phi, J @ v]))
         dv = self._dv
         dv[p] = -corr[:, 0]
         q = pin.integrate(m, q, dv)

@@ -6,8 +6,9 @@ controller). :func:`run_case` simulates it and reduces the log to a
 
 * per leg the peak normal ground-contact force of every whole gait cycle after
   ``settle_time`` — mean, min and max over the cycles — for the true contact force
-  and for the foot force sensor reading (``SensorReadings.foot_force_normal``, the
-  FSR 406 model of the sensor suite when it has one);
+  and for the foot force sensor reading (``SensorReadings.foot_force_normal`` of
+  ``sim.sensors.FootForceSensor()``: seed 001's FSR 406, 0.1–20 N, ±7.5 % gain
+  error, 2 % noise; the other sensors are exact);
 * the peak |torque| of every actuated joint in N·cm (seed 001 Fig. 6 reports 8 and
   12 N·cm for its two leg actuators);
 * the largest loop-closure gap over the run, the distance walked, whether it fell.
@@ -283,9 +284,12 @@ def run_case(case: StudyCase, out_dir: str | Path | None = None,
     import models
     from sim.errors import SimulationDiverged
     from sim.run import run
+    from sim.sensors import FootForceSensor, SensorSuite
     from sim.simulator import Simulator
 
     robot = models.load(case.robot)
+    # seed 001's FSR 406 (0.1-20 N, ±7.5 % gain, 2 % noise); the other sensors exact
+    sensors = SensorSuite(robot, foot_force=FootForceSensor(), seed=case.seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a physics_dt close to the bound is the user's call
         sim = Simulator(robot, surface=case.surface, physics_dt=case.physics_dt,
@@ -298,7 +302,7 @@ def run_case(case: StudyCase, out_dir: str | Path | None = None,
     t0 = time.perf_counter()
     try:
         log = run(sim, controller, case.duration, case.control_dt, progress=progress,
-                  log_path=path)
+                  sensors=sensors, log_path=path)
     except SimulationDiverged as exc:
         log = exc.log
     wall = time.perf_counter() - t0
