@@ -201,10 +201,23 @@ class Reference:
         object.__setattr__(self, "_herm_dx", np.hstack([
             vbw, self.v[:, 6:], self.a, self.v_feet.reshape(n_, 12),
             self.a_feet.reshape(n_, 12)]))
-        object.__setattr__(self, "_lin", np.hstack([
-            self.a, self.a_feet.reshape(n_, 12), self.f_feet.reshape(n_, 12), self.tau]))
+        L = np.hstack([self.a, self.a_feet.reshape(n_, 12), self.f_feet.reshape(n_, 12),
+                       self.tau])
+        X, DX = self._herm_x, self._herm_dx
+        hs = np.diff(t)[:, None]
+        kx, kl = X.shape[1], L.shape[1]
+        block = np.zeros((n_ - 1, 6, kx + kl))
+        block[:, 0, :kx] = X[:-1]
+        block[:, 1, :kx] = hs * DX[:-1]
+        block[:, 2, :kx] = X[1:]
+        block[:, 3, :kx] = hs * DX[1:]
+        block[:, 4, kx:] = L[:-1]
+        block[:, 5, kx:] = L[1:]
+        object.__setattr__(self, "_block", block)
+        object.__setattr__(self, "_kx", kx)
         object.__setattr__(self, "_quats", [pin.Quaternion(qq) for qq in self.q[:, 3:7]])
         object.__setattr__(self, "_last_i", 0)
+        object.__setattr__(self, "_motion_cache", {})
 
     # ------------------------------------------------------------------ basics
     @property
@@ -257,16 +270,21 @@ class Reference:
         c = np.linalg.solve(np.eye(2) - R2, p0 + d - R2 @ p0)
         return dyaw, c, p0
 
-    def _apply_motion(self, k: int, points: np.ndarray) -> np.ndarray:
-        """Apply ``G^k`` to world points ``(..., 3)``."""
-        dyaw, c_or_d, _ = self._G
-        out = np.array(points, dtype=float)
-        if dyaw == 0.0:
-            out[..., :2] += k * c_or_d
-            return out
-        R2 = _rot_z(k * dyaw)[:2, :2]
-        out[..., :2] = (out[..., :2] - c_or_d) @ R2.T + c_or_d
-        return out
+    def _motion(self, k: int):
+        """``G^k`` as (3-D rotation, 2-D rotation or None, fixed point or shift, quat)."""
+        cache = self._motion_cache
+        hit = cache.get(k)
+        if hit is None:
+            dyaw, c_or_d, _ = self._G
+            if dyaw == 0.0:
+                hit = (None, None, k * c_or_d, None)
+            else:
+                Rk = _rot_z(k * dyaw)
+                hit = (Rk, Rk[:2, :2].copy(), c_or_d, pin.Quaternion(Rk))
+            if len(cache) > 64:
+                cache.clear()
+            cache[k] = hit
+        return hit
 
     def _wrap(self, t: float) -> tuple[float, int]:
         """Time inside the horizon and the number of periods shifted."""
@@ -297,12 +315,14 @@ class Reference:
         h = float(T[i + 1] - T[i])
         s = (tw - float(T[i])) / h
         s = min(max(s, 0.0), 1.0)
-        # Cubic Hermite basis on [t_i, t_i+1], applied to all packed columns at once.
+        # Cubic Hermite basis on [t_i, t_i+1] and linear weights, applied to all packed
+        # columns with one product: [h00, h10, h01, h11, 1 - s, s] @ block_i.
         s2, s3 = s * s, s * s * s
-        X, DX, L = self._herm_x, self._herm_dx, self._lin
-        x = ((2 * s3 - 3 * s2 + 1) * X[i] + (s3 - 2 * s2 + s) * h * DX[i]
-             + (-2 * s3 + 3 * s2) * X[i + 1] + (s3 - s2) * h * DX[i + 1])
-        lin = (1.0 - s) * L[i] + s * L[i + 1]
+        w = np.array([2 * s3 - 3 * s2 + 1, s3 - 2 * s2 + s, -2 * s3 + 3 * s2, s3 - s2,
+                      1.0 - s, s])
+        out = w @ self._block[i]
+        kx = self._kx
+        x, lin = out[:kx], out[kx:]
         nq, nv, nj = self.nq, self.nv, self.nv - 6
         q = np.empty(nq)
         q[:3] = x[:3]
@@ -321,17 +341,19 @@ class Reference:
         j = i + 1 if s >= 1.0 else i
         contact = self.contact[j].copy()
         if k != 0:
-            q[:3] = self._apply_motion(k, q[:3])
-            p_feet = self._apply_motion(k, p_feet)
-            dyaw = self._G[0]
-            if dyaw != 0.0:
-                Rk = _rot_z(k * dyaw)
-                qz = pin.Quaternion(Rk)
-                qb_ = pin.Quaternion(q[3:7])
-                q[3:7] = (qz * qb_).coeffs()
-                v_feet = v_feet @ Rk.T
-                a_feet = a_feet @ Rk.T
-                f_feet = f_feet @ Rk.T
+            Rk, R2, c, qz = self._motion(k)
+            if R2 is None:  # pure translation by k strides
+                q[:2] += c
+                p_feet = p_feet.copy()
+                p_feet[:, :2] += c
+            else:
+                pts = np.vstack([q[None, :3], p_feet])
+                pts[:, :2] = (pts[:, :2] - c) @ R2.T + c
+                q[:3] = pts[0]
+                p_feet = pts[1:]
+                q[3:7] = (qz * pin.Quaternion(q[3:7])).coeffs()
+                vec = np.vstack([v_feet, a_feet, f_feet]) @ Rk.T
+                v_feet, a_feet, f_feet = vec[:4], vec[4:8], vec[8:]
         return ReferenceSample(
             t=float(t), q=q, v=v, a=a, p_feet=p_feet, v_feet=v_feet, a_feet=a_feet,
             contact=contact, f_feet=f_feet, tau=tau,
