@@ -37,12 +37,15 @@ class DivergenceLimits:
         joint_speed_factor: Largest joint speed as a multiple of ``robot.v_max``.
         energy_factor: Largest energy rise above the start, in units of
             ``m g h_nominal`` (robot weight times nominal base height).
+        energy_check_period: Energy is checked every this many seconds [s] (the other
+            checks run every tick).
     """
 
     base_speed: float = 20.0
     base_rate: float = 100.0
     joint_speed_factor: float = 10.0
     energy_factor: float = 50.0
+    energy_check_period: float = 0.01
 
 
 def _versions() -> dict[str, str]:
@@ -60,25 +63,27 @@ def _versions() -> dict[str, str]:
     return out
 
 
-def _check(sim, limits: DivergenceLimits, e0: float, e_scale: float, v_joint_max) -> str | None:
+def _check(sim, limits: DivergenceLimits, e0: float, e_scale: float, v_joint_max,
+           with_energy: bool) -> str | None:
     q, v = sim._q, sim._v
-    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+    if not (np.isfinite(q).all() and np.isfinite(v).all()):
         return "NaN/Inf in the state"
-    speed = float(np.linalg.norm(v[:3]))
+    speed = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
     if speed > limits.base_speed:
         return f"runaway velocity: base speed {speed:.3g} m/s > {limits.base_speed:g} m/s"
-    rate = float(np.linalg.norm(v[3:6]))
+    rate = math.sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5])
     if rate > limits.base_rate:
         return f"runaway velocity: base rate {rate:.3g} rad/s > {limits.base_rate:g} rad/s"
     vj = np.abs(v[6:])
-    bad = vj > v_joint_max
-    if np.any(bad):
+    if (vj > v_joint_max).any():
         j = int(np.argmax(vj - v_joint_max))
         return (f"runaway velocity: joint {sim.robot.joint_names[j]} at {vj[j]:.3g} rad/s > "
                 f"{v_joint_max[j]:.3g} rad/s")
     h = float(sim.terrain.height(q[0], q[1]))
     if q[2] < h:
         return f"base below the terrain (z = {q[2]:.4f} m < h = {h:.4f} m)"
+    if not with_energy:
+        return None
     e = sim.energy()
     if not math.isfinite(e) or e - e0 > limits.energy_factor * e_scale:
         return (f"runaway energy: E - E0 = {e - e0:.4g} J > {limits.energy_factor:g} x "
@@ -156,6 +161,7 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     e_scale = robot.mass * float(np.linalg.norm(robot.gravity)) * max(robot.base_height_nominal,
                                                                         0.1)
     v_joint_max = limits.joint_speed_factor * np.asarray(robot.v_max, dtype=float)
+    energy_every = max(1, int(round(limits.energy_check_period / control_dt)))
     controller.reset()
     sensors.reset()
     wall0 = time.perf_counter()
@@ -186,7 +192,8 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
                 simulator.advance(n_sub)
             rec.append(t, q0, v0, readings, simulator.tick_tau, simulator.tick_force,
                        simulator.tick_contact, diag)
-            reason = _check(simulator, limits, e0, e_scale, v_joint_max)
+            reason = _check(simulator, limits, e0, e_scale, v_joint_max,
+                            k % energy_every == 0 or k == n_ticks - 1)
             if reason is not None:
                 diverged = (simulator.t, reason)
                 stop = f"diverged: {reason}"

@@ -235,9 +235,11 @@ class SensorSuite:
     def true_specific_force(self, sim) -> np.ndarray:
         """``R^T (a_world - g)`` of the base [m/s^2] from the last physics step."""
         q, v = sim._q, sim._v
-        a = sim.last_acceleration
+        a = sim._a_last
         R = pin.Quaternion(q[3:7]).toRotationMatrix()
-        acc = a[:3] + np.cross(v[3:6], v[:3])
+        wx, wy, wz, ux, uy, uz = v[3], v[4], v[5], v[0], v[1], v[2]
+        acc = np.array([a[0] + wy * uz - wz * uy, a[1] + wz * ux - wx * uz,
+                        a[2] + wx * uy - wy * ux])
         return acc - R.T @ self._g
 
     @staticmethod

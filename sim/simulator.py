@@ -322,12 +322,15 @@ class Simulator:
                     parts.append(None)
                     continue
                 x = np.asarray(x, dtype=float)
-                if x.shape != (nj,) and x.ndim != 0:
-                    raise InvalidCommand(f"Command.{name} has shape {x.shape}; {self.robot.name}"
-                                         f" needs ({nj},), one value per joint")
-                if not np.all(np.isfinite(x)):
+                if x.shape != (nj,):
+                    if x.ndim != 0:
+                        raise InvalidCommand(f"Command.{name} has shape {x.shape}; "
+                                             f"{self.robot.name} needs ({nj},), one value per "
+                                             f"joint")
+                    x = np.full(nj, float(x))
+                if not np.isfinite(x).all():
                     raise InvalidCommand(f"Command.{name} has non-finite entries (NaN/Inf)")
-                parts.append(np.broadcast_to(x, (nj,)))
+                parts.append(x)
             tau, q_des, v_des, kp, kd = parts
             if tau is None:
                 tau = self._zero_j
@@ -338,7 +341,7 @@ class Simulator:
         if tau.shape != (nj,):
             raise InvalidCommand(f"tau has shape {tau.shape}; {self.robot.name} needs ({nj},), "
                                  f"one torque per joint (or a models.Command)")
-        if not np.all(np.isfinite(tau)):
+        if not np.isfinite(tau).all():
             raise InvalidCommand("tau has non-finite entries (NaN/Inf)")
         return tau, None, None, None, None
 
