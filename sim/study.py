@@ -6,7 +6,9 @@ controller). :func:`run_case` simulates it and reduces the log to a
 
 * per leg the peak normal ground-contact force of every whole gait cycle after
   ``settle_time`` — mean, min and max over the cycles — for the true contact force
-  and for the foot force sensor reading (``SensorReadings.foot_force_normal`` of
+  (the ``Log``'s mean over each control tick, 2 ms by default, which smooths
+  single-physics-step touchdown spikes) and for the foot force sensor reading
+  (sampled instantaneously at each tick, so it keeps them) (``SensorReadings.foot_force_normal`` of
   ``sim.sensors.FootForceSensor()``: seed 001's FSR 406, 0.1–20 N, ±7.5 % gain
   error, 2 % noise; the other sensors are exact);
 * the peak |torque| of every actuated joint in N·cm (seed 001 Fig. 6 reports 8 and
