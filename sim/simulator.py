@@ -96,7 +96,6 @@ class Simulator:
         self.model = robot.model
         self.physics_dt = float(physics_dt)
         self.integrator = integrator
-        self._step_fn = euler_step if integrator == "euler" else rk4_step
         self.terrain = resolve_terrain(Flat() if terrain is None else terrain)
         self.surface = resolve_surface(surface, robot)
         self.surfaces = (self.surface,) + tuple(
@@ -432,13 +431,15 @@ class Simulator:
                     self._terrain_query(con, dyn.foot_views)
                 self._kernel(*self._kargs)
                 a = self._finish(q, v, True)
-            else:
-                a = self._accel(q, v, True)
+                dv = np.multiply(a, dt, out=self._dv)
+                v += dv
+                q[:] = pin.integrate(self.model, q, dt * v)
+            else:  # reference path (numpy contact or another ForwardDynamics)
+                q1, v1 = euler_step(self.model, self._accel, q, v, dt)
+                q[:] = q1
+                v[:] = v1
                 con.e[:] = con._e_next
                 con.in_contact[:] = con._in_next
-            dv = np.multiply(a, dt, out=self._dv)
-            v += dv
-            q[:] = pin.integrate(self.model, q, dt * v)
         else:
             q1, v1 = rk4_step(self.model, self._accel, self._q, self._v, dt)
             self._q[:] = q1
