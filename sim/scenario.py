@@ -385,7 +385,8 @@ class Summary:
 
 
 def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
-              mu_wbc: float = 0.54, base_height_nominal: float = math.nan) -> Summary:
+              mu_wbc: float = 0.54, base_height_nominal: float = math.nan,
+              commanded_speed: tuple[float, float, float] | None = None) -> Summary:
     """Compute the :class:`Summary` of a run's ``sim.Log``.
 
     Args:
@@ -395,7 +396,10 @@ def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
         t_steady: Start of the steady part for ``steady_speed`` [s].
         mu_wbc: Friction coefficient of the controller's pyramid.
         base_height_nominal: The robot's nominal base height [m] (for the printout).
+        commanded_speed: The command to print (default ``opt.speed``; a loaded
+            reference's own ``speed``).
     """
+    speed = tuple(opt.speed if commanded_speed is None else commanded_speed)
     q, t = log.q, log.t
     n = len(t)
     md = log.metadata or {}
@@ -403,7 +407,7 @@ def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
     if n == 0:
         nan2 = (math.nan, math.nan)
         return Summary(opt.robot, opt.controller, md.get("stop_reason", "?"), 0.0, 0.0, 0.0,
-                       0.0, opt.speed, nan2, math.nan, nan2, nan2, (0.0,) * 4, 0.0, 0.0,
+                       0.0, speed, nan2, math.nan, nan2, nan2, (0.0,) * 4, 0.0, 0.0,
                        math.nan, math.nan, math.nan, 0, 0.0, log.path)
     dist = float(np.linalg.norm(q[-1, :2] - q[0, :2]))
     rpy = np.array([pin.rpy.matrixToRpy(pin.Quaternion(qq[3:7]).matrix()) for qq in q])
@@ -440,7 +444,7 @@ def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
     return Summary(
         robot=opt.robot, controller=opt.controller, stop_reason=md.get("stop_reason", "?"),
         duration=dur, distance=dist, mean_speed=dist / dur if dur > 0 else 0.0,
-        steady_speed=steady_speed, commanded_speed=opt.speed,
+        steady_speed=steady_speed, commanded_speed=speed,
         base_height_range=(float(q[:, 2].min()), float(q[:, 2].max())),
         base_height_nominal=float(base_height_nominal),
         roll_range_deg=tuple(float(x) for x in np.degrees([rpy[:, 0].min(), rpy[:, 0].max()])),
@@ -497,5 +501,7 @@ def run_scenario(opt: ScenarioOptions, progress: bool | None = None,
     cfg = getattr(sc.controller, "config", None)
     if cfg is not None and hasattr(cfg, "mu") and hasattr(cfg, "friction_margin"):
         mu_wbc = float(cfg.mu) * (1.0 - float(cfg.friction_margin))
-    summary = summarize(log, opt, mu, t_steady, mu_wbc, float(sc.robot.base_height_nominal))
+    speed = tuple(sc.reference.speed) if opt.reference_path is not None else opt.speed
+    summary = summarize(log, opt, mu, t_steady, mu_wbc, float(sc.robot.base_height_nominal),
+                        speed)
     return ScenarioResult(log, summary, diverged, sc)

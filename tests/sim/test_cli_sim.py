@@ -82,3 +82,19 @@ def test_wbc_controller_reports_qp_times(capsys, tmp_path):
     assert code == 0, err
     assert "QP time             median" in text
     assert "QP failures         0" in text
+
+
+def test_tracks_a_saved_reference(capsys, tmp_path):
+    import models
+    from trajopt import GaitSchedule
+    from trajopt.heuristic import generate
+
+    g = GaitSchedule.named("trot")
+    ref = generate(models.load("solo12"), g, (0.25, 0.0, 0.0), duration=g.period, dt=0.02)
+    path = tmp_path / "trot.npz"
+    ref.save(path)
+    code, text, err = run_cli(capsys, "--reference", str(path), "--controller", "rnea-pd",
+                              "--duration", "0.5")
+    assert code == 0, err
+    assert "command 0.25, 0 m/s" in text  # the reference's own command
+    assert f"reference {path}" in err
