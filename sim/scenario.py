@@ -16,6 +16,7 @@ height following it) instead of repeating a period.
 
 from __future__ import annotations
 
+import logging
 import math
 import os
 import time
@@ -26,6 +27,8 @@ import numpy as np
 import pinocchio as pin
 
 from sim.errors import SimError
+
+logger = logging.getLogger(__name__)
 
 #: Controllers ``quad sim --controller`` knows.
 CONTROLLERS: tuple[str, ...] = ("wbc", "rnea-pd")
@@ -277,7 +280,13 @@ def build_scenario(opt: ScenarioOptions) -> Scenario:
 
     t0 = time.perf_counter()
     robot = models.load(opt.robot)
+    t_ref = time.perf_counter()
     ref = make_reference(opt, robot)
+    logger.info("reference: %s %s, %d knots over %.2f s%s (%.2f s to %s)", ref.source or "?",
+                ref.gait, ref.n, ref.duration,
+                f", repeats every {ref.period:.3f} s" if ref.periodic else "",
+                time.perf_counter() - t_ref,
+                "load" if opt.reference_path is not None else "generate")
     terrain = parse_terrain(opt.terrain)
     physics_dt = opt.physics_dt
     if physics_dt is None:
