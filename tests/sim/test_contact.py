@@ -105,3 +105,38 @@ def test_tick_means_of_compiled_and_numpy_paths_agree(solo):
         out.append(np.array(rows))
     assert out[0][:, -4:].any() and not out[0][:4, -4:].all()  # touchdown inside the run
     np.testing.assert_allclose(out[0], out[1], rtol=0, atol=1e-9)
+
+
+def test_jacobian_mapping_equals_pinocchio_external_forces(go1):
+    """``J_lin^T F + J_ang^T (c x F)`` from data.J gives the same ABA as Pinocchio's fext
+    with the force applied at the contact point (random state, points and forces)."""
+    import pinocchio as pin
+
+    from sim.dynamics import TreeDynamics
+
+    rng = np.random.default_rng(0)
+    m = go1.model
+    dyn = TreeDynamics(go1)
+    q = pin.randomConfiguration(m, -np.ones(go1.nq), np.ones(go1.nq))
+    v = rng.normal(size=go1.nv)
+    P = dyn.update(q).copy()
+    C = P + rng.normal(scale=0.02, size=(4, 3))
+    F = rng.normal(scale=20.0, size=(4, 3))
+    d = go1.new_data()
+    pin.forwardKinematics(m, d, q, v)
+    fext = pin.StdVec_Force()
+    for _ in range(m.njoints):
+        fext.append(pin.Force.Zero())
+    for i, f in enumerate(go1.foot_frame_ids):
+        j = m.frames[f].parentJoint
+        fext[j] = fext[j] + d.oMi[j].actInv(pin.Force(F[i], np.cross(C[i], F[i])))
+    a_ref = pin.aba(m, d, q, v, np.zeros(go1.nv), fext)
+    a = dyn.acceleration(q, v, dyn.generalized_force(C, F).copy())
+    np.testing.assert_allclose(a, a_ref, atol=1e-10)
+    # and the material-point velocities equal Pinocchio's frame velocities moved to c
+    pin.updateFramePlacements(m, d)
+    V = dyn.point_velocities(v, C)
+    for i, f in enumerate(go1.foot_frame_ids):
+        nu = pin.getFrameVelocity(m, d, f, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        np.testing.assert_allclose(V[i], nu.linear + np.cross(nu.angular, C[i] - P[i]),
+                                   atol=1e-12)

@@ -129,3 +129,27 @@ def test_log_round_trip_csv_and_diagnostics(solo, tmp_path):
     np.testing.assert_allclose(dp, impulse, atol=0.01 * solo.mass * 9.81 * s_end)
     with pytest.raises(sim.SimError, match="no diagnostic 'nope'.*qp_iterations, cost"):
         back.diagnostic("nope")
+
+
+def test_progress_bar_only_on_a_tty():
+    import io
+
+    from sim.progress import Progress
+
+    plain = io.StringIO()
+    p = Progress(1.0, stream=plain)
+    p.update(0.5, force=True)
+    p.close(1.0)
+    assert plain.getvalue() == ""
+
+    class Tty(io.StringIO):
+        def isatty(self):
+            return True
+
+    tty = Tty()
+    p = Progress(2.0, stream=tty)
+    p.update(1.0, force=True)
+    p.close(2.0)
+    out = tty.getvalue()
+    assert "sim    1.00/2.00 s" in out and " 50%" in out
+    assert "100%" in out and out.endswith("\n")
