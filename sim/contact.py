@@ -188,6 +188,13 @@ class ContactModel:
         self.e[:] = self._e_next
         self.in_contact[:] = self._in_next
 
+    @property
+    def anchors(self) -> np.ndarray:
+        """Equivalent anchor points ``c - e`` [m], ``(n, 3)`` (NaN for feet in the air)."""
+        out = self.points - self.e
+        out[~self.in_contact] = np.nan
+        return out
+
     def potential_energy(self) -> float:
         """Spring energy stored in the contacts [J]: ``sum(K delta^2 / 2 + K_t |e|^2 / 2)``.
 

@@ -4,6 +4,13 @@ One physics step (semi-implicit Euler by default, RK4 on request) evaluates
 ``a = ABA(q, v, S^T tau_joints + sum_i J_c,i^T F_i)``, with ``F_i`` the seed-001 contact
 force at foot ``i``'s contact point (``sim.contact``) and ``tau_joints`` from the actuator
 (joint PD evaluated at physics rate, saturation at ``robot.tau_max``).
+
+The contact's tangential state (touchdown anchors, slip) is updated once per step from the
+evaluation at the state at the start of the step (``commit``); RK4's intermediate stages
+see it frozen, so RK4 is fourth order in the smooth dynamics and first order in the
+stick/slip bookkeeping. With ``TreeDynamics`` and numba installed the contact law runs as
+one compiled kernel (``sim.contact.fused_kernel``); ``kernel="numpy"`` selects the
+reference implementation of the same equations.
 """
 
 from __future__ import annotations
