@@ -47,8 +47,17 @@ class WBCConfig:
         allow_flight_phase: Whether a reference may have all four feet in swing.
         base_kp_lin, base_kd_lin: Base position PD gains (1/s², 1/s).
         base_kp_ang, base_kd_ang: Base orientation PD gains (1/s², 1/s).
+        base_max_position_error_per_leg_length: Clip of the base position error fed to
+            the PD, per leg length.
         swing_kp, swing_kd: Swing-foot position PD gains (1/s², 1/s).
         posture_kp, posture_kd: Joint posture PD gains (1/s², 1/s).
+        foothold_kp: Foothold shift per metre of base position error (unitless); with
+            ``foothold_kv`` the swing-foot foothold feedback (off by default: on the
+            heuristic references it made the nominal trot sway more and did not save
+            the 0.5 m/s push, see benchmarks/README.md).
+        foothold_kv: Foothold shift per m/s of base velocity error [s]; None: the
+            capture-point time ``sqrt(h / g)`` of the robot's nominal base height.
+        foothold_max_offset_per_leg_length: Largest foothold shift / leg length.
         w_base_lin, w_base_ang, w_swing, w_posture, w_force: Task weights.
         w_reg_dv, w_reg_f: Regularization of ``v̇`` and of the forces (/ ``m g``).
         tau_max: Joint torque limits [N·m] overriding the robot's (None: the robot's).
@@ -73,10 +82,14 @@ class WBCConfig:
     base_kd_lin: float = 40.0
     base_kp_ang: float = 400.0
     base_kd_ang: float = 40.0
+    base_max_position_error_per_leg_length: float = 1.0
     swing_kp: float = 900.0
     swing_kd: float = 60.0
     posture_kp: float = 50.0
     posture_kd: float = 14.0
+    foothold_kp: float = 0.0
+    foothold_kv: float | None = 0.0
+    foothold_max_offset_per_leg_length: float = 0.4
     w_base_lin: float = 10.0
     w_base_ang: float = 10.0
     w_swing: float = 10.0
@@ -116,13 +129,16 @@ class WBCConfig:
         _non_negative("blend_time", self.blend_time)
         for name in (
             "base_kp_lin", "base_kd_lin", "base_kp_ang", "base_kd_ang", "swing_kp",
-            "swing_kd", "posture_kp", "posture_kd", "w_posture", "w_force",
+            "swing_kd", "posture_kp", "posture_kd", "w_posture", "w_force", "foothold_kp",
+            "foothold_max_offset_per_leg_length", "base_max_position_error_per_leg_length",
             "w_reg_dv", "w_reg_f",
         ):
             _non_negative(name, getattr(self, name))
         for name in ("w_contact", "w_base_lin", "w_base_ang", "w_swing", "eps_abs",
                      "fallback_slack_weight"):
             _positive(name, getattr(self, name))
+        if self.foothold_kv is not None:
+            _non_negative("foothold_kv", self.foothold_kv)
         if not (isinstance(self.max_iter, int) and self.max_iter > 0):
             raise WBCConfigError("max_iter", f"must be an integer > 0, got {self.max_iter!r}")
         if self.tau_max is not None:

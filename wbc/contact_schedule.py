@@ -63,6 +63,10 @@ class ContactBlender:
             self._intervals.append(np.array([td, lo], float).reshape(2, -1))
         self.stance = np.zeros(4, bool)
         self.activation = np.zeros(4)
+        #: Per foot in swing, the fraction of its swing elapsed in [0, 1) (0 in stance).
+        self.swing_progress = np.zeros(4)
+        #: Per foot in swing, the duration of its current swing [s] (inf if unknown).
+        self.swing_duration = np.full(4, math.inf)
         self._k = [-1, -1, -1, -1]
 
     def _local_time(self, t: float) -> float:
@@ -71,7 +75,7 @@ class ContactBlender:
         return t
 
     def update(self, t: float) -> None:
-        """Set :attr:`stance` and :attr:`activation` at time ``t`` [s]."""
+        """Set :attr:`stance`, :attr:`activation` and :attr:`swing_progress` at ``t`` [s]."""
         tau = self._local_time(t)
         T = self.blend_time
         for i, (td, lo) in enumerate(self._intervals):
@@ -87,9 +91,19 @@ class ContactBlender:
                     self.activation[i] = _smoothstep(min(tau - td[k], lo[k] - tau) / T)
                 else:
                     self.activation[i] = 1.0
+                self.swing_progress[i] = 0.0
             else:
                 self.stance[i] = False
                 self.activation[i] = 0.0
+                t_lo = lo[k] if k >= 0 else -math.inf
+                t_td = td[k + 1] if k + 1 < len(td) else math.inf
+                span = t_td - t_lo
+                if math.isfinite(span):
+                    self.swing_progress[i] = (tau - t_lo) / span
+                    self.swing_duration[i] = span
+                else:
+                    self.swing_progress[i] = 0.0
+                    self.swing_duration[i] = math.inf
 
     def all_swing_times(self, t: np.ndarray, contact: np.ndarray) -> np.ndarray:
         """Sample times at which all four feet are in swing (a flight phase)."""

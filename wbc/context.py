@@ -23,6 +23,8 @@ class TickContext:
         activation: Per foot, the blended stance activation in [0, 1], ``(4,)``: 0 in
             swing, ramping to 1 over the blend time after touchdown and back to 0
             before lift-off.
+        swing_progress: Per foot in swing, the elapsed fraction of its swing, ``(4,)``.
+        swing_duration: Per foot in swing, the duration of its swing [s], ``(4,)``.
         layout: The decision-vector layout.
         weight: Robot weight ``m g`` [N], the scale of force residuals.
         t: Time of the tick [s].
@@ -34,4 +36,6 @@ class TickContext:
     ref: Any = None
     stance: np.ndarray | None = None
     activation: np.ndarray | None = None
+    swing_progress: np.ndarray | None = None
+    swing_duration: np.ndarray | None = None
     t: float = 0.0

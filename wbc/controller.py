@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from models import LEG_NAMES, Command, Robot, SensorReadings
+from models.kinematics import leg_length
 from wbc.builder import ProblemBuilder
 from wbc.config import WBCConfig
 from wbc.constraints import (
@@ -90,9 +91,18 @@ class WholeBodyController:
         self.state = RobotState(robot)
         self.ctx = TickContext(state=self.state, layout=self.layout, weight=self.weight)
         c = config
-        self.base_task = BaseTask(c.base_kp_lin, c.base_kd_lin, c.base_kp_ang, c.base_kd_ang,
-                                  c.w_base_lin, c.w_base_ang)
-        self.swing_task = SwingFootTask(c.swing_kp, c.swing_kd, c.w_swing)
+        self.base_task = BaseTask(
+            c.base_kp_lin, c.base_kd_lin, c.base_kp_ang, c.base_kd_ang, c.w_base_lin,
+            c.w_base_ang,
+            max_position_error=c.base_max_position_error_per_leg_length * leg_length(robot),
+            max_horizontal_acceleration=c.mu_effective
+            * math.cos(math.pi / c.friction_facets) * float(np.linalg.norm(robot.gravity)))
+        g = float(np.linalg.norm(robot.gravity))
+        kv = (c.foothold_kv if c.foothold_kv is not None
+              else math.sqrt(robot.base_height_nominal / g))
+        self.swing_task = SwingFootTask(
+            c.swing_kp, c.swing_kd, c.w_swing, foothold_kp=c.foothold_kp, foothold_kv=kv,
+            max_offset=c.foothold_max_offset_per_leg_length * leg_length(robot))
         self.posture_task = PostureTask(robot.nj, c.posture_kp, c.posture_kd, c.w_posture)
         tasks = [self.base_task, self.swing_task, self.posture_task,
                  ForceTask(c.w_force, self.weight),
@@ -114,6 +124,8 @@ class WholeBodyController:
                                       float(getattr(reference, "period", 0.0)), c.blend_time)
         self.ctx.stance = self.blender.stance
         self.ctx.activation = self.blender.activation
+        self.ctx.swing_progress = self.blender.swing_progress
+        self.ctx.swing_duration = self.blender.swing_duration
         self.inverse_dynamics = InverseDynamics(robot)
         self._diag = dict.fromkeys(DIAGNOSTIC_KEYS, 0.0)
         # A "solved" answer must meet the constraints to this absolute accuracy
@@ -162,6 +174,7 @@ class WholeBodyController:
     def reset(self) -> None:
         """Forget warm starts, the last command and the counters."""
         self.backend.reset()
+        self.swing_task.reset()
         self._last_tau = np.zeros(self.robot.nj)
         self._has_last = False
         self._fallbacks = self._relaxed = self._held = self._cold_retries = 0

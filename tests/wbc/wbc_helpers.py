@@ -24,3 +24,45 @@ def random_state(robot, rng):
     q[:3] = rng.standard_normal(3) * 0.1
     v = rng.standard_normal(robot.nv)
     return q, v
+
+
+def physics_dt_for(robot, control_dt=1e-3):
+    """Largest control_dt / n below 0.9 x the hard surface's Euler stability bound."""
+    import math
+    import warnings
+
+    import sim
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        bound = sim.Simulator(robot, surface="hard", physics_dt=1e-5).stability_dt
+    return control_dt / math.ceil(control_dt / (0.9 * bound))
+
+
+def run_closed_loop(robot, reference, duration, config=None, pushes=()):
+    """WBC on the simulator (hard flat ground, 1 kHz control); returns (log, controller)."""
+    import warnings
+
+    import sim
+    import wbc
+
+    c = wbc.WholeBodyController(robot, config or wbc.WBCConfig(), reference=reference)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", sim.SimWarning)
+        s = sim.Simulator(robot, surface="hard", physics_dt=physics_dt_for(robot))
+    s.reset(reference.q[0], reference.v[0])
+    log = sim.run(s, c, duration, 1e-3, pushes=pushes, progress=False)
+    return log, c, s
+
+
+def roll_pitch(log):
+    import pinocchio as pin
+
+    return np.array([pin.rpy.matrixToRpy(pin.Quaternion(q[3:7]).matrix())[:2] for q in log.q])
+
+
+def qp_forces(log):
+    from models import LEG_NAMES
+
+    return np.stack([np.stack([log.diagnostic(f"f_{leg}_{c}") for c in "xyz"], -1)
+                     for leg in LEG_NAMES], 1)

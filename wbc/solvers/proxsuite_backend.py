@@ -35,7 +35,7 @@ class ProxSuiteBackend(QPBackend):
     name = "proxsuite"
 
     def __init__(self, eps_abs: float = 1e-7, max_iter: int = 200, warm_start: bool = True,
-                 eps_infeasible: float = 1e-10, complementarity_tol: float = 1e-4):
+                 eps_infeasible: float = 1e-14, complementarity_tol: float = 1e-4):
         self.eps_abs = eps_abs
         self.complementarity_tol = complementarity_tol
         self.eps_infeasible = eps_infeasible
@@ -56,9 +56,10 @@ class ProxSuiteBackend(QPBackend):
         qp.settings.eps_abs = self.eps_abs
         qp.settings.eps_rel = 0.0
         qp.settings.max_iter = self.max_iter
-        # ProxQP's default infeasibility test (1e-4) flags feasible WBC problems as
-        # PRIMAL_INFEASIBLE when a foot's force bounds are nearly degenerate (a foot
-        # about to lift off: 0 <= f_z <= 0.05 N); quadprog solves them exactly.
+        # ProxQP's infeasibility test flags feasible WBC problems as PRIMAL_INFEASIBLE
+        # (default 1e-4: feet about to lift off, 0 <= f_z <= 0.05 N; even 1e-10: some
+        # two-foot-support ticks) that quadprog and DAQP solve exactly. Near-off: a truly
+        # infeasible problem then ends at max_iter and takes the fallback.
         qp.settings.eps_primal_inf = self.eps_infeasible
         qp.settings.eps_dual_inf = self.eps_infeasible
         qp.settings.verbose = False
@@ -102,9 +103,19 @@ class ProxSuiteBackend(QPBackend):
         iterations = int(res.info.iter)
         found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))
         retried = False
-        if not cold and (not found or self._complementarity(p) > self.complementarity_tol):
+        if not cold and found and self._complementarity(p) > self.complementarity_tol:
             retried = True
             self._resolve_without_warm_start()
+            res = self._qp.results
+            iterations += int(res.info.iter)
+            found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))
+        if not cold and not found:
+            # A stalled warm start: rebuild the solver (fresh preconditioner and
+            # penalty parameters) and solve cold.
+            retried = True
+            self._make(p)
+            self._warm = False
+            self._qp.solve()
             res = self._qp.results
             iterations += int(res.info.iter)
             found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))

@@ -24,6 +24,11 @@ class BaseTask(Task):
         ω̇_des = ω̇_ref + kp log3(R_ref Rᵀ) + kd (ω_ref - ω)        (world frame)
 
     so the rows are ``v̇_b = Rᵀ p̈_des - ω_b × v_b`` and ``ω̇_b = Rᵀ ω̇_des``. The
+    position error fed to the PD is clipped to ``max_position_error`` [m], and the
+    horizontal part of ``p̈_des`` to ``max_horizontal_acceleration`` [m/s²] — what
+    friction can deliver (``μ g``). Without that clip a large error after a push asks
+    for tens of m/s² sideways, and the least-squares compromise with the height and
+    attitude rows is to let the body fall. The
     reference ``v``/``a`` are Pinocchio velocities/derivatives (base frame).
     """
 
@@ -31,8 +36,11 @@ class BaseTask(Task):
     diagonal = True
 
     def __init__(self, kp_lin: float, kd_lin: float, kp_ang: float, kd_ang: float,
-                 w_lin: float, w_ang: float):
+                 w_lin: float, w_ang: float, max_position_error: float = math.inf,
+                 max_horizontal_acceleration: float = math.inf):
         super().__init__(6)
+        self.max_position_error = max_position_error
+        self.max_horizontal_acceleration = max_horizontal_acceleration
         self.kp_lin, self.kd_lin, self.kp_ang, self.kd_ang = kp_lin, kd_lin, kp_ang, kd_ang
         self.w_lin, self.w_ang = w_lin, w_ang
         self.position_error = 0.0
@@ -62,12 +70,20 @@ class BaseTask(Task):
         acc_ref_b[:, 0] += cross(ref.v[3:6], ref.v[:3])
         err = self._err
         err[:, 0] = ref.q[:3] - s.p_base
+        ep = err[:, 0]
+        n_ep = math.sqrt(float(ep @ ep))
+        self.position_error = n_ep
+        if n_ep > self.max_position_error:
+            ep *= self.max_position_error / n_ep
         err[:, 1] = pin.log3(R_ref @ R.T)
         a_des = R_ref @ acc_ref_b + self._kp * err + self._kd * (V_ref - V)
+        ax, ay = a_des[0, 0], a_des[1, 0]
+        a_h = math.hypot(ax, ay)
+        if a_h > self.max_horizontal_acceleration:
+            a_des[:2, 0] *= self.max_horizontal_acceleration / a_h
         out = R.T @ a_des
         out[:, 0] -= cross(s.v[3:6], s.v[:3])
         b.reshape(2, 3).T[:] = out
-        ep, eR = err[:, 0], err[:, 1]
-        self.position_error = math.sqrt(float(ep @ ep))
+        eR = err[:, 1]
         self.orientation_error = math.sqrt(float(eR @ eR))
         self.error = self.position_error + self.orientation_error

@@ -1,47 +1,90 @@
-"""Swing-foot position tracking: PD plus feed-forward acceleration."""
+"""Swing-foot position tracking: PD plus feed-forward, with foothold feedback."""
 
 from __future__ import annotations
 
 import math
 
 import numpy as np
+import pinocchio as pin
 
 from wbc.context import TickContext
+from wbc.layout import VariableLayout
 from wbc.task import Task
 
 
 class SwingFootTask(Task):
     """Track the reference position of every foot in swing (3 rows per foot).
 
-    Rows of foot ``i``: ``J_i v̇ = a_ref + kp (p_ref - p) + kd (v_ref - ṗ) - J̇_i v``,
+    Rows of foot ``i``: ``J_i v̇ = a_ref + kp (p_des - p) + kd (v_des - ṗ) - J̇_i v``,
     weight ``w`` while the reference has the foot in swing, 0 in stance.
+
+    Foothold feedback (Raibert's rule, a capture-point step): the reference footholds
+    are shifted in the horizontal plane by the base's tracking error,
+    ``Δ = k_p (p_base - p_base,ref) + k_v (ṗ_base - ṗ_base,ref)`` (clipped to
+    ``max_offset``), so a pushed robot steps under its body. To keep the target
+    continuous, the offset blends over the swing from the one the foot had at lift-off,
+    ``Δ_lo = p_foot - p_ref`` (horizontal), to ``Δ``::
+
+        p_des = p_ref + (1 - σ) Δ_lo + σ Δ,    σ = smoothstep(swing progress)
+
+    and ``v_des = v_ref + σ̇ (Δ - Δ_lo)``. With zero gains the task tracks the
+    reference footholds exactly.
     """
 
     name = "swing"
 
-    def __init__(self, kp: float, kd: float, weight: float):
+    def __init__(self, kp: float, kd: float, weight: float, foothold_kp: float = 0.0,
+                 foothold_kv: float = 0.0, max_offset: float = math.inf):
         super().__init__(12)
         self.kp, self.kd, self.weight = kp, kd, weight
+        self.foothold_kp, self.foothold_kv, self.max_offset = foothold_kp, foothold_kv, max_offset
+        self.offset = np.zeros(3)
+        self._d_lo = np.zeros((4, 3))
+        self._was_stance = np.ones(4, bool)
 
-    def setup(self, layout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
+    def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Per-row masks, one per contact pattern, are cached as they appear."""
         self._masks: dict[tuple[bool, ...], np.ndarray] = {}
+
+    def reset(self) -> None:
+        """Forget lift-off offsets."""
+        self._d_lo[:] = 0.0
+        self._was_stance[:] = True
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Write all four feet's rows at once; stance feet get weight 0."""
         s, ref, nv = ctx.state, ctx.ref, ctx.layout.nv
-        key = tuple(ctx.stance)
+        stance = ctx.stance
+        key = tuple(stance)
         mask = self._masks.get(key)
         if mask is None:
-            mask = np.repeat(~ctx.stance, 3).astype(float) * self.weight
+            mask = np.repeat(~stance, 3).astype(float) * self.weight
             self._masks[key] = mask
         w[:] = mask
+        lifted = self._was_stance & ~stance
+        self._was_stance[:] = stance
         if not mask.any():
             self.error = 0.0
             return
+        p_des, v_des = ref.p_feet, ref.v_feet
+        if self.foothold_kp or self.foothold_kv:
+            if lifted.any():
+                self._d_lo[lifted, :2] = (s.p_feet[lifted] - ref.p_feet[lifted])[:, :2]
+            R_ref = pin.Quaternion(ref.q[3:7]).matrix()
+            d = self.offset
+            d[:2] = (self.foothold_kp * (s.p_base - ref.q[:3])
+                     + self.foothold_kv * (s.R_base @ s.v[:3] - R_ref @ ref.v[:3]))[:2]
+            norm = math.hypot(d[0], d[1])
+            if norm > self.max_offset:
+                d[:2] *= self.max_offset / norm
+            x = np.clip(ctx.swing_progress, 0.0, 1.0)
+            sig = (x * x * (3.0 - 2.0 * x))[:, None]
+            dsig = (6.0 * x * (1.0 - x) / ctx.swing_duration)[:, None]
+            p_des = p_des + (1.0 - sig) * self._d_lo + sig * d
+            v_des = v_des + dsig * (d - self._d_lo)
         A[:, :nv] = s.J_stack
-        e = ref.p_feet - s.p_feet
-        acc = ref.a_feet + self.kp * e + self.kd * (ref.v_feet - s.v_feet) - s.dJv_feet
+        e = p_des - s.p_feet
+        acc = ref.a_feet + self.kp * e + self.kd * (v_des - s.v_feet) - s.dJv_feet
         b[:] = acc.reshape(12)
         err2 = np.einsum("ij,ij->i", e, e)
-        self.error = math.sqrt(float(np.max(err2 * ~ctx.stance)))
+        self.error = math.sqrt(float(np.max(err2 * ~stance)))

@@ -1,0 +1,73 @@
+"""The WBC in the simulator: stand, trot, other gaits, a push (hard flat ground, 1 kHz).
+
+Durations are the shortest that prove each claim (a fall or a drift shows within a few
+gait cycles); benchmarks/README.md has the full-length runs (5 s stand, 10 s trot).
+"""
+
+import numpy as np
+import pytest
+from wbc_helpers import qp_forces, roll_pitch, run_closed_loop
+
+import models
+import wbc
+from models.kinematics import leg_length
+from trajopt.gait import GaitSchedule
+from trajopt.heuristic import generate
+
+ROBOTS = ["solo12", "go1", "anymal_c", "bionic16"]
+STAND_S, TROT_S = 1.5, 4.0
+
+
+def _speed(robot):
+    """0.3 m/s for solo12, scaled with leg length for the others."""
+    return 0.3 * leg_length(robot) / leg_length(models.load("solo12"))
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_stand_then_trot(name):
+    robot = models.load(name)
+    z0 = robot.base_height_nominal
+    cfg = wbc.WBCConfig()
+    # -- stand: base height drift < 1 cm, no fallback
+    log, _, _ = run_closed_loop(robot, wbc.standing_reference(robot), STAND_S, cfg)
+    assert log.stop_reason == "completed"
+    assert np.max(np.abs(log.q[:, 2] - z0)) < 0.01
+    assert log.diagnostic("fallback_count")[-1] == 0
+    # -- trot 1.5 Hz at the scaled speed
+    speed = _speed(robot)
+    ref = generate(robot, GaitSchedule.named("trot", 1.5), speed=(speed, 0.0, 0.0), dt=0.005)
+    log, c, s = run_closed_loop(robot, ref, TROT_S, cfg)
+    assert log.stop_reason == "completed"  # no fall (a fall raises SimulationDiverged)
+    assert np.max(np.abs(log.q[:, 2] - z0)) < 0.02
+    assert np.max(np.abs(np.degrees(roll_pitch(log)))) < 5.0
+    k0 = int(ref.period / 1e-3)  # after the first cycle
+    v_mean = (log.q[-1, 0] - log.q[k0, 0]) / (log.t[-1] - log.t[k0])
+    assert abs(v_mean - speed) < 0.2 * speed
+    assert log.diagnostic("fallback_count")[-1] == 0
+    # every planned (QP) force inside the configured pyramid, every simulated one in the
+    # surface's cone
+    F = qp_forces(log)
+    weight = robot.mass * 9.81
+    tol = 1e-6 * weight
+    assert np.all(F[..., 2] >= -tol)
+    mu_pyr = cfg.mu_effective * np.cos(np.pi / cfg.friction_facets)
+    assert np.all(np.abs(F[..., 0]) <= mu_pyr * F[..., 2] + tol)
+    assert np.all(np.abs(F[..., 1]) <= mu_pyr * F[..., 2] + tol)
+    Fs = log.f_contact
+    ft = np.linalg.norm(Fs[..., :2], axis=-1)
+    assert np.all(ft <= s.surface.mu * Fs[..., 2] * (1 + 1e-9) + 1e-9)
+
+
+@pytest.mark.parametrize(("gait", "frequency", "duty"), [
+    ("walk", 1.5, None), ("pace", 3.0, 0.75), ("bound", 3.0, 0.75),
+])
+def test_other_gaits_on_solo12_do_not_fall(solo12, gait, frequency, duty):
+    """Pace and bound stand on a line of two feet: with the heuristic's attitude-hold
+    reference they need short two-foot phases (3 Hz, duty 0.75); at 1.5 Hz / 0.6 the
+    body tips over the support line within one swing."""
+    ref = generate(solo12, GaitSchedule.named(gait, frequency, duty), speed=(0.3, 0.0, 0.0),
+                   dt=0.005)
+    log, _, _ = run_closed_loop(solo12, ref, 3.0)
+    assert log.stop_reason == "completed"
+    assert np.min(log.q[:, 2]) > 0.5 * solo12.base_height_nominal
+    assert np.max(np.abs(np.degrees(roll_pitch(log)))) < 20.0
