@@ -61,7 +61,11 @@ class KinodynamicSettings:
         knots_per_cycle: Intervals per gait cycle.
         fz_max: Largest normal force per foot, in robot weights.
         max_tilt: Largest base roll/pitch [rad].
-        torque_margin: Fraction of the documented torque limit allowed.
+        torque_margin: Fraction of the documented torque limit allowed in the problem
+            (its RNEA uses forward-difference accelerations; the Reference relabels
+            the torques with central differences and a force-consistent base
+            acceleration, which moves them by a few per cent, so the margin keeps the
+            labelled torques inside the real limit).
         w_velocity: Weight of the velocity tracking cost [1/(m/s)²].
         w_smoothness: Weight of the acceleration cost.
         w_force: Weight of the force regularization.
@@ -73,7 +77,7 @@ class KinodynamicSettings:
     knots_per_cycle: int = 20
     fz_max: float = 2.0
     max_tilt: float = 0.6
-    torque_margin: float = 1.0
+    torque_margin: float = 0.95
     w_velocity: float = 10.0
     w_smoothness: float = 1e-4
     w_force: float = 1.0

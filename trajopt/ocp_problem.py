@@ -25,6 +25,8 @@ class OCPResult:
         success: Whether IPOPT reports success.
         iterations: IPOPT iterations.
         solve_time: Wall time of the solve [s].
+        solve_cpu_time: CPU time of this process during the solve [s] (IPOPT is
+            single-threaded here; on a loaded machine it is below the wall time).
         constraint_violation: ``max`` over rows and bounds of the violation, in the
             constraints' own units (m, m/s, N/(m g), N·m).
         objective: Final objective value.
@@ -37,6 +39,7 @@ class OCPResult:
     success: bool
     iterations: int
     solve_time: float
+    solve_cpu_time: float
     constraint_violation: float
     objective: float
 
@@ -53,7 +56,7 @@ class OCPProblem:
 
     def __init__(self, ctx: OCPContext, constraints: Sequence[Constraint],
                  costs: Sequence[Cost], ipopt_options: dict | None = None):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         self.ctx = ctx
         self.constraints = tuple(constraints)
         self.costs = tuple(costs)
@@ -93,6 +96,7 @@ class OCPProblem:
         self._options = options
         self._nlp = nlp
         self.build_time = time.perf_counter() - t0
+        self.build_cpu_time = time.process_time() - c0
 
     @property
     def n_variables(self) -> int:
@@ -141,9 +145,9 @@ class OCPProblem:
         if lam_w0 is not None and lam_g0 is not None:
             args["lam_x0"] = lam_w0
             args["lam_g0"] = lam_g0
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         sol = solver(**args)
-        solve_time = time.perf_counter() - t0
+        solve_time, cpu_time = time.perf_counter() - t0, time.process_time() - c0
         stats = solver.stats()
         w = np.ravel(sol["x"]).copy()
         viol, _ = self.violation(w, p)
@@ -152,5 +156,6 @@ class OCPProblem:
             status=str(stats.get("return_status", "unknown")),
             success=bool(stats.get("success", False)),
             iterations=int(stats.get("iter_count", -1)), solve_time=solve_time,
+            solve_cpu_time=cpu_time,
             constraint_violation=viol, objective=float(sol["f"]),
         )

@@ -28,9 +28,13 @@ class OCPVariables:
     Args:
         nv: Velocity dimension of the robot (also the size of ``x_k``).
         force_mask: ``(N, 4)`` bool, which feet carry a force variable at each knot.
+        momentum: Whether each knot has the momentum variable ``h_k``.
+        extra: Sizes of further named variables appended after the knots (e.g. the
+            footholds of the single-rigid-body problem), ``{name: size}``.
     """
 
-    def __init__(self, nv: int, force_mask: np.ndarray):
+    def __init__(self, nv: int, force_mask: np.ndarray, momentum: bool = True,
+                 extra: dict[str, int] | None = None):
         self.nv = nv
         self.n_knots = force_mask.shape[0]
         self.force_mask = np.asarray(force_mask, dtype=bool)
@@ -53,9 +57,11 @@ class OCPVariables:
         for k in range(self.n_knots):
             self.x.append(add("x", k, -1, nv))
             self.u.append(add("u", k, -1, nv))
-            self.h.append(add("h", k, -1, 6))
+            self.h.append(add("h", k, -1, 6) if momentum else None)
             self.f.append([add("f", k, i, 3) if self.force_mask[k, i] else None
                            for i in range(4)])
+        self.momentum = momentum
+        self.extra = {name: add(name, 0, -1, size) for name, size in (extra or {}).items()}
         self.w = ca.vertcat(*blocks)
         self.size = offset
 
@@ -75,22 +81,28 @@ class OCPVariables:
         out = {
             "x": np.array([w[self.index("x", k)] for k in range(K)]),
             "u": np.array([w[self.index("u", k)] for k in range(K)]),
-            "h": np.array([w[self.index("h", k)] for k in range(K)]),
+            "h": np.array([w[self.index("h", k)] if self.momentum else np.zeros(6)
+                           for k in range(K)]),
             "f": np.zeros((K, 4, 3)),
         }
+        for name in self.extra:
+            out[name] = w[self.index(name, 0)]
         for k in range(K):
             for i in range(4):
                 if self.force_mask[k, i]:
                     out["f"][k, i] = w[self.index("f", k, i)]
         return out
 
-    def pack(self, x, u, h, f) -> np.ndarray:
+    def pack(self, x, u, h, f, **extra) -> np.ndarray:
         """Inverse of :meth:`unpack` (``f`` entries of feet without variables ignored)."""
         w = np.zeros(self.size)
+        for name, value in extra.items():
+            w[self.index(name, 0)] = value
         for k in range(self.n_knots):
             w[self.index("x", k)] = x[k]
             w[self.index("u", k)] = u[k]
-            w[self.index("h", k)] = h[k]
+            if self.momentum:
+                w[self.index("h", k)] = h[k]
             for i in range(4):
                 if self.force_mask[k, i]:
                     w[self.index("f", k, i)] = f[k][i]

@@ -17,6 +17,8 @@ class SolverReport:
         build_time: Wall time to build the problem (symbolic model, NLP, IPOPT) [s];
             0 when an already built problem was re-solved.
         solve_time: Wall time of the IPOPT call [s].
+        solve_cpu_time: CPU time of the IPOPT call [s] (below the wall time when
+            other processes share the cores).
         constraint_violation: Largest violation of any constraint row or bound at the
             returned point, in the row's units (m, m/s, N/(m g), N·m).
         worst_constraint: Name of the row with the largest violation.
@@ -33,6 +35,7 @@ class SolverReport:
     iterations: int
     build_time: float
     solve_time: float
+    solve_cpu_time: float
     constraint_violation: float
     worst_constraint: str
     objective: float
@@ -51,5 +54,6 @@ class SolverReport:
             f"violation   {self.constraint_violation:.2e} (worst: {self.worst_constraint or '-'}; "
             f"tolerance {self.violation_tolerance:.0e})",
             f"objective   {self.objective:.6g}",
-            f"time        build {self.build_time:.3f} s, solve {self.solve_time:.3f} s",
+            f"time        build {self.build_time:.3f} s, solve {self.solve_time:.3f} s "
+            f"(CPU {self.solve_cpu_time:.3f} s)",
         ])

@@ -98,6 +98,57 @@ def _check_schedule(gait: GaitSchedule, knots: int) -> None:
             "knots; choose a multiple of the denominators (e.g. 20)")
 
 
+def check_request(robot: Robot | str, gait: str = "trot", frequency: float = 1.5,
+                  cycles: int = 2, speed: Sequence[float] = (0.3, 0.0, 0.0),
+                  duty_factor: float | None = None, clearance: float | None = None,
+                  mu: float = 0.6, mode: str = "kinodynamic") -> None:
+    """Validate a request without building anything (what the CLI runs first).
+
+    Raises:
+        InvalidSolveParameter, UnknownGait: The first bad argument.
+    """
+    if isinstance(robot, str):
+        robot = models.load(robot)
+    if mode not in MODES:
+        raise InvalidSolveParameter("mode", f"unknown mode {mode!r}; allowed: "
+                                    f"{', '.join(MODES)}")
+    if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
+        raise InvalidSolveParameter("cycles", f"must be an integer >= 1, got {cycles!r}")
+    speed = _check_request(frequency, speed, clearance, mu)
+    _check_reach(robot, GaitSchedule.named(gait, float(frequency), duty_factor), speed)
+
+
+def _check_reach(robot: Robot, gait: GaitSchedule, speed) -> None:
+    """Reject speeds whose stance sweep exceeds what a leg can reach.
+
+    During one stance (``duty / f`` seconds) a hip travels ``|v| + |ω| r_hip`` times
+    that duration relative to its planted foot; a leg of length ``L`` whose hip is
+    ``h`` above the foot at the nominal pose sweeps at most ``2 √(L² − h²)``.
+    """
+    import pinocchio as pin
+
+    from models.kinematics import hip_positions_in_base
+
+    if gait.duty_factor >= 1.0:
+        return
+    d = robot.new_data()
+    pin.framesForwardKinematics(robot.model, d, robot.q_nominal)
+    hips = hip_positions_in_base(robot)
+    feet = np.array([d.oMf[f].translation for f in robot.foot_frame_ids])
+    h = float(np.mean(robot.q_nominal[2] + hips[:, 2] - feet[:, 2]))
+    L = leg_length(robot)
+    sweep_max = 2.0 * math.sqrt(max(L * L - h * h, 0.0))
+    hip_speed = math.hypot(speed[0], speed[1]) + abs(speed[2]) * float(
+        np.max(np.linalg.norm(hips[:, :2], axis=1)))
+    sweep = hip_speed * gait.duty_factor / gait.frequency
+    if sweep > sweep_max:
+        raise InvalidSolveParameter(
+            "speed", f"{hip_speed:g} m/s at {gait.frequency:g} Hz ({gait.name}, duty "
+            f"{gait.duty_factor:g}) sweeps each stance foot {sweep:.2f} m under the hip; "
+            f"{robot.name}'s legs reach at most {sweep_max:.2f} m, so |v| <= "
+            f"{sweep_max * gait.frequency / gait.duty_factor:.2f} m/s at this frequency")
+
+
 class TrajectoryOptimizer:
     """A gait problem built once for one robot, gait pattern and number of cycles.
 
@@ -180,6 +231,7 @@ class TrajectoryOptimizer:
         speed = _check_request(frequency, speed, clearance, mu)
         clearance = self.default_clearance() if clearance is None else clearance
         gait = replace(self._pattern, frequency=float(frequency))
+        _check_reach(self.robot, gait, speed)
         schedule = replace(self.schedule, gait=gait)
         N = schedule.n_intervals
         T = self.cycles / float(frequency)
@@ -193,6 +245,10 @@ class TrajectoryOptimizer:
         lam_w = lam_g = None
         solver = None
         use_warm = False
+        if initial_guess is not None and self.mode == "srbd":
+            raise InvalidSolveParameter(
+                "warm_start", "a Reference initial guess is only used by the kinodynamic "
+                "mode; the srbd mode warm-starts from its own previous solution")
         if initial_guess is not None:
             w0 = var.pack(**guess_from_reference(self.robot, initial_guess, schedule, dt))
         elif warm and self._last is not None:
@@ -214,19 +270,29 @@ class TrajectoryOptimizer:
         report = SolverReport(
             mode=self.mode, status=result.status, success=ok, iterations=result.iterations,
             build_time=self.build_time if self._last is None else 0.0,
-            solve_time=result.solve_time, constraint_violation=viol, worst_constraint=worst,
+            solve_time=result.solve_time, solve_cpu_time=result.solve_cpu_time,
+            constraint_violation=viol, worst_constraint=worst,
             objective=result.objective, n_variables=self.problem.n_variables,
             n_constraints=self.problem.n_constraints, warm_start=use_warm,
             violation_tolerance=VIOLATION_TOLERANCE,
         )
         if not ok:
             raise TrajoptFailed(report, self._hint(frequency, speed))
-        self._last = result
         sol = var.unpack(result.w)
         ref = self.problem.to_reference(sol, schedule, dt, stride, speed, p) if hasattr(
             self.problem, "to_reference") else build_reference(
             self.robot, schedule, sol["x"], sol["u"], sol["f"], dt, stride, speed,
             source=f"trajopt.{self.mode}")
+        ratio = np.abs(ref.tau) / np.asarray(self.robot.tau_max)
+        if ratio.max() > 1.0 + 1e-9:
+            k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+            report = replace(report, success=False)
+            raise TrajoptFailed(
+                report, f"the reference's RNEA torques reach {ratio.max():.2f} x tau_max "
+                f"({self.robot.joint_names[j]} at t = {ref.t[k]:.3f} s): knots every "
+                f"{dt * 1e3:.1f} ms do not resolve this motion; lower the frequency or speed",
+                reason="optimized motion exceeds the torque limits once labelled")
+        self._last = result
         return ref, report
 
     def _default_guess(self, schedule, dt, speed, gait) -> dict:
@@ -282,7 +348,7 @@ def solve(robot: Robot | str, gait: str = "trot", frequency: float = 1.5, cycles
         InvalidSolveParameter, UnknownGait: Bad input (before any work).
         TrajoptFailed: No feasible optimum (the message has the IPOPT status).
     """
-    _check_request(frequency, speed, clearance, mu)
+    check_request(robot, gait, frequency, cycles, speed, duty_factor, clearance, mu, mode)
     opt = TrajectoryOptimizer(robot, gait, cycles, mode=mode, duty_factor=duty_factor,
                               settings=settings)
     return opt.solve(frequency, speed, clearance=clearance, mu=mu, initial_guess=warm_start,

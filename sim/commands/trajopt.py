@@ -56,6 +56,10 @@ def _validate(args: argparse.Namespace) -> tuple[float, float, float]:
     if os.path.isdir(args.out):
         raise CLIError(f"--out: {args.out!r} is a directory; give a file name")
     speed = list(args.speed) + [0.0] * (3 - len(args.speed))
+    from trajopt.solve import check_request
+
+    check_request(args.robot, args.gait, args.frequency, args.cycles, speed, args.duty_factor,
+                  args.clearance, args.mu, args.mode)
     return speed[0], speed[1], speed[2]
 
 

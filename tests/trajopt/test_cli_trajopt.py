@@ -1,0 +1,55 @@
+"""``quad trajopt``: progress, report, atomic output, and one-line errors."""
+
+from __future__ import annotations
+
+import pytest
+
+from sim.cli import main
+from trajopt import Reference
+
+
+def test_trajopt_writes_a_reference_and_prints_progress(tmp_path, capfd):
+    out = tmp_path / "trot.npz"
+    code = main(["trajopt", "--robot", "solo12", "--gait", "trot", "--frequency", "1.5",
+                 "--cycles", "1", "--speed", "0.3", "--mode", "srbd", "--out", str(out)])
+    captured = capfd.readouterr().out
+    assert code == 0
+    assert "iter" in captured and "inf_pr" in captured  # IPOPT's iteration log
+    assert "status      Solve_Succeeded (success)" in captured
+    assert "violation" in captured and f"wrote {out}" in captured
+    ref = Reference.load(out)
+    assert ref.robot_name == "solo12" and ref.gait == "trot"
+    assert ref.period == pytest.approx(1 / 1.5)
+    assert ref.period == pytest.approx(1 / 1.5)
+    assert [p.name for p in tmp_path.iterdir()] == ["trot.npz"]  # no temp file left
+
+
+@pytest.mark.parametrize(("args", "message"), [
+    (["--gait", "gallop"], "unknown gait 'gallop'; available: trot, pace"),
+    (["--robot", "spot"], "unknown robot 'spot'; available: solo12"),
+    (["--cycles", "0"], "--cycles must be an integer >= 1, got 0"),
+    (["--speed", "5"], "speed: 5 m/s at 1.5 Hz (trot, duty 0.6) sweeps each stance foot"),
+    (["--frequency", "-1"], "--frequency must be > 0 [Hz], got -1.0"),
+])
+def test_bad_requests_exit_nonzero_and_keep_the_old_file(tmp_path, capsys, args, message):
+    out = tmp_path / "old.npz"
+    out.write_bytes(b"previous contents")
+    code = main(["trajopt", *args, "--out", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert err.startswith("quad trajopt: error: ") and message in err
+    assert err.count("\n") == 1
+    assert out.read_bytes() == b"previous contents"
+
+
+def test_ipopt_failure_keeps_the_old_file(tmp_path, capfd):
+    """A 10 Hz solo12 trot is not feasible: exit 2, IPOPT's status, file untouched."""
+    out = tmp_path / "old.npz"
+    out.write_bytes(b"previous contents")
+    code = main(["trajopt", "--robot", "solo12", "--frequency", "10", "--cycles", "1",
+                 "--mode", "srbd", "--quiet", "--out", str(out)])
+    err = capfd.readouterr().err
+    assert code == 2
+    assert "quad trajopt: error: " in err and "status " in err and "iterations" in err
+    assert out.read_bytes() == b"previous contents"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["old.npz"]

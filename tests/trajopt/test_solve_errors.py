@@ -1,0 +1,74 @@
+"""Invalid or infeasible trajopt requests: one clear message, before work where possible."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+import trajopt
+from trajopt import InvalidSolveParameter, TrajoptFailed, UnknownGait
+from trajopt.ocp import KinodynamicSettings
+
+sys.path.insert(0, str(Path(__file__).parent))
+from _solo12_trot import optimizer  # noqa: E402
+
+
+@pytest.mark.parametrize("cycles", [0, -1, 1.5, True])
+def test_cycles_must_be_a_positive_integer(cycles):
+    with pytest.raises(InvalidSolveParameter, match=r"cycles: must be an integer >= 1"):
+        trajopt.solve("solo12", cycles=cycles)
+
+
+def test_unknown_gait_lists_the_gaits():
+    with pytest.raises(UnknownGait, match=r"unknown gait 'gallop'; available: trot, pace"):
+        trajopt.solve("solo12", gait="gallop")
+
+
+@pytest.mark.parametrize(("kwargs", "pattern"), [
+    ({"frequency": 0.0}, r"frequency: must be a finite number > 0 \[Hz\]"),
+    ({"frequency": float("nan")}, r"frequency: must be a finite number > 0"),
+    ({"speed": (0.3, 0.0)}, r"speed: expected 3 finite numbers \(vx \[m/s\], vy"),
+    ({"mu": -1.0}, r"mu: must be a number > 0"),
+    ({"clearance": -0.1}, r"clearance: must be a number >= 0 \[m\]"),
+    ({"mode": "fast"}, r"mode: unknown mode 'fast'; allowed: kinodynamic, srbd"),
+])
+def test_bad_arguments_are_rejected_before_building(kwargs, pattern):
+    with pytest.raises(InvalidSolveParameter, match=pattern):
+        trajopt.solve("solo12", **kwargs)
+
+
+def test_knots_must_hit_the_contact_switches():
+    with pytest.raises(InvalidSolveParameter, match=r"knots_per_cycle: 7 knots per cycle"):
+        trajopt.TrajectoryOptimizer("solo12", settings=KinodynamicSettings(knots_per_cycle=7))
+
+
+def test_speed_beyond_leg_reach_is_rejected_with_the_limit():
+    """5 m/s: the stance foot would sweep far more than the leg reaches (no IPOPT run)."""
+    with pytest.raises(InvalidSolveParameter,
+                       match=r"speed: 5 m/s at 1.5 Hz .* sweeps each stance foot 2.00 m .*"
+                             r"solo12's legs reach at most .* so \|v\| <= "):
+        optimizer().solve(1.5, (5.0, 0.0, 0.0), warm=False)
+
+
+def test_infeasible_frequency_fails_with_the_ipopt_status():
+    """10 Hz for solo12: no torque-feasible trot (message carries IPOPT's status)."""
+    with pytest.raises(TrajoptFailed, match=r"status \w+ after \d+ iterations, constraint "
+                                            r"violation .*lower the frequency") as info:
+        optimizer().solve(10.0, (0.3, 0.0, 0.0), warm=False)
+    assert not info.value.report.success
+
+
+def test_ipopt_iteration_cap_reports_status():
+    opt = trajopt.TrajectoryOptimizer("solo12", "trot", 1, mode="srbd",
+                                      settings=KinodynamicSettings(max_iter=2))
+    with pytest.raises(TrajoptFailed, match=r"IPOPT failed: status Maximum_Iterations_Exceeded "
+                                            r"after 2 iterations"):
+        opt.solve(1.5, (0.3, 0.0, 0.0))
+
+
+def test_unsupported_warm_start_in_srbd_mode():
+    ref, _ = optimizer().solve(1.5, (0.3, 0.0, 0.0))
+    with pytest.raises(InvalidSolveParameter, match="warm_start: a Reference initial guess"):
+        optimizer("srbd").solve(1.5, (0.3, 0.0, 0.0), initial_guess=ref)

@@ -1,0 +1,381 @@
+"""Single-rigid-body (SRBD) mode: the fast variant of the gait problem.
+
+The robot is one rigid body with the whole mass ``m`` and the composite inertia
+``I_G`` of the nominal posture (Pinocchio's ``ccrba``), driven by point-foot forces
+at footholds that are decision variables (one per stance phase):
+
+    m c̈ = Σ f_i + m g,      d/dt (R I_G Rᵀ ω) = Σ (p_i − c) × f_i,
+
+trapezoidal in time like the kinodynamic problem, with the same friction pyramid,
+force bounds, periodicity and costs. Kinematics enter only through a box around each
+foot's nominal position under the body (``reach``, a fraction of the leg length).
+Afterwards the swing feet follow smooth arcs between the footholds with the
+requested clearance, the joints come from whole-body IK (``models.ik``), and the
+torques from Pinocchio's RNEA with the optimized forces (see
+:func:`trajopt.ocp_output.build_reference`, which also makes the base acceleration
+consistent with the forces on the full multibody model).
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+import pinocchio as pin
+
+from models.kinematics import leg_length
+from models.robot import Robot
+from trajopt.errors import TrajoptError
+from trajopt.gait import GaitSchedule
+from trajopt.ocp_context import PARAMETER_NAMES, omega_world_rpy, rot_z, rotation_rpy
+from trajopt.ocp_contribution import Constraint, ConstraintRows, Cost
+from trajopt.ocp_cost_force import ForceRegularization
+from trajopt.ocp_cost_smoothness import Smoothness
+from trajopt.ocp_cost_velocity import VelocityTracking
+from trajopt.ocp_friction import FrictionPyramid
+from trajopt.ocp_integration import Integration
+from trajopt.ocp_output import build_reference
+from trajopt.ocp_problem import OCPProblem
+from trajopt.ocp_schedule import KnotSchedule
+from trajopt.ocp_variables import OCPVariables
+
+
+def _stance_segments(contact: np.ndarray) -> tuple[np.ndarray, int, dict[int, int]]:
+    """Segment id of every (knot, leg) in stance, ``-1`` in swing, over knots 0..N.
+
+    A stance phase is a run of stance knots plus its lift-off knot. The run that
+    reaches knot N continues the run at knot 0 one period later.
+
+    Returns:
+        ``(ids, n_segments, wrap)`` with ``wrap[j] = j0`` when segment ``j`` is
+        segment ``j0`` advanced by one stride (its foothold is ``G(foothold j0)``).
+    """
+    K, _ = contact.shape
+    N = K - 1
+    ids = -np.ones((K, 4), dtype=int)
+    n = 0
+    for i in range(4):
+        k = 0
+        while k < N:
+            if contact[k, i]:
+                start = k
+                while k < N and contact[k, i]:
+                    k += 1
+                ids[start:k + 1, i] = n  # includes the lift-off knot
+                n += 1
+            else:
+                k += 1
+    # Knot N repeats knot 0: its segment is G(segment at knot 0).
+    wrap = {}
+    for i in range(4):
+        if contact[0, i]:
+            first = ids[0, i]
+            last = ids[N - 1, i] if contact[N - 1, i] else -1
+            if last >= 0 and last != first:
+                wrap[last] = first
+    return ids, n, wrap
+
+
+class SRBDContext:
+    """Variables, parameters and expressions of the single-rigid-body problem.
+
+    ``x_k = [c (3), rpy (3)]`` (centre of mass, base attitude), ``u_k = ẋ_k``;
+    ``f`` scaled by the weight as in the kinodynamic problem; footholds ``(x, y)``
+    per stance phase (``z`` = foot radius, flat ground).
+    """
+
+    def __init__(self, robot: Robot, schedule: KnotSchedule):
+        self.robot = robot
+        self.schedule = schedule
+        self.mass = robot.mass
+        self.g = float(np.linalg.norm(robot.gravity))
+        self.weight = self.mass * self.g
+        N = schedule.n_intervals
+        self.segments, n_seg, self.wrap = _stance_segments(schedule.contact)
+        self.n_segments = n_seg
+        self.var = OCPVariables(6, schedule.contact[:N], momentum=False,
+                                extra={"footholds": 2 * n_seg})
+        self.p = ca.SX.sym("p", len(PARAMETER_NAMES))
+        Rz = rot_z(self.param("dyaw"))
+        d = ca.vertcat(self.param("dx"), self.param("dy"), 0)
+        x0, u0 = self.var.x[0], self.var.u[0]
+        # Knot N = G(knot 0) about the first CoM position (the gauge puts it at x = y = 0).
+        self.x = [*self.var.x, ca.vertcat(x0[:3] + d, x0[3:5], x0[5] + self.param("dyaw"))]
+        self.u = [*self.var.u, ca.vertcat(Rz @ u0[:3], u0[3:])]
+        self._f = [self.var.force(k) for k in range(N)] + [Rz @ self.var.force(0)]
+        fh = self.var.extra["footholds"]
+        r = robot.foot_radius
+        self._foothold = []
+        for j in range(n_seg):
+            if j in self.wrap:
+                src = self.wrap[j]
+                p0 = ca.vertcat(fh[2 * src], fh[2 * src + 1], r)
+                self._foothold.append(Rz @ (p0 - ca.vertcat(x0[:2], 0)) + ca.vertcat(x0[:2], 0) + d)
+            else:
+                self._foothold.append(ca.vertcat(fh[2 * j], fh[2 * j + 1], r))
+        # Nominal geometry: composite inertia about the CoM, CoM offset, foot offsets.
+        data = robot.new_data()
+        qn = robot.q_nominal
+        pin.ccrba(robot.model, data, qn, np.zeros(robot.nv))
+        com = pin.centerOfMass(robot.model, data, qn)
+        R0 = pin.Quaternion(qn[6], qn[3], qn[4], qn[5]).matrix()
+        self.inertia = R0.T @ data.Ig.inertia @ R0  # body axes
+        self.com_offset = R0.T @ (com - qn[:3])  # CoM in the base frame
+        pin.framesForwardKinematics(robot.model, data, qn)
+        self.feet_nominal = np.array(
+            [R0.T @ (data.oMf[f].translation - com) for f in robot.foot_frame_ids])
+        self.com_height = float(com[2])
+        self.leg_length = leg_length(robot)
+
+    @property
+    def n_intervals(self) -> int:
+        """``N``."""
+        return self.schedule.n_intervals
+
+    def param(self, name: str) -> ca.SX:
+        """The parameter called ``name``."""
+        return self.p[PARAMETER_NAMES.index(name)]
+
+    def scaled_forces(self, k: int) -> ca.SX:
+        """``F / (m g)`` at knot ``k = 0..N``, (3, 4)."""
+        return self._f[k]
+
+    def foothold(self, k: int, i: int) -> ca.SX | None:
+        """World position of leg ``i``'s foot centre at stance knot ``k`` (None in swing)."""
+        j = self.segments[k, i]
+        return None if j < 0 else self._foothold[j]
+
+    def angular_momentum(self, k: int) -> ca.SX:
+        """``L = R I_G Rᵀ ω`` [kg·m²/s] at knot ``k``."""
+        R = rotation_rpy(self.x[k][3:6])
+        w = omega_world_rpy(self.x[k][3:6], self.u[k][3:6])
+        return R @ ca.DM(self.inertia) @ (R.T @ w)
+
+
+class RigidBodyDynamics(Constraint):
+    """Newton–Euler of the single rigid body, trapezoidal over every interval."""
+
+    name = "srbd_dynamics"
+
+    def rows(self, ctx: SRBDContext) -> list[ConstraintRows]:
+        """Linear (scaled by the mass) and angular momentum rows."""
+        dt = ctx.param("dt")
+        g_vec = ca.DM(ctx.robot.gravity)
+
+        def rates(k):
+            f = ctx.scaled_forces(k)
+            lin = ctx.g * ca.sum2(f) + g_vec
+            ang = ca.SX.zeros(3)
+            for i in range(4):
+                p = ctx.foothold(k, i)
+                if p is not None and ctx.schedule.contact[k, i]:
+                    ang += ctx.weight * ca.cross(p - ctx.x[k][:3], f[:, i])
+            return lin, ang
+
+        out = []
+        rs = [rates(k) for k in range(ctx.n_intervals + 1)]
+        for k in range(ctx.n_intervals):
+            (l0, a0), (l1, a1) = rs[k], rs[k + 1]
+            out.append(ConstraintRows.equal(
+                f"srbd_linear[{k}]", ctx.u[k + 1][:3] - ctx.u[k][:3] - dt * (l0 + l1) / 2))
+            out.append(ConstraintRows.equal(
+                f"srbd_angular[{k}]",
+                (ctx.angular_momentum(k + 1) - ctx.angular_momentum(k) - dt * (a0 + a1) / 2)
+                / ctx.mass))
+        return out
+
+    def bounds(self, ctx: SRBDContext, lbw: np.ndarray, ubw: np.ndarray) -> None:
+        """Planar gauge at knot 0 and a bounded attitude."""
+        for k in range(ctx.n_intervals):
+            s = ctx.var.index("x", k)
+            lbw[s.start + 3:s.start + 5] = -0.6
+            ubw[s.start + 3:s.start + 5] = 0.6
+        s = ctx.var.index("x", 0)
+        for j in (0, 1, 5):
+            lbw[s.start + j] = ubw[s.start + j] = 0.0
+
+
+class Reach(Constraint):
+    """Each stance foot stays in a box around its nominal place under the body.
+
+    ``|Rᵀ (p_i − c) − r_i,nom| ≤ (reach, reach, reach/2) · leg length`` (body axes).
+
+    Args:
+        reach: Half-width of the box as a fraction of the leg length.
+    """
+
+    name = "reach"
+
+    def __init__(self, reach: float = 0.35):
+        self.reach = float(reach)
+
+    def rows(self, ctx: SRBDContext) -> list[ConstraintRows]:
+        """Three two-sided rows per stance foot per knot."""
+        L = ctx.leg_length
+        box = np.array([self.reach, self.reach, self.reach / 2]) * L
+        out = []
+        for k in range(ctx.n_intervals):
+            R = rotation_rpy(ctx.x[k][3:6])
+            for i in range(4):
+                p = ctx.foothold(k, i)
+                if p is None:
+                    continue
+                rel = R.T @ (p - ctx.x[k][:3]) - ca.DM(ctx.feet_nominal[i])
+                out.append(ConstraintRows(f"reach[{k},{i}]", rel, -box, box))
+        return out
+
+
+class BodyPosture(Cost):
+    """``1/T Σ dt (roll² + pitch² + ((c_z − h_c)/h_c)²)`` plus footholds near nominal."""
+
+    name = "body_posture"
+
+    def value(self, ctx: SRBDContext) -> ca.SX:
+        """Mean squared attitude/height deviation and foothold offset (in leg lengths)."""
+        h = ctx.param("height") + (ctx.com_height - ctx.robot.q_nominal[2])
+        total = 0
+        for k in range(ctx.n_intervals):
+            x = ctx.x[k]
+            total += x[3] ** 2 + x[4] ** 2 + ((x[2] - h) / h) ** 2
+            R = rotation_rpy(x[3:6])
+            for i in range(4):
+                p = ctx.foothold(k, i)
+                if p is not None:
+                    rel = R.T @ (p - x[:3]) - ca.DM(ctx.feet_nominal[i])
+                    total += 0.1 * ca.sumsqr(rel[:2]) / ctx.leg_length ** 2
+        return total / ctx.n_intervals
+
+
+class SRBDProblem(OCPProblem):
+    """The single-rigid-body NLP plus its initial guess and its Reference."""
+
+    def guess(self, schedule: KnotSchedule, dt: float, speed) -> dict:
+        """Body sliding at the commanded velocity, footholds under the nominal feet."""
+        ctx: SRBDContext = self.ctx
+        N = schedule.n_intervals
+        vx, vy, wz = speed
+        X, U, F = np.zeros((N, 6)), np.zeros((N, 6)), np.zeros((N, 4, 3))
+        for k in range(N):
+            t = k * dt
+            X[k] = [vx * t, vy * t, ctx.com_height, 0.0, 0.0, wz * t]
+            U[k, :3] = np_rot_z(wz * t) @ [vx, vy, 0.0]
+            U[k, 5] = wz
+            n = max(int(schedule.contact[k].sum()), 1)
+            F[k, :, 2] = schedule.contact[k] / n
+        fh = np.zeros(2 * ctx.n_segments)
+        for j in range(ctx.n_segments):
+            ks, legs = np.nonzero(ctx.segments == j)
+            k = int(np.mean(ks))
+            i = int(legs[0])
+            fh[2 * j:2 * j + 2] = (X[min(k, N - 1), :2] + (np_rot_z(X[min(k, N - 1), 5])
+                                   @ ctx.feet_nominal[i])[:2])
+        return {"x": X, "u": U, "h": np.zeros((N, 6)), "f": F, "footholds": fh}
+
+    def to_reference(self, sol: dict, schedule: KnotSchedule, dt: float, stride, speed,
+                     p: np.ndarray):
+        """Base from the body, feet from footholds and swing arcs, joints from IK."""
+        from models.ik import whole_body_ik
+
+        ctx: SRBDContext = self.ctx
+        robot = ctx.robot
+        N = schedule.n_intervals
+        clearance = float(p[PARAMETER_NAMES.index("clearance")])
+        dx, dy, dyaw = stride
+        X = np.vstack([sol["x"], sol["x"][0] + [dx, dy, 0, 0, 0, dyaw]])
+        fh = sol["footholds"]
+        Rz = np_rot_z(dyaw)
+        holds = []
+        for j in range(ctx.n_segments):
+            if j in ctx.wrap:
+                src = ctx.wrap[j]
+                p0 = np.array([fh[2 * src], fh[2 * src + 1], robot.foot_radius])
+                o = np.r_[X[0, :2], 0.0]
+                holds.append(Rz @ (p0 - o) + o + [dx, dy, 0.0])
+            else:
+                holds.append(np.array([fh[2 * j], fh[2 * j + 1], robot.foot_radius]))
+        feet = np.zeros((N + 1, 4, 3))
+        for i in range(4):
+            seg = ctx.segments[:, i]
+            for k in range(N + 1):
+                if seg[k] >= 0:
+                    feet[k, i] = holds[seg[k]]
+            # Swing knots: arcs between the lift-off and the next touchdown footholds.
+            k = 0
+            while k <= N:
+                if seg[k] >= 0:
+                    k += 1
+                    continue
+                a = k
+                while k <= N and seg[k] < 0:
+                    k += 1
+                lo = feet[a - 1, i] if a > 0 else _previous_hold(ctx, holds, i, Rz, dx, dy)
+                td = feet[k, i] if k <= N else _next_hold(ctx, holds, i, Rz, dx, dy, X)
+                n = k - a + 1
+                for m_ in range(1, n):
+                    s = m_ / n
+                    blend = s * s * (3 - 2 * s)
+                    feet[a + m_ - 1, i] = (1 - blend) * lo + blend * td
+                    feet[a + m_ - 1, i, 2] = robot.foot_radius + clearance * np.sin(np.pi * s)
+        q = np.zeros((N + 1, robot.nq))
+        q_seed = robot.q_nominal.copy()
+        for k in range(N + 1):
+            R = pin.rpy.rpyToMatrix(*X[k, 3:6])
+            base = np.r_[X[k, :3] - R @ ctx.com_offset, pin.Quaternion(R).coeffs()]
+            res = whole_body_ik(robot, base, feet[k], q_seed=q_seed)
+            if not res.success:
+                raise TrajoptError(
+                    f"srbd: inverse kinematics failed at knot {k} (foot residuals "
+                    f"{np.array2string(res.residuals, precision=4)} m); the footholds lie "
+                    "outside the legs' reach — lower the speed or the reach")
+            q[k] = res.q
+            q_seed = res.q
+        # Coordinates for the shared Reference builder (x = [p, rpy, joints]).
+        x = np.zeros((N + 1, robot.nv))
+        for k in range(N + 1):
+            x[k, :3] = q[k, :3]
+            x[k, 3:6] = X[k, 3:6]
+            x[k, 6:] = q[k, 7:]
+        u = np.zeros_like(x)
+        for k in range(N):
+            kp, km = (k + 1), (k - 1) % N
+            xm = x[km].copy()
+            if k == 0:
+                xm[:2] = x[N - 1, :2] - [dx, dy]
+                xm[5] = x[N - 1, 5] - dyaw
+            u[k] = (x[kp] - xm) / (2 * dt)
+        return build_reference(robot, schedule, x[:N], u[:N], sol["f"], dt, stride, speed,
+                               source="trajopt.srbd")
+
+
+def np_rot_z(a: float) -> np.ndarray:
+    """Numeric rotation about z."""
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def _previous_hold(ctx, holds, i, Rz, dx, dy):
+    """Foothold of leg i's last stance of the horizon, moved back by one period."""
+    seg = ctx.segments[:, i]
+    j = seg[seg >= 0][-1]
+    p = holds[j]
+    o = np.zeros(3)  # the gauge: the first CoM position is at the planar origin
+    return Rz.T @ (p - o - [dx, dy, 0.0]) + o
+
+
+def _next_hold(ctx, holds, i, Rz, dx, dy, X):
+    """Foothold of leg i's first stance, advanced by one period."""
+    seg = ctx.segments[:, i]
+    j = seg[seg >= 0][0]
+    o = np.r_[X[0, :2], 0.0]
+    return Rz @ (holds[j] - o) + o + [dx, dy, 0.0]
+
+
+def build_srbd(robot: Robot, gait: GaitSchedule, cycles: int, settings) -> SRBDProblem:
+    """Build the single-rigid-body NLP (same parameters as the kinodynamic one)."""
+    schedule = KnotSchedule.build(gait, cycles, settings.knots_per_cycle)
+    ctx = SRBDContext(robot, schedule)
+    constraints = [Integration(), RigidBodyDynamics(), FrictionPyramid(settings.fz_max),
+                   Reach()]
+    costs = [VelocityTracking(settings.w_velocity), Smoothness(settings.w_smoothness),
+             ForceRegularization(settings.w_force), BodyPosture(settings.w_posture * 10)]
+    return SRBDProblem(ctx, constraints, costs,
+                       {"ipopt.tol": settings.tol, "ipopt.max_iter": settings.max_iter})
