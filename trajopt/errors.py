@@ -106,8 +106,9 @@ class TrajoptFailed(TrajoptError):
         report: The :class:`trajopt.report.SolverReport` (status, iterations, violation).
     """
 
-    def __init__(self, report, hint: str = ""):
+    def __init__(self, report, hint: str = "", reason: str = ""):
         self.report = report
-        msg = (f"IPOPT failed: status {report.status} after {report.iterations} iterations, "
-               f"constraint violation {report.constraint_violation:.2e}")
+        msg = reason or "IPOPT failed"
+        msg += (f": status {report.status} after {report.iterations} iterations, "
+                f"constraint violation {report.constraint_violation:.2e}")
         super().__init__(msg + (f"; {hint}" if hint else ""))
