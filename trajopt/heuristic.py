@@ -28,6 +28,10 @@ For a commanded body twist ``(vx, vy, yaw_rate)`` and a :class:`GaitSchedule`:
 5. **Torques** — ``tau = rnea(q, v, a, F^e)`` with the foot forces as external
    forces (seed 000's ``u = s_iᵀ[I q̈ + C q̇ + g − Jᵀ F_grf]``), joint rows.
 
+A robot with loop closures (fivebar12) gets IK, joint rates and torques that keep
+the loops closed, with zero torque at the passive joints
+(:mod:`trajopt.closed_chain`).
+
 A steady command (no stand time, no ramp) gives a reference periodic over its
 whole horizon (period = gait period, stride = base displacement per period). With
 a start-up (stand, then ramp) the reference is still marked periodic when its last
@@ -261,8 +265,27 @@ def generate(
                 ints, holds, clearance, tk)
 
     # Joint positions by IK, seeded with the previous knot.
+    cck = None
+    if robot.loop_closures:
+        from trajopt.closed_chain import ClosedChainKinematics
+
+        cck = ClosedChainKinematics(robot)
     q_seed = np.array(qn)
     for k in range(n):
+        if cck is not None:
+            seed = np.array(q_seed)
+            seed[:7] = Q[k, :7]
+            q_k, err = cck.ik(seed, PF[k])
+            if err > 1e-7 or np.any(q_k[7:] < robot.q_min - 1e-9) \
+                    or np.any(q_k[7:] > robot.q_max + 1e-9):
+                raise InvalidHeuristicParameter(
+                    "speed", f"the closed-chain legs cannot reach their foot targets within "
+                    f"the joint limits at t = {t[k]:.3f} s (residual {err * 1e3:.2g} mm) for "
+                    f"speed {sp}, clearance {clearance:.3f} m; lower the speed or clearance"
+                )
+            Q[k, 7:] = q_k[7:]
+            q_seed = q_k
+            continue
         res = whole_body_ik(robot, Q[k, :7], PF[k], q_seed=q_seed)
         if not res.success:
             leg = int(np.argmax(res.residuals))
@@ -274,14 +297,18 @@ def generate(
             )
         Q[k, 7:] = res.q[7:]
         q_seed = res.q
-    # Finite-difference joint rates (only used in the null space of redundant legs).
-    dq_fd = np.gradient(Q[:, 7:], t, axis=0)
-    ddq_fd = np.gradient(dq_fd, t, axis=0)
-    for k in range(n):
-        _joint_rates(robot, data, Q[k], V[k], A[k], VF[k], AF[k], dq_fd[k], ddq_fd[k])
+    if cck is not None:
+        for k in range(n):
+            cck.rates(Q[k], V[k], A[k], VF[k], AF[k])
+    else:
+        # Finite-difference joint rates (only used in the null space of redundant legs).
+        dq_fd = np.gradient(Q[:, 7:], t, axis=0)
+        ddq_fd = np.gradient(dq_fd, t, axis=0)
+        for k in range(n):
+            _joint_rates(robot, data, Q[k], V[k], A[k], VF[k], AF[k], dq_fd[k], ddq_fd[k])
 
     F, TAU = _forces_and_torques(robot, data, Q, V, A, PF, C, opt.moment_weight,
-                                  opt.friction_coefficient)
+                                  opt.friction_coefficient, cck)
     period, stride = 0.0, (0.0, 0.0, 0.0)
     t_steady = 0.0 if periodic else opt.stand_time + opt.ramp_time + P
     steady_tail = periodic or (gait.duty_factor < 1.0 and opt.terrain is None
@@ -385,7 +412,7 @@ def _joint_rates(robot, data, q, v, a, v_feet, a_feet, dq_fd, ddq_fd) -> None:
         a[iv] = Jp @ (a_feet[leg] - drift) + N @ ddq_fd[ij]
 
 
-def _forces_and_torques(robot, data, Q, V, A, PF, C, w, mu):
+def _forces_and_torques(robot, data, Q, V, A, PF, C, w, mu, cck=None):
     """Distribute the RNEA base wrench over stance feet; RNEA torques with those forces."""
     model = robot.model
     n = len(Q)
@@ -405,7 +432,10 @@ def _forces_and_torques(robot, data, Q, V, A, PF, C, w, mu):
             F[k, stance] = _distribute(A_lin, A_ang, b, q, len(stance), w, mu)
         pin.forwardKinematics(model, data, q)
         fext = external_forces(robot, data, PF[k], F[k])
-        TAU[k] = pin.rnea(model, data, q, v, a, fext)[6:]
+        tau = pin.rnea(model, data, q, v, a, fext)
+        if cck is not None:  # closure forces take the passive rows onto the motors
+            tau = cck.motor_torques(q, tau)
+        TAU[k] = tau[6:]
     return F, TAU
 
 

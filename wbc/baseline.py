@@ -14,8 +14,10 @@ rate:
 
     tau = u_ff + kp (q^d − q) + kd (q̇^d − q̇).
 
-Nothing here knows about friction cones or actual contact: that is the point of the
-comparison with the QP controller.
+For a robot with loop closures (fivebar12) the passive rows of the tree's RNEA are
+moved onto the motors through the closure forces (:mod:`trajopt.closed_chain`) and
+the passive joints get no PD. Nothing here knows about friction cones or actual
+contact: that is the point of the comparison with the QP controller.
 """
 
 from __future__ import annotations
@@ -120,6 +122,17 @@ class RneaPdController:
         self.kp = self._per_joint("kp", kp, nj)
         kd = config.kd if config.kd is not None else config.kd_ratio * self.kp
         self.kd = self._per_joint("kd", kd, nj)
+        self._closed = None
+        if robot.loop_closures:  # passive joints: no motor, no PD, no feed-forward
+            from trajopt.closed_chain import ClosedChainKinematics
+
+            self._closed = ClosedChainKinematics(robot)
+            passive = ~np.asarray(robot.actuated, bool)
+            for name in ("kp", "kd"):
+                arr = getattr(self, name).copy()
+                arr[passive] = 0.0
+                arr.setflags(write=False)
+                setattr(self, name, arr)
         self.data = robot.new_data()
         self._diag = dict.fromkeys(BASELINE_DIAGNOSTIC_KEYS, 0.0)
 
@@ -148,6 +161,8 @@ class RneaPdController:
             tau = pin.rnea(m, d, q, sample.v, sample.a, fext)
         else:
             tau = pin.rnea(m, d, q, sample.v, sample.a)
+        if self._closed is not None:  # loop-closure forces carry the passive rows
+            tau = self._closed.motor_torques(q, tau)
         return np.array(tau[6:])
 
     def __call__(self, t: float, readings: SensorReadings) -> Command:

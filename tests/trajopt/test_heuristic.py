@@ -306,3 +306,36 @@ def test_swing_clears_a_step_up(solo):
     # slanted ellipse peaks a little higher than its midpoint (sqrt(u_z^2 + h^2))
     top = ref.p_feet[:, 0, 2].max() - (0.04 + solo.foot_radius)
     assert clearance - 1e-6 <= top <= clearance + 0.005
+
+
+def test_closed_chain_robot_keeps_its_loops_closed_and_passive_joints_free():
+    from sim.closure import kkt_acceleration
+    from trajopt.closed_chain import ClosedChainKinematics
+    from trajopt.external_forces import external_forces
+
+    five = models.load("fivebar12")
+    g = GaitSchedule.named("trot")
+    ref = generate(five, g, (0.2, 0.0, 0.0), duration=g.period, dt=0.01)
+    cck = ClosedChainKinematics(five)
+    fk = FootKinematics(five)
+    d = five.new_data()
+    for k in range(0, ref.n, 6):
+        q, v, a = ref.q[k], ref.v[k], ref.a[k]
+        assert cck.closure_residual(q) < 1e-9
+        np.testing.assert_allclose(cck.ck.jacobian(q) @ v, 0.0, atol=1e-9)
+        fk.update(q, v)
+        np.testing.assert_allclose(fk.positions(), ref.p_feet[k], atol=1e-9)
+        np.testing.assert_allclose(fk.velocities(), ref.v_feet[k], atol=1e-9)
+        np.testing.assert_array_equal(ref.tau[k][cck.passive - 6], 0.0)
+        # independent check: the closed-chain forward dynamics (sim.closure's KKT) with
+        # the motor torques, the foot forces and the base rows' residual gives back a
+        pin.forwardKinematics(five.model, d, q)
+        tree = pin.rnea(five.model, d, q, v, a,
+                        external_forces(five, d, ref.p_feet[k], ref.f_feet[k]))
+        pin.computeJointJacobians(five.model, d, q)
+        pin.updateFramePlacements(five.model, d)
+        JtF = sum(pin.getFrameJacobian(five.model, d, f, pin.LOCAL_WORLD_ALIGNED)[:3].T
+                  @ ref.f_feet[k, i] for i, f in enumerate(five.foot_frame_ids))
+        tau_in = np.concatenate([tree[:6], ref.tau[k]]) + JtF
+        a_fd, _ = kkt_acceleration(five, five.new_data(), cck.ck, q, v, tau_in, omega=0.0)
+        np.testing.assert_allclose(a_fd, a, atol=1e-6 * max(1.0, np.abs(a).max()))

@@ -133,3 +133,16 @@ def test_bad_inputs_are_clear(solo, trot_ref):
         c(0.0, replace(r, ground_truth=None))
     # measured mode works with ground truth
     assert np.all(np.isfinite(c(0.0, r).tau))
+
+
+def test_closed_chain_robot_gets_no_passive_torque_or_gains():
+    five = models.load("fivebar12")
+    ref = generate(five, GaitSchedule.named("stand"), (0, 0, 0), duration=0.1, dt=0.05)
+    c = RneaPdController(five, ref)
+    passive = ~five.actuated
+    assert np.all(c.kp[passive] == 0) and np.all(c.kd[passive] == 0)
+    assert np.all(c.kp[~passive] > 0)
+    s = ref.sample(0.0)
+    u = c.feedforward(s.q, s)
+    np.testing.assert_array_equal(u[passive], 0.0)
+    np.testing.assert_allclose(u, ref.tau[0], atol=1e-9)  # the reference's own labels
