@@ -88,7 +88,7 @@ class ClosedChainDynamics(ForwardDynamics):
                                    "a robot with loop_closures (use TreeDynamics for trees)")
         self.robot = robot
         self.model = m = robot.model
-        self.data = m.createData()
+        self._cdata = m.createData()  # constraint dynamics
         self.omega = float(omega)
         self.project = bool(project)
         if not (isinstance(project_tol, (int, float)) and math.isfinite(project_tol)
@@ -110,7 +110,7 @@ class ClosedChainDynamics(ForwardDynamics):
         self._cds = pin.StdVec_RigidConstraintData()
         for cm in self._cms:
             self._cds.append(cm.createData())
-        pin.initConstraintDynamics(m, self.data, self._cms, self._cds)
+        pin.initConstraintDynamics(m, self._cdata, self._cms, self._cds)
         self.prox = pin.ProximalSettings(1e-12, 1e-10, 20)
         self._check_redundancy()
         self._pdata = m.createData()
@@ -131,8 +131,8 @@ class ClosedChainDynamics(ForwardDynamics):
         """The 3-D constraint rank must equal the declared axes' rank at ``q_nominal``."""
         q = self.robot.q_nominal
         J_axes = self.closure.jacobian(q)
-        pin.computeJointJacobians(self.model, self.data, q)
-        J3 = pin.getConstraintsJacobian(self.model, self.data, self._cms, self._cds)
+        pin.computeJointJacobians(self.model, self._cdata, q)
+        J3 = pin.getConstraintsJacobian(self.model, self._cdata, self._cms, self._cds)
         r_axes = np.linalg.matrix_rank(J_axes, 1e-9)
         r3 = np.linalg.matrix_rank(J3, 1e-9)
         if r3 != r_axes:
@@ -140,6 +140,36 @@ class ClosedChainDynamics(ForwardDynamics):
                 "robot.loop_closures", self.robot.name,
                 f"closures whose free directions the tree fixes (3-D rank {r3} != declared "
                 f"rank {r_axes})")
+
+    # -- the cut tree's foot kinematics (also what the simulator's compiled contact
+    #    kernel reads: data, J, support, foot_views) ------------------------------------
+    @property
+    def data(self) -> pin.Data:
+        """The cut tree's ``pin.Data`` (joint Jacobians and foot placements)."""
+        return self.tree.data
+
+    @property
+    def J(self) -> np.ndarray:
+        """World joint Jacobian ``data.J`` of the cut tree."""
+        return self.tree.J
+
+    @property
+    def support(self) -> np.ndarray:
+        """Per foot the velocity indices of its supporting joints (cut tree)."""
+        return self.tree.support
+
+    @property
+    def foot_views(self) -> tuple:
+        """Views of the foot placements in ``data`` (cut tree)."""
+        return self.tree.foot_views
+
+    @property
+    def _views_ok(self) -> bool:
+        return bool(getattr(self.tree, "_views_ok", False))
+
+    def update_kinematics(self, q: np.ndarray):
+        """``computeJointJacobians`` + ``updateFramePlacements`` of the cut tree."""
+        return self.tree.update_kinematics(q)
 
     def update(self, q: np.ndarray) -> np.ndarray:
         """Foot sphere centres ``(4, 3)`` (the cut tree's kinematics)."""
@@ -154,9 +184,9 @@ class ClosedChainDynamics(ForwardDynamics):
         return self.tree.generalized_force(points, forces)
 
     def acceleration(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
-        """``pin.constraintDynamics`` with the Baumgarte-corrected closures."""
-        return pin.constraintDynamics(self.model, self.data, q, v, tau, self._cms, self._cds,
-                                      self.prox)
+        """``pin.constraintDynamics`` with the Baumgarte-corrected closures (a copy)."""
+        return pin.constraintDynamics(self.model, self._cdata, q, v, tau, self._cms,
+                                      self._cds, self.prox).copy()
 
     @property
     def closure_forces(self) -> np.ndarray:

@@ -154,8 +154,8 @@ class Simulator:
         kernels = ("auto", "numba", "numpy")
         if kernel not in kernels:
             raise UnknownName("kernel", kernel, kernels)
-        tree = type(self.dynamics) is TreeDynamics
-        self._tree = tree
+        tree = type(self.dynamics) in (TreeDynamics, ClosedChainDynamics)  # tree foot kinematics
+        self._tree = type(self.dynamics) is TreeDynamics
         if kernel == "numba" and not (numba_available() and tree):
             raise InvalidParameter("kernel", kernel, "'numba' needs numba installed and "
                                    "TreeDynamics; use 'auto' or 'numpy'")
@@ -385,7 +385,8 @@ class Simulator:
             gen[6:] += tau_j
         if self.external_force is not None:
             gen += self.external_force
-        a = pin.aba(self.model, self.dynamics.data, q, v, gen)
+        a = pin.aba(self.model, self.dynamics.data, q, v, gen) if self._tree else \
+            self.dynamics.acceleration(q, v, gen)
         if commit:
             self._a_last = a
         return a

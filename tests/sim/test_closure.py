@@ -148,3 +148,29 @@ def test_errors_are_clear(robot):
         ClosedChainDynamics(robot, omega=-1.0)
     with pytest.raises(InvalidParameter, match="closed-chain"):
         TreeDynamics(robot)
+
+
+def test_compiled_contact_path_matches_numpy_reference(robot):
+    """The simulator's numba contact kernel (tree foot kinematics) with the closed-chain
+    acceleration gives the same trajectory as the numpy reference path."""
+    from sim.contact import numba_available
+
+    if not numba_available():
+        pytest.skip("numba not installed")
+    sims = []
+    for kernel in ("numba", "numpy"):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            s = Simulator(robot, surface="hard", physics_dt=5e-4, kernel=kernel)
+        q0 = np.array(robot.q_nominal)
+        q0[2] += 0.01
+        s.reset(q0)
+        s.set_command(Command(tau=np.zeros(robot.nj), q_des=np.array(robot.q_nominal[7:]),
+                              kp=np.where(robot.actuated, 8.0, 0.0),
+                              kd=np.where(robot.actuated, 0.1, 0.0)))
+        s.advance(600)  # a 1 cm drop and landing
+        sims.append(s)
+    assert sims[0].kernel == "numba" and sims[1].kernel == "numpy"
+    np.testing.assert_allclose(sims[0].q, sims[1].q, atol=1e-9)
+    np.testing.assert_allclose(sims[0].v, sims[1].v, atol=1e-7)
+    assert sims[0].dynamics.closure_error(sims[0].q) < 1e-9
