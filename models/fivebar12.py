@@ -57,6 +57,7 @@ round-off with the four foot spheres on z = 0. Regenerate the URDF with
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -355,10 +356,10 @@ def build_robot(spec: RobotSpec | None = None) -> Robot:
         DescriptionFileError: The URDF is missing or malformed.
         ModelError: The standing pose violates a closure or the joint limits.
     """
-    from models.loader import build_models
+    from models.loader import build_geometry, build_model
 
     spec = spec or fivebar12_spec()
-    model, collision, visual = build_models(Path(spec.urdf))
+    model = build_model(Path(spec.urdf))
     foot_ids = tuple(int(model.getFrameId(f)) for f in spec.foot_frames)
     legs = []
     for leg in LEG_NAMES:
@@ -392,8 +393,7 @@ def build_robot(spec: RobotSpec | None = None) -> Robot:
     return Robot(
         name=spec.name,
         model=model,
-        visual_model=visual,
-        collision_model=collision,
+        geometry=functools.partial(build_geometry, Path(spec.urdf), model),
         foot_frames=tuple(spec.foot_frames),  # type: ignore[arg-type]
         foot_frame_ids=foot_ids,  # type: ignore[arg-type]
         foot_radius=float(spec.foot_radius),

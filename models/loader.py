@@ -61,8 +61,8 @@ def _urdf_path(spec: RobotSpec) -> Path:
     return p if p.is_absolute() else erd.robots_dir() / p
 
 
-def build_models(urdf: Path) -> tuple[pin.Model, pin.GeometryModel, pin.GeometryModel]:
-    """Parse a URDF into a free-flyer model and its collision and visual geometry.
+def build_model(urdf: Path) -> pin.Model:
+    """Parse a URDF into a model with a free-flyer root joint (no geometry).
 
     Raises:
         DescriptionFileError: The file is missing or Pinocchio cannot parse it.
@@ -70,14 +70,36 @@ def build_models(urdf: Path) -> tuple[pin.Model, pin.GeometryModel, pin.Geometry
     if not urdf.is_file():
         raise DescriptionFileError(str(urdf), "URDF file not found")
     try:
-        model, collision, visual = pin.buildModelsFromUrdf(
-            str(urdf), package_dirs=erd.package_dirs(), root_joint=pin.JointModelFreeFlyer()
-        )
+        model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
     except (RuntimeError, ValueError) as exc:
         raise DescriptionFileError(str(urdf), f"malformed URDF: {exc}") from exc
     if model.njoints < 2 or model.joints[1].shortname() != "JointModelFreeFlyer":
         raise DescriptionFileError(str(urdf), "no floating base could be attached")
-    return model, collision, visual
+    return model
+
+
+def build_geometry(urdf: Path, model: pin.Model) -> tuple[pin.GeometryModel, pin.GeometryModel]:
+    """Collision and visual geometry of ``model`` from its URDF.
+
+    Mesh URIs (``package://example-robot-data/...``) resolve through the installed
+    example-robot-data.
+
+    Raises:
+        DescriptionFileError: Pinocchio cannot read the geometry.
+    """
+    try:
+        return tuple(  # type: ignore[return-value]
+            pin.buildGeomFromUrdf(model, str(urdf), kind, package_dirs=erd.package_dirs())
+            for kind in (pin.GeometryType.COLLISION, pin.GeometryType.VISUAL)
+        )
+    except (RuntimeError, ValueError) as exc:
+        raise DescriptionFileError(str(urdf), f"cannot load geometry: {exc}") from exc
+
+
+def build_models(urdf: Path) -> tuple[pin.Model, pin.GeometryModel, pin.GeometryModel]:
+    """Model, collision and visual geometry at once (see :func:`build_model`)."""
+    model = build_model(urdf)
+    return (model, *build_geometry(urdf, model))
 
 
 def _leg_joints(model: pin.Model, foot_id: int) -> list[int]:
@@ -145,7 +167,7 @@ def build(spec: RobotSpec) -> Robot:
         FrameNotFound: A foot frame of the spec is not in the model.
     """
     urdf = _urdf_path(spec)
-    model, collision, visual = build_models(urdf)
+    model = build_model(urdf)
     frame_names = [f.name for f in model.frames]
     foot_ids = []
     for f in spec.foot_frames:
@@ -171,8 +193,7 @@ def build(spec: RobotSpec) -> Robot:
     return Robot(
         name=spec.name,
         model=model,
-        visual_model=visual,
-        collision_model=collision,
+        geometry=functools.partial(build_geometry, urdf, model),
         foot_frames=tuple(spec.foot_frames),
         foot_frame_ids=tuple(int(i) for i in foot_ids),
         foot_radius=float(spec.foot_radius),

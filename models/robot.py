@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import functools
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -48,8 +50,9 @@ class Robot:
     Attributes:
         name: Registry name, e.g. ``"solo12"``.
         model: Pinocchio model with a free-flyer root joint.
-        visual_model: Visual geometry (meshes) for the viewer.
-        collision_model: Collision geometry.
+        geometry: Returns ``(collision_model, visual_model)``; called once, on first use
+            of :attr:`collision_model` or :attr:`visual_model` (meshes take seconds to
+            load, and only the viewer needs them).
         foot_frames: Foot frame names in leg order LF, RF, LH, RH. The frame origin is
             the centre of the foot's contact sphere.
         foot_frame_ids: Pinocchio frame ids of ``foot_frames``.
@@ -72,8 +75,7 @@ class Robot:
 
     name: str
     model: pin.Model
-    visual_model: pin.GeometryModel
-    collision_model: pin.GeometryModel
+    geometry: Callable[[], tuple[pin.GeometryModel, pin.GeometryModel]]
     foot_frames: tuple[str, str, str, str]
     foot_frame_ids: tuple[int, int, int, int]
     foot_radius: float
@@ -95,6 +97,20 @@ class Robot:
         for name in ("q_nominal", "q_min", "q_max", "v_max", "tau_max", "gravity", "actuated"):
             arr = getattr(self, name)
             arr.setflags(write=False)
+
+    @functools.cached_property
+    def _geometry_models(self) -> tuple[pin.GeometryModel, pin.GeometryModel]:
+        return self.geometry()
+
+    @property
+    def collision_model(self) -> pin.GeometryModel:
+        """Collision geometry (loaded on first use)."""
+        return self._geometry_models[0]
+
+    @property
+    def visual_model(self) -> pin.GeometryModel:
+        """Visual geometry, the meshes for the viewer (loaded on first use)."""
+        return self._geometry_models[1]
 
     @property
     def nq(self) -> int:

@@ -135,3 +135,20 @@ def test_data_found_through_installed_package_not_hardcoded():
     assert (root / "solo_description/robots/solo12.urdf").is_file()
     with pytest.raises(DescriptionFileError, match="not_there.urdf"):
         erd.data_file("not_there.urdf")
+
+
+def test_geometry_loads_lazily_and_once():
+    from dataclasses import replace
+
+    calls = []
+    robot = models.load("solo12")
+
+    def counting():
+        calls.append(1)
+        return robot.geometry()
+
+    lazy = replace(robot, geometry=counting)
+    assert calls == []
+    assert lazy.visual_model.ngeoms > 4 and lazy.collision_model.ngeoms > 4
+    assert lazy.visual_model is lazy.visual_model
+    assert calls == [1]
