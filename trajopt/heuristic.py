@@ -34,9 +34,10 @@ the loops closed, with zero torque at the passive joints
 
 A steady command (no stand time, no ramp) gives a reference periodic over its
 whole horizon (period = gait period, stride = base displacement per period). With
-a start-up (stand, then ramp) the reference is still marked periodic when its last
-period is steady (``duration >= stand_time + ramp_time + 2 periods``), so that
-:meth:`Reference.sample` repeats that period; otherwise ``period = 0``.
+a start-up (stand, sway in if the gait sways, then ramp) the reference is still
+marked periodic when its last period is steady (``duration >= stand_time +
+sway_in_time + ramp_time + 2 periods``), so that :meth:`Reference.sample` repeats
+that period; otherwise ``period = 0``.
 """
 
 from __future__ import annotations
@@ -82,6 +83,9 @@ class HeuristicOptions:
             bound); False: the base follows the commanded path exactly.
         sway_blend_ratio: Weight ramp of a foot in the centre of pressure at touchdown
             and lift-off, as a fraction of the gait period.
+        sway_in_time: With a sway and a start-up: time after ``stand_time`` during
+            which the sway fades in on four feet before the gait and the speed ramp
+            start [s]; None: one gait period; 0: the sway fades in with the speed.
         terrain: Anything with ``height(x, y)`` (e.g. a ``sim`` terrain); None: flat
             ground at z = 0. Footholds land on it; the base height follows the mean
             ground height under the four neutral foot points, smoothed twice by a
@@ -99,9 +103,14 @@ class HeuristicOptions:
     friction_coefficient: float = 0.5
     sway: bool = True
     sway_blend_ratio: float = 0.1
+    sway_in_time: float | None = None
     terrain: object | None = None
 
     def __post_init__(self):
+        if self.sway_in_time is not None and not (
+                math.isfinite(self.sway_in_time) and self.sway_in_time >= 0):
+            raise InvalidHeuristicParameter(
+                "sway_in_time", f"must be >= 0 [s] or None, got {self.sway_in_time!r}")
         for name in ("stand_time", "ramp_time"):
             val = getattr(self, name)
             if not (math.isfinite(val) and val >= 0):
@@ -200,18 +209,38 @@ def generate(
     n = max(int(round(duration / dt)), 1) + 1
     t = np.linspace(0.0, float(duration), n)
     P = gait.period
-    profile = SpeedProfile(sp, -math.inf if periodic else opt.stand_time, opt.ramp_time)
+
+    # The sway of the steady gait (absolute-time schedule), which sizes the start-up.
+    sway = None
+    if opt.sway and gait.duty_factor < 1.0:
+        steady = [stance_intervals(gait, leg, 0.0, float(duration), None) for leg in range(4)]
+        nxy = neutral[:, :2] - neutral[:, :2].mean(axis=0)
+        sway = PeriodicSway(steady, nxy, 0.0, P, g / h, opt.sway_blend_ratio * P)
+        amplitude = max(np.abs(sway(tk)[0]).max() for tk in np.linspace(0.0, P, 64))
+        if amplitude < 1e-4:
+            sway = None  # a trot: the support lines pass under the base
+    # Start-up (non-periodic reference): stand, then (with a sway) sway in on four
+    # feet for `sway_in_time`, so that the first two-foot support finds the base
+    # already swaying in phase; then the gait starts and the speed ramps up.
+    t_in = 0.0
+    if not periodic and sway is not None:
+        t_in = P if opt.sway_in_time is None else opt.sway_in_time
+    t_go = opt.stand_time + t_in
+    profile = SpeedProfile(sp, -math.inf if periodic else t_go, opt.ramp_time)
     path = BasePath(profile, qn[:2], 0.0, -3 * P, float(duration) + 3 * P)
+    sway_ramp = None
+    if sway is not None and not periodic:
+        sway_ramp = (SpeedProfile((1.0, 0.0, 0.0), opt.stand_time, t_in) if t_in > 0 else
+                     SpeedProfile((1.0, 0.0, 0.0), t_go, max(opt.ramp_time, P)))
 
     # Stance intervals and footholds per leg.
     legs = []
     for leg in range(4):
-        ints = stance_intervals(gait, leg, 0.0, float(duration),
-                                None if periodic else opt.stand_time)
+        ints = stance_intervals(gait, leg, 0.0, float(duration), None if periodic else t_go)
         holds = []
         for td, lo in ints:
             if math.isinf(td):
-                t_mid = opt.stand_time if math.isfinite(lo) else 0.0
+                t_mid = t_go if math.isfinite(lo) else 0.0
             else:
                 t_mid = 0.5 * (td + lo)
             p = raibert_foothold(path, neutral[leg], t_mid, h, g, ground_z[leg])
@@ -219,15 +248,6 @@ def generate(
                 p[2] += float(opt.terrain.height(p[0], p[1]))
             holds.append(p)
         legs.append((ints, holds))
-
-    sway, sway_ramp = None, None
-    if opt.sway and gait.duty_factor < 1.0:
-        t_a = 0.0 if periodic else max(float(duration) - P, opt.stand_time)
-        nxy = neutral[:, :2] - neutral[:, :2].mean(axis=0)
-        sway = PeriodicSway([ints for ints, _ in legs], nxy, t_a, P, g / h,
-                            opt.sway_blend_ratio * P)
-        if not periodic:
-            sway_ramp = SpeedProfile((1.0, 0.0, 0.0), opt.stand_time, max(opt.ramp_time, P))
 
     z_ground = _ground_profile(opt.terrain, path, neutral, t, P)
 
@@ -310,7 +330,7 @@ def generate(
     F, TAU = _forces_and_torques(robot, data, Q, V, A, PF, C, opt.moment_weight,
                                   opt.friction_coefficient, cck)
     period, stride = 0.0, (0.0, 0.0, 0.0)
-    t_steady = 0.0 if periodic else opt.stand_time + opt.ramp_time + P
+    t_steady = 0.0 if periodic else t_go + opt.ramp_time + P
     steady_tail = periodic or (gait.duty_factor < 1.0 and opt.terrain is None
                                and duration - P >= t_steady - 1e-9)
     if steady_tail and duration >= P * (1 - 1e-9):

@@ -339,3 +339,18 @@ def test_closed_chain_robot_keeps_its_loops_closed_and_passive_joints_free():
         tau_in = np.concatenate([tree[:6], ref.tau[k]]) + JtF
         a_fd, _ = kkt_acceleration(five, five.new_data(), cck.ck, q, v, tau_in, omega=0.0)
         np.testing.assert_allclose(a_fd, a, atol=1e-6 * max(1.0, np.abs(a).max()))
+
+
+def test_swaying_gait_sways_in_on_four_feet_before_stepping(solo):
+    g = GaitSchedule.named("pace")
+    opt = HeuristicOptions(stand_time=0.3, ramp_time=0.5)
+    ref = generate(solo, g, (0.2, 0, 0), duration=0.3 + 0.5 + 3 * g.period, dt=0.01,
+                   options=opt)
+    t_go = 0.3 + g.period  # stand, then one period of sway-in
+    before = ref.t < t_go - 1e-9
+    assert ref.contact[before].all()  # no foot lifts during stand and sway-in
+    np.testing.assert_allclose(ref.v[ref.t < 0.3], 0.0, atol=1e-12)
+    assert np.ptp(ref.q[before & (ref.t > 0.3), 1]) > 0.02  # but the base sways
+    np.testing.assert_allclose(ref.q[before, 0], ref.q[0, 0], atol=1e-12)  # in place
+    assert (~ref.contact[ref.t > t_go]).any()
+    assert ref.periodic  # the steady tail repeats
