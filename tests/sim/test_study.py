@@ -169,3 +169,11 @@ def test_cli_bad_input_one_line_each(tmp_path, capsys):
         assert main(argv + ["--out", str(tmp_path / "o")]) == 2
         err = capsys.readouterr().err.strip()
         assert message in err and len(err.splitlines()) == 1, err
+
+
+def test_rnea_pd_controller_also_trots_fivebar12(tmp_path):
+    """The seed-000 baseline (closed-chain aware heuristic reference) through the study."""
+    r, _ = run_case(StudyCase(controller="rnea-pd", duration=3.0, settle_time=1.5), tmp_path)
+    assert r.stop_reason == "completed" and not r.fell
+    assert r.closure_error_max < 1e-6
+    assert all(p.n_cycles >= 2 for p in r.peak_true)
