@@ -26,8 +26,8 @@ def random_state(robot, rng):
     return q, v
 
 
-def physics_dt_for(robot, control_dt=1e-3):
-    """Largest control_dt / n below 0.9 x the hard surface's Euler stability bound."""
+def physics_dt_for(robot, control_dt=1e-3, cap=5e-4):
+    """Largest control_dt / n <= cap and below 0.9 x the hard surface's Euler bound."""
     import math
     import warnings
 
@@ -36,7 +36,7 @@ def physics_dt_for(robot, control_dt=1e-3):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         bound = sim.Simulator(robot, surface="hard", physics_dt=1e-5).stability_dt
-    return control_dt / math.ceil(control_dt / (0.9 * bound))
+    return control_dt / math.ceil(control_dt / min(cap, 0.9 * bound))
 
 
 def run_closed_loop(robot, reference, duration, config=None, pushes=()):
