@@ -70,16 +70,22 @@ def hip_positions_in_base(robot: Robot) -> np.ndarray:
 def leg_length(robot: Robot) -> float:
     """Mean chain length from the first pitch joint to the foot [m].
 
-    The sum of the distances between consecutive joint origins, from each leg's
-    second joint (the hip flexion joint) to the foot-sphere centre, averaged over
-    legs: the leg's reach when straight.
+    The sum of the distances between consecutive joint origins on the path from
+    each leg's second joint (the hip flexion joint) to the foot-sphere centre,
+    averaged over legs: the leg's reach when straight. The path follows the foot's
+    own parents, so a closed chain counts only the branch that carries the foot.
     """
     d = robot.new_data()
     m = robot.model
     pin.framesForwardKinematics(m, d, robot.q_nominal)
     lengths = []
-    for names, fid in zip(robot.leg_joint_names, robot.foot_frame_ids):
-        pts = [d.oMi[m.getJointId(n)].translation for n in names[1:]]
+    for fid in robot.foot_frame_ids:
+        chain = []
+        j = m.frames[fid].parentJoint
+        while j > 1:
+            chain.append(j)
+            j = m.parents[j]
+        pts = [d.oMi[j].translation for j in chain[::-1][1:]]
         pts.append(d.oMf[fid].translation)
         lengths.append(sum(np.linalg.norm(b - a) for a, b in zip(pts[:-1], pts[1:])))
     return float(np.mean(lengths))
