@@ -466,8 +466,9 @@ def _distribute(A_lin, A_ang, b, q, ns, w, mu):
     ``f_z ≥ 0`` and the friction pyramid ``|f_x|, |f_y| ≤ μ f_z`` (flat ground), with
     ``f_equal = R b_lin / ns``. When friction cannot supply the horizontal part of
     ``R b_lin`` (world frame), the vertical total stays an equality and the
-    horizontal one becomes a cost with weight ``10⁶``: the forces stay in the cone and
-    what they cannot make remains as a residual of the base rows.
+    horizontal one becomes a cost with weight ``10⁶``; if even the vertical total is
+    out of reach (it would need a pull), all three are costs. The forces always stay
+    in the cone; what they cannot make remains as a residual of the base rows.
     """
     import quadprog
 
@@ -488,7 +489,12 @@ def _distribute(A_lin, A_ang, b, q, ns, w, mu):
         F_world = R @ b[:3]
         S = np.tile(np.eye(3), ns)  # Σ f (world)
         Sxy, Sz = S[:2], S[2:]
-        f = quadprog.solve_qp(H + 2.0 * W * Sxy.T @ Sxy, lin + 2.0 * W * Sxy.T @ F_world[:2],
-                              np.vstack([Sz, rows]).T,
-                              np.concatenate([F_world[2:], np.zeros(5 * ns)]), meq=1)[0]
+        try:
+            f = quadprog.solve_qp(H + 2.0 * W * Sxy.T @ Sxy,
+                                  lin + 2.0 * W * Sxy.T @ F_world[:2],
+                                  np.vstack([Sz, rows]).T,
+                                  np.concatenate([F_world[2:], np.zeros(5 * ns)]), meq=1)[0]
+        except ValueError:  # not even the vertical force (the base must pull down)
+            f = quadprog.solve_qp(H + 2.0 * W * S.T @ S, lin + 2.0 * W * S.T @ F_world,
+                                  rows.T, np.zeros(5 * ns), meq=0)[0]
     return f.reshape(ns, 3)
