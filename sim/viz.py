@@ -58,18 +58,24 @@ class VizStyle:
         show_targets: Draw foot targets and the base reference when given.
         target_color: Colour of the foot target spheres.
         fps: Frames per second of replays and of the live view's throttle.
+        geometry: ``"visual"`` (the robot's meshes, default) or ``"collision"``
+            (its collision geometry: often primitives, a much smaller HTML file).
     """
 
     force_length_per_weight: float = 2.0
     force_color: int = 0xE8452C
     show_forces: bool = True
     show_friction_cones: bool = False
-    friction_cone_height: float = 0.35
+    friction_cone_height: float = 0.25
     show_targets: bool = True
     target_color: int = 0x2C7BE8
     fps: float = 30.0
+    geometry: str = "visual"
 
     def __post_init__(self):
+        if self.geometry not in ("visual", "collision"):
+            raise VizServerError(
+                f"VizStyle.geometry {self.geometry!r} is unknown; allowed: visual, collision")
         if not (self.fps > 0 and math.isfinite(self.fps)):
             raise VizServerError(f"VizStyle.fps must be a positive number, got {self.fps}")
         if not self.force_length_per_weight > 0:
@@ -136,7 +142,10 @@ class Viewer:
         self._proc = _proc
         self._leg_length = float(leg_length(robot))
         self._weight = float(robot.mass * np.linalg.norm(robot.gravity))
-        self._pin = MeshcatVisualizer(robot.model, robot.collision_model, robot.visual_model)
+        #: The geometry drawn (only this one is sent to the browser).
+        self.geometry_model = (robot.visual_model if self.style.geometry == "visual"
+                               else robot.collision_model)
+        self._pin = MeshcatVisualizer(robot.model, None, self.geometry_model)
         self._pin.initViewer(viewer=self.vis)
         with _quiet():
             self._pin.loadViewerModel(ROBOT_NODE)
@@ -233,7 +242,8 @@ class Viewer:
                 mg.Cylinder(1.0, radius=0.5 * w), red)
             self.vis[f"{FORCE_NODE}/{leg}/head"].set_object(
                 mg.Cylinder(3 * w, radiusTop=0.0, radiusBottom=1.2 * w), red)
-            cone = mg.MeshLambertMaterial(color=0xF2C14E, transparent=True, opacity=0.3)
+            cone = mg.MeshLambertMaterial(color=0xF2C14E, transparent=True, opacity=0.25,
+                                          depthWrite=False)
             # Apex at the bottom (local -y end), unit height and unit top radius.
             self.vis[f"{CONE_NODE}/{leg}"].set_object(
                 mg.Cylinder(1.0, radiusTop=1.0, radiusBottom=0.0), cone)

@@ -138,7 +138,7 @@ def animate(viewer: Viewer, replay: Replay, *, follow: bool = True) -> int:
     fps = viewer.style.fps
     idx = replay.frame_indices(fps)
     anim = Animation(default_framerate=fps)
-    model, vmodel = robot.model, robot.visual_model
+    model, vmodel = robot.model, viewer.geometry_model
     data, vdata = robot.new_data(), pin.GeometryData(vmodel)
     names = [f"{ROBOT_NODE}/visuals/{g.name}" for g in vmodel.geometryObjects]
     scales = [np.asarray(g.meshScale, dtype=float) for g in vmodel.geometryObjects]
@@ -180,8 +180,15 @@ def animate(viewer: Viewer, replay: Replay, *, follow: bool = True) -> int:
             fv = anim.at_frame(viewer.vis, frame)["/Cameras/default"]
             fv.set_property("position", "vector3",
                             [float(cam_xy[frame, 0]), float(cam_xy[frame, 1]), z_cam])
-    # Show the first frame before play starts (and for pages that never play).
-    viewer._pin.display(replay.q[idx[0]])
+    # Show the first frame, overlays included, before play starts (and for pages that
+    # never play).
+    i0 = idx[0]
+    viewer.display(
+        replay.q[i0],
+        None if replay.f_contact is None else replay.f_contact[i0],
+        None if replay.contact is None else replay.contact[i0],
+        None if replay.p_feet_target is None else replay.p_feet_target[i0],
+        None if replay.q_base_ref is None else replay.q_base_ref[i0])
     viewer.vis.set_animation(anim, play=True, repetitions=1000)
     return int(idx.size)
 

@@ -31,7 +31,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``demo`` sub-command."""
     p = sub.add_parser("demo", help="optimize a solo12 trot, track it with the WBC in the "
                        "simulator, write the log, figures and an HTML replay",
-                       description=__doc__.splitlines()[0])
+                       description=__doc__.splitlines()[0].replace("``", ""))
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
     p.add_argument("--duration", type=float, default=DURATION,
                    help=f"simulated time [s] (default {DURATION:g})")

@@ -13,7 +13,7 @@ import argparse
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``plot`` sub-command."""
     p = sub.add_parser("plot", help="write the seeds' figures of a run log (PNG + PDF)",
-                       description=__doc__.splitlines()[0])
+                       description=__doc__.splitlines()[0].replace("``", ""))
     p.add_argument("log", help="run log (.npz)")
     p.add_argument("other", nargs="?", help="second run log to overlay (e.g. soft ground)")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")

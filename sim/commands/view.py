@@ -18,7 +18,7 @@ from pathlib import Path
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``view`` sub-command."""
     p = sub.add_parser("view", help="replay a run log in the browser (meshcat) or as one HTML file",
-                       description=__doc__.splitlines()[0])
+                       description=__doc__.splitlines()[0].replace("``", ""))
     p.add_argument("log", help="run log (.npz written by quad sim / sim.Log.save)")
     p.add_argument("--html", metavar="FILE", help="write a standalone HTML replay instead of "
                    "serving it live")
@@ -29,6 +29,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "from 7000); an explicit port that is in use is an error")
     p.add_argument("--fps", type=float, default=30.0, help="replay frame rate [1/s] (default 30)")
     p.add_argument("--cones", action="store_true", help="draw the friction cones")
+    p.add_argument("--geometry", choices=("visual", "collision"), default="visual",
+                   help="robot geometry to draw: its meshes (default) or its collision "
+                   "shapes (a much smaller HTML file)")
     p.set_defaults(func=run)
 
 
@@ -124,7 +127,7 @@ def run(args: argparse.Namespace) -> int:
     if args.reference:
         reference = _load_reference(args.reference, robot.name)
     replay = Replay.from_log(log, reference)
-    style = VizStyle(fps=args.fps, show_friction_cones=args.cones)
+    style = VizStyle(fps=args.fps, show_friction_cones=args.cones, geometry=args.geometry)
     if out is not None:
         size = write_html(robot, replay, out, style=style)
         print(f"wrote {out} ({size / 1e6:.1f} MB, {replay.duration:.2f} s of {robot.name}); "

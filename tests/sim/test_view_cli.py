@@ -153,3 +153,23 @@ def test_demo_runs_the_whole_pipeline(tmp_path, capsys):
     assert log.t[-1] == pytest.approx(0.6, abs=2e-3)
     ref = Reference.load(out / "trot.npz")
     assert ref.robot_name == "solo12" and ref.gait == "trot"
+
+
+def test_view_html_with_collision_geometry_is_smaller(log_path, tmp_path, capsys):
+    """``--geometry collision`` sends go1's collision primitives, not its 38 MB of meshes."""
+    import dataclasses
+
+    go1 = models.load("go1")
+    log = sim.Log.load(log_path)
+    q = np.tile(np.asarray(go1.q_nominal), (len(log), 1))
+    go1_log = dataclasses.replace(log, q=q, metadata={**log.metadata, "robot": "go1"})
+    go1_log.save(tmp_path / "go1.npz")
+    visual, collision = tmp_path / "v.html", tmp_path / "c.html"
+    assert main(["view", str(tmp_path / "go1.npz"), "--html", str(visual)]) == 0
+    assert main(["view", str(tmp_path / "go1.npz"), "--html", str(collision), "--geometry",
+                 "collision"]) == 0
+    assert collision.stat().st_size < 0.1 * visual.stat().st_size
+    with pytest.raises(SystemExit) as exc:
+        main(["view", str(log_path), "--geometry", "mesh"])
+    assert exc.value.code == 2
+    assert "invalid choice: 'mesh' (choose from 'visual', 'collision')" in capsys.readouterr().err
