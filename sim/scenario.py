@@ -99,6 +99,9 @@ class ScenarioOptions:
         integrator: ``"euler"`` or ``"rk4"``.
         seed: Simulator seed.
         out: Where to save the log (None: not saved).
+        viz: Show the run live in meshcat (browser), paced to real time.
+        viz_port: Web port of the live view (None: the first free one from 7000).
+        realtime: Pace the run to wall-clock time (implied by ``viz``).
     """
 
     robot: str = "solo12"
@@ -120,6 +123,9 @@ class ScenarioOptions:
     integrator: str = "euler"
     seed: int = 0
     out: str | None = None
+    viz: bool = False
+    viz_port: int | None = None
+    realtime: bool = False
 
     def __post_init__(self):
         import models
@@ -194,6 +200,9 @@ class ScenarioOptions:
         parse_terrain(self.terrain)
         if self.out is not None:
             check_writable(self.out)
+        if self.viz_port is not None and not (isinstance(self.viz_port, int)
+                                               and 1 <= self.viz_port <= 65535):
+            raise ScenarioError(f"viz port must be in 1..65535, got {self.viz_port!r}")
 
 
 def check_writable(path: str) -> None:
@@ -373,8 +382,9 @@ class Summary:
             ("stopped", self.stop_reason),
             ("simulated", f"{self.duration:.3f} s"),
             ("distance", f"{self.distance:.3f} m"),
-            ("mean speed", f"{self.mean_speed:.3f} m/s overall, {self.steady_speed:.3f} m/s "
-                           f"after start-up (command {vx:g}, {vy:g} m/s, {wz:g} rad/s)"),
+            ("mean speed", f"{self.mean_speed:.3f} m/s overall, " + (
+                "n/a" if math.isnan(self.steady_speed) else f"{self.steady_speed:.3f} m/s")
+             + f" after start-up (command {vx:g}, {vy:g} m/s, {wz:g} rad/s)"),
             ("base height", f"{rng(self.base_height_range, '.4f')} m "
                             f"(nominal {self.base_height_nominal:.4f} m)"),
             ("roll", f"{rng(self.roll_range_deg, '+.2f')} deg"),
@@ -472,6 +482,38 @@ def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
     )
 
 
+class LiveView:
+    """A controller wrapper that draws every tick's true state in a live viewer.
+
+    ``viewer.update(t, q, f_contact=..., contact=..., p_feet_target=..., q_base_ref=...)``
+    is called before the wrapped controller (the viewer limits itself to its frame
+    rate); ``reset`` and ``diagnostics`` are the wrapped controller's.
+    """
+
+    def __init__(self, controller, viewer, simulator, reference):
+        self.controller = controller
+        self.viewer = viewer
+        self.simulator = simulator
+        self.reference = reference
+        if hasattr(controller, "diagnostics"):
+            self.diagnostics = controller.diagnostics
+        self.config = getattr(controller, "config", None)
+
+    def reset(self) -> None:
+        """Reset the wrapped controller."""
+        self.controller.reset()
+
+    def __call__(self, t, readings):
+        """Draw, then return the wrapped controller's command."""
+        gt = readings.ground_truth
+        if gt is not None:
+            s = self.reference.sample(t)
+            self.viewer.update(t, gt.q, f_contact=self.simulator.contact_forces,
+                               contact=readings.contact, p_feet_target=s.p_feet,
+                               q_base_ref=s.q)
+        return self.controller(t, readings)
+
+
 @dataclass(frozen=True)
 class ScenarioResult:
     """The outcome of :func:`run_scenario`.
@@ -490,21 +532,40 @@ class ScenarioResult:
 
 
 def run_scenario(opt: ScenarioOptions, progress: bool | None = None,
-                 scenario: Scenario | None = None) -> ScenarioResult:
+                 scenario: Scenario | None = None,
+                 hold_viewer: bool = False) -> ScenarioResult:
     """Build (unless given) and run a scenario; a divergence is returned, not raised.
 
     The log is saved to ``opt.out`` (also when the run diverges or is interrupted).
+    With ``opt.viz`` and ``hold_viewer`` the live view stays open until Enter.
     """
     import sim
 
     sc = scenario if scenario is not None else build_scenario(opt)
     diverged = None
+    controller, viewer = sc.controller, None
+    if opt.viz:
+        from sim.viz import Viewer
+
+        viewer = Viewer.live(sc.robot, port=opt.viz_port)
+        viewer.draw_terrain(sc.simulator.terrain, sc.simulator.surface)
+        logger.info("live view: %s", viewer.url)
+        controller = LiveView(sc.controller, viewer, sc.simulator, sc.reference)
     try:
-        log = sim.run(sc.simulator, sc.controller, opt.duration, opt.control_dt,
-                      pushes=opt.pushes, progress=progress, log_path=opt.out)
+        log = sim.run(sc.simulator, controller, opt.duration, opt.control_dt,
+                      realtime=opt.realtime or opt.viz, pushes=opt.pushes,
+                      progress=progress, log_path=opt.out)
     except sim.SimulationDiverged as exc:
         diverged = exc
         log = exc.log
+    finally:
+        if viewer is not None:
+            if hold_viewer:
+                try:
+                    input(f"live view at {viewer.url}: press Enter to close it ")
+                except EOFError:
+                    pass
+            viewer.close()
     mu = float(sc.simulator.surface.mu)
     t_steady = float(sc.reference.t[0])
     if opt.reference_path is None:  # after stand, sway-in (<= one period) and ramp

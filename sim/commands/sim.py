@@ -77,6 +77,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--integrator", default="euler", help="euler or rk4")
     p.add_argument("--seed", type=int, default=0, help="simulator seed")
     p.add_argument("--out", default=None, help="save the log here (.npz)")
+    p.add_argument("--viz", action="store_true",
+                   help="watch the run live in the browser (meshcat, paced to real time)")
+    p.add_argument("--viz-port", type=int, default=None,
+                   help="web port of the live view (default: first free from 7000)")
+    p.add_argument("--realtime", action="store_true", help="pace the run to wall-clock time")
     p.add_argument("--progress", action="store_true", default=None,
                    help="show a progress bar even when not on a terminal")
     p.set_defaults(func=run)
@@ -92,13 +97,14 @@ def run(args: argparse.Namespace) -> int:
         surface=args.surface, terrain=args.terrain, controller=args.controller,
         pushes=tuple(args.push), reference_path=args.reference, stand_time=args.stand_time,
         ramp_time=args.ramp_time, physics_dt=args.physics_dt, control_dt=args.control_dt,
-        integrator=args.integrator, seed=args.seed, out=args.out,
+        integrator=args.integrator, seed=args.seed, out=args.out, viz=args.viz,
+        viz_port=args.viz_port, realtime=args.realtime,
     )
     what = f"reference {opt.reference_path}" if opt.reference_path else (
         f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")
     print(f"quad sim: {opt.robot}, {what}, {opt.controller}, {opt.duration:g} s on "
           f"{opt.surface}/{opt.terrain}", file=sys.stderr)
-    res = run_scenario(opt, progress=args.progress)
+    res = run_scenario(opt, progress=args.progress, hold_viewer=opt.viz and sys.stdin.isatty())
     print(res.summary.format())
     if res.diverged is not None:
         where = res.log.path if getattr(res.log, "path", None) else "not saved (no --out)"

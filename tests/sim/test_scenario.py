@@ -139,3 +139,32 @@ def test_terrain_run_gets_a_full_length_terrain_aware_reference():
     expected = z_ground + sc.robot.foot_radius
     np.testing.assert_allclose(ref.p_feet[..., 2][stance], expected[stance], atol=1e-9)
     assert z_ground.max() > 0.0  # the feet do reach the first step within 3 s
+
+
+class _FakeViewer:
+    def __init__(self):
+        self.calls = []
+
+    def update(self, t, q, **overlays):
+        self.calls.append((t, np.array(q), overlays))
+        return True
+
+
+def test_live_view_wrapper_draws_the_true_state_and_delegates():
+    from sim.scenario import LiveView
+
+    sc = build_scenario(ScenarioOptions(controller="rnea-pd", gait="stand", speed=(0, 0, 0),
+                                        duration=0.05))
+    viewer = _FakeViewer()
+    wrapped = LiveView(sc.controller, viewer, sc.simulator, sc.reference)
+    log = sim.run(sc.simulator, wrapped, 0.05, 1e-3, progress=False)
+    assert len(viewer.calls) == len(log) == 50
+    t, q, overlays = viewer.calls[10]
+    np.testing.assert_array_equal(q, log.q[10])
+    assert set(overlays) == {"f_contact", "contact", "p_feet_target", "q_base_ref"}
+    assert log.diagnostic_names == tuple(sc.controller.diagnostics())
+
+
+def test_bad_viz_port():
+    with pytest.raises(ScenarioError, match="viz port must be in 1..65535"):
+        ScenarioOptions(viz=True, viz_port=70000)
