@@ -88,6 +88,7 @@ class WholeBodyController:
         self.layout = VariableLayout(robot.nv)
         self.weight = float(robot.mass * np.linalg.norm(robot.gravity))
         self.tau_max = self._tau_max()
+        self._neg_tau_max = -self.tau_max
         self.state = RobotState(robot)
         self.ctx = TickContext(state=self.state, layout=self.layout, weight=self.weight)
         c = config
@@ -127,7 +128,12 @@ class WholeBodyController:
         self.ctx.swing_progress = self.blender.swing_progress
         self.ctx.swing_duration = self.blender.swing_duration
         self.inverse_dynamics = InverseDynamics(robot)
-        self._diag = dict.fromkeys(DIAGNOSTIC_KEYS, 0.0)
+        self._force_keys = tuple(f"f_{leg}_{c}" for leg in LEG_NAMES for c in "xyz")
+        self._activation_keys = tuple(f"activation_{leg}" for leg in LEG_NAMES)
+        self._forces = np.zeros(12)
+        self._diag = dict.fromkeys(
+            k for k in DIAGNOSTIC_KEYS
+            if k not in self._force_keys and k not in self._activation_keys)
         # A "solved" answer must meet the constraints to this absolute accuracy
         # (equality rows are in N, N·m and m/s²).
         self._violation_tol = 1e-4
@@ -180,6 +186,7 @@ class WholeBodyController:
         self._fallbacks = self._relaxed = self._held = self._cold_retries = 0
         for k in self._diag:
             self._diag[k] = 0.0
+        self._forces[:] = 0.0
 
     def __call__(self, t: float, readings: SensorReadings) -> Command:
         """One control tick: torques for the state in ``readings`` at time ``t`` [s]."""
@@ -211,8 +218,9 @@ class WholeBodyController:
         x = sol.x[: self.layout.n]
         forces = x[self.layout.forces].reshape(4, 3)
         tau_full = self.inverse_dynamics.compute(self.state, x[self.layout.dv], forces)
-        tau = np.clip(tau_full[6:], -self.tau_max, self.tau_max)
-        if not np.all(np.isfinite(tau)):
+        tau = np.minimum(tau_full[6:], self.tau_max)
+        np.maximum(tau, self._neg_tau_max, out=tau)
+        if not math.isfinite(float(tau @ tau)):
             tau = self._hold()
             self._finish(d, t0, None, problem, HELD)
             return Command(tau=tau)
@@ -226,15 +234,18 @@ class WholeBodyController:
         d["qp_solve_time_us"] = sol.solve_time * 1e6
         d["qp_violation"] = float(viol)
         d["active_constraints"] = float(sol.n_active)
-        d["base_wrench_residual"] = float(np.linalg.norm(tau_full[:6]))
-        for i, leg in enumerate(LEG_NAMES):
-            d[f"f_{leg}_x"], d[f"f_{leg}_y"], d[f"f_{leg}_z"] = (float(f) for f in forces[i])
+        w = tau_full[:6]
+        d["base_wrench_residual"] = math.sqrt(float(w @ w))
+        self._forces[:] = forces.reshape(12)
         self._finish(d, t0, sol, problem, status)
         return Command(tau=tau)
 
     def diagnostics(self) -> Mapping[str, float]:
         """Per-tick scalars (same keys every tick, see ``DIAGNOSTIC_KEYS``)."""
-        return dict(self._diag)
+        d = dict(self._diag)
+        d.update(zip(self._force_keys, self._forces.tolist()))
+        d.update(zip(self._activation_keys, self.blender.activation.tolist()))
+        return d
 
     # -- helpers ------------------------------------------------------------------------
     def _solve_relaxed(self, problem: Problem) -> tuple[QPSolution | None, float]:
@@ -262,6 +273,4 @@ class WholeBodyController:
         d["err_base_orientation"] = self.base_task.orientation_error
         d["err_swing"] = self.swing_task.error
         d["err_posture"] = self.posture_task.error
-        for i, leg in enumerate(LEG_NAMES):
-            d[f"activation_{leg}"] = float(self.blender.activation[i])
         d["tick_time_us"] = (time.perf_counter() - t0) * 1e6

@@ -49,13 +49,15 @@ class RobotState:
         self.dJv_feet = np.zeros((4, 3))
         self.p_feet = np.zeros((4, 3))
         self.v_feet = np.zeros((4, 3))
-        self.R_base = np.eye(3)
-        self.p_base = np.zeros(3)
         iu = np.triu_indices(nv, 1)
         self._upper = np.ravel_multi_index(iu, (nv, nv))
         self._lower = np.ravel_multi_index((iu[1], iu[0]), (nv, nv))
         self._buf = np.zeros(len(self._upper))
         self._fids = tuple(robot.foot_frame_ids)
+        # Views into Pinocchio's data (they follow every update without a copy).
+        self._p_views = [self.data.oMf[f].translation for f in self._fids]
+        self.R_base = self.data.oMi[1].rotation
+        self.p_base = self.data.oMi[1].translation
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Recompute every quantity at ``(q, v)``."""
@@ -71,15 +73,11 @@ class RobotState:
         Mf[self._lower] = self._buf
         self.h[:] = d.nle
         J, dJv, p = self.J_feet, self.dJv_feet, self.p_feet
-        oMf = d.oMf
         for i, fid in enumerate(self._fids):
             J[i] = pin.getFrameJacobian(m, d, fid, LWA)[:3]  # also updates oMf[fid]
             dJv[i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
-            p[i] = oMf[fid].translation
+            p[i] = self._p_views[i]
         np.dot(self.J_stack, self.v, out=self.v_feet.reshape(12))
-        base = d.oMi[1]
-        self.R_base[:] = base.rotation
-        self.p_base[:] = base.translation
 
     @property
     def v_base_world(self) -> np.ndarray:
