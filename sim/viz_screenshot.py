@@ -195,7 +195,12 @@ class HeadlessPage:
             self._cm.__exit__(None, None, None)
             self._ws = None
         if self._proc.poll() is None:
-            self._proc.kill()
+            import signal
+
+            try:  # chromium's own helpers share its process group (its own session)
+                os.killpg(self._proc.pid, signal.SIGKILL)
+            except ProcessLookupError:
+                pass
             self._proc.wait()
         self._profile.cleanup()
 

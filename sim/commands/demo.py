@@ -48,6 +48,38 @@ def _done(t0: float, text: str = "") -> None:
     print(f"      done in {time.perf_counter() - t0:.1f} s{extra}", flush=True)
 
 
+class _Ticker:
+    """Elapsed seconds of a long step, redrawn on stderr twice a second (on a TTY only)."""
+
+    def __init__(self, label: str):
+        self.label = label
+        self.enabled = sys.stderr.isatty()
+        self._stop = None
+
+    def __enter__(self):
+        if self.enabled:
+            import threading
+
+            self._stop = threading.Event()
+            t0 = time.perf_counter()
+
+            def draw():
+                while not self._stop.wait(0.5):
+                    sys.stderr.write(f"\r      {self.label}: {time.perf_counter() - t0:5.1f} s")
+                    sys.stderr.flush()
+
+            self._thread = threading.Thread(target=draw, daemon=True)
+            self._thread.start()
+        return self
+
+    def __exit__(self, *exc):
+        if self._stop is not None:
+            self._stop.set()
+            self._thread.join()
+            sys.stderr.write("\r" + " " * (len(self.label) + 16) + "\r")
+            sys.stderr.flush()
+
+
 def optimize(robot, out_dir: Path):
     """Step 1: the optimized trot (``trajopt.solve``); returns (reference, description)."""
     import trajopt
@@ -61,7 +93,14 @@ def optimize(robot, out_dir: Path):
               "seed-000 heuristic reference instead", flush=True)
         opt = ScenarioOptions(robot=ROBOT, gait=GAIT, frequency=FREQUENCY, speed=SPEED)
         return make_reference(opt, robot), "heuristic reference (no optimizer)"
-    ref, report = solve(robot, gait=GAIT, frequency=FREQUENCY, cycles=CYCLES, speed=SPEED)
+    import warnings
+
+    with _Ticker("building and solving the nonlinear program (IPOPT)"), \
+            warnings.catch_warnings():
+        # casadi 3.8's notice about numpy calls on casadi values (legacy behaviour kept):
+        # not actionable for a demo user.
+        warnings.filterwarnings("ignore", category=FutureWarning, module="casadi")
+        ref, report = solve(robot, gait=GAIT, frequency=FREQUENCY, cycles=CYCLES, speed=SPEED)
     desc = _report_text(report)
     return ref, desc
 
@@ -118,7 +157,8 @@ def run(args: argparse.Namespace) -> int:
     from sim.viz_replay import Replay, write_html
 
     t0 = _step(4, "writing the standalone meshcat replay")
-    size = write_html(robot, Replay.from_log(log, ref), out / "run.html")
+    with _Ticker("meshes and animation"):
+        size = write_html(robot, Replay.from_log(log, ref), out / "run.html")
     _done(t0, f"run.html, {size / 1e6:.1f} MB")
 
     print(f"\ndemo finished in {time.perf_counter() - t_all:.0f} s; outputs in {out}:")

@@ -249,3 +249,21 @@ def test_quad_view_serves_the_replay_live(sway_log, tmp_path):
         except subprocess.TimeoutExpired:
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
+
+
+def test_collada_meshes_with_textures_render_offline(tmp_path):
+    """go2's example-robot-data meshes are Collada (.dae) files: drawn from the file alone."""
+    go2 = models.load("go2")
+    n = 31
+    t = np.arange(n) / 30.0
+    q = np.tile(np.asarray(go2.q_nominal), (n, 1))
+    q[:, 7:] += 0.3 * np.sin(2 * np.pi * t)[:, None]
+    f = np.zeros((n, 4, 3))
+    f[:, :, 2] = go2.mass * 9.81 / 4
+    replay = Replay("go2", t, q, f, np.ones((n, 4), bool), surface="soft")
+    with build_replay_viewer(go2, replay) as viewer:
+        (tmp_path / "go2.html").write_text(viewer.static_html())
+        (tmp_path / "none.html").write_text(_robot_hidden_html(viewer))
+    shot = screenshot((tmp_path / "go2.html").as_uri(), tmp_path / "go2.png", budget_ms=800)
+    empty = screenshot((tmp_path / "none.html").as_uri(), tmp_path / "none.png", budget_ms=800)
+    _assert_robot_drawn(shot, empty)
