@@ -173,3 +173,15 @@ def test_view_html_with_collision_geometry_is_smaller(log_path, tmp_path, capsys
         main(["view", str(log_path), "--geometry", "mesh"])
     assert exc.value.code == 2
     assert "invalid choice: 'mesh' (choose from 'visual', 'collision')" in capsys.readouterr().err
+
+
+def test_view_on_a_busy_port_is_a_clear_error(log_path, capsys):
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        s.listen()
+        busy = s.getsockname()[1]
+        assert main(["view", str(log_path), "--port", str(busy)]) == 2
+    assert (f"port {busy} on 127.0.0.1 is in use; pick another with --port, or omit --port "
+            "to take the next free one") in _err(capsys)
