@@ -23,9 +23,10 @@ from dataclasses import replace
 import numpy as np
 
 import models
+from models.errors import ModelError
 from models.kinematics import leg_length
 from models.robot import Robot
-from trajopt.errors import InvalidSolveParameter, TrajoptFailed
+from trajopt.errors import InvalidSolveParameter, TrajoptError, TrajoptFailed
 from trajopt.gait import GaitSchedule
 from trajopt.ocp import KinodynamicSettings, build_kinodynamic
 from trajopt.ocp_output import build_reference, guess_from_reference, simple_guess
@@ -109,13 +110,64 @@ def check_request(robot: Robot | str, gait: str = "trot", frequency: float = 1.5
     """
     if isinstance(robot, str):
         robot = models.load(robot)
+    _check_tree(robot)
     if mode not in MODES:
         raise InvalidSolveParameter("mode", f"unknown mode {mode!r}; allowed: "
                                     f"{', '.join(MODES)}")
     if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
         raise InvalidSolveParameter("cycles", f"must be an integer >= 1, got {cycles!r}")
     speed = _check_request(frequency, speed, clearance, mu)
-    _check_reach(robot, GaitSchedule.named(gait, float(frequency), duty_factor), speed)
+    schedule = GaitSchedule.named(gait, float(frequency), duty_factor)
+    _check_reach(robot, schedule, speed)
+    _check_swing(robot, schedule, 0.15 * leg_length(robot) if clearance is None else clearance)
+
+
+def _check_tree(robot: Robot) -> None:
+    """The problems model kinematic trees only (no loop closures, every joint driven)."""
+    if robot.loop_closures or not np.all(robot.actuated):
+        raise InvalidSolveParameter(
+            "robot", f"{robot.name} has closed kinematic chains or passive joints, which the "
+            "trajopt problems do not model; use a tree robot (solo12, go1, anymal_c, ...)")
+
+
+def _check_swing(robot: Robot, gait: GaitSchedule, clearance: float) -> None:
+    """Reject frequencies whose swing is too short for the legs' torques.
+
+    Rising by ``h`` from rest and stopping at the apex within half a swing needs a
+    vertical foot acceleration of at least ``16 h / t_sw²`` (bang-bang). At the
+    nominal pose, the joint accelerations ``J⁺ a`` of that foot alone (base held)
+    need ``τ = RNEA(q, 0, q̈)``; if some leg's ``|τ|`` exceeds ``tau_max`` no trot at
+    this frequency can lift its feet by the clearance.
+    """
+    import pinocchio as pin
+
+    t_sw = (1.0 - gait.duty_factor) / gait.frequency
+    if gait.duty_factor >= 1.0 or clearance <= 0:
+        return
+    acc = 16.0 * clearance / t_sw**2
+    m, d = robot.model, robot.new_data()
+    q = robot.q_nominal
+    pin.computeJointJacobians(m, d, q)
+    pin.framesForwardKinematics(m, d, q)
+    worst, where = 0.0, ""
+    for i, fid in enumerate(robot.foot_frame_ids):
+        idx = np.array(robot.leg_v_indices[i])
+        J = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3, idx]
+        qdd = np.zeros(robot.nv)
+        qdd[idx] = np.linalg.lstsq(J, np.array([0.0, 0.0, acc]), rcond=None)[0]
+        tau = pin.rnea(m, d, q, np.zeros(robot.nv), qdd)[idx]
+        lim = np.asarray(robot.tau_max)[idx - 6]
+        act = lim > 0
+        ratio = np.abs(tau[act]) / lim[act]
+        if ratio.size and ratio.max() > worst:
+            worst = float(ratio.max())
+            where = robot.joint_names[int(idx[act][np.argmax(ratio)]) - 6]
+    if worst > 1.0:
+        raise InvalidSolveParameter(
+            "frequency", f"{gait.frequency:g} Hz leaves {t_sw * 1e3:.0f} ms per swing; lifting "
+            f"a foot {clearance * 1e3:.0f} mm in it needs >= {acc:.0f} m/s² of foot "
+            f"acceleration, i.e. {worst:.2f} x the torque limit of {where} on {robot.name} "
+            f"even with the body held; lower the frequency (or the clearance)")
 
 
 def _check_reach(robot: Robot, gait: GaitSchedule, speed) -> None:
@@ -170,6 +222,7 @@ class TrajectoryOptimizer:
                  settings: KinodynamicSettings | None = None):
         if isinstance(robot, str):
             robot = models.load(robot)
+        _check_tree(robot)
         if mode not in MODES:
             raise InvalidSolveParameter("mode", f"unknown mode {mode!r}; allowed: "
                                         f"{', '.join(MODES)}")
@@ -229,9 +282,10 @@ class TrajectoryOptimizer:
                 tolerance (the exception carries the report).
         """
         speed = _check_request(frequency, speed, clearance, mu)
-        clearance = self.default_clearance() if clearance is None else clearance
+        clearance = self.default_clearance() if clearance is None else float(clearance)
         gait = replace(self._pattern, frequency=float(frequency))
         _check_reach(self.robot, gait, speed)
+        _check_swing(self.robot, gait, clearance)
         schedule = replace(self.schedule, gait=gait)
         N = schedule.n_intervals
         T = self.cycles / float(frequency)
@@ -304,10 +358,9 @@ class TrajectoryOptimizer:
                 ref = heuristic.generate(self.robot, gait, speed=speed,
                                          duration=schedule.n_intervals * dt, dt=dt)
                 return guess_from_reference(self.robot, ref, schedule, dt)
-            except ImportError:
-                pass
-            except Exception as exc:  # a heuristic that cannot serve: fall back
-                log.debug("heuristic initial guess unavailable: %s", exc)
+            except (TrajoptError, ModelError) as exc:  # e.g. a foot target out of reach
+                log.info("heuristic initial guess unavailable (%s); starting from a "
+                         "standing guess", exc)
             return simple_guess(self.robot, schedule, dt, speed)
         return self.problem.guess(schedule, dt, speed)
 

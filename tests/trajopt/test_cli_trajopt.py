@@ -30,6 +30,7 @@ def test_trajopt_writes_a_reference_and_prints_progress(tmp_path, capfd):
     (["--cycles", "0"], "--cycles must be an integer >= 1, got 0"),
     (["--speed", "5"], "speed: 5 m/s at 1.5 Hz (trot, duty 0.6) sweeps each stance foot"),
     (["--frequency", "-1"], "--frequency must be > 0 [Hz], got -1.0"),
+    (["--frequency", "10"], "frequency: 10 Hz leaves 40 ms per swing"),
 ])
 def test_bad_requests_exit_nonzero_and_keep_the_old_file(tmp_path, capsys, args, message):
     out = tmp_path / "old.npz"
@@ -43,13 +44,17 @@ def test_bad_requests_exit_nonzero_and_keep_the_old_file(tmp_path, capsys, args,
 
 
 def test_ipopt_failure_keeps_the_old_file(tmp_path, capfd):
-    """A 10 Hz solo12 trot is not feasible: exit 2, IPOPT's status, file untouched."""
+    """An infeasible request that passes the checks: exit 2, IPOPT's status, file untouched.
+
+    1.15 m/s at 1.5 Hz passes the coarse reach pre-check (<= 1.18 m/s for solo12) but
+    not the SRBD problem's reach boxes: IPOPT reports Infeasible_Problem_Detected.
+    """
     out = tmp_path / "old.npz"
     out.write_bytes(b"previous contents")
-    code = main(["trajopt", "--robot", "solo12", "--frequency", "10", "--cycles", "1",
+    code = main(["trajopt", "--robot", "solo12", "--speed", "1.15", "--cycles", "1",
                  "--mode", "srbd", "--quiet", "--out", str(out)])
     err = capfd.readouterr().err
     assert code == 2
-    assert "quad trajopt: error: " in err and "status " in err and "iterations" in err
+    assert "quad trajopt: error: IPOPT failed: status Infeasible_Problem_Detected" in err
     assert out.read_bytes() == b"previous contents"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["old.npz"]

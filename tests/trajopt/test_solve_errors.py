@@ -52,12 +52,19 @@ def test_speed_beyond_leg_reach_is_rejected_with_the_limit():
         optimizer().solve(1.5, (5.0, 0.0, 0.0), warm=False)
 
 
-def test_infeasible_frequency_fails_with_the_ipopt_status():
-    """10 Hz for solo12: no torque-feasible trot (message carries IPOPT's status)."""
-    with pytest.raises(TrajoptFailed, match=r"status \w+ after \d+ iterations, constraint "
-                                            r"violation .*lower the frequency") as info:
+def test_frequency_too_high_for_the_swing_torques_is_rejected():
+    """10 Hz for solo12: 40 ms swings cannot lift the feet within the torque limits."""
+    with pytest.raises(InvalidSolveParameter,
+                       match=r"frequency: 10 Hz leaves 40 ms per swing; lifting a foot \d+ mm in "
+                             r"it needs >= \d+ m/s² .* x the torque limit of \w+ on solo12"):
         optimizer().solve(10.0, (0.3, 0.0, 0.0), warm=False)
-    assert not info.value.report.success
+    with pytest.raises(InvalidSolveParameter, match=r"frequency: 10 Hz leaves 40 ms"):
+        trajopt.solve("solo12", frequency=10.0)  # before building anything
+
+
+def test_closed_chain_robot_is_rejected():
+    with pytest.raises(InvalidSolveParameter, match=r"robot: fivebar12 has closed kinematic"):
+        trajopt.solve("fivebar12")
 
 
 def test_ipopt_iteration_cap_reports_status():

@@ -53,7 +53,8 @@ def test_srbd_stance_feet_on_their_footholds(solved):
         runs = np.split(np.arange(ref.n), np.flatnonzero(np.diff(c.astype(int))) + 1)
         for run in runs:
             if c[run[0]]:
-                np.testing.assert_allclose(ref.p_feet[run, i], ref.p_feet[run[0], i], atol=1e-6)
+                drift = np.abs(ref.p_feet[run, i] - ref.p_feet[run[0], i]).max()
+                assert drift <= 1e-6, (i, run, drift)
 
 
 def test_srbd_torques_are_rnea(solved):

@@ -1,0 +1,143 @@
+"""Speed of trajopt.solve for solo12, 2 trot cycles at 1.5 Hz (build, cold, warm).
+
+Rows: the kinodynamic problem (centroidal dynamics + full symbolic kinematics, RNEA
+torque limits), the single-rigid-body (SRBD) problem, and the peer measured in the
+same run: a minimal single-rigid-body trot written the quick way with CasADi Opti
+(40 knots, fixed Raibert footholds, friction pyramid, expanded to SX, IPOPT/MUMPS) —
+the "quick SRBD probe" of issue 5. TOWR's published figure (< 100 ms per trot cycle,
+C++/ifopt, not installed here) is quoted for context only.
+
+Usage: ``.venv/bin/python benchmarks/trajopt.py [--repeats 3]``. Prints a table of
+medians (wall and CPU seconds; the machine is shared, so CPU is the fairer column).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import time
+
+import casadi as ca
+import numpy as np
+
+import models
+import trajopt
+
+FREQ, CYCLES, SPEED = 1.5, 2, (0.3, 0.0, 0.0)
+
+
+def _timed(fn):
+    t0, c0 = time.perf_counter(), time.process_time()
+    out = fn()
+    return out, time.perf_counter() - t0, time.process_time() - c0
+
+
+def opti_probe(robot, knots: int = 40):
+    """The peer: a quick SRBD trot with casadi.Opti (returns build, solve wall/CPU, iters)."""
+    m, g = robot.mass, 9.81
+    T = CYCLES / FREQ
+    dt = T / knots
+    gait = trajopt.GaitSchedule.named("trot", FREQ)
+    stance = np.array([gait.in_stance(k * dt) for k in range(knots)])
+    hips = models.kinematics.hip_positions_in_base(robot)
+    h = robot.q_nominal[2]
+    I = np.diag([0.02, 0.05, 0.06]) * m / 2.5
+
+    def build():
+        opti = ca.Opti()
+        c = opti.variable(3, knots + 1)
+        cd = opti.variable(3, knots + 1)
+        th = opti.variable(3, knots + 1)
+        w = opti.variable(3, knots + 1)
+        F = [opti.variable(3, 4) for _ in range(knots)]
+        cost = 0
+        for k in range(knots):
+            fsum = ca.sum2(F[k])
+            tau = 0
+            for i in range(4):
+                # Raibert foothold: under the hip at mid-stance.
+                p = ca.DM([hips[i, 0] + SPEED[0] * dt * k, hips[i, 1], 0.0])
+                if stance[k, i]:
+                    f = F[k][:, i]
+                    opti.subject_to([f[2] >= 0, f[2] <= 2 * m * g,
+                                     ca.fabs(f[0]) <= 0.42 * f[2], ca.fabs(f[1]) <= 0.42 * f[2]])
+                    tau += ca.cross(p - c[:, k], f)
+                else:
+                    opti.subject_to(F[k][:, i] == 0)
+            opti.subject_to(cd[:, k + 1] == cd[:, k] + dt * (fsum / m + ca.DM([0, 0, -g])))
+            opti.subject_to(c[:, k + 1] == c[:, k] + dt * cd[:, k + 1])
+            opti.subject_to(w[:, k + 1] == w[:, k] + dt * ca.solve(ca.DM(I), tau))
+            opti.subject_to(th[:, k + 1] == th[:, k] + dt * w[:, k + 1])
+            cost += ca.sumsqr(cd[:2, k] - ca.DM(SPEED[:2])) + 1e-4 * ca.sumsqr(F[k])
+            cost += ca.sumsqr(th[:2, k]) + (c[2, k] - h) ** 2
+        opti.subject_to(c[:, 0] == ca.DM([0, 0, h]))
+        opti.subject_to([cd[:, knots] == cd[:, 0], th[:, knots] == th[:, 0],
+                         w[:, knots] == w[:, 0], c[2, knots] == c[2, 0]])
+        opti.minimize(cost)
+        opti.set_initial(c[2, :], h)
+        opti.set_initial(cd[0, :], SPEED[0])
+        opti.solver("ipopt", {"expand": True, "print_time": False},
+                    {"print_level": 0, "linear_solver": "mumps", "sb": "yes"})
+        return opti
+
+    opti, tb, cb = _timed(build)
+    sol, ts, cs = _timed(opti.solve)
+    return tb, ts, cs, int(sol.stats()["iter_count"])
+
+
+def main() -> None:
+    """Measure and print the table."""
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--repeats", type=int, default=3)
+    args = ap.parse_args()
+    robot = models.load("solo12")
+    rows = []
+    for mode in ("kinodynamic", "srbd"):
+        opt, tb, cb = _timed(lambda m=mode: trajopt.TrajectoryOptimizer(robot, "trot", CYCLES,
+                                                                         mode=m))
+        cold, warm_same, warm_new = [], [], []
+        for _ in range(args.repeats):
+            _, rep = opt.solve(FREQ, SPEED, warm=False)
+            cold.append(rep)
+            _, rep = opt.solve(FREQ, SPEED)
+            warm_same.append(rep)
+            _, rep = opt.solve(FREQ, (0.35, 0.0, 0.0))
+            warm_new.append(rep)
+            opt.solve(FREQ, SPEED)  # back to the first solution for the next repeat
+        rows.append((mode, tb, cb, cold, warm_same, warm_new))
+    probes = [opti_probe(robot) for _ in range(args.repeats)]
+
+    def med(xs):
+        return statistics.median(xs)
+
+    load = os.getloadavg()[0]
+    print(f"solo12, trot {FREQ} Hz, {CYCLES} cycles, speed {SPEED[0]} m/s; medians of "
+          f"{args.repeats}; load average {load:.1f} on {os.cpu_count()} cores")
+    head = (f"{'problem':<24}{'build s':>9}{'cold wall s':>13}{'cold CPU s':>12}{'iters':>7}"
+            f"{'warm CPU s':>12}{'iters':>7}{'warm new CPU s':>16}{'iters':>7}")
+    print(head)
+    print("-" * len(head))
+    probe_cpu = med([p[2] for p in probes])
+    for mode, tb, _cb, cold, ws, wn in rows:
+        print(f"{mode:<24}{tb:>9.2f}{med([r.solve_time for r in cold]):>13.3f}"
+              f"{med([r.solve_cpu_time for r in cold]):>12.3f}"
+              f"{med([r.iterations for r in cold]):>7.0f}"
+              f"{med([r.solve_cpu_time for r in ws]):>12.3f}"
+              f"{med([r.iterations for r in ws]):>7.0f}"
+              f"{med([r.solve_cpu_time for r in wn]):>16.3f}"
+              f"{med([r.iterations for r in wn]):>7.0f}")
+    print(f"{'peer: Opti SRBD probe':<24}{med([p[0] for p in probes]):>9.2f}"
+          f"{med([p[1] for p in probes]):>13.3f}{probe_cpu:>12.3f}"
+          f"{med([p[3] for p in probes]):>7.0f}")
+    print()
+    for mode, _tb, _cb, cold, _ws, wn in rows:
+        c = med([r.solve_cpu_time for r in cold])
+        print(f"{mode}: cold CPU / peer cold CPU = {c / probe_cpu:.1f}x; warm (new speed) = "
+              f"{med([r.solve_cpu_time for r in wn]) / probe_cpu:.1f}x the peer's cold solve")
+    print("targets: kinodynamic cold <= 0.5 s, warm <= 0.1 s; SRBD cold <= 0.05 s. "
+          "TOWR (not run here) claims < 0.1 s per trot cycle.")
+
+
+if __name__ == "__main__":
+    main()
