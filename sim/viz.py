@@ -42,6 +42,8 @@ CONE_NODE = "overlay/friction_cones"
 TARGET_NODE = "overlay/foot_targets"
 BASE_REF_NODE = "overlay/base_reference"
 TERRAIN_NODE = "terrain"
+#: meshcat path of the links drawn as bones (robots whose links carry no geometry).
+BONE_NODE = f"{ROBOT_NODE}/bones"
 
 
 @dataclass(frozen=True)
@@ -150,6 +152,8 @@ class Viewer:
         with _quiet():
             self._pin.loadViewerModel(ROBOT_NODE)
         self._frame_ids = list(robot.foot_frame_ids)
+        self._bones = _bones_of(robot, self.geometry_model)
+        self._bones_built = False
         self._data = robot.new_data() if hasattr(robot, "new_data") else robot.model.createData()
         self._mu = None
         self._last_live_t = -math.inf
@@ -252,6 +256,9 @@ class Viewer:
             self.vis[f"{TARGET_NODE}/{leg}"].set_object(
                 mg.Sphere(1.2 * self.robot.foot_radius), tgt)
         self.vis[BASE_REF_NODE].set_object(mg.triad(0.6 * self._leg_length))
+        bone = mg.MeshLambertMaterial(color=0xB8BCC4)
+        for name, *_ in self._bones:
+            self.vis[f"{BONE_NODE}/{name}"].set_object(mg.Cylinder(1.0, radius=0.6 * w), bone)
         for path in (FORCE_NODE, CONE_NODE, TARGET_NODE, BASE_REF_NODE):
             self._hide_all(path)
         self._overlays_built = True
@@ -333,6 +340,32 @@ class Viewer:
             out[BASE_REF_NODE] = _HIDDEN
         return out
 
+    def bone_transforms(self, q: np.ndarray) -> dict[str, np.ndarray]:
+        """Transforms of the bones (links without geometry drawn as rods) at ``q``.
+
+        Each bone is a unit cylinder along y, stretched from a joint origin to the
+        next joint (or to a foot / loop-closure frame) of the same link.
+        """
+        import pinocchio as pin
+
+        if not self._bones:
+            return {}
+        model, data = self.robot.model, self._data
+        pin.forwardKinematics(model, data, np.asarray(q, dtype=float))
+        pin.updateFramePlacements(model, data)
+        out = {}
+        for name, j_from, kind, target in self._bones:
+            a = data.oMi[j_from].translation
+            b = data.oMi[target].translation if kind == "joint" else data.oMf[target].translation
+            d = b - a
+            n = float(np.linalg.norm(d))
+            if n < 1e-9:
+                out[f"{BONE_NODE}/{name}"] = _HIDDEN
+                continue
+            out[f"{BONE_NODE}/{name}"] = _homogeneous(rotation_y_to(d), 0.5 * (a + b),
+                                                      (1.0, n, 1.0))
+        return out
+
     def display(self, q: np.ndarray, f_contact: np.ndarray | None = None,
                 contact: np.ndarray | None = None, p_feet_target: np.ndarray | None = None,
                 q_base_ref: np.ndarray | None = None) -> None:
@@ -342,8 +375,9 @@ class Viewer:
         """
         self._build_overlays()
         self._pin.display(np.asarray(q, dtype=float))
-        for path, T in self.overlay_transforms(q, f_contact, contact, p_feet_target,
-                                               q_base_ref).items():
+        transforms = self.overlay_transforms(q, f_contact, contact, p_feet_target, q_base_ref)
+        transforms.update(self.bone_transforms(q))
+        for path, T in transforms.items():
             self.vis[path].set_transform(T)
 
     def update(self, t: float, q: np.ndarray, **overlays: Any) -> bool:
@@ -364,6 +398,31 @@ class Viewer:
         included) is inlined, so the file opens from disk with no network.
         """
         return self.vis.static_html()
+
+
+def _bones_of(robot, geometry_model) -> list[tuple[str, int, str, int]]:
+    """The links to draw as rods: those whose joint carries no geometry.
+
+    Returns ``(name, joint, "joint" | "frame", target)`` per bone: from the joint's
+    origin to each child joint's origin, and to the foot and loop-closure frames
+    attached to that joint.
+    """
+    model = robot.model
+    with_geometry = {int(g.parentJoint) for g in geometry_model.geometryObjects}
+    special = set(robot.foot_frames)
+    for lc in robot.loop_closures:
+        special |= {lc.frame_a, lc.frame_b}
+    bones = []
+    for j in range(2, model.njoints):  # skip the universe and the free flyer
+        if j in with_geometry:
+            continue
+        for c in range(j + 1, model.njoints):
+            if model.parents[c] == j:
+                bones.append((f"{model.names[j]}__{model.names[c]}", j, "joint", c))
+        for fid, frame in enumerate(model.frames):
+            if frame.name in special and int(frame.parentJoint) == j:
+                bones.append((f"{model.names[j]}__{frame.name}", j, "frame", fid))
+    return bones
 
 
 def _import_meshcat():

@@ -170,6 +170,7 @@ def animate(viewer: Viewer, replay: Replay, *, follow: bool = True) -> int:
             None if replay.contact is None else replay.contact[i],
             None if replay.p_feet_target is None else replay.p_feet_target[i],
             None if replay.q_base_ref is None else replay.q_base_ref[i])
+        ov.update(viewer.bone_transforms(q))
         for path, T in ov.items():
             fv = anim.at_frame(viewer.vis, frame)[path]
             pos, quat, scale = _decompose(T)

@@ -222,3 +222,27 @@ def test_live_view_controller_draws_at_the_frame_rate_and_forwards(solo):
         log = sim.run(s, ctrl, 0.5, 0.002, progress=False)
     assert Hold.calls == len(log) == 250
     assert ctrl.frames_drawn == pytest.approx(0.5 * 30, abs=1)
+
+
+def test_links_without_geometry_are_drawn_as_bones_between_joints():
+    """fivebar12's five-bar links carry no meshes: rods join the joint origins."""
+    import pinocchio as pin
+
+    fb = models.load("fivebar12")
+    with Viewer.live(fb) as v:
+        bones = v.bone_transforms(fb.q_nominal)
+    assert len(bones) == 20  # per leg: 2 cranks, 2 couplers to the closure, 1 to the foot
+    d = fb.new_data()
+    pin.forwardKinematics(fb.model, d, np.asarray(fb.q_nominal))
+    pin.updateFramePlacements(fb.model, d)
+    for path, T in bones.items():
+        a_name, b_name = path.rsplit("/", 1)[1].split("__")
+        a = d.oMi[fb.model.getJointId(a_name)].translation
+        b = (d.oMi[fb.model.getJointId(b_name)].translation if fb.model.existJointName(b_name)
+             else d.oMf[fb.model.getFrameId(b_name)].translation)
+        pos, _, scale = _decompose(T)
+        np.testing.assert_allclose(pos, 0.5 * (a + b), atol=1e-12)
+        assert scale[1] == pytest.approx(np.linalg.norm(b - a))
+    # Mesh robots need none.
+    with Viewer.live(models.load("solo12")) as v:
+        assert v.bone_transforms(models.load("solo12").q_nominal) == {}
