@@ -49,6 +49,9 @@ class WBCConfig:
         base_kp_ang, base_kd_ang: Base orientation PD gains (1/s², 1/s).
         base_max_position_error_per_leg_length: Clip of the base position error fed to
             the PD, per leg length.
+        base_max_horizontal_acceleration_per_g: Clip of the desired horizontal base
+            acceleration, in g; None: what the friction pyramid allows,
+            ``mu_eff cos(π / facets)``.
         swing_kp, swing_kd: Swing-foot position PD gains (1/s², 1/s).
         posture_kp, posture_kd: Joint posture PD gains (1/s², 1/s).
         foothold_kp: Foothold shift per metre of base position error (unitless); with
@@ -58,6 +61,8 @@ class WBCConfig:
         foothold_kv: Foothold shift per m/s of base velocity error [s]; None: the
             capture-point time ``sqrt(h / g)`` of the robot's nominal base height.
         foothold_max_offset_per_leg_length: Largest foothold shift / leg length.
+        foothold_deadband_position: Base position error [m] ignored by the feedback.
+        foothold_deadband_velocity: Base velocity error [m/s] ignored by the feedback.
         w_base_lin, w_base_ang, w_swing, w_posture, w_force: Task weights.
         w_reg_dv, w_reg_f: Regularization of ``v̇`` and of the forces (/ ``m g``).
         tau_max: Joint torque limits [N·m] overriding the robot's (None: the robot's).
@@ -83,6 +88,7 @@ class WBCConfig:
     base_kp_ang: float = 400.0
     base_kd_ang: float = 40.0
     base_max_position_error_per_leg_length: float = 1.0
+    base_max_horizontal_acceleration_per_g: float | None = None
     swing_kp: float = 900.0
     swing_kd: float = 60.0
     posture_kp: float = 50.0
@@ -90,6 +96,8 @@ class WBCConfig:
     foothold_kp: float = 0.0
     foothold_kv: float | None = 0.0
     foothold_max_offset_per_leg_length: float = 0.4
+    foothold_deadband_position: float = 0.0
+    foothold_deadband_velocity: float = 0.0
     w_base_lin: float = 10.0
     w_base_ang: float = 10.0
     w_swing: float = 10.0
@@ -131,12 +139,16 @@ class WBCConfig:
             "base_kp_lin", "base_kd_lin", "base_kp_ang", "base_kd_ang", "swing_kp",
             "swing_kd", "posture_kp", "posture_kd", "w_posture", "w_force", "foothold_kp",
             "foothold_max_offset_per_leg_length", "base_max_position_error_per_leg_length",
+            "foothold_deadband_position", "foothold_deadband_velocity",
             "w_reg_dv", "w_reg_f",
         ):
             _non_negative(name, getattr(self, name))
         for name in ("w_contact", "w_base_lin", "w_base_ang", "w_swing", "eps_abs",
                      "fallback_slack_weight"):
             _positive(name, getattr(self, name))
+        if self.base_max_horizontal_acceleration_per_g is not None:
+            _positive("base_max_horizontal_acceleration_per_g",
+                      self.base_max_horizontal_acceleration_per_g)
         if self.foothold_kv is not None:
             _non_negative("foothold_kv", self.foothold_kv)
         if not (isinstance(self.max_iter, int) and self.max_iter > 0):

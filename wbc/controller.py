@@ -96,14 +96,18 @@ class WholeBodyController:
             c.base_kp_lin, c.base_kd_lin, c.base_kp_ang, c.base_kd_ang, c.w_base_lin,
             c.w_base_ang,
             max_position_error=c.base_max_position_error_per_leg_length * leg_length(robot),
-            max_horizontal_acceleration=c.mu_effective
-            * math.cos(math.pi / c.friction_facets) * float(np.linalg.norm(robot.gravity)))
+            max_horizontal_acceleration=float(np.linalg.norm(robot.gravity)) * (
+                c.mu_effective * math.cos(math.pi / c.friction_facets)
+                if c.base_max_horizontal_acceleration_per_g is None
+                else c.base_max_horizontal_acceleration_per_g))
         g = float(np.linalg.norm(robot.gravity))
         kv = (c.foothold_kv if c.foothold_kv is not None
               else math.sqrt(robot.base_height_nominal / g))
         self.swing_task = SwingFootTask(
             c.swing_kp, c.swing_kd, c.w_swing, foothold_kp=c.foothold_kp, foothold_kv=kv,
-            max_offset=c.foothold_max_offset_per_leg_length * leg_length(robot))
+            max_offset=c.foothold_max_offset_per_leg_length * leg_length(robot),
+            deadband_position=c.foothold_deadband_position,
+            deadband_velocity=c.foothold_deadband_velocity)
         self.posture_task = PostureTask(robot.nj, c.posture_kp, c.posture_kd, c.w_posture)
         tasks = [self.base_task, self.swing_task, self.posture_task,
                  ForceTask(c.w_force, self.weight),

@@ -71,3 +71,17 @@ def test_other_gaits_on_solo12_do_not_fall(solo12, gait, frequency, duty):
     assert log.stop_reason == "completed"
     assert np.min(log.q[:, 2]) > 0.5 * solo12.base_height_nominal
     assert np.max(np.abs(np.degrees(roll_pitch(log)))) < 20.0
+
+
+@pytest.mark.xfail(strict=True, reason="push recovery not reached: with world-fixed "
+                   "heuristic footholds the pushed solo12 tips over its diagonal support "
+                   "(foothold feedback is in WBCConfig but off: it did not make it robust)")
+def test_solo12_trot_recovers_from_lateral_push(solo12):
+    """Δv = 0.5 m/s sideways: impulse 0.5 m/s × mass over 0.1 s, at t = 1 s."""
+    import sim
+
+    ref = generate(solo12, GaitSchedule.named("trot", 1.5), speed=(0.3, 0.0, 0.0), dt=0.005)
+    push = sim.Push(t_start=1.0, duration=0.1, force_world=(0.0, 0.5 * solo12.mass / 0.1, 0.0))
+    log, _, _ = run_closed_loop(solo12, ref, 3.0, pushes=[push])
+    assert log.stop_reason == "completed"
+    assert np.max(np.abs(log.q[:, 2] - solo12.base_height_nominal)) < 0.05

@@ -37,3 +37,21 @@ def test_zero_blend_time_switches_instantly(solo12_trot_reference):
     for t in np.linspace(0, 1, 57):
         bl.update(t)
         np.testing.assert_array_equal(bl.activation, bl.stance.astype(float))
+
+
+def test_swing_progress_runs_from_lift_off_to_touchdown(solo12_trot_reference):
+    ref = solo12_trot_reference
+    bl = ContactBlender(ref.t, ref.contact, ref.period, 0.02)
+    ts = np.arange(0.0, 2 * ref.period, 1e-3)
+    prog = []
+    for t in ts:
+        bl.update(t)
+        prog.append((bl.stance[0], bl.swing_progress[0], bl.swing_duration[0]))
+    swing = [(p, d) for s, p, d in prog if not s]
+    assert swing and all(0.0 <= p < 1.0 for p, _ in swing)
+    # within one swing the progress grows by dt / duration per tick
+    p = np.array([x for x, _ in swing])
+    steps = np.diff(p)
+    d = swing[0][1]
+    assert np.isclose(d, (1 - 0.6) * ref.period, atol=0.011)
+    assert np.allclose(steps[steps > 0], 1e-3 / d, rtol=1e-6)

@@ -12,6 +12,14 @@ from wbc.layout import VariableLayout
 from wbc.task import Task
 
 
+def _dead(e: np.ndarray, band: float) -> np.ndarray:
+    """``e`` shortened by ``band`` (0 when ``|e| <= band``)."""
+    n = math.hypot(e[0], e[1])
+    if n <= band:
+        return e * 0.0
+    return e * (1.0 - band / n)
+
+
 class SwingFootTask(Task):
     """Track the reference position of every foot in swing (3 rows per foot).
 
@@ -20,8 +28,10 @@ class SwingFootTask(Task):
 
     Foothold feedback (Raibert's rule, a capture-point step): the reference footholds
     are shifted in the horizontal plane by the base's tracking error,
-    ``Δ = k_p (p_base - p_base,ref) + k_v (ṗ_base - ṗ_base,ref)`` (clipped to
-    ``max_offset``), so a pushed robot steps under its body. To keep the target
+    ``Δ = k_p dz(p_base - p_base,ref) + k_v dz(ṗ_base - ṗ_base,ref)`` (clipped to
+    ``max_offset``), so a pushed robot steps under its body; ``dz`` is a dead zone
+    (the error shortened by ``deadband_position`` / ``deadband_velocity``, zero
+    inside), so the nominal gait's own sway does not move the feet. To keep the target
     continuous, the offset blends over the swing from the one the foot had at lift-off,
     ``Δ_lo = p_foot - p_ref`` (horizontal), to ``Δ``::
 
@@ -34,8 +44,10 @@ class SwingFootTask(Task):
     name = "swing"
 
     def __init__(self, kp: float, kd: float, weight: float, foothold_kp: float = 0.0,
-                 foothold_kv: float = 0.0, max_offset: float = math.inf):
+                 foothold_kv: float = 0.0, max_offset: float = math.inf,
+                 deadband_position: float = 0.0, deadband_velocity: float = 0.0):
         super().__init__(12)
+        self.deadband_position, self.deadband_velocity = deadband_position, deadband_velocity
         self.kp, self.kd, self.weight = kp, kd, weight
         self.foothold_kp, self.foothold_kv, self.max_offset = foothold_kp, foothold_kv, max_offset
         self.offset = np.zeros(3)
@@ -72,8 +84,10 @@ class SwingFootTask(Task):
                 self._d_lo[lifted, :2] = (s.p_feet[lifted] - ref.p_feet[lifted])[:, :2]
             R_ref = pin.Quaternion(ref.q[3:7]).matrix()
             d = self.offset
-            d[:2] = (self.foothold_kp * (s.p_base - ref.q[:3])
-                     + self.foothold_kv * (s.R_base @ s.v[:3] - R_ref @ ref.v[:3]))[:2]
+            e_p = (s.p_base - ref.q[:3])[:2]
+            e_v = (s.R_base @ s.v[:3] - R_ref @ ref.v[:3])[:2]
+            d[:2] = (self.foothold_kp * _dead(e_p, self.deadband_position)
+                     + self.foothold_kv * _dead(e_v, self.deadband_velocity))
             norm = math.hypot(d[0], d[1])
             if norm > self.max_offset:
                 d[:2] *= self.max_offset / norm
