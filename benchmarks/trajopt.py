@@ -15,14 +15,21 @@ from __future__ import annotations
 
 import argparse
 import os
+import pathlib
 import statistics
+import sys
 import time
 
-import casadi as ca
-import numpy as np
+# This file is named like the package it measures: keep its own folder off the path.
+_HERE = pathlib.Path(__file__).resolve().parent
+sys.path[:] = [p for p in sys.path if pathlib.Path(p or ".").resolve() != _HERE]
+sys.path.insert(0, str(_HERE.parent))
 
-import models
-import trajopt
+import casadi as ca  # noqa: E402
+import numpy as np  # noqa: E402
+
+import models  # noqa: E402
+import trajopt  # noqa: E402
 
 FREQ, CYCLES, SPEED = 1.5, 2, (0.3, 0.0, 0.0)
 
@@ -61,13 +68,14 @@ def opti_probe(robot, knots: int = 40):
                 if stance[k, i]:
                     f = F[k][:, i]
                     opti.subject_to([f[2] >= 0, f[2] <= 2 * m * g,
-                                     ca.fabs(f[0]) <= 0.42 * f[2], ca.fabs(f[1]) <= 0.42 * f[2]])
+                                     f[0] <= 0.42 * f[2], -f[0] <= 0.42 * f[2],
+                                     f[1] <= 0.42 * f[2], -f[1] <= 0.42 * f[2]])
                     tau += ca.cross(p - c[:, k], f)
                 else:
                     opti.subject_to(F[k][:, i] == 0)
             opti.subject_to(cd[:, k + 1] == cd[:, k] + dt * (fsum / m + ca.DM([0, 0, -g])))
             opti.subject_to(c[:, k + 1] == c[:, k] + dt * cd[:, k + 1])
-            opti.subject_to(w[:, k + 1] == w[:, k] + dt * ca.solve(ca.DM(I), tau))
+            opti.subject_to(w[:, k + 1] == w[:, k] + dt * (ca.DM(np.linalg.inv(I)) @ tau))
             opti.subject_to(th[:, k + 1] == th[:, k] + dt * w[:, k + 1])
             cost += ca.sumsqr(cd[:2, k] - ca.DM(SPEED[:2])) + 1e-4 * ca.sumsqr(F[k])
             cost += ca.sumsqr(th[:2, k]) + (c[2, k] - h) ** 2

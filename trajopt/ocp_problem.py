@@ -73,6 +73,7 @@ class OCPProblem:
         self.g = ca.cse(ca.vertcat(*[r.expr for r in rows]))
         self.lbg = np.concatenate([np.broadcast_to(r.lower, (r.expr.numel(),)) for r in rows])
         self.ubg = np.concatenate([np.broadcast_to(r.upper, (r.expr.numel(),)) for r in rows])
+        self._g_function = ca.Function("g", [ctx.var.w, ctx.p], [self.g])
         self.objective = ca.cse(sum(c.weight * c.value(ctx) for c in self.costs))
         self.cost_terms = ca.Function(
             "cost_terms", [ctx.var.w, ctx.p], [ca.vertcat(*[c.value(ctx) for c in self.costs])])
@@ -126,7 +127,7 @@ class OCPProblem:
 
     def violation(self, w: np.ndarray, p: np.ndarray) -> tuple[float, str]:
         """Largest constraint/bound violation at ``w`` and the name of the worst row."""
-        g = np.ravel(ca.Function("g", [self.ctx.var.w, self.ctx.p], [self.g])(w, p))
+        g = self._g_function(w, p).full().ravel()
         vg = np.maximum(self.lbg - g, g - self.ubg)
         vw = np.maximum(self.lbw - w, w - self.ubw)
         i = int(np.argmax(vg)) if vg.size else 0
@@ -149,10 +150,10 @@ class OCPProblem:
         sol = solver(**args)
         solve_time, cpu_time = time.perf_counter() - t0, time.process_time() - c0
         stats = solver.stats()
-        w = np.ravel(sol["x"]).copy()
+        w = sol["x"].full().ravel()
         viol, _ = self.violation(w, p)
         return OCPResult(
-            w=w, lam_w=np.ravel(sol["lam_x"]).copy(), lam_g=np.ravel(sol["lam_g"]).copy(),
+            w=w, lam_w=sol["lam_x"].full().ravel(), lam_g=sol["lam_g"].full().ravel(),
             status=str(stats.get("return_status", "unknown")),
             success=bool(stats.get("success", False)),
             iterations=int(stats.get("iter_count", -1)), solve_time=solve_time,

@@ -76,3 +76,16 @@ def test_srbd_warm_resolve(solved):
     _, _, rep0 = solved
     _, rep = optimizer("srbd").solve(1.5, (0.35, 0.0, 0.0))
     assert rep.warm_start and rep.success and rep.iterations <= rep0.iterations
+
+
+@pytest.mark.parametrize("gait", ["pace", "walk", "bound"])
+def test_srbd_other_gaits(gait):
+    import trajopt
+
+    ref, rep = trajopt.solve("solo12", gait, 1.5, 1, (0.3, 0.0, 0.0), mode="srbd")
+    assert rep.success and ref.gait == gait
+    T = 1.0 / ref.frequency
+    ts = np.linspace(0.0, T, 1001)
+    fz = np.array([ref.sample(t).f_feet[:, 2].sum() for t in ts])
+    mass = optimizer("srbd").robot.mass
+    assert np.trapezoid(fz, ts) == pytest.approx(mass * 9.81 * T, rel=0.01)
