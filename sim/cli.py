@@ -37,7 +37,9 @@ def _error_roots() -> tuple[type[BaseException], ...]:
 
 def build_parser() -> argparse.ArgumentParser:
     """The ``quad`` parser with every registered sub-command."""
-    parser = argparse.ArgumentParser(prog="quad", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(
+        prog="quad", description="quadwbc: trot optimization, whole-body control, simulation."
+    )
     parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
