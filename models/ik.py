@@ -187,6 +187,8 @@ def whole_body_ik(
         raise ModelError(f"base quaternion must be unit norm, got {q_base[3:]}")
     q = np.array(robot.q_nominal if q_seed is None else q_seed, float)
     q[:7] = q_base
+    if robot.loop_closures:
+        return _closed_chain_ik(robot, q, P)
     data = robot.new_data()
     res = np.zeros(4)
     for leg in range(4):
@@ -251,3 +253,23 @@ def joint_accelerations(
         drift = pin.getFrameClassicalAcceleration(model, data, fid, LWA).linear
         a[iv] = np.linalg.lstsq(J[:, iv], a_feet_world[leg] - drift, rcond=None)[0]
     return a
+
+
+def _closed_chain_ik(robot: Robot, q: np.ndarray, P: np.ndarray) -> WholeBodyIKResult:
+    """Whole-body IK of a robot with loop closures: feet on target and loops closed.
+
+    Newton on the square system ``[J_feet; J_φ] Δq = [p_target − p_feet; −φ]``
+    (:class:`models.closed_chain.ClosedChainKinematics`); success also needs every
+    closure gap below :data:`ACCEPT`.
+    """
+    from models.closed_chain import ClosedChainKinematics
+    from models.kinematics import foot_positions
+
+    ck = ClosedChainKinematics(robot)
+    q, _ = ck.ik(q, P)
+    res = np.linalg.norm(foot_positions(robot, q) - P, axis=1)
+    closed = ck.closure_residual(q) <= ACCEPT
+    inside = bool(np.all(q[7:] >= robot.q_min - 1e-12) and np.all(q[7:] <= robot.q_max + 1e-12))
+    return WholeBodyIKResult(
+        q=q, residuals=res, success=bool(np.all(res <= ACCEPT) and closed and inside)
+    )

@@ -30,7 +30,7 @@ For a commanded body twist ``(vx, vy, yaw_rate)`` and a :class:`GaitSchedule`:
 
 A robot with loop closures (fivebar12) gets IK, joint rates and torques that keep
 the loops closed, with zero torque at the passive joints
-(:mod:`trajopt.closed_chain`).
+(:mod:`models.closed_chain`).
 
 A steady command (no stand time, no ramp) gives a reference periodic over its
 whole horizon (period = gait period, stride = base displacement per period). With
@@ -287,7 +287,7 @@ def generate(
     # Joint positions by IK, seeded with the previous knot.
     cck = None
     if robot.loop_closures:
-        from trajopt.closed_chain import ClosedChainKinematics
+        from models.closed_chain import ClosedChainKinematics
 
         cck = ClosedChainKinematics(robot)
     q_seed = np.array(qn)

@@ -15,7 +15,7 @@ rate:
     tau = u_ff + kp (q^d − q) + kd (q̇^d − q̇).
 
 For a robot with loop closures (fivebar12) the passive rows of the tree's RNEA are
-moved onto the motors through the closure forces (:mod:`trajopt.closed_chain`) and
+moved onto the motors through the closure forces (:mod:`models.closed_chain`) and
 the passive joints get no PD. Nothing here knows about friction cones or actual
 contact: that is the point of the comparison with the QP controller.
 """
@@ -124,7 +124,7 @@ class RneaPdController:
         self.kd = self._per_joint("kd", kd, nj)
         self._closed = None
         if robot.loop_closures:  # passive joints: no motor, no PD, no feed-forward
-            from trajopt.closed_chain import ClosedChainKinematics
+            from models.closed_chain import ClosedChainKinematics
 
             self._closed = ClosedChainKinematics(robot)
             passive = ~np.asarray(robot.actuated, bool)

@@ -101,3 +101,22 @@ def test_velocity_and_acceleration_ik_reproduce_foot_motion(name):
         acc = pin.getFrameClassicalAcceleration(
             robot.model, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED).linear
         np.testing.assert_allclose(acc, a_feet[leg], atol=1e-9)
+
+
+def test_closed_chain_ik_keeps_the_loops_closed():
+    from models.closed_chain import ClosedChainKinematics
+
+    robot = models.load("fivebar12")
+    ck = ClosedChainKinematics(robot)
+    rng = np.random.default_rng(5)
+    P0 = foot_positions(robot, robot.q_nominal)
+    for _ in range(20):
+        P = P0 + rng.uniform(-0.02, 0.02, size=(4, 3)) * [1, 0, 1]  # in each leg's plane
+        res = whole_body_ik(robot, robot.q_nominal[:7], P)
+        assert res.success, res.residuals
+        assert np.abs(foot_positions(robot, res.q) - P).max() < 1e-9
+        assert ck.closure_residual(res.q) < 1e-9
+    far = P0.copy()
+    far[0, 2] -= 0.5
+    res = whole_body_ik(robot, robot.q_nominal[:7], far)
+    assert not res.success and res.residuals[0] > 0.1

@@ -309,8 +309,8 @@ def test_swing_clears_a_step_up(solo):
 
 
 def test_closed_chain_robot_keeps_its_loops_closed_and_passive_joints_free():
+    from models.closed_chain import ClosedChainKinematics
     from sim.closure import kkt_acceleration
-    from trajopt.closed_chain import ClosedChainKinematics
     from trajopt.external_forces import external_forces
 
     five = models.load("fivebar12")
