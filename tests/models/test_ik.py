@@ -10,9 +10,19 @@ NAMES = models.available()
 
 
 def _random_reachable(robot, rng):
+    """Joints within limits; for a closed chain, motors moved and the loops re-closed."""
     q = robot.q_nominal.copy()
-    q[7:] = np.clip(q[7:] + rng.uniform(-0.5, 0.5, robot.nj), robot.q_min, robot.q_max)
-    return q
+    if not robot.loop_closures:
+        q[7:] = np.clip(q[7:] + rng.uniform(-0.5, 0.5, robot.nj), robot.q_min, robot.q_max)
+        return q
+    from models.closure import ClosureKinematics
+
+    ck = ClosureKinematics(robot)
+    while True:
+        q[7:] = robot.q_nominal[7:] + robot.actuated * rng.uniform(-0.25, 0.25, robot.nj)
+        p = ck.project(q)
+        if np.all(p.q[7:] >= robot.q_min) and np.all(p.q[7:] <= robot.q_max):
+            return p.q
 
 
 @pytest.mark.parametrize("name", NAMES)
