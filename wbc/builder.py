@@ -6,6 +6,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from wbc import _kernels
 from wbc.constraint import EqualityConstraint, InequalityConstraint
 from wbc.context import TickContext
 from wbc.errors import WBCError
@@ -110,21 +111,8 @@ class ProblemBuilder:
         for c, views in self._in_views:
             c.update(ctx, *views)
         p = self.problem
-        md, n = self._m_dense, self.layout.n
-        sw, Tw, tw = self._sw, self._Tw, self._tw
-        np.sqrt(self.w[:md], out=sw)
-        np.multiply(self.T[:md], sw[:, None], out=Tw)
-        np.multiply(self.t[:md], sw, out=tw)
-        np.dot(Tw.T, Tw, out=p.H)
-        np.dot(Tw.T, tw, out=p.g)
-        wd = self.w[md:]
-        hd = np.bincount(self._diag_cols, weights=wd * self._diag_coef2, minlength=n)
-        gd = np.bincount(self._diag_cols, weights=wd * self._diag_coef * self.t[md:],
-                         minlength=n)
-        H, g = p.H, p.g
-        H.reshape(-1)[:: n + 1] += hd
-        np.add(g, gd, out=g)
-        np.negative(g, out=g)
+        _kernels.hessian(self.T, self.t, self.w, self._m_dense, self._diag_cols,
+                         self._diag_coef, p.H, p.g)
         return p
 
     def fallback_bounds(self) -> tuple[np.ndarray, np.ndarray]:

@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 
+from wbc import _kernels
+
 
 def _smoothstep(x: float) -> float:
     if x <= 0.0:
@@ -67,7 +69,14 @@ class ContactBlender:
         self.swing_progress = np.zeros(4)
         #: Per foot in swing, the duration of its current swing [s] (inf if unknown).
         self.swing_duration = np.full(4, math.inf)
-        self._k = [-1, -1, -1, -1]
+        k_max = max(iv.shape[1] for iv in self._intervals)
+        self._td = np.full((4, max(k_max, 1)), np.inf)
+        self._lo = np.full((4, max(k_max, 1)), np.inf)
+        self._counts = np.zeros(4, np.int64)
+        for i, iv in enumerate(self._intervals):
+            n = iv.shape[1]
+            self._td[i, :n], self._lo[i, :n] = iv[0], iv[1]
+            self._counts[i] = n
 
     def _local_time(self, t: float) -> float:
         if self.period > 0 and t > self.t1:
@@ -76,34 +85,9 @@ class ContactBlender:
 
     def update(self, t: float) -> None:
         """Set :attr:`stance`, :attr:`activation` and :attr:`swing_progress` at ``t`` [s]."""
-        tau = self._local_time(t)
-        T = self.blend_time
-        for i, (td, lo) in enumerate(self._intervals):
-            k = self._k[i]
-            # The containing interval is usually the same as last tick's: check first.
-            if not (0 <= k < len(td) and td[k] <= tau < (td[k + 1] if k + 1 < len(td)
-                                                        else math.inf)):
-                k = int(np.searchsorted(td, tau, side="right")) - 1
-                self._k[i] = k
-            if k >= 0 and tau < lo[k]:
-                self.stance[i] = True
-                if T > 0:
-                    self.activation[i] = _smoothstep(min(tau - td[k], lo[k] - tau) / T)
-                else:
-                    self.activation[i] = 1.0
-                self.swing_progress[i] = 0.0
-            else:
-                self.stance[i] = False
-                self.activation[i] = 0.0
-                t_lo = lo[k] if k >= 0 else -math.inf
-                t_td = td[k + 1] if k + 1 < len(td) else math.inf
-                span = t_td - t_lo
-                if math.isfinite(span):
-                    self.swing_progress[i] = (tau - t_lo) / span
-                    self.swing_duration[i] = span
-                else:
-                    self.swing_progress[i] = 0.0
-                    self.swing_duration[i] = math.inf
+        _kernels.blend(self._local_time(t), self._td, self._lo, self._counts, self.blend_time,
+                       self.stance, self.activation, self.swing_progress,
+                       self.swing_duration)
 
     def all_swing_times(self, t: np.ndarray, contact: np.ndarray) -> np.ndarray:
         """Sample times at which all four feet are in swing (a flight phase)."""

@@ -6,6 +6,7 @@ import numpy as np
 import pinocchio as pin
 
 from models import Robot
+from wbc import _kernels
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -14,8 +15,10 @@ class RobotState:
     """Model, data and every dynamic quantity the tasks and constraints read.
 
     :meth:`update` runs Pinocchio's ``computeAllTerms`` (kinematics, ``M``, ``h``,
-    joint Jacobians, and the zero-``v̇`` accelerations) once, then reads the four
-    foot Jacobians ``J_i`` (``LOCAL_WORLD_ALIGNED``, linear rows) and
+    joint Jacobians, and the zero-``v̇`` accelerations) and ``updateFramePlacements``
+    once, then forms the four foot Jacobians ``J_i`` (``LOCAL_WORLD_ALIGNED``, linear
+    rows) from the joint Jacobians ``data.J`` (a kernel, equal to
+    ``getFrameJacobian``: tests/wbc/test_robot_state.py) and reads
     ``J̇_i v`` = ``getFrameClassicalAcceleration`` at ``v̇ = 0``. Arrays are
     preallocated and overwritten in place.
 
@@ -49,10 +52,13 @@ class RobotState:
         self.dJv_feet = np.zeros((4, 3))
         self.p_feet = np.zeros((4, 3))
         self.v_feet = np.zeros((4, 3))
-        iu = np.triu_indices(nv, 1)
-        self._upper = np.ravel_multi_index(iu, (nv, nv))
-        self._lower = np.ravel_multi_index((iu[1], iu[0]), (nv, nv))
-        self._buf = np.zeros(len(self._upper))
+        m = robot.model
+        # per foot, the velocity indices of the joints supporting it
+        self._chains = np.zeros((4, nv), bool)
+        for i, fid in enumerate(robot.foot_frame_ids):
+            for j in m.supports[m.frames[fid].parentJoint]:
+                if j > 0:
+                    self._chains[i, m.joints[j].idx_v: m.joints[j].idx_v + m.joints[j].nv] = True
         self._fids = tuple(robot.foot_frame_ids)
         # Views into Pinocchio's data (they follow every update without a copy).
         self._p_views = [self.data.oMf[f].translation for f in self._fids]
@@ -65,19 +71,13 @@ class RobotState:
         self.q[:] = q
         self.v[:] = v
         pin.computeAllTerms(m, d, self.q, self.v)
-        # crba fills the upper triangle only: mirror it.
-        M = self.M
-        M[:] = d.M
-        Mf = M.reshape(-1)
-        np.take(Mf, self._upper, out=self._buf)
-        Mf[self._lower] = self._buf
-        self.h[:] = d.nle
-        J, dJv, p = self.J_feet, self.dJv_feet, self.p_feet
+        pin.updateFramePlacements(m, d)
+        p, dJv = self.p_feet, self.dJv_feet
         for i, fid in enumerate(self._fids):
-            J[i] = pin.getFrameJacobian(m, d, fid, LWA)[:3]  # also updates oMf[fid]
-            dJv[i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
             p[i] = self._p_views[i]
-        np.dot(self.J_stack, self.v, out=self.v_feet.reshape(12))
+            dJv[i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
+        _kernels.state_terms(d.M, d.nle, d.J, p, self._chains, self.v, self.M, self.h,
+                             self.J_feet, self.v_feet)
 
     @property
     def v_base_world(self) -> np.ndarray:

@@ -44,3 +44,24 @@ def test_dJv_is_the_derivative_of_foot_velocity_at_zero_acceleration(solo12):
         st.update(pin.integrate(solo12.model, q, v * s), v)
         vel.append(st.v_feet.copy())
     np.testing.assert_allclose((vel[1] - vel[0]) / (2 * eps), dJv, atol=1e-5)
+
+
+def test_kernel_log3_and_quaternion_match_pinocchio():
+    from wbc import _kernels
+
+    rng = np.random.default_rng(4)
+    out = np.zeros(3)
+    R = np.zeros((3, 3))
+    angles = list(rng.uniform(0, np.pi, 40)) + [0.0, 1e-8, np.pi - 1e-5, np.pi - 1e-2]
+    for a in angles:
+        axis = rng.standard_normal(3)
+        axis /= np.linalg.norm(axis)
+        Rp = pin.exp3(a * axis)
+        _kernels.log3(Rp, out)
+        if a < np.pi - 1e-3:
+            np.testing.assert_allclose(out, pin.log3(Rp), atol=1e-9)
+        else:  # at π the sign of the axis is a convention: compare the rotation
+            np.testing.assert_allclose(pin.exp3(out), Rp, atol=1e-6)
+        quat = pin.Quaternion(Rp).coeffs()
+        _kernels.quat_to_rot(quat, R)
+        np.testing.assert_allclose(R, Rp, atol=1e-12)

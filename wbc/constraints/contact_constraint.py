@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from wbc import _kernels
 from wbc.constraint import EqualityConstraint
 from wbc.context import TickContext
 
@@ -21,16 +22,5 @@ class StanceFootConstraint(EqualityConstraint):
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray) -> None:
         """Write stance rows, zero the swing ones."""
-        s, nv = ctx.state, ctx.layout.nv
-        if ctx.stance.all():
-            A[:, :nv] = s.J_stack
-            np.negative(s.dJv_feet.reshape(12), out=b)
-            return
-        for i in range(4):
-            r = slice(3 * i, 3 * i + 3)
-            if ctx.stance[i]:
-                A[r, :nv] = s.J_feet[i]
-                b[r] = -s.dJv_feet[i]
-            else:
-                A[r, :nv] = 0.0
-                b[r] = 0.0
+        s = ctx.state
+        _kernels.stance_rows(s.J_stack, s.dJv_feet, ctx.stance, A, b)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from wbc import _kernels
 from wbc.constraint import EqualityConstraint
 from wbc.context import TickContext
 
@@ -24,7 +25,5 @@ class FloatingBaseDynamics(EqualityConstraint):
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray) -> None:
         """Copy ``M_b``, ``-J_bᵀ`` and ``-h_b``."""
-        s, lay = ctx.state, ctx.layout
-        A[:, :lay.nv] = s.M[:6]
-        np.negative(s.J_stack[:, :6].T, out=A[:, lay.forces])
-        np.negative(s.h[:6], out=b)
+        s = ctx.state
+        _kernels.dynamics_rows(s.M, s.J_stack, s.h, 0, 6, A, b)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from wbc import _kernels
 from wbc.constraint import InequalityConstraint
 from wbc.context import TickContext
 
@@ -23,9 +24,7 @@ class TorqueLimits(InequalityConstraint):
 
     def update(self, ctx: TickContext, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
         """Copy ``M_a``, ``-J_aᵀ`` and shift the bounds by ``h_a``."""
-        s, lay = ctx.state, ctx.layout
-        C[:, :lay.nv] = s.M[6:]
-        np.negative(s.J_stack[:, 6:].T, out=C[:, lay.forces])
-        h_a = s.h[6:]
-        np.subtract(-self.tau_max, h_a, out=l)
-        np.subtract(self.tau_max, h_a, out=u)
+        s = ctx.state
+        _kernels.dynamics_rows(s.M, s.J_stack, s.h, 6, s.M.shape[0], C, l)  # l = -h_a
+        np.add(l, self.tau_max, out=u)
+        np.subtract(l, self.tau_max, out=l)

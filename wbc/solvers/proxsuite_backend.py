@@ -5,9 +5,9 @@ from __future__ import annotations
 import math
 import time
 
-import numpy as np
 import proxsuite
 
+from wbc import _kernels
 from wbc.problem import Problem
 from wbc.solvers.backend import QPBackend, QPSolution
 
@@ -67,12 +67,13 @@ class ProxSuiteBackend(QPBackend):
         self._qp = qp
         self._dims = (p.n, p.n_eq, p.n_in)
 
-    def _complementarity(self, p: Problem) -> float:
-        """``max_k z_k⁺ (u_k - C_k x), z_k⁻ (C_k x - l_k)``: 0 at a true optimum."""
+    def _complementarity(self, p: Problem) -> tuple[float, int]:
+        """Complementarity gap and number of rows with a nonzero multiplier.
+
+        The gap is ``max_k z_k⁺ (u_k - C_k x), z_k⁻ (C_k x - l_k)``: 0 at a true optimum.
+        """
         res = self._qp.results
-        z = res.z
-        cx = p.C @ res.x
-        return max(float(np.max(z * (p.u - cx))), float(np.max(-z * (cx - p.l))), 0.0)
+        return _kernels.complementarity(p.C, res.x, res.z, p.l, p.u)
 
     def _resolve_without_warm_start(self) -> None:
         st = self._qp.settings
@@ -103,12 +104,14 @@ class ProxSuiteBackend(QPBackend):
         iterations = int(res.info.iter)
         found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))
         retried = False
-        if not cold and found and self._complementarity(p) > self.complementarity_tol:
+        comp, n_active = self._complementarity(p) if p.n_in else (0.0, 0)
+        if not cold and found and comp > self.complementarity_tol:
             retried = True
             self._resolve_without_warm_start()
             res = self._qp.results
             iterations += int(res.info.iter)
             found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))
+            n_active = -1
         if not cold and not found:
             # A stalled warm start: rebuild the solver (fresh preconditioner and
             # penalty parameters) and solve cold.
@@ -129,7 +132,8 @@ class ProxSuiteBackend(QPBackend):
         dt = time.perf_counter() - t0
         status = res.info.status
         x = res.x.copy()
-        n_active = int(np.count_nonzero(np.abs(res.z) > 1e-9)) if p.n_in else 0
+        if n_active < 0 or retried:
+            n_active = self._complementarity(p)[1] if p.n_in else 0
         pri_res = float(res.info.pri_res)
         if not found:
             # Do not warm start the next tick from a failed iterate.

@@ -5,9 +5,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pinocchio as pin
 
-from wbc._fast import cross
+from wbc import _kernels
 from wbc.context import TickContext
 from wbc.layout import VariableLayout
 from wbc.task import Task
@@ -45,9 +44,9 @@ class BaseTask(Task):
         self.w_lin, self.w_ang = w_lin, w_ang
         self.position_error = 0.0
         self.orientation_error = 0.0
-        self._kp = np.array([kp_lin, kp_ang])
-        self._kd = np.array([kd_lin, kd_ang])
-        self._err = np.zeros((3, 2))
+        self._gains = np.array([kp_lin, kd_lin, kp_ang, kd_ang, max_position_error,
+                                max_horizontal_acceleration], float)
+        self._errors = np.zeros(2)
 
     def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Identity on the six base accelerations."""
@@ -56,34 +55,10 @@ class BaseTask(Task):
         w[3:] = self.w_ang
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
-        """Desired base accelerations of this tick (see class docstring).
-
-        Linear and angular parts are handled together as the two columns of a
-        ``(3, 2)`` array (one numpy call per operation instead of two).
-        """
+        """Desired base accelerations of this tick (see class docstring)."""
         s, ref = ctx.state, ctx.ref
-        R = s.R_base
-        R_ref = pin.Quaternion(ref.q[3:7]).matrix()
-        V = R @ s.v[:6].reshape(2, 3).T  # world [ṗ, ω]
-        V_ref = R_ref @ ref.v[:6].reshape(2, 3).T
-        acc_ref_b = ref.a[:6].reshape(2, 3).T.copy()
-        acc_ref_b[:, 0] += cross(ref.v[3:6], ref.v[:3])
-        err = self._err
-        err[:, 0] = ref.q[:3] - s.p_base
-        ep = err[:, 0]
-        n_ep = math.sqrt(float(ep @ ep))
-        self.position_error = n_ep
-        if n_ep > self.max_position_error:
-            ep *= self.max_position_error / n_ep
-        err[:, 1] = pin.log3(R_ref @ R.T)
-        a_des = R_ref @ acc_ref_b + self._kp * err + self._kd * (V_ref - V)
-        ax, ay = a_des[0, 0], a_des[1, 0]
-        a_h = math.hypot(ax, ay)
-        if a_h > self.max_horizontal_acceleration:
-            a_des[:2, 0] *= self.max_horizontal_acceleration / a_h
-        out = R.T @ a_des
-        out[:, 0] -= cross(s.v[3:6], s.v[:3])
-        b.reshape(2, 3).T[:] = out
-        eR = err[:, 1]
-        self.orientation_error = math.sqrt(float(eR @ eR))
+        _kernels.base_task(s.R_base, s.v, s.p_base, ref.q, ref.v, ref.a, self._gains, b,
+                           self._errors)
+        self.position_error = float(self._errors[0])
+        self.orientation_error = float(self._errors[1])
         self.error = self.position_error + self.orientation_error

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from wbc import _kernels
 from wbc.context import TickContext
 from wbc.layout import VariableLayout
 from wbc.task import Task
@@ -27,6 +28,4 @@ class PostureTask(Task):
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Desired joint accelerations of this tick."""
         s, ref = ctx.state, ctx.ref
-        e = ref.q[7:] - s.q[7:]
-        b[:] = ref.a[6:] + self.kp * e + self.kd * (ref.v[6:] - s.v[6:])
-        self.error = float(np.linalg.norm(e))
+        self.error = _kernels.posture_rows(s.q, s.v, ref.q, ref.v, ref.a, self.kp, self.kd, b)

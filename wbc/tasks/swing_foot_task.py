@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pinocchio as pin
 
+from wbc import _kernels
 from wbc.context import TickContext
-from wbc.layout import VariableLayout
 from wbc.task import Task
 
 
@@ -54,10 +54,6 @@ class SwingFootTask(Task):
         self._d_lo = np.zeros((4, 3))
         self._was_stance = np.ones(4, bool)
 
-    def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
-        """Per-row masks, one per contact pattern, are cached as they appear."""
-        self._masks: dict[tuple[bool, ...], np.ndarray] = {}
-
     def reset(self) -> None:
         """Forget lift-off offsets."""
         self._d_lo[:] = 0.0
@@ -65,21 +61,16 @@ class SwingFootTask(Task):
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Write all four feet's rows at once; stance feet get weight 0."""
-        s, ref, nv = ctx.state, ctx.ref, ctx.layout.nv
+        s, ref = ctx.state, ctx.ref
         stance = ctx.stance
-        key = tuple(stance)
-        mask = self._masks.get(key)
-        if mask is None:
-            mask = np.repeat(~stance, 3).astype(float) * self.weight
-            self._masks[key] = mask
-        w[:] = mask
-        lifted = self._was_stance & ~stance
-        self._was_stance[:] = stance
-        if not mask.any():
+        if not _kernels.swing_weights(stance, self.weight, w):
+            self._was_stance[:] = True
             self.error = 0.0
             return
         p_des, v_des = ref.p_feet, ref.v_feet
         if self.foothold_kp or self.foothold_kv:
+            lifted = self._was_stance & ~stance
+            self._was_stance[:] = stance
             if lifted.any():
                 self._d_lo[lifted, :2] = (s.p_feet[lifted] - ref.p_feet[lifted])[:, :2]
             R_ref = pin.Quaternion(ref.q[3:7]).matrix()
@@ -96,9 +87,6 @@ class SwingFootTask(Task):
             dsig = (6.0 * x * (1.0 - x) / ctx.swing_duration)[:, None]
             p_des = p_des + (1.0 - sig) * self._d_lo + sig * d
             v_des = v_des + dsig * (d - self._d_lo)
-        A[:, :nv] = s.J_stack
-        e = p_des - s.p_feet
-        acc = ref.a_feet + self.kp * e + self.kd * (v_des - s.v_feet) - s.dJv_feet
-        b[:] = acc.reshape(12)
-        err2 = np.einsum("ij,ij->i", e, e)
-        self.error = math.sqrt(float(np.max(err2 * ~stance)))
+        self.error = _kernels.foot_rows(s.J_stack, p_des, v_des, ref.a_feet, s.p_feet,
+                                        s.v_feet, s.dJv_feet, stance, self.kp, self.kd,
+                                        A, b)

@@ -1,0 +1,334 @@
+"""Numba kernels behind the tasks and constraints (small fixed-size numerics).
+
+From Python each numpy call on these 3- to 30-element arrays costs 1-2 µs; a kernel
+call costs about as much as one of them, whatever it computes. The tasks and
+constraints keep their Python interface (they own their rows); these functions only do
+their arithmetic. Each is checked against its numpy twin or Pinocchio in tests/wbc.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+_NJIT = {"cache": True, "nogil": True, "fastmath": False}
+
+
+@numba.njit(**_NJIT)
+def quat_to_rot(q: np.ndarray, R: np.ndarray) -> None:
+    """Rotation matrix of the unit quaternion ``q = (x, y, z, w)`` into ``R``."""
+    x, y, z, w = q[0], q[1], q[2], q[3]
+    R[0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    R[0, 1] = 2.0 * (x * y - z * w)
+    R[0, 2] = 2.0 * (x * z + y * w)
+    R[1, 0] = 2.0 * (x * y + z * w)
+    R[1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    R[1, 2] = 2.0 * (y * z - x * w)
+    R[2, 0] = 2.0 * (x * z - y * w)
+    R[2, 1] = 2.0 * (y * z + x * w)
+    R[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+
+
+@numba.njit(**_NJIT)
+def log3(R: np.ndarray, out: np.ndarray) -> None:
+    """``out = log(R)^∨``, the rotation vector of ``R`` (as ``pinocchio.log3``)."""
+    tr = R[0, 0] + R[1, 1] + R[2, 2]
+    c = min(1.0, max(-1.0, 0.5 * (tr - 1.0)))
+    theta = math.acos(c)
+    if theta > math.pi - 1e-3:
+        # near π: axis from the largest diagonal entry of (R + I) / 2
+        k = 0
+        if R[1, 1] > R[k, k]:
+            k = 1
+        if R[2, 2] > R[k, k]:
+            k = 2
+        s = math.sqrt(max(0.0, 2.0 * (1.0 + R[k, k])))
+        ax = np.empty(3)
+        for i in range(3):
+            ax[i] = (R[i, k] + R[k, i]) / (2.0 * s) if i != k else 0.5 * s
+        # the sign of the axis follows the antisymmetric part
+        sgn = R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]
+        dot = ax[0] * sgn[0] + ax[1] * sgn[1] + ax[2] * sgn[2]
+        if dot < 0.0:
+            for i in range(3):
+                ax[i] = -ax[i]
+        n = math.sqrt(ax[0] ** 2 + ax[1] ** 2 + ax[2] ** 2)
+        for i in range(3):
+            out[i] = theta * ax[i] / n
+        return
+    if theta < 1e-6:
+        f = 0.5 + theta * theta / 12.0
+    else:
+        f = 0.5 * theta / math.sin(theta)
+    out[0] = f * (R[2, 1] - R[1, 2])
+    out[1] = f * (R[0, 2] - R[2, 0])
+    out[2] = f * (R[1, 0] - R[0, 1])
+
+
+@numba.njit(**_NJIT)
+def base_task(R: np.ndarray, v: np.ndarray, p: np.ndarray, q_ref: np.ndarray,
+              v_ref: np.ndarray, a_ref: np.ndarray, gains: np.ndarray, b: np.ndarray,
+              err: np.ndarray) -> None:
+    """Targets of :class:`wbc.tasks.BaseTask` (see its docstring for the equations).
+
+    Args:
+        R: Base orientation ``(3, 3)``.
+        v: Robot velocity (its first six entries are used).
+        p: Base position in the world.
+        q_ref: Reference configuration (``q_ref[:7]`` used).
+        v_ref: Reference velocity (``v_ref[:6]`` used).
+        a_ref: Reference acceleration (``a_ref[:6]`` used).
+        gains: ``kp_lin, kd_lin, kp_ang, kd_ang, max_position_error,
+            max_horizontal_acceleration``.
+        b: Output, the six targets.
+        err: Output, ``|e_p|`` (before clipping) and ``|e_R|``.
+    """
+    Rr = np.empty((3, 3))
+    quat_to_rot(q_ref[3:7], Rr)
+    # world velocities and errors
+    ep = np.empty(3)
+    for i in range(3):
+        ep[i] = q_ref[i] - p[i]
+    n_ep = math.sqrt(ep[0] ** 2 + ep[1] ** 2 + ep[2] ** 2)
+    err[0] = n_ep
+    if n_ep > gains[4]:
+        for i in range(3):
+            ep[i] *= gains[4] / n_ep
+    E = np.empty((3, 3))  # R_ref Rᵀ
+    for i in range(3):
+        for j in range(3):
+            E[i, j] = Rr[i, 0] * R[j, 0] + Rr[i, 1] * R[j, 1] + Rr[i, 2] * R[j, 2]
+    eR = np.empty(3)
+    log3(E, eR)
+    err[1] = math.sqrt(eR[0] ** 2 + eR[1] ** 2 + eR[2] ** 2)
+    # reference classical acceleration in the base frame: a_lin + ω × v
+    vr, wr = v_ref[0:3], v_ref[3:6]
+    acc = np.empty(3)
+    acc[0] = a_ref[0] + wr[1] * vr[2] - wr[2] * vr[1]
+    acc[1] = a_ref[1] + wr[2] * vr[0] - wr[0] * vr[2]
+    acc[2] = a_ref[2] + wr[0] * vr[1] - wr[1] * vr[0]
+    a_des = np.empty(3)
+    al_des = np.empty(3)
+    for i in range(3):
+        ref_lin = Rr[i, 0] * acc[0] + Rr[i, 1] * acc[1] + Rr[i, 2] * acc[2]
+        ref_ang = Rr[i, 0] * a_ref[3] + Rr[i, 1] * a_ref[4] + Rr[i, 2] * a_ref[5]
+        vrw = Rr[i, 0] * vr[0] + Rr[i, 1] * vr[1] + Rr[i, 2] * vr[2]
+        wrw = Rr[i, 0] * wr[0] + Rr[i, 1] * wr[1] + Rr[i, 2] * wr[2]
+        vw = R[i, 0] * v[0] + R[i, 1] * v[1] + R[i, 2] * v[2]
+        ww = R[i, 0] * v[3] + R[i, 1] * v[4] + R[i, 2] * v[5]
+        a_des[i] = ref_lin + gains[0] * ep[i] + gains[1] * (vrw - vw)
+        al_des[i] = ref_ang + gains[2] * eR[i] + gains[3] * (wrw - ww)
+    a_h = math.sqrt(a_des[0] ** 2 + a_des[1] ** 2)
+    if a_h > gains[5]:
+        a_des[0] *= gains[5] / a_h
+        a_des[1] *= gains[5] / a_h
+    # back to the base frame, minus ω_b × v_b
+    wxv0 = v[4] * v[2] - v[5] * v[1]
+    wxv1 = v[5] * v[0] - v[3] * v[2]
+    wxv2 = v[3] * v[1] - v[4] * v[0]
+    for i in range(3):
+        b[i] = R[0, i] * a_des[0] + R[1, i] * a_des[1] + R[2, i] * a_des[2]
+        b[3 + i] = R[0, i] * al_des[0] + R[1, i] * al_des[1] + R[2, i] * al_des[2]
+    b[0] -= wxv0
+    b[1] -= wxv1
+    b[2] -= wxv2
+
+
+@numba.njit(**_NJIT)
+def foot_rows(J: np.ndarray, p_des: np.ndarray, v_des: np.ndarray, a_ref: np.ndarray,
+              p: np.ndarray, v: np.ndarray, dJv: np.ndarray, stance: np.ndarray,
+              kp: float, kd: float, A: np.ndarray, b: np.ndarray) -> float:
+    """Swing-foot rows: ``A[:, :nv] = J``, ``b = a + kp e + kd ė - J̇v``; max swing error."""
+    nv = J.shape[1]
+    for r in range(12):
+        for c in range(nv):
+            A[r, c] = J[r, c]
+    worst = 0.0
+    for i in range(4):
+        e2 = 0.0
+        for k in range(3):
+            e = p_des[i, k] - p[i, k]
+            e2 += e * e
+            b[3 * i + k] = a_ref[i, k] + kp * e + kd * (v_des[i, k] - v[i, k]) - dJv[i, k]
+        if not stance[i] and e2 > worst:
+            worst = e2
+    return math.sqrt(worst)
+
+
+@numba.njit(**_NJIT)
+def stance_rows(J: np.ndarray, dJv: np.ndarray, stance: np.ndarray, A: np.ndarray,
+                b: np.ndarray) -> None:
+    """``J_i v̇ = -J̇_i v`` rows for stance feet, zero rows for swing feet."""
+    nv = J.shape[1]
+    for i in range(4):
+        for k in range(3):
+            r = 3 * i + k
+            if stance[i]:
+                for c in range(nv):
+                    A[r, c] = J[r, c]
+                b[r] = -dJv[i, k]
+            else:
+                for c in range(nv):
+                    A[r, c] = 0.0
+                b[r] = 0.0
+
+
+@numba.njit(**_NJIT)
+def dynamics_rows(M: np.ndarray, J: np.ndarray, h: np.ndarray, r0: int, r1: int,
+                  A: np.ndarray, rhs: np.ndarray) -> None:
+    """Rows ``r0:r1`` of ``[M, -Jᵀ]`` into ``A`` and of ``-h`` into ``rhs``."""
+    nv = M.shape[0]
+    for r in range(r0, r1):
+        for c in range(nv):
+            A[r - r0, c] = M[r, c]
+        for c in range(12):
+            A[r - r0, nv + c] = -J[c, r]
+        rhs[r - r0] = -h[r]
+
+
+@numba.njit(**_NJIT)
+def hessian(T: np.ndarray, t: np.ndarray, w: np.ndarray, m_dense: int, cols: np.ndarray,
+            coef: np.ndarray, H: np.ndarray, g: np.ndarray) -> None:
+    """``H = T_dᵀ W T_d + diag``, ``g = -(T_dᵀ W t_d + diag)`` (see ProblemBuilder)."""
+    n = H.shape[0]
+    for i in range(n):
+        g[i] = 0.0
+        for j in range(n):
+            H[i, j] = 0.0
+    for k in range(m_dense):
+        wk = w[k]
+        if wk == 0.0:
+            continue
+        row = T[k]
+        for i in range(n):
+            ri = row[i]
+            if ri == 0.0:
+                continue
+            wri = wk * ri
+            g[i] -= wri * t[k]
+            for j in range(n):
+                H[i, j] += wri * row[j]
+    m = T.shape[0]
+    for k in range(m_dense, m):
+        j = cols[k - m_dense]
+        c = coef[k - m_dense]
+        H[j, j] += w[k] * c * c
+        g[j] -= w[k] * c * t[k]
+
+
+@numba.njit(**_NJIT)
+def blend(tau: float, td: np.ndarray, lo: np.ndarray, counts: np.ndarray, T: float,
+          stance: np.ndarray, activation: np.ndarray, progress: np.ndarray,
+          duration: np.ndarray) -> None:
+    """Stance flags, activations and swing progress (see :class:`ContactBlender`)."""
+    for i in range(4):
+        n = counts[i]
+        k = np.searchsorted(td[i, :n], tau, side="right") - 1
+        if k >= 0 and tau < lo[i, k]:
+            stance[i] = True
+            if T > 0:
+                x = min(tau - td[i, k], lo[i, k] - tau) / T
+                x = min(1.0, max(0.0, x))
+                activation[i] = x * x * (3.0 - 2.0 * x)
+            else:
+                activation[i] = 1.0
+            progress[i] = 0.0
+        else:
+            stance[i] = False
+            activation[i] = 0.0
+            t_lo = lo[i, k] if k >= 0 else -np.inf
+            t_td = td[i, k + 1] if k + 1 < n else np.inf
+            span = t_td - t_lo
+            if np.isfinite(span):
+                progress[i] = (tau - t_lo) / span
+                duration[i] = span
+            else:
+                progress[i] = 0.0
+                duration[i] = np.inf
+
+
+@numba.njit(**_NJIT)
+def swing_weights(stance: np.ndarray, weight: float, w: np.ndarray) -> bool:
+    """``w`` = ``weight`` on swing feet's rows, 0 on stance feet's; any foot in swing."""
+    any_swing = False
+    for i in range(4):
+        wi = 0.0 if stance[i] else weight
+        any_swing = any_swing or not stance[i]
+        for k in range(3):
+            w[3 * i + k] = wi
+    return any_swing
+
+
+@numba.njit(**_NJIT)
+def posture_rows(q: np.ndarray, v: np.ndarray, q_ref: np.ndarray, v_ref: np.ndarray,
+                 a_ref: np.ndarray, kp: float, kd: float, b: np.ndarray) -> float:
+    """``b = a_ref + kp (q_ref - q) + kd (v_ref - v)`` on the joints; ``|q_ref - q|``."""
+    nj = b.shape[0]
+    e2 = 0.0
+    for j in range(nj):
+        e = q_ref[7 + j] - q[7 + j]
+        e2 += e * e
+        b[j] = a_ref[6 + j] + kp * e + kd * (v_ref[6 + j] - v[6 + j])
+    return math.sqrt(e2)
+
+
+@numba.njit(**_NJIT)
+def state_terms(M_upper: np.ndarray, nle: np.ndarray, J_world: np.ndarray,
+                p_feet: np.ndarray, chains: np.ndarray, v: np.ndarray, M: np.ndarray,
+                h: np.ndarray, J_feet: np.ndarray, v_feet: np.ndarray) -> None:
+    """Full ``M`` from crba's upper triangle, ``h``, the feet's LWA Jacobians and velocities.
+
+    With ``J_world`` Pinocchio's joint Jacobians in the world frame at the world origin
+    (``data.J`` after ``computeAllTerms``), the linear velocity of the point ``p`` of a
+    body is ``v_o + ω × p``, so column ``c`` of a foot's ``LOCAL_WORLD_ALIGNED`` linear
+    Jacobian is ``J_lin[:, c] + J_ang[:, c] × p`` on the columns of the joints that
+    support the foot (``chains``), 0 elsewhere: what ``getFrameJacobian`` returns.
+    """
+    nv = M.shape[0]
+    for i in range(nv):
+        h[i] = nle[i]
+        for j in range(i, nv):
+            M[i, j] = M_upper[i, j]
+            M[j, i] = M_upper[i, j]
+    for f in range(4):
+        px, py, pz = p_feet[f, 0], p_feet[f, 1], p_feet[f, 2]
+        for c in range(nv):
+            if chains[f, c]:
+                wx, wy, wz = J_world[3, c], J_world[4, c], J_world[5, c]
+                J_feet[f, 0, c] = J_world[0, c] + wy * pz - wz * py
+                J_feet[f, 1, c] = J_world[1, c] + wz * px - wx * pz
+                J_feet[f, 2, c] = J_world[2, c] + wx * py - wy * px
+            else:
+                J_feet[f, 0, c] = 0.0
+                J_feet[f, 1, c] = 0.0
+                J_feet[f, 2, c] = 0.0
+        for k in range(3):
+            s = 0.0
+            for c in range(nv):
+                s += J_feet[f, k, c] * v[c]
+            v_feet[f, k] = s
+
+
+@numba.njit(**_NJIT)
+def complementarity(C: np.ndarray, x: np.ndarray, z: np.ndarray, l: np.ndarray,
+                    u: np.ndarray) -> tuple:
+    """``(max_k max(z_k (u_k - C_k x), -z_k (C_k x - l_k), 0), #{k: |z_k| > 1e-9})``."""
+    worst = 0.0
+    active = 0
+    n = x.shape[0]
+    for k in range(C.shape[0]):
+        cx = 0.0
+        for j in range(n):
+            cx += C[k, j] * x[j]
+        zk = z[k]
+        if zk > 1e-9 or zk < -1e-9:
+            active += 1
+        a = zk * (u[k] - cx)
+        b = -zk * (cx - l[k])
+        if a > worst:
+            worst = a
+        if b > worst:
+            worst = b
+    return worst, active
