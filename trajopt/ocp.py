@@ -16,7 +16,8 @@ TorqueLimits              ``|RNEA(q, v, a, F)_j| ≤ τ_max``
 Periodicity               knot N = knot 0 advanced by the stride
 ========================  ==============================================================
 
-costs: VelocityTracking, Smoothness, ForceRegularization, Posture.
+costs: VelocityTracking, Smoothness, ForceRegularization, Posture, Effort,
+ForceSmoothness.
 """
 
 from __future__ import annotations
@@ -29,7 +30,8 @@ from trajopt.ocp_centroidal import CentroidalDynamics
 from trajopt.ocp_configuration_limits import ConfigurationLimits
 from trajopt.ocp_contact import StanceContact
 from trajopt.ocp_context import PARAMETER_NAMES, OCPContext
-from trajopt.ocp_cost_force import ForceRegularization
+from trajopt.ocp_cost_effort import Effort
+from trajopt.ocp_cost_force import ForceRegularization, ForceSmoothness
 from trajopt.ocp_cost_posture import Posture
 from trajopt.ocp_cost_smoothness import Smoothness
 from trajopt.ocp_cost_velocity import VelocityTracking
@@ -70,6 +72,9 @@ class KinodynamicSettings:
         w_smoothness: Weight of the acceleration cost.
         w_force: Weight of the force regularization.
         w_posture: Weight of the posture cost.
+        w_height: Relative weight of base height and attitude inside the posture cost.
+        w_effort: Weight of the joint effort ``‖τ/τ_max‖²`` (torque headroom).
+        w_force_rate: Weight of the force-rate cost.
         tol: IPOPT's tolerance.
         max_iter: IPOPT's iteration cap.
     """
@@ -81,7 +86,10 @@ class KinodynamicSettings:
     w_velocity: float = 10.0
     w_smoothness: float = 1e-4
     w_force: float = 1.0
-    w_posture: float = 0.1
+    w_posture: float = 1.0
+    w_height: float = 100.0
+    w_effort: float = 0.1
+    w_force_rate: float = 0.01
     tol: float = 1e-6
     max_iter: int = 300
 
@@ -104,6 +112,7 @@ def build_kinodynamic(robot: Robot, gait: GaitSchedule, cycles: int,
         TorqueLimits(s.torque_margin), Periodicity(),
     ]
     costs = [VelocityTracking(s.w_velocity), Smoothness(s.w_smoothness),
-             ForceRegularization(s.w_force), Posture(s.w_posture)]
+             ForceRegularization(s.w_force), Posture(s.w_posture, s.w_height),
+             Effort(s.w_effort), ForceSmoothness(s.w_force_rate)]
     return OCPProblem(ctx, constraints, costs,
                       {"ipopt.tol": s.tol, "ipopt.max_iter": s.max_iter})

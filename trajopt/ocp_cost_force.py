@@ -9,6 +9,22 @@ from trajopt.ocp_context import OCPContext
 from trajopt.ocp_contribution import Cost
 
 
+class ForceSmoothness(Cost):
+    """``1/T Σ_k dt ‖(f_{k+1} − f_k) / (dt f_ref)‖²`` with ``f = F/(m g)``, ``f_ref = 1/T``.
+
+    Penalizes the rate of change of every foot force (in weights per period).
+    """
+
+    name = "force_smoothness"
+
+    def value(self, ctx: OCPContext) -> ca.SX:
+        """Mean squared force rate."""
+        total = 0
+        for k in range(ctx.n_intervals):
+            total += ca.sumsqr(ctx.scaled_forces(k + 1) - ctx.scaled_forces(k))
+        return total * ctx.n_intervals
+
+
 class ForceRegularization(Cost):
     """``1/T Σ_k dt Σ_i ‖f_ik − (0, 0, 1/n_k)‖²`` with ``f = F/(m g)``, ``n_k`` feet down."""
 

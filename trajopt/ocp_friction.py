@@ -38,10 +38,21 @@ class FrictionPyramid(Constraint):
         return out
 
     def bounds(self, ctx: OCPContext, lbw: np.ndarray, ubw: np.ndarray) -> None:
-        """``0 ≤ f_z ≤ fz_max`` as variable bounds."""
+        """``0 ≤ f_z ≤ fz_max``; zero force at touchdown knots (variable bounds).
+
+        A foot lands without load and is unloaded again at lift-off (where it has no
+        force variable), so every contact force is continuous in time, piecewise
+        linear between knots: the trapezoidal dynamics then match the pointwise
+        Newton–Euler equations that a tracking controller uses.
+        """
+        c = ctx.schedule.contact
+        N = ctx.n_intervals
         for k in range(ctx.var.n_knots):
             for i in range(4):
-                if ctx.schedule.contact[k, i]:
+                if c[k, i]:
                     sl = ctx.var.index("f", k, i)
                     lbw[sl.start + 2] = 0.0
                     ubw[sl.start + 2] = self.fz_max
+                    if not c[(k - 1) % N, i]:  # touchdown knot
+                        lbw[sl] = 0.0
+                        ubw[sl] = 0.0
