@@ -332,3 +332,14 @@ def complementarity(C: np.ndarray, x: np.ndarray, z: np.ndarray, l: np.ndarray,
         if b > worst:
             worst = b
     return worst, active
+
+
+@numba.njit(**_NJIT)
+def force_rows(f_ref: np.ndarray, activation: np.ndarray, scale: float, weight: float,
+               b: np.ndarray, w: np.ndarray) -> None:
+    """``b = f_ref / scale`` and ``w = weight · activation`` (per foot, three rows each)."""
+    for i in range(4):
+        wi = weight * activation[i]
+        for k in range(3):
+            b[3 * i + k] = f_ref[i, k] / scale
+            w[3 * i + k] = wi

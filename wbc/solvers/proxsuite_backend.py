@@ -35,7 +35,7 @@ class ProxSuiteBackend(QPBackend):
     name = "proxsuite"
 
     def __init__(self, eps_abs: float = 1e-7, max_iter: int = 200, warm_start: bool = True,
-                 eps_infeasible: float = 1e-14, complementarity_tol: float = 1e-4):
+                 eps_infeasible: float = 0.0, complementarity_tol: float = 1e-4):
         self.eps_abs = eps_abs
         self.complementarity_tol = complementarity_tol
         self.eps_infeasible = eps_infeasible
@@ -57,9 +57,9 @@ class ProxSuiteBackend(QPBackend):
         qp.settings.eps_rel = 0.0
         qp.settings.max_iter = self.max_iter
         # ProxQP's infeasibility test flags feasible WBC problems as PRIMAL_INFEASIBLE
-        # (default 1e-4: feet about to lift off, 0 <= f_z <= 0.05 N; even 1e-10: some
-        # two-foot-support ticks) that quadprog and DAQP solve exactly. Near-off: a truly
-        # infeasible problem then ends at max_iter and takes the fallback.
+        # (default 1e-4: feet about to lift off, 0 <= f_z <= 0.05 N; 1e-10 and even
+        # 1e-14: some two-foot-support ticks) that quadprog and DAQP solve exactly.
+        # Off (0): a truly infeasible problem ends at max_iter and takes the fallback.
         qp.settings.eps_primal_inf = self.eps_infeasible
         qp.settings.eps_dual_inf = self.eps_infeasible
         qp.settings.verbose = False

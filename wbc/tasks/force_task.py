@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from wbc import _kernels
 from wbc.context import TickContext
 from wbc.layout import VariableLayout
 from wbc.task import Task
@@ -26,5 +27,5 @@ class ForceTask(Task):
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Write targets and the blended weights."""
-        np.divide(ctx.ref.f_feet.reshape(12), self.weight_scale, out=b)
-        w.reshape(4, 3)[:] = (ctx.activation * self.weight)[:, None]
+        _kernels.force_rows(ctx.ref.f_feet, ctx.activation, self.weight_scale, self.weight,
+                            b, w)
