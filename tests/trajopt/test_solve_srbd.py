@@ -78,7 +78,16 @@ def test_srbd_warm_resolve(solved):
     assert rep.warm_start and rep.success and rep.iterations <= rep0.iterations
 
 
-@pytest.mark.parametrize("gait", ["pace", "walk", "bound"])
+def test_srbd_bound_is_refused_when_its_torques_exceed_the_limits():
+    """SRBD has no torque model: the labelled solo12 bound needs > tau_max and is refused."""
+    import trajopt
+
+    with pytest.raises(trajopt.TrajoptFailed, match=r"exceeds the torque limits once labelled: "
+                                                    r"status Solve_Succeeded .* x tau_max"):
+        trajopt.solve("solo12", "bound", 1.5, 1, (0.3, 0.0, 0.0), mode="srbd")
+
+
+@pytest.mark.parametrize("gait", ["pace", "walk"])
 def test_srbd_other_gaits(gait):
     import trajopt
 
