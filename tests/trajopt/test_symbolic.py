@@ -62,7 +62,7 @@ def test_matches_pinocchio(case):
     worst = dict.fromkeys(("p", "R", "J", "com", "hg", "rnea", "rnea_f"), 0.0)
 
     def err(key, got, want):
-        diff = np.reshape(np.array(got), np.shape(want)) - want
+        diff = np.reshape(got.full(), np.shape(want)) - want
         worst[key] = max(worst[key], float(np.abs(diff).max()))
 
     for q, v, a in _states(m, seed=1):
@@ -95,19 +95,19 @@ def test_jacobian_is_derivative_of_placement(case):
     m = robot.model
     q, _, _ = next(_states(m, seed=3))
     eps = 1e-6
-    J = np.array(f["jacobian"](q)[0])[:3]
-    p0 = np.ravel(f["placement"](q)[0])
+    J = f["jacobian"](q)[0].full()[:3]
+    p0 = f["placement"](q)[0].full().ravel()
     for i in range(m.nv):
         dv = np.zeros(m.nv)
         dv[i] = eps
-        p1 = np.ravel(f["placement"](pin.integrate(m, q, dv))[0])
+        p1 = f["placement"](pin.integrate(m, q, dv))[0].full().ravel()
         np.testing.assert_allclose((p1 - p0) / eps, J[:, i], atol=1e-5)
 
 
 def test_rnea_gravity_balances_weight(case):
     """Standing still: the base wrench of RNEA equals the weight, m g."""
     robot, _, f, sym = case
-    tau = np.ravel(f["rnea"](robot.q_nominal, np.zeros(robot.nv), np.zeros(robot.nv)))
+    tau = f["rnea"](robot.q_nominal, np.zeros(robot.nv), np.zeros(robot.nv)).full().ravel()
     d = robot.new_data()
     pin.framesForwardKinematics(robot.model, d, robot.q_nominal)
     R = d.oMi[1].rotation
