@@ -2,14 +2,57 @@
 
 from __future__ import annotations
 
+import importlib.abc
 import math
+import sys
 import time
+import warnings
 
-import proxsuite
+#: ProxSuite's vectorized builds. Their Eigen kernels take a scalar-peeled or a packet
+#: path depending on whether a heap buffer is 32/64-byte aligned, and malloc promises
+#: only 16: the same QP, warm-started from the same iterate, then gives answers that
+#: differ in the last bits from run to run (measured: solo12 trot, identical problems
+#: and warm starts, different x at t = 0.07 s in 2 of 3 runs with AVX-512 or AVX2; 8 of
+#: 8 identical with the SSE2 build, which is no slower at this size).
+_VECTORIZED_BUILDS = ("proxsuite.proxsuite_pywrap_avx512", "proxsuite.proxsuite_pywrap_avx2")
 
-from wbc import _kernels
-from wbc.problem import Problem
-from wbc.solvers.backend import QPBackend, QPSolution
+
+class _BlockVectorizedBuilds(importlib.abc.MetaPathFinder):
+    def find_spec(self, name, path, target=None):
+        if name in _VECTORIZED_BUILDS:
+            raise ModuleNotFoundError(name)  # proxsuite then loads its SSE2 build
+        return None
+
+
+def _import_proxsuite():
+    """Import ProxSuite with its SSE2 build, so that a run reproduces bit for bit.
+
+    If ProxSuite was already imported (with a vectorized build) by someone else, keep
+    it — two builds cannot be loaded in one process — and warn.
+    """
+    if "proxsuite" not in sys.modules:
+        finder = _BlockVectorizedBuilds()
+        sys.meta_path.insert(0, finder)
+        try:
+            import proxsuite
+        finally:
+            sys.meta_path.remove(finder)
+    import proxsuite
+
+    build = getattr(getattr(proxsuite, "_submodule", None), "__name__", "proxsuite")
+    if build in _VECTORIZED_BUILDS:
+        warnings.warn(f"wbc: ProxSuite was imported before wbc and loaded {build}; its "
+                      "answers depend on memory alignment, so runs will not reproduce "
+                      "bit for bit (import wbc before proxsuite or qpsolvers)", RuntimeWarning,
+                      stacklevel=3)
+    return proxsuite, build
+
+
+proxsuite, PROXSUITE_BUILD = _import_proxsuite()
+
+from wbc import _kernels  # noqa: E402
+from wbc.problem import Problem  # noqa: E402
+from wbc.solvers.backend import QPBackend, QPSolution  # noqa: E402
 
 _SOLVED = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
 

@@ -1,0 +1,56 @@
+"""Same seed, same run: the WBC closed loop reproduces bit for bit (DESIGN.md).
+
+The source of the drift that this guards against was ProxSuite's vectorized (AVX2 /
+AVX-512) builds, whose answers depend on heap alignment; wbc loads the SSE2 build.
+"""
+
+import dataclasses
+
+import numpy as np
+from wbc_helpers import physics_dt_for
+
+import sim
+import wbc
+from wbc.solvers import proxsuite_backend
+
+#: Wall-clock columns (the only ones allowed to differ between two runs).
+TIMING = ("qp_solve_time_us", "tick_time_us")
+DURATION = 1.0  # the drift showed from t = 0.07 s; 1 s has three touchdowns per foot
+
+
+def _run(robot, controller, reference):
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", sim.SimWarning)
+        s = sim.Simulator(robot, surface="hard", physics_dt=physics_dt_for(robot))
+    s.reset(reference.q[0], reference.v[0])
+    return sim.run(s, controller, DURATION, 1e-3, progress=False)
+
+
+def _assert_identical(a, b):
+    for f in dataclasses.fields(a):
+        if f.name in ("diagnostics", "metadata", "path"):
+            continue
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        if isinstance(x, np.ndarray):
+            assert np.array_equal(x, y), f"Log.{f.name} differs"
+    assert a.diagnostic_names == b.diagnostic_names
+    keep = [i for i, n in enumerate(a.diagnostic_names) if n not in TIMING]
+    assert np.array_equal(a.diagnostics[:, keep], b.diagnostics[:, keep])
+
+
+def test_loaded_proxsuite_build_is_the_deterministic_one():
+    assert proxsuite_backend.PROXSUITE_BUILD == "proxsuite.proxsuite_pywrap"
+
+
+def test_two_runs_and_a_reset_rerun_are_bit_identical(solo12, solo12_trot_reference):
+    ref = solo12_trot_reference
+    first = wbc.WholeBodyController(solo12, wbc.WBCConfig(), reference=ref)
+    log1 = _run(solo12, first, ref)
+    log2 = _run(solo12, wbc.WholeBodyController(solo12, wbc.WBCConfig(), reference=ref), ref)
+    assert log1.diagnostic("qp_cold_retries")[-1] > 0  # warm starts and re-solves exercised
+    _assert_identical(log1, log2)
+    # sim.run calls reset(): the used controller must behave like a fresh one
+    log3 = _run(solo12, first, ref)
+    _assert_identical(log1, log3)
