@@ -72,6 +72,8 @@ class WBCConfig:
             can report SOLVED with forces 1-5 N off the optimum (MEASURED.md).
         max_iter: Iteration cap of the ProxQP backend.
         fallback_slack_weight: Weight of the slacks of the relaxed fallback QP.
+        closure_omega: Baumgarte rate ω [rad/s] of the loop-closure rows
+            ``J_c v̇ = −J̇_c v − 2ω J_c v − ω² φ`` (robots with loop closures only).
     """
 
     mu: float = 0.6
@@ -110,6 +112,7 @@ class WBCConfig:
     eps_abs: float = 1e-7
     max_iter: int = 200
     fallback_slack_weight: float = 1e4
+    closure_omega: float = 20.0
 
     def __post_init__(self):
         if not (isinstance(self.mu, (int, float)) and math.isfinite(self.mu) and self.mu > 0):
@@ -140,7 +143,7 @@ class WBCConfig:
             "swing_kd", "posture_kp", "posture_kd", "w_posture", "w_force", "foothold_kp",
             "foothold_max_offset_per_leg_length", "base_max_position_error_per_leg_length",
             "foothold_deadband_position", "foothold_deadband_velocity",
-            "w_reg_dv", "w_reg_f",
+            "w_reg_dv", "w_reg_f", "closure_omega",
         ):
             _non_negative(name, getattr(self, name))
         for name in ("w_contact", "w_base_lin", "w_base_ang", "w_swing", "eps_abs",

@@ -14,9 +14,13 @@ from models.kinematics import leg_length
 from wbc.builder import ProblemBuilder
 from wbc.config import WBCConfig
 from wbc.constraints import (
+    ActuatedTorqueLimits,
+    ClosedChainFloatingBase,
     FloatingBaseDynamics,
     FrictionPyramid,
+    LoopClosureConstraint,
     NormalForceBounds,
+    PassiveJointTorque,
     StanceFootConstraint,
     TorqueLimits,
 )
@@ -75,7 +79,8 @@ class WholeBodyController:
             ``contact``, ``period`` and ``robot_name``).
 
     Raises:
-        WBCConfigError: Passive joints, non-positive torque limits, a reference for
+        WBCConfigError: Passive joints without loop closures, non-positive torque
+            limits of actuated joints, a reference for
             another robot or with a flight phase when ``allow_flight_phase`` is off.
     """
 
@@ -85,7 +90,9 @@ class WholeBodyController:
             raise WBCConfigError("reference", "a trajopt.Reference is required (got None)")
         self.robot, self.config, self.reference = robot, config, reference
         self._validate()
-        self.layout = VariableLayout(robot.nv)
+        n_c = int(sum(np.asarray(lc.axes).reshape(-1, 3).shape[0]
+                      for lc in robot.loop_closures))
+        self.layout = VariableLayout(robot.nv, n_closure=n_c)
         self.weight = float(robot.mass * np.linalg.norm(robot.gravity))
         self.tau_max = self._tau_max()
         self._neg_tau_max = -self.tau_max
@@ -112,7 +119,7 @@ class WholeBodyController:
         tasks = [self.base_task, self.swing_task, self.posture_task,
                  ForceTask(c.w_force, self.weight),
                  RegularizationTask(self.layout.n, c.w_reg_dv, c.w_reg_f, self.weight)]
-        equalities = [FloatingBaseDynamics()]
+        equalities = [FloatingBaseDynamics() if not n_c else ClosedChainFloatingBase()]
         if c.contact_mode == "hard":
             equalities.append(StanceFootConstraint())
         else:
@@ -120,8 +127,12 @@ class WholeBodyController:
         inequalities = [
             FrictionPyramid(c.mu_effective, c.friction_facets),
             NormalForceBounds(c.f_min_per_weight * self.weight, c.f_max_per_weight * self.weight),
-            TorqueLimits(self.tau_max),
+            TorqueLimits(self.tau_max) if not n_c else ActuatedTorqueLimits(
+                6 + np.flatnonzero(robot.actuated), self.tau_max[robot.actuated]),
         ]
+        if n_c:  # closed chains: closure rows, zero torque on the passive joints
+            equalities += [LoopClosureConstraint(n_c, c.closure_omega),
+                           PassiveJointTorque(6 + np.flatnonzero(~robot.actuated))]
         self.builder = ProblemBuilder(self.layout, tasks, equalities, inequalities)
         self.backend = make_backend(c.solver, eps_abs=c.eps_abs, max_iter=c.max_iter)
         self._fallback_backend = ProxSuiteBackend(eps_abs=1e-6, max_iter=2000, warm_start=False)
@@ -147,10 +158,10 @@ class WholeBodyController:
     # -- validation -------------------------------------------------------------------
     def _validate(self) -> None:
         robot, ref, c = self.robot, self.reference, self.config
-        if not np.all(robot.actuated):
+        if not np.all(robot.actuated) and not robot.loop_closures:
             raise WBCConfigError(
-                "robot", f"{robot.name} has passive joints; the WBC supports fully actuated "
-                "legs only")
+                "robot", f"{robot.name} has passive joints but no loop closures; the WBC "
+                "supports fully actuated trees or closed chains (Robot.loop_closures)")
         name = getattr(ref, "robot_name", robot.name)
         if name != robot.name:
             raise WBCConfigError("reference", f"made for robot {name!r}, not {robot.name!r}")
@@ -161,7 +172,7 @@ class WholeBodyController:
             raise WBCConfigError(
                 "tau_max", f"needs {robot.nj} limits for {robot.name}, got {len(c.tau_max)}")
         tau = np.asarray(c.tau_max if c.tau_max is not None else robot.tau_max, float)
-        bad = np.nonzero(~(tau > 0))[0]
+        bad = np.nonzero(~(tau > 0) & np.asarray(robot.actuated, bool))[0]
         if len(bad):
             j = int(bad[0])
             raise WBCConfigError(
@@ -178,7 +189,8 @@ class WholeBodyController:
 
     def _tau_max(self) -> np.ndarray:
         c = self.config
-        return np.asarray(c.tau_max if c.tau_max is not None else self.robot.tau_max, float)
+        tau = np.asarray(c.tau_max if c.tau_max is not None else self.robot.tau_max, float)
+        return np.where(self.robot.actuated, tau, 0.0)  # passive joints: always 0
 
     # -- controller protocol ----------------------------------------------------------
     def reset(self) -> None:
@@ -221,7 +233,8 @@ class WholeBodyController:
             return Command(tau=tau)
         x = sol.x[: self.layout.n]
         forces = x[self.layout.forces].reshape(4, 3)
-        tau_full = self.inverse_dynamics.compute(self.state, x[self.layout.dv], forces)
+        tau_full = self.inverse_dynamics.compute(self.state, x[self.layout.dv], forces,
+                                                 x[self.layout.closure])
         tau = np.minimum(tau_full[6:], self.tau_max)
         np.maximum(tau, self._neg_tau_max, out=tau)
         if not math.isfinite(float(tau @ tau)):

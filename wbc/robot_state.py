@@ -7,6 +7,7 @@ import pinocchio as pin
 
 from models import Robot
 from wbc import _kernels
+from wbc.closure_terms import ClosureTerms
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -35,6 +36,11 @@ class RobotState:
         v_feet: Foot velocities in the world [m/s], ``(4, 3)``.
         R_base: Base orientation ``R_base_to_world``, ``(3, 3)``.
         p_base: Base position in the world [m], ``(3,)``.
+        closure: :class:`wbc.closure_terms.ClosureTerms` for a robot with loop
+            closures (evaluated on ``data`` after ``computeAllTerms``), else None.
+        phi_c: Closure residual ``φ(q)`` [m], ``(n_c,)`` (``(0,)`` for trees).
+        J_c: Closure Jacobian ``∂φ/∂v``, ``(n_c, nv)``.
+        dJv_c: Closure drift ``J̇_c v``, ``(n_c,)``.
     """
 
     def __init__(self, robot: Robot):
@@ -64,6 +70,12 @@ class RobotState:
         self._p_views = [self.data.oMf[f].translation for f in self._fids]
         self.R_base = self.data.oMi[1].rotation
         self.p_base = self.data.oMi[1].translation
+        self.closure = ClosureTerms(robot) if robot.loop_closures else None
+        if self.closure is not None:
+            c = self.closure
+            self.phi_c, self.J_c, self.dJv_c = c.phi, c.J, c.dJv
+        else:
+            self.phi_c, self.J_c, self.dJv_c = np.zeros(0), np.zeros((0, nv)), np.zeros(0)
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Recompute every quantity at ``(q, v)``."""
@@ -78,6 +90,8 @@ class RobotState:
             dJv[i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
         _kernels.state_terms(d.M, d.nle, d.J, p, self._chains, self.v, self.M, self.h,
                              self.J_feet, self.v_feet)
+        if self.closure is not None:
+            self.closure.update(d)
 
     @property
     def v_base_world(self) -> np.ndarray:

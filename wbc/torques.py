@@ -36,8 +36,12 @@ class InverseDynamics:
         self._zero = pin.Force.Zero()
         self.tau = np.zeros(robot.nv)
 
-    def compute(self, state: RobotState, dv: np.ndarray, forces: np.ndarray) -> np.ndarray:
-        """Full torque vector ``(nv,)``: ``RNEA(q, v, v̇) - Σ_i J_iᵀ f_i``.
+    def compute(self, state: RobotState, dv: np.ndarray, forces: np.ndarray,
+                closure_forces: np.ndarray | None = None) -> np.ndarray:
+        """Full torque vector ``(nv,)``: ``RNEA(q, v, v̇) - Σ_i J_iᵀ f_i [- J_cᵀ λ]``.
+
+        With ``closure_forces`` ``λ`` (robots with loop closures) their generalized
+        force ``J_cᵀ λ`` (``state.J_c``) is removed as well.
 
         The same quantity as :meth:`compute_with_external_forces` (RNEA adds an
         external force on a body as ``-J_iᵀ f_i``; a test checks equality to 1e-9)
@@ -46,6 +50,8 @@ class InverseDynamics:
         """
         self.tau[:] = pin.rnea(self.model, self.data, state.q, state.v, dv)
         self.tau -= state.J_stack.T @ forces.reshape(12)
+        if closure_forces is not None and closure_forces.size:
+            self.tau -= state.J_c.T @ closure_forces
         return self.tau
 
     def compute_with_external_forces(self, state: RobotState, dv: np.ndarray,

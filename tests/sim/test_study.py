@@ -147,11 +147,13 @@ def test_servo_controller_rejects_tree_robots():
         ServoTrotController(models.load("solo12"), GaitSchedule.named("trot", 1.5))
 
 
-def test_wbc_on_fivebar_fails_with_one_line(tmp_path):
-    from wbc.errors import WBCError
-
-    with pytest.raises(WBCError, match="passive joints"):
-        run_case(StudyCase(controller="wbc", duration=3.0), tmp_path)
+def test_wbc_trots_fivebar12_through_the_study(tmp_path):
+    """The QP WBC with closure rows and zero passive torque (tests/wbc/test_closure_wbc.py)."""
+    r, log = run_case(StudyCase(controller="wbc", duration=3.0, settle_time=1.5), tmp_path)
+    assert r.stop_reason == "completed" and not r.fell
+    assert r.closure_error_max < 1e-6
+    assert all(p.n_cycles >= 2 for p in r.peak_true)
+    assert np.all(np.asarray(log.tau)[:, ~models.load("fivebar12").actuated] == 0.0)
 
 
 def test_cli_bad_input_one_line_each(tmp_path, capsys):
