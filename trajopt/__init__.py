@@ -8,6 +8,7 @@ from trajopt.errors import (
     ReferenceFileError,
     TrajoptError,
     TrajoptFailed,
+    UnknownFrame,
     UnknownGait,
     UnsupportedJoint,
 )
@@ -32,6 +33,7 @@ __all__ = [
     "TrajectoryOptimizer",
     "TrajoptError",
     "TrajoptFailed",
+    "UnknownFrame",
     "UnsupportedJoint",
     "solve",
     "UnknownGait",

@@ -112,3 +112,7 @@ class TrajoptFailed(TrajoptError):
         msg += (f": status {report.status} after {report.iterations} iterations, "
                 f"constraint violation {report.constraint_violation:.2e}")
         super().__init__(msg + (f"; {hint}" if hint else ""))
+
+
+class UnknownFrame(TrajoptError, ValueError):
+    """A frame name or id that the model does not have (message lists the frames)."""

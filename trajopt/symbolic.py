@@ -21,7 +21,7 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 
-from trajopt.errors import UnsupportedJoint
+from trajopt.errors import UnknownFrame, UnsupportedJoint
 
 _AXES = {"X": np.array([1.0, 0.0, 0.0]), "Y": np.array([0.0, 1.0, 0.0]),
          "Z": np.array([0.0, 0.0, 1.0])}
@@ -135,12 +135,12 @@ class SymbolicModel:
         """``(parent joint, R, p)`` of a frame given by name or Pinocchio id."""
         if isinstance(frame, (int, np.integer)):
             if not 0 <= int(frame) < len(self._frame_names):
-                raise ValueError(
+                raise UnknownFrame(
                     f"frame id {frame} out of range 0..{len(self._frame_names) - 1}"
                 )
             frame = self._frame_names[int(frame)]
         if frame not in self._frames:
-            raise ValueError(
+            raise UnknownFrame(
                 f"unknown frame {frame!r}; the model has {', '.join(self._frame_names)}"
             )
         return self._frames[frame]

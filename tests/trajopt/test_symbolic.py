@@ -7,7 +7,7 @@ import pinocchio as pin
 import pytest
 
 import models
-from trajopt.errors import UnsupportedJoint
+from trajopt.errors import UnknownFrame, UnsupportedJoint
 from trajopt.symbolic import SymbolicModel
 
 N_STATES = 100
@@ -123,5 +123,7 @@ def test_unsupported_joint_message():
 
 def test_unknown_frame_message():
     sym = SymbolicModel(models.load("solo12").model)
-    with pytest.raises(ValueError, match="unknown frame 'nope'; the model has .*FL_FOOT"):
+    with pytest.raises(UnknownFrame, match="unknown frame 'nope'; the model has .*FL_FOOT"):
         sym.frame_placement("nope")
+    with pytest.raises(UnknownFrame, match=r"frame id 9999 out of range 0\.\.\d+"):
+        sym.frame_jacobian(9999)
