@@ -2,6 +2,8 @@
 # Each creates .venv and installs the project with its dev extra on first use.
 PY ?= python3
 VENV := .venv
+# one BLAS/MUMPS thread per process: IPOPT and numpy oversubscribe 2 cores otherwise
+export OMP_NUM_THREADS ?= 1
 BIN := $(VENV)/bin
 
 .PHONY: demo test lint install
