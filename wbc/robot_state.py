@@ -91,7 +91,7 @@ class RobotState:
         _kernels.state_terms(d.M, d.nle, d.J, p, self._chains, self.v, self.M, self.h,
                              self.J_feet, self.v_feet)
         if self.closure is not None:
-            self.closure.update(d)
+            self.closure.update(d, self.v)
 
     @property
     def v_base_world(self) -> np.ndarray:

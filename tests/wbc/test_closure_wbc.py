@@ -160,3 +160,46 @@ def test_fivebar12_stands_and_trots(five, five_trot, surface):
     # trot: diagonal pairs alternate (each foot both loaded and unloaded during the trot)
     trot = log.t > STAND_S + 1.0
     assert np.all(np.any(log.contact[trot], axis=0)) and np.all(np.any(~log.contact[trot], axis=0))
+
+
+def test_fallback_qp_keeps_closure_and_passive_rows_hard(five, five_trot):
+    """The relaxed QP slackens tasks' rows but never the closure or passive-torque rows."""
+    from wbc.fallback import relaxed_problem
+    from wbc.solvers import ProxSuiteBackend
+
+    c = wbc.WholeBodyController(five, wbc.WBCConfig(), reference=five_trot)
+    t, q, v = next(_perturbed_states(five, five_trot, np.random.default_rng(5), 1))
+    c(t, readings_for(q, v, t))
+    p = c.builder.problem
+    for name in ("loop_closure", "passive_torque", "floating_base"):
+        assert not np.any(p.soft_eq[p.eq_rows[name]])
+    l, u = c.builder.fallback_bounds()
+    r = relaxed_problem(p, l, u, 1e4)
+    sol = ProxSuiteBackend(eps_abs=1e-9, max_iter=2000, warm_start=False).solve(r)
+    assert sol.found
+    x = sol.x[:p.n]
+    for name in ("loop_closure", "passive_torque", "floating_base"):
+        rows = p.eq_rows[name]
+        np.testing.assert_allclose(p.A[rows] @ x, p.b[rows], atol=1e-7)
+
+
+def test_closure_terms_equal_models_closure(five):
+    """``RobotState``'s closure terms (read from its computeAllTerms data) equal
+    ``ClosureKinematics.terms`` on and off the closure manifold."""
+    from wbc.robot_state import RobotState
+
+    st, ck = RobotState(five), ClosureKinematics(five)
+    rng = np.random.default_rng(11)
+    for k in range(6):
+        q = five.q_nominal.copy()
+        q[7:] += 0.2 * rng.standard_normal(five.nj)
+        if k % 2 == 0:
+            q = ck.project(q).q
+        q[:3] += 0.1 * rng.standard_normal(3)
+        q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(*(0.3 * rng.standard_normal(3)))).coeffs()
+        v = rng.standard_normal(five.nv)
+        st.update(q, v)
+        phi, J, dJv = ck.terms(q, v)
+        np.testing.assert_allclose(st.phi_c, phi, atol=1e-12)
+        np.testing.assert_allclose(st.J_c, J, atol=1e-12)
+        np.testing.assert_allclose(st.dJv_c, dJv, atol=1e-10)

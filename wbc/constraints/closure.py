@@ -21,6 +21,7 @@ with ``S`` selecting the actuated joints. The objects here contribute
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from wbc.constraint import EqualityConstraint, InequalityConstraint
@@ -72,13 +73,28 @@ class ClosedChainFloatingBase(FloatingBaseDynamics):
         A[:, ctx.layout.closure] = -ctx.state.J_c[:, :6].T
 
 
+@numba.njit(cache=True, nogil=True, fastmath=False)
+def _rows_kernel(M: np.ndarray, J_f: np.ndarray, J_c: np.ndarray, h: np.ndarray,
+                 rows: np.ndarray, A: np.ndarray, rhs: np.ndarray) -> None:
+    nv, nf, nc = M.shape[0], J_f.shape[0], J_c.shape[0]
+    for k in range(rows.shape[0]):
+        r = rows[k]
+        for c in range(nv):
+            A[k, c] = M[r, c]
+        for c in range(nf):
+            A[k, nv + c] = -J_f[c, r]
+        for c in range(nc):
+            A[k, nv + nf + c] = -J_c[c, r]
+        rhs[k] = -h[r]
+
+
 def _dynamics_rows(ctx: TickContext, rows: np.ndarray, A: np.ndarray, rhs: np.ndarray) -> None:
-    """Rows ``rows`` of ``[M, −J_fᵀ, −J_cᵀ]`` into ``A`` and ``−h`` into ``rhs``."""
-    s, lay = ctx.state, ctx.layout
-    A[:, lay.dv] = s.M[rows]
-    A[:, lay.forces] = -s.J_stack[:, rows].T
-    A[:, lay.closure] = -s.J_c[:, rows].T
-    np.negative(s.h[rows], out=rhs)
+    """Rows ``rows`` of ``[M, −J_fᵀ, −J_cᵀ]`` into ``A`` and ``−h`` into ``rhs``.
+
+    (Columns in the layout's order ``[v̇, f, λ]``, as ``VariableLayout`` places them.)
+    """
+    s = ctx.state
+    _rows_kernel(s.M, s.J_stack, s.J_c, s.h, rows, A, rhs)
 
 
 class PassiveJointTorque(EqualityConstraint):
