@@ -108,6 +108,19 @@ def check_request(robot: Robot | str, gait: str = "trot", frequency: float = 1.5
     Raises:
         InvalidSolveParameter, UnknownGait: The first bad argument.
     """
+    robot = _check_problem(robot, mode, cycles)
+    speed = _check_request(frequency, speed, clearance, mu)
+    schedule = GaitSchedule.named(gait, float(frequency), duty_factor)
+    _check_reach(robot, schedule, speed)
+    _check_swing(robot, schedule, 0.15 * leg_length(robot) if clearance is None else clearance)
+
+
+def _check_problem(robot: Robot | str, mode: str, cycles: int) -> Robot:
+    """The robot (loaded by name), checked with the mode and cycle count that fix a problem.
+
+    Raises:
+        InvalidSolveParameter: Unknown mode or ``cycles`` not an integer >= 1.
+    """
     if isinstance(robot, str):
         robot = models.load(robot)
     _check_tree(robot)
@@ -116,10 +129,7 @@ def check_request(robot: Robot | str, gait: str = "trot", frequency: float = 1.5
                                     f"{', '.join(MODES)}")
     if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
         raise InvalidSolveParameter("cycles", f"must be an integer >= 1, got {cycles!r}")
-    speed = _check_request(frequency, speed, clearance, mu)
-    schedule = GaitSchedule.named(gait, float(frequency), duty_factor)
-    _check_reach(robot, schedule, speed)
-    _check_swing(robot, schedule, 0.15 * leg_length(robot) if clearance is None else clearance)
+    return robot
 
 
 def _check_tree(robot: Robot) -> None:
@@ -220,14 +230,7 @@ class TrajectoryOptimizer:
     def __init__(self, robot: Robot | str, gait: str = "trot", cycles: int = 2,
                  mode: str = "kinodynamic", duty_factor: float | None = None,
                  settings: KinodynamicSettings | None = None):
-        if isinstance(robot, str):
-            robot = models.load(robot)
-        _check_tree(robot)
-        if mode not in MODES:
-            raise InvalidSolveParameter("mode", f"unknown mode {mode!r}; allowed: "
-                                        f"{', '.join(MODES)}")
-        if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
-            raise InvalidSolveParameter("cycles", f"must be an integer >= 1, got {cycles!r}")
+        robot = _check_problem(robot, mode, cycles)
         self.robot = robot
         self.mode = mode
         self.cycles = int(cycles)
