@@ -49,20 +49,32 @@ class WBCConfig:
         base_kp_ang, base_kd_ang: Base orientation PD gains (1/s², 1/s).
         base_max_position_error_per_leg_length: Clip of the base position error fed to
             the PD, per leg length.
+            For push recovery on a trot use 0.05 (1.6 cm on solo12, as the push test
+            does): the error no longer asks for the body to be pulled back onto the
+            reference's track faster than friction on a diagonal support allows (which
+            tipped it), while its saturated pull still helps stop the drift (dragging
+            the tracked position along with the body instead fell). Not the default:
+            pace needs the reference's lateral sway tracked and falls at 0.05-0.15.
         base_max_horizontal_acceleration_per_g: Clip of the desired horizontal base
             acceleration, in g; None: what the friction pyramid allows,
             ``mu_eff cos(π / facets)``.
         swing_kp, swing_kd: Swing-foot position PD gains (1/s², 1/s).
         posture_kp, posture_kd: Joint posture PD gains (1/s², 1/s).
         foothold_kp: Foothold shift per metre of base position error (unitless); with
-            ``foothold_kv`` the swing-foot foothold feedback (off by default: on the
-            heuristic references it made the nominal trot sway more and did not save
-            the 0.5 m/s push, see benchmarks/README.md).
+            ``foothold_kv`` the swing-foot foothold feedback (:class:`SwingFootTask`).
+            1: the footholds follow the actual body.
         foothold_kv: Foothold shift per m/s of base velocity error [s]; None: the
             capture-point time ``sqrt(h / g)`` of the robot's nominal base height.
-        foothold_max_offset_per_leg_length: Largest foothold shift / leg length.
+            0.35 s ≈ ``T_stance / 2`` (0.17 s, Raibert's neutral term, at 1.5 Hz) +
+            ``sqrt(h / g)`` (0.16 s): solo12 survives a 0.5 m/s lateral push at four gait
+            phases tried, no fallback; 0.45 dipped 22 cm with 9 fallbacks.
+        foothold_max_offset_per_leg_length: Largest velocity-term shift / leg length.
         foothold_deadband_position: Base position error [m] ignored by the feedback.
         foothold_deadband_velocity: Base velocity error [m/s] ignored by the feedback.
+            0.3: above a nominal trot's own lateral sway (±0.23 m/s on solo12, ±0.31
+            on go1/anymal_c), which a smaller band (0.1-0.15) turned into a growing
+            oscillation (solo12 trot 6 s: 21 cm dip, 11° roll, 15 fallbacks). Speed
+            errors below it are left to the base task (a push can leave a slow drift).
         w_base_lin, w_base_ang, w_swing, w_posture, w_force: Task weights.
         w_reg_dv, w_reg_f: Regularization of ``v̇`` and of the forces (/ ``m g``).
         tau_max: Joint torque limits [N·m] overriding the robot's (None: the robot's).
@@ -95,11 +107,11 @@ class WBCConfig:
     swing_kd: float = 60.0
     posture_kp: float = 50.0
     posture_kd: float = 14.0
-    foothold_kp: float = 0.0
-    foothold_kv: float | None = 0.0
-    foothold_max_offset_per_leg_length: float = 0.4
-    foothold_deadband_position: float = 0.0
-    foothold_deadband_velocity: float = 0.0
+    foothold_kp: float = 1.0
+    foothold_kv: float | None = 0.35
+    foothold_max_offset_per_leg_length: float = 0.5
+    foothold_deadband_position: float = 0.03
+    foothold_deadband_velocity: float = 0.3
     w_base_lin: float = 10.0
     w_base_ang: float = 10.0
     w_swing: float = 10.0

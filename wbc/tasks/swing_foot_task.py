@@ -28,8 +28,12 @@ class SwingFootTask(Task):
 
     Foothold feedback (Raibert's rule, a capture-point step): the reference footholds
     are shifted in the horizontal plane by the base's tracking error,
-    ``Δ = k_p dz(p_base - p_base,ref) + k_v dz(ṗ_base - ṗ_base,ref)`` (clipped to
-    ``max_offset``), so a pushed robot steps under its body; ``dz`` is a dead zone
+    ``Δ = k_p dz(p_base - p_base,ref) + clip(k_v dz(ṗ_base - ṗ_base,ref), max_offset)``,
+    so a pushed robot steps under its body (``k_p = 1``: the footholds follow the
+    actual body, unclipped, and only the capture-point/Raibert velocity term, whose
+    ``k_v`` includes the neutral ``T_stance / 2``, is bounded by the leg's reach —
+    clipping the sum stopped the feet following a body pushed further than
+    ``max_offset``, and it fell over them); ``dz`` is a dead zone
     (the error shortened by ``deadband_position`` / ``deadband_velocity``, zero
     inside), so the nominal gait's own sway does not move the feet. To keep the target
     continuous, the offset blends over the swing from the one the foot had at lift-off,
@@ -77,11 +81,11 @@ class SwingFootTask(Task):
             d = self.offset
             e_p = (s.p_base - ref.q[:3])[:2]
             e_v = (s.R_base @ s.v[:3] - R_ref @ ref.v[:3])[:2]
-            d[:2] = (self.foothold_kp * _dead(e_p, self.deadband_position)
-                     + self.foothold_kv * _dead(e_v, self.deadband_velocity))
+            d[:2] = self.foothold_kv * _dead(e_v, self.deadband_velocity)
             norm = math.hypot(d[0], d[1])
             if norm > self.max_offset:
                 d[:2] *= self.max_offset / norm
+            d[:2] += self.foothold_kp * _dead(e_p, self.deadband_position)
             x = np.clip(ctx.swing_progress, 0.0, 1.0)
             sig = (x * x * (3.0 - 2.0 * x))[:, None]
             dsig = (6.0 * x * (1.0 - x) / ctx.swing_duration)[:, None]
