@@ -5,19 +5,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import pinocchio as pin
 
 from wbc import _kernels
 from wbc.context import TickContext
 from wbc.task import Task
-
-
-def _dead(e: np.ndarray, band: float) -> np.ndarray:
-    """``e`` shortened by ``band`` (0 when ``|e| <= band``)."""
-    n = math.hypot(e[0], e[1])
-    if n <= band:
-        return e * 0.0
-    return e * (1.0 - band / n)
 
 
 class SwingFootTask(Task):
@@ -57,6 +48,10 @@ class SwingFootTask(Task):
         self.offset = np.zeros(3)
         self._d_lo = np.zeros((4, 3))
         self._was_stance = np.ones(4, bool)
+        self._params = np.array([foothold_kp, foothold_kv, max_offset, deadband_position,
+                                 deadband_velocity], float)
+        self._p_des = np.zeros((4, 3))
+        self._v_des = np.zeros((4, 3))
 
     def reset(self) -> None:
         """Forget lift-off offsets."""
@@ -73,24 +68,11 @@ class SwingFootTask(Task):
             return
         p_des, v_des = ref.p_feet, ref.v_feet
         if self.foothold_kp or self.foothold_kv:
-            lifted = self._was_stance & ~stance
-            self._was_stance[:] = stance
-            if lifted.any():
-                self._d_lo[lifted, :2] = (s.p_feet[lifted] - ref.p_feet[lifted])[:, :2]
-            R_ref = pin.Quaternion(ref.q[3:7]).matrix()
-            d = self.offset
-            e_p = (s.p_base - ref.q[:3])[:2]
-            e_v = (s.R_base @ s.v[:3] - R_ref @ ref.v[:3])[:2]
-            d[:2] = self.foothold_kv * _dead(e_v, self.deadband_velocity)
-            norm = math.hypot(d[0], d[1])
-            if norm > self.max_offset:
-                d[:2] *= self.max_offset / norm
-            d[:2] += self.foothold_kp * _dead(e_p, self.deadband_position)
-            x = np.clip(ctx.swing_progress, 0.0, 1.0)
-            sig = (x * x * (3.0 - 2.0 * x))[:, None]
-            dsig = (6.0 * x * (1.0 - x) / ctx.swing_duration)[:, None]
-            p_des = p_des + (1.0 - sig) * self._d_lo + sig * d
-            v_des = v_des + dsig * (d - self._d_lo)
+            p_des, v_des = self._p_des, self._v_des
+            _kernels.foothold_targets(s.R_base, s.v, s.p_base, ref.q, ref.v, ref.p_feet,
+                                      ref.v_feet, stance, self._was_stance, s.p_feet,
+                                      self._d_lo, ctx.swing_progress, ctx.swing_duration,
+                                      self._params, self.offset, p_des, v_des)
         self.error = _kernels.foot_rows(s.J_stack, p_des, v_des, ref.a_feet, s.p_feet,
                                         s.v_feet, s.dJv_feet, stance, self.kp, self.kd,
                                         A, b)
