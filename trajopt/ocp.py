@@ -14,6 +14,7 @@ FrictionPyramid           ``|f_t| ≤ μ f_z``, ``0 ≤ f_z ≤ f_max``
 ConfigurationLimits       joint position/velocity limits, base tilt
 TorqueLimits              ``|RNEA(q, v, a, F)_j| ≤ τ_max``
 Periodicity               knot N = knot 0 advanced by the stride
+LoopClosure               ``φ(q_k) = 0``, ``τ_passive = 0`` (closed-chain robots only)
 ========================  ==============================================================
 
 costs: VelocityTracking, Smoothness, ForceRegularization, Posture, Effort,
@@ -27,6 +28,7 @@ from dataclasses import dataclass
 from models.robot import Robot
 from trajopt.gait import GaitSchedule
 from trajopt.ocp_centroidal import CentroidalDynamics
+from trajopt.ocp_closure import LoopClosure
 from trajopt.ocp_configuration_limits import ConfigurationLimits
 from trajopt.ocp_contact import StanceContact
 from trajopt.ocp_context import PARAMETER_NAMES, OCPContext
@@ -111,6 +113,8 @@ def build_kinodynamic(robot: Robot, gait: GaitSchedule, cycles: int,
         SwingClearance(), FrictionPyramid(s.fz_max), ConfigurationLimits(s.max_tilt),
         TorqueLimits(s.torque_margin), Periodicity(),
     ]
+    if ctx.closure is not None:
+        constraints.append(LoopClosure())
     costs = [VelocityTracking(s.w_velocity), Smoothness(s.w_smoothness),
              ForceRegularization(s.w_force), Posture(s.w_posture, s.w_height),
              Effort(s.w_effort), ForceSmoothness(s.w_force_rate)]

@@ -15,6 +15,9 @@ from trajopt.ocp_schedule import KnotSchedule
 from trajopt.ocp_variables import OCPVariables
 from trajopt.symbolic import SymbolicModel
 
+#: Name of the closure-force block of the decision vector (``N × n_c`` values).
+CLOSURE_VARIABLE = "closure_forces"
+
 #: Names of the problem parameters, in the order of the parameter vector.
 PARAMETER_NAMES = (
     "dt",  # knot interval [s]
@@ -103,7 +106,12 @@ class OCPContext:
         self.g = float(np.linalg.norm(robot.gravity))
         self.weight = self.mass * self.g
         N = schedule.n_intervals
-        self.var = OCPVariables(robot.nv, schedule.contact[:N])
+        from trajopt.ocp_closure import ClosureModel  # (it imports the contribution API)
+
+        #: Loop closures (:mod:`trajopt.ocp_closure`), None for tree robots.
+        self.closure = ClosureModel(robot, symbolic) if robot.loop_closures else None
+        extra = {CLOSURE_VARIABLE: N * self.closure.size} if self.closure else None
+        self.var = OCPVariables(robot.nv, schedule.contact[:N], extra=extra)
         self.p = ca.SX.sym("p", len(PARAMETER_NAMES))
         # Knot N = G(knot 0): the planar stride about the first base position (which
         # the Periodicity gauge puts at the origin with zero yaw).
@@ -155,5 +163,16 @@ class OCPContext:
         return self.weight * self._f[k]
 
     def tau(self, k: int) -> ca.SX:
-        """RNEA joint torques at knot ``k < N`` with the stance forces as external forces."""
-        return self._rnea(self.q[k], self.v[k], self.a[k], self.forces(k))[6:]
+        """RNEA joint torques at knot ``k < N`` with the stance forces as external forces.
+
+        With loop closures, minus the closure forces' share ``J_c,jᵀ λ_k``.
+        """
+        tau = self._rnea(self.q[k], self.v[k], self.a[k], self.forces(k))[6:]
+        if self.closure is None:
+            return tau
+        return tau - self.closure.joint_force(self.q[k], self.closure_forces(k))
+
+    def closure_forces(self, k: int) -> ca.SX:
+        """Closure forces ``λ_k`` [N] at knot ``k < N`` (variables scaled by ``m g``)."""
+        n = self.closure.size
+        return self.weight * self.var.extra[CLOSURE_VARIABLE][k * n:(k + 1) * n]

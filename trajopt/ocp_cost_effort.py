@@ -20,7 +20,8 @@ class Effort(Cost):
 
     def value(self, ctx: OCPContext) -> ca.SX:
         """Mean squared torque, in units of the limits."""
-        inv = ca.DM(1.0 / np.asarray(ctx.robot.tau_max, dtype=float))
+        lim = np.asarray(ctx.robot.tau_max, dtype=float)
+        inv = ca.DM(np.divide(1.0, lim, out=np.zeros_like(lim), where=lim > 0))  # passive: 0
         total = 0
         for k in range(ctx.n_intervals):
             total += ca.sumsqr(ctx.tau(k) * inv)

@@ -12,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from models.closed_chain import ClosedChainKinematics
 from models.robot import Robot
 from trajopt.ocp_schedule import KnotSchedule
 from trajopt.reference import Reference
@@ -76,7 +77,9 @@ def build_reference(robot: Robot, schedule: KnotSchedule, x: np.ndarray, u: np.n
     trapezoidal scheme. The base acceleration is then solved from the Newton–Euler
     rows of the floating base, ``M_bb a_b = −(M_bj a_j + h_b − J_bᵀ F)``, so that
     ``(q, v, a, f_feet)`` is dynamically consistent (base rows of RNEA vanish) and
-    ``tau = RNEA(q, v, a, f_ext)[6:]`` is the exact feed-forward torque.
+    ``tau = RNEA(q, v, a, f_ext)[6:]`` is the exact feed-forward torque. With loop
+    closures the passive joints' torques are moved onto the motors through the closure
+    forces (:meth:`models.closed_chain.ClosedChainKinematics.motor_torques`).
     """
     m, d = robot.model, robot.new_data()
     weight = float(np.linalg.norm(robot.gravity)) * robot.mass
@@ -93,6 +96,7 @@ def build_reference(robot: Robot, schedule: KnotSchedule, x: np.ndarray, u: np.n
     v_feet = np.zeros((K, 4, 3))
     a_feet = np.zeros((K, 4, 3))
     tau = np.zeros((K, robot.nj))
+    closed = ClosedChainKinematics(robot) if robot.loop_closures else None
     for k in range(K):
         pin.framesForwardKinematics(m, d, q[k])
         fext = [pin.Force.Zero() for _ in range(m.njoints)]
@@ -104,7 +108,8 @@ def build_reference(robot: Robot, schedule: KnotSchedule, x: np.ndarray, u: np.n
         r0 = pin.rnea(m, d, q[k], v[k], a[k], fext)[:6].copy()
         M = pin.crba(m, d, q[k])
         a[k, :6] = -np.linalg.solve(M[:6, :6], r0)
-        tau[k] = pin.rnea(m, d, q[k], v[k], a[k], fext)[6:]
+        tau_tree = pin.rnea(m, d, q[k], v[k], a[k], fext)
+        tau[k] = (closed.motor_torques(q[k], tau_tree) if closed else tau_tree)[6:]
         pin.forwardKinematics(m, d, q[k], v[k], a[k])
         pin.updateFramePlacements(m, d)
         for i, fid in enumerate(robot.foot_frame_ids):

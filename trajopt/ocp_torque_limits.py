@@ -24,7 +24,8 @@ class TorqueLimits(Constraint):
         self.margin = float(margin)
 
     def rows(self, ctx: OCPContext) -> list[ConstraintRows]:
-        """``nj`` rows per interval."""
-        lim = self.margin * np.asarray(ctx.robot.tau_max, dtype=float)
-        return [ConstraintRows(f"torque[{k}]", ctx.tau(k), -lim, lim)
+        """One row per actuated joint per interval (passive joints: ``LoopClosure``)."""
+        act = np.flatnonzero(ctx.robot.actuated)
+        lim = self.margin * np.asarray(ctx.robot.tau_max, dtype=float)[act]
+        return [ConstraintRows(f"torque[{k}]", ctx.tau(k)[act.tolist()], -lim, lim)
                 for k in range(ctx.n_intervals)]

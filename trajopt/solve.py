@@ -123,21 +123,33 @@ def _check_problem(robot: Robot | str, mode: str, cycles: int) -> Robot:
     """
     if isinstance(robot, str):
         robot = models.load(robot)
-    _check_tree(robot)
     if mode not in MODES:
         raise InvalidSolveParameter("mode", f"unknown mode {mode!r}; allowed: "
                                     f"{', '.join(MODES)}")
+    _check_tree(robot)
     if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
         raise InvalidSolveParameter("cycles", f"must be an integer >= 1, got {cycles!r}")
     return robot
 
 
 def _check_tree(robot: Robot) -> None:
-    """The problems model kinematic trees only (no loop closures, every joint driven)."""
-    if robot.loop_closures or not np.all(robot.actuated):
+    """Refuse robots the problems cannot model.
+
+    Allowed: trees with every joint driven, and closed chains with one closure row per
+    passive joint (:func:`trajopt.ocp_closure.supported`, e.g. fivebar12). The
+    kinodynamic mode closes the loops at every knot and carries the closure forces;
+    the srbd mode gets them from its closed-chain IK and the labelled motor torques
+    (:func:`trajopt.ocp_output.build_reference`), checked against the motor limits.
+    """
+    from trajopt.ocp_closure import supported
+
+    if np.all(robot.actuated) and not robot.loop_closures:
+        return
+    if not supported(robot):
         raise InvalidSolveParameter(
-            "robot", f"{robot.name} has closed kinematic chains or passive joints, which the "
-            "trajopt problems do not model; use a tree robot (solo12, go1, anymal_c, ...)")
+            "robot", f"{robot.name} has passive joints not determined by one loop-closure "
+            "row each, which the trajopt problems do not model; use a tree robot (solo12, "
+            "go1, anymal_c, ...) or a closed-chain one like fivebar12")
 
 
 def _check_swing(robot: Robot, gait: GaitSchedule, clearance: float) -> None:
@@ -340,7 +352,8 @@ class TrajectoryOptimizer:
             self.problem, "to_reference") else build_reference(
             self.robot, schedule, sol["x"], sol["u"], sol["f"], dt, stride, speed,
             source=f"trajopt.{self.mode}")
-        ratio = np.abs(ref.tau) / np.asarray(self.robot.tau_max)
+        lim = np.asarray(self.robot.tau_max, dtype=float)
+        ratio = np.abs(ref.tau) / np.where(lim > 0, lim, np.inf)  # passive joints: tau = 0
         if ratio.max() > 1.0 + 1e-9:
             k, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
             report = replace(report, success=False)

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import sys
+from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+import models
 import trajopt
 from trajopt import InvalidSolveParameter, TrajoptFailed, UnknownGait
 from trajopt.ocp import KinodynamicSettings
@@ -62,9 +65,17 @@ def test_frequency_too_high_for_the_swing_torques_is_rejected():
         trajopt.solve("solo12", frequency=10.0)  # before building anything
 
 
-def test_closed_chain_robot_is_rejected():
-    with pytest.raises(InvalidSolveParameter, match=r"robot: fivebar12 has closed kinematic"):
-        trajopt.solve("fivebar12")
+def test_passive_joints_without_closures_are_rejected():
+    """Closed chains are modelled (fivebar12); passive joints no closure determines are not."""
+    solo = models.load("solo12")
+    free_knee = replace(solo, actuated=np.arange(solo.nj) != 2)
+    with pytest.raises(InvalidSolveParameter, match=r"robot: solo12 has passive joints not "
+                                                    r"determined by one loop-closure row each"):
+        trajopt.solve(free_knee)
+    fivebar = models.load("fivebar12")
+    open_leg = replace(fivebar, loop_closures=fivebar.loop_closures[:3])
+    with pytest.raises(InvalidSolveParameter, match=r"robot: fivebar12 has passive joints"):
+        trajopt.TrajectoryOptimizer(open_leg, "trot", 1)
 
 
 def test_ipopt_iteration_cap_reports_status():
