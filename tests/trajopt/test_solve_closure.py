@@ -96,3 +96,22 @@ def test_srbd_mode_closes_the_loops_through_its_ik():
     dt = ref.t[1] - ref.t[0]
     impulse = ref.f_feet[:-1, :, 2].sum() * dt  # piecewise-constant over the knots
     assert impulse == pytest.approx(robot.mass * 9.81 * ref.period, rel=0.01)
+
+
+def test_wbc_tracks_the_optimized_fivebar_trot(solved, tmp_path):
+    """The optimized reference, tracked by the WBC on hard ground: no fall, loops closed."""
+    import sim
+    from sim.scenario import ScenarioOptions, run_scenario
+
+    robot, ref, _ = solved
+    path, out = tmp_path / "fivebar_trot.npz", tmp_path / "run.npz"
+    ref.save(path)
+    res = run_scenario(ScenarioOptions(robot="fivebar12", reference_path=str(path),
+                                       duration=2.0, out=str(out)), progress=False)
+    assert res.diverged is None and res.summary.stop_reason == "completed"
+    log = sim.Log.load(out)
+    assert log.q[:, 2].min() > 0.8 * robot.q_nominal[2]  # no fall
+    ck = ClosureKinematics(robot)
+    assert max(np.abs(ck.residual(q)).max() for q in log.q[::10]) < 1e-6
+    dx = log.q[-1, 0] - log.q[0, 0]
+    assert dx == pytest.approx(SPEED[0] * (log.t[-1] - log.t[0]), rel=0.3)
