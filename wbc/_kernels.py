@@ -83,7 +83,7 @@ def base_task(R: np.ndarray, v: np.ndarray, p: np.ndarray, q_ref: np.ndarray,
         gains: ``kp_lin, kd_lin, kp_ang, kd_ang, max_position_error,
             max_horizontal_acceleration``.
         b: Output, the six targets.
-        err: Output, ``|e_p|`` (before clipping) and ``|e_R|``.
+        err: Output, ``|e_p|`` (before clipping its horizontal part) and ``|e_R|``.
     """
     Rr = np.empty((3, 3))
     quat_to_rot(q_ref[3:7], Rr)
@@ -93,9 +93,10 @@ def base_task(R: np.ndarray, v: np.ndarray, p: np.ndarray, q_ref: np.ndarray,
         ep[i] = q_ref[i] - p[i]
     n_ep = math.sqrt(ep[0] ** 2 + ep[1] ** 2 + ep[2] ** 2)
     err[0] = n_ep
-    if n_ep > gains[4]:
-        for i in range(3):
-            ep[i] *= gains[4] / n_ep
+    n_h = math.sqrt(ep[0] ** 2 + ep[1] ** 2)  # only the horizontal error is clipped
+    if n_h > gains[4]:
+        ep[0] *= gains[4] / n_h
+        ep[1] *= gains[4] / n_h
     E = np.empty((3, 3))  # R_ref Rᵀ
     for i in range(3):
         for j in range(3):

@@ -46,15 +46,19 @@ class WBCConfig:
             touchdown and lift-off (0 switches instantly).
         allow_flight_phase: Whether a reference may have all four feet in swing.
         base_kp_lin, base_kd_lin: Base position PD gains (1/s², 1/s).
-        base_kp_ang, base_kd_ang: Base orientation PD gains (1/s², 1/s).
-        base_max_position_error_per_leg_length: Clip of the base position error fed to
-            the PD, per leg length.
-            For push recovery on a trot use 0.05 (1.6 cm on solo12, as the push test
-            does): the error no longer asks for the body to be pulled back onto the
-            reference's track faster than friction on a diagonal support allows (which
-            tipped it), while its saturated pull still helps stop the drift (dragging
-            the tracked position along with the body instead fell). Not the default:
-            pace needs the reference's lateral sway tracked and falls at 0.05-0.15.
+        base_kp_ang, base_kd_ang: Base orientation PD gains (1/s², 1/s). 200/28
+            (critically damped, ``kd = 2 sqrt(kp)``): the stiffer 400/40 made solo12's
+            bound (duty 0.75) fall at 1.9 s, trading height for attitude on its line
+            of two feet; trot, pace, walk and the pushes pass with 200/28 as well.
+        base_max_position_error_per_leg_length: Clip of the *horizontal* base position
+            error fed to the PD, per leg length (the height error is never clipped).
+            0.05 (1.6 cm on solo12): after a push the error no longer asks for the body
+            to be pulled back onto the reference's track faster than friction on a
+            diagonal support allows (unclipped, 1.0, the +y push at 1.0 s fell at
+            2.95 s), while its saturated pull still helps stop the drift (dragging the
+            tracked position along with the body instead fell). Clipping the height
+            error too (the 3-D norm, as before) made pace and bound sink and fall
+            (pace at 1.0 s even at duty 0.75).
         base_max_horizontal_acceleration_per_g: Clip of the desired horizontal base
             acceleration, in g; None: what the friction pyramid allows,
             ``mu_eff cos(π / facets)``.
@@ -99,9 +103,9 @@ class WBCConfig:
     allow_flight_phase: bool = False
     base_kp_lin: float = 400.0
     base_kd_lin: float = 40.0
-    base_kp_ang: float = 400.0
-    base_kd_ang: float = 40.0
-    base_max_position_error_per_leg_length: float = 1.0
+    base_kp_ang: float = 200.0
+    base_kd_ang: float = 28.0
+    base_max_position_error_per_leg_length: float = 0.05
     base_max_horizontal_acceleration_per_g: float | None = None
     swing_kp: float = 900.0
     swing_kd: float = 60.0

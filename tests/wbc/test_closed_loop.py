@@ -61,16 +61,16 @@ def test_stand_then_trot(name):
 @pytest.mark.parametrize(("gait", "frequency", "duty", "duration", "config"), [
     ("walk", 1.5, None, 3.0, {}),
     ("pace", 1.5, 0.75, 5.0, {}),
-    ("bound", 1.5, 0.75, 5.0, {"base_kp_ang": 100.0, "base_kd_ang": 20.0}),
+    ("bound", 1.5, 0.75, 5.0, {}),
 ])
 def test_other_gaits_on_solo12_do_not_fall(solo12, gait, frequency, duty, duration, config):
     """Pace and bound stand on a line of two feet: with the heuristic reference they
-    need four-foot phases between the pairs (duty 0.75; at the default 0.6 pace falls
-    at 1.2 s, bound at 0.3 s). Bound also needs softer attitude gains (kp 100 1/s²,
-    kd 20 1/s instead of 400/40: with the stiff ones it falls at 2.3 s), letting pitch
-    float a few degrees instead of trading height for attitude. Measured over 5 s: pace
-    dips 11.5 cm with roll/pitch 4.3°, bound 14.8 cm / 8.1°, no fallback; walk (3 s)
-    has one fallback tick with the foothold feedback on (none with it off)."""
+    need four-foot phases between the pairs (duty 0.75; at GaitSchedule's default 0.6
+    pace falls at 1.8 s, bound at 0.35 s; pace at 0.7 survives but sags 14-17 cm).
+    WBCConfig defaults otherwise (attitude gains 200/28, horizontal position-error
+    clip 0.05 leg lengths). Measured over 5 s: pace dips 11.1 cm (a start transient,
+    under 3 cm after 2.5 s) with roll/pitch 5.6°, bound 16.4 cm / 8.9°, no fallback;
+    walk (3 s) has one fallback tick with the foothold feedback on."""
     ref = generate(solo12, GaitSchedule.named(gait, frequency, duty), speed=(0.3, 0.0, 0.0),
                    dt=0.005)
     log, _, _ = run_closed_loop(solo12, ref, duration, wbc.WBCConfig(**config))
@@ -86,19 +86,19 @@ def test_solo12_trot_recovers_from_lateral_push(solo12, t_push, side):
     and both sides. The footholds follow the body and step by the capture-point /
     Raibert velocity term (WBCConfig.foothold_*); without that the body tips over its
     diagonal support within 0.5 s and the run diverges (base below the ground). The
-    base position error saturates at 1.6 cm so that the body is not pulled back onto
-    the reference's track harder than friction allows.
+    horizontal base position error saturates at 1.6 cm (WBCConfig default) so that the
+    body is not pulled back onto the reference's track harder than friction allows.
 
     Asserted: no fall; base height within 8 cm of nominal throughout (measured dips
-    1.3-6.3 cm); roll and pitch within ±5° from 1.5 s after the push on (measured:
-    under 1° throughout); zero fallbacks.
+    4.7 cm (+y at 1.0 s) and 0.9 cm (-y at 1.17 s)); roll and pitch within ±5° from
+    1.5 s after the push on (measured: under 1.2° throughout); zero fallbacks.
     """
     import sim
 
     ref = generate(solo12, GaitSchedule.named("trot", 1.5), speed=(0.3, 0.0, 0.0), dt=0.005)
     push = sim.Push(t_start=t_push, duration=0.1,
                     force_world=(0.0, side * 0.5 * solo12.mass / 0.1, 0.0))
-    cfg = wbc.WBCConfig(base_max_position_error_per_leg_length=0.05)  # see WBCConfig
+    cfg = wbc.WBCConfig()
     log, _, _ = run_closed_loop(solo12, ref, 3.0, cfg, pushes=[push])
     assert log.stop_reason == "completed"
     assert np.max(np.abs(log.q[:, 2] - solo12.base_height_nominal)) < 0.08

@@ -69,7 +69,8 @@ def test_layout_gains_closure_forces_only_for_closed_chains(five, five_trot, sol
 
 
 def test_solved_acceleration_meets_closure_rows_and_passive_torques(five, five_trot):
-    """At perturbed states: Baumgarte closure rows to 1e-8, zero RNEA torque on passive
+    """At perturbed states: Baumgarte closure rows to the QP tolerance (eps_abs, the
+    solver's bound on an equality row's residual), zero RNEA torque on passive
     joints, base rows balanced, output torque = actuated rows of RNEA − J_fᵀ f − J_cᵀ λ."""
     cfg = wbc.WBCConfig(closure_omega=30.0)
     c = wbc.WholeBodyController(five, cfg, reference=five_trot)
@@ -84,7 +85,8 @@ def test_solved_acceleration_meets_closure_rows_and_passive_torques(five, five_t
         x = c.last_solution.x[:lay.n]
         dv, f, lam = x[lay.dv], x[lay.forces], x[lay.closure]
         phi, J, dJv = ck.terms(q, v)
-        np.testing.assert_allclose(J @ dv, -dJv - 2 * w * J @ v - w * w * phi, atol=1e-8)
+        np.testing.assert_allclose(J @ dv, -dJv - 2 * w * J @ v - w * w * phi,
+                                   atol=cfg.eps_abs)
         fk.update(q)
         Jf = fk.jacobians().reshape(12, five.nv)
         gen = pin.rnea(five.model, data, q, v, dv) - Jf.T @ f - J.T @ lam

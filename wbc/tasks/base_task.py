@@ -23,7 +23,8 @@ class BaseTask(Task):
         ω̇_des = ω̇_ref + kp log3(R_ref Rᵀ) + kd (ω_ref - ω)        (world frame)
 
     so the rows are ``v̇_b = Rᵀ p̈_des - ω_b × v_b`` and ``ω̇_b = Rᵀ ω̇_des``. The
-    position error fed to the PD is clipped to ``max_position_error`` [m], and the
+    horizontal part of the position error fed to the PD is clipped to
+    ``max_position_error`` [m] (the height error is not), and the
     horizontal part of ``p̈_des`` to ``max_horizontal_acceleration`` [m/s²] — what
     friction can deliver (``μ g``). Without that clip a large error after a push asks
     for tens of m/s² sideways, and the least-squares compromise with the height and
