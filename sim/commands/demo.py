@@ -84,23 +84,9 @@ def optimize(robot, out_dir: Path):
     """Step 1: the optimized trot (``trajopt.solve``); returns (reference, description)."""
     import trajopt
 
-    solve = getattr(trajopt, "solve", None)
-    if solve is None:
-        # Degrade clearly while the optimizer is not part of this version.
-        from sim.scenario import ScenarioOptions, make_reference
-
-        print("      note: trajopt.solve (CasADi/IPOPT) is not in this version; using the "
-              "seed-000 heuristic reference instead", flush=True)
-        opt = ScenarioOptions(robot=ROBOT, gait=GAIT, frequency=FREQUENCY, speed=SPEED)
-        return make_reference(opt, robot), "heuristic reference (no optimizer)"
-    import warnings
-
-    with _Ticker("building and solving the nonlinear program (IPOPT)"), \
-            warnings.catch_warnings():
-        # casadi 3.8's notice about numpy calls on casadi values (legacy behaviour kept):
-        # not actionable for a demo user.
-        warnings.filterwarnings("ignore", category=FutureWarning, module="casadi")
-        ref, report = solve(robot, gait=GAIT, frequency=FREQUENCY, cycles=CYCLES, speed=SPEED)
+    with _Ticker("building and solving the nonlinear program (IPOPT)"):
+        ref, report = trajopt.solve(robot, gait=GAIT, frequency=FREQUENCY, cycles=CYCLES,
+                                    speed=SPEED)
     desc = _report_text(report)
     return ref, desc
 
