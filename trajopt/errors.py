@@ -39,18 +39,26 @@ class InvalidGaitParameter(TrajoptError):
         super().__init__(f"gait {field} = {value!r} is invalid; {allowed}")
 
 
-class InvalidReference(TrajoptError):
-    """Arrays or parameters of a :class:`trajopt.Reference` that do not fit together.
+class _FieldError(TrajoptError):
+    """A bad field or argument; subclasses set ``template`` (the message's opening).
 
     Attributes:
-        field: The offending field.
-        reason: What is wrong and what is expected.
+        field: The offending field or argument.
+        reason: What is wrong and what is allowed.
     """
+
+    template = "{field}: "
 
     def __init__(self, field: str, reason: str):
         self.field = field
         self.reason = reason
-        super().__init__(f"reference field {field!r}: {reason}")
+        super().__init__(self.template.format(field=field) + reason)
+
+
+class InvalidReference(_FieldError):
+    """Arrays or parameters of a :class:`trajopt.Reference` that do not fit together."""
+
+    template = "reference field {field!r}: "
 
 
 class ReferenceFileError(TrajoptError):
@@ -67,36 +75,20 @@ class ReferenceFileError(TrajoptError):
         super().__init__(f"{self.path}: {reason}")
 
 
-class InvalidHeuristicParameter(TrajoptError):
-    """A bad argument of :func:`trajopt.heuristic.generate`.
+class InvalidHeuristicParameter(_FieldError):
+    """A bad argument of :func:`trajopt.heuristic.generate`."""
 
-    Attributes:
-        field: The argument.
-        reason: What is wrong and what is allowed.
-    """
-
-    def __init__(self, field: str, reason: str):
-        self.field = field
-        self.reason = reason
-        super().__init__(f"heuristic reference: {field}: {reason}")
+    template = "heuristic reference: {field}: "
 
 
 class UnsupportedJoint(TrajoptError):
     """A joint type that :mod:`trajopt.symbolic` cannot generate (message lists those it can)."""
 
 
-class InvalidSolveParameter(TrajoptError):
-    """A bad argument of :func:`trajopt.solve` (message says what is allowed).
+class InvalidSolveParameter(_FieldError):
+    """A bad argument of :func:`trajopt.solve` (message says what is allowed)."""
 
-    Attributes:
-        field: The argument.
-        reason: What is wrong and what is allowed.
-    """
-
-    def __init__(self, field: str, reason: str):
-        self.field = field
-        self.reason = reason
-        super().__init__(f"trajopt.solve: {field}: {reason}")
+    template = "trajopt.solve: {field}: "
 
 
 class TrajoptFailed(TrajoptError):
