@@ -37,6 +37,7 @@ from trajopt.ocp_output import build_reference
 from trajopt.ocp_problem import OCPProblem
 from trajopt.ocp_schedule import KnotSchedule
 from trajopt.ocp_variables import OCPVariables
+from trajopt.srbd_ik import solved, trajectory_ik
 
 
 def _stance_segments(contact: np.ndarray) -> tuple[np.ndarray, int, dict[int, int]]:
@@ -273,8 +274,6 @@ class SRBDProblem(OCPProblem):
     def to_reference(self, sol: dict, schedule: KnotSchedule, dt: float, stride, speed,
                      p: np.ndarray):
         """Base from the body, feet from footholds and swing arcs, joints from IK."""
-        from models.ik import whole_body_ik
-
         ctx: SRBDContext = self.ctx
         robot = ctx.robot
         N = schedule.n_intervals
@@ -315,19 +314,18 @@ class SRBDProblem(OCPProblem):
                     blend = s * s * (3 - 2 * s)
                     feet[a + m_ - 1, i] = (1 - blend) * lo + blend * td
                     feet[a + m_ - 1, i, 2] = robot.foot_radius + clearance * np.sin(np.pi * s)
-        q = np.zeros((N + 1, robot.nq))
-        q_seed = robot.q_nominal.copy()
+        bases = np.zeros((N + 1, 7))
         for k in range(N + 1):
             R = pin.rpy.rpyToMatrix(*X[k, 3:6])
-            base = np.r_[X[k, :3] - R @ ctx.com_offset, pin.Quaternion(R).coeffs()]
-            res = whole_body_ik(robot, base, feet[k], q_seed=q_seed)
-            if not res.success:
-                raise TrajoptError(
-                    f"srbd: inverse kinematics failed at knot {k} (foot residuals "
-                    f"{np.array2string(res.residuals, precision=4)} m); the footholds lie "
-                    "outside the legs' reach — lower the speed or the reach")
-            q[k] = res.q
-            q_seed = res.q
+            bases[k] = np.r_[X[k, :3] - R @ ctx.com_offset, pin.Quaternion(R).coeffs()]
+        q, residuals = _joints(robot, bases, feet)
+        bad = np.flatnonzero(~solved(residuals))
+        if bad.size:
+            k = int(bad[0])
+            raise TrajoptError(
+                f"srbd: inverse kinematics failed at knot {k} (foot residuals "
+                f"{np.array2string(residuals[k], precision=4)} m); the footholds lie "
+                "outside the legs' reach — lower the speed or the reach")
         # Coordinates for the shared Reference builder (x = [p, rpy, joints]).
         x = np.zeros((N + 1, robot.nv))
         for k in range(N + 1):
@@ -344,6 +342,22 @@ class SRBDProblem(OCPProblem):
             u[k] = (x[kp] - xm) / (2 * dt)
         return build_reference(robot, schedule, x[:N], u[:N], sol["f"], dt, stride, speed,
                                source="trajopt.srbd")
+
+
+def _joints(robot: Robot, bases: np.ndarray, feet: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Joint angles of every knot: batched leg IK, closed-chain IK knot by knot."""
+    if not robot.loop_closures:
+        return trajectory_ik(robot, bases, feet)
+    from models.ik import whole_body_ik
+
+    q = np.zeros((len(bases), robot.nq))
+    res = np.zeros((len(bases), 4))
+    q_seed = robot.q_nominal.copy()
+    for k in range(len(bases)):
+        r = whole_body_ik(robot, bases[k], feet[k], q_seed=q_seed)
+        q[k], res[k] = r.q, r.residuals
+        q_seed = r.q
+    return q, res
 
 
 def np_rot_z(a: float) -> np.ndarray:

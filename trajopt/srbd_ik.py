@@ -1,0 +1,93 @@
+"""Joint angles of a whole SRBD trajectory: the leg IK of every knot at once.
+
+Same damped-least-squares law as :func:`models.ik.solve_leg_ik` (base pose given,
+legs decoupled), per leg ``l`` with foot Jacobian ``J`` (3 × k, world-aligned):
+
+    dq = J⁺ e + (I − J⁺ J) k_p (q_pref − q_l),    J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹,
+    λ² = damping · min(1, ‖e‖² / 1e-4),
+
+the step clipped to ``max_step`` and ``q_l`` to the joint limits, until
+``‖e‖ ≤ tolerance`` (and a vanishing null-space step). Here the linear algebra of
+all knots and legs is one batched numpy call per iteration and Pinocchio runs one
+``computeJointJacobians`` + ``updateFramePlacements`` per unconverged knot (all four
+feet), instead of ``41 × 4`` separate leg solves with their Python overhead
+(≈ 55 ms → a few ms for a solo12 trot). Every knot starts from the nominal posture,
+so the answer does not depend on the order of the knots.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from models.ik import ACCEPT, IKOptions
+from models.robot import Robot
+
+LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+def trajectory_ik(robot: Robot, q_base: np.ndarray, p_feet: np.ndarray,
+                  options: IKOptions | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """Configurations putting the base at ``q_base[k]`` and the feet at ``p_feet[k]``.
+
+    Args:
+        robot: A tree robot (no loop closures) whose legs have the same joint count.
+        q_base: Base poses ``[p, quat xyzw]``, ``(K, 7)``.
+        p_feet: Foot-centre targets in the world [m], ``(K, 4, 3)``.
+        options: Solver settings (those of :func:`models.ik.solve_leg_ik`).
+
+    Returns:
+        ``(q (K, nq), residuals (K, 4))``; a knot is solved when all its residuals
+        are ``<= models.ik.ACCEPT``.
+    """
+    opt = options or IKOptions()
+    model, data = robot.model, robot.new_data()
+    K = q_base.shape[0]
+    iv = np.array(robot.leg_v_indices)  # (4, k)
+    n_leg = iv.shape[1]
+    iq = iv + 1  # revolute joints after the free flyer
+    lo, hi = robot.q_min[iv - 6], robot.q_max[iv - 6]
+    q = np.tile(robot.q_nominal, (K, 1))
+    q[:, :7] = q_base
+    q_pref = robot.q_nominal[iq]
+    fids = robot.foot_frame_ids
+    eye = np.eye(3)
+    eye_k = np.eye(n_leg)
+    J = np.zeros((K, 4, 3, n_leg))
+    pos = np.zeros((K, 4, 3))
+    active = np.arange(K)
+    res = np.full((K, 4), np.inf)
+    for _ in range(opt.max_iterations + 1):
+        for k in active:
+            pin.computeJointJacobians(model, data, q[k])
+            pin.updateFramePlacements(model, data)
+            for i, fid in enumerate(fids):
+                pos[k, i] = data.oMf[fid].translation
+                J[k, i] = pin.getFrameJacobian(model, data, fid, LWA)[:3, iv[i]]
+        e = p_feet[active] - pos[active]  # (A, 4, 3)
+        r = np.linalg.norm(e, axis=-1)
+        res[active] = r
+        Ja = J[active]
+        lam2 = opt.damping * np.minimum(1.0, r**2 / 1e-4)
+        JT = np.swapaxes(Ja, -1, -2)
+        Jp = JT @ np.linalg.inv(Ja @ JT + lam2[..., None, None] * eye)  # (A, 4, k, 3)
+        null = (eye_k - Jp @ Ja) @ (opt.posture_gain * (q_pref - q[active][:, iq]))[..., None]
+        null = null[..., 0]
+        done = np.all((r <= opt.tolerance) & (np.linalg.norm(null, axis=-1) <= 1e-10), axis=1)
+        if np.all(done) or _ == opt.max_iterations:
+            break
+        dq = (Jp @ e[..., None])[..., 0] + null
+        n = np.linalg.norm(dq, axis=-1, keepdims=True)
+        dq *= np.minimum(1.0, opt.max_step / np.maximum(n, 1e-300))
+        step = ~done
+        idx = active[step]
+        qa = q[idx]
+        qa[:, iq] = np.clip(qa[:, iq] + dq[step], lo, hi)
+        q[idx] = qa
+        active = idx
+    return q, res
+
+
+def solved(residuals: np.ndarray) -> np.ndarray:
+    """Knots whose four feet are within :data:`models.ik.ACCEPT` of their targets."""
+    return np.all(residuals <= ACCEPT, axis=-1)
