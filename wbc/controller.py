@@ -120,13 +120,18 @@ class WholeBodyController:
                  ForceTask(c.w_force, self.weight),
                  RegularizationTask(self.layout.n, c.w_reg_dv, c.w_reg_f, self.weight)]
         equalities = [FloatingBaseDynamics() if not n_c else ClosedChainFloatingBase()]
-        if c.contact_mode == "hard":
-            equalities.append(StanceFootConstraint())
+        # Hard contacts: a swing foot's force is fixed by f_i = 0 equality rows and its
+        # friction/normal-force rows are left unbounded (the same feasible set without
+        # a degenerate active set, see StanceFootConstraint).
+        hard = c.contact_mode == "hard"
+        if hard:
+            equalities.append(StanceFootConstraint(swing_forces_zero=True))
         else:
             tasks.append(ContactAccelerationTask(c.w_contact))
         inequalities = [
-            FrictionPyramid(c.mu_effective, c.friction_facets),
-            NormalForceBounds(c.f_min_per_weight * self.weight, c.f_max_per_weight * self.weight),
+            FrictionPyramid(c.mu_effective, c.friction_facets, swing_rows_free=hard),
+            NormalForceBounds(c.f_min_per_weight * self.weight, c.f_max_per_weight * self.weight,
+                              swing_rows_free=hard),
             TorqueLimits(self.tau_max) if not n_c else ActuatedTorqueLimits(
                 6 + np.flatnonzero(robot.actuated), self.tau_max[robot.actuated]),
         ]

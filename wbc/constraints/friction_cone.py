@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from wbc import _kernels
 from wbc.constraint import INF, InequalityConstraint
 from wbc.context import TickContext
 from wbc.layout import VariableLayout
@@ -45,14 +46,23 @@ class FrictionPyramid(InequalityConstraint):
     Flat ground (normal world z). A swing foot's force is bounded to zero by
     :class:`NormalForceBounds`, which makes its facet rows force the tangential part
     to zero too. Kept hard in the fallback QP (``f = 0`` always satisfies it).
+
+    Args:
+        mu: Friction coefficient used (with any margin).
+        facets: 4 or 8.
+        swing_rows_free: A swing foot's rows get no bound (``u = ∞``): only valid when
+            equality rows fix its force to zero
+            (``StanceFootConstraint(swing_forces_zero=True)``). The fallback QP gets
+            the bounds back.
     """
 
     name = "friction"
     soft_in_fallback = False
 
-    def __init__(self, mu: float, facets: int):
+    def __init__(self, mu: float, facets: int, swing_rows_free: bool = False):
         super().__init__(4 * facets)
         self.mu, self.facets = mu, facets
+        self.swing_rows_free = bool(swing_rows_free)
         self.G = pyramid_rows(mu, facets)
 
     def setup(self, layout: VariableLayout, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
@@ -64,4 +74,10 @@ class FrictionPyramid(InequalityConstraint):
         u[:] = 0.0
 
     def update(self, ctx: TickContext, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
-        """Nothing changes."""
+        """Nothing changes (with ``swing_rows_free``: the swing feet's bounds)."""
+        if self.swing_rows_free:
+            _kernels.facet_bounds(ctx.stance, self.facets, True, u)
+
+    def fallback_bounds(self, l: np.ndarray, u: np.ndarray) -> None:
+        """Every foot inside its pyramid (a swing foot's force is zero only through it)."""
+        u[:] = 0.0

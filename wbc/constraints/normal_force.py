@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from wbc import _kernels
 from wbc.constraint import InequalityConstraint
 from wbc.context import TickContext
 from wbc.layout import VariableLayout
@@ -16,14 +17,23 @@ class NormalForceBounds(InequalityConstraint):
     and 1 → 0 before lift-off (``blend_time``), so the force and the torques stay
     continuous. In the fallback QP the lower bound drops to 0 (``f = 0`` is then
     always admissible) and the upper bound stays hard, so a swing foot never pushes.
+
+    Args:
+        f_min: Minimum normal force of a fully loaded stance foot [N].
+        f_max: Maximum normal force [N].
+        swing_rows_free: A swing foot's row gets no bound: only valid when equality
+            rows fix its force to zero (``StanceFootConstraint(swing_forces_zero=True)``).
+            The fallback QP gets the bounds back.
     """
 
     name = "normal_force"
     soft_in_fallback = False
 
-    def __init__(self, f_min: float, f_max: float):
+    def __init__(self, f_min: float, f_max: float, swing_rows_free: bool = False):
         super().__init__(4)
         self.f_min, self.f_max = f_min, f_max
+        self.swing_rows_free = bool(swing_rows_free)
+        self._activation = np.zeros(4)
 
     def setup(self, layout: VariableLayout, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
         """Rows pick ``f_z`` of each foot."""
@@ -32,9 +42,11 @@ class NormalForceBounds(InequalityConstraint):
 
     def update(self, ctx: TickContext, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
         """Scale the bounds by the activation."""
-        np.multiply(ctx.activation, self.f_min, out=l)
-        np.multiply(ctx.activation, self.f_max, out=u)
+        self._activation = ctx.activation
+        _kernels.normal_bounds(ctx.activation, ctx.stance, self.f_min, self.f_max,
+                               self.swing_rows_free, l, u)
 
     def fallback_bounds(self, l: np.ndarray, u: np.ndarray) -> None:
-        """Drop the minimum load: the fallback may unload any foot."""
+        """Drop the minimum load: the fallback may unload any foot (``u = s f_max``)."""
         l[:] = 0.0
+        np.multiply(self._activation, self.f_max, out=u)

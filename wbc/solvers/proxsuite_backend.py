@@ -66,6 +66,15 @@ class ProxSuiteBackend(QPBackend):
     its layout fixed). ``eps_rel = 0``: the absolute tolerance alone decides, so a
     "solved" answer is within ``eps_abs`` in primal and dual residual.
 
+    Proximal parameters: a warm start "with previous result" also keeps ProxQP's
+    ``mu_eq, mu_in``. When a solve stalls, ProxQP's cold restart sets them to
+    ``cold_reset_mu_* = 0.91``, and every later warm solve then inherits that heavily
+    damped value and needs 100-180 iterations instead of 2-3 (measured on a solo12
+    trot: 270 consecutive ticks, the mean solve 4x the median). So when the last solve
+    ended with ``mu_in > mu_reset_threshold`` the next ``update`` passes
+    ``mu_reset = (mu_eq, mu_in)``, the values ProxQP itself settles at on these
+    problems (``mu_resets`` counts it).
+
     Args:
         eps_abs: Absolute tolerance (1e-7 by default, see :class:`wbc.WBCConfig`).
         max_iter: Iteration cap.
@@ -73,17 +82,29 @@ class ProxSuiteBackend(QPBackend):
         eps_infeasible: Tolerance of ProxQP's primal/dual infeasibility tests.
         complementarity_tol: Largest accepted ``z_k × (distance of row k to its bound)``
             of a warm-started answer before it is re-solved.
+        mu_reset: ``(mu_eq, mu_in)`` passed to the update after a stalled solve.
+        mu_reset_threshold: ``mu_in`` above which the next update resets it.
+
+    Attributes:
+        mu_resets: Updates that reset the proximal parameters since construction.
+        rebuilds: Warm solves redone with a freshly built solver (after the
+            equality-constrained re-solve failed too).
     """
 
     name = "proxsuite"
 
     def __init__(self, eps_abs: float = 1e-7, max_iter: int = 200, warm_start: bool = True,
-                 eps_infeasible: float = 0.0, complementarity_tol: float = 1e-4):
+                 eps_infeasible: float = 0.0, complementarity_tol: float = 1e-4,
+                 mu_reset: tuple[float, float] = (1e-8, 1e-6), mu_reset_threshold: float = 1e-3):
         self.eps_abs = eps_abs
         self.complementarity_tol = complementarity_tol
         self.eps_infeasible = eps_infeasible
         self.max_iter = max_iter
         self.warm_start = warm_start
+        self.mu_reset = (float(mu_reset[0]), float(mu_reset[1]))
+        self.mu_reset_threshold = float(mu_reset_threshold)
+        self.mu_resets = 0
+        self.rebuilds = 0
         self._qp = None
         self._dims = None
         self._warm = False
@@ -113,7 +134,9 @@ class ProxSuiteBackend(QPBackend):
     def _complementarity(self, p: Problem) -> tuple[float, int]:
         """Complementarity gap and number of rows with a nonzero multiplier.
 
-        The gap is ``max_k z_k⁺ (u_k - C_k x), z_k⁻ (C_k x - l_k)``: 0 at a true optimum.
+        The gap is ``max_k z_k⁺ (u_k - C_k x), z_k⁻ (C_k x - l_k)``: 0 at a true optimum
+        (a multiplier of the wrong sign on a row without that bound counts as a huge
+        gap: such an answer is not dual feasible).
         """
         res = self._qp.results
         return _kernels.complementarity(p.C, res.x, res.z, p.l, p.u)
@@ -132,13 +155,20 @@ class ProxSuiteBackend(QPBackend):
         at their bound (complementarity above ``complementarity_tol``): measured on
         solo12 trot problems, such answers had forces up to 4 N off the optimum even at
         eps_abs = 1e-9. The re-solve starts from the equality-constrained guess, keeping
-        the factorization. ``QPSolution.cold_retry`` says it happened.
+        the factorization; if that still fails or is still not complementary, the
+        solver is rebuilt (fresh preconditioner and proximal parameters) and solved
+        cold. ``QPSolution.cold_retry`` says a re-solve happened.
         """
         p = problem
         t0 = time.perf_counter()
         cold = self._qp is None or self._dims != (p.n, p.n_eq, p.n_in)
         if cold:
             self._make(p)
+        elif self._qp.results.info.mu_in > self.mu_reset_threshold:
+            self.mu_resets += 1
+            self._qp.update(H=p.H, g=p.g, A=p.A, b=p.b, C=p.C, l=p.l, u=p.u,
+                            update_preconditioner=False, mu_eq=self.mu_reset[0],
+                            mu_in=self.mu_reset[1])
         else:
             self._qp.update(H=p.H, g=p.g, A=p.A, b=p.b, C=p.C, l=p.l, u=p.u,
                             update_preconditioner=False)
@@ -154,17 +184,19 @@ class ProxSuiteBackend(QPBackend):
             res = self._qp.results
             iterations += int(res.info.iter)
             found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))
-            n_active = -1
-        if not cold and not found:
-            # A stalled warm start: rebuild the solver (fresh preconditioner and
-            # penalty parameters) and solve cold.
+            comp, n_active = self._complementarity(p) if p.n_in else (0.0, 0)
+        if not cold and (not found or comp > self.complementarity_tol):
+            # A stalled or still wrong warm start: rebuild the solver (fresh
+            # preconditioner and penalty parameters) and solve cold.
             retried = True
+            self.rebuilds += 1
             self._make(p)
             self._warm = False
             self._qp.solve()
             res = self._qp.results
             iterations += int(res.info.iter)
             found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))
+            n_active = self._complementarity(p)[1] if p.n_in else 0
         if self.warm_start and not self._warm:
             # Only after a first solve: ProxSuite 0.8 segfaults on a warm start
             # "with previous result" when there is no previous result.
@@ -175,8 +207,6 @@ class ProxSuiteBackend(QPBackend):
         dt = time.perf_counter() - t0
         status = res.info.status
         x = res.x.copy()
-        if n_active < 0 or retried:
-            n_active = self._complementarity(p)[1] if p.n_in else 0
         pri_res = float(res.info.pri_res)
         if not found:
             # Do not warm start the next tick from a failed iterate.
