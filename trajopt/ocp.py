@@ -79,6 +79,8 @@ class KinodynamicSettings:
         w_force_rate: Weight of the force-rate cost.
         tol: IPOPT's tolerance.
         max_iter: IPOPT's iteration cap.
+        codegen: Compile the per-knot functions with gcc (cached on disk,
+            :mod:`trajopt.codegen`); False evaluates them in CasADi's virtual machine.
     """
 
     knots_per_cycle: int = 20
@@ -94,20 +96,23 @@ class KinodynamicSettings:
     w_force_rate: float = 0.01
     tol: float = 1e-6
     max_iter: int = 300
+    codegen: bool = True
 
 
 def build_kinodynamic(robot: Robot, gait: GaitSchedule, cycles: int,
                       settings: KinodynamicSettings | None = None,
-                      symbolic: SymbolicModel | None = None) -> OCPProblem:
+                      symbolic: SymbolicModel | None = None, per_knot: bool = True) -> OCPProblem:
     """Build the kinodynamic NLP for ``cycles`` gait cycles (parameters left free).
 
     The knot interval, commanded velocity, stride, clearance, friction coefficient and
     nominal height are parameters (``PARAMETER_NAMES``): changing them re-solves the
-    same problem without rebuilding it.
+    same problem without rebuilding it. ``per_knot`` evaluates the kinematics and
+    dynamics through one function per knot type (:mod:`trajopt.ocp_knots`) instead of
+    inlining them at every knot (same NLP, faster build and derivatives).
     """
     s = settings or KinodynamicSettings()
     schedule = KnotSchedule.build(gait, cycles, s.knots_per_cycle)
-    ctx = OCPContext(robot, schedule, symbolic or SymbolicModel(robot.model))
+    ctx = OCPContext(robot, schedule, symbolic or SymbolicModel(robot.model), per_knot=per_knot)
     constraints = [
         Integration(), CentroidalMomentum(), CentroidalDynamics(), StanceContact(),
         SwingClearance(), FrictionPyramid(s.fz_max), ConfigurationLimits(s.max_tilt),
@@ -119,4 +124,5 @@ def build_kinodynamic(robot: Robot, gait: GaitSchedule, cycles: int,
              ForceRegularization(s.w_force), Posture(s.w_posture, s.w_height),
              Effort(s.w_effort), ForceSmoothness(s.w_force_rate)]
     return OCPProblem(ctx, constraints, costs,
-                      {"ipopt.tol": s.tol, "ipopt.max_iter": s.max_iter})
+                      {"ipopt.tol": s.tol, "ipopt.max_iter": s.max_iter},
+                      codegen=s.codegen and per_knot)

@@ -96,9 +96,19 @@ class OCPContext:
         com: Centre of mass per knot.
         hg: Centroidal momentum over mass ``h_G / m`` per knot (kinematic side).
         weight: ``m g`` [N]; physical force = ``weight * f``.
+
+    Args:
+        robot: The robot.
+        schedule: Contact schedule at the knots.
+        symbolic: Its symbolic model.
+        per_knot: Write the heavy per-knot expressions (feet, CoM, momentum, RNEA) as
+            placeholders of :class:`trajopt.ocp_knots.KnotFunctions` (one function
+            mapped over the knots) instead of inlining them at every knot; the NLP is
+            the same, its build and derivatives much cheaper.
     """
 
-    def __init__(self, robot: Robot, schedule: KnotSchedule, symbolic: SymbolicModel):
+    def __init__(self, robot: Robot, schedule: KnotSchedule, symbolic: SymbolicModel,
+                 per_knot: bool = True):
         self.robot = robot
         self.schedule = schedule
         self.symbolic = symbolic
@@ -124,26 +134,55 @@ class OCPContext:
         self._f = [self.var.force(k) for k in range(N)]
         self._f.append(Rz @ self._f[0])
         nv = robot.nv
+        dt = self.param("dt")
+        #: Per-knot functions (:mod:`trajopt.ocp_knots`) when ``per_knot``, else None.
+        self.knots = None
+        if per_knot:
+            from trajopt.ocp_knots import KnotFunctions
+
+            self.knots = KnotFunctions(symbolic, robot.foot_frames, self.weight, N,
+                                       pinocchio_state)
+        self.q, self.v = [], []
+        for k in range(N + 1):
+            qk, vk = pinocchio_state(self.x[k], self.u[k])
+            self.q.append(qk)
+            self.v.append(vk)
+        self.a = [(self.v[k + 1] - self.v[k]) / dt for k in range(N)]
+        if self.knots is not None:
+            kn = self.knots
+            self.feet = [kn.feet(k) for k in range(N + 1)]
+            self.feet_velocity = [kn.feet_velocity(k) for k in range(N + 1)]
+            self.com = [kn.com(k) for k in range(N + 1)]
+            self.hg = [kn.hg(k) for k in range(N + 1)]
+            self._tau_tree = [kn.tau(k) for k in range(N)]
+            return
         xs, us = ca.SX.sym("x", nv), ca.SX.sym("u", nv)
         qs, vs = pinocchio_state(xs, us)
         feet = symbolic.frame_positions(robot.foot_frames)(qs)
         kin = ca.Function(
             "knot_kinematics", [xs, us],
-            [qs, vs, feet, ca.jtimes(feet, xs, us), symbolic.com()(qs),
+            [feet, ca.jtimes(feet, xs, us), symbolic.com()(qs),
              symbolic.centroidal_momentum()(qs, vs) / self.mass],
         )
-        self._rnea = symbolic.rnea(robot.foot_frames)
-        self.q, self.v, self.feet, self.feet_velocity, self.com, self.hg = [], [], [], [], [], []
+        rnea = symbolic.rnea(robot.foot_frames)
+        self.feet, self.feet_velocity, self.com, self.hg = [], [], [], []
         for k in range(N + 1):
-            qk, vk, pk, vfk, ck, hk = kin(self.x[k], self.u[k])
-            self.q.append(qk)
-            self.v.append(vk)
+            pk, vfk, ck, hk = kin(self.x[k], self.u[k])
             self.feet.append(pk)
             self.feet_velocity.append(vfk)
             self.com.append(ck)
             self.hg.append(hk)
-        dt = self.param("dt")
-        self.a = [(self.v[k + 1] - self.v[k]) / dt for k in range(self.n_intervals)]
+        self._tau_tree = [rnea(self.q[k], self.v[k], self.a[k], self.forces(k))
+                          for k in range(N)]
+
+    def knot_inputs(self) -> ca.SX:
+        """``Z = (z_0, .., z_N)``, the inputs of the per-knot functions.
+
+        (:meth:`trajopt.ocp_knots.KnotFunctions.inputs`) as an expression of ``w``
+        (linear) and ``p``.
+        """
+        N = self.n_intervals
+        return self.knots.inputs(self.x, self.u, self._f[:N])
 
     @property
     def n_intervals(self) -> int:
@@ -167,7 +206,7 @@ class OCPContext:
 
         With loop closures, minus the closure forces' share ``J_c,jᵀ λ_k``.
         """
-        tau = self._rnea(self.q[k], self.v[k], self.a[k], self.forces(k))[6:]
+        tau = self._tau_tree[k][6:]
         if self.closure is None:
             return tau
         return tau - self.closure.joint_force(self.q[k], self.closure_forces(k))
