@@ -5,7 +5,13 @@ For a commanded body twist ``(vx, vy, yaw_rate)`` and a :class:`GaitSchedule`:
 1. **Base** — height and attitude hold: constant height ``h``, zero roll and pitch,
    yaw and planar position integrated from the command (:mod:`trajopt.footholds`),
    plus a horizontal sway from the linear inverted pendulum that keeps the centre
-   of pressure on the support polygon (:mod:`trajopt.sway`; none for a trot).
+   of pressure on the support polygon (:mod:`trajopt.sway`; none for a trot). On a
+   line of two feet (pace, bound) the sway also follows the planted feet's sweep
+   under the moving base; the stance is narrowed (never inside the hips) until the
+   sway needs at most ``sway_max_acceleration_per_g`` of friction; the sway is then
+   corrected a few times so that the *whole-body* centre of pressure (RNEA base
+   wrench, legs included) lies on the support line, not only the pendulum's; and
+   the base bounces so that every stance foot carries the same load.
 2. **Feet** — stance feet stay at their foothold; footholds follow Raibert's rule
    (the foot's neutral point under its hip at mid-stance, plus the centrifugal
    term); swing feet follow an ellipse relative to the hip's ground track, from
@@ -56,7 +62,13 @@ from trajopt.external_forces import external_forces
 from trajopt.footholds import BasePath, SpeedProfile, raibert_foothold, stance_intervals
 from trajopt.gait import GaitSchedule
 from trajopt.reference import Reference
-from trajopt.sway import PeriodicSway
+from trajopt.sway import (
+    PeriodicSway,
+    center_of_pressure,
+    equal_load_bounce,
+    fit_stance,
+    line_support_axes,
+)
 from trajopt.swing import elliptical_swing, smoothstep5
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -86,6 +98,21 @@ class HeuristicOptions:
         sway_in_time: With a sway and a start-up: time after ``stand_time`` during
             which the sway fades in on four feet before the gait and the speed ramp
             start [s]; None: one gait period; 0: the sway fades in with the speed.
+        sway_max_acceleration_per_g: Largest horizontal acceleration of the sway, in g
+            (= the ``|f_t| / f_n`` it needs): the stance is narrowed per axis until
+            the sway fits (:func:`trajopt.sway.fit_stance`), but never inside the hips
+            (nor below ``min_stance_scale``). 0.25 leaves the WBC's pyramid (0.38 at
+            μ 0.6, margin 0.1) room for feedback. None: nominal stance. Solo12 at
+            1.5 Hz, duty 0.6: the pace needs 0.53 at its nominal width and is narrowed
+            to the hips (scale 0.6); a trot has no sway and is never changed.
+        min_stance_scale: Lower bound of that narrowing (fraction of the nominal
+            spread).
+        zmp_iterations: Corrections of the sway on a line support so that the
+            whole-body centre of pressure (legs included) lies on the line
+            (``trajopt.heuristic._correct_sway``); 0: the pendulum's only (solo12's
+            bound: up to 6 cm off, a moment no foot force can make).
+        equal_foot_load: On a line-support gait, bounce the base so that every
+            stance foot carries the same normal force (:func:`trajopt.sway.equal_load_bounce`).
         terrain: Anything with ``height(x, y)`` (e.g. a ``sim`` terrain); None: flat
             ground at z = 0. Footholds land on it; the base height follows the mean
             ground height under the four neutral foot points, smoothed twice by a
@@ -104,9 +131,25 @@ class HeuristicOptions:
     sway: bool = True
     sway_blend_ratio: float = 0.1
     sway_in_time: float | None = None
+    sway_max_acceleration_per_g: float | None = 0.25
+    min_stance_scale: float = 0.25
+    zmp_iterations: int = 4
+    equal_foot_load: bool = True
     terrain: object | None = None
 
     def __post_init__(self):
+        if self.sway_max_acceleration_per_g is not None and not (
+                math.isfinite(self.sway_max_acceleration_per_g)
+                and self.sway_max_acceleration_per_g > 0):
+            raise InvalidHeuristicParameter(
+                "sway_max_acceleration_per_g",
+                f"must be > 0 [g] or None, got {self.sway_max_acceleration_per_g!r}")
+        if not (math.isfinite(self.min_stance_scale) and 0 <= self.min_stance_scale <= 1):
+            raise InvalidHeuristicParameter(
+                "min_stance_scale", f"must be in [0, 1], got {self.min_stance_scale!r}")
+        if not (isinstance(self.zmp_iterations, int) and self.zmp_iterations >= 0):
+            raise InvalidHeuristicParameter(
+                "zmp_iterations", f"must be an integer >= 0, got {self.zmp_iterations!r}")
         if self.sway_in_time is not None and not (
                 math.isfinite(self.sway_in_time) and self.sway_in_time >= 0):
             raise InvalidHeuristicParameter(
@@ -189,8 +232,7 @@ def generate(
     if duration is None and isinstance(gait, GaitSchedule):
         duration = 2 * gait.period
     sp = _validate(gait, speed, duration, dt, opt)
-    from models.ik import whole_body_ik
-    from models.kinematics import foot_positions, leg_length
+    from models.kinematics import foot_positions, hip_positions_in_base, leg_length
 
     data = robot.new_data()
     periodic = opt.stand_time == 0 and opt.ramp_time == 0 and opt.terrain is None
@@ -212,13 +254,38 @@ def generate(
 
     # The sway of the steady gait (absolute-time schedule), which sizes the start-up.
     sway = None
+    stance_scale = np.ones(2)
+    axes = np.zeros(2, bool)
+    v_sweep = np.zeros(2)
+    centre = neutral[:, :2].mean(axis=0)
+    nxy = neutral[:, :2] - centre
+    blend = opt.sway_blend_ratio * P
     if opt.sway and gait.duty_factor < 1.0:
         steady = [stance_intervals(gait, leg, 0.0, float(duration), None) for leg in range(4)]
-        nxy = neutral[:, :2] - neutral[:, :2].mean(axis=0)
-        sway = PeriodicSway(steady, nxy, 0.0, P, g / h, opt.sway_blend_ratio * P)
+        sway = PeriodicSway(steady, nxy, 0.0, P, g / h, blend)
         amplitude = max(np.abs(sway(tk)[0]).max() for tk in np.linspace(0.0, P, 64))
         if amplitude < 1e-4:
             sway = None  # a trot: the support lines pass under the base
+        else:
+            # across a line support the planted feet sweep under the moving base
+            axes = line_support_axes(steady, nxy, 0.0, P)
+            v_sweep = np.where(axes, sp[:2], 0.0)
+            sweep = None
+            if np.any(v_sweep != 0.0):
+                sweep = PeriodicSway(steady, np.zeros((4, 2)), 0.0, P, g / h, blend,
+                                     sweep_velocity=v_sweep)
+            if opt.sway_max_acceleration_per_g is not None:
+                # never inside the hips: a foot inboard of its hip loads the hip
+                # joint (HFE for a bound, HAA for a pace) with f_z times the offset
+                hips = hip_positions_in_base(robot)[:, :2]
+                floor = np.maximum(opt.min_stance_scale,
+                                   np.abs(hips - hips.mean(axis=0)).max(axis=0)
+                                   / np.maximum(np.abs(nxy).max(axis=0), 1e-9))
+                stance_scale, sway = fit_stance(
+                    sway, sweep, opt.sway_max_acceleration_per_g * g, floor)
+                neutral[:, :2] = centre + nxy * stance_scale
+            elif sweep is not None:
+                sway = sway.combined(np.ones(2), sweep)
     # Start-up (non-periodic reference): stand, then (with a sway) sway in on four
     # feet for `sway_in_time`, so that the first two-foot support finds the base
     # already swaying in phase; then the gait starts and the speed ramps up.
@@ -251,10 +318,49 @@ def generate(
 
     z_ground = _ground_profile(opt.terrain, path, neutral, t, P)
 
-    nq, nv = robot.nq, robot.nv
-    Q = np.zeros((n, nq))
-    V = np.zeros((n, nv))
-    A = np.zeros((n, nv))
+    bounce = None
+    if sway is not None and np.any(axes) and opt.equal_foot_load:
+        bounce = equal_load_bounce(steady, 0.0, P, blend / 3.0, g)
+    if sway is not None and np.any(axes) and opt.zmp_iterations > 0:
+        sway = _correct_sway(robot, data, gait, sp, sway, neutral, nxy * stance_scale, axes,
+                             v_sweep, blend, clearance, h, g, ground_z, opt.zmp_iterations,
+                             bounce)
+    Q, V, A, PF, VF, AF, C = _kinematics(robot, t, path, profile, sway, sway_ramp, legs,
+                                         clearance, h, z_ground, bounce)
+    cck = _joints(robot, data, t, Q, V, A, PF, VF, AF, sp, clearance, h)
+
+    F, TAU = _forces_and_torques(robot, data, Q, V, A, PF, C, opt.moment_weight,
+                                  opt.friction_coefficient, cck)
+    period, stride = 0.0, (0.0, 0.0, 0.0)
+    t_steady = 0.0 if periodic else t_go + opt.ramp_time + P
+    steady_tail = periodic or (gait.duty_factor < 1.0 and opt.terrain is None
+                               and duration - P >= t_steady - 1e-9)
+    if steady_tail and duration >= P * (1 - 1e-9):
+        # G maps the base pose at t1 - P to that at t1 (the last, steady period);
+        # the stride is G applied to the first knot's base position.
+        xa, ya, yawa = path.pose(float(duration) - P)
+        xb, yb, yawb = path.pose(float(duration))
+        dyaw = yawb - yawa
+        c, s_ = math.cos(dyaw), math.sin(dyaw)
+        dx0, dy0 = Q[0, 0] - xa, Q[0, 1] - ya
+        g0 = (c * dx0 - s_ * dy0 + xb, s_ * dx0 + c * dy0 + yb)
+        period, stride = P, (g0[0] - Q[0, 0], g0[1] - Q[0, 1], dyaw)
+    return Reference(
+        robot_name=robot.name, gait=gait.name, frequency=gait.frequency, t=t, q=Q, v=V, a=A,
+        p_feet=PF, v_feet=VF, a_feet=AF, contact=C, f_feet=F, tau=TAU, period=period,
+        stride=stride, duty_factor=gait.duty_factor, phase_offsets=gait.phase_offsets,
+        speed=sp, source="heuristic",
+    )
+
+
+
+def _kinematics(robot, t, path, profile, sway, sway_ramp, legs, clearance, h, z_ground,
+                bounce=None):
+    """Base and foot trajectories at the knots ``t`` (joints left zero)."""
+    n = len(t)
+    Q = np.zeros((n, robot.nq))
+    V = np.zeros((n, robot.nv))
+    A = np.zeros((n, robot.nv))
     PF = np.zeros((n, 4, 3))
     VF = np.zeros((n, 4, 3))
     AF = np.zeros((n, 4, 3))
@@ -271,6 +377,13 @@ def generate(
             if sway_ramp is not None:
                 s0, s1, s2 = _ramp(sway_ramp, tk)
                 d, dd, ddd = s0 * d, s0 * dd + s1 * d, s0 * ddd + 2 * s1 * dd + s2 * d
+            if bounce is not None:
+                b0, b1, b2 = (x[0] for x in bounce(tk))
+                if sway_ramp is not None:
+                    b0, b1, b2 = s0 * b0, s0 * b1 + s1 * b0, s0 * b2 + 2 * s1 * b1 + s2 * b0
+                Q[k, 2] += b0
+                V[k, 2] += b1
+                A[k, 2] += b2
             c, sn = math.cos(yaw), math.sin(yaw)
             Q[k, 0] += c * d[0] - sn * d[1]
             Q[k, 1] += sn * d[0] + c * d[1]
@@ -283,14 +396,26 @@ def generate(
         for leg, (ints, holds) in enumerate(legs):
             PF[k, leg], VF[k, leg], AF[k, leg], C[k, leg] = _foot_at(
                 ints, holds, clearance, tk)
+    return Q, V, A, PF, VF, AF, C
 
-    # Joint positions by IK, seeded with the previous knot.
+
+def _joints(robot, data, t, Q, V, A, PF, VF, AF, sp, clearance, h):
+    """Joint parts of ``Q``, ``V``, ``A`` (in place) by IK and the foot motion.
+
+    Returns the closed-chain kinematics (None for a tree robot).
+
+    Raises:
+        InvalidHeuristicParameter: A foot target out of reach.
+    """
+    from models.ik import whole_body_ik
+
+    n = len(t)
     cck = None
     if robot.loop_closures:
         from models.closed_chain import ClosedChainKinematics
 
         cck = ClosedChainKinematics(robot)
-    q_seed = np.array(qn)
+    q_seed = np.array(robot.q_nominal)
     for k in range(n):
         if cck is not None:
             seed = np.array(q_seed)
@@ -326,29 +451,75 @@ def generate(
         ddq_fd = np.gradient(dq_fd, t, axis=0)
         for k in range(n):
             _joint_rates(robot, data, Q[k], V[k], A[k], VF[k], AF[k], dq_fd[k], ddq_fd[k])
+    return cck
 
-    F, TAU = _forces_and_torques(robot, data, Q, V, A, PF, C, opt.moment_weight,
-                                  opt.friction_coefficient, cck)
-    period, stride = 0.0, (0.0, 0.0, 0.0)
-    t_steady = 0.0 if periodic else t_go + opt.ramp_time + P
-    steady_tail = periodic or (gait.duty_factor < 1.0 and opt.terrain is None
-                               and duration - P >= t_steady - 1e-9)
-    if steady_tail and duration >= P * (1 - 1e-9):
-        # G maps the base pose at t1 - P to that at t1 (the last, steady period);
-        # the stride is G applied to the first knot's base position.
-        xa, ya, yawa = path.pose(float(duration) - P)
-        xb, yb, yawb = path.pose(float(duration))
-        dyaw = yawb - yawa
-        c, s_ = math.cos(dyaw), math.sin(dyaw)
-        dx0, dy0 = Q[0, 0] - xa, Q[0, 1] - ya
-        g0 = (c * dx0 - s_ * dy0 + xb, s_ * dx0 + c * dy0 + yb)
-        period, stride = P, (g0[0] - Q[0, 0], g0[1] - Q[0, 1], dyaw)
-    return Reference(
-        robot_name=robot.name, gait=gait.name, frequency=gait.frequency, t=t, q=Q, v=V, a=A,
-        p_feet=PF, v_feet=VF, a_feet=AF, contact=C, f_feet=F, tau=TAU, period=period,
-        stride=stride, duty_factor=gait.duty_factor, phase_offsets=gait.phase_offsets,
-        speed=sp, source="heuristic",
-    )
+
+def _zmp(robot, data, Q, V, A, paths, z_contact):
+    """Centre of pressure of the base wrench at the knots, heading frame, from the path.
+
+    The six floating-base rows of RNEA, ``b = [M a + h]_base``, are the wrench the
+    ground must supply (force ``f`` and moment ``τ`` about the base origin, world
+    frame); its centre of pressure on the plane ``z = z_contact`` is the point ``p``
+    about which the horizontal moment vanishes:
+    ``r_x = (r_z f_x − τ_y) / f_z``, ``r_y = (τ_x + r_z f_y) / f_z``, ``r = p − p_base``.
+    NaN where ``f_z < 0.2 m g`` (swinging legs accelerating down carry the body).
+    """
+    out = np.zeros((len(Q), 2))
+    for k, q in enumerate(Q):
+        b = pin.rnea(robot.model, data, q, V[k], A[k])[:6]
+        R = pin.Quaternion(q[3:7]).matrix()
+        f, tau = R @ b[:3], R @ b[3:]
+        if f[2] < 0.2 * robot.mass * float(np.linalg.norm(robot.gravity)):
+            out[k] = np.nan  # the swinging legs carry the body: no meaningful CoP
+            continue
+        rz = z_contact - q[2]
+        p = q[:2] + np.array([rz * f[0] - tau[1], tau[0] + rz * f[1]]) / f[2]
+        x, y, yaw = paths[k]
+        c, s = math.cos(yaw), math.sin(yaw)
+        d = p - (x, y)
+        out[k] = (c * d[0] + s * d[1], -s * d[0] + c * d[1])
+    return out
+
+
+def _correct_sway(robot, data, gait, sp, sway, neutral, nxy, axes, v_sweep, blend,
+                  clearance, h, g, ground_z, iterations, bounce=None, samples=96, tol=1e-3):
+    """Correct the LIP sway so that the whole-body centre of pressure is on the line.
+
+    The LIP ignores the legs (their mass, their swing accelerations and the base
+    offset of the centre of mass): with the sway alone, solo12's bound has its
+    multibody centre of pressure up to 6 cm off the line of its two stance feet, a
+    moment no foot force can make. On one steady period (``samples`` knots) the full
+    kinematics and RNEA give that centre of pressure ``p(t)``; along the line-support
+    axes its error ``e = z − p`` to the desired one ``z`` (:func:`center_of_pressure`)
+    is fed back through the same pendulum, ``δ_k = ω² e_k / (ω² + Ω_k²)`` (a base shift
+    ``δ`` moves the LIP's centre of pressure by ``δ − δ̈ / ω²``), and ``Δ ← Δ + δ``, a
+    few times (Kajita's two-stage ZMP correction, periodic). Stops when ``|e| < tol``.
+    """
+    P = gait.period
+    tc = P * np.arange(samples) / samples
+    profile = SpeedProfile(sp)
+    path = BasePath(profile, robot.q_nominal[:2], 0.0, -3 * P, 2 * P)
+    legs = []
+    for leg in range(4):
+        ints = stance_intervals(gait, leg, 0.0, P, None)
+        holds = [raibert_foothold(path, neutral[leg], 0.5 * (td + lo), h, g, ground_z[leg])
+                 for td, lo in ints]
+        legs.append((ints, holds))
+    steady = [ints for ints, _ in legs]
+    z = np.array([center_of_pressure(steady, nxy, tk, blend, v_sweep) for tk in tc])
+    poses = [path.pose(tk) for tk in tc]
+    zero = (np.zeros(samples),) * 3
+    mask = np.asarray(axes, float)
+    for _ in range(iterations):
+        Q, V, A, PF, VF, AF, _c = _kinematics(robot, tc, path, profile, sway, None, legs,
+                                              clearance, h, zero, bounce)
+        _joints(robot, data, tc, Q, V, A, PF, VF, AF, sp, clearance, h)
+        e = np.nan_to_num((z - _zmp(robot, data, Q, V, A, poses, float(np.mean(ground_z))))
+                          * mask)
+        if np.abs(e).max() < tol:
+            break
+        sway = sway.combined(np.ones(2), PeriodicSway.from_samples(e, 0.0, P, g / h))
+    return sway
 
 
 def _ground_profile(terrain, path: BasePath, neutral: np.ndarray, t: np.ndarray, P: float):

@@ -67,18 +67,18 @@ class WBCConfig:
         foothold_kp: Foothold shift per metre of base position error (unitless); with
             ``foothold_kv`` the swing-foot foothold feedback (:class:`SwingFootTask`).
             1: the footholds follow the actual body.
-        foothold_kv: Foothold shift per m/s of base velocity error [s]; None: the
-            capture-point time ``sqrt(h / g)`` of the robot's nominal base height.
-            0.35 s ≈ ``T_stance / 2`` (0.17 s, Raibert's neutral term, at 1.5 Hz) +
-            ``sqrt(h / g)`` (0.16 s): solo12 survives a 0.5 m/s lateral push at four gait
-            phases tried, no fallback; 0.45 dipped 22 cm with 9 fallbacks.
+        foothold_kv: Foothold shift per m/s of base velocity error [s]; None (default):
+            the capture-point time ``sqrt(h / g)`` of the robot's nominal base height
+            (0.16 s on solo12). That is what a line support needs: solo12's pace at
+            duty 0.6 runs with it (0.25 s: 20 cm dip, 81 fallbacks); the trots of the
+            four robots and the 0.5 m/s pushes pass too (push dips 2.5/1.7 cm, were
+            4.7/0.9 cm with 0.35 s and dead zones 0.03 m / 0.3 m/s).
         foothold_max_offset_per_leg_length: Largest velocity-term shift / leg length.
         foothold_deadband_position: Base position error [m] ignored by the feedback.
         foothold_deadband_velocity: Base velocity error [m/s] ignored by the feedback.
-            0.3: above a nominal trot's own lateral sway (±0.23 m/s on solo12, ±0.31
-            on go1/anymal_c), which a smaller band (0.1-0.15) turned into a growing
-            oscillation (solo12 trot 6 s: 21 cm dip, 11° roll, 15 fallbacks). Speed
-            errors below it are left to the base task (a push can leave a slow drift).
+            0 (default): with the capture-point gain the trot's own sway no longer
+            excites the feedback, and a pace's sideways drift is caught at once (with
+            the former 0.3 m/s band the pace fell at 1.0 s).
         w_base_lin, w_base_ang, w_swing, w_posture, w_force: Task weights.
         w_reg_dv, w_reg_f: Regularization of ``v̇`` and of the forces (/ ``m g``).
         tau_max: Joint torque limits [N·m] overriding the robot's (None: the robot's).
@@ -112,10 +112,10 @@ class WBCConfig:
     posture_kp: float = 50.0
     posture_kd: float = 14.0
     foothold_kp: float = 1.0
-    foothold_kv: float | None = 0.35
+    foothold_kv: float | None = None
     foothold_max_offset_per_leg_length: float = 0.5
-    foothold_deadband_position: float = 0.03
-    foothold_deadband_velocity: float = 0.3
+    foothold_deadband_position: float = 0.0
+    foothold_deadband_velocity: float = 0.0
     w_base_lin: float = 10.0
     w_base_ang: float = 10.0
     w_swing: float = 10.0

@@ -375,3 +375,94 @@ def test_force_distribution_stays_in_the_cone_when_the_balance_is_impossible():
         elif b_lin[2] > 0:
             assert f.sum(0)[2] == pytest.approx(b_lin[2], abs=1e-6)
             assert f.sum(0)[0] == pytest.approx(mu * b_lin[2], rel=1e-3)  # at the limit
+
+
+def _two_foot_knots(ref, pair):
+    return np.flatnonzero(np.all(ref.contact == pair, axis=1))
+
+
+@pytest.fixture(scope="module")
+def pace(solo):
+    return generate(solo, GaitSchedule.named("pace"), (0.3, 0, 0), dt=0.005)
+
+
+def test_pace_stance_narrows_to_the_hips_and_its_sway_fits_friction(solo, pace):
+    from trajopt.sway import PeriodicSway, fit_stance
+
+    hips_y = hip_positions_in_base(solo)[:, 1]
+    nominal_y = (foot_positions(solo, solo.q_nominal) - solo.q_nominal[:3])[:, 1]
+    for leg in range(4):
+        c = pace.contact[:, leg]
+        rel_y = pace.p_feet[c, leg, 1]
+        # footholds: between the hip line and the nominal width (base path at y = 0)
+        assert np.all(np.abs(rel_y) >= np.abs(hips_y[leg]) - 1e-6)
+        assert np.all(np.abs(rel_y) < abs(nominal_y[leg]) - 0.03)
+    # the whole-body ground force (RNEA base rows, legs included) stays inside the
+    # WBC's pyramid (mu 0.6, margin 0.1: 0.38); 0.53 at the nominal width
+    d = solo.new_data()
+    B = np.array([pin.rnea(solo.model, d, pace.q[k], pace.v[k], pace.a[k])[:3]
+                  for k in range(pace.n)])
+    assert np.max(np.abs(B[:, 1]) / B[:, 2]) < 0.37
+    # fit_stance: the largest scale whose peak |acceleration| fits, per axis
+    ints = [[(td, td + 0.3) for td in np.arange(-1.0, 2.0, 0.5) + off]
+            for off in (0.0, 0.25, 0.0, 0.25)]
+    nxy = np.array([[0.2, 0.1], [0.2, -0.1], [-0.2, 0.1], [-0.2, -0.1]])
+    sway = PeriodicSway(ints, nxy, 0.0, 0.5, 40.0, 0.05)
+    scale, fitted = fit_stance(sway, None, 0.5 * sway.peak_acceleration()[1])
+    assert scale[1] == pytest.approx(0.5, abs=1e-6) and scale[0] == 1.0
+    np.testing.assert_allclose(fitted.peak_acceleration()[1],
+                               0.5 * sway.peak_acceleration()[1], rtol=1e-9)
+
+
+def test_whole_body_centre_of_pressure_lies_on_the_support_line(solo, pace):
+    """The RNEA base wrench (legs included) has its centre of pressure on the line of
+    the two stance feet (lateral offset < 2 mm; 1.5-2 cm with the pendulum alone)."""
+    from trajopt.external_forces import external_forces
+
+    d = solo.new_data()
+    for pair in ([True, False, True, False], [False, True, False, True]):
+        ks = _two_foot_knots(pace, pair)
+        assert len(ks) > 20
+        for k in ks[::3]:
+            q, v, a = pace.q[k], pace.v[k], pace.a[k]
+            b = pin.rnea(solo.model, d, q, v, a)[:6]
+            f, tau = b[:3], b[3:]  # level base, zero yaw: base frame = world
+            rz = solo.foot_radius - q[2]
+            y_cop = q[1] + (tau[0] + rz * f[1]) / f[2]
+            y_line = pace.p_feet[k, pair, 1].mean()
+            assert abs(y_cop - y_line) < 2e-3
+            # so the reference forces make the whole base wrench (moment rows too)
+            pin.forwardKinematics(solo.model, d, q)
+            fext = external_forces(solo, d, pace.p_feet[k], pace.f_feet[k])
+            res = pin.rnea(solo.model, d, q, v, a, fext)[:6]
+            assert np.abs(res[3]) < 0.02  # roll moment residual [N·m] (m g h = 5.9)
+
+
+def test_line_support_gaits_bounce_for_equal_foot_loads(solo, pace):
+    from trajopt.sway import line_support_axes
+
+    two = _two_foot_knots(pace, [True, False, True, False])
+    per_foot = pace.f_feet[two][:, [0, 2], 2].mean()
+    assert per_foot < 0.95 * solo.mass * G / 2  # lighter than half the weight
+    assert 0.005 < np.ptp(pace.q[:, 2]) < 0.03  # a bounce of about a centimetre
+    # line supports: pace across y, bound across x, none for trot and walk
+    for name, expect in (("pace", (False, True)), ("bound", (True, False)),
+                         ("trot", (False, False)), ("walk", (False, False))):
+        g = GaitSchedule.named(name)
+        from trajopt.footholds import stance_intervals
+
+        ints = [stance_intervals(g, leg, 0.0, g.period, None) for leg in range(4)]
+        nxy = np.array([[0.2, 0.15], [0.2, -0.15], [-0.2, 0.15], [-0.2, -0.15]])
+        assert tuple(line_support_axes(ints, nxy, 0.0, g.period)) == expect, name
+    trot = generate(solo, GaitSchedule.named("trot"), (0.3, 0, 0), duration=1.0, dt=0.01)
+    np.testing.assert_allclose(trot.q[:, 2], trot.q[0, 2], atol=1e-12)  # no bounce
+
+
+def test_line_support_options_are_validated():
+    with pytest.raises(InvalidHeuristicParameter,
+                       match=r"sway_max_acceleration_per_g: must be > 0"):
+        HeuristicOptions(sway_max_acceleration_per_g=0.0)
+    with pytest.raises(InvalidHeuristicParameter, match=r"min_stance_scale: must be in \[0, 1\]"):
+        HeuristicOptions(min_stance_scale=1.5)
+    with pytest.raises(InvalidHeuristicParameter, match=r"zmp_iterations: must be an integer"):
+        HeuristicOptions(zmp_iterations=-1)

@@ -58,26 +58,63 @@ def test_stand_then_trot(name):
     assert np.all(ft <= s.surface.mu * Fs[..., 2] * (1 + 1e-9) + 1e-9)
 
 
-@pytest.mark.parametrize(("gait", "frequency", "duty", "duration", "config"), [
-    ("walk", 1.5, None, 3.0, {}),
-    ("pace", 1.5, 0.75, 5.0, {}),
-    ("bound", 1.5, 0.75, 5.0, {}),
-])
-def test_other_gaits_on_solo12_do_not_fall(solo12, gait, frequency, duty, duration, config):
-    """Pace and bound stand on a line of two feet: with the heuristic reference they
-    need four-foot phases between the pairs (duty 0.75; at GaitSchedule's default 0.6
-    pace falls at 1.8 s, bound at 0.35 s; pace at 0.7 survives but sags 14-17 cm).
-    WBCConfig defaults otherwise (attitude gains 200/28, horizontal position-error
-    clip 0.05 leg lengths). Measured over 5 s: pace dips 11.1 cm (a start transient,
-    under 3 cm after 2.5 s) with roll/pitch 5.6°, bound 16.4 cm / 8.9°, no fallback;
-    walk (3 s) has one fallback tick with the foothold feedback on."""
-    ref = generate(solo12, GaitSchedule.named(gait, frequency, duty), speed=(0.3, 0.0, 0.0),
+def _in_cones(log, sim_, cfg, robot):
+    """Every planned (QP) force inside the configured pyramid, every simulated one in
+    the surface's cone."""
+    F = qp_forces(log)
+    tol = 1e-6 * robot.mass * 9.81
+    mu_pyr = cfg.mu_effective * np.cos(np.pi / cfg.friction_facets)
+    Fs = log.f_contact
+    return (np.all(F[..., 2] >= -tol)
+            and np.all(np.abs(F[..., :2]) <= mu_pyr * F[..., 2:] + tol)
+            and np.all(np.linalg.norm(Fs[..., :2], axis=-1)
+                       <= sim_.surface.mu * Fs[..., 2] * (1 + 1e-9) + 1e-9))
+
+
+def test_pace_at_its_default_duty_tracks_on_solo12(solo12):
+    """Pace 1.5 Hz at GaitSchedule's default duty 0.6, WBCConfig defaults, 5 s.
+
+    Two feet on one side for 80 % of the cycle: the heuristic reference narrows the
+    stance to the hips (the pendulum sway then needs |f_y|/f_z <= 0.31 instead of
+    0.53), puts the whole-body centre of pressure on the support line and bounces for
+    equal foot loads; the WBC steps by the capture point and weights down the base's
+    lateral row on the line (it can only be bought with friction). Measured: 0.300 m/s
+    of 0.3, height -2.2/+0.9 cm, roll 1.5°, pitch 0.4°, no fallback (it fell at 1.8 s
+    before these changes).
+    """
+    cfg = wbc.WBCConfig()
+    ref = generate(solo12, GaitSchedule.named("pace", 1.5), speed=(0.3, 0.0, 0.0), dt=0.005)
+    log, _, s = run_closed_loop(solo12, ref, 5.0, cfg)
+    assert log.stop_reason == "completed"
+    assert np.max(np.abs(log.q[:, 2] - solo12.base_height_nominal)) < 0.035
+    assert np.max(np.abs(np.degrees(roll_pitch(log)))) < 5.0
+    k0 = int(ref.period / 1e-3)
+    v_mean = (log.q[-1, 0] - log.q[k0, 0]) / (log.t[-1] - log.t[k0])
+    assert abs(v_mean - 0.3) < 0.2 * 0.3
+    assert log.diagnostic("fallback_count")[-1] == 0
+    assert _in_cones(log, s, cfg, solo12)
+
+
+@pytest.mark.parametrize(("gait", "duty", "duration"), [("walk", None, 3.0),
+                                                        ("bound", 0.75, 5.0)])
+def test_other_gaits_on_solo12_do_not_fall(solo12, gait, duty, duration):
+    """Walk (default duty 0.75) and bound (duty 0.75), WBCConfig defaults.
+
+    The bound at its default duty 0.6 still falls (at 2.2-2.4 s at 0.1-0.3 m/s):
+    on a front or hind pair the hip-flexion torque is about ``(m g / 2) L_hip`` = 2.4
+    of solo12's 2.7 N·m whatever the stance width (the friction force that balances
+    the pitch moment loads the hip as much as the lever it saves), so gathering the
+    feet (as the pace narrows) does not help, and without it the pendulum needs
+    |f_x|/f_z = 0.71 > 0.38. Measured here: bound 0.313 m/s, dip 12.1 cm (was 16.4),
+    pitch 6.5°, no fallback; walk 0.300 m/s, no fallback.
+    """
+    ref = generate(solo12, GaitSchedule.named(gait, 1.5, duty), speed=(0.3, 0.0, 0.0),
                    dt=0.005)
-    log, _, _ = run_closed_loop(solo12, ref, duration, wbc.WBCConfig(**config))
+    log, _, _ = run_closed_loop(solo12, ref, duration, wbc.WBCConfig())
     assert log.stop_reason == "completed"
     assert np.min(log.q[:, 2]) > 0.3 * solo12.base_height_nominal
     assert np.max(np.abs(np.degrees(roll_pitch(log)))) < 20.0
-    assert log.diagnostic("fallback_count")[-1] <= 1
+    assert log.diagnostic("fallback_count")[-1] == 0
 
 
 @pytest.mark.parametrize(("t_push", "side"), [(1.0, 1.0), (1.17, -1.0)])
