@@ -182,6 +182,14 @@ class LogRecorder:
         self.diagnostic_names = tuple(names)
         self.buf["diagnostics"] = np.zeros((self.n_max, len(names)))
 
+    def diagnostics_row(self) -> np.ndarray:
+        """The diagnostics row of the tick being recorded (a view to write into).
+
+        For controllers that write their diagnostics in place; :meth:`append` then
+        gets ``diagnostics=None`` and leaves the row as written.
+        """
+        return self.buf["diagnostics"][self.n]
+
     def append(self, t, q, v, readings, tau, f_contact, contact, diagnostics=None) -> None:
         """Record one tick."""
         k = self.n
@@ -192,13 +200,14 @@ class LogRecorder:
         b["tau"][k] = tau
         b["f_contact"][k] = f_contact
         b["contact"][k] = contact
-        b["sensor_q_joints"][k] = readings.q_joints
-        b["sensor_v_joints"][k] = readings.v_joints
-        b["imu_angular_velocity"][k] = readings.imu_angular_velocity_in_imu
-        b["imu_specific_force"][k] = readings.imu_specific_force_in_imu
-        b["imu_orientation_xyzw"][k] = readings.imu_orientation_xyzw
-        b["foot_force_normal"][k] = readings.foot_force_normal
-        b["contact_switch"][k] = readings.contact
+        r = readings
+        b["sensor_q_joints"][k] = r.q_joints
+        b["sensor_v_joints"][k] = r.v_joints
+        b["imu_angular_velocity"][k] = r.imu_angular_velocity_in_imu
+        b["imu_specific_force"][k] = r.imu_specific_force_in_imu
+        b["imu_orientation_xyzw"][k] = r.imu_orientation_xyzw
+        b["foot_force_normal"][k] = r.foot_force_normal
+        b["contact_switch"][k] = r.contact
         if diagnostics is not None and self.diagnostic_names:
             b["diagnostics"][k] = diagnostics
         self.n = k + 1

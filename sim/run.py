@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+import numba
 import numpy as np
 
 from models import Command
@@ -63,21 +64,46 @@ def _versions() -> dict[str, str]:
     return out
 
 
+@numba.njit(cache=True, nogil=True)
+def _state_code(q: np.ndarray, v: np.ndarray, v_joint_max: np.ndarray, base_speed: float,
+                base_rate: float) -> tuple:
+    """``(code, value, joint)``: 0 fine, 1 NaN/Inf, 2 base speed, 3 base rate, 4 a joint."""
+    for x in q:
+        if not math.isfinite(x):
+            return 1, 0.0, -1
+    for x in v:
+        if not math.isfinite(x):
+            return 1, 0.0, -1
+    speed = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+    if speed > base_speed:
+        return 2, speed, -1
+    rate = math.sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5])
+    if rate > base_rate:
+        return 3, rate, -1
+    worst, j_worst = -math.inf, -1
+    over = False
+    for j in range(v.shape[0] - 6):
+        vj = abs(v[6 + j])
+        over = over or vj > v_joint_max[j]
+        if vj - v_joint_max[j] > worst:  # np.argmax: the first of equal maxima
+            worst, j_worst = vj - v_joint_max[j], j
+    if over:
+        return 4, abs(v[6 + j_worst]), j_worst
+    return 0, 0.0, -1
+
+
 def _check(sim, limits: DivergenceLimits, e0: float, e_scale: float, v_joint_max,
            with_energy: bool) -> str | None:
     q, v = sim._q, sim._v
-    if not (np.isfinite(q).all() and np.isfinite(v).all()):
+    code, value, j = _state_code(q, v, v_joint_max, limits.base_speed, limits.base_rate)
+    if code == 1:
         return "NaN/Inf in the state"
-    speed = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
-    if speed > limits.base_speed:
-        return f"runaway velocity: base speed {speed:.3g} m/s > {limits.base_speed:g} m/s"
-    rate = math.sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5])
-    if rate > limits.base_rate:
-        return f"runaway velocity: base rate {rate:.3g} rad/s > {limits.base_rate:g} rad/s"
-    vj = np.abs(v[6:])
-    if (vj > v_joint_max).any():
-        j = int(np.argmax(vj - v_joint_max))
-        return (f"runaway velocity: joint {sim.robot.joint_names[j]} at {vj[j]:.3g} rad/s > "
+    if code == 2:
+        return f"runaway velocity: base speed {value:.3g} m/s > {limits.base_speed:g} m/s"
+    if code == 3:
+        return f"runaway velocity: base rate {value:.3g} rad/s > {limits.base_rate:g} rad/s"
+    if code == 4:
+        return (f"runaway velocity: joint {sim.robot.joint_names[j]} at {value:.3g} rad/s > "
                 f"{v_joint_max[j]:.3g} rad/s")
     h = float(sim.terrain.height(q[0], q[1]))
     if q[2] < h:
@@ -102,7 +128,10 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     Args:
         simulator: A ``sim.Simulator``.
         controller: ``reset()`` and ``__call__(t, readings) -> models.Command``; optional
-            ``diagnostics() -> Mapping[str, float]`` (same keys every tick), logged.
+            ``diagnostics() -> Mapping[str, float]`` (same keys every tick), logged. A
+            controller may also offer ``diagnostics_into(row)``, writing the same values
+            in the same order into the float array ``row`` (the log's row: no mapping is
+            built per tick); the names still come from ``diagnostics()`` at the first tick.
         duration: Simulated time [s] (> 0).
         control_dt: Controller period [s], an integer multiple of ``physics_dt``.
         realtime: Pace the loop to wall-clock time.
@@ -146,6 +175,7 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     n_ticks = int(math.floor(duration / control_dt + 1e-9))
     rec = LogRecorder(n_ticks, robot.nq, robot.nv, robot.nj)
     diag_fn = getattr(controller, "diagnostics", None)
+    diag_into = getattr(controller, "diagnostics_into", None) if diag_fn is not None else None
     meta = {
         **simulator.describe(),
         "control_dt": float(control_dt),
@@ -180,10 +210,13 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
             simulator.set_command(cmd)
             diag = None
             if diag_fn is not None:
-                d = diag_fn()
                 if k == 0:
-                    rec.set_diagnostic_names(tuple(d.keys()))
-                diag = [float(d[name]) for name in rec.diagnostic_names]
+                    rec.set_diagnostic_names(tuple(diag_fn().keys()))
+                if diag_into is not None:
+                    diag_into(rec.diagnostics_row())  # written in place; append skips it
+                else:
+                    d = diag_fn()
+                    diag = [float(d[name]) for name in rec.diagnostic_names]
             t_end = t + control_dt
             if pushes and any(p.t_start < t_end and p.t_end > t for p in pushes):
                 _advance_with_pushes(simulator, pushes, n_sub)

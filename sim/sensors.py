@@ -14,11 +14,62 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numba
 import numpy as np
 import pinocchio as pin
 
 from models import Robot, SensorReadings, State
 from sim.errors import InvalidParameter
+
+
+@numba.njit(cache=True, nogil=True)
+def _ideal_kernel(q: np.ndarray, v: np.ndarray, a: np.ndarray, F: np.ndarray,
+                  normal: np.ndarray, g: np.ndarray, out: np.ndarray) -> None:
+    """Exact readings (every model None) into ``out``, in the order of ``_ideal_views``.
+
+    The same operations as the general path: the quaternion's rotation matrix as
+    Eigen's ``toRotationMatrix``, specific force ``acc - R^T g`` with
+    ``acc = a_lin + ω × v_lin``, normal forces ``max(F_i · n_i, 0)``.
+    """
+    nq, nv = q.shape[0], v.shape[0]
+    nj = nv - 6
+    for j in range(nj):
+        out[j] = q[7 + j]
+        out[nj + j] = v[6 + j]
+    o = 2 * nj
+    out[o], out[o + 1], out[o + 2] = v[3], v[4], v[5]
+    x, y, z, w = q[3], q[4], q[5], q[6]
+    tx, ty, tz = 2.0 * x, 2.0 * y, 2.0 * z
+    twx, twy, twz = tx * w, ty * w, tz * w
+    txx, txy, txz = tx * x, ty * x, tz * x
+    tyy, tyz, tzz = ty * y, tz * y, tz * z
+    R00, R01, R02 = 1.0 - (tyy + tzz), txy - twz, txz + twy
+    R10, R11, R12 = txy + twz, 1.0 - (txx + tzz), tyz - twx
+    R20, R21, R22 = txz - twy, tyz + twx, 1.0 - (txx + tyy)
+    wx, wy, wz, ux, uy, uz = v[3], v[4], v[5], v[0], v[1], v[2]
+    acc0 = a[0] + wy * uz - wz * uy
+    acc1 = a[1] + wz * ux - wx * uz
+    acc2 = a[2] + wx * uy - wy * ux
+    out[o + 3] = acc0 - (R00 * g[0] + R10 * g[1] + R20 * g[2])
+    out[o + 4] = acc1 - (R01 * g[0] + R11 * g[1] + R21 * g[2])
+    out[o + 5] = acc2 - (R02 * g[0] + R12 * g[1] + R22 * g[2])
+    for j in range(4):
+        out[o + 6 + j] = q[3 + j]
+    for i in range(4):
+        fn = F[i, 0] * normal[i, 0] + F[i, 1] * normal[i, 1] + F[i, 2] * normal[i, 2]
+        out[o + 10 + i] = fn if fn > 0.0 else 0.0
+    o += 14
+    for j in range(nq):
+        out[o + j] = q[j]
+    for j in range(nv):
+        out[o + nq + j] = v[j]
+
+
+def _ideal_views(flat: np.ndarray, nq: int, nv: int) -> tuple:
+    nj = nv - 6
+    o = 2 * nj
+    return (flat[:nj], flat[nj:o], flat[o:o + 3], flat[o + 3:o + 6], flat[o + 6:o + 10],
+            flat[o + 10:o + 14], flat[o + 14:o + 14 + nq], flat[o + 14 + nq:])
 
 
 def _check_rate(name: str, rate_hz: float | None) -> None:
@@ -190,7 +241,8 @@ class SensorSuite:
         self.foot_force = foot_force
         self.contact_switch = contact_switch
         self.seed = int(seed)
-        self._g = np.asarray(robot.gravity, dtype=float)
+        self._g = np.ascontiguousarray(robot.gravity, dtype=float)
+        self._ideal = self.ideal
         self._held = {
             "enc": _Held(encoders.rate_hz if encoders else None),
             "imu": _Held(imu.rate_hz if imu else None),
@@ -290,8 +342,16 @@ class SensorSuite:
         y[fn < m.range_min] = 0.0
         return y
 
+    @property
+    def ideal(self) -> bool:
+        """Whether every sensor reads exactly (no model set)."""
+        return (self.encoders is None and self.imu is None and self.foot_force is None
+                and self.contact_switch is None)
+
     def read(self, sim) -> SensorReadings:
         """Readings at the simulator's current state (each sensor at its own rate)."""
+        if self._ideal:
+            return self._read_ideal(sim)
         t = sim.t
         q, v = sim._q, sim._v
         h = self._held
@@ -322,6 +382,23 @@ class SensorSuite:
             contact=h["sw"].value.copy(),
             ground_truth=State(t, q.copy(), v.copy()),
         )
+
+    def _read_ideal(self, sim) -> SensorReadings:
+        """:meth:`read` of the ideal suite: one kernel into one fresh array (~5 µs).
+
+        The general path's values (exact copies of the state, the same specific force
+        and normal forces), without its dozen numpy calls.
+        """
+        t = sim.t
+        q, v = sim._q, sim._v
+        nq, nv = q.shape[0], v.shape[0]
+        flat = np.empty(2 * nv - 12 + 14 + nq + nv)
+        _ideal_kernel(q, v, sim._a_last, sim._F, sim.contact.normal, self._g, flat)
+        qj, vj, gyro, acc, quat, fn, q_gt, v_gt = _ideal_views(flat, nq, nv)
+        return SensorReadings(
+            t=t, q_joints=qj, v_joints=vj, imu_angular_velocity_in_imu=gyro,
+            imu_specific_force_in_imu=acc, imu_orientation_xyzw=quat, foot_force_normal=fn,
+            contact=sim._flags.copy(), ground_truth=State(t, q_gt, v_gt))
 
     def describe(self) -> dict:
         """JSON-able description."""

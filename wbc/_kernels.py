@@ -452,3 +452,128 @@ def foothold_targets(R: np.ndarray, v: np.ndarray, p: np.ndarray, q_ref: np.ndar
         for k in range(3):
             p_des[i, k] = p_ref[i, k] + (1.0 - sig) * d_lo[i, k] + sig * d[k]
             v_des[i, k] = v_feet_ref[i, k] + dsig * (d[k] - d_lo[i, k])
+
+
+@numba.njit(**_NJIT)
+def all_finite(q: np.ndarray, v: np.ndarray) -> bool:
+    """Whether every entry of ``q`` and ``v`` is finite."""
+    for x in q:
+        if not math.isfinite(x):
+            return False
+    for x in v:
+        if not math.isfinite(x):
+            return False
+    return True
+
+
+@numba.njit(**_NJIT)
+def clip_torques(tau_full: np.ndarray, tau_max: np.ndarray, out: np.ndarray) -> float:
+    """``out = clip(tau_full[6:], -tau_max, tau_max)``; returns ``|tau_full[:6]|``.
+
+    NaN (instead of the norm) if any torque is not finite.
+    """
+    w = 0.0
+    for i in range(6):
+        w += tau_full[i] * tau_full[i]
+    finite = math.isfinite(w)
+    for j in range(out.shape[0]):
+        x = tau_full[6 + j]
+        finite = finite and math.isfinite(x)
+        out[j] = max(min(x, tau_max[j]), -tau_max[j])
+    return math.sqrt(w) if finite else math.nan
+
+
+@numba.njit(**_NJIT)
+def minus_jt_f(tau_rnea: np.ndarray, J: np.ndarray, f: np.ndarray, out: np.ndarray) -> None:
+    """``out = tau_rnea - Jᵀ f`` (``J`` the stacked foot Jacobians ``(12, nv)``)."""
+    for c in range(out.shape[0]):
+        s = 0.0
+        for r in range(J.shape[0]):
+            s += J[r, c] * f[r]
+        out[c] = tau_rnea[c] - s
+
+
+@numba.njit(**_NJIT)
+def foot_drift(J_world: np.ndarray, v: np.ndarray, p_feet: np.ndarray, chains: np.ndarray,
+               joint_start: np.ndarray, dJv: np.ndarray) -> None:
+    """``J̇_i v`` of each foot point: its classical acceleration at ``v̇ = 0``.
+
+    What ``getFrameClassicalAcceleration(..., LOCAL_WORLD_ALIGNED).linear`` returns after
+    ``computeAllTerms``, from the world joint Jacobians alone: along foot ``i``'s chain
+    (joints in index order; ``joint_start[c]`` marks a joint's first column) the body
+    velocity ``V`` (spatial, at the world origin) accumulates ``J_c v_c``, and the
+    columns move as ``J̇_c = V ×ₘ J_c`` (Pinocchio's ``dJ``; joints whose motion
+    subspace is constant in their own frame). The body's spatial acceleration is
+    ``a = Σ_c J̇_c v_c``; at the foot point ``p``: ``a_p = a_lin + α × p`` and the
+    classical acceleration ``a_p + ω × (v_lin + ω × p)``.
+    """
+    nv = v.shape[0]
+    for f in range(4):
+        vl0 = vl1 = vl2 = 0.0
+        va0 = va1 = va2 = 0.0
+        al0 = al1 = al2 = 0.0
+        aa0 = aa1 = aa2 = 0.0
+        c = 0
+        while c < nv:
+            if not chains[f, c]:
+                c += 1
+                continue
+            e = c + 1
+            while e < nv and not joint_start[e]:
+                e += 1
+            for k in range(c, e):
+                vk = v[k]
+                vl0 += J_world[0, k] * vk
+                vl1 += J_world[1, k] * vk
+                vl2 += J_world[2, k] * vk
+                va0 += J_world[3, k] * vk
+                va1 += J_world[4, k] * vk
+                va2 += J_world[5, k] * vk
+            for k in range(c, e):
+                ml0, ml1, ml2 = J_world[0, k], J_world[1, k], J_world[2, k]
+                ma0, ma1, ma2 = J_world[3, k], J_world[4, k], J_world[5, k]
+                vk = v[k]
+                # V x_m M = (ω × m_lin + v × m_ang, ω × m_ang)
+                al0 += (va1 * ml2 - va2 * ml1 + vl1 * ma2 - vl2 * ma1) * vk
+                al1 += (va2 * ml0 - va0 * ml2 + vl2 * ma0 - vl0 * ma2) * vk
+                al2 += (va0 * ml1 - va1 * ml0 + vl0 * ma1 - vl1 * ma0) * vk
+                aa0 += (va1 * ma2 - va2 * ma1) * vk
+                aa1 += (va2 * ma0 - va0 * ma2) * vk
+                aa2 += (va0 * ma1 - va1 * ma0) * vk
+            c = e
+        px, py, pz = p_feet[f, 0], p_feet[f, 1], p_feet[f, 2]
+        # point velocity and spatial acceleration at p
+        vp0 = vl0 + va1 * pz - va2 * py
+        vp1 = vl1 + va2 * px - va0 * pz
+        vp2 = vl2 + va0 * py - va1 * px
+        ap0 = al0 + aa1 * pz - aa2 * py
+        ap1 = al1 + aa2 * px - aa0 * pz
+        ap2 = al2 + aa0 * py - aa1 * px
+        dJv[f, 0] = ap0 + va1 * vp2 - va2 * vp1
+        dJv[f, 1] = ap1 + va2 * vp0 - va0 * vp2
+        dJv[f, 2] = ap2 + va0 * vp1 - va1 * vp0
+
+
+@numba.njit(**_NJIT)
+def state_terms_drift(M_upper: np.ndarray, nle: np.ndarray, J_world: np.ndarray,
+                      p_feet: np.ndarray, chains: np.ndarray, joint_start: np.ndarray,
+                      v: np.ndarray, M: np.ndarray, h: np.ndarray, J_feet: np.ndarray,
+                      v_feet: np.ndarray, dJv: np.ndarray) -> None:
+    """:func:`state_terms` and :func:`foot_drift` in one call."""
+    state_terms(M_upper, nle, J_world, p_feet, chains, v, M, h, J_feet, v_feet)
+    foot_drift(J_world, v, p_feet, chains, joint_start, dJv)
+
+
+@numba.njit(**_NJIT)
+def torque_rows(M: np.ndarray, J: np.ndarray, h: np.ndarray, tau_max: np.ndarray,
+                C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
+    """Joint rows ``[M_a, -J_aᵀ]`` of the dynamics into ``C``, bounds ``-h_a ∓ τ_max``."""
+    nv = M.shape[0]
+    for r in range(6, nv):
+        for c in range(nv):
+            C[r - 6, c] = M[r, c]
+        for c in range(12):
+            C[r - 6, nv + c] = -J[c, r]
+        hr = -h[r]
+        u[r - 6] = hr + tau_max[r - 6]
+        l[r - 6] = hr - tau_max[r - 6]

@@ -11,6 +11,7 @@ import numpy as np
 
 from models import LEG_NAMES, Command, Robot, SensorReadings
 from models.kinematics import leg_length
+from wbc import _kernels
 from wbc.builder import ProblemBuilder
 from wbc.config import WBCConfig
 from wbc.constraints import (
@@ -54,6 +55,11 @@ DIAGNOSTIC_KEYS: tuple[str, ...] = (
     *(f"f_{leg}_{c}" for leg in LEG_NAMES for c in "xyz"),
     *(f"activation_{leg}" for leg in LEG_NAMES),
 )
+_I = {k: i for i, k in enumerate(DIAGNOSTIC_KEYS)}
+(_STATUS, _ITER, _RETRIES, _SOLVE_US, _TICK_US, _VIOL, _ACTIVE, _FALLBACKS, _RELAXED, _HELD,
+ _E_POS, _E_ORI, _E_SWING, _E_POST, _WRENCH) = (_I[k] for k in DIAGNOSTIC_KEYS[:15])
+_F0 = _I[f"f_{LEG_NAMES[0]}_x"]
+_A0 = _I[f"activation_{LEG_NAMES[0]}"]
 
 
 class WholeBodyController:
@@ -148,12 +154,15 @@ class WholeBodyController:
         self.ctx.swing_progress = self.blender.swing_progress
         self.ctx.swing_duration = self.blender.swing_duration
         self.inverse_dynamics = InverseDynamics(robot)
-        self._force_keys = tuple(f"f_{leg}_{c}" for leg in LEG_NAMES for c in "xyz")
-        self._activation_keys = tuple(f"activation_{leg}" for leg in LEG_NAMES)
-        self._forces = np.zeros(12)
-        self._diag = dict.fromkeys(
-            k for k in DIAGNOSTIC_KEYS
-            if k not in self._force_keys and k not in self._activation_keys)
+        # the reference is sampled into one preallocated buffer (trajopt.Reference);
+        # any other object with sample(t) is sampled the plain way
+        self._ref_buffer = (reference.new_sample_buffer()
+                            if hasattr(reference, "sample_into") else None)
+        # diagnostics: one float array in DIAGNOSTIC_KEYS order, written in place
+        self._dvals = np.zeros(len(DIAGNOSTIC_KEYS))
+        self._x_dv = self.layout.dv
+        self._x_forces = self.layout.forces
+        self._x_closure = self.layout.closure if self.layout.n_closure else None
         # A "solved" answer must meet the constraints to this absolute accuracy
         # (equality rows are in N, N·m and m/s²).
         self._violation_tol = 1e-4
@@ -205,9 +214,7 @@ class WholeBodyController:
         self._last_tau = np.zeros(self.robot.nj)
         self._has_last = False
         self._fallbacks = self._relaxed = self._held = self._cold_retries = 0
-        for k in self._diag:
-            self._diag[k] = 0.0
-        self._forces[:] = 0.0
+        self._dvals[:] = 0.0
 
     def __call__(self, t: float, readings: SensorReadings) -> Command:
         """One control tick: torques for the state in ``readings`` at time ``t`` [s]."""
@@ -215,17 +222,20 @@ class WholeBodyController:
         gt = readings.ground_truth
         if gt is None:
             raise MissingGroundTruth()
-        d = self._diag
+        d = self._dvals
         q, v = gt.q, gt.v
-        if not (math.isfinite(float(q @ q)) and math.isfinite(float(v @ v))):
+        if not _kernels.all_finite(q, v):
             tau = self._hold()
-            self._finish(d, t0, None, None, HELD)
+            self._finish(d, t0, HELD)
             return Command(tau=tau)
         self.state.update(q, v)
-        self.ctx.t = t
-        self.ctx.ref = self.reference.sample(t)
+        ctx = self.ctx
+        ctx.t = t
+        buf = self._ref_buffer
+        ctx.ref = (self.reference.sample(t) if buf is None
+                   else self.reference.sample_into(t, buf))
         self.blender.update(t)
-        problem = self.builder.build(self.ctx)
+        problem = self.builder.build(ctx)
         sol = self.backend.solve(problem)
         status = SOLVED
         viol = sol.primal_residual if sol.found else math.inf
@@ -234,40 +244,44 @@ class WholeBodyController:
             status = RELAXED if sol is not None else HELD
         if sol is None:
             tau = self._hold()
-            self._finish(d, t0, None, problem, HELD)
+            self._finish(d, t0, HELD)
             return Command(tau=tau)
-        x = sol.x[: self.layout.n]
-        forces = x[self.layout.forces].reshape(4, 3)
-        tau_full = self.inverse_dynamics.compute(self.state, x[self.layout.dv], forces,
-                                                 x[self.layout.closure])
-        tau = np.minimum(tau_full[6:], self.tau_max)
-        np.maximum(tau, self._neg_tau_max, out=tau)
-        if not math.isfinite(float(tau @ tau)):
+        x = sol.x
+        forces = x[self._x_forces]
+        tau_full = self.inverse_dynamics.compute(
+            self.state, x[self._x_dv], forces,
+            None if self._x_closure is None else x[self._x_closure])
+        tau = np.empty(self.robot.nj)
+        wrench = _kernels.clip_torques(tau_full, self.tau_max, tau)
+        if not wrench >= 0.0:  # NaN: a non-finite torque
             tau = self._hold()
-            self._finish(d, t0, None, problem, HELD)
+            self._finish(d, t0, HELD)
             return Command(tau=tau)
         self._last_tau[:] = tau
         self._has_last = True
         self.last_solution = sol
         if sol.cold_retry:
             self._cold_retries += 1
-        d["qp_cold_retries"] = float(self._cold_retries)
-        d["qp_iterations"] = float(sol.iterations)
-        d["qp_solve_time_us"] = sol.solve_time * 1e6
-        d["qp_violation"] = float(viol)
-        d["active_constraints"] = float(sol.n_active)
-        w = tau_full[:6]
-        d["base_wrench_residual"] = math.sqrt(float(w @ w))
-        self._forces[:] = forces.reshape(12)
-        self._finish(d, t0, sol, problem, status)
+        d[_RETRIES] = self._cold_retries
+        d[_ITER] = sol.iterations
+        d[_SOLVE_US] = sol.solve_time * 1e6
+        d[_VIOL] = viol
+        d[_ACTIVE] = sol.n_active
+        d[_WRENCH] = wrench
+        d[_F0:_F0 + 12] = forces
+        self._finish(d, t0, status)
         return Command(tau=tau)
 
     def diagnostics(self) -> Mapping[str, float]:
         """Per-tick scalars (same keys every tick, see ``DIAGNOSTIC_KEYS``)."""
-        d = dict(self._diag)
-        d.update(zip(self._force_keys, self._forces.tolist()))
-        d.update(zip(self._activation_keys, self.blender.activation.tolist()))
-        return d
+        return dict(zip(DIAGNOSTIC_KEYS, self._dvals.tolist()))
+
+    def diagnostics_into(self, row: np.ndarray) -> None:
+        """Write :meth:`diagnostics` values, in ``DIAGNOSTIC_KEYS`` order, into ``row``.
+
+        ``sim.run``'s fast path: no mapping is built per tick.
+        """
+        row[:] = self._dvals
 
     # -- helpers ------------------------------------------------------------------------
     def _solve_relaxed(self, problem: Problem) -> tuple[QPSolution | None, float]:
@@ -284,15 +298,16 @@ class WholeBodyController:
         self._held += 1
         return self._last_tau.copy()
 
-    def _finish(self, d: dict, t0: float, sol, problem, status: int) -> None:
+    def _finish(self, d: np.ndarray, t0: float, status: int) -> None:
         if status != SOLVED:
             self._fallbacks += 1
-        d["qp_status"] = float(status)
-        d["fallback_count"] = float(self._fallbacks)
-        d["relaxed_count"] = float(self._relaxed)
-        d["held_count"] = float(self._held)
-        d["err_base_position"] = self.base_task.position_error
-        d["err_base_orientation"] = self.base_task.orientation_error
-        d["err_swing"] = self.swing_task.error
-        d["err_posture"] = self.posture_task.error
-        d["tick_time_us"] = (time.perf_counter() - t0) * 1e6
+        d[_STATUS] = status
+        d[_FALLBACKS] = self._fallbacks
+        d[_RELAXED] = self._relaxed
+        d[_HELD] = self._held
+        d[_E_POS] = self.base_task.position_error
+        d[_E_ORI] = self.base_task.orientation_error
+        d[_E_SWING] = self.swing_task.error
+        d[_E_POST] = self.posture_task.error
+        d[_A0:_A0 + 4] = self.blender.activation
+        d[_TICK_US] = (time.perf_counter() - t0) * 1e6

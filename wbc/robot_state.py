@@ -19,8 +19,10 @@ class RobotState:
     joint Jacobians, and the zero-``v̇`` accelerations) and ``updateFramePlacements``
     once, then forms the four foot Jacobians ``J_i`` (``LOCAL_WORLD_ALIGNED``, linear
     rows) from the joint Jacobians ``data.J`` (a kernel, equal to
-    ``getFrameJacobian``: tests/wbc/test_robot_state.py) and reads
-    ``J̇_i v`` = ``getFrameClassicalAcceleration`` at ``v̇ = 0``. Arrays are
+    ``getFrameJacobian``: tests/wbc/test_robot_state.py) and ``J̇_i v`` (the foot's
+    classical acceleration at ``v̇ = 0``, ``getFrameClassicalAcceleration``) from the
+    same Jacobians and ``v`` (:func:`wbc._kernels.foot_drift`, equal to Pinocchio's to
+    1e-14; Pinocchio's call for joints the kernel does not cover). Arrays are
     preallocated and overwritten in place.
 
     Attributes:
@@ -66,6 +68,14 @@ class RobotState:
                 if j > 0:
                     self._chains[i, m.joints[j].idx_v: m.joints[j].idx_v + m.joints[j].nv] = True
         self._fids = tuple(robot.foot_frame_ids)
+        # J̇v by the kernel (foot_drift) when every joint's motion subspace is constant in
+        # its own frame: the free flyer and 1-DoF joints (all robots here); else Pinocchio
+        self._joint_start = np.zeros(nv, bool)
+        for j in m.joints[1:]:
+            self._joint_start[j.idx_v] = True
+        self._drift_kernel = all(
+            j.nv == 1 or (k == 1 and j.shortname() == "JointModelFreeFlyer")
+            for k, j in enumerate(m.joints) if k > 0)
         # Views into Pinocchio's data (they follow every update without a copy).
         self._p_views = [self.data.oMf[f].translation for f in self._fids]
         self.R_base = self.data.oMi[1].rotation
@@ -84,12 +94,18 @@ class RobotState:
         self.v[:] = v
         pin.computeAllTerms(m, d, self.q, self.v)
         pin.updateFramePlacements(m, d)
-        p, dJv = self.p_feet, self.dJv_feet
-        for i, fid in enumerate(self._fids):
-            p[i] = self._p_views[i]
-            dJv[i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
-        _kernels.state_terms(d.M, d.nle, d.J, p, self._chains, self.v, self.M, self.h,
-                             self.J_feet, self.v_feet)
+        p, pv = self.p_feet, self._p_views
+        p[0], p[1], p[2], p[3] = pv[0], pv[1], pv[2], pv[3]
+        if self._drift_kernel:
+            _kernels.state_terms_drift(d.M, d.nle, d.J, p, self._chains, self._joint_start,
+                                       self.v, self.M, self.h, self.J_feet, self.v_feet,
+                                       self.dJv_feet)
+        else:
+            dJv = self.dJv_feet
+            for i, fid in enumerate(self._fids):
+                dJv[i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
+            _kernels.state_terms(d.M, d.nle, d.J, p, self._chains, self.v, self.M, self.h,
+                                 self.J_feet, self.v_feet)
         if self.closure is not None:
             self.closure.update(d, self.v)
 

@@ -6,6 +6,7 @@ import numpy as np
 import pinocchio as pin
 
 from models import Robot
+from wbc import _kernels
 from wbc._fast import cross
 from wbc.robot_state import RobotState
 
@@ -48,8 +49,8 @@ class InverseDynamics:
         at a quarter of the cost from Python: one ``pin.rnea`` and one product with
         the stacked foot Jacobians already in ``state``.
         """
-        self.tau[:] = pin.rnea(self.model, self.data, state.q, state.v, dv)
-        self.tau -= state.J_stack.T @ forces.reshape(12)
+        _kernels.minus_jt_f(pin.rnea(self.model, self.data, state.q, state.v, dv),
+                            state.J_stack, forces.reshape(12), self.tau)
         if closure_forces is not None and closure_forces.size:
             self.tau -= state.J_c.T @ closure_forces
         return self.tau

@@ -31,6 +31,26 @@ def test_terms_match_pinocchio(name):
         np.testing.assert_allclose(st.v_feet, fk.velocities(), atol=1e-10)
 
 
+@pytest.mark.parametrize("name", ["solo12", "anymal_c", "hyq", "bionic16"])
+def test_dJv_kernel_equals_pinocchio_classical_acceleration(name):
+    """foot_drift (from data.J and v) against getFrameClassicalAcceleration."""
+    robot = models.load(name)
+    rng = np.random.default_rng(11)
+    st = RobotState(robot)
+    assert st._drift_kernel
+    d = robot.new_data()
+    lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    for _ in range(3):
+        q, v = random_state(robot, rng)
+        v = v + rng.normal(0.0, 1.0, robot.nv)  # fast: the drift terms matter
+        st.update(q, v)
+        pin.forwardKinematics(robot.model, d, q, v, np.zeros(robot.nv))
+        pin.updateFramePlacements(robot.model, d)
+        ref = np.array([pin.getFrameClassicalAcceleration(robot.model, d, f, lwa).linear
+                        for f in robot.foot_frame_ids])
+        np.testing.assert_allclose(st.dJv_feet, ref, atol=1e-12 * max(1.0, np.abs(ref).max()))
+
+
 def test_dJv_is_the_derivative_of_foot_velocity_at_zero_acceleration(solo12):
     """d/dt (J v) along q(t) = q ⊕ v t with v̇ = 0 is J̇ v (central differences)."""
     rng = np.random.default_rng(7)

@@ -25,6 +25,4 @@ class TorqueLimits(InequalityConstraint):
     def update(self, ctx: TickContext, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
         """Copy ``M_a``, ``-J_aᵀ`` and shift the bounds by ``h_a``."""
         s = ctx.state
-        _kernels.dynamics_rows(s.M, s.J_stack, s.h, 6, s.M.shape[0], C, l)  # l = -h_a
-        np.add(l, self.tau_max, out=u)
-        np.subtract(l, self.tau_max, out=l)
+        _kernels.torque_rows(s.M, s.J_stack, s.h, self.tau_max, C, l, u)
