@@ -103,7 +103,7 @@ def build_reference(robot: Robot, schedule: KnotSchedule, x: np.ndarray, u: np.n
         for i, fid in enumerate(robot.foot_frame_ids):
             fr = m.frames[fid]
             fl = d.oMi[fr.parentJoint].rotation.T @ F[k, i]
-            fext[fr.parentJoint] += pin.Force(fl, np.cross(fr.placement.translation, fl))
+            fext[fr.parentJoint] += pin.Force(fl, pin.skew(fr.placement.translation) @ fl)
         a[k, :6] = 0.0
         r0 = pin.rnea(m, d, q[k], v[k], a[k], fext)[:6].copy()
         M = pin.crba(m, d, q[k])

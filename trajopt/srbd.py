@@ -383,6 +383,29 @@ def _next_hold(ctx, holds, i, Rz, dx, dy, X):
     return Rz @ (holds[j] - o) + o + [dx, dy, 0.0]
 
 
+#: IPOPT settings of the SRBD problem over :class:`trajopt.ocp_problem.OCPProblem`'s
+#: defaults. Its KKT system (≈ 2600 rows with the slacks) costs ≈ 90 % of a solve in
+#: MUMPS (callgrind, one cold solo12 trot solve), so:
+#:
+#: - ``constr_viol_tol`` 1e-7 (default here 1e-8): the rows are O(1) (forces in
+#:   weights, momentum per mass, metres) and a solve must reach 1e-6; the last two of
+#:   eight iterations only pushed the violation from 5e-8 to 1e-16 (objective moves
+#:   by 1e-10 relative);
+#: - ``constr_mult_init_max`` 0: start the constraint multipliers at zero instead of
+#:   their least-squares estimate, which cost one extra KKT factorization (16 % of the
+#:   instructions) and did not save an iteration;
+#: - MUMPS with the AMD ordering and without its scaling/permutation passes (MC64 and
+#:   the automatic choice of ordering): 45 % fewer instructions per solve, same
+#:   iterates.
+IPOPT_OPTIONS = {
+    "ipopt.constr_viol_tol": 1e-7,
+    "ipopt.constr_mult_init_max": 0.0,
+    "ipopt.mumps_pivot_order": 0,
+    "ipopt.mumps_scaling": 0,
+    "ipopt.mumps_permuting_scaling": 0,
+}
+
+
 def build_srbd(robot: Robot, gait: GaitSchedule, cycles: int, settings) -> SRBDProblem:
     """Build the single-rigid-body NLP (same parameters as the kinodynamic one)."""
     schedule = KnotSchedule.build(gait, cycles, settings.knots_per_cycle)
@@ -392,4 +415,5 @@ def build_srbd(robot: Robot, gait: GaitSchedule, cycles: int, settings) -> SRBDP
     costs = [VelocityTracking(settings.w_velocity), Smoothness(settings.w_smoothness),
              ForceRegularization(settings.w_force), BodyPosture(settings.w_posture * 10)]
     return SRBDProblem(ctx, constraints, costs,
-                       {"ipopt.tol": settings.tol, "ipopt.max_iter": settings.max_iter})
+                       {**IPOPT_OPTIONS, "ipopt.tol": settings.tol,
+                        "ipopt.max_iter": settings.max_iter})
