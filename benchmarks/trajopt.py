@@ -1,7 +1,10 @@
 """Speed of trajopt.solve for solo12, 2 trot cycles at 1.5 Hz (build, cold, warm).
 
 Rows: the kinodynamic problem (centroidal dynamics + full symbolic kinematics, RNEA
-torque limits), the single-rigid-body (SRBD) problem, and the peer measured in the
+torque limits) with its per-knot functions compiled by gcc — built once with an empty
+code cache (``build`` then includes compiling) and once more from the cache (the
+solves use that one) —, the same problem in CasADi's virtual machine
+(``codegen=False``), the single-rigid-body (SRBD) problem, and the peer measured in the
 same run: a minimal single-rigid-body trot written the quick way with CasADi Opti
 (40 knots, fixed Raibert footholds, friction pyramid, expanded to SX, IPOPT/MUMPS) —
 the "quick SRBD probe" of issue 5. TOWR's published figure (< 100 ms per trot cycle,
@@ -16,9 +19,12 @@ from __future__ import annotations
 import argparse
 import os
 import pathlib
+import resource
 import statistics
 import sys
+import tempfile
 import time
+from dataclasses import replace
 
 # This file is named like the package it measures: keep its own folder off the path.
 _HERE = pathlib.Path(__file__).resolve().parent
@@ -30,14 +36,21 @@ import numpy as np  # noqa: E402
 
 import models  # noqa: E402
 import trajopt  # noqa: E402
+from trajopt.ocp import KinodynamicSettings  # noqa: E402
 
 FREQ, CYCLES, SPEED = 1.5, 2, (0.3, 0.0, 0.0)
 
 
+def _cpu() -> float:
+    """CPU seconds of this process and its finished children (gcc)."""
+    ch = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return time.process_time() + ch.ru_utime + ch.ru_stime
+
+
 def _timed(fn):
-    t0, c0 = time.perf_counter(), time.process_time()
+    t0, c0 = time.perf_counter(), _cpu()
     out = fn()
-    return out, time.perf_counter() - t0, time.process_time() - c0
+    return out, time.perf_counter() - t0, _cpu() - c0
 
 
 def opti_probe(robot, knots: int = 40):
@@ -101,47 +114,60 @@ def main() -> None:
     args = ap.parse_args()
     robot = models.load("solo12")
     rows = []
-    for mode in ("kinodynamic", "srbd"):
-        opt, tb, cb = _timed(lambda m=mode: trajopt.TrajectoryOptimizer(robot, "trot", CYCLES,
-                                                                         mode=m))
-        cold, warm_same, warm_new = [], [], []
-        for _ in range(args.repeats):
-            _, rep = opt.solve(FREQ, SPEED, warm=False)
-            cold.append(rep)
-            _, rep = opt.solve(FREQ, SPEED)
-            warm_same.append(rep)
-            _, rep = opt.solve(FREQ, (0.35, 0.0, 0.0))
-            warm_new.append(rep)
-            opt.solve(FREQ, SPEED)  # back to the first solution for the next repeat
-        rows.append((mode, tb, cb, cold, warm_same, warm_new))
+    with tempfile.TemporaryDirectory() as cache:
+        os.environ["QUADWBC_CACHE"] = cache  # empty: the first build compiles
+        _, tb0, cb0 = _timed(lambda: trajopt.TrajectoryOptimizer(robot, "trot", CYCLES))
+        cases = [("kinodynamic", "kinodynamic", None, (tb0, cb0)),
+                 ("kinodynamic, VM", "kinodynamic",
+                  replace(KinodynamicSettings(), codegen=False), None),
+                 ("srbd", "srbd", None, None)]
+        for label, mode, settings, first in cases:
+            opt, tb, cb = _timed(lambda m=mode, s=settings: trajopt.TrajectoryOptimizer(
+                robot, "trot", CYCLES, mode=m, settings=s))
+            cold, warm_same, warm_new = [], [], []
+            for _ in range(args.repeats):
+                _, rep = opt.solve(FREQ, SPEED, warm=False)
+                cold.append(rep)
+                _, rep = opt.solve(FREQ, SPEED)
+                warm_same.append(rep)
+                _, rep = opt.solve(FREQ, (0.35, 0.0, 0.0))
+                warm_new.append(rep)
+                opt.solve(FREQ, SPEED)  # back to the first solution for the next repeat
+            rows.append((label, first, (tb, cb), cold, warm_same, warm_new))
+        del os.environ["QUADWBC_CACHE"]
     probes = [opti_probe(robot) for _ in range(args.repeats)]
 
     def med(xs):
         return statistics.median(xs)
 
-    load = os.getloadavg()[0]
+    load = os.getloadavg()
     print(f"solo12, trot {FREQ} Hz, {CYCLES} cycles, speed {SPEED[0]} m/s; medians of "
-          f"{args.repeats}; load average {load:.1f} on {os.cpu_count()} cores")
-    head = (f"{'problem':<24}{'build s':>9}{'cold wall s':>13}{'cold CPU s':>12}{'iters':>7}"
-            f"{'warm CPU s':>12}{'iters':>7}{'warm new CPU s':>16}{'iters':>7}")
+          f"{args.repeats}; load average {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} on "
+          f"{os.cpu_count()} cores")
+    head = (f"{'problem':<24}{'build s (CPU)':>15}{'cold wall s':>13}{'cold CPU s':>12}"
+            f"{'iters':>7}{'warm CPU s':>12}{'iters':>7}{'warm new CPU s':>16}{'iters':>7}")
     print(head)
     print("-" * len(head))
     probe_cpu = med([p[2] for p in probes])
-    for mode, tb, _cb, cold, ws, wn in rows:
-        print(f"{mode:<24}{tb:>9.2f}{med([r.solve_time for r in cold]):>13.3f}"
+    for label, first, (tb, cb), cold, ws, wn in rows:
+        if first is not None:
+            print(f"{label + ', compiling':<24}{f'{first[0]:.2f} ({first[1]:.1f})':>15}")
+        print(f"{label:<24}{f'{tb:.2f} ({cb:.2f})':>15}"
+              f"{med([r.solve_time for r in cold]):>13.3f}"
               f"{med([r.solve_cpu_time for r in cold]):>12.3f}"
               f"{med([r.iterations for r in cold]):>7.0f}"
               f"{med([r.solve_cpu_time for r in ws]):>12.3f}"
               f"{med([r.iterations for r in ws]):>7.0f}"
               f"{med([r.solve_cpu_time for r in wn]):>16.3f}"
               f"{med([r.iterations for r in wn]):>7.0f}")
-    print(f"{'peer: Opti SRBD probe':<24}{med([p[0] for p in probes]):>9.2f}"
+    pb = med([p[0] for p in probes])
+    print(f"{'peer: Opti SRBD probe':<24}{f'{pb:.2f}':>15}"
           f"{med([p[1] for p in probes]):>13.3f}{probe_cpu:>12.3f}"
           f"{med([p[3] for p in probes]):>7.0f}")
     print()
-    for mode, _tb, _cb, cold, _ws, wn in rows:
+    for label, _first, _b, cold, _ws, wn in rows:
         c = med([r.solve_cpu_time for r in cold])
-        print(f"{mode}: cold CPU / peer cold CPU = {c / probe_cpu:.1f}x; warm (new speed) = "
+        print(f"{label}: cold CPU / peer cold CPU = {c / probe_cpu:.1f}x; warm (new speed) = "
               f"{med([r.solve_cpu_time for r in wn]) / probe_cpu:.1f}x the peer's cold solve")
     print("targets: kinodynamic cold <= 0.5 s, warm <= 0.1 s; SRBD cold <= 0.05 s. "
           "TOWR (not run here) claims < 0.1 s per trot cycle.")

@@ -4,8 +4,9 @@ CasADi evaluates ``SX`` functions in a virtual machine (about 4–10 ns per
 instruction here). :func:`compile_functions` writes each function's C code
 (``casadi.CodeGenerator``), compiles it to a shared library with ``gcc`` and loads it
 back with ``casadi.external`` — same name, signature and sparsity, native speed. The
-library is cached under :func:`cache_dir`, named by a hash of the C source, the flags,
-the compiler and CasADi's version, so a problem whose functions did not change loads
+library is cached under :func:`cache_dir`, named by a hash of the function's serialized
+expression graph (which fixes the C source), the flags, the compiler and CasADi's
+version, so a problem whose functions did not change loads
 in milliseconds. The functions compile in parallel (one process per CPU core). If the
 compiler is missing or fails, the original functions are returned with a warning
 (the virtual machine is 3–5x slower, never wrong).
@@ -20,7 +21,7 @@ import subprocess
 import tempfile
 import time
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -57,23 +58,35 @@ def cache_dir() -> Path:
     return Path(xdg) / "quadwbc" / "casadi"
 
 
-def _library(fn: ca.Function, flags: Sequence[str], compiler: str) -> tuple[Path, str]:
-    """Cached library path of ``fn`` and its C source."""
+def _library(fn: ca.Function, flags: Sequence[str], compiler: str, prepared: bool) -> Path:
+    """Cached library path of ``fn``.
+
+    Named by a hash of its serialized expression graph (which fixes the generated C),
+    the compiler, the flags and CasADi's version.
+    """
+    key = hashlib.sha256("\0".join([fn.serialize(), compiler, *flags, ca.__version__,
+                                    "prepared" if prepared else ""]).encode())
+    return cache_dir() / f"{fn.name()}-{key.hexdigest()[:24]}.so"
+
+
+def _source(fn: ca.Function) -> str:
     gen = ca.CodeGenerator(f"{fn.name()}.c", {"with_header": False})
     gen.add(fn)
-    src = gen.dump()
-    key = hashlib.sha256("\0".join([src, compiler, *flags, ca.__version__]).encode())
-    return cache_dir() / f"{fn.name()}-{key.hexdigest()[:24]}.so", src
+    return gen.dump()
 
 
 def compile_functions(functions: Sequence[ca.Function], flags: Sequence[str] = DEFAULT_FLAGS,
-                      compiler: str = "gcc") -> tuple[list[ca.Function], CompileReport]:
+                      compiler: str = "gcc", prepare: Callable | None = None,
+                      ) -> tuple[list[ca.Function], CompileReport]:
     """Native versions of ``functions`` (same order), compiled or from the cache.
 
     Args:
         functions: CasADi functions (distinct names).
         flags: Compiler flags (optimization level).
         compiler: The C compiler (``gcc`` is on every supported machine).
+        prepare: Transformation applied before generating C (e.g. common-subexpression
+            elimination), only when the library is not cached; the cache key is the
+            untransformed function.
 
     Returns:
         ``(functions, report)``; a function that could not be compiled is returned
@@ -81,10 +94,10 @@ def compile_functions(functions: Sequence[ca.Function], flags: Sequence[str] = D
     """
     t0 = time.perf_counter()
     flags = tuple(flags)
-    libs = [_library(f, flags, compiler) for f in functions]
-    cached = tuple(f.name() for f, (so, _) in zip(functions, libs, strict=True) if so.exists())
-    todo = [(f, so, src) for f, (so, src) in zip(functions, libs, strict=True)
-            if not so.exists()]
+    libs = [_library(f, flags, compiler, prepare is not None) for f in functions]
+    cached = tuple(f.name() for f, so in zip(functions, libs, strict=True) if so.exists())
+    todo = [(f, so, _source(prepare(f) if prepare else f))
+            for f, so in zip(functions, libs, strict=True) if not so.exists()]
     errors: dict[str, str] = {}
     if todo:
         exe = shutil.which(compiler)
@@ -93,7 +106,7 @@ def compile_functions(functions: Sequence[ca.Function], flags: Sequence[str] = D
         else:
             errors = _compile_all(exe, flags, todo)
     out, done, failed = [], [], []
-    for f, (so, _) in zip(functions, libs, strict=True):
+    for f, so in zip(functions, libs, strict=True):
         if f.name() in errors:
             out.append(f)
             failed.append(f.name())

@@ -125,4 +125,4 @@ def build_kinodynamic(robot: Robot, gait: GaitSchedule, cycles: int,
              Effort(s.w_effort), ForceSmoothness(s.w_force_rate)]
     return OCPProblem(ctx, constraints, costs,
                       {"ipopt.tol": s.tol, "ipopt.max_iter": s.max_iter},
-                      codegen=s.codegen and per_knot)
+                      codegen=s.codegen and per_knot, fast_linear_algebra=True)

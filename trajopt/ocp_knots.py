@@ -26,6 +26,16 @@ import casadi as ca
 
 from trajopt.symbolic import SymbolicModel
 
+#: The functions evaluated at every knot k < N (compiled by KnotFunctions.compile).
+_PER_KNOT = ("stage", "stage_vjp", "stage_jac", "stage_hess")
+
+
+def _cse(fn: ca.Function) -> ca.Function:
+    """``fn`` with common subexpressions shared (``casadi.cse``), same name and I/O."""
+    ins = fn.sx_in()
+    return ca.Function(fn.name(), ins, [ca.cse(e) for e in fn.call(ins)],
+                       fn.name_in(), fn.name_out())
+
 
 class KnotFunctions:
     """The per-knot functions of one robot and their placeholders over ``N`` intervals.
@@ -72,15 +82,16 @@ class KnotFunctions:
         self.stage = ca.Function("knot_stage", [z, dt], [y], ["z", "dt"], ["y"])
         self.last = ca.Function("knot_last", [zl], [yl], ["z"], ["y"])
         vy, vyl = ca.SX.sym("v", self.ny), ca.SX.sym("v", self.ny_last)
-        self.stage_vjp = ca.Function("knot_stage_vjp", [z, dt, vy],
-                                     [ca.cse(ca.jtimes(y, z, vy, True))])
+        # Derivatives without common-subexpression elimination yet (it takes ~2 s):
+        # simplify() or compile() apply it (compile() only when not cached).
+        self.stage_vjp = ca.Function("knot_stage_vjp", [z, dt, vy], [ca.jtimes(y, z, vy, True)])
         self.last_vjp = ca.Function("knot_last_vjp", [zl, vyl], [ca.jtimes(yl, zl, vyl, True)])
-        self.stage_jac = ca.Function("knot_stage_jac", [z, dt], [ca.cse(ca.jacobian(y, z))])
-        self.last_jac = ca.Function("knot_last_jac", [zl], [ca.cse(ca.jacobian(yl, zl))])
-        self.stage_hess = ca.Function(
-            "knot_stage_hess", [z, dt, mu], [ca.cse(ca.hessian(ca.dot(mu, y), z)[0])])
-        self.last_hess = ca.Function(
-            "knot_last_hess", [zl, mul], [ca.cse(ca.hessian(ca.dot(mul, yl), zl)[0])])
+        self.stage_jac = ca.Function("knot_stage_jac", [z, dt], [ca.jacobian(y, z)])
+        self.last_jac = ca.Function("knot_last_jac", [zl], [ca.jacobian(yl, zl)])
+        self.stage_hess = ca.Function("knot_stage_hess", [z, dt, mu],
+                                      [ca.hessian(ca.dot(mu, y), z)[0]])
+        self.last_hess = ca.Function("knot_last_hess", [zl, mul],
+                                     [ca.hessian(ca.dot(mul, yl), zl)[0]])
         self.compile_report = None
         self._native: dict[str, ca.Function] = {}
         self.placeholders = [ca.SX.sym(f"y{k}", self.ny) for k in range(N)]
@@ -94,10 +105,15 @@ class KnotFunctions:
         """
         from trajopt.codegen import DEFAULT_FLAGS, compile_functions
 
-        names = ("stage", "stage_vjp", "stage_jac", "stage_hess")
         fns, self.compile_report = compile_functions(
-            [getattr(self, n) for n in names], DEFAULT_FLAGS if flags is None else flags)
-        self._native = dict(zip(names, fns, strict=True))
+            [getattr(self, n) for n in _PER_KNOT], DEFAULT_FLAGS if flags is None else flags,
+            prepare=_cse)
+        self._native = dict(zip(_PER_KNOT, fns, strict=True))
+
+    def simplify(self) -> None:
+        """Common-subexpression elimination on the derivative functions (for the VM)."""
+        for n in ("stage_vjp", "stage_jac", "stage_hess", "last_vjp", "last_jac", "last_hess"):
+            setattr(self, n, _cse(getattr(self, n)))
 
     def native(self, name: str) -> ca.Function:
         """The compiled function ``name`` (e.g. ``"stage_hess"``) if any, else the SX one.

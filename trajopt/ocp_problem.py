@@ -44,6 +44,19 @@ class OCPResult:
     objective: float
 
 
+#: IPOPT/MUMPS options that made the kinodynamic solo12 trot faster (same optimum,
+#: benchmarks/README.md): no MC64 weighted matching before the ordering
+#: (MUMPS's analysis 130 -> 7 ms per solve), AMD ordering (6.5e7 flops per
+#: factorization against 7.2e7 for the automatic AMF/MC64 choice, METIS 6.2e7 but a
+#: 50 ms analysis), and zero initial equality multipliers instead of IPOPT's
+#: least-squares estimate (one factorization less).
+FAST_LINEAR_ALGEBRA = {
+    "ipopt.mumps_permuting_scaling": 0,
+    "ipopt.mumps_pivot_order": 0,
+    "ipopt.constr_mult_init_max": 0.0,
+}
+
+
 class OCPProblem:
     """The NLP ``min Σ w_c cost_c  s.t.  lbg ≤ g ≤ ubg, lbw ≤ w ≤ ubw`` over one context.
 
@@ -57,6 +70,8 @@ class OCPProblem:
             flags; False keeps CasADi's virtual machine. With per-knot functions
             (:mod:`trajopt.ocp_knots`) the knot functions are compiled, otherwise the
             NLP's gradient, Jacobian and Hessian.
+        fast_linear_algebra: Add :data:`FAST_LINEAR_ALGEBRA` to the IPOPT options
+            (under ``ipopt_options``, which win).
 
     Attributes:
         compile_report: :class:`trajopt.codegen.CompileReport` (None without codegen).
@@ -65,7 +80,7 @@ class OCPProblem:
 
     def __init__(self, ctx: OCPContext, constraints: Sequence[Constraint],
                  costs: Sequence[Cost], ipopt_options: dict | None = None,
-                 codegen: bool | Sequence[str] = False):
+                 codegen: bool | Sequence[str] = False, fast_linear_algebra: bool = False):
         t0, c0 = time.perf_counter(), time.process_time()
         self.ctx = ctx
         self.constraints = tuple(constraints)
@@ -104,6 +119,8 @@ class OCPProblem:
             if codegen:
                 knots.compile(flags)
                 self.compile_report = knots.compile_report
+            else:
+                knots.simplify()
             nlp = ComposedNLP(w, p, fg[0], fg[1:], knots, ctx.knot_inputs(), ctx.param("dt"),
                               extra=costs)
             x, par, f, g = nlp.x, nlp.p, nlp.f, nlp.g
@@ -123,6 +140,8 @@ class OCPProblem:
             "print_time": False,
             "ipopt.sb": "yes",
         }
+        if fast_linear_algebra:
+            options.update(FAST_LINEAR_ALGEBRA)
         options.update(ipopt_options or {})
         options.update(derivatives)
         nlp = {"x": x, "p": par, "f": f, "g": g}
