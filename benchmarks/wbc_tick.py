@@ -11,8 +11,15 @@ Usage: .venv/bin/python benchmarks/wbc_tick.py [--robot solo12] [--duration 3]
 3. The QP of every replayed tick is solved again by each qpsolvers backend (one-shot,
    as qpsolvers does) and by a tight reference (ProxQP cold, eps_abs = 1e-11): solve
    time side by side and the largest / p99 foot-force difference to the tight answer.
-4. The closed loop's real-time factor (simulated s per wall s) with the WBC, and with
-   the RNEA-PD baseline (wbc.baseline) in the same simulator as the peer.
+   Also the tick split into its parts (robot state, reference sample, contact blend,
+   QP build, QP update + solve, RNEA + clip), each timed on the same replayed ticks.
+4. The closed loop's real-time factor (simulated s per wall s, and per CPU s of this
+   process, which other jobs on the machine disturb less) with the WBC, with the RNEA-PD
+   baseline (wbc.baseline) in the same simulator as the peer, and with the WBC's own
+   recorded commands replayed open loop (no controller: the same trajectory, so its
+   time is the floor set by physics, sensors and logging).
+
+The load average (``os.getloadavg``) is printed at the start and the end.
 """
 
 from __future__ import annotations
@@ -62,14 +69,85 @@ def physics_dt(robot):
     return 1e-3 / np.ceil(1e-3 / min(5e-4, 0.9 * bound))
 
 
+class Replay:
+    """Return recorded commands in order (an open-loop peer: no controller work)."""
+
+    def __init__(self, commands):
+        self.commands, self.k = commands, 0
+
+    def reset(self):
+        self.k = 0
+
+    def __call__(self, t, readings):
+        self.k += 1
+        return self.commands[self.k - 1]
+
+
+class CommandRecorder:
+    """Keep every command of a controller (forwarding its fast diagnostics)."""
+
+    def __init__(self, inner):
+        self.inner, self.commands = inner, []
+
+    def reset(self):
+        self.inner.reset()
+
+    def __call__(self, t, readings):
+        cmd = self.inner(t, readings)
+        self.commands.append(cmd)
+        return cmd
+
+    def diagnostics(self):
+        return self.inner.diagnostics()
+
+    def diagnostics_into(self, row):
+        self.inner.diagnostics_into(row)
+
+
 def closed_loop(robot, ref, controller, duration):
+    """Run; returns (log, real-time factor per wall second, per CPU second)."""
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", sim.SimWarning)
         s = sim.Simulator(robot, surface="hard", physics_dt=physics_dt(robot))
     s.reset(ref.q[0], ref.v[0])
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     log = sim.run(s, controller, duration, 1e-3, progress=False)
-    return log, duration / (time.perf_counter() - t0)
+    return (log, duration / (time.perf_counter() - t0), duration / (time.process_time() - c0))
+
+
+def tick_parts(c, ticks):
+    """Time the parts of ``WholeBodyController.__call__`` in its order, per tick [µs]."""
+    parts = {k: [] for k in ("robot state (Pinocchio terms, foot Jacobians, J̇v)",
+                             "reference sample", "contact blend", "QP build (tasks, "
+                             "constraints, Hessian)", "QP update + solve (backend)",
+                             "RNEA torques + clip")}
+    keys = list(parts)
+    pc = time.perf_counter
+    c.reset()
+    buf = c._ref_buffer
+    for t, r in ticks:
+        gt = r.ground_truth
+        t0 = pc()
+        c.state.update(gt.q, gt.v)
+        t1 = pc()
+        c.ctx.t = t
+        c.ctx.ref = c.reference.sample_into(t, buf)
+        t2 = pc()
+        c.blender.update(t)
+        t3 = pc()
+        p = c.builder.build(c.ctx)
+        t4 = pc()
+        sol = c.backend.solve(p)
+        t5 = pc()
+        x = sol.x
+        tau_full = c.inverse_dynamics.compute(
+            c.state, x[c.layout.dv], x[c.layout.forces],
+            x[c.layout.closure] if c.layout.n_closure else None)
+        wbc._kernels.clip_torques(tau_full, c.tau_max, np.empty(c.robot.nj))
+        t6 = pc()
+        for k, a, b in zip(keys, (t0, t1, t2, t3, t4, t5), (t1, t2, t3, t4, t5, t6)):
+            parts[k].append((b - a) * 1e6)
+    return {k: np.array(v) for k, v in parts.items()}
 
 
 def main() -> int:
@@ -79,6 +157,8 @@ def main() -> int:
     ap.add_argument("--loop-duration", type=float, default=10.0, help="real-time run [s]")
     ap.add_argument("--rounds", type=int, default=3, help="replays (medians over all)")
     args = ap.parse_args()
+    load0 = os.getloadavg()
+    print(f"load average at start: {load0[0]:.2f} {load0[1]:.2f} {load0[2]:.2f} (1/5/15 min)")
     robot = models.load(args.robot)
     speed = 0.3 * leg_length(robot) / leg_length(models.load("solo12"))
     ref = generate(robot, GaitSchedule.named("trot", 1.5), speed=(speed, 0.0, 0.0), dt=0.005)
@@ -90,6 +170,8 @@ def main() -> int:
 
     # -- 2. replay: per-tick time, readings -> Command
     times, solve, problems = [], [], []
+    parts = None
+    resets = rebuilds = 0
     for r in range(args.rounds):
         c = wbc.WholeBodyController(robot, cfg, reference=ref)
         c.reset()
@@ -97,25 +179,42 @@ def main() -> int:
             t0 = time.perf_counter()
             c(t, readings)
             times.append(time.perf_counter() - t0)
-            solve.append(c.diagnostics()["qp_solve_time_us"])
+            solve.append(c._dvals[wbc.DIAGNOSTIC_KEYS.index("qp_solve_time_us")])
             if r == 0:
                 problems.append(c.builder.problem.copy())
+        resets += c.backend.mu_resets
+        rebuilds += c.backend.rebuilds
+        d = c.diagnostics()
+        p = tick_parts(wbc.WholeBodyController(robot, cfg, reference=ref), ticks)
+        parts = p if parts is None else {k: np.concatenate([parts[k], p[k]]) for k in p}
     times = np.array(times) * 1e6
     solve = np.array(solve)
     n_ticks = len(ticks)
-    d = c.diagnostics()
     print(f"{args.robot} trot, {n_ticks} ticks x {args.rounds} replays; QP {problems[0].n} "
           f"variables, {problems[0].n_eq} equalities, {problems[0].n_in} inequalities; "
-          f"fallbacks {d['fallback_count']:.0f}, warm re-solves {d['qp_cold_retries']:.0f}")
+          f"per replay: fallbacks {d['fallback_count']:.0f}, warm re-solves "
+          f"{d['qp_cold_retries']:.0f} (of which solver rebuilds {rebuilds / args.rounds:.0f}), "
+          f"proximal-parameter resets {resets / args.rounds:.0f}")
     print()
-    print("| per tick | median µs | p99 µs |")
-    print("|---|---|---|")
+    print("| per tick | median µs | mean µs | p99 µs |")
+    print("|---|---|---|---|")
     print(f"| WholeBodyController.__call__ (readings -> torques) | {np.median(times):.1f} | "
-          f"{np.percentile(times, 99):.1f} |")
-    print(f"| of which the ProxQP update + solve | {np.median(solve):.1f} | "
+          f"{times.mean():.1f} | {np.percentile(times, 99):.1f} |")
+    print(f"| of which the ProxQP update + solve | {np.median(solve):.1f} | {solve.mean():.1f} | "
           f"{np.percentile(solve, 99):.1f} |")
     print(f"| the rest (state, reference sample, build, RNEA, diagnostics) | "
-          f"{np.median(times - solve):.1f} | {np.percentile(times - solve, 99):.1f} |")
+          f"{np.median(times - solve):.1f} | {(times - solve).mean():.1f} | "
+          f"{np.percentile(times - solve, 99):.1f} |")
+    print()
+    print("the parts, timed separately on the same ticks (medians do not add up exactly):")
+    print()
+    print("| part | median µs | mean µs |")
+    print("|---|---|---|")
+    for k, v in parts.items():
+        print(f"| {k} | {np.median(v):.1f} | {v.mean():.1f} |")
+    total = sum(np.median(v) for v in parts.values())
+    print(f"| sum of the medians (the rest of __call__: finite checks, diagnostics, "
+          f"Command) | {total:.1f} | |")
     print()
 
     # -- 3. the same QPs on every backend vs a tight solution
@@ -159,12 +258,31 @@ def main() -> int:
     # -- 4. real-time factor of the closed loop, WBC vs the RNEA-PD baseline
     from wbc.baseline import RneaPdController
 
-    _, rt_wbc = closed_loop(robot, ref, wbc.WholeBodyController(robot, cfg, reference=ref),
-                            args.loop_duration)
-    _, rt_pd = closed_loop(robot, ref, RneaPdController(robot, ref), args.loop_duration)
+    rows = []
+    for _ in range(2):
+        rec_cmd = CommandRecorder(wbc.WholeBodyController(robot, cfg, reference=ref))
+        _, rt_wbc, cpu_wbc = closed_loop(robot, ref, rec_cmd, args.loop_duration)
+        _, rt_pd, cpu_pd = closed_loop(robot, ref, RneaPdController(robot, ref),
+                                       args.loop_duration)
+        _, rt_open, cpu_open = closed_loop(robot, ref, Replay(rec_cmd.commands),
+                                           args.loop_duration)
+        rows.append((rt_wbc, cpu_wbc, rt_pd, cpu_pd, rt_open, cpu_open))
+    n = args.loop_duration / 1e-3
     print(f"closed loop, {args.loop_duration:g} s trot, 1 kHz control, physics_dt "
-          f"{physics_dt(robot) * 1e3:g} ms: real-time factor WBC {rt_wbc:.2f}x, "
-          f"RNEA-PD baseline {rt_pd:.2f}x (WBC / baseline = {rt_wbc / rt_pd:.2f})")
+          f"{physics_dt(robot) * 1e3:g} ms, sim.run with logging, two passes:")
+    print()
+    print("| controller | real-time factor (wall) | per CPU s | CPU µs per tick | "
+          "vs RNEA-PD (wall) |")
+    print("|---|---|---|---|---|")
+    for label, i in (("WholeBodyController", 0), ("RNEA-PD baseline (peer)", 2),
+                     ("none: WBC commands replayed (physics, sensors, log)", 4)):
+        print(f"| {label} | " + " / ".join(f"{r[i]:.2f}x" for r in rows) + " | "
+              + " / ".join(f"{r[i + 1]:.2f}x" for r in rows) + " | "
+              + " / ".join(f"{1e6 * args.loop_duration / r[i + 1] / n:.0f}" for r in rows)
+              + " | " + " / ".join(f"{r[i] / r[2]:.2f}" for r in rows) + " |")
+    load1 = os.getloadavg()
+    print()
+    print(f"load average at the end: {load1[0]:.2f} {load1[1]:.2f} {load1[2]:.2f}")
     return 0
 
 

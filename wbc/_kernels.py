@@ -556,10 +556,25 @@ def foot_drift(J_world: np.ndarray, v: np.ndarray, p_feet: np.ndarray, chains: n
 
 @numba.njit(**_NJIT)
 def state_terms_drift(M_upper: np.ndarray, nle: np.ndarray, J_world: np.ndarray,
-                      p_feet: np.ndarray, chains: np.ndarray, joint_start: np.ndarray,
-                      v: np.ndarray, M: np.ndarray, h: np.ndarray, J_feet: np.ndarray,
-                      v_feet: np.ndarray, dJv: np.ndarray) -> None:
-    """:func:`state_terms` and :func:`foot_drift` in one call."""
+                      p0: np.ndarray, p1: np.ndarray, p2: np.ndarray, p3: np.ndarray,
+                      chains: np.ndarray, joint_start: np.ndarray, q_in: np.ndarray,
+                      v_in: np.ndarray, q: np.ndarray, v: np.ndarray, p_feet: np.ndarray,
+                      M: np.ndarray, h: np.ndarray, J_feet: np.ndarray, v_feet: np.ndarray,
+                      dJv: np.ndarray) -> None:
+    """The robot state's per-tick arithmetic in one call.
+
+    Copies ``q_in, v_in`` into ``q, v`` and the foot positions ``p0..p3`` into
+    ``p_feet``, then :func:`state_terms` and :func:`foot_drift`.
+    """
+    for i in range(q.shape[0]):
+        q[i] = q_in[i]
+    for i in range(v.shape[0]):
+        v[i] = v_in[i]
+    for k in range(3):
+        p_feet[0, k] = p0[k]
+        p_feet[1, k] = p1[k]
+        p_feet[2, k] = p2[k]
+        p_feet[3, k] = p3[k]
     state_terms(M_upper, nle, J_world, p_feet, chains, v, M, h, J_feet, v_feet)
     foot_drift(J_world, v, p_feet, chains, joint_start, dJv)
 
@@ -577,3 +592,43 @@ def torque_rows(M: np.ndarray, J: np.ndarray, h: np.ndarray, tau_max: np.ndarray
         hr = -h[r]
         u[r - 6] = hr + tau_max[r - 6]
         l[r - 6] = hr - tau_max[r - 6]
+
+
+@numba.njit(**_NJIT)
+def line_weights(R: np.ndarray, P: np.ndarray, Pr: np.ndarray, a: np.ndarray, w_lin: float,
+                 line_weight: float, w: np.ndarray) -> None:
+    """Horizontal base-position row weights across a line of stance feet, in place.
+
+    With the feet in the heading frame (yaw of ``R``), ``σ²`` the activation-weighted
+    variance of the stance feet's x (y) and ``σ²_ref`` the plain variance of the four
+    reference feet's: ``w[0] (w[1]) = w_lin · clip(σ² / (0.25 σ²_ref), line_weight, 1)``
+    (``w_lin`` on both when no foot is active). The scalar arithmetic of
+    ``BaseTask``'s line weights, in one call.
+    """
+    c, sn = R[0, 0], R[1, 0]
+    sa = sx = sy = sxx = syy = rx = ry = rxx = ryy = 0.0
+    for i in range(4):
+        px, py = P[i, 0], P[i, 1]
+        x, y = c * px + sn * py, -sn * px + c * py
+        qx, qy = Pr[i, 0], Pr[i, 1]
+        xr, yr = c * qx + sn * qy, -sn * qx + c * qy
+        ai = a[i]
+        sa += ai
+        sx += ai * x
+        sy += ai * y
+        sxx += ai * x * x
+        syy += ai * y * y
+        rx += xr
+        ry += yr
+        rxx += xr * xr
+        ryy += yr * yr
+    if sa <= 1e-9:
+        w[0] = w_lin
+        w[1] = w_lin
+        return
+    var_x = sxx / sa - (sx / sa) ** 2
+    var_y = syy / sa - (sy / sa) ** 2
+    ref_x = max(rxx / 4 - (rx / 4) ** 2, 1e-12)
+    ref_y = max(ryy / 4 - (ry / 4) ** 2, 1e-12)
+    w[0] = w_lin * min(1.0, max(line_weight, var_x / (0.25 * ref_x)))
+    w[1] = w_lin * min(1.0, max(line_weight, var_y / (0.25 * ref_y)))

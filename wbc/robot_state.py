@@ -10,6 +10,7 @@ from wbc import _kernels
 from wbc.closure_terms import ClosureTerms
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_F64 = np.dtype(np.float64)
 
 
 class RobotState:
@@ -90,17 +91,26 @@ class RobotState:
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Recompute every quantity at ``(q, v)``."""
         m, d = self.model, self.data
-        self.q[:] = q
-        self.v[:] = v
-        pin.computeAllTerms(m, d, self.q, self.v)
+        if not (type(q) is np.ndarray and type(v) is np.ndarray and q.dtype == _F64
+                and v.dtype == _F64 and q.shape == self.q.shape and v.shape == self.v.shape
+                and q.flags.c_contiguous and v.flags.c_contiguous):
+            self.q[:] = q
+            self.v[:] = v
+            q, v = self.q, self.v
+        # Pinocchio reads the caller's arrays; the kernel copies them into self.q, self.v
+        pin.computeAllTerms(m, d, q, v)
         pin.updateFramePlacements(m, d)
-        p, pv = self.p_feet, self._p_views
-        p[0], p[1], p[2], p[3] = pv[0], pv[1], pv[2], pv[3]
+        pv = self._p_views
         if self._drift_kernel:
-            _kernels.state_terms_drift(d.M, d.nle, d.J, p, self._chains, self._joint_start,
-                                       self.v, self.M, self.h, self.J_feet, self.v_feet,
-                                       self.dJv_feet)
+            _kernels.state_terms_drift(d.M, d.nle, d.J, pv[0], pv[1], pv[2], pv[3],
+                                       self._chains, self._joint_start, q, v, self.q,
+                                       self.v, self.p_feet, self.M, self.h, self.J_feet,
+                                       self.v_feet, self.dJv_feet)
         else:
+            self.q[:] = q
+            self.v[:] = v
+            p = self.p_feet
+            p[0], p[1], p[2], p[3] = pv[0], pv[1], pv[2], pv[3]
             dJv = self.dJv_feet
             for i, fid in enumerate(self._fids):
                 dJv[i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear

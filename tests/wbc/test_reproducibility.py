@@ -54,3 +54,42 @@ def test_two_runs_and_a_reset_rerun_are_bit_identical(solo12, solo12_trot_refere
     # sim.run calls reset(): the used controller must behave like a fresh one
     log3 = _run(solo12, first, ref)
     _assert_identical(log1, log3)
+
+
+class _MappingOnly:
+    """The controller seen through the plain protocol (no diagnostics_into)."""
+
+    def __init__(self, inner):
+        self.inner = inner
+
+    def reset(self):
+        self.inner.reset()
+
+    def __call__(self, t, readings):
+        return self.inner(t, readings)
+
+    def diagnostics(self):
+        return self.inner.diagnostics()
+
+
+class _SampleOnly:
+    """A reference without sample_into (the controller then calls sample(t))."""
+
+    def __init__(self, ref):
+        self.ref = ref
+        self.t, self.contact, self.period = ref.t, ref.contact, ref.period
+        self.robot_name = ref.robot_name
+
+    def sample(self, t):
+        return self.ref.sample(t)
+
+
+def test_fast_paths_log_what_the_plain_protocol_logs(solo12, solo12_trot_reference):
+    """diagnostics_into (sim.run's row write) and sample_into change nothing."""
+    ref = solo12_trot_reference
+    fast = _run(solo12, wbc.WholeBodyController(solo12, wbc.WBCConfig(), reference=ref), ref)
+    plain = wbc.WholeBodyController(solo12, wbc.WBCConfig(), reference=_SampleOnly(ref))
+    assert plain._ref_buffer is None
+    slow = _run(solo12, _MappingOnly(plain), ref)
+    _assert_identical(fast, slow)
+    assert fast.diagnostic_names == wbc.DIAGNOSTIC_KEYS

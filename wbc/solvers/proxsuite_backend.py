@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import importlib.abc
-import math
 import sys
 import time
 import warnings
@@ -131,16 +130,6 @@ class ProxSuiteBackend(QPBackend):
         self._qp = qp
         self._dims = (p.n, p.n_eq, p.n_in)
 
-    def _complementarity(self, p: Problem) -> tuple[float, int]:
-        """Complementarity gap and number of rows with a nonzero multiplier.
-
-        The gap is ``max_k z_k⁺ (u_k - C_k x), z_k⁻ (C_k x - l_k)``: 0 at a true optimum
-        (a multiplier of the wrong sign on a row without that bound counts as a huge
-        gap: such an answer is not dual feasible).
-        """
-        res = self._qp.results
-        return _kernels.complementarity(p.C, res.x, res.z, p.l, p.u)
-
     def _resolve_without_warm_start(self) -> None:
         st = self._qp.settings
         st.initial_guess = proxsuite.proxqp.InitialGuess.EQUALITY_CONSTRAINED_INITIAL_GUESS
@@ -154,60 +143,74 @@ class ProxSuiteBackend(QPBackend):
         switch can stall it), or it reports SOLVED with multipliers on rows that are not
         at their bound (complementarity above ``complementarity_tol``): measured on
         solo12 trot problems, such answers had forces up to 4 N off the optimum even at
-        eps_abs = 1e-9. The re-solve starts from the equality-constrained guess, keeping
-        the factorization; if that still fails or is still not complementary, the
-        solver is rebuilt (fresh preconditioner and proximal parameters) and solved
-        cold. ``QPSolution.cold_retry`` says a re-solve happened.
+        eps_abs = 1e-9. The gap is ``max_k z_k⁺ (u_k - C_k x), z_k⁻ (C_k x - l_k)``, 0 at a
+        true optimum (a multiplier of the wrong sign on a row without that bound counts
+        as a huge gap: such an answer is not dual feasible). The re-solve starts from
+        the equality-constrained guess, keeping the factorization; if that still fails
+        or is still not complementary, the solver is rebuilt (fresh preconditioner and
+        proximal parameters) and solved cold. ``QPSolution.cold_retry`` says a re-solve
+        happened.
         """
         p = problem
         t0 = time.perf_counter()
-        cold = self._qp is None or self._dims != (p.n, p.n_eq, p.n_in)
+        qp = self._qp
+        cold = qp is None or self._dims != (p.n, p.n_eq, p.n_in)
         if cold:
             self._make(p)
-        elif self._qp.results.info.mu_in > self.mu_reset_threshold:
+            qp = self._qp
+        elif qp.results.info.mu_in > self.mu_reset_threshold:
             self.mu_resets += 1
-            self._qp.update(H=p.H, g=p.g, A=p.A, b=p.b, C=p.C, l=p.l, u=p.u,
-                            update_preconditioner=False, mu_eq=self.mu_reset[0],
-                            mu_in=self.mu_reset[1])
+            qp.update(H=p.H, g=p.g, A=p.A, b=p.b, C=p.C, l=p.l, u=p.u,
+                      update_preconditioner=False, mu_eq=self.mu_reset[0],
+                      mu_in=self.mu_reset[1])
         else:
-            self._qp.update(H=p.H, g=p.g, A=p.A, b=p.b, C=p.C, l=p.l, u=p.u,
-                            update_preconditioner=False)
-        self._qp.solve()
-        res = self._qp.results
-        iterations = int(res.info.iter)
-        found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))
+            qp.update(H=p.H, g=p.g, A=p.A, b=p.b, C=p.C, l=p.l, u=p.u,
+                      update_preconditioner=False)
+        qp.solve()
+        res = qp.results
+        info = res.info
+        x = res.x
+        iterations = int(info.iter)
+        found = info.status == _SOLVED and _kernels.all_finite(x, x)
         retried = False
-        comp, n_active = self._complementarity(p) if p.n_in else (0.0, 0)
+        comp, n_active = (_kernels.complementarity(p.C, x, res.z, p.l, p.u) if p.n_in
+                          else (0.0, 0))
         if not cold and found and comp > self.complementarity_tol:
             retried = True
             self._resolve_without_warm_start()
-            res = self._qp.results
-            iterations += int(res.info.iter)
-            found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))
-            comp, n_active = self._complementarity(p) if p.n_in else (0.0, 0)
+            res = qp.results
+            info = res.info
+            x = res.x
+            iterations += int(info.iter)
+            found = info.status == _SOLVED and _kernels.all_finite(x, x)
+            comp, n_active = (_kernels.complementarity(p.C, x, res.z, p.l, p.u) if p.n_in
+                              else (0.0, 0))
         if not cold and (not found or comp > self.complementarity_tol):
             # A stalled or still wrong warm start: rebuild the solver (fresh
             # preconditioner and penalty parameters) and solve cold.
             retried = True
             self.rebuilds += 1
             self._make(p)
+            qp = self._qp
             self._warm = False
-            self._qp.solve()
-            res = self._qp.results
-            iterations += int(res.info.iter)
-            found = res.info.status == _SOLVED and math.isfinite(float(res.x @ res.x))
-            n_active = self._complementarity(p)[1] if p.n_in else 0
+            qp.solve()
+            res = qp.results
+            info = res.info
+            x = res.x
+            iterations += int(info.iter)
+            found = info.status == _SOLVED and _kernels.all_finite(x, x)
+            n_active = _kernels.complementarity(p.C, x, res.z, p.l, p.u)[1] if p.n_in else 0
         if self.warm_start and not self._warm:
             # Only after a first solve: ProxSuite 0.8 segfaults on a warm start
             # "with previous result" when there is no previous result.
-            self._qp.settings.initial_guess = (
+            qp.settings.initial_guess = (
                 proxsuite.proxqp.InitialGuess.WARM_START_WITH_PREVIOUS_RESULT
             )
             self._warm = True
         dt = time.perf_counter() - t0
-        status = res.info.status
-        x = res.x.copy()
-        pri_res = float(res.info.pri_res)
+        status = info.status
+        x = x.copy()
+        pri_res = float(info.pri_res)
         if not found:
             # Do not warm start the next tick from a failed iterate.
             self.reset()
