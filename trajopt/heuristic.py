@@ -111,8 +111,12 @@ class HeuristicOptions:
             whole-body centre of pressure (legs included) lies on the line
             (``trajopt.heuristic._correct_sway``); 0: the pendulum's only (solo12's
             bound: up to 6 cm off, a moment no foot force can make).
-        equal_foot_load: On a line-support gait, bounce the base so that every
-            stance foot carries the same normal force (:func:`trajopt.sway.equal_load_bounce`).
+        bounce_gain: On a line-support gait, bounce the base so that every stance
+            foot carries the same normal force (1; :func:`trajopt.sway.equal_load_bounce`),
+            which minimises the peak hip load (solo12's bound: about 2.1 N·m per hip
+            instead of 2.4 of 2.7 on its two-foot phases); > 1 loads the four-foot
+            phases more, 0: no bounce.
+        stance_inside_hips: Let the narrowing put the feet inside the hips.
         terrain: Anything with ``height(x, y)`` (e.g. a ``sim`` terrain); None: flat
             ground at z = 0. Footholds land on it; the base height follows the mean
             ground height under the four neutral foot points, smoothed twice by a
@@ -134,7 +138,8 @@ class HeuristicOptions:
     sway_max_acceleration_per_g: float | None = 0.25
     min_stance_scale: float = 0.25
     zmp_iterations: int = 4
-    equal_foot_load: bool = True
+    bounce_gain: float = 1.0
+    stance_inside_hips: bool = False
     terrain: object | None = None
 
     def __post_init__(self):
@@ -147,6 +152,9 @@ class HeuristicOptions:
         if not (math.isfinite(self.min_stance_scale) and 0 <= self.min_stance_scale <= 1):
             raise InvalidHeuristicParameter(
                 "min_stance_scale", f"must be in [0, 1], got {self.min_stance_scale!r}")
+        if not (math.isfinite(self.bounce_gain) and self.bounce_gain >= 0):
+            raise InvalidHeuristicParameter(
+                "bounce_gain", f"must be >= 0 (0: no bounce), got {self.bounce_gain!r}")
         if not (isinstance(self.zmp_iterations, int) and self.zmp_iterations >= 0):
             raise InvalidHeuristicParameter(
                 "zmp_iterations", f"must be an integer >= 0, got {self.zmp_iterations!r}")
@@ -279,6 +287,7 @@ def generate(
                 # joint (HFE for a bound, HAA for a pace) with f_z times the offset
                 hips = hip_positions_in_base(robot)[:, :2]
                 floor = np.maximum(opt.min_stance_scale,
+                                   0.0 if opt.stance_inside_hips else
                                    np.abs(hips - hips.mean(axis=0)).max(axis=0)
                                    / np.maximum(np.abs(nxy).max(axis=0), 1e-9))
                 stance_scale, sway = fit_stance(
@@ -319,8 +328,8 @@ def generate(
     z_ground = _ground_profile(opt.terrain, path, neutral, t, P)
 
     bounce = None
-    if sway is not None and np.any(axes) and opt.equal_foot_load:
-        bounce = equal_load_bounce(steady, 0.0, P, blend / 3.0, g)
+    if sway is not None and np.any(axes) and opt.bounce_gain > 0:
+        bounce = equal_load_bounce(steady, 0.0, P, blend / 3.0, g, opt.bounce_gain)
     if sway is not None and np.any(axes) and opt.zmp_iterations > 0:
         sway = _correct_sway(robot, data, gait, sp, sway, neutral, nxy * stance_scale, axes,
                              v_sweep, blend, clearance, h, g, ground_z, opt.zmp_iterations,

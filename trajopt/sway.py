@@ -218,7 +218,7 @@ def fit_stance(neutral: PeriodicSway, sweep: PeriodicSway | None, max_accelerati
 
 
 def equal_load_bounce(intervals, t_a: float, period: float, blend: float, gravity: float,
-                      samples: int = 512) -> PeriodicSway:
+                      gain: float = 1.0, samples: int = 512) -> PeriodicSway:
     """Vertical base motion that gives every stance foot the same normal force.
 
     With ``W(t) = Σ_i w_i(t)`` the blended number of stance feet (the weights of
@@ -236,7 +236,7 @@ def equal_load_bounce(intervals, t_a: float, period: float, blend: float, gravit
     ts = t_a + period * np.arange(samples) / samples
     W = np.array([sum(_weight(t, td, lo, blend) for ints in intervals for td, lo in ints)
                   for t in ts])
-    acc = gravity * (W / W.mean() - 1.0)
+    acc = gain * gravity * (W / W.mean() - 1.0)
     Z = np.fft.rfft(acc) / samples
     k = np.arange(Z.shape[0])
     Om = 2.0 * math.pi * k / period

@@ -466,3 +466,5 @@ def test_line_support_options_are_validated():
         HeuristicOptions(min_stance_scale=1.5)
     with pytest.raises(InvalidHeuristicParameter, match=r"zmp_iterations: must be an integer"):
         HeuristicOptions(zmp_iterations=-1)
+    with pytest.raises(InvalidHeuristicParameter, match=r"bounce_gain: must be >= 0"):
+        HeuristicOptions(bounce_gain=-1.0)

@@ -78,9 +78,9 @@ def test_pace_at_its_default_duty_tracks_on_solo12(solo12):
     stance to the hips (the pendulum sway then needs |f_y|/f_z <= 0.31 instead of
     0.53), puts the whole-body centre of pressure on the support line and bounces for
     equal foot loads; the WBC steps by the capture point and weights down the base's
-    lateral row on the line (it can only be bought with friction). Measured: 0.300 m/s
-    of 0.3, height -2.2/+0.9 cm, roll 1.5°, pitch 0.4°, no fallback (it fell at 1.8 s
-    before these changes).
+    lateral row on the line (it can only be bought with friction). Measured over 5 s
+    and 10 s: 0.300 m/s of 0.3, height -2.3/+0.9 cm, roll 1.6°, pitch 0.4°, no
+    fallback (it fell at 1.8 s before these changes).
     """
     cfg = wbc.WBCConfig()
     ref = generate(solo12, GaitSchedule.named("pace", 1.5), speed=(0.3, 0.0, 0.0), dt=0.005)
@@ -95,18 +95,68 @@ def test_pace_at_its_default_duty_tracks_on_solo12(solo12):
     assert _in_cones(log, s, cfg, solo12)
 
 
+def test_bound_at_its_default_duty_tracks_the_optimized_reference(solo12):
+    """Bound 1.5 Hz, duty 0.6, WBCConfig defaults, 5 s, on the kinodynamic optimizer's
+    reference (trajopt.solve, one cycle, mu 0.6).
+
+    The heuristic reference cannot be tracked here (it falls at 0.6 s): holding the
+    attitude on a front or hind pair needs |f_x|/f_z = d/h (0.71 at the nominal
+    stance) and about (m g / 2) L_hip = 2.4 of the 2.7 N·m hip-flexion torque whatever
+    the stance width. The optimized bound pitches (6° peak to peak) and bounces
+    (1.6 cm) with the alternating impulses, inside the torque limits and the cones.
+    Measured: 0.300 m/s, dip 1.6 cm, pitch 3.3°, no fallback.
+    """
+    import trajopt
+
+    cfg = wbc.WBCConfig()
+    ref, report = trajopt.solve(solo12, "bound", 1.5, 1, (0.3, 0.0, 0.0), mu=0.6)
+    assert ref.duty_factor == pytest.approx(0.6)
+    log, _, s = run_closed_loop(solo12, ref, 5.0, cfg)
+    assert log.stop_reason == "completed"
+    assert np.max(np.abs(log.q[:, 2] - solo12.base_height_nominal)) < 0.035
+    assert np.max(np.abs(np.degrees(roll_pitch(log)))) < 6.0
+    k0 = int(ref.period / 1e-3)
+    v_mean = (log.q[-1, 0] - log.q[k0, 0]) / (log.t[-1] - log.t[k0])
+    assert abs(v_mean - 0.3) < 0.2 * 0.3
+    assert log.diagnostic("fallback_count")[-1] == 0
+    assert _in_cones(log, s, cfg, solo12)
+
+
+def test_base_position_rows_across_a_line_support_are_weighted_down():
+    """BaseTask: the x (y) row keeps its weight on four or two diagonal feet and drops
+    to line_weight across a front pair (a pace's side pair)."""
+    import types
+
+    from wbc.tasks import BaseTask
+
+    task = BaseTask(1.0, 1.0, 1.0, 1.0, w_lin=10.0, w_ang=10.0, line_weight=0.3)
+    feet = np.array([[0.2, 0.15, 0], [0.2, -0.15, 0], [-0.2, 0.15, 0], [-0.2, -0.15, 0]])
+    yaw = 0.7  # the spread is measured in the heading frame
+    R = np.array([[np.cos(yaw), -np.sin(yaw), 0], [np.sin(yaw), np.cos(yaw), 0], [0, 0, 1]])
+    for act, expect in (([1, 1, 1, 1], (10, 10)), ([1, 0, 0, 1], (10, 10)),
+                        ([1, 1, 0, 0], (3, 10)), ([1, 0, 1, 0], (10, 3))):
+        ctx = types.SimpleNamespace(
+            activation=np.array(act, float),
+            state=types.SimpleNamespace(R_base=R, p_feet=feet @ R.T),
+            ref=types.SimpleNamespace(p_feet=feet @ R.T))
+        w = np.zeros(6)
+        task._line_weights(ctx, w)
+        np.testing.assert_allclose(w[:2], expect, atol=1e-9)
+
+
 @pytest.mark.parametrize(("gait", "duty", "duration"), [("walk", None, 3.0),
                                                         ("bound", 0.75, 5.0)])
 def test_other_gaits_on_solo12_do_not_fall(solo12, gait, duty, duration):
     """Walk (default duty 0.75) and bound (duty 0.75), WBCConfig defaults.
 
-    The bound at its default duty 0.6 still falls (at 2.2-2.4 s at 0.1-0.3 m/s):
+    The heuristic bound at its default duty 0.6 still falls (at 0.6 s):
     on a front or hind pair the hip-flexion torque is about ``(m g / 2) L_hip`` = 2.4
     of solo12's 2.7 N·m whatever the stance width (the friction force that balances
     the pitch moment loads the hip as much as the lever it saves), so gathering the
     feet (as the pace narrows) does not help, and without it the pendulum needs
-    |f_x|/f_z = 0.71 > 0.38. Measured here: bound 0.313 m/s, dip 12.1 cm (was 16.4),
-    pitch 6.5°, no fallback; walk 0.300 m/s, no fallback.
+    |f_x|/f_z = 0.71 > 0.38 (the optimized bound at 0.6 runs: test above).
+    Measured here: bound 0.312 m/s, dip 12.1 cm (was 16.4), pitch 6.4°, no fallback;
+    walk 0.300 m/s, no fallback (was one).
     """
     ref = generate(solo12, GaitSchedule.named(gait, 1.5, duty), speed=(0.3, 0.0, 0.0),
                    dt=0.005)

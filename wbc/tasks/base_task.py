@@ -28,8 +28,9 @@ class BaseTask(Task):
     horizontal part of ``p̈_des`` to ``max_horizontal_acceleration`` [m/s²] — what
     friction can deliver (``μ g``). Without that clip a large error after a push asks
     for tens of m/s² sideways, and the least-squares compromise with the height and
-    attitude rows is to let the body fall. The
-    reference ``v``/``a`` are Pinocchio velocities/derivatives (base frame).
+    attitude rows is to let the body fall. Across a line of two stance feet the
+    horizontal position row is weighted down (``line_weight``, :meth:`_line_weights`).
+    The reference ``v``/``a`` are Pinocchio velocities/derivatives (base frame).
     """
 
     name = "base"
@@ -37,7 +38,7 @@ class BaseTask(Task):
 
     def __init__(self, kp_lin: float, kd_lin: float, kp_ang: float, kd_ang: float,
                  w_lin: float, w_ang: float, max_position_error: float = math.inf,
-                 max_horizontal_acceleration: float = math.inf, line_weight: float = 0.1):
+                 max_horizontal_acceleration: float = math.inf, line_weight: float = 0.3):
         super().__init__(6)
         self.max_position_error = max_position_error
         self.max_horizontal_acceleration = max_horizontal_acceleration
@@ -62,37 +63,55 @@ class BaseTask(Task):
         _kernels.base_task(s.R_base, s.v, s.p_base, ref.q, ref.v, ref.a, self._gains, b,
                            self._errors)
         if self.line_weight < 1.0 and ctx.activation is not None:
-            self._attitude_weights(ctx, w)
+            self._line_weights(ctx, w)
         self.position_error = float(self._errors[0])
         self.orientation_error = float(self._errors[1])
         self.error = self.position_error + self.orientation_error
 
-    def _attitude_weights(self, ctx: TickContext, w: np.ndarray) -> None:
-        """Weight the roll and pitch rows by how far the stance feet can make them.
+    def _line_weights(self, ctx: TickContext, w: np.ndarray) -> None:
+        """Weight down the horizontal position rows across a line of two stance feet.
 
-        Vertical foot forces make a roll moment only as far as the stance feet are
-        spread sideways, a pitch moment as far as they are spread fore and aft. With
-        ``a_i`` the blended activations and ``σ²`` the activation-weighted variance of
-        the stance feet's base-frame x (y) coordinates, relative to that of all four
-        reference footholds, the pitch (roll) weight is
-        ``w_ang · clip(σ²_rel / 0.25, line_weight, 1)``: full on four, three or two
-        diagonal feet, ``line_weight`` on a line of two feet along the body (pace: roll)
-        or across it (bound: pitch). There the attitude about the line can only be
-        bought with friction force, which the horizontal motion needs (the centre of
-        mass must keep its place relative to the line); the attitude is corrected on
-        the next four-foot support.
+        On a line support (pace: two feet on one side; bound: a front or hind pair)
+        the centre of mass's acceleration across the line is fixed by its offset from
+        the line (``ẍ = g (x − z) / h``, the pendulum) unless the body pitches or rolls
+        about the line, which only friction force can pay for. A PD on that
+        coordinate then trades attitude for position. With ``a_i`` the blended
+        activations and ``σ²`` the activation-weighted variance of the stance feet's
+        base-frame x (y) coordinates relative to that of all four reference feet, the
+        x (y) row weight is ``w_lin · clip(σ²_rel / 0.25, line_weight, 1)``: full on
+        four, three or two diagonal feet (trot: unchanged), ``line_weight`` across a
+        line of two; the position error there is corrected by the foothold feedback
+        (capture point) and on the next four-foot support. ``line_weight`` 0.3: solo12's
+        pace at duty 0.6 runs 10 s with a 2.2 cm dip and 1.6° roll (0.1: 10 cm dip and
+        6.2° roll at 7 s; 1.0: 9.7 cm / 6.0°; 0.2 and 0.5 as good as 0.3).
         """
         a = ctx.activation
-        s = float(a.sum())
-        if s <= 1e-9:
-            w[0:2] = self.w_lin
-            return
         R = ctx.state.R_base
-        p = ctx.state.p_feet[:, :2] @ R[:2, :2]
-        pr = ctx.ref.p_feet[:, :2] @ R[:2, :2]
-        mean = a @ p / s
-        var = a @ (p - mean) ** 2 / s
-        var_ref = np.maximum(((pr - pr.mean(axis=0)) ** 2).mean(axis=0), 1e-12)
-        rel = var / var_ref
-        w[0] = self.w_lin * min(1.0, max(self.line_weight, rel[0] / 0.25))
-        w[1] = self.w_lin * min(1.0, max(self.line_weight, rel[1] / 0.25))
+        c, sn = float(R[0, 0]), float(R[1, 0])  # heading (yaw) of the base
+        P, Pr = ctx.state.p_feet, ctx.ref.p_feet
+        sa = sx = sy = sxx = syy = rx = ry = rxx = ryy = 0.0
+        for i in range(4):  # scalar loop: ~4x faster than numpy on 4 points
+            px, py = float(P[i, 0]), float(P[i, 1])
+            x, y = c * px + sn * py, -sn * px + c * py
+            qx, qy = float(Pr[i, 0]), float(Pr[i, 1])
+            xr, yr = c * qx + sn * qy, -sn * qx + c * qy
+            ai = float(a[i])
+            sa += ai
+            sx += ai * x
+            sy += ai * y
+            sxx += ai * x * x
+            syy += ai * y * y
+            rx += xr
+            ry += yr
+            rxx += xr * xr
+            ryy += yr * yr
+        if sa <= 1e-9:
+            w[0] = w[1] = self.w_lin
+            return
+        var_x = sxx / sa - (sx / sa) ** 2
+        var_y = syy / sa - (sy / sa) ** 2
+        ref_x = max(rxx / 4 - (rx / 4) ** 2, 1e-12)
+        ref_y = max(ryy / 4 - (ry / 4) ** 2, 1e-12)
+        lw = self.line_weight
+        w[0] = self.w_lin * min(1.0, max(lw, var_x / (0.25 * ref_x)))
+        w[1] = self.w_lin * min(1.0, max(lw, var_y / (0.25 * ref_y)))
