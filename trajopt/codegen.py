@@ -33,6 +33,21 @@ DEFAULT_FLAGS = ("-O1",)
 
 
 @dataclass(frozen=True)
+class Lazy:
+    """A function generated only if its library is not cached.
+
+    Attributes:
+        name: The function's name (``make().name()``).
+        key: A string that determines the function (its cache key).
+        make: Zero-argument callable returning the function.
+    """
+
+    name: str
+    key: str
+    make: Callable[[], ca.Function]
+
+
+@dataclass(frozen=True)
 class CompileReport:
     """What :func:`compile_functions` did.
 
@@ -58,15 +73,25 @@ def cache_dir() -> Path:
     return Path(xdg) / "quadwbc" / "casadi"
 
 
-def _library(fn: ca.Function, flags: Sequence[str], compiler: str, prepared: bool) -> Path:
-    """Cached library path of ``fn``.
+def _library(item, flags: Sequence[str], compiler: str, prepared: bool) -> Path:
+    """Cached library path of a function or :class:`Lazy`.
 
-    Named by a hash of its serialized expression graph (which fixes the generated C),
-    the compiler, the flags and CasADi's version.
+    Named by a hash of its serialized expression graph (which fixes the generated C;
+    :attr:`Lazy.key` for a lazy one), the compiler, the flags and CasADi's version.
     """
-    key = hashlib.sha256("\0".join([fn.serialize(), compiler, *flags, ca.__version__,
+    name, text = (item.name, item.key) if isinstance(item, Lazy) else (
+        item.name(), item.serialize())
+    key = hashlib.sha256("\0".join([name, text, compiler, *flags, ca.__version__,
                                     "prepared" if prepared else ""]).encode())
-    return cache_dir() / f"{fn.name()}-{key.hexdigest()[:24]}.so"
+    return cache_dir() / f"{name}-{key.hexdigest()[:24]}.so"
+
+
+def _name(item) -> str:
+    return item.name if isinstance(item, Lazy) else item.name()
+
+
+def _made(item) -> ca.Function:
+    return item.make() if isinstance(item, Lazy) else item
 
 
 def _source(fn: ca.Function) -> str:
@@ -75,13 +100,13 @@ def _source(fn: ca.Function) -> str:
     return gen.dump()
 
 
-def compile_functions(functions: Sequence[ca.Function], flags: Sequence[str] = DEFAULT_FLAGS,
+def compile_functions(functions: Sequence[ca.Function | Lazy], flags: Sequence[str] = DEFAULT_FLAGS,
                       compiler: str = "gcc", prepare: Callable | None = None,
                       ) -> tuple[list[ca.Function], CompileReport]:
     """Native versions of ``functions`` (same order), compiled or from the cache.
 
     Args:
-        functions: CasADi functions (distinct names).
+        functions: CasADi functions (distinct names) or :class:`Lazy` ones.
         flags: Compiler flags (optimization level).
         compiler: The C compiler (``gcc`` is on every supported machine).
         prepare: Transformation applied before generating C (e.g. common-subexpression
@@ -95,9 +120,12 @@ def compile_functions(functions: Sequence[ca.Function], flags: Sequence[str] = D
     t0 = time.perf_counter()
     flags = tuple(flags)
     libs = [_library(f, flags, compiler, prepare is not None) for f in functions]
-    cached = tuple(f.name() for f, so in zip(functions, libs, strict=True) if so.exists())
-    todo = [(f, so, _source(prepare(f) if prepare else f))
-            for f, so in zip(functions, libs, strict=True) if not so.exists()]
+    cached = tuple(_name(f) for f, so in zip(functions, libs, strict=True) if so.exists())
+    todo = []
+    for f, so in zip(functions, libs, strict=True):
+        if not so.exists():
+            fn = _made(f)
+            todo.append((fn, so, _source(prepare(fn) if prepare else fn)))
     errors: dict[str, str] = {}
     if todo:
         exe = shutil.which(compiler)
@@ -107,12 +135,12 @@ def compile_functions(functions: Sequence[ca.Function], flags: Sequence[str] = D
             errors = _compile_all(exe, flags, todo)
     out, done, failed = [], [], []
     for f, so in zip(functions, libs, strict=True):
-        if f.name() in errors:
-            out.append(f)
-            failed.append(f.name())
+        if _name(f) in errors:
+            out.append(_made(f))
+            failed.append(_name(f))
             continue
-        out.append(ca.external(f.name(), str(so)))
-        done.append(f.name())
+        out.append(ca.external(_name(f), str(so)))
+        done.append(_name(f))
     if failed:
         warnings.warn(
             f"could not compile {', '.join(failed)} ({'; '.join(sorted(set(errors.values())))});"

@@ -22,12 +22,19 @@ these outputs (``ctx.feet[k]`` etc. are slices of them).
 
 from __future__ import annotations
 
+import hashlib
+from pathlib import Path
+
 import casadi as ca
 
 from trajopt.symbolic import SymbolicModel
 
 #: The functions evaluated at every knot k < N (compiled by KnotFunctions.compile).
 _PER_KNOT = ("stage", "stage_vjp", "stage_jac", "stage_hess")
+
+
+#: Part of the cache key of the compiled derivatives: this module's source.
+_SOURCE_KEY = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
 
 
 def _cse(fn: ca.Function) -> ca.Function:
@@ -51,7 +58,8 @@ class KnotFunctions:
         stage, last: ``(z, dt) -> y`` and ``z -> y`` (vectors; common subexpressions
             shared); ``stage_vjp``/``last_vjp`` give ``(∂y/∂z)ᵀ v``,
             ``stage_jac``/``last_jac`` ``∂y/∂z``, ``stage_hess``/``last_hess``
-            ``∇²_z (μᵀ y)`` of ``(z, dt, μ)`` / ``(z, μ)``.
+            ``∇²_z (μᵀ y)`` of ``(z, dt, μ)`` / ``(z, μ)`` (the ``stage_*`` ones through
+            :meth:`function` or :meth:`native`).
         compile_report: What :meth:`compile` did (None before).
         nz, ny: Sizes of ``z_k`` and ``y_k`` for ``k < N``; ``nz_last``, ``ny_last`` at N.
         placeholders: ``N + 1`` SX vectors ``y_0 .. y_N``.
@@ -82,38 +90,62 @@ class KnotFunctions:
         self.stage = ca.Function("knot_stage", [z, dt], [y], ["z", "dt"], ["y"])
         self.last = ca.Function("knot_last", [zl], [yl], ["z"], ["y"])
         vy, vyl = ca.SX.sym("v", self.ny), ca.SX.sym("v", self.ny_last)
-        # Derivatives without common-subexpression elimination yet (it takes ~2 s):
-        # simplify() or compile() apply it (compile() only when not cached).
-        self.stage_vjp = ca.Function("knot_stage_vjp", [z, dt, vy], [ca.jtimes(y, z, vy, True)])
+        # The derivatives of the knot-N function (evaluated once per NLP evaluation, in
+        # the virtual machine); those of the stage function are made on demand
+        # (function()), so a build whose compiled stage derivatives are cached never
+        # generates them. No common-subexpression elimination yet (it takes ~2 s):
+        # simplify() applies it for the virtual machine, compile() before generating C.
         self.last_vjp = ca.Function("knot_last_vjp", [zl, vyl], [ca.jtimes(yl, zl, vyl, True)])
-        self.stage_jac = ca.Function("knot_stage_jac", [z, dt], [ca.jacobian(y, z)])
         self.last_jac = ca.Function("knot_last_jac", [zl], [ca.jacobian(yl, zl)])
-        self.stage_hess = ca.Function("knot_stage_hess", [z, dt, mu],
-                                      [ca.hessian(ca.dot(mu, y), z)[0]])
         self.last_hess = ca.Function("knot_last_hess", [zl, mul],
                                      [ca.hessian(ca.dot(mul, yl), zl)[0]])
+        self._makers = {
+            "stage_vjp": lambda: ca.Function("knot_stage_vjp", [z, dt, vy],
+                                             [ca.jtimes(y, z, vy, True)]),
+            "stage_jac": lambda: ca.Function("knot_stage_jac", [z, dt], [ca.jacobian(y, z)]),
+            "stage_hess": lambda: ca.Function("knot_stage_hess", [z, dt, mu],
+                                              [ca.hessian(ca.dot(mu, y), z)[0]]),
+        }
+        self._made: dict[str, ca.Function] = {"stage": self.stage}
+        self._simplified = False
         self.compile_report = None
         self._native: dict[str, ca.Function] = {}
         self.placeholders = [ca.SX.sym(f"y{k}", self.ny) for k in range(N)]
         self.placeholders.append(ca.SX.sym(f"y{N}", self.ny_last))
 
+    def function(self, name: str) -> ca.Function:
+        """The SX function ``name`` (``stage``, ``stage_vjp``, ``stage_jac``, ``stage_hess``).
+
+        Generated on first use.
+        """
+        if name not in self._made:
+            fn = self._makers[name]()
+            self._made[name] = _cse(fn) if self._simplified else fn
+        return self._made[name]
+
     def compile(self, flags=None) -> None:
         """Replace the functions evaluated at every knot ``k < N`` by native code.
 
         (:func:`trajopt.codegen.compile_functions`; the knot-N functions run once per
-        evaluation and stay in the virtual machine.)
+        evaluation and stay in the virtual machine.) The cache key of each is the
+        serialized stage function, the function's name and this module's source
+        (which fixes how the derivatives are generated from the stage function).
         """
-        from trajopt.codegen import DEFAULT_FLAGS, compile_functions
+        from trajopt.codegen import DEFAULT_FLAGS, Lazy, compile_functions
 
+        base = self.stage.serialize() + _SOURCE_KEY
+        items = [self.stage] + [
+            Lazy(f"knot_{n}", base + n, lambda n=n: self.function(n)) for n in _PER_KNOT[1:]]
         fns, self.compile_report = compile_functions(
-            [getattr(self, n) for n in _PER_KNOT], DEFAULT_FLAGS if flags is None else flags,
-            prepare=_cse)
+            items, DEFAULT_FLAGS if flags is None else flags, prepare=_cse)
         self._native = dict(zip(_PER_KNOT, fns, strict=True))
 
     def simplify(self) -> None:
         """Common-subexpression elimination on the derivative functions (for the VM)."""
-        for n in ("stage_vjp", "stage_jac", "stage_hess", "last_vjp", "last_jac", "last_hess"):
+        self._simplified = True
+        for n in ("last_vjp", "last_jac", "last_hess"):
             setattr(self, n, _cse(getattr(self, n)))
+        self._made = {n: (_cse(f) if n != "stage" else f) for n, f in self._made.items()}
 
     def native(self, name: str) -> ca.Function:
         """The compiled function ``name`` (e.g. ``"stage_hess"``) if any, else the SX one.
@@ -121,7 +153,7 @@ class KnotFunctions:
         Compiled functions have no derivatives; the SX ones stay available for CasADi's
         own differentiation of the NLP (IPOPT's final multiplier step).
         """
-        return self._native.get(name, getattr(self, name))
+        return self._native[name] if name in self._native else self.function(name)
 
     # Layout of y_k: vec(P) (12), vec(Ṗ) (12), c (3), h/m (6), τ (nv, k < N only).
     def feet(self, k: int) -> ca.SX:
