@@ -193,6 +193,14 @@ class RigidBodyDynamics(Constraint):
         s = ctx.var.index("x", 0)
         for j in (0, 1, 5):
             lbw[s.start + j] = ubw[s.start + j] = 0.0
+        # A stance phase that wraps around the horizon is an earlier one moved by the
+        # stride: its own foothold entries enter no expression. Fixed, IPOPT drops them;
+        # free, they made the KKT matrix singular (Hessian regularization every
+        # iteration, an extra factorization per iteration).
+        fh = ctx.var.index("footholds", 0)
+        for j in ctx.wrap:
+            lbw[fh.start + 2 * j:fh.start + 2 * j + 2] = 0.0
+            ubw[fh.start + 2 * j:fh.start + 2 * j + 2] = 0.0
 
 
 class Reach(Constraint):

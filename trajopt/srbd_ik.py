@@ -23,8 +23,6 @@ import pinocchio as pin
 from models.ik import ACCEPT, IKOptions
 from models.robot import Robot
 
-LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
-
 
 def trajectory_ik(robot: Robot, q_base: np.ndarray, p_feet: np.ndarray,
                   options: IKOptions | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -53,7 +51,7 @@ def trajectory_ik(robot: Robot, q_base: np.ndarray, p_feet: np.ndarray,
     fids = robot.foot_frame_ids
     eye = np.eye(3)
     eye_k = np.eye(n_leg)
-    J = np.zeros((K, 4, 3, n_leg))
+    Jw = np.zeros((K, 6, robot.nv))  # Pinocchio's data.J (WORLD) per knot
     pos = np.zeros((K, 4, 3))
     active = np.arange(K)
     res = np.full((K, 4), np.inf)
@@ -61,13 +59,18 @@ def trajectory_ik(robot: Robot, q_base: np.ndarray, p_feet: np.ndarray,
         for k in active:
             pin.computeJointJacobians(model, data, q[k])
             pin.updateFramePlacements(model, data)
+            Jw[k] = data.J
             for i, fid in enumerate(fids):
                 pos[k, i] = data.oMf[fid].translation
-                J[k, i] = pin.getFrameJacobian(model, data, fid, LWA)[:3, iv[i]]
         e = p_feet[active] - pos[active]  # (A, 4, 3)
         r = np.linalg.norm(e, axis=-1)
         res[active] = r
-        Ja = J[active]
+        # Foot Jacobians, world-aligned at the foot: v_p = v_O + ω × p (the leg's
+        # columns of the WORLD joint Jacobian), i.e. getFrameJacobian(LWA)[:3].
+        Jl = Jw[active][:, :, iv]  # (A, 6, 4, k)
+        Jl = np.moveaxis(Jl, 2, 1)  # (A, 4, 6, k)
+        Ja = Jl[:, :, :3] - np.cross(pos[active][..., None, :], np.swapaxes(Jl[:, :, 3:], -1, -2)
+                                     ).swapaxes(-1, -2)
         lam2 = opt.damping * np.minimum(1.0, r**2 / 1e-4)
         JT = np.swapaxes(Ja, -1, -2)
         Jp = JT @ np.linalg.inv(Ja @ JT + lam2[..., None, None] * eye)  # (A, 4, k, 3)
