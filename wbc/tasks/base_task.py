@@ -85,33 +85,5 @@ class BaseTask(Task):
         pace at duty 0.6 runs 10 s with a 2.2 cm dip and 1.6° roll (0.1: 10 cm dip and
         6.2° roll at 7 s; 1.0: 9.7 cm / 6.0°; 0.2 and 0.5 as good as 0.3).
         """
-        a = ctx.activation
-        R = ctx.state.R_base
-        c, sn = float(R[0, 0]), float(R[1, 0])  # heading (yaw) of the base
-        P, Pr = ctx.state.p_feet, ctx.ref.p_feet
-        sa = sx = sy = sxx = syy = rx = ry = rxx = ryy = 0.0
-        for i in range(4):  # scalar loop: ~4x faster than numpy on 4 points
-            px, py = float(P[i, 0]), float(P[i, 1])
-            x, y = c * px + sn * py, -sn * px + c * py
-            qx, qy = float(Pr[i, 0]), float(Pr[i, 1])
-            xr, yr = c * qx + sn * qy, -sn * qx + c * qy
-            ai = float(a[i])
-            sa += ai
-            sx += ai * x
-            sy += ai * y
-            sxx += ai * x * x
-            syy += ai * y * y
-            rx += xr
-            ry += yr
-            rxx += xr * xr
-            ryy += yr * yr
-        if sa <= 1e-9:
-            w[0] = w[1] = self.w_lin
-            return
-        var_x = sxx / sa - (sx / sa) ** 2
-        var_y = syy / sa - (sy / sa) ** 2
-        ref_x = max(rxx / 4 - (rx / 4) ** 2, 1e-12)
-        ref_y = max(ryy / 4 - (ry / 4) ** 2, 1e-12)
-        lw = self.line_weight
-        w[0] = self.w_lin * min(1.0, max(lw, var_x / (0.25 * ref_x)))
-        w[1] = self.w_lin * min(1.0, max(lw, var_y / (0.25 * ref_y)))
+        _kernels.line_weights(ctx.state.R_base, ctx.state.p_feet, ctx.ref.p_feet,
+                              ctx.activation, self.w_lin, self.line_weight, w)
