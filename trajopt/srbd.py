@@ -270,13 +270,15 @@ class SRBDProblem(OCPProblem):
             U[k, 5] = wz
             n = max(int(schedule.contact[k].sum()), 1)
             F[k, :, 2] = schedule.contact[k] / n
-        fh = np.zeros(2 * ctx.n_segments)
-        for j in range(ctx.n_segments):
+        fh = np.zeros(2 * ctx.n_segments)  # wrapped phases stay 0 (fixed, unused)
+        for j in sorted(set(range(ctx.n_segments)) - set(ctx.wrap)):
             ks, legs = np.nonzero(ctx.segments == j)
-            k = int(np.mean(ks))
-            i = int(legs[0])
-            fh[2 * j:2 * j + 2] = (X[min(k, N - 1), :2] + (np_rot_z(X[min(k, N - 1), 5])
-                                   @ ctx.feet_nominal[i])[:2])
+            # A phase continued past knot N by a wrapped one spans both (moved by −N).
+            ks = np.concatenate([ks] + [np.nonzero(ctx.segments == jw)[0] - N
+                                        for jw, j0 in ctx.wrap.items() if j0 == j])
+            t = float(np.mean(ks)) * dt  # mid-stance
+            fh[2 * j:2 * j + 2] = ([vx * t, vy * t] + (np_rot_z(wz * t)
+                                   @ ctx.feet_nominal[int(legs[0])])[:2])
         return {"x": X, "u": U, "h": np.zeros((N, 6)), "f": F, "footholds": fh}
 
     def to_reference(self, sol: dict, schedule: KnotSchedule, dt: float, stride, speed,
