@@ -98,3 +98,57 @@ def test_srbd_other_gaits(gait):
     fz = np.array([ref.sample(t).f_feet[:, 2].sum() for t in ts])
     mass = optimizer("srbd").robot.mass
     assert np.trapezoid(fz, ts) == pytest.approx(mass * 9.81 * T, rel=0.01)
+
+
+@pytest.mark.parametrize("name", ["solo12", "go1"])
+def test_batched_ik_agrees_with_knot_by_knot_ik(name):
+    """trajectory_ik (all knots at once) = models.ik.whole_body_ik knot by knot."""
+    import models
+    from models.ik import ACCEPT, whole_body_ik
+    from models.kinematics import foot_positions
+    from trajopt.srbd_ik import solved, trajectory_ik
+
+    robot = models.load(name)
+    rng = np.random.default_rng(5)
+    K = 12
+    bases = np.tile(robot.q_nominal[:7], (K, 1))
+    bases[:, 0] = np.linspace(0.0, 0.3, K)
+    rpy = rng.uniform(-0.15, 0.15, (K, 3))
+    for k in range(K):
+        bases[k, 3:] = pin.Quaternion(pin.rpy.rpyToMatrix(*rpy[k])).coeffs()
+    h = robot.base_height_nominal
+    feet = foot_positions(robot, robot.q_nominal)[None] + rng.uniform(-0.1, 0.1, (K, 4, 3)) * h
+    feet[:, :, 0] += bases[:, :1]
+    feet[-1, 0] += [5.0 * h, 0.0, 0.0]  # out of reach: that knot alone fails
+    q, res = trajectory_ik(robot, bases, feet)
+    ok = solved(res)
+    assert ok[:-1].all() and not ok[-1] and res[-1, 0] > 0.1 * h
+    for k in range(K - 1):
+        ref = whole_body_ik(robot, bases[k], feet[k])
+        np.testing.assert_allclose(q[k], ref.q, atol=1e-6)
+        np.testing.assert_allclose(foot_positions(robot, q[k]), feet[k], atol=ACCEPT)
+
+
+def test_srbd_unreachable_footholds_name_the_knot():
+    """A solution whose foothold lies out of the legs' reach: one line naming the knot."""
+    from dataclasses import replace
+
+    from trajopt.errors import TrajoptError
+    from trajopt.solve import stride_of
+
+    opt = optimizer("srbd")
+    prob, ctx = opt.problem, opt.problem.ctx
+    N = ctx.n_intervals
+    dt = 2 / 1.5 / N
+    speed = (0.3, 0.0, 0.0)
+    stride = stride_of(speed, N * dt)
+    p = prob.parameters(dt=dt, vx=0.3, vy=0.0, yaw_rate=0.0, dx=stride[0], dy=0.0, dyaw=0.0,
+                        clearance=opt.default_clearance(), mu=MU / np.sqrt(2.0),
+                        height=opt.robot.q_nominal[2])
+    schedule = replace(opt.schedule, gait=replace(opt.schedule.gait, frequency=1.5))
+    sol = ctx.var.unpack(prob.ctx.var.pack(**prob.guess(schedule, dt, speed)))
+    sol["footholds"][0] += 1.0  # leg LF's first stance one metre ahead
+    with pytest.raises(TrajoptError, match=r"^srbd: inverse kinematics failed at knot 0 \(foot "
+                                           r"residuals \[.*\] m\); the footholds lie outside "
+                                           r"the legs' reach — lower the speed or the reach$"):
+        prob.to_reference(sol, schedule, dt, stride, speed, p)
