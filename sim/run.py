@@ -194,6 +194,8 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     energy_every = max(1, int(round(limits.energy_check_period / control_dt)))
     controller.reset()
     sensors.reset()
+    # load the compiled divergence check now (from numba's cache), not in the first tick
+    _state_code(simulator._q, simulator._v, v_joint_max, limits.base_speed, limits.base_rate)
     wall0 = time.perf_counter()
     t_start = simulator.t
     stop = "completed"

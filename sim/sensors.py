@@ -243,6 +243,12 @@ class SensorSuite:
         self.seed = int(seed)
         self._g = np.ascontiguousarray(robot.gravity, dtype=float)
         self._ideal = self.ideal
+        if self._ideal:  # load the compiled reader now (numba's cache), not in the first tick
+            nq, nv = robot.nq, robot.nv
+            q0 = np.zeros(nq)
+            q0[6] = 1.0
+            _ideal_kernel(q0, np.zeros(nv), np.zeros(nv), np.zeros((4, 3)), np.zeros((4, 3)),
+                          self._g, np.empty(2 * nv - 12 + 14 + nq + nv))
         self._held = {
             "enc": _Held(encoders.rate_hz if encoders else None),
             "imu": _Held(imu.rate_hz if imu else None),

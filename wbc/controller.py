@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from models import LEG_NAMES, Command, Robot, SensorReadings
+from models import LEG_NAMES, Command, Robot, SensorReadings, State
 from models.kinematics import leg_length
 from wbc import _kernels
 from wbc.builder import ProblemBuilder
@@ -168,6 +168,8 @@ class WholeBodyController:
         self._violation_tol = 1e-4
         self.last_solution: QPSolution | None = None
         self.reset()
+        self._warm_up()
+        self.reset()
 
     # -- validation -------------------------------------------------------------------
     def _validate(self) -> None:
@@ -201,6 +203,20 @@ class WholeBodyController:
                 "phase) but allow_flight_phase is False; use a gait with a foot on the "
                 "ground at all times or set WBCConfig(allow_flight_phase=True)")
 
+    def _warm_up(self) -> None:
+        """One tick at the reference's first sample (the caller resets afterwards).
+
+        Loads the numba kernels (from their on-disk cache: ~0.5 s for all of them in a
+        fresh process) at construction instead of inside the first control tick, where
+        it would count as control time (``sim.run``'s real-time factor).
+        """
+        t0 = float(np.asarray(self.reference.t)[0])
+        s = self.reference.sample(t0)
+        q, v = np.array(s.q, float), np.array(s.v, float)
+        self(t0, SensorReadings(t0, q[7:].copy(), v[6:].copy(), v[3:6].copy(), np.zeros(3),
+                                q[3:7].copy(), np.zeros(4), np.zeros(4, bool),
+                                State(t0, q, v)))
+
     def _tau_max(self) -> np.ndarray:
         c = self.config
         tau = np.asarray(c.tau_max if c.tau_max is not None else self.robot.tau_max, float)
@@ -215,6 +231,7 @@ class WholeBodyController:
         self._has_last = False
         self._fallbacks = self._relaxed = self._held = self._cold_retries = 0
         self._dvals[:] = 0.0
+        self.last_solution = None
 
     def __call__(self, t: float, readings: SensorReadings) -> Command:
         """One control tick: torques for the state in ``readings`` at time ``t`` [s]."""
