@@ -26,7 +26,7 @@ from models.kinematics import leg_length
 from models.robot import Robot
 from trajopt.errors import TrajoptError
 from trajopt.gait import GaitSchedule
-from trajopt.ocp_context import PARAMETER_NAMES, omega_world_rpy, rot_z, rotation_rpy
+from trajopt.ocp_context import PARAMETER_NAMES, rot_z, rotation_rpy
 from trajopt.ocp_contribution import Constraint, ConstraintRows, Cost
 from trajopt.ocp_cost_force import ForceRegularization
 from trajopt.ocp_cost_smoothness import Smoothness
@@ -146,10 +146,17 @@ class SRBDContext:
         return None if j < 0 else self._foothold[j]
 
     def angular_momentum(self, k: int) -> ca.SX:
-        """``L = R I_G Rᵀ ω`` [kg·m²/s] at knot ``k``."""
-        R = rotation_rpy(self.x[k][3:6])
-        w = omega_world_rpy(self.x[k][3:6], self.u[k][3:6])
-        return R @ ca.DM(self.inertia) @ (R.T @ w)
+        """``L = R I_G ω_b`` [kg·m²/s] at knot ``k``, ``ω_b = Rᵀ ω`` the body-axes rate.
+
+        ``ω_b = (ṙ − sin p ẏ, cos r ṗ + sin r cos p ẏ, −sin r ṗ + cos r cos p ẏ)`` for
+        ``R = Rz(y) Ry(p) Rx(r)`` — the same value as ``R I_G Rᵀ ω_world``, with a
+        third of the Hessian instructions of the product through ``Rᵀ``.
+        """
+        rpy, rate = self.x[k][3:6], self.u[k][3:6]
+        sr, cr, sp, cp = ca.sin(rpy[0]), ca.cos(rpy[0]), ca.sin(rpy[1]), ca.cos(rpy[1])
+        w_b = ca.vertcat(rate[0] - sp * rate[2], cr * rate[1] + sr * cp * rate[2],
+                         -sr * rate[1] + cr * cp * rate[2])
+        return rotation_rpy(rpy) @ (ca.DM(self.inertia) @ w_b)
 
 
 class RigidBodyDynamics(Constraint):
