@@ -10,7 +10,8 @@ trapezoidal in time like the kinodynamic problem, with the same friction pyramid
 force bounds, periodicity and costs. Kinematics enter only through a box around each
 foot's nominal position under the body (``reach``, a fraction of the leg length).
 Afterwards the swing feet follow smooth arcs between the footholds with the
-requested clearance, the joints come from whole-body IK (``models.ik``), and the
+requested clearance, the joints come from leg IK (``models.ik``'s law, all knots
+at once: :func:`trajopt.srbd_ik.trajectory_ik`), and the
 torques from Pinocchio's RNEA with the optimized forces (see
 :func:`trajopt.ocp_output.build_reference`, which also makes the base acceleration
 consistent with the forces on the full multibody model).
