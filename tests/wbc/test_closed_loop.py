@@ -104,7 +104,11 @@ def test_bound_at_its_default_duty_tracks_the_optimized_reference(solo12):
     stance) and about (m g / 2) L_hip = 2.4 of the 2.7 N·m hip-flexion torque whatever
     the stance width. The optimized bound pitches (6° peak to peak) and bounces
     (1.6 cm) with the alternating impulses, inside the torque limits and the cones.
-    Measured: 0.300 m/s, dip 1.6 cm, pitch 3.3°, no fallback.
+    Measured: 0.300 m/s, dip 1.6 cm, pitch 3.3°, no fallback (10 s as well). Marginal:
+    the reference uses the hip-flexion limit (2.6 of 2.7 N·m), the hind hips saturate
+    in the WBC on ~10 % of ticks, and the optimum for mu 0.5 falls at 2.6 s (also with
+    torque_margin 0.85); a velocity dead zone of 0.02 m/s in the foothold feedback
+    makes this one fall at 2.2 s.
     """
     import trajopt
 
