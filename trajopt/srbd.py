@@ -414,13 +414,17 @@ def _next_hold(ctx, holds, i, Rz, dx, dy, X):
 #:   instructions) and did not save an iteration;
 #: - MUMPS with the AMD ordering and without its scaling/permutation passes (MC64 and
 #:   the automatic choice of ordering): 45 % fewer instructions per solve, same
-#:   iterates.
+#:   iterates;
+#: - ``min_refinement_steps`` 0: iterative refinement of the KKT solves only when
+#:   their residual asks for it (IPOPT still checks it): 7 % fewer instructions,
+#:   the same iterates to 1e-16.
 IPOPT_OPTIONS = {
     "ipopt.constr_viol_tol": 1e-7,
     "ipopt.constr_mult_init_max": 0.0,
     "ipopt.mumps_pivot_order": 0,
     "ipopt.mumps_scaling": 0,
     "ipopt.mumps_permuting_scaling": 0,
+    "ipopt.min_refinement_steps": 0,
 }
 
 
