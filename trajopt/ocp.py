@@ -19,6 +19,12 @@ LoopClosure               ``φ(q_k) = 0``, ``τ_passive = 0`` (closed-chain robo
 
 costs: VelocityTracking, Smoothness, ForceRegularization, Posture, Effort,
 ForceSmoothness.
+
+The heavy per-knot expressions (feet, CoM, momentum, RNEA) are one function per knot
+type (:mod:`trajopt.ocp_knots`), differentiated once and composed by the chain rule
+(:mod:`trajopt.ocp_derivatives`), compiled with gcc and cached on disk
+(:mod:`trajopt.codegen`); ``per_knot=False`` inlines them into one SX graph instead
+(the same NLP, checked in tests/trajopt/test_ocp_knots.py; 15–20 s to build).
 """
 
 from __future__ import annotations

@@ -17,6 +17,7 @@ import pytest
 import models
 import trajopt
 from models.kinematics import leg_length
+from trajopt.ocp import KinodynamicSettings
 
 sys.path.insert(0, str(Path(__file__).parent))
 from _solo12_trot import optimizer  # noqa: E402
@@ -32,8 +33,11 @@ def case(request):
     robot = models.load(name)
     if (name, gait) == ("solo12", "trot"):  # share the optimizer built for other tests
         ref, report = optimizer().solve(FREQUENCY, SPEED, mu=MU, warm=False)
-    else:
+    elif name == "solo12":  # its knot functions are compiled once for every solo12 case
         ref, report = trajopt.solve(robot, gait, FREQUENCY, cycles, SPEED, mu=MU)
+    else:  # the VM: compiling for one solve costs more than it saves (test_ocp_knots.py)
+        ref, report = trajopt.solve(robot, gait, FREQUENCY, cycles, SPEED, mu=MU,
+                                    settings=KinodynamicSettings(codegen=False))
     return robot, ref, report
 
 
