@@ -417,8 +417,11 @@ def _next_hold(ctx, holds, i, Rz, dx, dy, X):
 #:   iterates;
 #: - ``min_refinement_steps`` 0: iterative refinement of the KKT solves only when
 #:   their residual asks for it (IPOPT still checks it): 7 % fewer instructions,
-#:   the same iterates to 1e-16.
+#:   the same iterates to 1e-16;
+#: - CasADi's ``calc_lam_p`` off: the parameter multipliers (an extra gradient
+#:   evaluation per call, 0.4 ms) are not used.
 IPOPT_OPTIONS = {
+    "calc_lam_p": False,
     "ipopt.constr_viol_tol": 1e-7,
     "ipopt.constr_mult_init_max": 0.0,
     "ipopt.mumps_pivot_order": 0,
