@@ -334,8 +334,9 @@ class SRBDProblem(OCPProblem):
                     feet[a + m_ - 1, i, 2] = robot.foot_radius + clearance * np.sin(np.pi * s)
         bases = np.zeros((N + 1, 7))
         for k in range(N + 1):
-            R = pin.rpy.rpyToMatrix(*X[k, 3:6])
-            bases[k] = np.r_[X[k, :3] - R @ ctx.com_offset, pin.Quaternion(R).coeffs()]
+            R = pin.rpy.rpyToMatrix(X[k, 3:6])
+            bases[k, :3] = X[k, :3] - R @ ctx.com_offset
+            bases[k, 3:] = pin.Quaternion(R).coeffs()
         q, residuals = _joints(robot, bases, feet)
         bad = np.flatnonzero(~solved(residuals))
         if bad.size:
@@ -345,20 +346,13 @@ class SRBDProblem(OCPProblem):
                 f"{np.array2string(residuals[k], precision=4)} m); the footholds lie "
                 "outside the legs' reach — lower the speed or the reach")
         # Coordinates for the shared Reference builder (x = [p, rpy, joints]).
-        x = np.zeros((N + 1, robot.nv))
-        for k in range(N + 1):
-            x[k, :3] = q[k, :3]
-            x[k, 3:6] = X[k, 3:6]
-            x[k, 6:] = q[k, 7:]
-        u = np.zeros_like(x)
-        for k in range(N):
-            kp, km = (k + 1), (k - 1) % N
-            xm = x[km].copy()
-            if k == 0:
-                xm[:2] = x[N - 1, :2] - [dx, dy]
-                xm[5] = x[N - 1, 5] - dyaw
-            u[k] = (x[kp] - xm) / (2 * dt)
-        return build_reference(robot, schedule, x[:N], u[:N], sol["f"], dt, stride, speed,
+        x = np.concatenate([q[:, :3], X[:, 3:6], q[:, 7:]], axis=1)
+        # Central differences; knot −1 is knot N−1 moved back by the stride.
+        xm = np.roll(x[:N], 1, axis=0)
+        xm[0, :2] -= [dx, dy]
+        xm[0, 5] -= dyaw
+        u = (x[1:] - xm) / (2 * dt)
+        return build_reference(robot, schedule, x[:N], u, sol["f"], dt, stride, speed,
                                source="trajopt.srbd")
 
 
