@@ -40,11 +40,15 @@ class Lazy:
         name: The function's name (``make().name()``).
         key: A string that determines the function (its cache key).
         make: Zero-argument callable returning the function.
+        reverse: Also compile its first-order reverse derivative (``adj1_<name>``), so
+            the loaded function can be differentiated once in reverse mode (CasADi
+            finds it by name in the library).
     """
 
     name: str
     key: str
     make: Callable[[], ca.Function]
+    reverse: bool = False
 
 
 @dataclass(frozen=True)
@@ -81,8 +85,10 @@ def _library(item, flags: Sequence[str], compiler: str, prepared: bool) -> Path:
     """
     name, text = (item.name, item.key) if isinstance(item, Lazy) else (
         item.name(), item.serialize())
+    reverse = isinstance(item, Lazy) and item.reverse
     key = hashlib.sha256("\0".join([name, text, compiler, *flags, ca.__version__,
-                                    "prepared" if prepared else ""]).encode())
+                                    "prepared" if prepared else "",
+                                    "reverse" if reverse else ""]).encode())
     return cache_dir() / f"{name}-{key.hexdigest()[:24]}.so"
 
 
@@ -94,9 +100,11 @@ def _made(item) -> ca.Function:
     return item.make() if isinstance(item, Lazy) else item
 
 
-def _source(fn: ca.Function) -> str:
+def _source(fn: ca.Function, reverse: bool = False) -> str:
     gen = ca.CodeGenerator(f"{fn.name()}.c", {"with_header": False})
     gen.add(fn)
+    if reverse:
+        gen.add(fn.reverse(1))
     return gen.dump()
 
 
@@ -125,7 +133,8 @@ def compile_functions(functions: Sequence[ca.Function | Lazy], flags: Sequence[s
     for f, so in zip(functions, libs, strict=True):
         if not so.exists():
             fn = _made(f)
-            todo.append((fn, so, _source(prepare(fn) if prepare else fn)))
+            rev = isinstance(f, Lazy) and f.reverse
+            todo.append((fn, so, _source(prepare(fn) if prepare else fn, rev)))
     errors: dict[str, str] = {}
     if todo:
         exe = shutil.which(compiler)

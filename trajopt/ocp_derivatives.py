@@ -68,11 +68,10 @@ class ComposedNLP:
         Z, DT = inputs(X, P)
         nz, ny = knots.nz, knots.ny
         Zs, zN = ca.reshape(Z[:N * nz], nz, N), Z[N * nz:]
-        # The NLP itself through the SX knot function (CasADi may differentiate it);
-        # the derivative functions through the compiled ones when there are.
-        F, G = outer(X, P, ca.vertcat(ca.vec(knots.stage.map(N)(Zs, DT)), knots.last(zN)))
+        # Through the compiled knot functions when there are (the compiled stage keeps
+        # its reverse derivative: CasADi takes the NLP's gradient once per solve).
         Y = ca.vertcat(ca.vec(knots.native("stage").map(N)(Zs, DT)), knots.last(zN))
-        Fn, Gn = outer(X, P, Y)
+        F, G = outer(X, P, Y)
         A = a_matrix(P)
 
         def blockdiag(mapped, lastb, width):
@@ -96,12 +95,15 @@ class ComposedNLP:
         H = ca.triu(H)
         xp = [X, P]
         self.x, self.p, self.f, self.g = X, P, F, G
+        #: The SX pieces (for inspection): outer function, its derivatives, inputs.
+        self.parts = {"outer": outer, "outer_derivatives": outer_d, "outer_hessian": outer_h,
+                      "knot_inputs": inputs, "knot_inputs_jac": a_matrix}
         self.functions = {
             "nlp_f": ca.Function("nlp_f", xp, [F], ["x", "p"], ["f"]),
             "nlp_g": ca.Function("nlp_g", xp, [G], ["x", "p"], ["g"]),
-            "nlp_grad_f": ca.Function("nlp_grad_f", xp, [Fn, grad], ["x", "p"],
+            "nlp_grad_f": ca.Function("nlp_grad_f", xp, [F, grad], ["x", "p"],
                                       ["f", "grad_f_x"]),
-            "nlp_jac_g": ca.Function("nlp_jac_g", xp, [Gn, jac], ["x", "p"], ["g", "jac_g_x"]),
+            "nlp_jac_g": ca.Function("nlp_jac_g", xp, [G, jac], ["x", "p"], ["g", "jac_g_x"]),
             "nlp_hess_l": ca.Function("nlp_hess_l", [X, P, LF, LG], [H],
                                       ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"]),
         }

@@ -134,7 +134,9 @@ class KnotFunctions:
         from trajopt.codegen import DEFAULT_FLAGS, Lazy, compile_functions
 
         base = self.stage.serialize() + _SOURCE_KEY
-        items = [self.stage] + [
+        # The stage with its reverse derivative: the NLP itself (whose gradient CasADi
+        # takes once per solve, for IPOPT's final multipliers) runs native too.
+        items = [Lazy("knot_stage", base, lambda: self.stage, reverse=True)] + [
             Lazy(f"knot_{n}", base + n, lambda n=n: self.function(n)) for n in _PER_KNOT[1:]]
         fns, self.compile_report = compile_functions(
             items, DEFAULT_FLAGS if flags is None else flags, prepare=_cse)
@@ -150,8 +152,8 @@ class KnotFunctions:
     def native(self, name: str) -> ca.Function:
         """The compiled function ``name`` (e.g. ``"stage_hess"``) if any, else the SX one.
 
-        Compiled functions have no derivatives; the SX ones stay available for CasADi's
-        own differentiation of the NLP (IPOPT's final multiplier step).
+        Compiled functions have no derivatives, except the stage function's first
+        reverse one (CasADi's gradient of the NLP for IPOPT's final multipliers).
         """
         return self._native[name] if name in self._native else self.function(name)
 

@@ -75,6 +75,8 @@ class OCPProblem:
 
     Attributes:
         compile_report: :class:`trajopt.codegen.CompileReport` (None without codegen).
+        composed: The :class:`trajopt.ocp_derivatives.ComposedNLP` (per-knot contexts
+            only, else None).
         build_time, build_cpu_time: Wall and CPU time of the constructor [s].
     """
 
@@ -107,6 +109,7 @@ class OCPProblem:
         derivatives = {}
         flags = None if codegen is True else tuple(codegen) if codegen else None
         self.compile_report = None
+        self.composed = None
         if knots is None:
             x, par, f, g = w, p, fg[0], fg[1:]
             self._g_function = ca.Function("g", [x, par], [g])
@@ -125,6 +128,7 @@ class OCPProblem:
                               extra=costs)
             x, par, f, g = nlp.x, nlp.p, nlp.f, nlp.g
             fns = nlp.functions
+            self.composed = nlp
             self._g_function = fns["nlp_g"]
             self.cost_terms = fns["nlp_extra"]
             derivatives = {"hess_lag": fns["nlp_hess_l"], "jac_g": fns["nlp_jac_g"],
