@@ -63,3 +63,27 @@ def test_same_nlp_and_derivatives(problems):
                     assert np.max(np.abs(e - g)) <= 1e-12 * scale, name
         np.testing.assert_allclose(vm.cost_terms(w, p).full(), inline.cost_terms(w, p).full(),
                                    rtol=1e-13, atol=1e-13)
+
+
+def test_failed_compile_falls_back_to_the_vm(monkeypatch, tmp_path):
+    """A compiler failure warns, names the functions, and leaves the same NLP (VM)."""
+    from trajopt import codegen
+
+    monkeypatch.setenv("QUADWBC_CACHE", str(tmp_path))
+    monkeypatch.setattr(codegen, "DEFAULT_FLAGS", ("-fno-such-flag-xyz",))
+    robot, pattern = models.load("solo12"), GaitSchedule.named("trot", 1.0)
+    s = KinodynamicSettings(knots_per_cycle=4)
+    with pytest.warns(RuntimeWarning, match=r"could not compile knot_stage, .*virtual machine"):
+        problem = build_kinodynamic(robot, pattern, 1, s)
+    assert set(problem.compile_report.failed) == {
+        "knot_stage", "knot_stage_vjp", "knot_stage_jac", "knot_stage_hess"}
+    inline = build_kinodynamic(robot, pattern, 1, s, per_knot=False)
+    rng = np.random.default_rng(2)
+    w = 0.3 * rng.normal(size=inline.n_variables)
+    p = np.array([0.0333, 0.3, 0.05, 0.1, 0.4, 0.03, 0.05, 0.04, 0.4, 0.22])
+    lam = rng.normal(size=inline.n_constraints)
+    for name in NAMES:
+        args = [w, p] + ([0.7, lam] if name == "nlp_hess_l" else [])
+        for e, g in zip(_dense(_functions(inline)[name](*args)),
+                        _dense(_functions(problem)[name](*args)), strict=True):
+            assert np.max(np.abs(e - g)) <= 1e-12 * max(1.0, float(np.max(np.abs(e)))), name
