@@ -144,17 +144,21 @@ def compile_functions(functions: Sequence[ca.Function | Lazy], flags: Sequence[s
             errors = _compile_all(exe, flags, todo)
     out, done, failed = [], [], []
     for f, so in zip(functions, libs, strict=True):
-        if _name(f) in errors:
-            out.append(_made(f))
-            failed.append(_name(f))
-            continue
-        out.append(ca.external(_name(f), str(so)))
-        done.append(_name(f))
+        if _name(f) not in errors:
+            try:
+                out.append(ca.external(_name(f), str(so)))
+                done.append(_name(f))
+                continue
+            except RuntimeError as exc:  # e.g. a damaged cache file
+                errors[_name(f)] = f"cannot load {so.name}: {str(exc).splitlines()[-1]}"
+        out.append(_made(f))
+        failed.append(_name(f))
     if failed:
         warnings.warn(
             f"could not compile {', '.join(failed)} ({'; '.join(sorted(set(errors.values())))});"
             " evaluating them in CasADi's virtual machine (slower, same results)",
             RuntimeWarning, stacklevel=2)
+    cached = tuple(n for n in cached if n in done)
     return out, CompileReport(tuple(done), cached, tuple(failed), time.perf_counter() - t0)
 
 

@@ -71,3 +71,13 @@ def test_cache_dir_follows_the_environment(monkeypatch, tmp_path):
     assert codegen.cache_dir() == tmp_path / "quadwbc" / "casadi"
     monkeypatch.setenv("QUADWBC_CACHE", str(tmp_path / "q"))
     assert codegen.cache_dir() == tmp_path / "q" / "casadi"
+
+
+def test_damaged_cache_file_falls_back_with_a_warning(cache):
+    f = _function("cg_damaged")
+    codegen.compile_functions([f])
+    (so,) = cache.glob("cg_damaged-*.so")
+    so.write_bytes(b"not a shared library")
+    with pytest.warns(RuntimeWarning, match=r"cg_damaged \(cannot load cg_damaged-.*\.so"):
+        (g,), rep = codegen.compile_functions([f])
+    assert g is f and rep.failed == ("cg_damaged",) and rep.cached == ()
