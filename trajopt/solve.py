@@ -9,7 +9,9 @@ Two problem modes:
 
 :class:`TrajectoryOptimizer` builds a problem once and re-solves it with new
 parameters (frequency, speed, clearance, friction), warm-starting IPOPT from its
-previous primal-dual solution. :func:`solve` is the one-shot form.
+previous primal-dual solution. :func:`solve` is the one-shot form. The first
+kinodynamic build for a robot compiles its per-knot functions with gcc (~20 s,
+cached on disk by :mod:`trajopt.codegen`); later builds take about a second.
 """
 
 from __future__ import annotations
