@@ -68,17 +68,23 @@ class WBCConfig:
             ``foothold_kv`` the swing-foot foothold feedback (:class:`SwingFootTask`).
             1: the footholds follow the actual body.
         foothold_kv: Foothold shift per m/s of base velocity error [s]; None (default):
-            the capture-point time ``sqrt(h / g)`` of the robot's nominal base height
-            (0.16 s on solo12). That is what a line support needs: solo12's pace at
-            duty 0.6 runs with it (0.25 s: 20 cm dip, 81 fallbacks); the trots of the
-            four robots and the 0.5 m/s pushes pass too (push dips 2.5/1.7 cm, were
-            4.7/0.9 cm with 0.35 s and dead zones 0.03 m / 0.3 m/s).
+            chosen by the reference's support pattern
+            (:func:`wbc.contact_schedule.has_line_support`) —
+            the capture-point time ``sqrt(h / g)`` (0.16 s on solo12) when the
+            reference has line supports (two feet on one side or at one end: pace,
+            bound), else 0.35 s ≈ ``T_stance / 2`` (Raibert's neutral term, 0.17 s at
+            1.5 Hz) + ``sqrt(h / g)``.
         foothold_max_offset_per_leg_length: Largest velocity-term shift / leg length.
-        foothold_deadband_position: Base position error [m] ignored by the feedback.
-        foothold_deadband_velocity: Base velocity error [m/s] ignored by the feedback.
-            0 (default): with the capture-point gain the trot's own sway no longer
-            excites the feedback, and a pace's sideways drift is caught at once (with
-            the former 0.3 m/s band the pace fell at 1.0 s).
+        foothold_deadband_position: Base position error [m] ignored by the feedback;
+            None (default): 0 with line supports, else 0.03 m.
+        foothold_deadband_velocity: Base velocity error [m/s] ignored by the feedback;
+            None (default): 0 with line supports, else 0.3 m/s. Why two sets: on a
+            line support the drift across the line must be caught at once (solo12's
+            pace at duty 0.6 fell at 1.0 s with the 0.3 m/s band; 0.25 s gain: 20 cm
+            dip, 81 fallbacks), while a trot's diagonal support sways by itself
+            (±0.23 m/s on solo12, ±0.31 on go1/anymal_c) and stepping against that sway
+            without a dead zone grows into an oscillation (solo12 trot at 0.3 m/s: base
+            −17 mm after 10 s, −23 mm after 15 s, against −3.3 mm with the band).
         w_base_lin, w_base_ang, w_swing, w_posture, w_force: Task weights.
         w_reg_dv, w_reg_f: Regularization of ``v̇`` and of the forces (/ ``m g``).
         tau_max: Joint torque limits [N·m] overriding the robot's (None: the robot's).
@@ -114,8 +120,8 @@ class WBCConfig:
     foothold_kp: float = 1.0
     foothold_kv: float | None = None
     foothold_max_offset_per_leg_length: float = 0.5
-    foothold_deadband_position: float = 0.0
-    foothold_deadband_velocity: float = 0.0
+    foothold_deadband_position: float | None = None
+    foothold_deadband_velocity: float | None = None
     w_base_lin: float = 10.0
     w_base_ang: float = 10.0
     w_swing: float = 10.0
@@ -158,7 +164,6 @@ class WBCConfig:
             "base_kp_lin", "base_kd_lin", "base_kp_ang", "base_kd_ang", "swing_kp",
             "swing_kd", "posture_kp", "posture_kd", "w_posture", "w_force", "foothold_kp",
             "foothold_max_offset_per_leg_length", "base_max_position_error_per_leg_length",
-            "foothold_deadband_position", "foothold_deadband_velocity",
             "w_reg_dv", "w_reg_f", "closure_omega",
         ):
             _non_negative(name, getattr(self, name))
@@ -168,8 +173,9 @@ class WBCConfig:
         if self.base_max_horizontal_acceleration_per_g is not None:
             _positive("base_max_horizontal_acceleration_per_g",
                       self.base_max_horizontal_acceleration_per_g)
-        if self.foothold_kv is not None:
-            _non_negative("foothold_kv", self.foothold_kv)
+        for name in ("foothold_kv", "foothold_deadband_position", "foothold_deadband_velocity"):
+            if getattr(self, name) is not None:
+                _non_negative(name, getattr(self, name))
         if not (isinstance(self.max_iter, int) and self.max_iter > 0):
             raise WBCConfigError("max_iter", f"must be an integer > 0, got {self.max_iter!r}")
         if self.tau_max is not None:

@@ -17,6 +17,26 @@ def _smoothstep(x: float) -> float:
     return x * x * (3.0 - 2.0 * x)
 
 
+#: Leg pairs that form a line support beside the centre of mass: the two left, the two
+#: right, the two front and the two hind feet (legs in the order LF, RF, LH, RH).
+LINE_PAIRS = ((0, 2), (1, 3), (0, 1), (2, 3))
+
+
+def has_line_support(contact: np.ndarray) -> bool:
+    """Whether a contact pattern ever stands on a side or end pair of feet alone.
+
+    A pace (two feet on one side) or a bound (the front or the hind pair) does; a trot
+    (diagonal pairs, whose line passes under the centre of mass) and a walk (three or
+    four feet) do not.
+
+    Args:
+        contact: ``(N, 4)`` stance flags, legs LF, RF, LH, RH.
+    """
+    c = np.asarray(contact, bool).reshape(-1, 4)
+    two = c.sum(axis=1) == 2
+    return any(bool(np.any(two & c[:, i] & c[:, j])) for i, j in LINE_PAIRS)
+
+
 class ContactBlender:
     """Per foot: in stance or not, and an activation ``s ∈ [0, 1]`` that ramps smoothly.
 

@@ -25,7 +25,7 @@ from wbc.constraints import (
     StanceFootConstraint,
     TorqueLimits,
 )
-from wbc.contact_schedule import ContactBlender
+from wbc.contact_schedule import ContactBlender, has_line_support
 from wbc.context import TickContext
 from wbc.errors import MissingGroundTruth, WBCConfigError
 from wbc.fallback import relaxed_problem
@@ -60,6 +60,10 @@ _I = {k: i for i, k in enumerate(DIAGNOSTIC_KEYS)}
  _E_POS, _E_ORI, _E_SWING, _E_POST, _WRENCH) = (_I[k] for k in DIAGNOSTIC_KEYS[:15])
 _F0 = _I[f"f_{LEG_NAMES[0]}_x"]
 _A0 = _I[f"activation_{LEG_NAMES[0]}"]
+
+
+def _given(value: float | None, default: float) -> float:
+    return default if value is None else value
 
 
 class WholeBodyController:
@@ -114,13 +118,15 @@ class WholeBodyController:
                 if c.base_max_horizontal_acceleration_per_g is None
                 else c.base_max_horizontal_acceleration_per_g))
         g = float(np.linalg.norm(robot.gravity))
-        kv = (c.foothold_kv if c.foothold_kv is not None
-              else math.sqrt(robot.base_height_nominal / g))
+        # Foothold feedback defaults by support pattern (WBCConfig.foothold_kv).
+        line = has_line_support(reference.contact)
+        t_capture = math.sqrt(robot.base_height_nominal / g)
         self.swing_task = SwingFootTask(
-            c.swing_kp, c.swing_kd, c.w_swing, foothold_kp=c.foothold_kp, foothold_kv=kv,
+            c.swing_kp, c.swing_kd, c.w_swing, foothold_kp=c.foothold_kp,
+            foothold_kv=_given(c.foothold_kv, t_capture if line else 0.35),
             max_offset=c.foothold_max_offset_per_leg_length * leg_length(robot),
-            deadband_position=c.foothold_deadband_position,
-            deadband_velocity=c.foothold_deadband_velocity)
+            deadband_position=_given(c.foothold_deadband_position, 0.0 if line else 0.03),
+            deadband_velocity=_given(c.foothold_deadband_velocity, 0.0 if line else 0.3))
         self.posture_task = PostureTask(robot.nj, c.posture_kp, c.posture_kd, c.w_posture)
         tasks = [self.base_task, self.swing_task, self.posture_task,
                  ForceTask(c.w_force, self.weight),

@@ -1,7 +1,7 @@
 """The WBC in the simulator: stand, trot, other gaits, a push (hard flat ground, 1 kHz).
 
-Durations are the shortest that prove each claim (a fall or a drift shows within a few
-gait cycles); benchmarks/README.md has the full-length runs (5 s stand, 10 s trot).
+Stand and trot run the full 5 s and 10 s (the foothold feedback once grew an oscillation
+that only showed after 9 s); the other gaits run 5 s.
 """
 
 import numpy as np
@@ -15,7 +15,7 @@ from trajopt.gait import GaitSchedule
 from trajopt.heuristic import generate
 
 ROBOTS = ["solo12", "go1", "anymal_c", "bionic16"]
-STAND_S, TROT_S = 2.0, 6.0
+STAND_S, TROT_S = 5.0, 10.0  # the issue's must-show durations
 
 
 def _speed(robot):

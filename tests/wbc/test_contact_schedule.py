@@ -55,3 +55,37 @@ def test_swing_progress_runs_from_lift_off_to_touchdown(solo12_trot_reference):
     d = swing[0][1]
     assert np.isclose(d, (1 - 0.6) * ref.period, atol=0.011)
     assert np.allclose(steps[steps > 0], 1e-3 / d, rtol=1e-6)
+
+
+def test_line_support_is_found_in_pace_and_bound_only():
+    from trajopt.gait import GaitSchedule
+    from wbc.contact_schedule import has_line_support
+
+    ts = np.arange(0.0, 2.0, 1e-3)
+    for name, line in (("trot", False), ("walk", False), ("pace", True), ("bound", True),
+                       ("stand", False)):
+        contact = np.array([GaitSchedule.named(name, 1.5).in_stance(t) for t in ts])
+        assert has_line_support(contact) is line, name
+    assert not has_line_support(np.zeros((3, 4), bool))  # flight only: no support at all
+
+
+def test_foothold_feedback_defaults_follow_the_support_pattern():
+    import math
+
+    import models
+    import wbc
+    from trajopt.gait import GaitSchedule
+    from trajopt.heuristic import generate
+
+    robot = models.load("solo12")
+    t_capture = math.sqrt(robot.base_height_nominal / 9.81)
+    for name, kv, dz in (("trot", 0.35, (0.03, 0.3)), ("pace", t_capture, (0.0, 0.0))):
+        ref = generate(robot, GaitSchedule.named(name, 1.5), speed=(0.3, 0, 0), duration=1.0)
+        task = wbc.WholeBodyController(robot, wbc.WBCConfig(), reference=ref).swing_task
+        assert task.foothold_kv == kv
+        assert (task.deadband_position, task.deadband_velocity) == dz
+    # an explicit value wins over the pattern's default
+    ref = generate(robot, GaitSchedule.named("pace", 1.5), speed=(0.3, 0, 0), duration=1.0)
+    cfg = wbc.WBCConfig(foothold_kv=0.2, foothold_deadband_velocity=0.1)
+    task = wbc.WholeBodyController(robot, cfg, reference=ref).swing_task
+    assert (task.foothold_kv, task.deadband_position, task.deadband_velocity) == (0.2, 0.0, 0.1)

@@ -57,6 +57,9 @@ def test_flight_phase_not_allowed(solo12):
     ({"friction_margin": 1.0}, r"friction_margin: must be in \[0, 1\), got 1.0"),
     ({"f_min_per_weight": 3.0}, r"f_min_per_weight: must be below f_max_per_weight"),
     ({"blend_time": -0.1}, r"blend_time: must be a finite number >= 0, got -0.1"),
+    ({"foothold_deadband_velocity": -0.3},
+     r"foothold_deadband_velocity: must be a finite number >= 0, got -0.3"),
+    ({"foothold_kv": float("nan")}, r"foothold_kv: must be a finite number >= 0, got nan"),
 ])
 def test_config_fields(kwargs, message):
     with pytest.raises(WBCConfigError, match=message):
