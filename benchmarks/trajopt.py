@@ -10,8 +10,11 @@ same run: a minimal single-rigid-body trot written the quick way with CasADi Opt
 the "quick SRBD probe" of issue 5. TOWR's published figure (< 100 ms per trot cycle,
 C++/ifopt, not installed here) is quoted for context only.
 
-Usage: ``.venv/bin/python benchmarks/trajopt.py [--repeats 3]``. Prints a table of
-medians (wall and CPU seconds; the machine is shared, so CPU is the fairer column).
+Usage: ``.venv/bin/python -P benchmarks/trajopt.py [--repeats 3]``. Prints two tables
+of medians: IPOPT's own CPU time (``SolverReport.solve_cpu_time``) and the CPU time of
+the whole ``TrajectoryOptimizer.solve`` call (checks, initial guess, IPOPT, violation,
+IK and labelling — what a user pays; the targets are judged on it). The machine is
+shared, so CPU is the fairer measure; the load average is printed at start and end.
 """
 
 from __future__ import annotations
@@ -24,7 +27,7 @@ import statistics
 import sys
 import tempfile
 import time
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 # This file is named like the package it measures: keep its own folder off the path.
 _HERE = pathlib.Path(__file__).resolve().parent
@@ -51,6 +54,37 @@ def _timed(fn):
     t0, c0 = time.perf_counter(), _cpu()
     out = fn()
     return out, time.perf_counter() - t0, _cpu() - c0
+
+
+@dataclass(frozen=True)
+class Call:
+    """One ``TrajectoryOptimizer.solve`` call: IPOPT's share and the whole call.
+
+    Attributes:
+        ipopt_cpu: CPU seconds inside IPOPT (``SolverReport.solve_cpu_time``).
+        ipopt_wall: Wall seconds inside IPOPT (``SolverReport.solve_time``).
+        call_cpu: CPU seconds of the whole call (``time.process_time``): checks,
+            initial guess (heuristic generator when cold), IPOPT, violation check,
+            the Reference's IK and torque labelling — what a user pays.
+        call_wall: Wall seconds of the whole call.
+        iterations: IPOPT iterations.
+        warm_start: Whether the report says IPOPT started warm.
+    """
+
+    ipopt_cpu: float
+    ipopt_wall: float
+    call_cpu: float
+    call_wall: float
+    iterations: int
+    warm_start: bool
+
+
+def _call(opt, speed, **kw) -> Call:
+    t0, c0 = time.perf_counter(), time.process_time()
+    _, rep = opt.solve(FREQ, speed, **kw)
+    c1, t1 = time.process_time(), time.perf_counter()
+    return Call(rep.solve_cpu_time, rep.solve_time, c1 - c0, t1 - t0, rep.iterations,
+                rep.warm_start)
 
 
 def opti_probe(robot, knots: int = 40):
@@ -112,6 +146,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=3)
     args = ap.parse_args()
+    load0 = os.getloadavg()
     robot = models.load("solo12")
     rows = []
     with tempfile.TemporaryDirectory() as cache:
@@ -126,12 +161,9 @@ def main() -> None:
                 robot, "trot", CYCLES, mode=m, settings=s))
             cold, warm_same, warm_new = [], [], []
             for _ in range(args.repeats):
-                _, rep = opt.solve(FREQ, SPEED, warm=False)
-                cold.append(rep)
-                _, rep = opt.solve(FREQ, SPEED)
-                warm_same.append(rep)
-                _, rep = opt.solve(FREQ, (0.35, 0.0, 0.0))
-                warm_new.append(rep)
+                cold.append(_call(opt, SPEED, warm=False))
+                warm_same.append(_call(opt, SPEED))
+                warm_new.append(_call(opt, (0.35, 0.0, 0.0)))
                 opt.solve(FREQ, SPEED)  # back to the first solution for the next repeat
             rows.append((label, first, (tb, cb), cold, warm_same, warm_new))
         del os.environ["QUADWBC_CACHE"]
@@ -142,10 +174,11 @@ def main() -> None:
 
     load = os.getloadavg()
     print(f"solo12, trot {FREQ} Hz, {CYCLES} cycles, speed {SPEED[0]} m/s; medians of "
-          f"{args.repeats}; load average {load[0]:.1f} / {load[1]:.1f} / {load[2]:.1f} on "
-          f"{os.cpu_count()} cores")
+          f"{args.repeats}; load average (1 min) {load0[0]:.1f} at start, {load[0]:.1f} at end "
+          f"({load[1]:.1f} / {load[2]:.1f} over 5 / 15 min) on {os.cpu_count()} cores")
     head = (f"{'problem':<24}{'build s (CPU)':>15}{'cold wall s':>13}{'cold CPU s':>12}"
             f"{'iters':>7}{'warm CPU s':>12}{'iters':>7}{'warm new CPU s':>16}{'iters':>7}")
+    print("IPOPT only (SolverReport.solve_time / solve_cpu_time):")
     print(head)
     print("-" * len(head))
     probe_cpu = med([p[2] for p in probes])
@@ -153,22 +186,38 @@ def main() -> None:
         if first is not None:
             print(f"{label + ', compiling':<24}{f'{first[0]:.2f} ({first[1]:.1f})':>15}")
         print(f"{label:<24}{f'{tb:.2f} ({cb:.2f})':>15}"
-              f"{med([r.solve_time for r in cold]):>13.3f}"
-              f"{med([r.solve_cpu_time for r in cold]):>12.3f}"
+              f"{med([r.ipopt_wall for r in cold]):>13.3f}"
+              f"{med([r.ipopt_cpu for r in cold]):>12.3f}"
               f"{med([r.iterations for r in cold]):>7.0f}"
-              f"{med([r.solve_cpu_time for r in ws]):>12.3f}"
+              f"{med([r.ipopt_cpu for r in ws]):>12.3f}"
               f"{med([r.iterations for r in ws]):>7.0f}"
-              f"{med([r.solve_cpu_time for r in wn]):>16.3f}"
+              f"{med([r.ipopt_cpu for r in wn]):>16.3f}"
               f"{med([r.iterations for r in wn]):>7.0f}")
     pb = med([p[0] for p in probes])
     print(f"{'peer: Opti SRBD probe':<24}{f'{pb:.2f}':>15}"
           f"{med([p[1] for p in probes]):>13.3f}{probe_cpu:>12.3f}"
           f"{med([p[3] for p in probes]):>7.0f}")
     print()
+    print("whole TrajectoryOptimizer.solve call, CPU s (process_time; what a user pays):")
+    head2 = (f"{'problem':<24}{'cold wall':>10}{'cold':>10}{'warm':>10}{'warm new':>10}"
+             f"{'cold-IPOPT':>12}{'new-IPOPT':>11}")
+    print(head2)
+    print("-" * len(head2))
+    for label, _first, _b, cold, ws, wn in rows:
+        cc, cw, cn = (med([r.call_cpu for r in x]) for x in (cold, ws, wn))
+        print(f"{label:<24}{med([r.call_wall for r in cold]):>10.3f}"
+              f"{cc:>10.3f}{cw:>10.3f}{cn:>10.3f}"
+              f"{cc - med([r.ipopt_cpu for r in cold]):>12.3f}"
+              f"{cn - med([r.ipopt_cpu for r in wn]):>11.3f}")
+    print()
     for label, _first, _b, cold, _ws, wn in rows:
-        c = med([r.solve_cpu_time for r in cold])
-        print(f"{label}: cold CPU / peer cold CPU = {c / probe_cpu:.1f}x; warm (new speed) = "
-              f"{med([r.solve_cpu_time for r in wn]) / probe_cpu:.1f}x the peer's cold solve")
+        c = med([r.call_cpu for r in cold])
+        print(f"{label}: whole-call CPU cold / peer cold = {c / probe_cpu:.1f}x; warm (new "
+              f"speed) = {med([r.call_cpu for r in wn]) / probe_cpu:.1f}x the peer's cold "
+              f"solve (IPOPT only: {med([r.ipopt_cpu for r in cold]) / probe_cpu:.1f}x, "
+              f"{med([r.ipopt_cpu for r in wn]) / probe_cpu:.1f}x)")
+    if any(not r.warm_start for *_x, ws, wn in rows for r in ws + wn):
+        print("note: some warm re-solves fell back to a cold solve (counted in full)")
     print("targets: kinodynamic cold <= 0.5 s, warm <= 0.1 s; SRBD cold <= 0.05 s. "
           "TOWR (not run here) claims < 0.1 s per trot cycle.")
 

@@ -42,9 +42,16 @@ MODES = ("kinodynamic", "srbd")
 #: Constraint violation above which a solve counts as failed (issue 5).
 VIOLATION_TOLERANCE = 1e-6
 
+#: IPOPT options of a warm re-solve from the previous primal-dual solution. A fixed
+#: (monotone) barrier at 1e-9 instead of the adaptive one: from the previous optimum
+#: the Newton steps are nearly the tangential (sensitivity) predictor and need no
+#: centring, whereas the adaptive oracle raised μ to ~2e-6 in the first iteration and
+#: then spent iterations driving it back down (solo12 trot 0.3 → 0.35 m/s: 4 → 3
+#: iterations). Bound pushes of 1e-6 keep the old active set's slacks interior.
 _WARM_OPTIONS = {
     "ipopt.warm_start_init_point": "yes",
-    "ipopt.mu_init": 1e-5,
+    "ipopt.mu_strategy": "monotone",
+    "ipopt.mu_init": 1e-9,
     "ipopt.warm_start_bound_push": 1e-6,
     "ipopt.warm_start_slack_bound_push": 1e-6,
     "ipopt.warm_start_mult_bound_push": 1e-6,
@@ -287,7 +294,10 @@ class TrajectoryOptimizer:
             initial_guess: A reference to start from (e.g. the heuristic one); the
                 previous solution of this optimizer (primal-dual) when None and
                 ``warm``, else the heuristic generator (or a standing guess).
-            warm: Warm-start IPOPT from the previous solution when there is one.
+            warm: Warm-start IPOPT from the previous solution when there is one. If
+                that warm solve fails, IPOPT runs again from the default guess (the
+                report then has ``warm_start`` False and counts both runs' iterations
+                and times).
             verbose: Print IPOPT's iteration log (iterations, objective, violation).
 
         Returns:
@@ -338,6 +348,24 @@ class TrajectoryOptimizer:
         result = self.problem.solve(p, w0, lam_w, lam_g, solver=solver)
         viol, worst = self.problem.violation(result.w, p)
         ok = result.success and viol <= VIOLATION_TOLERANCE
+        if use_warm and not ok:
+            # The previous solution was no usable start (e.g. a large parameter jump
+            # that the small fixed barrier cannot follow): solve cold from the default
+            # guess; the report counts both IPOPT runs (iterations and times).
+            log.info("warm re-solve ended with %s (violation %.1e) after %d iterations; "
+                     "solving again from the default guess", result.status, viol,
+                     result.iterations)
+            first = result
+            w0 = var.pack(**self._default_guess(schedule, dt, speed, gait))
+            solver = self.problem.with_options(
+                {"ipopt.print_level": 5, "ipopt.print_frequency_iter": 1}) if verbose else None
+            result = self.problem.solve(p, w0, solver=solver)
+            result = replace(result, iterations=first.iterations + result.iterations,
+                             solve_time=first.solve_time + result.solve_time,
+                             solve_cpu_time=first.solve_cpu_time + result.solve_cpu_time)
+            use_warm = False
+            viol, worst = self.problem.violation(result.w, p)
+            ok = result.success and viol <= VIOLATION_TOLERANCE
         report = SolverReport(
             mode=self.mode, status=result.status, success=ok, iterations=result.iterations,
             build_time=self.build_time if self._last is None else 0.0,

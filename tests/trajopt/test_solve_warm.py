@@ -54,3 +54,48 @@ def test_turning_trot_is_periodic_about_the_stride(cold):
     np.testing.assert_allclose(b.v, a.v, atol=1e-6)
     np.testing.assert_allclose(np.linalg.norm(b.f_feet, axis=1), np.linalg.norm(a.f_feet, axis=1),
                                atol=1e-6)
+
+
+def _at(speed):
+    """Solve at ``speed`` warm (previous solution) and cold (heuristic guess)."""
+    opt = optimizer()
+    opt.solve(1.5, (0.3, 0.0, 0.0))  # the previous solution: the 0.3 m/s optimum
+    warm = opt.solve(1.5, speed)
+    cold = opt.solve(1.5, speed, warm=False)
+    return warm, cold
+
+
+def test_warm_resolve_at_a_new_speed_reaches_the_cold_optimum(cold):
+    """0.3 -> 0.35 m/s warm: a converged IPOPT point equal to the cold solve there."""
+    (ref, rep), (ref_c, rep_c) = _at((0.35, 0.0, 0.0))
+    assert rep.warm_start and rep.status == "Solve_Succeeded"
+    assert rep.constraint_violation <= 1e-6 and rep_c.constraint_violation <= 1e-6
+    assert rep.iterations < rep_c.iterations
+    assert rep.objective == pytest.approx(rep_c.objective, rel=1e-6)
+    np.testing.assert_allclose(ref.q, ref_c.q, atol=2e-4)
+    np.testing.assert_allclose(ref.f_feet, ref_c.f_feet, atol=2e-3 * 9.81 * ref.f_feet.max())
+
+
+def test_failed_warm_resolve_falls_back_to_a_cold_solve(cold, caplog):
+    """A warm start that cannot converge (here: capped at 1 iteration) solves cold."""
+    import importlib
+    import logging
+
+    solve_module = importlib.import_module("trajopt.solve")  # trajopt.solve is the function
+
+    opt = optimizer()
+    opt.solve(1.5, (0.3, 0.0, 0.0))
+    saved = opt._warm_solver
+    opt._warm_solver = opt.problem.with_options(
+        {**solve_module._WARM_OPTIONS, "ipopt.max_iter": 1})
+    try:
+        with caplog.at_level(logging.INFO, logger="trajopt.solve"):
+            ref, rep = opt.solve(1.5, (0.35, 0.0, 0.0))
+    finally:
+        opt._warm_solver = saved
+    assert "warm re-solve ended with Maximum_Iterations_Exceeded" in caplog.text
+    assert rep.success and not rep.warm_start and rep.status == "Solve_Succeeded"
+    ref_c, rep_c = opt.solve(1.5, (0.35, 0.0, 0.0), warm=False)
+    assert rep.iterations == 1 + rep_c.iterations  # both runs counted
+    assert rep.objective == pytest.approx(rep_c.objective, rel=1e-9)
+    np.testing.assert_allclose(ref.q, ref_c.q, atol=1e-9)
