@@ -42,16 +42,20 @@ MODES = ("kinodynamic", "srbd")
 #: Constraint violation above which a solve counts as failed (issue 5).
 VIOLATION_TOLERANCE = 1e-6
 
-#: IPOPT options of a warm re-solve from the previous primal-dual solution. A fixed
-#: (monotone) barrier at 1e-9 instead of the adaptive one: from the previous optimum
-#: the Newton steps are nearly the tangential (sensitivity) predictor and need no
-#: centring, whereas the adaptive oracle raised μ to ~2e-6 in the first iteration and
-#: then spent iterations driving it back down (solo12 trot 0.3 → 0.35 m/s: 4 → 3
-#: iterations). Bound pushes of 1e-6 keep the old active set's slacks interior.
+#: IPOPT options of a warm re-solve from the previous primal-dual solution. The
+#: adaptive barrier is capped at μ ≤ 1e-6 (``mu_max``; IPOPT's default cap is 1000 ×
+#: the initial average complementarity): from the previous optimum the Newton steps are
+#: nearly the tangential (sensitivity) predictor and need little centring, whereas
+#: the uncapped oracle raised μ to ~2e-6 in the first iteration and then spent
+#: iterations driving it back down (solo12 trot 0.3 → 0.35 m/s: 4 → 3 iterations;
+#: over 20 measured warm transitions 106 → 102 iterations in total: no systematic gain
+#: elsewhere). A fixed (monotone) μ = 1e-9 did as well on that case but needed up to
+#: 19 iterations on others. Bound pushes of 1e-6 keep the old active set's slacks
+#: interior.
 _WARM_OPTIONS = {
     "ipopt.warm_start_init_point": "yes",
-    "ipopt.mu_strategy": "monotone",
-    "ipopt.mu_init": 1e-9,
+    "ipopt.mu_init": 1e-6,
+    "ipopt.mu_max": 1e-6,
     "ipopt.warm_start_bound_push": 1e-6,
     "ipopt.warm_start_slack_bound_push": 1e-6,
     "ipopt.warm_start_mult_bound_push": 1e-6,
