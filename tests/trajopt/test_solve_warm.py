@@ -72,8 +72,9 @@ def test_warm_resolve_at_a_new_speed_reaches_the_cold_optimum(cold):
     assert rep.constraint_violation <= 1e-6 and rep_c.constraint_violation <= 1e-6
     assert rep.iterations < rep_c.iterations
     assert rep.objective == pytest.approx(rep_c.objective, rel=1e-6)
-    np.testing.assert_allclose(ref.q, ref_c.q, atol=2e-4)
-    np.testing.assert_allclose(ref.f_feet, ref_c.f_feet, atol=2e-3 * 9.81 * ref.f_feet.max())
+    # Measured: objective 9e-8 relative, q 1.7e-6, forces 2.7e-5 N (peak 13.7 N) apart.
+    np.testing.assert_allclose(ref.q, ref_c.q, atol=1e-4)
+    np.testing.assert_allclose(ref.f_feet, ref_c.f_feet, atol=1e-3)  # N
 
 
 def test_failed_warm_resolve_falls_back_to_a_cold_solve(cold, caplog):
