@@ -71,6 +71,19 @@ def _in_cones(log, sim_, cfg, robot):
                        <= sim_.surface.mu * Fs[..., 2] * (1 + 1e-9) + 1e-9))
 
 
+def _assert_tracks(log, sim_, cfg, robot, ref, max_tilt_deg, speed=0.3, max_dip=0.035):
+    """No fall, base height and tilt bounded, mean speed within 20 % after the first
+    cycle, no fallback, every force in its cone."""
+    assert log.stop_reason == "completed"
+    assert np.max(np.abs(log.q[:, 2] - robot.base_height_nominal)) < max_dip
+    assert np.max(np.abs(np.degrees(roll_pitch(log)))) < max_tilt_deg
+    k0 = int(ref.period / 1e-3)
+    v_mean = (log.q[-1, 0] - log.q[k0, 0]) / (log.t[-1] - log.t[k0])
+    assert abs(v_mean - speed) < 0.2 * speed
+    assert log.diagnostic("fallback_count")[-1] == 0
+    assert _in_cones(log, sim_, cfg, robot)
+
+
 def test_pace_at_its_default_duty_tracks_on_solo12(solo12):
     """Pace 1.5 Hz at GaitSchedule's default duty 0.6, WBCConfig defaults, 5 s.
 
@@ -85,14 +98,7 @@ def test_pace_at_its_default_duty_tracks_on_solo12(solo12):
     cfg = wbc.WBCConfig()
     ref = generate(solo12, GaitSchedule.named("pace", 1.5), speed=(0.3, 0.0, 0.0), dt=0.005)
     log, _, s = run_closed_loop(solo12, ref, 5.0, cfg)
-    assert log.stop_reason == "completed"
-    assert np.max(np.abs(log.q[:, 2] - solo12.base_height_nominal)) < 0.035
-    assert np.max(np.abs(np.degrees(roll_pitch(log)))) < 5.0
-    k0 = int(ref.period / 1e-3)
-    v_mean = (log.q[-1, 0] - log.q[k0, 0]) / (log.t[-1] - log.t[k0])
-    assert abs(v_mean - 0.3) < 0.2 * 0.3
-    assert log.diagnostic("fallback_count")[-1] == 0
-    assert _in_cones(log, s, cfg, solo12)
+    _assert_tracks(log, s, cfg, solo12, ref, max_tilt_deg=5.0)
 
 
 def test_bound_at_its_default_duty_tracks_the_optimized_reference(solo12):
@@ -116,14 +122,7 @@ def test_bound_at_its_default_duty_tracks_the_optimized_reference(solo12):
     ref, report = trajopt.solve(solo12, "bound", 1.5, 1, (0.3, 0.0, 0.0), mu=0.6)
     assert ref.duty_factor == pytest.approx(0.6)
     log, _, s = run_closed_loop(solo12, ref, 5.0, cfg)
-    assert log.stop_reason == "completed"
-    assert np.max(np.abs(log.q[:, 2] - solo12.base_height_nominal)) < 0.035
-    assert np.max(np.abs(np.degrees(roll_pitch(log)))) < 6.0
-    k0 = int(ref.period / 1e-3)
-    v_mean = (log.q[-1, 0] - log.q[k0, 0]) / (log.t[-1] - log.t[k0])
-    assert abs(v_mean - 0.3) < 0.2 * 0.3
-    assert log.diagnostic("fallback_count")[-1] == 0
-    assert _in_cones(log, s, cfg, solo12)
+    _assert_tracks(log, s, cfg, solo12, ref, max_tilt_deg=6.0)
 
 
 def test_base_position_rows_across_a_line_support_are_weighted_down():
