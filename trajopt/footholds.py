@@ -6,7 +6,9 @@ The base follows a commanded body twist ``(vx, vy, yaw_rate)`` scaled by a ramp
 
     ψ̇ = r ω,   ṗ_xy = R(ψ) r (vx, vy),
 
-(RK4 on a fine grid; a query between grid points takes one RK4 step from the grid).
+in closed form: with the progress ``u(t) = ∫₀ᵗ r`` (the ramp's integral, polynomial),
+``ψ = ψ₀ + ω u`` and ``p = p₀ + R(ψ₀) [S(u) vx − C(u) vy, C(u) vx + S(u) vy]`` with
+``S = sin(ω u) / ω``, ``C = (1 − cos(ω u)) / ω`` (``u`` and ``ω u² / 2`` as ω → 0).
 
 Footholds (Raibert's rule, feed-forward part): a foot lands where its neutral point
 — the nominal stance position of the foot under its hip, fixed in the base frame —
@@ -58,44 +60,49 @@ class SpeedProfile:
 
 
 class BasePath:
-    """Planar base pose ``(x, y, ψ)`` integrated from a :class:`SpeedProfile`."""
+    """Planar base pose ``(x, y, ψ)`` under a :class:`SpeedProfile`, exact at any time.
 
-    def __init__(self, profile: SpeedProfile, xy0: np.ndarray, yaw0: float,
-                 t0: float, t1: float, h: float = 1e-3):
-        """Integrate from ``t = 0`` (pose ``xy0, yaw0``) backwards to ``t0`` and on to ``t1``."""
+    The twist is the command scaled by the ramp, so the pose depends on time only
+    through the progress ``u(t) = ∫₀ᵗ r(τ) dτ`` (module docstring): no integration
+    grid, no step error.
+    """
+
+    def __init__(self, profile: SpeedProfile, xy0: np.ndarray, yaw0: float):
+        """The path through pose ``(xy0, yaw0)`` at ``t = 0``."""
         self.profile = profile
-        self.h = h
-        self.t_grid = np.arange(math.floor(t0 / h) - 1, math.ceil(t1 / h) + 2) * h
-        i0 = int(np.argmin(np.abs(self.t_grid)))
-        self.t_grid = self.t_grid - self.t_grid[i0]  # exact 0 on the grid
-        X = np.zeros((len(self.t_grid), 3))
-        X[i0] = [xy0[0], xy0[1], yaw0]
-        for i in range(i0, len(X) - 1):
-            X[i + 1] = self._rk4(X[i], self.t_grid[i], h)
-        for i in range(i0, 0, -1):
-            X[i - 1] = self._rk4(X[i], self.t_grid[i], -h)
-        self.X = X
+        self.xy0 = np.array(xy0[:2], float)
+        self.yaw0 = float(yaw0)
+        self._u0 = self._progress(0.0)
 
-    def _f(self, x: np.ndarray, t: float) -> np.ndarray:
-        tw, _ = self.profile.twist(t)
-        c, s = math.cos(x[2]), math.sin(x[2])
-        return np.array([c * tw[0] - s * tw[1], s * tw[0] + c * tw[1], tw[2]])
-
-    def _rk4(self, x: np.ndarray, t: float, h: float) -> np.ndarray:
-        k1 = self._f(x, t)
-        k2 = self._f(x + 0.5 * h * k1, t + 0.5 * h)
-        k3 = self._f(x + 0.5 * h * k2, t + 0.5 * h)
-        k4 = self._f(x + h * k3, t + h)
-        return x + h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+    def _progress(self, t: float) -> float:
+        """``∫ r`` from the ramp's start (from 0 for a steady command) to ``t``."""
+        p = self.profile
+        if not math.isfinite(p.t_start):
+            return t
+        x = t - p.t_start
+        if x <= 0.0:
+            return 0.0
+        T = p.ramp_time
+        if T <= 0.0:
+            return x
+        if x >= T:
+            return 0.5 * T + (x - T)  # ∫₀¹ σ = 1/2
+        s = x / T
+        return T * s ** 4 * (2.5 - 3.0 * s + s * s)  # ∫ (10 s³ − 15 s⁴ + 6 s⁵) ds
 
     def pose(self, t: float) -> np.ndarray:
         """``(x, y, ψ)`` at time ``t``."""
-        i = int(math.floor((t - self.t_grid[0]) / self.h))
-        i = min(max(i, 0), len(self.t_grid) - 2)
-        dt = t - self.t_grid[i]
-        if abs(dt) < 1e-15:
-            return self.X[i].copy()
-        return self._rk4(self.X[i], self.t_grid[i], dt)
+        vx, vy, w = (float(c) for c in self.profile.speed)
+        u = self._progress(float(t)) - self._u0
+        wu = w * u
+        if abs(wu) < 1e-6:  # series: error below 1e-19 u
+            S, C = u * (1.0 - wu * wu / 6.0), u * wu * (0.5 - wu * wu / 24.0)
+        else:
+            S, C = math.sin(wu) / w, (1.0 - math.cos(wu)) / w
+        dx, dy = S * vx - C * vy, C * vx + S * vy
+        c, s = math.cos(self.yaw0), math.sin(self.yaw0)
+        return np.array([self.xy0[0] + c * dx - s * dy, self.xy0[1] + s * dx + c * dy,
+                         self.yaw0 + wu])
 
 
 @dataclass(frozen=True)

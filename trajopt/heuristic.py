@@ -303,7 +303,7 @@ def generate(
         t_in = P if opt.sway_in_time is None else opt.sway_in_time
     t_go = opt.stand_time + t_in
     profile = SpeedProfile(sp, -math.inf if periodic else t_go, opt.ramp_time)
-    path = BasePath(profile, qn[:2], 0.0, -3 * P, float(duration) + 3 * P)
+    path = BasePath(profile, qn[:2], 0.0)
     sway_ramp = None
     if sway is not None and not periodic:
         sway_ramp = (SpeedProfile((1.0, 0.0, 0.0), opt.stand_time, t_in) if t_in > 0 else
@@ -507,7 +507,7 @@ def _correct_sway(robot, data, gait, sp, sway, neutral, nxy, axes, v_sweep, blen
     P = gait.period
     tc = P * np.arange(samples) / samples
     profile = SpeedProfile(sp)
-    path = BasePath(profile, robot.q_nominal[:2], 0.0, -3 * P, 2 * P)
+    path = BasePath(profile, robot.q_nominal[:2], 0.0)
     legs = []
     for leg in range(4):
         ints = stance_intervals(gait, leg, 0.0, P, None)
