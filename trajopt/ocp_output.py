@@ -68,8 +68,33 @@ def knot_states(x: np.ndarray, u: np.ndarray, f: np.ndarray, stride) -> tuple:
     return np.vstack([x, xN]), np.vstack([u, uN]), np.concatenate([f, fN[None]], axis=0)
 
 
+def _to_pinocchio_knots(X: np.ndarray, U: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`to_pinocchio` of every knot at once, ``(K, nx)`` → ``(K, nq), (K, nv)``."""
+    K = X.shape[0]
+    R = np.empty((K, 3, 3))
+    q = np.empty((K, X.shape[1] + 1))
+    q[:, :3] = X[:, :3]
+    q[:, 7:] = X[:, 6:]
+    for k in range(K):
+        R[k] = pin.rpy.rpyToMatrix(X[k, 3:6])
+        q[k, 3:7] = pin.Quaternion(R[k]).coeffs()  # x, y, z, w
+    p, y = X[:, 4], X[:, 5]
+    cy, sy, cp = np.cos(y), np.sin(y), np.cos(p)
+    rate = U[:, 3:6]
+    # w_world = E(rpy) rpy_dot, E of :func:`_rpy_rate_matrix`.
+    w = np.stack([cy * cp * rate[:, 0] - sy * rate[:, 1],
+                  sy * cp * rate[:, 0] + cy * rate[:, 1],
+                  -np.sin(p) * rate[:, 0] + rate[:, 2]], axis=1)
+    v = np.empty_like(U)
+    v[:, :3] = np.einsum("kji,kj->ki", R, U[:, :3])
+    v[:, 3:6] = np.einsum("kji,kj->ki", R, w)
+    v[:, 6:] = U[:, 6:]
+    return q, v
+
+
 def build_reference(robot: Robot, schedule: KnotSchedule, x: np.ndarray, u: np.ndarray,
-                    f_scaled: np.ndarray, dt: float, stride, speed, source: str) -> Reference:
+                    f_scaled: np.ndarray, dt: float, stride, speed, source: str,
+                    data: pin.Data | None = None) -> Reference:
     """The :class:`Reference` of a solution (knots 0..N−1 as optimized).
 
     Joint accelerations are central differences of ``v`` (periodic wrap: base-frame
@@ -80,35 +105,45 @@ def build_reference(robot: Robot, schedule: KnotSchedule, x: np.ndarray, u: np.n
     ``tau = RNEA(q, v, a, f_ext)[6:]`` is the exact feed-forward torque. With loop
     closures the passive joints' torques are moved onto the motors through the closure
     forces (:meth:`models.closed_chain.ClosedChainKinematics.motor_torques`).
+
+    ``data`` is a ``pin.Data`` of ``robot.model`` to work in (a new one when None).
     """
-    m, d = robot.model, robot.new_data()
+    m = robot.model
+    d = robot.new_data() if data is None else data
     weight = float(np.linalg.norm(robot.gravity)) * robot.mass
     X, U, F = knot_states(x, u, f_scaled * weight, stride)
     K = X.shape[0]  # N + 1
-    qs, vs = zip(*(to_pinocchio(X[k], U[k]) for k in range(K)))
-    q, v = np.array(qs), np.array(vs)
+    q, v = _to_pinocchio_knots(X, U)
     N = K - 1
-    a = np.empty_like(v)
+    ks = np.arange(K)
+    a = (v[(ks + 1) % N] - v[(ks - 1) % N]) / (2 * dt)
+    a[:, :6] = 0.0
+    # Ground forces as Pinocchio external forces at the feet' parent joints (local
+    # frame): f = oR_jᵀ F, torque about the joint origin = p_foot × f.
+    zero = pin.Force.Zero()
+    feet = [(m.frames[fid].parentJoint, pin.skew(m.frames[fid].placement.translation))
+            for fid in robot.foot_frame_ids]
+    fexts = []
+    r0 = np.empty((K, 6))
+    M_bb = np.empty((K, 6, 6))
     for k in range(K):
-        kp, km = (k + 1) % N, (k - 1) % N
-        a[k] = (v[kp] - v[km]) / (2 * dt)
+        pin.forwardKinematics(m, d, q[k])
+        fext = [zero] * m.njoints
+        for i, (j, S) in enumerate(feet):
+            fl = d.oMi[j].rotation.T @ F[k, i]
+            f = pin.Force(fl, S @ fl)
+            fext[j] = f if fext[j] is zero else fext[j] + f
+        fexts.append(fext)
+        r0[k] = pin.rnea(m, d, q[k], v[k], a[k], fext)[:6]
+        M_bb[k] = pin.crba(m, d, q[k])[:6, :6]
+    a[:, :6] = -np.linalg.solve(M_bb, r0[..., None])[..., 0]
+    tau = np.zeros((K, robot.nj))
+    closed = ClosedChainKinematics(robot) if robot.loop_closures else None
     p_feet = np.zeros((K, 4, 3))
     v_feet = np.zeros((K, 4, 3))
     a_feet = np.zeros((K, 4, 3))
-    tau = np.zeros((K, robot.nj))
-    closed = ClosedChainKinematics(robot) if robot.loop_closures else None
     for k in range(K):
-        pin.framesForwardKinematics(m, d, q[k])
-        fext = [pin.Force.Zero() for _ in range(m.njoints)]
-        for i, fid in enumerate(robot.foot_frame_ids):
-            fr = m.frames[fid]
-            fl = d.oMi[fr.parentJoint].rotation.T @ F[k, i]
-            fext[fr.parentJoint] += pin.Force(fl, pin.skew(fr.placement.translation) @ fl)
-        a[k, :6] = 0.0
-        r0 = pin.rnea(m, d, q[k], v[k], a[k], fext)[:6].copy()
-        M = pin.crba(m, d, q[k])
-        a[k, :6] = -np.linalg.solve(M[:6, :6], r0)
-        tau_tree = pin.rnea(m, d, q[k], v[k], a[k], fext)
+        tau_tree = pin.rnea(m, d, q[k], v[k], a[k], fexts[k])
         tau[k] = (closed.motor_torques(q[k], tau_tree) if closed else tau_tree)[6:]
         pin.forwardKinematics(m, d, q[k], v[k], a[k])
         pin.updateFramePlacements(m, d)

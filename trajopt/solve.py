@@ -124,8 +124,9 @@ def check_request(robot: Robot | str, gait: str = "trot", frequency: float = 1.5
     robot = _check_problem(robot, mode, cycles)
     speed = _check_request(frequency, speed, clearance, mu)
     schedule = GaitSchedule.named(gait, float(frequency), duty_factor)
-    _check_reach(robot, schedule, speed)
-    _check_swing(robot, schedule, 0.15 * leg_length(robot) if clearance is None else clearance)
+    limits = _RequestLimits(robot)
+    limits.check_reach(schedule, speed)
+    limits.check_swing(schedule, 0.15 * limits.leg_length if clearance is None else clearance)
 
 
 def _check_problem(robot: Robot | str, mode: str, cycles: int) -> Robot:
@@ -165,75 +166,91 @@ def _check_tree(robot: Robot) -> None:
             "go1, anymal_c, ...) or a closed-chain one like fivebar12")
 
 
-def _check_swing(robot: Robot, gait: GaitSchedule, clearance: float) -> None:
-    """Reject frequencies whose swing is too short for the legs' torques.
+class _RequestLimits:
+    """What the frequency and speed checks need from a robot, computed once.
 
-    Rising by ``h`` from rest and stopping at the apex within half a swing needs a
-    vertical foot acceleration of at least ``16 h / t_sw²`` (bang-bang). At the
-    nominal pose, the joint accelerations ``J⁺ a`` of that foot alone (base held)
-    need ``τ = RNEA(q, 0, q̈)``; if some leg's ``|τ|`` exceeds ``tau_max`` no trot at
-    this frequency can lift its feet by the clearance.
+    The nominal pose's foot Jacobians (leg columns, world-aligned), the hip height
+    above the feet, the leg length and the hips' largest planar radius depend only on
+    the robot; :meth:`check_swing` and :meth:`check_reach` apply them to a request.
     """
-    import pinocchio as pin
 
-    t_sw = (1.0 - gait.duty_factor) / gait.frequency
-    if gait.duty_factor >= 1.0 or clearance <= 0:
-        return
-    acc = 16.0 * clearance / t_sw**2
-    m, d = robot.model, robot.new_data()
-    q = robot.q_nominal
-    pin.computeJointJacobians(m, d, q)
-    pin.framesForwardKinematics(m, d, q)
-    worst, where = 0.0, ""
-    for i, fid in enumerate(robot.foot_frame_ids):
-        idx = np.array(robot.leg_v_indices[i])
-        J = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3, idx]
-        qdd = np.zeros(robot.nv)
-        qdd[idx] = np.linalg.lstsq(J, np.array([0.0, 0.0, acc]), rcond=None)[0]
-        tau = pin.rnea(m, d, q, np.zeros(robot.nv), qdd)[idx]
-        lim = np.asarray(robot.tau_max)[idx - 6]
-        act = lim > 0
-        ratio = np.abs(tau[act]) / lim[act]
-        if ratio.size and ratio.max() > worst:
-            worst = float(ratio.max())
-            where = robot.joint_names[int(idx[act][np.argmax(ratio)]) - 6]
-    if worst > 1.0:
-        raise InvalidSolveParameter(
-            "frequency", f"{gait.frequency:g} Hz leaves {t_sw * 1e3:.0f} ms per swing; lifting "
-            f"a foot {clearance * 1e3:.0f} mm in it needs >= {acc:.0f} m/s² of foot "
-            f"acceleration, i.e. {worst:.2f} x the torque limit of {where} on {robot.name} "
-            f"even with the body held; lower the frequency (or the clearance)")
+    def __init__(self, robot: Robot):
+        import pinocchio as pin
 
+        from models.kinematics import hip_positions_in_base
 
-def _check_reach(robot: Robot, gait: GaitSchedule, speed) -> None:
-    """Reject speeds whose stance sweep exceeds what a leg can reach.
+        self.robot = robot
+        m, d = robot.model, robot.new_data()
+        self._data = d
+        q = robot.q_nominal
+        pin.computeJointJacobians(m, d, q)
+        pin.framesForwardKinematics(m, d, q)
+        self._legs = []
+        for i, fid in enumerate(robot.foot_frame_ids):
+            idx = np.array(robot.leg_v_indices[i])
+            J = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3, idx]
+            lim = np.asarray(robot.tau_max)[idx - 6]
+            self._legs.append((idx, J.copy(), lim, lim > 0))
+        hips = hip_positions_in_base(robot)
+        feet = np.array([d.oMf[f].translation for f in robot.foot_frame_ids])
+        h = float(np.mean(q[2] + hips[:, 2] - feet[:, 2]))
+        self.leg_length = leg_length(robot)
+        L = self.leg_length
+        self.sweep_max = 2.0 * math.sqrt(max(L * L - h * h, 0.0))
+        self.hip_radius = float(np.max(np.linalg.norm(hips[:, :2], axis=1)))
 
-    During one stance (``duty / f`` seconds) a hip travels ``|v| + |ω| r_hip`` times
-    that duration relative to its planted foot; a leg of length ``L`` whose hip is
-    ``h`` above the foot at the nominal pose sweeps at most ``2 √(L² − h²)``.
-    """
-    import pinocchio as pin
+    def check_swing(self, gait: GaitSchedule, clearance: float) -> None:
+        """Reject frequencies whose swing is too short for the legs' torques.
 
-    from models.kinematics import hip_positions_in_base
+        Rising by ``h`` from rest and stopping at the apex within half a swing needs a
+        vertical foot acceleration of at least ``16 h / t_sw²`` (bang-bang). At the
+        nominal pose, the joint accelerations ``J⁺ a`` of that foot alone (base held)
+        need ``τ = RNEA(q, 0, q̈)``; if some leg's ``|τ|`` exceeds ``tau_max`` no trot at
+        this frequency can lift its feet by the clearance.
+        """
+        import pinocchio as pin
 
-    if gait.duty_factor >= 1.0:
-        return
-    d = robot.new_data()
-    pin.framesForwardKinematics(robot.model, d, robot.q_nominal)
-    hips = hip_positions_in_base(robot)
-    feet = np.array([d.oMf[f].translation for f in robot.foot_frame_ids])
-    h = float(np.mean(robot.q_nominal[2] + hips[:, 2] - feet[:, 2]))
-    L = leg_length(robot)
-    sweep_max = 2.0 * math.sqrt(max(L * L - h * h, 0.0))
-    hip_speed = math.hypot(speed[0], speed[1]) + abs(speed[2]) * float(
-        np.max(np.linalg.norm(hips[:, :2], axis=1)))
-    sweep = hip_speed * gait.duty_factor / gait.frequency
-    if sweep > sweep_max:
-        raise InvalidSolveParameter(
-            "speed", f"{hip_speed:g} m/s at {gait.frequency:g} Hz ({gait.name}, duty "
-            f"{gait.duty_factor:g}) sweeps each stance foot {sweep:.2f} m under the hip; "
-            f"{robot.name}'s legs reach at most {sweep_max:.2f} m, so |v| <= "
-            f"{sweep_max * gait.frequency / gait.duty_factor:.2f} m/s at this frequency")
+        robot = self.robot
+        t_sw = (1.0 - gait.duty_factor) / gait.frequency
+        if gait.duty_factor >= 1.0 or clearance <= 0:
+            return
+        acc = 16.0 * clearance / t_sw**2
+        q = robot.q_nominal
+        worst, where = 0.0, ""
+        for idx, J, lim, act in self._legs:
+            qdd = np.zeros(robot.nv)
+            qdd[idx] = np.linalg.lstsq(J, np.array([0.0, 0.0, acc]), rcond=None)[0]
+            tau = pin.rnea(robot.model, self._data, q, np.zeros(robot.nv), qdd)[idx]
+            ratio = np.abs(tau[act]) / lim[act]
+            if ratio.size and ratio.max() > worst:
+                worst = float(ratio.max())
+                where = robot.joint_names[int(idx[act][np.argmax(ratio)]) - 6]
+        if worst > 1.0:
+            raise InvalidSolveParameter(
+                "frequency", f"{gait.frequency:g} Hz leaves {t_sw * 1e3:.0f} ms per swing; "
+                f"lifting a foot {clearance * 1e3:.0f} mm in it needs >= {acc:.0f} m/s² of "
+                f"foot acceleration, i.e. {worst:.2f} x the torque limit of {where} on "
+                f"{robot.name} even with the body held; lower the frequency (or the "
+                "clearance)")
+
+    def check_reach(self, gait: GaitSchedule, speed) -> None:
+        """Reject speeds whose stance sweep exceeds what a leg can reach.
+
+        During one stance (``duty / f`` seconds) a hip travels ``|v| + |ω| r_hip`` times
+        that duration relative to its planted foot; a leg of length ``L`` whose hip is
+        ``h`` above the foot at the nominal pose sweeps at most ``2 √(L² − h²)``.
+        """
+        if gait.duty_factor >= 1.0:
+            return
+        sweep_max = self.sweep_max
+        hip_speed = math.hypot(speed[0], speed[1]) + abs(speed[2]) * self.hip_radius
+        sweep = hip_speed * gait.duty_factor / gait.frequency
+        if sweep > sweep_max:
+            raise InvalidSolveParameter(
+                "speed", f"{hip_speed:g} m/s at {gait.frequency:g} Hz ({gait.name}, duty "
+                f"{gait.duty_factor:g}) sweeps each stance foot {sweep:.2f} m under the hip; "
+                f"{self.robot.name}'s legs reach at most {sweep_max:.2f} m, so |v| <= "
+                f"{sweep_max * gait.frequency / gait.duty_factor:.2f} m/s at this frequency")
 
 
 class TrajectoryOptimizer:
@@ -262,6 +279,7 @@ class TrajectoryOptimizer:
         self.settings = settings or KinodynamicSettings()
         self._pattern = GaitSchedule.named(gait, 1.0, duty_factor)
         _check_schedule(self._pattern, self.settings.knots_per_cycle)
+        self._limits = _RequestLimits(robot)
         t0 = time.perf_counter()
         if mode == "kinodynamic":
             self.problem = build_kinodynamic(robot, self._pattern, self.cycles, self.settings)
@@ -281,7 +299,7 @@ class TrajectoryOptimizer:
 
     def default_clearance(self) -> float:
         """Swing apex above the ground when none is given: 15 % of the leg length [m]."""
-        return 0.15 * leg_length(self.robot)
+        return 0.15 * self._limits.leg_length
 
     def solve(self, frequency: float = 1.5, speed: Sequence[float] = (0.3, 0.0, 0.0), *,
               clearance: float | None = None, mu: float = 0.6,
@@ -315,8 +333,8 @@ class TrajectoryOptimizer:
         speed = _check_request(frequency, speed, clearance, mu)
         clearance = self.default_clearance() if clearance is None else float(clearance)
         gait = replace(self._pattern, frequency=float(frequency))
-        _check_reach(self.robot, gait, speed)
-        _check_swing(self.robot, gait, clearance)
+        self._limits.check_reach(gait, speed)
+        self._limits.check_swing(gait, clearance)
         schedule = replace(self.schedule, gait=gait)
         N = schedule.n_intervals
         T = self.cycles / float(frequency)
