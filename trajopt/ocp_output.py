@@ -119,19 +119,27 @@ def build_reference(robot: Robot, schedule: KnotSchedule, x: np.ndarray, u: np.n
     a = (v[(ks + 1) % N] - v[(ks - 1) % N]) / (2 * dt)
     a[:, :6] = 0.0
     # Ground forces as Pinocchio external forces at the feet' parent joints (local
-    # frame): f = oR_jᵀ F, torque about the joint origin = p_foot × f.
+    # frame): f = oR_jᵀ F, torque about the joint origin = p_foot × f. Pinocchio hands
+    # out views of its data (joint and frame placements), refreshed in place by every
+    # call: taken once here, copied per knot.
+    fids = robot.foot_frame_ids
+    parents = [m.frames[fid].parentJoint for fid in fids]
+    S = np.array([pin.skew(m.frames[fid].placement.translation) for fid in fids])
+    R_view = [d.oMi[j].rotation for j in parents]
+    R = np.empty((K, 4, 3, 3))
+    for k in range(K):
+        pin.forwardKinematics(m, d, q[k])
+        R[k] = R_view
+    f_local = np.einsum("kiba,kib->kia", R, F)  # oR_jᵀ F
+    wrench = np.concatenate([f_local, np.einsum("iab,kib->kia", S, f_local)], axis=-1)
     zero = pin.Force.Zero()
-    feet = [(m.frames[fid].parentJoint, pin.skew(m.frames[fid].placement.translation))
-            for fid in robot.foot_frame_ids]
     fexts = []
     r0 = np.empty((K, 6))
     M_bb = np.empty((K, 6, 6))
     for k in range(K):
-        pin.forwardKinematics(m, d, q[k])
         fext = [zero] * m.njoints
-        for i, (j, S) in enumerate(feet):
-            fl = d.oMi[j].rotation.T @ F[k, i]
-            f = pin.Force(fl, S @ fl)
+        for i, j in enumerate(parents):
+            f = pin.Force(wrench[k, i])
             fext[j] = f if fext[j] is zero else fext[j] + f
         fexts.append(fext)
         r0[k] = pin.rnea(m, d, q[k], v[k], a[k], fext)[:6]
@@ -139,6 +147,7 @@ def build_reference(robot: Robot, schedule: KnotSchedule, x: np.ndarray, u: np.n
     a[:, :6] = -np.linalg.solve(M_bb, r0[..., None])[..., 0]
     tau = np.zeros((K, robot.nj))
     closed = ClosedChainKinematics(robot) if robot.loop_closures else None
+    p_view = [d.oMf[fid].translation for fid in fids]
     p_feet = np.zeros((K, 4, 3))
     v_feet = np.zeros((K, 4, 3))
     a_feet = np.zeros((K, 4, 3))
@@ -147,8 +156,8 @@ def build_reference(robot: Robot, schedule: KnotSchedule, x: np.ndarray, u: np.n
         tau[k] = (closed.motor_torques(q[k], tau_tree) if closed else tau_tree)[6:]
         pin.forwardKinematics(m, d, q[k], v[k], a[k])
         pin.updateFramePlacements(m, d)
-        for i, fid in enumerate(robot.foot_frame_ids):
-            p_feet[k, i] = d.oMf[fid].translation
+        p_feet[k] = p_view
+        for i, fid in enumerate(fids):
             v_feet[k, i] = pin.getFrameVelocity(m, d, fid, LWA).linear
             a_feet[k, i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
     gait = schedule.gait

@@ -181,7 +181,7 @@ class _RequestLimits:
 
         self.robot = robot
         m, d = robot.model, robot.new_data()
-        self._data = d
+        self.data = d  #: work space (also of the kinodynamic labelling)
         q = robot.q_nominal
         pin.computeJointJacobians(m, d, q)
         pin.framesForwardKinematics(m, d, q)
@@ -220,7 +220,7 @@ class _RequestLimits:
         for idx, J, lim, act in self._legs:
             qdd = np.zeros(robot.nv)
             qdd[idx] = np.linalg.lstsq(J, np.array([0.0, 0.0, acc]), rcond=None)[0]
-            tau = pin.rnea(robot.model, self._data, q, np.zeros(robot.nv), qdd)[idx]
+            tau = pin.rnea(robot.model, self.data, q, np.zeros(robot.nv), qdd)[idx]
             ratio = np.abs(tau[act]) / lim[act]
             if ratio.size and ratio.max() > worst:
                 worst = float(ratio.max())
@@ -403,7 +403,7 @@ class TrajectoryOptimizer:
         ref = self.problem.to_reference(sol, schedule, dt, stride, speed, p) if hasattr(
             self.problem, "to_reference") else build_reference(
             self.robot, schedule, sol["x"], sol["u"], sol["f"], dt, stride, speed,
-            source=f"trajopt.{self.mode}")
+            source=f"trajopt.{self.mode}", data=self._limits.data)
         lim = np.asarray(self.robot.tau_max, dtype=float)
         ratio = np.abs(ref.tau) / np.where(lim > 0, lim, np.inf)  # passive joints: tau = 0
         if ratio.max() > 1.0 + 1e-9:

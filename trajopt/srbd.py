@@ -127,6 +127,7 @@ class SRBDContext:
             [R0.T @ (data.oMf[f].translation - com) for f in robot.foot_frame_ids])
         self.com_height = float(com[2])
         self.leg_length = leg_length(robot)
+        self.data = data  # work space of the IK and the labelling
 
     @property
     def n_intervals(self) -> int:
@@ -337,7 +338,7 @@ class SRBDProblem(OCPProblem):
             R = pin.rpy.rpyToMatrix(X[k, 3:6])
             bases[k, :3] = X[k, :3] - R @ ctx.com_offset
             bases[k, 3:] = pin.Quaternion(R).coeffs()
-        q, residuals = _joints(robot, bases, feet)
+        q, residuals = _joints(robot, bases, feet, ctx.data)
         bad = np.flatnonzero(~solved(residuals))
         if bad.size:
             k = int(bad[0])
@@ -353,13 +354,14 @@ class SRBDProblem(OCPProblem):
         xm[0, 5] -= dyaw
         u = (x[1:] - xm) / (2 * dt)
         return build_reference(robot, schedule, x[:N], u, sol["f"], dt, stride, speed,
-                               source="trajopt.srbd")
+                               source="trajopt.srbd", data=ctx.data)
 
 
-def _joints(robot: Robot, bases: np.ndarray, feet: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _joints(robot: Robot, bases: np.ndarray, feet: np.ndarray,
+            data: pin.Data) -> tuple[np.ndarray, np.ndarray]:
     """Joint angles of every knot: batched leg IK, closed-chain IK knot by knot."""
     if not robot.loop_closures:
-        return trajectory_ik(robot, bases, feet)
+        return trajectory_ik(robot, bases, feet, data=data)
     from models.ik import whole_body_ik
 
     q = np.zeros((len(bases), robot.nq))

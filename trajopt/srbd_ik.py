@@ -25,7 +25,8 @@ from models.robot import Robot
 
 
 def trajectory_ik(robot: Robot, q_base: np.ndarray, p_feet: np.ndarray,
-                  options: IKOptions | None = None) -> tuple[np.ndarray, np.ndarray]:
+                  options: IKOptions | None = None,
+                  data: pin.Data | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Configurations putting the base at ``q_base[k]`` and the feet at ``p_feet[k]``.
 
     Args:
@@ -33,13 +34,15 @@ def trajectory_ik(robot: Robot, q_base: np.ndarray, p_feet: np.ndarray,
         q_base: Base poses ``[p, quat xyzw]``, ``(K, 7)``.
         p_feet: Foot-centre targets in the world [m], ``(K, 4, 3)``.
         options: Solver settings (those of :func:`models.ik.solve_leg_ik`).
+        data: A ``pin.Data`` of ``robot.model`` to work in (a new one when None).
 
     Returns:
         ``(q (K, nq), residuals (K, 4))``; a knot is solved when all its residuals
         are ``<= models.ik.ACCEPT``.
     """
     opt = options or IKOptions()
-    model, data = robot.model, robot.new_data()
+    model = robot.model
+    data = robot.new_data() if data is None else data
     K = q_base.shape[0]
     iv = np.array(robot.leg_v_indices)  # (4, k)
     n_leg = iv.shape[1]
@@ -55,13 +58,16 @@ def trajectory_ik(robot: Robot, q_base: np.ndarray, p_feet: np.ndarray,
     pos = np.zeros((K, 4, 3))
     active = np.arange(K)
     res = np.full((K, 4), np.inf)
+    # Pinocchio hands out views of its data (the joint Jacobian, the frame placements'
+    # translations), refreshed in place by every call: read once, copied per knot.
+    J_view = data.J
+    feet_view = [data.oMf[fid].translation for fid in fids]
     for _ in range(opt.max_iterations + 1):
         for k in active:
             pin.computeJointJacobians(model, data, q[k])
             pin.updateFramePlacements(model, data)
-            Jw[k] = data.J
-            for i, fid in enumerate(fids):
-                pos[k, i] = data.oMf[fid].translation
+            Jw[k] = J_view
+            pos[k] = feet_view
         e = p_feet[active] - pos[active]  # (A, 4, 3)
         r = np.linalg.norm(e, axis=-1)
         res[active] = r
@@ -69,11 +75,14 @@ def trajectory_ik(robot: Robot, q_base: np.ndarray, p_feet: np.ndarray,
         # columns of the WORLD joint Jacobian), i.e. getFrameJacobian(LWA)[:3].
         Jl = Jw[active][:, :, iv]  # (A, 6, 4, k)
         Jl = np.moveaxis(Jl, 2, 1)  # (A, 4, 6, k)
-        Ja = Jl[:, :, :3] - np.cross(pos[active][..., None, :], np.swapaxes(Jl[:, :, 3:], -1, -2)
-                                     ).swapaxes(-1, -2)
+        p, w = pos[active][..., None], Jl[:, :, 3:]  # (A, 4, 3, 1), (A, 4, 3, k)
+        Ja = Jl[:, :, :3] - np.stack([p[:, :, 1] * w[:, :, 2] - p[:, :, 2] * w[:, :, 1],
+                                      p[:, :, 2] * w[:, :, 0] - p[:, :, 0] * w[:, :, 2],
+                                      p[:, :, 0] * w[:, :, 1] - p[:, :, 1] * w[:, :, 0]],
+                                     axis=2)  # (A, 4, 3, k): v_O + ω × p
         lam2 = opt.damping * np.minimum(1.0, r**2 / 1e-4)
         JT = np.swapaxes(Ja, -1, -2)
-        Jp = JT @ np.linalg.inv(Ja @ JT + lam2[..., None, None] * eye)  # (A, 4, k, 3)
+        Jp = JT @ _inv3(Ja @ JT + lam2[..., None, None] * eye)  # (A, 4, k, 3)
         null = (eye_k - Jp @ Ja) @ (opt.posture_gain * (q_pref - q[active][:, iq]))[..., None]
         null = null[..., 0]
         done = np.all((r <= opt.tolerance) & (np.linalg.norm(null, axis=-1) <= 1e-10), axis=1)
@@ -89,6 +98,23 @@ def trajectory_ik(robot: Robot, q_base: np.ndarray, p_feet: np.ndarray,
         q[idx] = qa
         active = idx
     return q, res
+
+
+def _inv3(A: np.ndarray) -> np.ndarray:
+    """Inverses of a stack of 3 × 3 matrices ``(..., 3, 3)`` by the adjugate, ``adj(A) / det A``.
+
+    The same values as ``np.linalg.inv`` to rounding for the well-conditioned damped
+    ``J Jᵀ + λ² I`` here, without LAPACK's per-matrix call overhead (≈ 160 matrices per
+    iteration).
+    """
+    a, b, c = A[..., 0, 0], A[..., 0, 1], A[..., 0, 2]
+    d, e, f = A[..., 1, 0], A[..., 1, 1], A[..., 1, 2]
+    g, h, i = A[..., 2, 0], A[..., 2, 1], A[..., 2, 2]
+    co = np.stack([e * i - f * h, c * h - b * i, b * f - c * e,
+                   f * g - d * i, a * i - c * g, c * d - a * f,
+                   d * h - e * g, b * g - a * h, a * e - b * d], axis=-1)
+    det = a * co[..., 0] + b * co[..., 3] + c * co[..., 6]
+    return (co / det[..., None]).reshape(A.shape)
 
 
 def solved(residuals: np.ndarray) -> np.ndarray:
