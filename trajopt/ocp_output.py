@@ -1,8 +1,8 @@
 """Between the problem's coordinates and :class:`trajopt.Reference` (both directions).
 
-The solution becomes a Reference labelled with Pinocchio itself: foot positions,
-velocities and classical accelerations from ``framesForwardKinematics`` /
-``getFrameVelocity`` / ``getFrameClassicalAcceleration`` (``LOCAL_WORLD_ALIGNED``) and
+The solution becomes a Reference labelled with Pinocchio itself: foot positions from
+its frame placements, velocities and classical accelerations (world-aligned) from
+the spatial motions of the feet's parent joints (``forwardKinematics``), and
 the joint torques from ``pinocchio.rnea(q, v, a, f_ext)`` with the optimized ground
 reaction forces as external forces at the feet.
 """
@@ -16,8 +16,6 @@ from models.closed_chain import ClosedChainKinematics
 from models.robot import Robot
 from trajopt.ocp_schedule import KnotSchedule
 from trajopt.reference import Reference
-
-LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
 def _rot_z(a: float) -> np.ndarray:
@@ -147,19 +145,30 @@ def build_reference(robot: Robot, schedule: KnotSchedule, x: np.ndarray, u: np.n
     a[:, :6] = -np.linalg.solve(M_bb, r0[..., None])[..., 0]
     tau = np.zeros((K, robot.nj))
     closed = ClosedChainKinematics(robot) if robot.loop_closures else None
+    # Feet: placements from Pinocchio's frames, and from the parent joints' spatial
+    # velocity (v, ω) and acceleration (a, α) in their own frames (forwardKinematics)
+    # the world-aligned point velocity and classical acceleration of each foot at its
+    # offset r from the joint (what getFrameVelocity / getFrameClassicalAcceleration
+    # with LOCAL_WORLD_ALIGNED return), for all knots at once:
+    #     v_p = oR (v + ω × r),   a_p = oR (a + α × r + ω × (v + ω × r)).
+    r = np.array([m.frames[fid].placement.translation for fid in fids])
     p_view = [d.oMf[fid].translation for fid in fids]
+    motion_view = [x for j in parents
+                   for x in (d.v[j].linear, d.v[j].angular, d.a[j].linear, d.a[j].angular)]
     p_feet = np.zeros((K, 4, 3))
-    v_feet = np.zeros((K, 4, 3))
-    a_feet = np.zeros((K, 4, 3))
+    motion = np.empty((K, 4, 4, 3))
     for k in range(K):
         tau_tree = pin.rnea(m, d, q[k], v[k], a[k], fexts[k])
         tau[k] = (closed.motor_torques(q[k], tau_tree) if closed else tau_tree)[6:]
         pin.forwardKinematics(m, d, q[k], v[k], a[k])
         pin.updateFramePlacements(m, d)
         p_feet[k] = p_view
-        for i, fid in enumerate(fids):
-            v_feet[k, i] = pin.getFrameVelocity(m, d, fid, LWA).linear
-            a_feet[k, i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
+        motion[k] = np.reshape(motion_view, (4, 4, 3))
+    lin, ang, acc, dang = (motion[:, :, c] for c in range(4))
+    v_point = lin + np.cross(ang, r)
+    a_point = acc + np.cross(dang, r) + np.cross(ang, v_point)
+    v_feet = np.einsum("kiab,kib->kia", R, v_point)
+    a_feet = np.einsum("kiab,kib->kia", R, a_point)
     gait = schedule.gait
     return Reference(
         robot_name=robot.name, gait=gait.name, frequency=gait.frequency,

@@ -128,6 +128,28 @@ class SRBDContext:
         self.com_height = float(com[2])
         self.leg_length = leg_length(robot)
         self.data = data  # work space of the IK and the labelling
+        # Mean knot and leg of every stance phase that is not a wrapped copy (the
+        # initial guess's footholds); a phase continued past knot N by a wrapped one
+        # spans both (moved by −N).
+        self.stance_middles = []
+        for j in sorted(set(range(n_seg)) - set(self.wrap)):
+            ks, legs = np.nonzero(self.segments == j)
+            ks = np.concatenate([ks] + [np.nonzero(self.segments == jw)[0] - N
+                                        for jw, j0 in self.wrap.items() if j0 == j])
+            self.stance_middles.append((j, float(np.mean(ks)), int(legs[0])))
+        # Swing runs ``(leg, first knot, one past the last)`` over knots 0..N.
+        self.swing_runs = []
+        for i in range(4):
+            seg = self.segments[:, i]
+            k = 0
+            while k <= N:
+                if seg[k] >= 0:
+                    k += 1
+                    continue
+                a = k
+                while k <= N and seg[k] < 0:
+                    k += 1
+                self.swing_runs.append((i, a, k))
 
     @property
     def n_intervals(self) -> int:
@@ -271,23 +293,19 @@ class SRBDProblem(OCPProblem):
         ctx: SRBDContext = self.ctx
         N = schedule.n_intervals
         vx, vy, wz = speed
+        t = np.arange(N) * dt
         X, U, F = np.zeros((N, 6)), np.zeros((N, 6)), np.zeros((N, 4, 3))
+        X[:, 0], X[:, 1], X[:, 2], X[:, 5] = vx * t, vy * t, ctx.com_height, wz * t
         for k in range(N):
-            t = k * dt
-            X[k] = [vx * t, vy * t, ctx.com_height, 0.0, 0.0, wz * t]
-            U[k, :3] = np_rot_z(wz * t) @ [vx, vy, 0.0]
-            U[k, 5] = wz
-            n = max(int(schedule.contact[k].sum()), 1)
-            F[k, :, 2] = schedule.contact[k] / n
+            U[k, :3] = np_rot_z(wz * t[k]) @ [vx, vy, 0.0]
+        U[:, 5] = wz
+        contact = schedule.contact[:N]
+        F[:, :, 2] = contact / np.maximum(contact.sum(axis=1), 1)[:, None]
         fh = np.zeros(2 * ctx.n_segments)  # wrapped phases stay 0 (fixed, unused)
-        for j in sorted(set(range(ctx.n_segments)) - set(ctx.wrap)):
-            ks, legs = np.nonzero(ctx.segments == j)
-            # A phase continued past knot N by a wrapped one spans both (moved by −N).
-            ks = np.concatenate([ks] + [np.nonzero(ctx.segments == jw)[0] - N
-                                        for jw, j0 in ctx.wrap.items() if j0 == j])
-            t = float(np.mean(ks)) * dt  # mid-stance
+        for j, k_mid, leg in ctx.stance_middles:
+            t = k_mid * dt  # mid-stance
             fh[2 * j:2 * j + 2] = ([vx * t, vy * t] + (np_rot_z(wz * t)
-                                   @ ctx.feet_nominal[int(legs[0])])[:2])
+                                   @ ctx.feet_nominal[leg])[:2])
         return {"x": X, "u": U, "h": np.zeros((N, 6)), "f": F, "footholds": fh}
 
     def to_reference(self, sol: dict, schedule: KnotSchedule, dt: float, stride, speed,
@@ -311,33 +329,23 @@ class SRBDProblem(OCPProblem):
             else:
                 holds.append(np.array([fh[2 * j], fh[2 * j + 1], robot.foot_radius]))
         feet = np.zeros((N + 1, 4, 3))
-        for i in range(4):
-            seg = ctx.segments[:, i]
-            for k in range(N + 1):
-                if seg[k] >= 0:
-                    feet[k, i] = holds[seg[k]]
-            # Swing knots: arcs between the lift-off and the next touchdown footholds.
-            k = 0
-            while k <= N:
-                if seg[k] >= 0:
-                    k += 1
-                    continue
-                a = k
-                while k <= N and seg[k] < 0:
-                    k += 1
-                lo = feet[a - 1, i] if a > 0 else _previous_hold(ctx, holds, i, Rz, dx, dy)
-                td = feet[k, i] if k <= N else _next_hold(ctx, holds, i, Rz, dx, dy, X)
-                n = k - a + 1
-                for m_ in range(1, n):
-                    s = m_ / n
-                    blend = s * s * (3 - 2 * s)
-                    feet[a + m_ - 1, i] = (1 - blend) * lo + blend * td
-                    feet[a + m_ - 1, i, 2] = robot.foot_radius + clearance * np.sin(np.pi * s)
+        stance = ctx.segments >= 0
+        feet[stance] = np.array(holds)[ctx.segments[stance]]
+        # Swing knots: arcs between the lift-off and the next touchdown footholds.
+        for i, a, k in ctx.swing_runs:
+            lo = feet[a - 1, i] if a > 0 else _previous_hold(ctx, holds, i, Rz, dx, dy)
+            td = feet[k, i] if k <= N else _next_hold(ctx, holds, i, Rz, dx, dy, X)
+            n = k - a + 1
+            s = np.arange(1, n)[:, None] / n
+            blend = s * s * (3 - 2 * s)
+            feet[a:k, i] = (1 - blend) * lo + blend * td
+            feet[a:k, i, 2] = robot.foot_radius + clearance * np.sin(np.pi * s[:, 0])
         bases = np.zeros((N + 1, 7))
+        R = np.empty((N + 1, 3, 3))
         for k in range(N + 1):
-            R = pin.rpy.rpyToMatrix(X[k, 3:6])
-            bases[k, :3] = X[k, :3] - R @ ctx.com_offset
-            bases[k, 3:] = pin.Quaternion(R).coeffs()
+            R[k] = pin.rpy.rpyToMatrix(X[k, 3:6])
+            bases[k, 3:] = pin.Quaternion(R[k]).coeffs()
+        bases[:, :3] = X[:, :3] - R @ ctx.com_offset
         q, residuals = _joints(robot, bases, feet, ctx.data)
         bad = np.flatnonzero(~solved(residuals))
         if bad.size:
