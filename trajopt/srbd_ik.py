@@ -81,7 +81,7 @@ def trajectory_ik(robot: Robot, q_base: np.ndarray, p_feet: np.ndarray,
                                       p[:, :, 0] * w[:, :, 1] - p[:, :, 1] * w[:, :, 0]],
                                      axis=2)  # (A, 4, 3, k): v_O + ω × p
         lam2 = opt.damping * np.minimum(1.0, r**2 / 1e-4)
-        JT = np.swapaxes(Ja, -1, -2)
+        JT = np.ascontiguousarray(np.swapaxes(Ja, -1, -2))  # contiguous: fast matmul
         Jp = JT @ _inv3(Ja @ JT + lam2[..., None, None] * eye)  # (A, 4, k, 3)
         null = (eye_k - Jp @ Ja) @ (opt.posture_gain * (q_pref - q[active][:, iq]))[..., None]
         null = null[..., 0]
