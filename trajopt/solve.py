@@ -217,10 +217,11 @@ class _RequestLimits:
         acc = 16.0 * clearance / t_sw**2
         q = robot.q_nominal
         worst, where = 0.0, ""
+        zero = np.zeros(robot.nv)
         for idx, J, lim, act in self._legs:
             qdd = np.zeros(robot.nv)
             qdd[idx] = np.linalg.lstsq(J, np.array([0.0, 0.0, acc]), rcond=None)[0]
-            tau = pin.rnea(robot.model, self.data, q, np.zeros(robot.nv), qdd)[idx]
+            tau = pin.rnea(robot.model, self.data, q, zero, qdd)[idx]
             ratio = np.abs(tau[act]) / lim[act]
             if ratio.size and ratio.max() > worst:
                 worst = float(ratio.max())
