@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -10,6 +13,9 @@ import models
 from trajopt.gait import GaitSchedule
 from trajopt.ocp_output import _to_pinocchio_knots, build_reference, to_pinocchio
 from trajopt.ocp_schedule import KnotSchedule
+
+sys.path.insert(0, str(Path(__file__).parent))
+from _rnea import rnea_with_foot_forces  # noqa: E402
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -47,13 +53,7 @@ def test_labelled_feet_and_torques_are_pinocchio_knot_by_knot(name):
                 atol=1e-10)
     if not robot.loop_closures:  # tree: the torques are RNEA's with the feet's forces
         k = ref.n // 2
-        pin.framesForwardKinematics(m, d, ref.q[k])
-        fext = [pin.Force.Zero() for _ in range(m.njoints)]
-        for i, fid in enumerate(robot.foot_frame_ids):
-            fr = m.frames[fid]
-            fl = d.oMi[fr.parentJoint].rotation.T @ ref.f_feet[k, i]
-            fext[fr.parentJoint] += pin.Force(fl, np.cross(fr.placement.translation, fl))
-        tau = pin.rnea(m, d, ref.q[k], ref.v[k], ref.a[k], fext)
+        tau = rnea_with_foot_forces(robot, ref, k)
         np.testing.assert_allclose(tau[6:], ref.tau[k], atol=1e-9)
         np.testing.assert_allclose(tau[:6], 0.0, atol=1e-8 * robot.mass * 9.81)
     # A reused work space gives the same reference as a fresh one.

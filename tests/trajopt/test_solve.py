@@ -11,7 +11,6 @@ import sys
 from pathlib import Path
 
 import numpy as np
-import pinocchio as pin
 import pytest
 
 import models
@@ -20,6 +19,7 @@ from models.kinematics import leg_length
 from trajopt.ocp import KinodynamicSettings
 
 sys.path.insert(0, str(Path(__file__).parent))
+from _rnea import rnea_with_foot_forces  # noqa: E402
 from _solo12_trot import optimizer  # noqa: E402
 
 CASES = [("solo12", "trot", 2), ("go1", "trot", 1), ("anymal_c", "trot", 1),
@@ -113,15 +113,8 @@ def test_periodic_with_the_commanded_stride(case):
 def test_torques_are_pinocchio_rnea_with_contact_forces(case):
     """tau = RNEA(q, v, a, f_ext)[6:], and the base rows of RNEA vanish (consistent a, f)."""
     robot, ref, _ = case
-    m, d = robot.model, robot.new_data()
     for k in range(0, ref.n, 5):
-        pin.framesForwardKinematics(m, d, ref.q[k])
-        fext = [pin.Force.Zero() for _ in range(m.njoints)]
-        for i, fid in enumerate(robot.foot_frame_ids):
-            fr = m.frames[fid]
-            fl = d.oMi[fr.parentJoint].rotation.T @ ref.f_feet[k, i]
-            fext[fr.parentJoint] += pin.Force(fl, np.cross(fr.placement.translation, fl))
-        tau = pin.rnea(m, d, ref.q[k], ref.v[k], ref.a[k], fext)
+        tau = rnea_with_foot_forces(robot, ref, k)
         np.testing.assert_allclose(tau[:6], 0.0, atol=1e-8 * robot.mass * 9.81)
         np.testing.assert_allclose(tau[6:], ref.tau[k], atol=1e-9)
 

@@ -10,6 +10,7 @@ import pinocchio as pin
 import pytest
 
 sys.path.insert(0, str(Path(__file__).parent))
+from _rnea import rnea_with_foot_forces  # noqa: E402
 from _solo12_trot import optimizer  # noqa: E402
 
 MU = 0.6
@@ -59,15 +60,8 @@ def test_srbd_stance_feet_on_their_footholds(solved):
 
 def test_srbd_torques_are_rnea(solved):
     robot, ref, _ = solved
-    m, d = robot.model, robot.new_data()
     k = ref.n // 3
-    pin.framesForwardKinematics(m, d, ref.q[k])
-    fext = [pin.Force.Zero() for _ in range(m.njoints)]
-    for i, fid in enumerate(robot.foot_frame_ids):
-        fr = m.frames[fid]
-        fl = d.oMi[fr.parentJoint].rotation.T @ ref.f_feet[k, i]
-        fext[fr.parentJoint] += pin.Force(fl, np.cross(fr.placement.translation, fl))
-    tau = pin.rnea(m, d, ref.q[k], ref.v[k], ref.a[k], fext)
+    tau = rnea_with_foot_forces(robot, ref, k)
     np.testing.assert_allclose(tau[6:], ref.tau[k], atol=1e-9)
     np.testing.assert_allclose(tau[:6], 0.0, atol=1e-8 * robot.mass * 9.81)
 
