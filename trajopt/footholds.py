@@ -59,6 +59,22 @@ class SpeedProfile:
         return r * s, dr * s
 
 
+def twist_displacement(speed, u: float) -> tuple[float, float, float]:
+    """Planar displacement ``(dx, dy, dyaw)`` after progress ``u`` of a constant twist.
+
+    ``d = ∫₀ᵘ Rz(ω s) (vx, vy) ds = [S vx − C vy, C vx + S vy]``, ``dyaw = ω u``, with
+    ``S = sin(ω u) / ω`` and ``C = (1 − cos(ω u)) / ω`` (their series as ω u → 0), in
+    the frame of the heading at ``u = 0``. ``u`` is time for a steady command.
+    """
+    vx, vy, w = (float(c) for c in speed)
+    wu = w * u
+    if abs(wu) < 1e-6:  # series: error below 1e-19 u
+        S, C = u * (1.0 - wu * wu / 6.0), u * wu * (0.5 - wu * wu / 24.0)
+    else:
+        S, C = math.sin(wu) / w, (1.0 - math.cos(wu)) / w
+    return S * vx - C * vy, C * vx + S * vy, wu
+
+
 class BasePath:
     """Planar base pose ``(x, y, ψ)`` under a :class:`SpeedProfile`, exact at any time.
 
@@ -92,17 +108,11 @@ class BasePath:
 
     def pose(self, t: float) -> np.ndarray:
         """``(x, y, ψ)`` at time ``t``."""
-        vx, vy, w = (float(c) for c in self.profile.speed)
-        u = self._progress(float(t)) - self._u0
-        wu = w * u
-        if abs(wu) < 1e-6:  # series: error below 1e-19 u
-            S, C = u * (1.0 - wu * wu / 6.0), u * wu * (0.5 - wu * wu / 24.0)
-        else:
-            S, C = math.sin(wu) / w, (1.0 - math.cos(wu)) / w
-        dx, dy = S * vx - C * vy, C * vx + S * vy
+        dx, dy, dyaw = twist_displacement(self.profile.speed,
+                                          self._progress(float(t)) - self._u0)
         c, s = math.cos(self.yaw0), math.sin(self.yaw0)
         return np.array([self.xy0[0] + c * dx - s * dy, self.xy0[1] + s * dx + c * dy,
-                         self.yaw0 + wu])
+                         self.yaw0 + dyaw])
 
 
 @dataclass(frozen=True)

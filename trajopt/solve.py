@@ -29,6 +29,7 @@ from models.errors import ModelError
 from models.kinematics import leg_length
 from models.robot import Robot
 from trajopt.errors import InvalidSolveParameter, TrajoptError, TrajoptFailed
+from trajopt.footholds import twist_displacement
 from trajopt.gait import GaitSchedule
 from trajopt.ocp import KinodynamicSettings, build_kinodynamic
 from trajopt.ocp_output import build_reference, guess_from_reference, simple_guess
@@ -63,16 +64,11 @@ _WARM_OPTIONS = {
 
 
 def stride_of(speed: Sequence[float], duration: float) -> tuple[float, float, float]:
-    """Planar displacement ``(dx, dy, dyaw)`` of a constant heading-frame twist.
+    """Planar displacement ``(dx, dy, dyaw)`` of a constant twist over ``duration``.
 
-    ``d = ∫_0^T Rz(ω t) (vx, vy) dt``, ``dyaw = ω T``.
+    See :func:`trajopt.footholds.twist_displacement`.
     """
-    vx, vy, w = (float(s) for s in speed)
-    T = float(duration)
-    if abs(w * T) < 1e-9:
-        return vx * T, vy * T, w * T
-    s, c = math.sin(w * T) / w, (1.0 - math.cos(w * T)) / w
-    return s * vx - c * vy, c * vx + s * vy, w * T
+    return twist_displacement(speed, float(duration))
 
 
 def _check_speed(speed) -> tuple[float, float, float]:
