@@ -79,11 +79,6 @@ def _rot_z(angle: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def _yaw_of_quat(qxyzw: np.ndarray) -> float:
-    x, y, z, w = qxyzw
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-
-
 @numba.njit(cache=True, nogil=True)
 def _sample_kernel(t: float, T: np.ndarray, period: float, block: np.ndarray,
                    quats: np.ndarray, contact: np.ndarray, dyaw: float, c: np.ndarray,

@@ -8,15 +8,6 @@ import numpy as np
 
 from wbc import _kernels
 
-
-def _smoothstep(x: float) -> float:
-    if x <= 0.0:
-        return 0.0
-    if x >= 1.0:
-        return 1.0
-    return x * x * (3.0 - 2.0 * x)
-
-
 #: Leg pairs that form a line support beside the centre of mass: the two left, the two
 #: right, the two front and the two hind feet (legs in the order LF, RF, LH, RH).
 LINE_PAIRS = ((0, 2), (1, 3), (0, 1), (2, 3))
