@@ -158,33 +158,21 @@ class ProxSuiteBackend(QPBackend):
         if cold:
             self._make(p)
             qp = self._qp
-        elif qp.results.info.mu_in > self.mu_reset_threshold:
-            self.mu_resets += 1
-            qp.update(H=p.H, g=p.g, A=p.A, b=p.b, C=p.C, l=p.l, u=p.u,
-                      update_preconditioner=False, mu_eq=self.mu_reset[0],
-                      mu_in=self.mu_reset[1])
         else:
+            # after a solve that left the proximal parameters large, reset them
+            reset = qp.results.info.mu_in > self.mu_reset_threshold
+            self.mu_resets += reset
+            mu = {"mu_eq": self.mu_reset[0], "mu_in": self.mu_reset[1]} if reset else {}
             qp.update(H=p.H, g=p.g, A=p.A, b=p.b, C=p.C, l=p.l, u=p.u,
-                      update_preconditioner=False)
+                      update_preconditioner=False, **mu)
         qp.solve()
-        res = qp.results
-        info = res.info
-        x = res.x
-        iterations = int(info.iter)
-        found = info.status == _SOLVED and _kernels.all_finite(x, x)
+        info, x, iterations, found, comp, n_active = self._read(qp, p)
         retried = False
-        comp, n_active = (_kernels.complementarity(p.C, x, res.z, p.l, p.u) if p.n_in
-                          else (0.0, 0))
         if not cold and found and comp > self.complementarity_tol:
             retried = True
             self._resolve_without_warm_start()
-            res = qp.results
-            info = res.info
-            x = res.x
-            iterations += int(info.iter)
-            found = info.status == _SOLVED and _kernels.all_finite(x, x)
-            comp, n_active = (_kernels.complementarity(p.C, x, res.z, p.l, p.u) if p.n_in
-                              else (0.0, 0))
+            info, x, it, found, comp, n_active = self._read(qp, p)
+            iterations += it
         if not cold and (not found or comp > self.complementarity_tol):
             # A stalled or still wrong warm start: rebuild the solver (fresh
             # preconditioner and penalty parameters) and solve cold.
@@ -194,12 +182,8 @@ class ProxSuiteBackend(QPBackend):
             qp = self._qp
             self._warm = False
             qp.solve()
-            res = qp.results
-            info = res.info
-            x = res.x
-            iterations += int(info.iter)
-            found = info.status == _SOLVED and _kernels.all_finite(x, x)
-            n_active = _kernels.complementarity(p.C, x, res.z, p.l, p.u)[1] if p.n_in else 0
+            info, x, it, found, _, n_active = self._read(qp, p)
+            iterations += it
         if self.warm_start and not self._warm:
             # Only after a first solve: ProxSuite 0.8 segfaults on a warm start
             # "with previous result" when there is no previous result.
@@ -217,3 +201,13 @@ class ProxSuiteBackend(QPBackend):
         return QPSolution(found=found, x=x, status=status.name, iterations=iterations,
                           solve_time=dt, primal_residual=pri_res, n_active=n_active,
                           cold_retry=retried)
+
+    @staticmethod
+    def _read(qp, p: Problem) -> tuple:
+        """``(info, x, iterations, found, complementarity gap, active rows)`` of a solve."""
+        res = qp.results
+        info, x = res.info, res.x
+        found = info.status == _SOLVED and _kernels.all_finite(x, x)
+        comp, n_active = (_kernels.complementarity(p.C, x, res.z, p.l, p.u) if p.n_in
+                          else (0.0, 0))
+        return info, x, int(info.iter), found, comp, n_active
