@@ -59,6 +59,21 @@ class SpeedProfile:
         return r * s, dr * s
 
 
+#: What a commanded speed must be (the message of both validators that use it).
+SPEED_EXPECTED = "expected 3 finite numbers (vx [m/s], vy [m/s], yaw_rate [rad/s])"
+
+
+def speed_triple(speed) -> tuple[float, float, float] | None:
+    """``(vx, vy, yaw_rate)`` as floats, or None if ``speed`` is not 3 finite numbers."""
+    try:
+        values = tuple(float(s) for s in speed)
+    except (TypeError, ValueError):
+        return None
+    if len(values) != 3 or not all(math.isfinite(s) for s in values):
+        return None
+    return values
+
+
 def twist_displacement(speed, u: float) -> tuple[float, float, float]:
     """Planar displacement ``(dx, dy, dyaw)`` after progress ``u`` of a constant twist.
 

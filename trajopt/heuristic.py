@@ -59,7 +59,14 @@ from models.legs import LEG_NAMES
 from models.robot import Robot
 from trajopt.errors import InvalidHeuristicParameter
 from trajopt.external_forces import external_forces
-from trajopt.footholds import BasePath, SpeedProfile, raibert_foothold, stance_intervals
+from trajopt.footholds import (
+    SPEED_EXPECTED,
+    BasePath,
+    SpeedProfile,
+    raibert_foothold,
+    speed_triple,
+    stance_intervals,
+)
 from trajopt.gait import GaitSchedule
 from trajopt.reference import Reference
 from trajopt.sway import (
@@ -185,15 +192,9 @@ def _validate(gait, speed, duration, dt, opt: HeuristicOptions) -> tuple[float, 
         raise InvalidHeuristicParameter(
             "gait", f"expected a trajopt.GaitSchedule, got {type(gait).__name__}"
         )
-    try:
-        sp = tuple(float(s) for s in speed)
-    except (TypeError, ValueError):
-        sp = ()
-    if len(sp) != 3 or not all(math.isfinite(s) for s in sp):
-        raise InvalidHeuristicParameter(
-            "speed", f"expected 3 finite numbers (vx [m/s], vy [m/s], yaw_rate [rad/s]), "
-            f"got {speed!r}"
-        )
+    sp = speed_triple(speed)
+    if sp is None:
+        raise InvalidHeuristicParameter("speed", f"{SPEED_EXPECTED}, got {speed!r}")
     if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
         raise InvalidHeuristicParameter("duration", f"must be > 0 [s], got {duration!r}")
     if not (isinstance(dt, (int, float)) and math.isfinite(dt) and 0 < dt <= duration):

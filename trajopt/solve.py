@@ -29,7 +29,7 @@ from models.errors import ModelError
 from models.kinematics import leg_length
 from models.robot import Robot
 from trajopt.errors import InvalidSolveParameter, TrajoptError, TrajoptFailed
-from trajopt.footholds import twist_displacement
+from trajopt.footholds import SPEED_EXPECTED, speed_triple, twist_displacement
 from trajopt.gait import GaitSchedule
 from trajopt.ocp import KinodynamicSettings, build_kinodynamic
 from trajopt.ocp_output import build_reference, guess_from_reference, simple_guess
@@ -72,14 +72,9 @@ def stride_of(speed: Sequence[float], duration: float) -> tuple[float, float, fl
 
 
 def _check_speed(speed) -> tuple[float, float, float]:
-    try:
-        values = tuple(float(s) for s in speed)
-    except (TypeError, ValueError):
-        values = ()
-    if len(values) != 3 or not all(math.isfinite(s) for s in values):
-        raise InvalidSolveParameter(
-            "speed", f"expected 3 finite numbers (vx [m/s], vy [m/s], yaw_rate [rad/s]), "
-            f"got {speed!r}")
+    values = speed_triple(speed)
+    if values is None:
+        raise InvalidSolveParameter("speed", f"{SPEED_EXPECTED}, got {speed!r}")
     return values
 
 
