@@ -5,10 +5,13 @@ torque limits) with its per-knot functions compiled by gcc — built once with a
 code cache (``build`` then includes compiling) and once more from the cache (the
 solves use that one) —, the same problem in CasADi's virtual machine
 (``codegen=False``), the single-rigid-body (SRBD) problem, and the peer measured in the
-same run: a minimal single-rigid-body trot written the quick way with CasADi Opti
-(40 knots, fixed Raibert footholds, friction pyramid, expanded to SX, IPOPT/MUMPS) —
-the "quick SRBD probe" of issue 5. TOWR's published figure (< 100 ms per trot cycle,
-C++/ifopt, not installed here) is quoted for context only.
+same run. The default rows solve the one-cycle problem and repeat it (what
+``TrajectoryOptimizer`` does for a 2-cycle request); the "2-cycle NLP" rows
+(``one_cycle=False``) solve the 40-interval problem itself. The peer: a minimal
+single-rigid-body trot written the quick way with CasADi Opti (40 knots, fixed
+Raibert footholds, friction pyramid, expanded to SX, IPOPT/MUMPS) — the "quick SRBD
+probe" of issue 5. TOWR's published figure (< 100 ms per trot cycle, C++/ifopt, not
+installed here) is quoted for context only.
 
 Usage: ``.venv/bin/python -P benchmarks/trajopt.py [--repeats 3]``. Prints two tables
 of medians: IPOPT's own CPU time (``SolverReport.solve_cpu_time``) and the CPU time of
@@ -151,14 +154,17 @@ def main() -> None:
     rows = []
     with tempfile.TemporaryDirectory() as cache:
         os.environ["QUADWBC_CACHE"] = cache  # empty: the first build compiles
-        _, tb0, cb0 = _timed(lambda: trajopt.TrajectoryOptimizer(robot, "trot", CYCLES))
-        cases = [("kinodynamic", "kinodynamic", None, (tb0, cb0)),
-                 ("kinodynamic, VM", "kinodynamic",
-                  replace(KinodynamicSettings(), codegen=False), None),
-                 ("srbd", "srbd", None, None)]
-        for label, mode, settings, first in cases:
-            opt, tb, cb = _timed(lambda m=mode, s=settings: trajopt.TrajectoryOptimizer(
-                robot, "trot", CYCLES, mode=m, settings=s))
+        _, tb0, cb0 = _timed(lambda: trajopt.TrajectoryOptimizer(robot, "trot", CYCLES,
+                                                                 one_cycle=False))
+        vm = replace(KinodynamicSettings(), codegen=False)
+        cases = [("kinodynamic", "kinodynamic", None, (tb0, cb0), True),
+                 ("kinodynamic, 2-cycle NLP", "kinodynamic", None, None, False),
+                 ("kinodynamic, VM", "kinodynamic", vm, None, True),
+                 ("srbd", "srbd", None, None, True),
+                 ("srbd, 2-cycle NLP", "srbd", None, None, False)]
+        for label, mode, settings, first, one in cases:
+            opt, tb, cb = _timed(lambda m=mode, s=settings, o=one: trajopt.TrajectoryOptimizer(
+                robot, "trot", CYCLES, mode=m, settings=s, one_cycle=o))
             cold, warm_same, warm_new = [], [], []
             for _ in range(args.repeats):
                 cold.append(_call(opt, SPEED, warm=False))
@@ -176,7 +182,7 @@ def main() -> None:
     print(f"solo12, trot {FREQ} Hz, {CYCLES} cycles, speed {SPEED[0]} m/s; medians of "
           f"{args.repeats}; load average (1 min) {load0[0]:.1f} at start, {load[0]:.1f} at end "
           f"({load[1]:.1f} / {load[2]:.1f} over 5 / 15 min) on {os.cpu_count()} cores")
-    head = (f"{'problem':<24}{'build s (CPU)':>15}{'cold wall s':>13}{'cold CPU s':>12}"
+    head = (f"{'problem':<26}{'build s (CPU)':>15}{'cold wall s':>13}{'cold CPU s':>12}"
             f"{'iters':>7}{'warm CPU s':>12}{'iters':>7}{'warm new CPU s':>16}{'iters':>7}")
     print("IPOPT only (SolverReport.solve_time / solve_cpu_time):")
     print(head)
@@ -184,8 +190,8 @@ def main() -> None:
     probe_cpu = med([p[2] for p in probes])
     for label, first, (tb, cb), cold, ws, wn in rows:
         if first is not None:
-            print(f"{label + ', compiling':<24}{f'{first[0]:.2f} ({first[1]:.1f})':>15}")
-        print(f"{label:<24}{f'{tb:.2f} ({cb:.2f})':>15}"
+            print(f"{label + ', compiling':<26}{f'{first[0]:.2f} ({first[1]:.1f})':>15}")
+        print(f"{label:<26}{f'{tb:.2f} ({cb:.2f})':>15}"
               f"{med([r.ipopt_wall for r in cold]):>13.3f}"
               f"{med([r.ipopt_cpu for r in cold]):>12.3f}"
               f"{med([r.iterations for r in cold]):>7.0f}"
@@ -194,18 +200,18 @@ def main() -> None:
               f"{med([r.ipopt_cpu for r in wn]):>16.3f}"
               f"{med([r.iterations for r in wn]):>7.0f}")
     pb = med([p[0] for p in probes])
-    print(f"{'peer: Opti SRBD probe':<24}{f'{pb:.2f}':>15}"
+    print(f"{'peer: Opti SRBD probe':<26}{f'{pb:.2f}':>15}"
           f"{med([p[1] for p in probes]):>13.3f}{probe_cpu:>12.3f}"
           f"{med([p[3] for p in probes]):>7.0f}")
     print()
     print("whole TrajectoryOptimizer.solve call, CPU s (process_time; what a user pays):")
-    head2 = (f"{'problem':<24}{'cold wall':>10}{'cold':>10}{'warm':>10}{'warm new':>10}"
+    head2 = (f"{'problem':<26}{'cold wall':>10}{'cold':>10}{'warm':>10}{'warm new':>10}"
              f"{'cold-IPOPT':>12}{'new-IPOPT':>11}")
     print(head2)
     print("-" * len(head2))
     for label, _first, _b, cold, ws, wn in rows:
         cc, cw, cn = (med([r.call_cpu for r in x]) for x in (cold, ws, wn))
-        print(f"{label:<24}{med([r.call_wall for r in cold]):>10.3f}"
+        print(f"{label:<26}{med([r.call_wall for r in cold]):>10.3f}"
               f"{cc:>10.3f}{cw:>10.3f}{cn:>10.3f}"
               f"{cc - med([r.ipopt_cpu for r in cold]):>12.3f}"
               f"{cn - med([r.ipopt_cpu for r in wn]):>11.3f}")

@@ -82,7 +82,7 @@ class KinodynamicSettings:
         w_posture: Weight of the posture cost.
         w_height: Relative weight of base height and attitude inside the posture cost.
         w_effort: Weight of the joint effort ``‖τ/τ_max‖²`` (torque headroom).
-        w_force_rate: Weight of the force-rate cost.
+        w_force_rate: Weight of the force-rate cost (rates in weights per gait cycle).
         tol: IPOPT's tolerance.
         max_iter: IPOPT's iteration cap.
         codegen: Compile the per-knot functions with gcc (cached on disk,

@@ -10,10 +10,16 @@ from trajopt.ocp_contribution import Constraint, ConstraintRows
 
 
 class FrictionPyramid(Constraint):
-    """``|f_x| ≤ μ f_z``, ``|f_y| ≤ μ f_z`` and ``0 ≤ f_z ≤ f_max`` (flat ground).
+    """``|f_h,x| ≤ μ f_z``, ``|f_h,y| ≤ μ f_z`` and ``0 ≤ f_z ≤ f_max`` (flat ground).
 
     ``μ`` is the ``mu`` parameter; :func:`trajopt.solve` passes ``μ_cone / √2`` so the
-    pyramid lies inside the Coulomb cone ``‖f_t‖ ≤ μ_cone f_z``.
+    pyramid lies inside the Coulomb cone ``‖f_t‖ ≤ μ_cone f_z``. The pyramid's edges
+    follow the commanded heading ``ψ_k = ω_z,cmd k dt``: ``f_h = R_z(−ψ_k) f``
+    (world axes when the yaw rate is zero). A pyramid fixed to the world axes would
+    make a turning gait's friction limits change from one cycle to the next, so the
+    problem would no longer repeat under the stride motion ``G`` (periodicity,
+    :class:`~trajopt.ocp_periodicity.Periodicity`); with the heading frame an
+    ``n``-cycle problem is ``n`` copies of the one-cycle problem.
 
     Args:
         fz_max: Largest normal force per foot, in units of the robot's weight.
@@ -27,14 +33,18 @@ class FrictionPyramid(Constraint):
     def rows(self, ctx: OCPContext) -> list[ConstraintRows]:
         """Four rows per stance force."""
         mu = ctx.param("mu")
+        dpsi = ctx.param("yaw_rate") * ctx.param("dt")
         out = []
         for k in range(ctx.var.n_knots):
+            c, s = ca.cos(k * dpsi), ca.sin(k * dpsi)
             for i, f in enumerate(ctx.var.f[k]):
                 if f is not None:
+                    fx = c * f[0] + s * f[1]
+                    fy = c * f[1] - s * f[0]
                     out.append(ConstraintRows.positive(
                         f"friction[{k},{i}]",
-                        ca.vertcat(mu * f[2] - f[0], mu * f[2] + f[0],
-                                   mu * f[2] - f[1], mu * f[2] + f[1])))
+                        ca.vertcat(mu * f[2] - fx, mu * f[2] + fx,
+                                   mu * f[2] - fy, mu * f[2] + fy)))
         return out
 
     def bounds(self, ctx: OCPContext, lbw: np.ndarray, ubw: np.ndarray) -> None:

@@ -447,6 +447,58 @@ class Reference:
         c = np.linalg.solve(np.eye(2) - R2, p0 + d - R2 @ p0)
         return dyaw, c, p0
 
+    def repeated(self, periods: int) -> Reference:
+        """This periodic reference over ``periods`` periods, as knots.
+
+        The knots of the last period (``t > t[-1] − period``) are appended ``k = 1 …
+        periods − 1`` times, at ``t + k·period`` and moved by ``G^k`` (module
+        docstring): the result samples like this reference's periodic extension and
+        is periodic itself with period ``periods · period`` and the stride ``G^periods``
+        of the first base pose.
+
+        Raises:
+            InvalidReference: Not periodic, or ``periods`` not an integer >= 1.
+        """
+        if isinstance(periods, bool) or not isinstance(periods, (int, np.integer)) \
+                or periods < 1:
+            raise InvalidReference("periods", f"must be an integer >= 1, got {periods!r}")
+        if not self.periodic:
+            raise InvalidReference("period", "only a periodic reference can be repeated")
+        if periods == 1:
+            return self
+        tail = np.flatnonzero(self.t > self.t[-1] - self.period * (1 - 1e-9))
+        dyaw, c, p0 = self._G
+        parts = {name: [getattr(self, name)] for name in _ARRAYS}
+        for k in range(1, periods):
+            q = self.q[tail].copy()
+            p_feet = self.p_feet[tail].copy()
+            vectors = {n: getattr(self, n)[tail].copy() for n in ("v_feet", "a_feet", "f_feet")}
+            if dyaw == 0.0:
+                q[:, :2] += k * c
+                p_feet[..., :2] += k * c
+            else:
+                R = _rot_z(k * dyaw)
+                q[:, :2] = (q[:, :2] - c) @ R[:2, :2].T + c
+                p_feet[..., :2] = (p_feet[..., :2] - c) @ R[:2, :2].T + c
+                for arr in vectors.values():
+                    arr[...] = arr @ R.T
+                sz, cz = math.sin(k * dyaw / 2), math.cos(k * dyaw / 2)
+                x, y, z, w = q[:, 3].copy(), q[:, 4].copy(), q[:, 5].copy(), q[:, 6].copy()
+                q[:, 3], q[:, 4] = cz * x - sz * y, cz * y + sz * x  # R_z(k dyaw) ⊗ q
+                q[:, 5], q[:, 6] = cz * z + sz * w, cz * w - sz * z
+            moved = {"t": self.t[tail] + k * self.period, "q": q, "p_feet": p_feet, **vectors}
+            for name in _ARRAYS:
+                parts[name].append(moved[name] if name in moved else getattr(self, name)[tail])
+        arrays = {name: np.concatenate(v) for name, v in parts.items()}
+        if dyaw == 0.0:
+            d = periods * c
+        else:  # G^periods moves the first base position by R_n (p0 − c) + c − p0
+            d = _rot_z(periods * dyaw)[:2, :2] @ (p0 - c) + c - p0
+        meta = {f.name: getattr(self, f.name) for f in fields(self) if f.name not in _ARRAYS}
+        meta.update(period=periods * self.period,
+                    stride=(float(d[0]), float(d[1]), periods * float(self.stride[2])))
+        return Reference(**meta, **arrays)
+
     # ----------------------------------------------------------------- sample
     def sample(self, t: float) -> ReferenceSample:
         """The reference at time ``t`` (see the module docstring for the scheme).

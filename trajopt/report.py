@@ -27,6 +27,8 @@ class SolverReport:
         n_constraints: Constraint rows.
         warm_start: Whether IPOPT started from a previous solution's primal-dual point.
         violation_tolerance: Threshold used for ``success``.
+        solved_cycles: Gait cycles in the NLP; the reference repeats them to the
+            requested horizon (``TrajectoryOptimizer``'s ``one_cycle``).
     """
 
     mode: str
@@ -43,12 +45,15 @@ class SolverReport:
     n_constraints: int
     warm_start: bool
     violation_tolerance: float = 1e-6
+    solved_cycles: int = 1
 
     def summary(self) -> str:
         """A few human-readable lines."""
         return "\n".join([
             f"mode        {self.mode} ({self.n_variables} variables, "
-            f"{self.n_constraints} constraints{', warm start' if self.warm_start else ''})",
+            f"{self.n_constraints} constraints over {self.solved_cycles} gait "
+            f"cycle{'s' if self.solved_cycles > 1 else ''}"
+            f"{', warm start' if self.warm_start else ''})",
             f"status      {self.status} ({'success' if self.success else 'FAILED'})",
             f"iterations  {self.iterations}",
             f"violation   {self.constraint_violation:.2e} (worst: {self.worst_constraint or '-'}; "

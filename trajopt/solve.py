@@ -9,7 +9,15 @@ Two problem modes:
 
 :class:`TrajectoryOptimizer` builds a problem once and re-solves it with new
 parameters (frequency, speed, clearance, friction), warm-starting IPOPT from its
-previous primal-dual solution. :func:`solve` is the one-shot form. The first
+previous primal-dual solution. :func:`solve` is the one-shot form.
+
+A request for ``n`` cycles is solved as the one-cycle problem and repeated
+(``Reference.repeated``): on flat ground with the costs and constraints used here
+(heading-frame velocities and friction pyramid, per-cycle normalized costs) the
+``n``-cycle NLP is invariant under the stride motion ``G``, so ``n`` copies of the
+one-cycle optimum, multipliers included, satisfy its KKT conditions; tests solve both
+and compare them. ``one_cycle=False`` solves the ``n``-cycle NLP itself (for motions
+that may repeat only every ``n`` cycles), at ``n`` times the cost. The first
 kinodynamic build for a robot compiles its per-knot functions with gcc (~20 s,
 cached on disk by :mod:`trajopt.codegen`); later builds take about a second.
 """
@@ -255,6 +263,11 @@ class TrajectoryOptimizer:
         mode: ``"kinodynamic"`` or ``"srbd"``.
         duty_factor: Stance fraction; the gait's default when None.
         settings: Structure and weights of the problem.
+        one_cycle: Optimize one cycle and repeat it ``cycles`` times (module
+            docstring); False builds and solves the ``cycles``-cycle NLP.
+
+    Attributes:
+        solved_cycles: Gait cycles in the NLP (1, or ``cycles`` without ``one_cycle``).
 
     Raises:
         InvalidSolveParameter: A bad argument (message says what is allowed).
@@ -263,22 +276,24 @@ class TrajectoryOptimizer:
 
     def __init__(self, robot: Robot | str, gait: str = "trot", cycles: int = 2,
                  mode: str = "kinodynamic", duty_factor: float | None = None,
-                 settings: KinodynamicSettings | None = None):
+                 settings: KinodynamicSettings | None = None, one_cycle: bool = True):
         robot = _check_problem(robot, mode, cycles)
         self.robot = robot
         self.mode = mode
         self.cycles = int(cycles)
+        self.solved_cycles = 1 if one_cycle else self.cycles
         self.settings = settings or KinodynamicSettings()
         self._pattern = GaitSchedule.named(gait, 1.0, duty_factor)
         _check_schedule(self._pattern, self.settings.knots_per_cycle)
         self._limits = _RequestLimits(robot)
         t0 = time.perf_counter()
         if mode == "kinodynamic":
-            self.problem = build_kinodynamic(robot, self._pattern, self.cycles, self.settings)
+            self.problem = build_kinodynamic(robot, self._pattern, self.solved_cycles,
+                                             self.settings)
         else:
             from trajopt.srbd import build_srbd
 
-            self.problem = build_srbd(robot, self._pattern, self.cycles, self.settings)
+            self.problem = build_srbd(robot, self._pattern, self.solved_cycles, self.settings)
         self.build_time = time.perf_counter() - t0
         self._last = None
         self._warm_solver = None
@@ -286,7 +301,7 @@ class TrajectoryOptimizer:
 
     @property
     def schedule(self):
-        """The knot schedule (contact pattern) of the problem."""
+        """The knot schedule (contact pattern) of the NLP (``solved_cycles`` cycles)."""
         return self.problem.ctx.schedule
 
     def default_clearance(self) -> float:
@@ -329,7 +344,7 @@ class TrajectoryOptimizer:
         self._limits.check_swing(gait, clearance)
         schedule = replace(self.schedule, gait=gait)
         N = schedule.n_intervals
-        T = self.cycles / float(frequency)
+        T = self.solved_cycles / float(frequency)
         dt = T / N
         stride = stride_of(speed, T)
         p = self.problem.parameters(
@@ -387,7 +402,7 @@ class TrajectoryOptimizer:
             constraint_violation=viol, worst_constraint=worst,
             objective=result.objective, n_variables=self.problem.n_variables,
             n_constraints=self.problem.n_constraints, warm_start=use_warm,
-            violation_tolerance=VIOLATION_TOLERANCE,
+            violation_tolerance=VIOLATION_TOLERANCE, solved_cycles=self.solved_cycles,
         )
         if not ok:
             raise TrajoptFailed(report, self._hint(frequency, speed))
@@ -396,6 +411,7 @@ class TrajectoryOptimizer:
             self.problem, "to_reference") else build_reference(
             self.robot, schedule, sol["x"], sol["u"], sol["f"], dt, stride, speed,
             source=f"trajopt.{self.mode}", data=self._limits.data)
+        ref = ref.repeated(self.cycles // self.solved_cycles)
         lim = np.asarray(self.robot.tau_max, dtype=float)
         ratio = np.abs(ref.tau) / np.where(lim > 0, lim, np.inf)  # passive joints: tau = 0
         if ratio.max() > 1.0 + 1e-9:
@@ -435,7 +451,7 @@ def solve(robot: Robot | str, gait: str = "trot", frequency: float = 1.5, cycles
           speed: Sequence[float] = (0.3, 0.0, 0.0), *, mode: str = "kinodynamic",
           duty_factor: float | None = None, clearance: float | None = None, mu: float = 0.6,
           warm_start: Reference | None = None, settings: KinodynamicSettings | None = None,
-          verbose: bool = False) -> tuple[Reference, SolverReport]:
+          one_cycle: bool = True, verbose: bool = False) -> tuple[Reference, SolverReport]:
     """Optimize a periodic gait reference (builds the problem, then solves it once).
 
     Args:
@@ -451,6 +467,8 @@ def solve(robot: Robot | str, gait: str = "trot", frequency: float = 1.5, cycles
         warm_start: A previous solution (or any reference) to start IPOPT from;
             default: the heuristic reference generator.
         settings: Structure and weights of the problem.
+        one_cycle: Optimize one cycle and repeat it (module docstring); False solves
+            the ``cycles``-cycle NLP.
         verbose: Print IPOPT's iteration log.
 
     Returns:
@@ -463,6 +481,6 @@ def solve(robot: Robot | str, gait: str = "trot", frequency: float = 1.5, cycles
     """
     check_request(robot, gait, frequency, cycles, speed, duty_factor, clearance, mu, mode)
     opt = TrajectoryOptimizer(robot, gait, cycles, mode=mode, duty_factor=duty_factor,
-                              settings=settings)
+                              settings=settings, one_cycle=one_cycle)
     return opt.solve(frequency, speed, clearance=clearance, mu=mu, initial_guess=warm_start,
                      verbose=verbose)

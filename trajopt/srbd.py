@@ -137,17 +137,20 @@ class SRBDContext:
             ks = np.concatenate([ks] + [np.nonzero(self.segments == jw)[0] - N
                                         for jw, j0 in self.wrap.items() if j0 == j])
             self.stance_middles.append((j, float(np.mean(ks)), int(legs[0])))
-        # Swing runs ``(leg, first knot, one past the last)`` over knots 0..N.
+        # Swing runs ``(leg, first knot, one past the last = touchdown knot)`` over
+        # knots 0..N. A touchdown at knot 0 repeats at knot N, which then carries no
+        # segment: the run ends there (its foothold is the next period's first one).
         self.swing_runs = []
         for i in range(4):
-            seg = self.segments[:, i]
+            swing = self.segments[:, i] < 0
+            swing[N] &= not schedule.contact[N, i]
             k = 0
             while k <= N:
-                if seg[k] >= 0:
+                if not swing[k]:
                     k += 1
                     continue
                 a = k
-                while k <= N and seg[k] < 0:
+                while k <= N and swing[k]:
                     k += 1
                 self.swing_runs.append((i, a, k))
 
@@ -334,7 +337,12 @@ class SRBDProblem(OCPProblem):
         # Swing knots: arcs between the lift-off and the next touchdown footholds.
         for i, a, k in ctx.swing_runs:
             lo = feet[a - 1, i] if a > 0 else _previous_hold(ctx, holds, i, Rz, dx, dy)
-            td = feet[k, i] if k <= N else _next_hold(ctx, holds, i, Rz, dx, dy, X)
+            if k <= N and ctx.segments[k, i] >= 0:
+                td = feet[k, i]
+            else:  # the next touchdown is the first one of the next period
+                td = _next_hold(ctx, holds, i, Rz, dx, dy, X)
+                if k == N:
+                    feet[N, i] = td
             n = k - a + 1
             s = np.arange(1, n)[:, None] / n
             blend = s * s * (3 - 2 * s)

@@ -18,6 +18,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--gait", default="trot", help="trot, pace, walk, bound or stand")
     p.add_argument("--frequency", type=float, default=1.5, help="gait frequency [Hz]")
     p.add_argument("--cycles", type=int, default=2, help="gait cycles in the horizon (>= 1)")
+    p.add_argument("--all-cycles", action="store_true",
+                   help="optimize all cycles in one NLP (they may then differ) instead of "
+                   "one cycle repeated (the default: the same optimum for straight "
+                   "commands, 1/cycles of the work)")
     p.add_argument("--speed", type=float, nargs="+", default=[0.3], metavar="V",
                    help="commanded vx [m/s] (and optionally vy [m/s], yaw rate [rad/s])")
     p.add_argument("--mode", default="kinodynamic", help="kinodynamic or srbd")
@@ -73,10 +77,11 @@ def run(args: argparse.Namespace) -> int:
     print(f"quad trajopt: {args.robot} {args.gait} at {args.frequency:g} Hz, {args.cycles} "
           f"cycle(s), speed {speed}, {args.mode} model; building the problem...", flush=True)
     opt = trajopt.TrajectoryOptimizer(args.robot, args.gait, args.cycles, mode=args.mode,
-                                      duty_factor=args.duty_factor)
+                                      duty_factor=args.duty_factor,
+                                      one_cycle=not args.all_cycles)
     print(f"built in {opt.build_time:.2f} s ({opt.problem.n_variables} variables, "
-          f"{opt.problem.n_constraints} constraints); solving with IPOPT (MUMPS)...",
-          flush=True)
+          f"{opt.problem.n_constraints} constraints over {opt.solved_cycles} cycle(s)); "
+          "solving with IPOPT (MUMPS)...", flush=True)
     try:
         ref, report = opt.solve(args.frequency, speed, clearance=args.clearance, mu=args.mu,
                                 verbose=not args.quiet)

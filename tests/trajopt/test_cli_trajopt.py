@@ -20,8 +20,21 @@ def test_trajopt_writes_a_reference_and_prints_progress(tmp_path, capfd):
     ref = Reference.load(out)
     assert ref.robot_name == "solo12" and ref.gait == "trot"
     assert ref.period == pytest.approx(1 / 1.5)
-    assert ref.period == pytest.approx(1 / 1.5)
     assert [p.name for p in tmp_path.iterdir()] == ["trot.npz"]  # no temp file left
+
+
+@pytest.mark.parametrize(("flags", "solved"), [([], 1), (["--all-cycles"], 2)])
+def test_two_cycles_are_one_cycle_repeated_unless_all_cycles_is_given(tmp_path, capfd,
+                                                                      flags, solved):
+    out = tmp_path / "trot.npz"
+    code = main(["trajopt", "--cycles", "2", "--mode", "srbd", "--quiet", *flags,
+                 "--out", str(out)])
+    captured = capfd.readouterr().out
+    assert code == 0
+    assert f"constraints over {solved} cycle(s)" in captured
+    assert f"over {solved} gait cycle" in captured  # the report's summary
+    ref = Reference.load(out)
+    assert ref.period == pytest.approx(2 / 1.5) and ref.n == 41
 
 
 @pytest.mark.parametrize(("args", "message"), [
