@@ -29,6 +29,8 @@ class OCPResult:
             single-threaded here; on a loaded machine it is below the wall time).
         constraint_violation: ``max`` over rows and bounds of the violation, in the
             constraints' own units (m, m/s, N/(m g), N·m).
+        worst_constraint: Name of the row with that violation (``"variable bounds"``
+            when a bound is the worst).
         objective: Final objective value.
     """
 
@@ -41,6 +43,7 @@ class OCPResult:
     solve_time: float
     solve_cpu_time: float
     constraint_violation: float
+    worst_constraint: str
     objective: float
 
 
@@ -218,12 +221,12 @@ class OCPProblem:
         solve_time, cpu_time = time.perf_counter() - t0, time.process_time() - c0
         stats = solver.stats()
         w = sol["x"].full().ravel()
-        viol, _ = self.violation(w, p)
+        viol, worst = self.violation(w, p)
         return OCPResult(
             w=w, lam_w=sol["lam_x"].full().ravel(), lam_g=sol["lam_g"].full().ravel(),
             status=str(stats.get("return_status", "unknown")),
             success=bool(stats.get("success", False)),
             iterations=int(stats.get("iter_count", -1)), solve_time=solve_time,
             solve_cpu_time=cpu_time,
-            constraint_violation=viol, objective=float(sol["f"]),
+            constraint_violation=viol, worst_constraint=worst, objective=float(sol["f"]),
         )

@@ -375,7 +375,7 @@ class TrajectoryOptimizer:
                 opts.update(_WARM_OPTIONS)
             solver = self.problem.with_options(opts)
         result = self.problem.solve(p, w0, lam_w, lam_g, solver=solver)
-        viol, worst = self.problem.violation(result.w, p)
+        viol, worst = result.constraint_violation, result.worst_constraint
         ok = result.success and viol <= VIOLATION_TOLERANCE
         if use_warm and not ok:
             # The previous solution was no usable start (e.g. a large parameter jump
@@ -393,7 +393,7 @@ class TrajectoryOptimizer:
                              solve_time=first.solve_time + result.solve_time,
                              solve_cpu_time=first.solve_cpu_time + result.solve_cpu_time)
             use_warm = False
-            viol, worst = self.problem.violation(result.w, p)
+            viol, worst = result.constraint_violation, result.worst_constraint
             ok = result.success and viol <= VIOLATION_TOLERANCE
         report = SolverReport(
             mode=self.mode, status=result.status, success=ok, iterations=result.iterations,
