@@ -94,8 +94,8 @@ def test_the_default_optimizer_solves_one_cycle():
 
 @pytest.mark.parametrize("speed, rel, atol_q, atol_f", [
     ((0.3, 0.0, 0.0), 1e-6, 1e-4, 2e-3),
-    # with a lateral component the two-cycle NLP finds a period-2 optimum 1.2e-5 lower
-    # whose two cycles differ by 2 mm and 0.016 N (solo12 weighs 25 N)
+    # with a lateral component the two-cycle NLP finds a period-2 optimum 5e-6 lower
+    # whose two cycles differ by 1.3 mm and 0.012 N (solo12 weighs 25 N)
     ((0.25, 0.08, 0.0), 3e-5, 3e-3, 2e-2),
 ])
 def test_one_cycle_equals_the_two_cycle_nlp_when_straight(full_nlp, speed, rel, atol_q, atol_f):
