@@ -29,6 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from sim.errors import SimError
+from sim.force_tracking import force_tracking
 
 logger = logging.getLogger(__name__)
 
@@ -346,6 +347,9 @@ class Summary:
         qp_failures: QP fallbacks counted by the controller (0 without a QP).
         real_time_factor: Simulated time / wall time.
         log_path: Where the log was saved.
+        force_tracking: The run's ground forces against the reference's force plan
+            after the start-up (:class:`sim.force_tracking.ForceTracking`; None
+            without a reference or a steady part).
     """
 
     robot: str
@@ -370,6 +374,7 @@ class Summary:
     real_time_factor: float
     log_path: str | None = None
     extra: dict = field(default_factory=dict)
+    force_tracking: object = None
 
     def format(self) -> str:
         """The summary as aligned lines."""
@@ -394,6 +399,8 @@ class Summary:
              + " N"),
             ("friction", f"sliding {100 * self.slip_fraction:.2f} % of stance ticks, outside "
                          f"the WBC pyramid {100 * self.cone_exit_fraction:.2f} %"),
+            *([("force vs reference", self.force_tracking.format())]
+              if self.force_tracking is not None else []),
             ("QP time", "n/a (no QP)" if math.isnan(self.qp_time_median_us) else
              f"median {self.qp_time_median_us:.1f} us, p99 {self.qp_time_p99_us:.1f} us"),
             ("controller tick", f"median {self.tick_time_median_us:.1f} us"),
@@ -408,7 +415,8 @@ class Summary:
 
 def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
               mu_wbc: float = 0.54, base_height_nominal: float = math.nan,
-              commanded_speed: tuple[float, float, float] | None = None) -> Summary:
+              commanded_speed: tuple[float, float, float] | None = None,
+              reference=None, weight: float = math.nan) -> Summary:
     """Compute the :class:`Summary` of a run's ``sim.Log``.
 
     Args:
@@ -420,6 +428,9 @@ def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
         base_height_nominal: The robot's nominal base height [m] (for the printout).
         commanded_speed: The command to print (default ``opt.speed``; a loaded
             reference's own ``speed``).
+        reference: The run's reference: its ground forces are compared with the
+            logged ones from ``t_steady`` on (whole gait cycles).
+        weight: ``m g`` [N] (for that comparison).
     """
     speed = tuple(opt.speed if commanded_speed is None else commanded_speed)
     q, t = log.q, log.t
@@ -479,6 +490,9 @@ def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
         qp_failures=int(fb.max()) if fb is not None and len(fb) else 0,
         real_time_factor=dur / wall if wall and wall > 0 else math.nan,
         log_path=log.path,
+        force_tracking=None if reference is None or not weight > 0 else force_tracking(
+            t, log.f_contact, float(md.get("control_dt", opt.control_dt)), reference,
+            weight, t_steady),
     )
 
 
@@ -576,6 +590,7 @@ def run_scenario(opt: ScenarioOptions, progress: bool | None = None,
     if cfg is not None and hasattr(cfg, "mu") and hasattr(cfg, "friction_margin"):
         mu_wbc = float(cfg.mu) * (1.0 - float(cfg.friction_margin))
     speed = tuple(sc.reference.speed) if opt.reference_path is not None else opt.speed
+    weight = float(sc.robot.mass * np.linalg.norm(sc.robot.gravity))
     summary = summarize(log, opt, mu, t_steady, mu_wbc, float(sc.robot.base_height_nominal),
-                        speed)
+                        speed, reference=sc.reference, weight=weight)
     return ScenarioResult(log, summary, diverged, sc)
