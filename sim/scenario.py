@@ -29,7 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from sim.errors import SimError
-from sim.force_tracking import force_tracking
+from sim.force_tracking import ForceTracking, force_tracking
 
 logger = logging.getLogger(__name__)
 
@@ -374,7 +374,7 @@ class Summary:
     real_time_factor: float
     log_path: str | None = None
     extra: dict = field(default_factory=dict)
-    force_tracking: object = None
+    force_tracking: ForceTracking | None = None
 
     def format(self) -> str:
         """The summary as aligned lines."""

@@ -18,8 +18,8 @@ class FrictionPyramid(Constraint):
     (world axes when the yaw rate is zero). A pyramid fixed to the world axes would
     make a turning gait's friction limits change from one cycle to the next, so the
     problem would no longer repeat under the stride motion ``G`` (periodicity,
-    :class:`~trajopt.ocp_periodicity.Periodicity`); with the heading frame an
-    ``n``-cycle problem is ``n`` copies of the one-cycle problem.
+    :class:`~trajopt.ocp_periodicity.Periodicity`); with the heading frame each cycle
+    of an ``n``-cycle problem is the previous one moved by ``G``.
 
     Args:
         fz_max: Largest normal force per foot, in units of the robot's weight.

@@ -13,11 +13,14 @@ previous primal-dual solution. :func:`solve` is the one-shot form.
 
 A request for ``n`` cycles is solved as the one-cycle problem and repeated
 (``Reference.repeated``): on flat ground with the costs and constraints used here
-(heading-frame velocities and friction pyramid, per-cycle normalized costs) the
-``n``-cycle NLP is invariant under the stride motion ``G``, so ``n`` copies of the
-one-cycle optimum, multipliers included, satisfy its KKT conditions; tests solve both
-and compare them. ``one_cycle=False`` solves the ``n``-cycle NLP itself (for motions
-that may repeat only every ``n`` cycles), at ``n`` times the cost. The first
+(heading-frame velocities and friction pyramid, per-cycle normalized costs) every
+cycle of the ``n``-cycle NLP is the previous one moved by the stride motion ``G``.
+When ``G`` is a translation (no yaw rate), ``n`` copies of the one-cycle optimum,
+multipliers included, satisfy the ``n``-cycle NLP's KKT conditions: the same answer
+(tests solve both and compare them). With a yawing stride the ``n``-cycle NLP fixes
+only its end pose and may let its cycles differ (0.2–0.3 % lower cost on solo12); the
+one-cycle answer is then the stationary gait, every cycle alike. ``one_cycle=False``
+solves the ``n``-cycle NLP itself, at ``n`` times the cost. The first
 kinodynamic build for a robot compiles its per-knot functions with gcc (~20 s,
 cached on disk by :mod:`trajopt.codegen`); later builds take about a second.
 """
