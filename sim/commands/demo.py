@@ -131,8 +131,12 @@ def run(args: argparse.Namespace) -> int:
     res = run_scenario(opt)
     log = res.log
     s = res.summary
+    ft = s.force_tracking
+    forces = "" if ft is None else (f", ground forces {ft.rms_error:.2f} N RMS per foot from "
+                                    "the optimized ones")
     _done(t0, f"{s.distance:.2f} m at {s.mean_speed:.2f} m/s mean, base height "
-          f"{s.base_height_range[0]:.3f}-{s.base_height_range[1]:.3f} m, {s.stop_reason}")
+          f"{s.base_height_range[0]:.3f}-{s.base_height_range[1]:.3f} m{forces}, "
+          f"{s.stop_reason}")
 
     from sim import plots
 
