@@ -137,22 +137,21 @@ class SRBDContext:
             ks = np.concatenate([ks] + [np.nonzero(self.segments == jw)[0] - N
                                         for jw, j0 in self.wrap.items() if j0 == j])
             self.stance_middles.append((j, float(np.mean(ks)), int(legs[0])))
-        # Swing runs ``(leg, first knot, one past the last = touchdown knot)`` over
-        # knots 0..N. A touchdown at knot 0 repeats at knot N, which then carries no
-        # segment: the run ends there (its foothold is the next period's first one).
+        # Swing runs ``(leg, first swing knot a, swing knots L)`` on the periodic knot
+        # circle 0..N−1 (knot N is knot 0 moved by the stride): lift-off at knot a − 1,
+        # touchdown at knot a + L; a run that crosses the period boundary is one swing.
+        # Knot 0 is on the ground when knot N is (a lift-off at knot N is also one at 0).
         self.swing_runs = []
         for i in range(4):
-            swing = self.segments[:, i] < 0
-            swing[N] &= not schedule.contact[N, i]
-            k = 0
-            while k <= N:
-                if not swing[k]:
-                    k += 1
-                    continue
-                a = k
-                while k <= N and swing[k]:
-                    k += 1
-                self.swing_runs.append((i, a, k))
+            swing = self.segments[:N, i] < 0
+            swing[0] &= self.segments[N, i] < 0
+            if swing.all():
+                continue  # no stance, no footholds (not a gait the schedules make)
+            for a in np.flatnonzero(swing & ~np.roll(swing, 1)):
+                n = 0
+                while swing[(a + n) % N]:
+                    n += 1
+                self.swing_runs.append((i, int(a), n))
 
     @property
     def n_intervals(self) -> int:
@@ -335,19 +334,33 @@ class SRBDProblem(OCPProblem):
         stance = ctx.segments >= 0
         feet[stance] = np.array(holds)[ctx.segments[stance]]
         # Swing knots: arcs between the lift-off and the next touchdown footholds.
-        for i, a, k in ctx.swing_runs:
-            lo = feet[a - 1, i] if a > 0 else _previous_hold(ctx, holds, i, Rz, dx, dy)
-            if k <= N and ctx.segments[k, i] >= 0:
-                td = feet[k, i]
-            else:  # the next touchdown is the first one of the next period
-                td = _next_hold(ctx, holds, i, Rz, dx, dy, X)
-                if k == N:
-                    feet[N, i] = td
-            n = k - a + 1
+        # One period later a point is G(p) = R_z p + d (the gauge puts the first CoM
+        # at the planar origin); a swing across the period boundary is one arc whose
+        # knots beyond N are stored one period back, at knots 0, 1, ...
+        d = np.array([dx, dy, 0.0])
+
+        def ahead(pt):
+            return Rz @ pt + d
+
+        def back(pt):
+            return Rz.T @ (pt - d)
+
+        for i in range(4):  # a lift-off at knot N is one at knot 0, a period earlier
+            if ctx.segments[0, i] < 0 <= ctx.segments[N, i]:
+                feet[0, i] = back(feet[N, i])
+        for i, a, n_swing in ctx.swing_runs:
+            lo = feet[a - 1, i] if a > 0 else back(feet[N - 1, i])
+            m = a + n_swing
+            td = feet[m, i] if m < N else ahead(feet[m - N, i])
+            n = n_swing + 1
             s = np.arange(1, n)[:, None] / n
             blend = s * s * (3 - 2 * s)
-            feet[a:k, i] = (1 - blend) * lo + blend * td
-            feet[a:k, i, 2] = robot.foot_radius + clearance * np.sin(np.pi * s[:, 0])
+            arc = (1 - blend) * lo + blend * td
+            arc[:, 2] = robot.foot_radius + clearance * np.sin(np.pi * s[:, 0])
+            for j in range(n_swing):
+                k = a + j
+                feet[k, i] = arc[j] if k < N else back(arc[j])
+        feet[N] = [ahead(pt) for pt in feet[0]]
         bases = np.zeros((N + 1, 7))
         R = np.empty((N + 1, 3, 3))
         for k in range(N + 1):
@@ -394,23 +407,6 @@ def np_rot_z(a: float) -> np.ndarray:
     """Numeric rotation about z."""
     c, s = np.cos(a), np.sin(a)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def _previous_hold(ctx, holds, i, Rz, dx, dy):
-    """Foothold of leg i's last stance of the horizon, moved back by one period."""
-    seg = ctx.segments[:, i]
-    j = seg[seg >= 0][-1]
-    p = holds[j]
-    o = np.zeros(3)  # the gauge: the first CoM position is at the planar origin
-    return Rz.T @ (p - o - [dx, dy, 0.0]) + o
-
-
-def _next_hold(ctx, holds, i, Rz, dx, dy, X):
-    """Foothold of leg i's first stance, advanced by one period."""
-    seg = ctx.segments[:, i]
-    j = seg[seg >= 0][0]
-    o = np.r_[X[0, :2], 0.0]
-    return Rz @ (holds[j] - o) + o + [dx, dy, 0.0]
 
 
 #: IPOPT settings of the SRBD problem over :class:`trajopt.ocp_problem.OCPProblem`'s

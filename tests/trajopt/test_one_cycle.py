@@ -138,9 +138,15 @@ def test_srbd_one_cycle_equals_the_two_cycle_nlp_when_straight():
     np.testing.assert_allclose(ref_one.f_feet, ref_full.f_feet, atol=5e-3)
 
 
-def test_srbd_swing_arcs_are_symmetric_including_the_touchdown_at_the_period_end():
-    """A touchdown at knot 0 repeats at knot N: that swing lands there, not a knot later."""
-    ref, _ = trajopt.solve("solo12", "trot", 1.5, 2, (0.3, 0.0, 0.0), mode="srbd")
+@pytest.mark.parametrize("gait, vx", [("trot", 0.3), ("pace", 0.2), ("walk", 0.2)])
+def test_srbd_swing_arcs_are_symmetric_across_the_period_boundary(gait, vx):
+    """Every swing is one arc from lift-off to touchdown, also where the period wraps.
+
+    Knot N is knot 0 one period later: a touchdown at knot 0 lands at knot N (trot), a
+    lift-off at knot N is one at knot 0 (walk), and a swing across the boundary is one
+    arc, not two.
+    """
+    ref, _ = trajopt.solve("solo12", gait, 1.5, 2, (vx, 0.0, 0.0), mode="srbd")
     z = ref.p_feet[:, :, 2]
     runs = 0
     for i in range(4):
