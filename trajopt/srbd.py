@@ -359,7 +359,10 @@ class SRBDProblem(OCPProblem):
             arc[:, 2] = robot.foot_radius + clearance * np.sin(np.pi * s[:, 0])
             for j in range(n_swing):
                 k = a + j
-                feet[k, i] = arc[j] if k < N else back(arc[j])
+                if k < N:
+                    feet[k, i] = arc[j]
+                else:
+                    feet[k - N, i] = back(arc[j])
         feet[N] = [ahead(pt) for pt in feet[0]]
         bases = np.zeros((N + 1, 7))
         R = np.empty((N + 1, 3, 3))

@@ -138,15 +138,17 @@ def test_srbd_one_cycle_equals_the_two_cycle_nlp_when_straight():
     np.testing.assert_allclose(ref_one.f_feet, ref_full.f_feet, atol=5e-3)
 
 
-@pytest.mark.parametrize("gait, vx", [("trot", 0.3), ("pace", 0.2), ("walk", 0.2)])
-def test_srbd_swing_arcs_are_symmetric_across_the_period_boundary(gait, vx):
+@pytest.mark.parametrize("gait, vx, duty", [("trot", 0.3, None), ("pace", 0.2, None),
+                                            ("walk", 0.2, None), ("walk", 0.15, 0.6)])
+def test_srbd_swing_arcs_are_symmetric_across_the_period_boundary(gait, vx, duty):
     """Every swing is one arc from lift-off to touchdown, also where the period wraps.
 
     Knot N is knot 0 one period later: a touchdown at knot 0 lands at knot N (trot), a
     lift-off at knot N is one at knot 0 (walk), and a swing across the boundary is one
-    arc, not two.
+    arc, not two (walk at duty 0.6: the left front swing spans knots 18..24).
     """
-    ref, _ = trajopt.solve("solo12", gait, 1.5, 2, (vx, 0.0, 0.0), mode="srbd")
+    ref, _ = trajopt.solve("solo12", gait, 1.5, 2, (vx, 0.0, 0.0), mode="srbd",
+                           duty_factor=duty)
     z = ref.p_feet[:, :, 2]
     runs = 0
     for i in range(4):
