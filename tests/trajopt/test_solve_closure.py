@@ -7,8 +7,8 @@ for the module; every check reads it.
 from __future__ import annotations
 
 import numpy as np
-import pinocchio as pin
 import pytest
+from _rnea import rnea_with_foot_forces
 
 import models
 import trajopt
@@ -53,16 +53,9 @@ def test_passive_joints_carry_no_torque_and_motors_stay_in_limits(solved):
 def test_motor_torques_plus_closure_forces_make_the_tree_dynamics(solved):
     """``τ_tree = Sᵀ u + J_c,jᵀ λ``: the tree RNEA minus the motors lies in range(J_cᵀ)."""
     robot, ref, _ = solved
-    m, d = robot.model, robot.new_data()
     ck = ClosureKinematics(robot)
     for k in range(0, len(ref.t), 5):
-        pin.framesForwardKinematics(m, d, ref.q[k])
-        fext = [pin.Force.Zero() for _ in range(m.njoints)]
-        for i, fid in enumerate(robot.foot_frame_ids):
-            fr = m.frames[fid]
-            fl = d.oMi[fr.parentJoint].rotation.T @ ref.f_feet[k, i]
-            fext[fr.parentJoint] += pin.Force(fl, np.cross(fr.placement.translation, fl))
-        tau_tree = pin.rnea(m, d, ref.q[k], ref.v[k], ref.a[k], fext)
+        tau_tree = rnea_with_foot_forces(robot, ref, k)
         assert np.abs(tau_tree[:6]).max() < 1e-9  # base rows: forces balance the motion
         Jj = ck.jacobian(ref.q[k])[:, 6:]
         lam, *_ = np.linalg.lstsq(Jj.T, tau_tree[6:] - ref.tau[k], rcond=None)
