@@ -159,29 +159,12 @@ def foot_rows(J: np.ndarray, p_des: np.ndarray, v_des: np.ndarray, a_ref: np.nda
 
 
 @numba.njit(**_NJIT)
-def stance_rows(J: np.ndarray, dJv: np.ndarray, stance: np.ndarray, A: np.ndarray,
-                b: np.ndarray) -> None:
-    """``J_i v̇ = -J̇_i v`` rows for stance feet, zero rows for swing feet."""
-    nv = J.shape[1]
-    for i in range(4):
-        for k in range(3):
-            r = 3 * i + k
-            if stance[i]:
-                for c in range(nv):
-                    A[r, c] = J[r, c]
-                b[r] = -dJv[i, k]
-            else:
-                for c in range(nv):
-                    A[r, c] = 0.0
-                b[r] = 0.0
+def contact_rows(J: np.ndarray, dJv: np.ndarray, stance: np.ndarray, nv: int,
+                 swing_forces_zero: bool, A: np.ndarray, b: np.ndarray) -> None:
+    """``J_i v̇ = -J̇_i v`` rows for stance feet; ``f_i = 0`` or zero rows for swing feet.
 
-
-@numba.njit(**_NJIT)
-def contact_rows(J: np.ndarray, dJv: np.ndarray, stance: np.ndarray, nv: int, A: np.ndarray,
-                 b: np.ndarray) -> None:
-    """``J_i v̇ = -J̇_i v`` rows for stance feet, ``f_i = 0`` rows for swing feet.
-
-    ``A`` holds full rows (``n`` columns); foot ``i``'s force sits at columns
+    Without ``swing_forces_zero`` swing feet get zero rows and the force columns are
+    not touched. ``A`` holds full rows (``n`` columns); foot ``i``'s force sits at columns
     ``nv + 3 i ... nv + 3 i + 2``.
     """
     for i in range(4):
@@ -190,13 +173,13 @@ def contact_rows(J: np.ndarray, dJv: np.ndarray, stance: np.ndarray, nv: int, A:
             if stance[i]:
                 for c in range(nv):
                     A[r, c] = J[r, c]
-                A[r, nv + r] = 0.0
                 b[r] = -dJv[i, k]
             else:
                 for c in range(nv):
                     A[r, c] = 0.0
-                A[r, nv + r] = 1.0
                 b[r] = 0.0
+            if swing_forces_zero:
+                A[r, nv + r] = 0.0 if stance[i] else 1.0
 
 
 @numba.njit(**_NJIT)

@@ -36,7 +36,5 @@ class StanceFootConstraint(EqualityConstraint):
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray) -> None:
         """Write stance rows; zero rows (or ``f_i = 0``) for swing feet."""
         s = ctx.state
-        if self.swing_forces_zero:
-            _kernels.contact_rows(s.J_stack, s.dJv_feet, ctx.stance, ctx.layout.nv, A, b)
-        else:
-            _kernels.stance_rows(s.J_stack, s.dJv_feet, ctx.stance, A, b)
+        _kernels.contact_rows(s.J_stack, s.dJv_feet, ctx.stance, ctx.layout.nv,
+                              self.swing_forces_zero, A, b)
