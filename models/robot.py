@@ -142,6 +142,11 @@ class Robot:
         """Base height of the standing configuration [m]."""
         return float(self.q_nominal[2])
 
+    @property
+    def weight(self) -> float:
+        """``m ‖g‖``, the robot's weight [N]."""
+        return float(self.mass * np.linalg.norm(self.gravity))
+
     def new_data(self) -> pin.Data:
         """A fresh ``pin.Data`` for this model (one per user, never shared)."""
         return self.model.createData()

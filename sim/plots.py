@@ -223,7 +223,7 @@ def contact_forces(log, robot):
         if k >= 2:
             ax.set_xlabel("time t [s]")
     axes.flat[0].legend(loc="upper right", fontsize=8)
-    weight = robot.mass * float(np.linalg.norm(robot.gravity))
+    weight = robot.weight
     fig.suptitle(f"{_title(log, 'Ground contact force per leg')} (weight m g = {weight:.3g} N)",
                  fontsize=10)
     return fig

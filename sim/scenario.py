@@ -590,7 +590,7 @@ def run_scenario(opt: ScenarioOptions, progress: bool | None = None,
     if cfg is not None and hasattr(cfg, "mu") and hasattr(cfg, "friction_margin"):
         mu_wbc = float(cfg.mu) * (1.0 - float(cfg.friction_margin))
     speed = tuple(sc.reference.speed) if opt.reference_path is not None else opt.speed
-    weight = float(sc.robot.mass * np.linalg.norm(sc.robot.gravity))
+    weight = sc.robot.weight
     summary = summarize(log, opt, mu, t_steady, mu_wbc, float(sc.robot.base_height_nominal),
                         speed, reference=sc.reference, weight=weight)
     return ScenarioResult(log, summary, diverged, sc)

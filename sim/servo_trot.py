@@ -104,7 +104,7 @@ class ServoTrotController:
         from models.kinematics import hip_positions_in_base
 
         self._hips = hip_positions_in_base(robot)
-        self._weight = robot.mass * float(np.linalg.norm(robot.gravity))
+        self._weight = robot.weight
         nj = robot.nj
         self._kp = np.where(robot.actuated, self.config.kp, 0.0)
         self._kd = np.where(robot.actuated, self.config.kd, 0.0)

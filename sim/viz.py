@@ -143,7 +143,7 @@ class Viewer:
         self.style = style or VizStyle()
         self._proc = _proc
         self._leg_length = float(leg_length(robot))
-        self._weight = float(robot.mass * np.linalg.norm(robot.gravity))
+        self._weight = robot.weight
         #: The geometry drawn (only this one is sent to the browser).
         self.geometry_model = (robot.visual_model if self.style.geometry == "visual"
                                else robot.collision_model)

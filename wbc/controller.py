@@ -103,7 +103,7 @@ class WholeBodyController:
         n_c = int(sum(np.asarray(lc.axes).reshape(-1, 3).shape[0]
                       for lc in robot.loop_closures))
         self.layout = VariableLayout(robot.nv, n_closure=n_c)
-        self.weight = float(robot.mass * np.linalg.norm(robot.gravity))
+        self.weight = robot.weight
         self.tau_max = self._tau_max()
         self._neg_tau_max = -self.tau_max
         self.state = RobotState(robot)

@@ -34,7 +34,7 @@ def standing_reference(robot: Robot, q: np.ndarray | None = None,
     com = pin.centerOfMass(robot.model, d, q)
     Aw = np.vstack([np.ones(4), p_feet[:, 0] - com[0], p_feet[:, 1] - com[1]])
     w = np.linalg.lstsq(Aw, np.array([1.0, 0.0, 0.0]), rcond=None)[0]
-    weight = robot.mass * float(np.linalg.norm(robot.gravity))
+    weight = robot.weight
     f_feet = np.zeros((4, 3))
     f_feet[:, 2] = w * weight
     state = RobotState(robot)

@@ -152,3 +152,8 @@ def test_geometry_loads_lazily_and_once():
     assert lazy.visual_model.ngeoms > 4 and lazy.collision_model.ngeoms > 4
     assert lazy.visual_model is lazy.visual_model
     assert calls == [1]
+
+
+def test_weight_is_mass_times_gravity():
+    robot = models.load("solo12")
+    assert robot.weight == pytest.approx(robot.mass * 9.81, rel=1e-12)
