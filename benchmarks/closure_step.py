@@ -26,10 +26,9 @@ from pathlib import Path
 
 import numpy as np
 
-import models
-import sim
-from models import Command
-from sim.closure import kkt_acceleration
+from quadwbc import models, sim
+from quadwbc.models import Command
+from quadwbc.sim.closure import kkt_acceleration
 
 _spec = importlib.util.spec_from_file_location("sim_step_bench",
                                                Path(__file__).with_name("sim_step.py"))

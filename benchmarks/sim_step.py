@@ -26,9 +26,8 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
-import models
-import sim
-from models import Command
+from quadwbc import models, sim
+from quadwbc.models import Command
 
 GAINS = {"solo12": (5.0, 0.1), "go1": (40.0, 2.0)}
 

@@ -24,25 +24,20 @@ from __future__ import annotations
 
 import argparse
 import os
-import pathlib
 import resource
 import statistics
-import sys
 import tempfile
 import time
 from dataclasses import dataclass, replace
 
-# This file is named like the package it measures: keep its own folder off the path.
-_HERE = pathlib.Path(__file__).resolve().parent
-sys.path[:] = [p for p in sys.path if pathlib.Path(p or ".").resolve() != _HERE]
-sys.path.insert(0, str(_HERE.parent))
+import casadi as ca
+import numpy as np
 
-import casadi as ca  # noqa: E402
-import numpy as np  # noqa: E402
-
-import models  # noqa: E402
-import trajopt  # noqa: E402
-from trajopt.ocp import KinodynamicSettings  # noqa: E402
+from quadwbc import (
+    models,
+    trajopt,
+)
+from quadwbc.trajopt.ocp import KinodynamicSettings
 
 FREQ, CYCLES, SPEED = 1.5, 2, (0.3, 0.0, 0.0)
 

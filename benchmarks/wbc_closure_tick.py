@@ -14,22 +14,19 @@ ratio to solo12 measured in the same run.
 from __future__ import annotations
 
 import argparse
-import os
-import sys
 import time
 import warnings
 
-sys.path[:] = [p for p in sys.path if os.path.abspath(p or ".") != os.path.dirname(
-    os.path.abspath(__file__))]
+import numpy as np
+import pinocchio as pin
 
-import numpy as np  # noqa: E402
-import pinocchio as pin  # noqa: E402
-
-import models  # noqa: E402
-import sim  # noqa: E402
-import wbc  # noqa: E402
-from trajopt.gait import GaitSchedule  # noqa: E402
-from trajopt.heuristic import HeuristicOptions, generate  # noqa: E402
+from quadwbc import (
+    models,
+    sim,
+    wbc,
+)
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.heuristic import HeuristicOptions, generate
 
 SPEED = {"solo12": 0.3, "fivebar12": 0.1}
 

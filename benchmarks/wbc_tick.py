@@ -26,23 +26,20 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 import time
 import warnings
 
-# benchmarks/trajopt.py would shadow the trajopt package: drop this directory from the path.
-sys.path[:] = [p for p in sys.path if os.path.abspath(p or ".") != os.path.dirname(
-    os.path.abspath(__file__))]
+import numpy as np
 
-import numpy as np  # noqa: E402
-
-import models  # noqa: E402
-import sim  # noqa: E402
-import wbc  # noqa: E402
-from models.kinematics import leg_length  # noqa: E402
-from trajopt.gait import GaitSchedule  # noqa: E402
-from trajopt.heuristic import generate  # noqa: E402
-from wbc.solvers import ProxSuiteBackend, make_backend  # noqa: E402
+from quadwbc import (
+    models,
+    sim,
+    wbc,
+)
+from quadwbc.models.kinematics import leg_length
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.heuristic import generate
+from quadwbc.wbc.solvers import ProxSuiteBackend, make_backend
 
 
 class Recorder:
@@ -256,7 +253,7 @@ def main() -> int:
     print()
 
     # -- 4. real-time factor of the closed loop, WBC vs the RNEA-PD baseline
-    from wbc.baseline import RneaPdController
+    from quadwbc.wbc.baseline import RneaPdController
 
     rows = []
     for _ in range(2):

@@ -1,19 +1,23 @@
 """Robot descriptions: registry, example-robot-data loader, seed robots, kinematics, IK."""
 
-from models.errors import (
+from quadwbc.models.controller import Controller, DiagnosedController, RowDiagnosedController
+from quadwbc.models.errors import (
     DescriptionFileError,
     FrameNotFound,
     ModelError,
     ParameterTableError,
     UnknownRobot,
 )
-from models.legs import LEG_NAMES, Leg, Legs
-from models.loader import available, load
-from models.robot import LimitSources, LoopClosure, Robot
-from models.state import Command, SensorReadings, State
+from quadwbc.models.legs import LEG_NAMES, Leg, Legs
+from quadwbc.models.loader import available, load
+from quadwbc.models.robot import LimitSources, LoopClosure, Robot
+from quadwbc.models.state import Command, SensorReadings, State
 
 __all__ = [
     "Command",
+    "Controller",
+    "DiagnosedController",
+    "RowDiagnosedController",
     "LEG_NAMES",
     "DescriptionFileError",
     "FrameNotFound",

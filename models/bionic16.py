@@ -39,8 +39,8 @@ from pathlib import Path
 
 import numpy as np
 
-from models.link_table import BodyParams, LinkParams, to_urdf, validate
-from models.spec import LimitOverride, RobotSpec
+from quadwbc.models.link_table import BodyParams, LinkParams, to_urdf, validate
+from quadwbc.models.spec import LimitOverride, RobotSpec
 
 URDF_PATH = Path(__file__).parent / "urdf" / "bionic16.urdf"
 

@@ -20,7 +20,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from models.robot import Robot
+from quadwbc.models.robot import Robot
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -29,7 +29,7 @@ class ClosedChainKinematics:
     """IK, joint rates and motor torques of a closed-chain robot (one ``pin.Data``)."""
 
     def __init__(self, robot: Robot):
-        from models.closure import ClosureKinematics
+        from quadwbc.models.closure import ClosureKinematics
 
         self.robot = robot
         self.ck = ClosureKinematics(robot)

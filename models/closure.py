@@ -23,8 +23,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from models.errors import ModelError
-from models.robot import Robot
+from quadwbc.models.errors import ModelError
+from quadwbc.models.robot import Robot
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 LOCAL = pin.ReferenceFrame.LOCAL

@@ -12,7 +12,7 @@ import functools
 from importlib import metadata
 from pathlib import Path
 
-from models.errors import DescriptionFileError, ModelError
+from quadwbc.models.errors import DescriptionFileError, ModelError
 
 
 @functools.lru_cache(maxsize=1)

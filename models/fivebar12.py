@@ -65,12 +65,12 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from models.errors import ModelError
-from models.fivebar_leg import FiveBarGeometry, inverse_kinematics, passive_angles
-from models.legs import LEG_NAMES
-from models.link_table import BodyParams, LinkParams, to_urdf, validate
-from models.robot import LimitSources, LoopClosure, Robot
-from models.spec import LimitOverride, RobotSpec
+from quadwbc.models.errors import ModelError
+from quadwbc.models.fivebar_leg import FiveBarGeometry, inverse_kinematics, passive_angles
+from quadwbc.models.legs import LEG_NAMES
+from quadwbc.models.link_table import BodyParams, LinkParams, to_urdf, validate
+from quadwbc.models.robot import LimitSources, LoopClosure, Robot
+from quadwbc.models.spec import LimitOverride, RobotSpec
 
 URDF_PATH = Path(__file__).parent / "urdf" / "fivebar12.urdf"
 
@@ -356,7 +356,7 @@ def build_robot(spec: RobotSpec | None = None) -> Robot:
         DescriptionFileError: The URDF is missing or malformed.
         ModelError: The standing pose violates a closure or the joint limits.
     """
-    from models.loader import build_geometry, build_model
+    from quadwbc.models.loader import build_geometry, build_model
 
     spec = spec or fivebar12_spec()
     model = build_model(Path(spec.urdf))

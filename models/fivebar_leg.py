@@ -55,7 +55,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.errors import ModelError
+from quadwbc.models.errors import ModelError
 
 
 class FiveBarError(ModelError):

@@ -21,8 +21,8 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from models.errors import ModelError
-from models.robot import Robot
+from quadwbc.models.errors import ModelError
+from quadwbc.models.robot import Robot
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -262,8 +262,8 @@ def _closed_chain_ik(robot: Robot, q: np.ndarray, P: np.ndarray) -> WholeBodyIKR
     (:class:`models.closed_chain.ClosedChainKinematics`); success also needs every
     closure gap below :data:`ACCEPT`.
     """
-    from models.closed_chain import ClosedChainKinematics
-    from models.kinematics import foot_positions
+    from quadwbc.models.closed_chain import ClosedChainKinematics
+    from quadwbc.models.kinematics import foot_positions
 
     ck = ClosedChainKinematics(robot)
     q, _ = ck.ik(q, P)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models.errors import ParameterTableError
+from quadwbc.models.errors import ParameterTableError
 
 
 @dataclass(frozen=True)

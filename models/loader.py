@@ -8,20 +8,20 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from models import erd
-from models.errors import DescriptionFileError, FrameNotFound, ModelError, UnknownRobot
-from models.robot import LimitSources, Robot
-from models.spec import RobotSpec
-from models.srdf import read_group_state
+from quadwbc.models import erd
+from quadwbc.models.errors import DescriptionFileError, FrameNotFound, ModelError, UnknownRobot
+from quadwbc.models.robot import LimitSources, Robot
+from quadwbc.models.spec import RobotSpec
+from quadwbc.models.srdf import read_group_state
 
 #: Largest height difference allowed between the four feet of a standing pose [m].
 STANDING_TOLERANCE = 1e-3
 
 
 def _specs() -> dict[str, RobotSpec]:
-    from models.bionic16 import bionic16_spec
-    from models.fivebar12 import fivebar12_spec
-    from models.registry import SPECS
+    from quadwbc.models.bionic16 import bionic16_spec
+    from quadwbc.models.fivebar12 import fivebar12_spec
+    from quadwbc.models.registry import SPECS
 
     return {**SPECS, "bionic16": bionic16_spec(), "fivebar12": fivebar12_spec()}
 

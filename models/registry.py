@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 
-from models.spec import LimitOverride, RobotSpec
+from quadwbc.models.spec import LimitOverride, RobotSpec
 
 _URDF = "URDF of example-robot-data"
 

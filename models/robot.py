@@ -9,7 +9,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pinocchio as pin
 
-from models.legs import LEG_NAMES
+from quadwbc.models.legs import LEG_NAMES
 
 
 @dataclass(frozen=True)

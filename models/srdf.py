@@ -5,7 +5,7 @@ from __future__ import annotations
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
-from models.errors import DescriptionFileError
+from quadwbc.models.errors import DescriptionFileError
 
 
 def read_group_state(path: str | Path, state: str) -> dict[str, list[float]]:

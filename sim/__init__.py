@@ -4,10 +4,10 @@ Kept light: no viewer or plotting imports here (``sim.viz*`` / ``sim.plots*`` im
 meshcat / matplotlib themselves).
 """
 
-from sim.actuators import Actuator, MotorModel, MotorParameters
-from sim.contact import ContactModel
-from sim.dynamics import ForwardDynamics, TreeDynamics
-from sim.errors import (
+from quadwbc.sim.actuators import Actuator, MotorModel, MotorParameters
+from quadwbc.sim.contact import ContactModel
+from quadwbc.sim.dynamics import ForwardDynamics, TreeDynamics
+from quadwbc.sim.errors import (
     InvalidCommand,
     InvalidParameter,
     InvalidState,
@@ -19,17 +19,17 @@ from sim.errors import (
     UnknownSurface,
     UnknownTerrain,
 )
-from sim.log import Log
-from sim.push import Push
-from sim.run import DivergenceLimits, run
-from sim.sensors import ContactSwitch, EncoderModel, FootForceSensor, ImuModel, SensorSuite
-from sim.simulator import Simulator, SimWarning
-from sim.surface import SURFACE_NAMES, Surface
-from sim.terrain import TERRAIN_NAMES, Flat, Terrain, make_terrain
-from sim.terrain_heightfield import Heightfield
-from sim.terrain_patches import Patch, Patches, ice_patch
-from sim.terrain_slope import Slope
-from sim.terrain_steps import Steps
+from quadwbc.sim.log import Log
+from quadwbc.sim.push import Push
+from quadwbc.sim.run import DivergenceLimits, run
+from quadwbc.sim.sensors import ContactSwitch, EncoderModel, FootForceSensor, ImuModel, SensorSuite
+from quadwbc.sim.simulator import Simulator, SimWarning
+from quadwbc.sim.surface import SURFACE_NAMES, Surface
+from quadwbc.sim.terrain import TERRAIN_NAMES, Flat, Terrain, make_terrain
+from quadwbc.sim.terrain_heightfield import Heightfield
+from quadwbc.sim.terrain_patches import Patch, Patches, ice_patch
+from quadwbc.sim.terrain_slope import Slope
+from quadwbc.sim.terrain_steps import Steps
 
 __all__ = [
     "Actuator",

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from models import Robot
-from sim.errors import InvalidParameter
+from quadwbc.models import Robot
+from quadwbc.sim.errors import InvalidParameter
 
 
 class Actuator:

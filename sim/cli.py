@@ -23,10 +23,10 @@ class CLIError(Exception):
 def _error_roots() -> tuple[type[BaseException], ...]:
     roots: list[type[BaseException]] = [CLIError]
     for module, name in (
-        ("models.errors", "ModelError"),
-        ("sim.errors", "SimError"),
-        ("wbc.errors", "WBCError"),
-        ("trajopt.errors", "TrajoptError"),
+        ("quadwbc.models.errors", "ModelError"),
+        ("quadwbc.sim.errors", "SimError"),
+        ("quadwbc.wbc.errors", "WBCError"),
+        ("quadwbc.trajopt.errors", "TrajoptError"),
     ):
         try:
             roots.append(getattr(importlib.import_module(module), name))
@@ -44,7 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
     for name in COMMANDS:
-        importlib.import_module(f"sim.commands.{name}").register(sub)
+        importlib.import_module(f"quadwbc.sim.commands.{name}").register(sub)
     return parser
 
 

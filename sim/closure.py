@@ -33,10 +33,10 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 
-from models import Robot
-from models.closure import ClosureKinematics
-from sim.dynamics import ForwardDynamics, TreeDynamics
-from sim.errors import InvalidParameter
+from quadwbc.models import Robot
+from quadwbc.models.closure import ClosureKinematics
+from quadwbc.sim.dynamics import ForwardDynamics, TreeDynamics
+from quadwbc.sim.errors import InvalidParameter
 
 #: Default Baumgarte natural frequency [rad/s] (critically damped).
 BAUMGARTE_OMEGA = 100.0

@@ -29,7 +29,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from sim.surface import Surface
+from quadwbc.sim.surface import Surface
 
 # column layout of ContactModel.fa / .ba (shared with the compiled kernel)
 FA_N, FA_H, FA_PAR, FA_E, FA_EN, FA_F, FA_FS, FA_C, FA_D = 0, 3, 4, 10, 13, 16, 19, 22, 25

@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from models import Robot
+from quadwbc.models import Robot
 
 
 class ForwardDynamics:
@@ -54,7 +54,7 @@ class TreeDynamics(ForwardDynamics):
 
     def __init__(self, robot: Robot):
         if robot.loop_closures:
-            from sim.errors import InvalidParameter
+            from quadwbc.sim.errors import InvalidParameter
 
             raise InvalidParameter(
                 "dynamics", "TreeDynamics", f"a closed-chain ForwardDynamics for {robot.name} "

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.errors import SimError
+from quadwbc.sim.errors import SimError
 
 
 @dataclass(frozen=True)

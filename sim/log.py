@@ -17,7 +17,7 @@ from typing import Any
 
 import numpy as np
 
-from sim.errors import SimError
+from quadwbc.sim.errors import SimError
 
 LEG_NAMES = ("LF", "RF", "LH", "RH")
 _ARRAYS = ("t", "q", "v", "tau", "f_contact", "contact", "sensor_q_joints", "sensor_v_joints",

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.errors import SimError
+from quadwbc.sim.errors import SimError
 
 LEGS = ("LF", "RF", "LH", "RH")
 COLUMNS = ("time",) + LEGS

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.errors import SimError
+from quadwbc.sim.errors import SimError
 
 LEG_NAMES = ("LF", "RF", "LH", "RH")
 LEG_TITLES = {"LF": "left front (LF)", "RF": "right front (RF)", "LH": "left hind (LH)",

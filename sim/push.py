@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from sim.errors import InvalidParameter
+from quadwbc.sim.errors import InvalidParameter
 
 
 @dataclass(frozen=True)

@@ -18,12 +18,12 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from models import Command
-from sim.errors import InvalidParameter, SimulationDiverged
-from sim.log import Log, LogRecorder
-from sim.progress import Progress
-from sim.push import Push
-from sim.sensors import SensorSuite
+from quadwbc.models import Command
+from quadwbc.sim.errors import InvalidParameter, SimulationDiverged
+from quadwbc.sim.log import Log, LogRecorder
+from quadwbc.sim.progress import Progress
+from quadwbc.sim.push import Push
+from quadwbc.sim.sensors import SensorSuite
 
 logger = logging.getLogger(__name__)
 

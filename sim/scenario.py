@@ -28,8 +28,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from sim.errors import SimError
-from sim.force_tracking import ForceTracking, force_tracking
+from quadwbc.sim.errors import SimError
+from quadwbc.sim.force_tracking import ForceTracking, force_tracking
 
 logger = logging.getLogger(__name__)
 
@@ -52,7 +52,7 @@ def parse_terrain(spec: str):
         ScenarioError: Malformed parameters.
         sim.errors.UnknownTerrain: Unknown name (lists the names).
     """
-    from sim.terrain import make_terrain
+    from quadwbc.sim.terrain import make_terrain
 
     name, _, rest = spec.partition(":")
     params = {}
@@ -129,9 +129,9 @@ class ScenarioOptions:
     realtime: bool = False
 
     def __post_init__(self):
-        import models
-        from sim.surface import SURFACE_NAMES
-        from trajopt.gait import GAIT_NAMES
+        from quadwbc import models
+        from quadwbc.sim.surface import SURFACE_NAMES
+        from quadwbc.trajopt.gait import GAIT_NAMES
 
         if self.robot not in models.available():
             raise ScenarioError(
@@ -145,7 +145,7 @@ class ScenarioOptions:
                 _finite(self.duty_factor) and 0 < self.duty_factor < 1):
             raise ScenarioError(f"duty factor must lie in (0, 1), got {self.duty_factor!r}")
         if self.reference_path is None:
-            from trajopt.gait import GaitSchedule
+            from quadwbc.trajopt.gait import GaitSchedule
 
             GaitSchedule.named(self.gait, self.frequency, self.duty_factor)  # raises if bad
         sp = tuple(self.speed)
@@ -177,7 +177,7 @@ class ScenarioOptions:
             )
         if self.integrator not in ("euler", "rk4"):
             raise ScenarioError(f"unknown integrator {self.integrator!r}; use euler or rk4")
-        from sim.push import Push
+        from quadwbc.sim.push import Push
 
         for p in self.pushes:
             if not isinstance(p, Push):
@@ -190,7 +190,7 @@ class ScenarioOptions:
         if self.reference_path is not None:
             if not os.path.isfile(self.reference_path):
                 raise ScenarioError(f"reference file {self.reference_path!r} does not exist")
-            from trajopt.reference import Reference
+            from quadwbc.trajopt.reference import Reference
 
             name = Reference.load(self.reference_path).robot_name
             if name != self.robot:
@@ -234,10 +234,10 @@ class Scenario:
 
 def make_reference(opt: ScenarioOptions, robot):
     """The reference for a scenario: loaded and checked, or generated."""
-    from sim.terrain import Flat
-    from trajopt.gait import GaitSchedule
-    from trajopt.heuristic import HeuristicOptions, generate
-    from trajopt.reference import Reference
+    from quadwbc.sim.terrain import Flat
+    from quadwbc.trajopt.gait import GaitSchedule
+    from quadwbc.trajopt.heuristic import HeuristicOptions, generate
+    from quadwbc.trajopt.reference import Reference
 
     if opt.reference_path is not None:
         return Reference.load(opt.reference_path)  # robot checked by ScenarioOptions
@@ -261,10 +261,10 @@ def make_reference(opt: ScenarioOptions, robot):
 def make_controller(opt: ScenarioOptions, robot, reference):
     """The controller named by ``opt.controller`` (the WBC is imported lazily)."""
     if opt.controller == "rnea-pd":
-        from wbc.baseline import RneaPdController
+        from quadwbc.wbc.baseline import RneaPdController
 
         return RneaPdController(robot, reference)
-    import wbc
+    from quadwbc import wbc
 
     config = wbc.WBCConfig()
     return wbc.WholeBodyController(robot, config, reference)
@@ -277,8 +277,8 @@ def auto_physics_dt(robot, terrain, surface: str, control_dt: float,
     The step is at most ``largest`` and at most ``STABILITY_SAFETY`` times the
     simulator's contact stability bound for this robot and surface [s].
     """
-    import sim
-    from sim.simulator import STABILITY_SAFETY
+    from quadwbc import sim
+    from quadwbc.sim.simulator import STABILITY_SAFETY
 
     probe = sim.Simulator(robot, terrain=terrain, surface=surface, physics_dt=largest,
                           check_timestep=False)
@@ -288,8 +288,7 @@ def auto_physics_dt(robot, terrain, surface: str, control_dt: float,
 
 def build_scenario(opt: ScenarioOptions) -> Scenario:
     """Load the robot, make the reference, the simulator and the controller."""
-    import models
-    import sim
+    from quadwbc import models, sim
 
     t0 = time.perf_counter()
     robot = models.load(opt.robot)
@@ -553,13 +552,13 @@ def run_scenario(opt: ScenarioOptions, progress: bool | None = None,
     The log is saved to ``opt.out`` (also when the run diverges or is interrupted).
     With ``opt.viz`` and ``hold_viewer`` the live view stays open until Enter.
     """
-    import sim
+    from quadwbc import sim
 
     sc = scenario if scenario is not None else build_scenario(opt)
     diverged = None
     controller, viewer = sc.controller, None
     if opt.viz:
-        from sim.viz import Viewer
+        from quadwbc.sim.viz import Viewer
 
         viewer = Viewer.live(sc.robot, port=opt.viz_port)
         viewer.draw_terrain(sc.simulator.terrain, sc.simulator.surface)

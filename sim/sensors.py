@@ -18,8 +18,8 @@ import numba
 import numpy as np
 import pinocchio as pin
 
-from models import Robot, SensorReadings, State
-from sim.errors import InvalidParameter
+from quadwbc.models import Robot, SensorReadings, State
+from quadwbc.sim.errors import InvalidParameter
 
 
 @numba.njit(cache=True, nogil=True)

@@ -31,15 +31,15 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from models import Command, ModelError, Robot, SensorReadings
-from models.fivebar12 import leg_geometry
-from models.fivebar_leg import (
+from quadwbc.models import Command, ModelError, Robot, SensorReadings
+from quadwbc.models.fivebar12 import leg_geometry
+from quadwbc.models.fivebar_leg import (
     FiveBarError,
     FiveBarGeometry,
     inverse_kinematics,
     static_torques,
 )
-from sim.errors import InvalidParameter
+from quadwbc.sim.errors import InvalidParameter
 
 
 @dataclass(frozen=True)
@@ -101,7 +101,7 @@ class ServoTrotController:
         self._H = np.array([f[1] for _, f in legs])
         idx = np.array(robot.leg_v_indices) - 6  # (4, 5) joint indices
         self._hip, self._a, self._e = idx[:, 0], idx[:, 1], idx[:, 3]
-        from models.kinematics import hip_positions_in_base
+        from quadwbc.models.kinematics import hip_positions_in_base
 
         self._hips = hip_positions_in_base(robot)
         self._weight = robot.weight

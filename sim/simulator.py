@@ -21,12 +21,12 @@ import warnings
 import numpy as np
 import pinocchio as pin
 
-from models import Command, Robot, State
-from sim.actuators import Actuator
-from sim.closure import ClosedChainDynamics
-from sim.contact import ContactModel
-from sim.dynamics import ForwardDynamics, TreeDynamics
-from sim.errors import (
+from quadwbc.models import Command, Robot, State
+from quadwbc.sim.actuators import Actuator
+from quadwbc.sim.closure import ClosedChainDynamics
+from quadwbc.sim.contact import ContactModel
+from quadwbc.sim.dynamics import ForwardDynamics, TreeDynamics
+from quadwbc.sim.errors import (
     InvalidCommand,
     InvalidParameter,
     InvalidState,
@@ -34,9 +34,9 @@ from sim.errors import (
     TimestepTooLarge,
     UnknownName,
 )
-from sim.integrators import INTEGRATORS, euler_step, rk4_step
-from sim.surface import Surface, resolve_surface
-from sim.terrain import Flat, Terrain, resolve_terrain
+from quadwbc.sim.integrators import INTEGRATORS, euler_step, rk4_step
+from quadwbc.sim.surface import Surface, resolve_surface
+from quadwbc.sim.terrain import Flat, Terrain, resolve_terrain
 
 
 class SimWarning(UserWarning):
@@ -149,7 +149,7 @@ class Simulator:
 
     # -- setup -----------------------------------------------------------------------
     def _init_kernel(self, kernel: str) -> None:
-        from sim.contact import fused_kernel, numba_available
+        from quadwbc.sim.contact import fused_kernel, numba_available
 
         kernels = ("auto", "numba", "numpy")
         if kernel not in kernels:

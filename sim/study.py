@@ -37,7 +37,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sim.errors import SimError
+from quadwbc.sim.errors import SimError
 
 logger = logging.getLogger(__name__)
 
@@ -90,9 +90,9 @@ class StudyCase:
     settle_time: float = 2.0
 
     def __post_init__(self):
-        import models
-        from sim.surface import SURFACE_NAMES
-        from trajopt.gait import GAIT_NAMES
+        from quadwbc import models
+        from quadwbc.sim.surface import SURFACE_NAMES
+        from quadwbc.trajopt.gait import GAIT_NAMES
 
         if self.robot not in models.available():
             raise StudyError(f"unknown robot {self.robot!r}; available: "
@@ -203,7 +203,7 @@ class CaseResult:
 
 
 def _peak_stats(t, f, period, t0, t1) -> PeakStats:
-    from sim.measured import cycle_peaks
+    from quadwbc.sim.measured import cycle_peaks
 
     p = cycle_peaks(t, f, period, t0, t1)
     if p.size == 0:
@@ -212,14 +212,14 @@ def _peak_stats(t, f, period, t0, t1) -> PeakStats:
 
 
 def _controller(case: StudyCase, robot, sim):
-    from trajopt.gait import GaitSchedule
+    from quadwbc.trajopt.gait import GaitSchedule
 
     gait = GaitSchedule.named(case.gait, case.frequency)
     if case.controller == "servo":
-        from sim.servo_trot import ServoGaitConfig, ServoTrotController
+        from quadwbc.sim.servo_trot import ServoGaitConfig, ServoTrotController
 
         return ServoTrotController(robot, gait, ServoGaitConfig(speed=case.speed))
-    from sim.scenario import ScenarioOptions, make_controller, make_reference
+    from quadwbc.sim.scenario import ScenarioOptions, make_controller, make_reference
 
     opt = ScenarioOptions(robot=case.robot, gait=case.gait, frequency=case.frequency,
                           speed=(case.speed, 0.0, 0.0), duration=case.duration,
@@ -261,7 +261,7 @@ def closure_error_of(robot, q: np.ndarray) -> float:
     """Largest loop-closure gap [m] over configurations ``q`` ``(N, nq)``."""
     if not robot.loop_closures:
         return 0.0
-    from models.closure import ClosureKinematics
+    from quadwbc.models.closure import ClosureKinematics
 
     ck = ClosureKinematics(robot)
     return float(max(np.max(np.abs(ck.residual(qk))) for qk in q))
@@ -283,11 +283,11 @@ def run_case(case: StudyCase, out_dir: str | Path | None = None,
         StudyError / sim, models, wbc errors: bad settings (e.g. a controller that
             rejects the robot). A run that diverges is not raised: its result says so.
     """
-    import models
-    from sim.errors import SimulationDiverged
-    from sim.run import run
-    from sim.sensors import FootForceSensor, SensorSuite
-    from sim.simulator import Simulator
+    from quadwbc import models
+    from quadwbc.sim.errors import SimulationDiverged
+    from quadwbc.sim.run import run
+    from quadwbc.sim.sensors import FootForceSensor, SensorSuite
+    from quadwbc.sim.simulator import Simulator
 
     robot = models.load(case.robot)
     # seed 001's FSR 406 (0.1-20 N, ±7.5 % gain, 2 % noise); the other sensors exact
@@ -414,8 +414,8 @@ class StudyResult:
 def write_figures(results: list[CaseResult], logs: list, out_dir: str | Path,
                   leg: str = "LF") -> list[Path]:
     """Seed 001's Figs. 5–8 (via :mod:`sim.plots`) and a true-vs-sensor GCF figure."""
-    import models
-    from sim import plots
+    from quadwbc import models
+    from quadwbc.sim import plots
 
     out = Path(out_dir)
     files: list[Path] = []
@@ -436,7 +436,7 @@ def write_figures(results: list[CaseResult], logs: list, out_dir: str | Path,
 
 
 def _sensor_figure(log, result: CaseResult):
-    from sim.plots import _pyplot
+    from quadwbc.sim.plots import _pyplot
 
     plt = _pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(9, 5.6), sharex=True, sharey=True,
@@ -478,7 +478,7 @@ def run_surfaces(base: StudyCase, surfaces: tuple[str, ...], out_dir: str | Path
     """
     from dataclasses import replace
 
-    from sim.measured import compare, comparison_table, load_measured
+    from quadwbc.sim.measured import compare, comparison_table, load_measured
 
     if not surfaces:
         raise StudyError("no surfaces given; e.g. --surfaces hard,soft")

@@ -28,10 +28,10 @@ import math
 from dataclasses import dataclass, replace
 from typing import TYPE_CHECKING
 
-from sim.errors import InvalidParameter, UnknownSurface
+from quadwbc.sim.errors import InvalidParameter, UnknownSurface
 
 if TYPE_CHECKING:
-    from models import Robot
+    from quadwbc.models import Robot
 
 GRAVITY = 9.81
 

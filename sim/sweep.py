@@ -20,8 +20,8 @@ import time
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
-from sim.errors import SimError
-from sim.study import CaseResult, StudyCase
+from quadwbc.sim.errors import SimError
+from quadwbc.sim.study import CaseResult, StudyCase
 
 
 class SweepError(SimError):
@@ -80,7 +80,7 @@ class CaseOutcome:
 
 def run_case_safe(case: StudyCase, out_dir: str | None = None) -> CaseOutcome:
     """Run one case; any exception becomes ``CaseOutcome.error`` (``Type: message``)."""
-    from sim.study import run_case
+    from quadwbc.sim.study import run_case
 
     try:
         result, _ = run_case(case, out_dir, progress=False)

@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from sim.errors import InvalidParameter, UnknownTerrain
+from quadwbc.sim.errors import InvalidParameter, UnknownTerrain
 
 
 class Terrain:
@@ -97,10 +97,10 @@ class Flat(Terrain):
 
 
 def _registry() -> dict[str, Any]:
-    from sim.terrain_heightfield import Heightfield
-    from sim.terrain_patches import ice_patch
-    from sim.terrain_slope import Slope
-    from sim.terrain_steps import Steps
+    from quadwbc.sim.terrain_heightfield import Heightfield
+    from quadwbc.sim.terrain_patches import ice_patch
+    from quadwbc.sim.terrain_slope import Slope
+    from quadwbc.sim.terrain_steps import Steps
 
     return {
         "flat": Flat,

@@ -7,8 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from sim.errors import InvalidParameter
-from sim.terrain import Terrain
+from quadwbc.sim.errors import InvalidParameter
+from quadwbc.sim.terrain import Terrain
 
 
 class Heightfield(Terrain):

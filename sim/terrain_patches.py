@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 
-from sim.errors import InvalidParameter
-from sim.terrain import Flat, Terrain
+from quadwbc.sim.errors import InvalidParameter
+from quadwbc.sim.terrain import Flat, Terrain
 
 
 @dataclass(frozen=True)

@@ -27,12 +27,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from sim.viz_server import ServerInfo, VizServerError, start_server
+from quadwbc.sim.viz_server import ServerInfo, VizServerError, start_server
 
 if TYPE_CHECKING:  # pragma: no cover
     import meshcat
 
-    from models import Robot
+    from quadwbc.models import Robot
 
 #: meshcat path of the robot (Pinocchio's ``rootNodeName``).
 ROBOT_NODE = "robot"
@@ -135,7 +135,7 @@ class Viewer:
                  _proc=None):
         from pinocchio.visualize import MeshcatVisualizer
 
-        from models.kinematics import leg_length
+        from quadwbc.models.kinematics import leg_length
 
         self.robot = robot
         self.vis = visualizer
@@ -213,7 +213,7 @@ class Viewer:
                 colour and the friction coefficient of the cones.
             extent: ``(x_min, x_max, y_min, y_max)`` [m] to draw.
         """
-        from sim import viz_terrain
+        from quadwbc.sim import viz_terrain
 
         self.vis[TERRAIN_NODE].delete()
         for item in viz_terrain.terrain_items(terrain, surface, extent=extent):

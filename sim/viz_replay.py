@@ -16,8 +16,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sim.viz import ROBOT_NODE, Viewer, VizStyle
-from sim.viz_server import VizServerError
+from quadwbc.sim.viz import ROBOT_NODE, Viewer, VizStyle
+from quadwbc.sim.viz_server import VizServerError
 
 
 @dataclass(frozen=True)
@@ -73,7 +73,7 @@ class Replay:
                 positions and base pose, sampled at the log's times, become the
                 foot targets and the base reference.
         """
-        from sim.viz_terrain import surface_from_metadata, terrain_from_metadata
+        from quadwbc.sim.viz_terrain import surface_from_metadata, terrain_from_metadata
 
         meta = dict(log.metadata or {})
         t = np.asarray(log.t, dtype=float)

@@ -24,7 +24,7 @@ import sys
 import time
 from dataclasses import dataclass
 
-from sim.errors import SimError
+from quadwbc.sim.errors import SimError
 
 #: The only address the server binds to.
 HOST = "127.0.0.1"
@@ -86,7 +86,7 @@ def start_server(port: int | None = None, *, exact: bool = False,
     if port is not None and not (1 <= int(port) <= 65535):
         raise VizServerError(f"port {port} is out of range; allowed: 1..65535")
     start = DEFAULT_WEB_PORT if port is None else int(port)
-    cmd = [sys.executable, "-u", "-m", "sim.viz_server", "--port", str(start)]
+    cmd = [sys.executable, "-u", "-m", "quadwbc.sim.viz_server", "--port", str(start)]
     if exact:
         cmd.append("--exact")
     env = dict(os.environ)

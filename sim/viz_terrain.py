@@ -92,7 +92,7 @@ def friction_coefficient(surface) -> float | None:
         return None
     if isinstance(surface, str):
         try:
-            from sim.surface import Surface
+            from quadwbc.sim.surface import Surface
 
             # The named surfaces' mu does not depend on the mass they scale with.
             surface = Surface.named(surface, mass=1.0)
@@ -370,7 +370,7 @@ def surface_from_metadata(meta: dict):
     first = surfaces[0]
     if isinstance(first, str):
         return first
-    from sim.surface import Surface
+    from quadwbc.sim.surface import Surface
 
     try:
         return Surface(**first)
@@ -380,13 +380,13 @@ def surface_from_metadata(meta: dict):
 
 def terrain_from_description(spec: dict):
     """A ``sim`` terrain from its ``describe()`` dictionary."""
-    from sim.terrain import make_terrain
+    from quadwbc.sim.terrain import make_terrain
 
     if not isinstance(spec, dict) or "kind" not in spec:
         raise ValueError(f"terrain description {spec!r} has no 'kind'")
     params = {k: v for k, v in spec.items() if k != "kind"}
     if spec["kind"] == "patches":
-        from sim.terrain_patches import Patch, Patches
+        from quadwbc.sim.terrain_patches import Patch, Patches
 
         base = terrain_from_description(params.get("base", {"kind": "flat"}))
         patches = tuple(Patch(**p) for p in params.get("patches", ()))

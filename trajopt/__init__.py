@@ -1,6 +1,6 @@
 """Gaits, the Reference type, the heuristic (seed 000) reference generator and the optimizer."""
 
-from trajopt.errors import (
+from quadwbc.trajopt.errors import (
     InvalidGaitParameter,
     InvalidHeuristicParameter,
     InvalidReference,
@@ -12,11 +12,11 @@ from trajopt.errors import (
     UnknownGait,
     UnsupportedJoint,
 )
-from trajopt.gait import GAIT_NAMES, GaitSchedule
-from trajopt.reference import Reference, ReferenceSample
-from trajopt.report import SolverReport
-from trajopt.solve import TrajectoryOptimizer, solve  # the function shadows the module
-from trajopt.symbolic import SymbolicModel
+from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
+from quadwbc.trajopt.reference import Reference, ReferenceSample
+from quadwbc.trajopt.report import SolverReport
+from quadwbc.trajopt.solve import TrajectoryOptimizer, solve  # the function shadows the module
+from quadwbc.trajopt.symbolic import SymbolicModel
 
 __all__ = [
     "GAIT_NAMES",

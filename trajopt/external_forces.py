@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from models.robot import Robot
+from quadwbc.models.robot import Robot
 
 _ZERO = pin.Force.Zero()
 _PARENTS: dict[int, tuple[pin.Model, tuple[int, int, int, int]]] = {}

@@ -25,8 +25,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from trajopt.gait import GaitSchedule
-from trajopt.swing import smoothstep5
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.swing import smoothstep5
 
 
 @dataclass(frozen=True)

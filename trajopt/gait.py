@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from trajopt.errors import InvalidGaitParameter, UnknownGait
+from quadwbc.trajopt.errors import InvalidGaitParameter, UnknownGait
 
 #: Phase offsets (LF, RF, LH, RH) of the named gaits.
 _OFFSETS: dict[str, tuple[float, float, float, float]] = {

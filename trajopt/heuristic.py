@@ -55,11 +55,11 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from models.legs import LEG_NAMES
-from models.robot import Robot
-from trajopt.errors import InvalidHeuristicParameter
-from trajopt.external_forces import external_forces
-from trajopt.footholds import (
+from quadwbc.models.legs import LEG_NAMES
+from quadwbc.models.robot import Robot
+from quadwbc.trajopt.errors import InvalidHeuristicParameter
+from quadwbc.trajopt.external_forces import external_forces
+from quadwbc.trajopt.footholds import (
     SPEED_EXPECTED,
     BasePath,
     SpeedProfile,
@@ -67,16 +67,16 @@ from trajopt.footholds import (
     speed_triple,
     stance_intervals,
 )
-from trajopt.gait import GaitSchedule
-from trajopt.reference import Reference
-from trajopt.sway import (
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.reference import Reference
+from quadwbc.trajopt.sway import (
     PeriodicSway,
     center_of_pressure,
     equal_load_bounce,
     fit_stance,
     line_support_axes,
 )
-from trajopt.swing import elliptical_swing, smoothstep5
+from quadwbc.trajopt.swing import elliptical_swing, smoothstep5
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -241,7 +241,7 @@ def generate(
     if duration is None and isinstance(gait, GaitSchedule):
         duration = 2 * gait.period
     sp = _validate(gait, speed, duration, dt, opt)
-    from models.kinematics import foot_positions, hip_positions_in_base, leg_length
+    from quadwbc.models.kinematics import foot_positions, hip_positions_in_base, leg_length
 
     data = robot.new_data()
     periodic = opt.stand_time == 0 and opt.ramp_time == 0 and opt.terrain is None
@@ -417,12 +417,12 @@ def _joints(robot, data, t, Q, V, A, PF, VF, AF, sp, clearance, h):
     Raises:
         InvalidHeuristicParameter: A foot target out of reach.
     """
-    from models.ik import whole_body_ik
+    from quadwbc.models.ik import whole_body_ik
 
     n = len(t)
     cck = None
     if robot.loop_closures:
-        from models.closed_chain import ClosedChainKinematics
+        from quadwbc.models.closed_chain import ClosedChainKinematics
 
         cck = ClosedChainKinematics(robot)
     q_seed = np.array(robot.q_nominal)

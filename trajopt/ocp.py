@@ -31,27 +31,27 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from models.robot import Robot
-from trajopt.gait import GaitSchedule
-from trajopt.ocp_centroidal import CentroidalDynamics
-from trajopt.ocp_closure import LoopClosure
-from trajopt.ocp_configuration_limits import ConfigurationLimits
-from trajopt.ocp_contact import StanceContact
-from trajopt.ocp_context import PARAMETER_NAMES, OCPContext
-from trajopt.ocp_cost_effort import Effort
-from trajopt.ocp_cost_force import ForceRegularization, ForceSmoothness
-from trajopt.ocp_cost_posture import Posture
-from trajopt.ocp_cost_smoothness import Smoothness
-from trajopt.ocp_cost_velocity import VelocityTracking
-from trajopt.ocp_friction import FrictionPyramid
-from trajopt.ocp_integration import Integration
-from trajopt.ocp_momentum import CentroidalMomentum
-from trajopt.ocp_periodicity import Periodicity
-from trajopt.ocp_problem import OCPProblem, OCPResult
-from trajopt.ocp_schedule import KnotSchedule
-from trajopt.ocp_swing import SwingClearance
-from trajopt.ocp_torque_limits import TorqueLimits
-from trajopt.symbolic import SymbolicModel
+from quadwbc.models.robot import Robot
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.ocp_centroidal import CentroidalDynamics
+from quadwbc.trajopt.ocp_closure import LoopClosure
+from quadwbc.trajopt.ocp_configuration_limits import ConfigurationLimits
+from quadwbc.trajopt.ocp_contact import StanceContact
+from quadwbc.trajopt.ocp_context import PARAMETER_NAMES, OCPContext
+from quadwbc.trajopt.ocp_cost_effort import Effort
+from quadwbc.trajopt.ocp_cost_force import ForceRegularization, ForceSmoothness
+from quadwbc.trajopt.ocp_cost_posture import Posture
+from quadwbc.trajopt.ocp_cost_smoothness import Smoothness
+from quadwbc.trajopt.ocp_cost_velocity import VelocityTracking
+from quadwbc.trajopt.ocp_friction import FrictionPyramid
+from quadwbc.trajopt.ocp_integration import Integration
+from quadwbc.trajopt.ocp_momentum import CentroidalMomentum
+from quadwbc.trajopt.ocp_periodicity import Periodicity
+from quadwbc.trajopt.ocp_problem import OCPProblem, OCPResult
+from quadwbc.trajopt.ocp_schedule import KnotSchedule
+from quadwbc.trajopt.ocp_swing import SwingClearance
+from quadwbc.trajopt.ocp_torque_limits import TorqueLimits
+from quadwbc.trajopt.symbolic import SymbolicModel
 
 __all__ = [
     "PARAMETER_NAMES",

@@ -21,9 +21,9 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from models.robot import Robot
-from trajopt.ocp_contribution import Constraint, ConstraintRows
-from trajopt.symbolic import SymbolicModel
+from quadwbc.models.robot import Robot
+from quadwbc.trajopt.ocp_contribution import Constraint, ConstraintRows
+from quadwbc.trajopt.symbolic import SymbolicModel
 
 
 class ClosureModel:

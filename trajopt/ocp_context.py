@@ -10,10 +10,10 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from models.robot import Robot
-from trajopt.ocp_schedule import KnotSchedule
-from trajopt.ocp_variables import OCPVariables
-from trajopt.symbolic import SymbolicModel
+from quadwbc.models.robot import Robot
+from quadwbc.trajopt.ocp_schedule import KnotSchedule
+from quadwbc.trajopt.ocp_variables import OCPVariables
+from quadwbc.trajopt.symbolic import SymbolicModel
 
 #: Name of the closure-force block of the decision vector (``N × n_c`` values).
 CLOSURE_VARIABLE = "closure_forces"
@@ -116,7 +116,7 @@ class OCPContext:
         self.g = float(np.linalg.norm(robot.gravity))
         self.weight = self.mass * self.g
         N = schedule.n_intervals
-        from trajopt.ocp_closure import ClosureModel  # (it imports the contribution API)
+        from quadwbc.trajopt.ocp_closure import ClosureModel  # (it imports the contribution API)
 
         #: Loop closures (:mod:`trajopt.ocp_closure`), None for tree robots.
         self.closure = ClosureModel(robot, symbolic) if robot.loop_closures else None
@@ -138,7 +138,7 @@ class OCPContext:
         #: Per-knot functions (:mod:`trajopt.ocp_knots`) when ``per_knot``, else None.
         self.knots = None
         if per_knot:
-            from trajopt.ocp_knots import KnotFunctions
+            from quadwbc.trajopt.ocp_knots import KnotFunctions
 
             self.knots = KnotFunctions(symbolic, robot.foot_frames, self.weight, N,
                                        pinocchio_state)

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from trajopt.ocp_context import OCPContext
+from quadwbc.trajopt.ocp_context import OCPContext
 
 
 @dataclass(frozen=True)

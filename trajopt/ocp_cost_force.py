@@ -5,8 +5,8 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from trajopt.ocp_context import OCPContext
-from trajopt.ocp_contribution import Cost
+from quadwbc.trajopt.ocp_context import OCPContext
+from quadwbc.trajopt.ocp_contribution import Cost
 
 
 class ForceSmoothness(Cost):

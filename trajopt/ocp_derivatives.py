@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import casadi as ca
 
-from trajopt.ocp_knots import KnotFunctions
+from quadwbc.trajopt.ocp_knots import KnotFunctions
 
 
 class ComposedNLP:

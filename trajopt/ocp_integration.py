@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from trajopt.ocp_context import OCPContext
-from trajopt.ocp_contribution import Constraint, ConstraintRows
+from quadwbc.trajopt.ocp_context import OCPContext
+from quadwbc.trajopt.ocp_contribution import Constraint, ConstraintRows
 
 
 class Integration(Constraint):

@@ -27,7 +27,7 @@ from pathlib import Path
 
 import casadi as ca
 
-from trajopt.symbolic import SymbolicModel
+from quadwbc.trajopt.symbolic import SymbolicModel
 
 #: The functions evaluated at every knot k < N (compiled by KnotFunctions.compile).
 _PER_KNOT = ("stage", "stage_vjp", "stage_jac", "stage_hess")
@@ -131,7 +131,7 @@ class KnotFunctions:
         serialized stage function, the function's name and this module's source
         (which fixes how the derivatives are generated from the stage function).
         """
-        from trajopt.codegen import DEFAULT_FLAGS, Lazy, compile_functions
+        from quadwbc.trajopt.codegen import DEFAULT_FLAGS, Lazy, compile_functions
 
         base = self.stage.serialize() + _SOURCE_KEY
         # The stage with its reverse derivative: the NLP itself (whose gradient CasADi

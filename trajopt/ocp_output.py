@@ -12,10 +12,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from models.closed_chain import ClosedChainKinematics
-from models.robot import Robot
-from trajopt.ocp_schedule import KnotSchedule
-from trajopt.reference import Reference
+from quadwbc.models.closed_chain import ClosedChainKinematics
+from quadwbc.models.robot import Robot
+from quadwbc.trajopt.ocp_schedule import KnotSchedule
+from quadwbc.trajopt.reference import Reference
 
 
 def _rot_z(a: float) -> np.ndarray:

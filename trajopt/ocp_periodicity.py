@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from trajopt.ocp_context import OCPContext
-from trajopt.ocp_contribution import Constraint, ConstraintRows
+from quadwbc.trajopt.ocp_context import OCPContext
+from quadwbc.trajopt.ocp_contribution import Constraint, ConstraintRows
 
 
 class Periodicity(Constraint):

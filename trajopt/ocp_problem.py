@@ -9,8 +9,8 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from trajopt.ocp_context import PARAMETER_NAMES, OCPContext
-from trajopt.ocp_contribution import Constraint, Cost
+from quadwbc.trajopt.ocp_context import PARAMETER_NAMES, OCPContext
+from quadwbc.trajopt.ocp_contribution import Constraint, Cost
 
 
 @dataclass(frozen=True)
@@ -120,7 +120,7 @@ class OCPProblem:
         else:
             # The costs and constraints read placeholders of the per-knot outputs:
             # compose the per-knot functions' derivatives (trajopt.ocp_derivatives).
-            from trajopt.ocp_derivatives import ComposedNLP
+            from quadwbc.trajopt.ocp_derivatives import ComposedNLP
 
             if codegen:
                 knots.compile(flags)
@@ -158,7 +158,7 @@ class OCPProblem:
         for fn, key in keys.items():
             options[key] = self.solver.get_function(fn)
         if codegen and knots is None:
-            from trajopt.codegen import DEFAULT_FLAGS, compile_functions
+            from quadwbc.trajopt.codegen import DEFAULT_FLAGS, compile_functions
 
             fns, self.compile_report = compile_functions(
                 [options[k] for k in keys.values()], flags or DEFAULT_FLAGS)

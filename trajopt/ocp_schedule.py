@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from trajopt.gait import GaitSchedule
+from quadwbc.trajopt.gait import GaitSchedule
 
 
 @dataclass(frozen=True)

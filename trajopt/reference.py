@@ -37,7 +37,7 @@ import numba
 import numpy as np
 import pinocchio as pin
 
-from trajopt.errors import InvalidReference, ReferenceFileError
+from quadwbc.trajopt.errors import InvalidReference, ReferenceFileError
 
 #: Version of the ``.npz`` layout written by :meth:`Reference.save`.
 FILE_FORMAT_VERSION = 1
@@ -428,7 +428,7 @@ class Reference:
         Raises:
             InvalidReference: The duty factor or phase offsets were not recorded.
         """
-        from trajopt.gait import GaitSchedule
+        from quadwbc.trajopt.gait import GaitSchedule
 
         if not math.isfinite(self.duty_factor) or len(self.phase_offsets) != 4:
             raise InvalidReference("duty_factor", "this reference carries no gait parameters")

@@ -35,17 +35,17 @@ from dataclasses import replace
 
 import numpy as np
 
-import models
-from models.errors import ModelError
-from models.kinematics import leg_length
-from models.robot import Robot
-from trajopt.errors import InvalidSolveParameter, TrajoptError, TrajoptFailed
-from trajopt.footholds import SPEED_EXPECTED, speed_triple, twist_displacement
-from trajopt.gait import GaitSchedule
-from trajopt.ocp import KinodynamicSettings, build_kinodynamic
-from trajopt.ocp_output import build_reference, guess_from_reference, simple_guess
-from trajopt.reference import Reference
-from trajopt.report import SolverReport
+from quadwbc import models
+from quadwbc.models.errors import ModelError
+from quadwbc.models.kinematics import leg_length
+from quadwbc.models.robot import Robot
+from quadwbc.trajopt.errors import InvalidSolveParameter, TrajoptError, TrajoptFailed
+from quadwbc.trajopt.footholds import SPEED_EXPECTED, speed_triple, twist_displacement
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.ocp import KinodynamicSettings, build_kinodynamic
+from quadwbc.trajopt.ocp_output import build_reference, guess_from_reference, simple_guess
+from quadwbc.trajopt.reference import Reference
+from quadwbc.trajopt.report import SolverReport
 
 log = logging.getLogger(__name__)
 
@@ -157,7 +157,7 @@ def _check_tree(robot: Robot) -> None:
     the srbd mode gets them from its closed-chain IK and the labelled motor torques
     (:func:`trajopt.ocp_output.build_reference`), checked against the motor limits.
     """
-    from trajopt.ocp_closure import supported
+    from quadwbc.trajopt.ocp_closure import supported
 
     if np.all(robot.actuated) and not robot.loop_closures:
         return
@@ -179,7 +179,7 @@ class _RequestLimits:
     def __init__(self, robot: Robot):
         import pinocchio as pin
 
-        from models.kinematics import hip_positions_in_base
+        from quadwbc.models.kinematics import hip_positions_in_base
 
         self.robot = robot
         m, d = robot.model, robot.new_data()
@@ -294,7 +294,7 @@ class TrajectoryOptimizer:
             self.problem = build_kinodynamic(robot, self._pattern, self.solved_cycles,
                                              self.settings)
         else:
-            from trajopt.srbd import build_srbd
+            from quadwbc.trajopt.srbd import build_srbd
 
             self.problem = build_srbd(robot, self._pattern, self.solved_cycles, self.settings)
         self.build_time = time.perf_counter() - t0
@@ -432,7 +432,7 @@ class TrajectoryOptimizer:
         """Heuristic reference (seed 000's generator) when available, else standing."""
         if self.mode == "kinodynamic":
             try:
-                from trajopt import heuristic
+                from quadwbc.trajopt import heuristic
 
                 ref = heuristic.generate(self.robot, gait, speed=speed,
                                          duration=schedule.n_intervals * dt, dt=dt)

@@ -23,22 +23,22 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 
-from models.kinematics import leg_length
-from models.robot import Robot
-from trajopt.errors import TrajoptError
-from trajopt.gait import GaitSchedule
-from trajopt.ocp_context import PARAMETER_NAMES, rot_z, rotation_rpy
-from trajopt.ocp_contribution import Constraint, ConstraintRows, Cost
-from trajopt.ocp_cost_force import ForceRegularization
-from trajopt.ocp_cost_smoothness import Smoothness
-from trajopt.ocp_cost_velocity import VelocityTracking
-from trajopt.ocp_friction import FrictionPyramid
-from trajopt.ocp_integration import Integration
-from trajopt.ocp_output import build_reference
-from trajopt.ocp_problem import OCPProblem
-from trajopt.ocp_schedule import KnotSchedule
-from trajopt.ocp_variables import OCPVariables
-from trajopt.srbd_ik import solved, trajectory_ik
+from quadwbc.models.kinematics import leg_length
+from quadwbc.models.robot import Robot
+from quadwbc.trajopt.errors import TrajoptError
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.ocp_context import PARAMETER_NAMES, rot_z, rotation_rpy
+from quadwbc.trajopt.ocp_contribution import Constraint, ConstraintRows, Cost
+from quadwbc.trajopt.ocp_cost_force import ForceRegularization
+from quadwbc.trajopt.ocp_cost_smoothness import Smoothness
+from quadwbc.trajopt.ocp_cost_velocity import VelocityTracking
+from quadwbc.trajopt.ocp_friction import FrictionPyramid
+from quadwbc.trajopt.ocp_integration import Integration
+from quadwbc.trajopt.ocp_output import build_reference
+from quadwbc.trajopt.ocp_problem import OCPProblem
+from quadwbc.trajopt.ocp_schedule import KnotSchedule
+from quadwbc.trajopt.ocp_variables import OCPVariables
+from quadwbc.trajopt.srbd_ik import solved, trajectory_ik
 
 
 def _stance_segments(contact: np.ndarray) -> tuple[np.ndarray, int, dict[int, int]]:
@@ -394,7 +394,7 @@ def _joints(robot: Robot, bases: np.ndarray, feet: np.ndarray,
     """Joint angles of every knot: batched leg IK, closed-chain IK knot by knot."""
     if not robot.loop_closures:
         return trajectory_ik(robot, bases, feet, data=data)
-    from models.ik import whole_body_ik
+    from quadwbc.models.ik import whole_body_ik
 
     q = np.zeros((len(bases), robot.nq))
     res = np.zeros((len(bases), 4))

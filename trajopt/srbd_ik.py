@@ -20,8 +20,8 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from models.ik import ACCEPT, IKOptions
-from models.robot import Robot
+from quadwbc.models.ik import ACCEPT, IKOptions
+from quadwbc.models.robot import Robot
 
 
 def trajectory_ik(robot: Robot, q_base: np.ndarray, p_feet: np.ndarray,

@@ -38,7 +38,7 @@ import math
 
 import numpy as np
 
-from trajopt.swing import smoothstep5
+from quadwbc.trajopt.swing import smoothstep5
 
 
 def _weight(t: float, td: float, lo: float, blend: float) -> float:

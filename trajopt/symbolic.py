@@ -21,7 +21,7 @@ import casadi as ca
 import numpy as np
 import pinocchio as pin
 
-from trajopt.errors import UnknownFrame, UnsupportedJoint
+from quadwbc.trajopt.errors import UnknownFrame, UnsupportedJoint
 
 _AXES = {"X": np.array([1.0, 0.0, 0.0]), "Y": np.array([0.0, 1.0, 0.0]),
          "Z": np.array([0.0, 0.0, 1.0])}

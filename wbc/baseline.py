@@ -30,10 +30,10 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from models import Command, Robot, SensorReadings
-from models.kinematics import leg_length
-from trajopt.external_forces import external_forces
-from wbc.errors import WBCConfigError
+from quadwbc.models import Command, Robot, SensorReadings
+from quadwbc.models.kinematics import leg_length
+from quadwbc.trajopt.external_forces import external_forces
+from quadwbc.wbc.errors import WBCConfigError
 
 #: Keys of :meth:`RneaPdController.diagnostics`, in order.
 BASELINE_DIAGNOSTIC_KEYS = (
@@ -124,7 +124,7 @@ class RneaPdController:
         self.kd = self._per_joint("kd", kd, nj)
         self._closed = None
         if robot.loop_closures:  # passive joints: no motor, no PD, no feed-forward
-            from models.closed_chain import ClosedChainKinematics
+            from quadwbc.models.closed_chain import ClosedChainKinematics
 
             self._closed = ClosedChainKinematics(robot)
             passive = ~np.asarray(robot.actuated, bool)

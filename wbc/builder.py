@@ -6,13 +6,13 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from wbc import _kernels
-from wbc.constraint import EqualityConstraint, InequalityConstraint
-from wbc.context import TickContext
-from wbc.errors import WBCError
-from wbc.layout import VariableLayout
-from wbc.problem import Problem
-from wbc.task import Task
+from quadwbc.wbc import _kernels
+from quadwbc.wbc.constraint import EqualityConstraint, InequalityConstraint
+from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.errors import WBCError
+from quadwbc.wbc.layout import VariableLayout
+from quadwbc.wbc.problem import Problem
+from quadwbc.wbc.task import Task
 
 
 class ProblemBuilder:

@@ -16,7 +16,7 @@ import numba
 import numpy as np
 import pinocchio as pin
 
-from models import Robot
+from quadwbc.models import Robot
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from wbc.errors import WBCConfigError
+from quadwbc.wbc.errors import WBCConfigError
 
 CONTACT_MODES = ("hard", "task")
 FRICTION_FACETS = (4, 8)

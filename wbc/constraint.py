@@ -6,8 +6,8 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from wbc.context import TickContext
-from wbc.layout import VariableLayout
+from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.layout import VariableLayout
 
 #: Stand-in for an infinite bound (ProxQP and the qpsolvers conversion treat it as none).
 INF = 1e20

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from wbc import _kernels
+from quadwbc.wbc import _kernels
 
 #: Leg pairs that form a line support beside the centre of mass: the two left, the two
 #: right, the two front and the two hind feet (legs in the order LF, RF, LH, RH).

@@ -7,8 +7,8 @@ from typing import Any
 
 import numpy as np
 
-from wbc.layout import VariableLayout
-from wbc.robot_state import RobotState
+from quadwbc.wbc.layout import VariableLayout
+from quadwbc.wbc.robot_state import RobotState
 
 
 @dataclass

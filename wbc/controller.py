@@ -9,12 +9,12 @@ from typing import Any
 
 import numpy as np
 
-from models import LEG_NAMES, Command, Robot, SensorReadings, State
-from models.kinematics import leg_length
-from wbc import _kernels
-from wbc.builder import ProblemBuilder
-from wbc.config import WBCConfig
-from wbc.constraints import (
+from quadwbc.models import LEG_NAMES, Command, Robot, SensorReadings, State
+from quadwbc.models.kinematics import leg_length
+from quadwbc.wbc import _kernels
+from quadwbc.wbc.builder import ProblemBuilder
+from quadwbc.wbc.config import WBCConfig
+from quadwbc.wbc.constraints import (
     ActuatedTorqueLimits,
     ClosedChainFloatingBase,
     FloatingBaseDynamics,
@@ -25,15 +25,15 @@ from wbc.constraints import (
     StanceFootConstraint,
     TorqueLimits,
 )
-from wbc.contact_schedule import ContactBlender, has_line_support
-from wbc.context import TickContext
-from wbc.errors import MissingGroundTruth, WBCConfigError
-from wbc.fallback import relaxed_problem
-from wbc.layout import VariableLayout
-from wbc.problem import Problem
-from wbc.robot_state import RobotState
-from wbc.solvers import ProxSuiteBackend, QPSolution, make_backend
-from wbc.tasks import (
+from quadwbc.wbc.contact_schedule import ContactBlender, has_line_support
+from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.errors import MissingGroundTruth, WBCConfigError
+from quadwbc.wbc.fallback import relaxed_problem
+from quadwbc.wbc.layout import VariableLayout
+from quadwbc.wbc.problem import Problem
+from quadwbc.wbc.robot_state import RobotState
+from quadwbc.wbc.solvers import ProxSuiteBackend, QPSolution, make_backend
+from quadwbc.wbc.tasks import (
     BaseTask,
     ContactAccelerationTask,
     ForceTask,
@@ -41,7 +41,7 @@ from wbc.tasks import (
     RegularizationTask,
     SwingFootTask,
 )
-from wbc.torques import InverseDynamics
+from quadwbc.wbc.torques import InverseDynamics
 
 #: Outcome codes of a tick (the ``qp_status`` diagnostic).
 SOLVED, RELAXED, HELD = 0, 1, 2

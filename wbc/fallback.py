@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from wbc.problem import Problem
+from quadwbc.wbc.problem import Problem
 
 
 def relaxed_problem(problem: Problem, l: np.ndarray, u: np.ndarray, rho: float) -> Problem:

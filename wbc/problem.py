@@ -6,7 +6,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from wbc.layout import VariableLayout
+from quadwbc.wbc.layout import VariableLayout
 
 
 @dataclass(frozen=True)

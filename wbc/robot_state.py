@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from models import Robot
-from wbc import _kernels
-from wbc.closure_terms import ClosureTerms
+from quadwbc.models import Robot
+from quadwbc.wbc import _kernels
+from quadwbc.wbc.closure_terms import ClosureTerms
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _F64 = np.dtype(np.float64)

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from models import Robot
-from models.kinematics import foot_positions
-from trajopt.reference import Reference
-from wbc.robot_state import RobotState
-from wbc.torques import InverseDynamics
+from quadwbc.models import Robot
+from quadwbc.models.kinematics import foot_positions
+from quadwbc.trajopt.reference import Reference
+from quadwbc.wbc.robot_state import RobotState
+from quadwbc.wbc.torques import InverseDynamics
 
 
 def standing_reference(robot: Robot, q: np.ndarray | None = None,

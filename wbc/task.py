@@ -6,8 +6,8 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from wbc.context import TickContext
-from wbc.layout import VariableLayout
+from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.layout import VariableLayout
 
 
 class Task(ABC):

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from models import Robot
-from wbc import _kernels
-from wbc._fast import cross
-from wbc.robot_state import RobotState
+from quadwbc.models import Robot
+from quadwbc.wbc import _kernels
+from quadwbc.wbc._fast import cross
+from quadwbc.wbc.robot_state import RobotState
 
 
 class InverseDynamics:

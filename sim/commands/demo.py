@@ -82,7 +82,7 @@ class _Ticker:
 
 def optimize(robot, out_dir: Path):
     """Step 1: the optimized trot (``trajopt.solve``); returns (reference, description)."""
-    import trajopt
+    from quadwbc import trajopt
 
     with _Ticker("building and solving the nonlinear program (IPOPT)"):
         ref, report = trajopt.solve(robot, gait=GAIT, frequency=FREQUENCY, cycles=CYCLES,
@@ -104,15 +104,15 @@ def _report_text(report) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """The four steps; exit 0 when the robot trotted the whole run, 1 if it fell."""
-    from sim.cli import CLIError
-    from sim.commands.view import writable_dir
+    from quadwbc.sim.cli import CLIError
+    from quadwbc.sim.commands.view import writable_dir
 
     if not (math.isfinite(args.duration) and 0.5 <= args.duration <= 60.0):
         raise CLIError(f"--duration {args.duration:g} is out of range; allowed: 0.5 to 60 s")
     out = writable_dir(args.out, "output directory").resolve()
     t_all = time.perf_counter()
 
-    import models
+    from quadwbc import models
 
     robot = models.load(ROBOT)
     t0 = _step(1, f"optimizing a {ROBOT} {GAIT} with CasADi/IPOPT ({CYCLES} cycles at "
@@ -122,7 +122,7 @@ def run(args: argparse.Namespace) -> int:
     ref.save(ref_path)
     _done(t0, f"{desc}; saved {ref_path.name}")
 
-    from sim.scenario import ScenarioOptions, run_scenario
+    from quadwbc.sim.scenario import ScenarioOptions, run_scenario
 
     t0 = _step(2, f"simulating the whole-body controller tracking it on {SURFACE} ground "
                f"for {args.duration:g} s")
@@ -138,13 +138,13 @@ def run(args: argparse.Namespace) -> int:
           f"{s.base_height_range[0]:.3f}-{s.base_height_range[1]:.3f} m{forces}, "
           f"{s.stop_reason}")
 
-    from sim import plots
+    from quadwbc.sim import plots
 
     t0 = _step(3, "writing the figures")
     files = plots.write_all(log, robot, out / "figs")
     _done(t0, f"{len(files)} files in figs/")
 
-    from sim.viz_replay import Replay, write_html
+    from quadwbc.sim.viz_replay import Replay, write_html
 
     t0 = _step(4, "writing the standalone meshcat replay")
     with _Ticker("meshes and animation"):

@@ -14,8 +14,8 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print name, actuated joints, mass, base height, leg length and source."""
-    import models
-    from models.kinematics import leg_length
+    from quadwbc import models
+    from quadwbc.models.kinematics import leg_length
 
     rows = [("name", "joints", "mass [kg]", "base height [m]", "leg length [m]", "source")]
     robots = [models.load(name) for name in (args.names or models.available())]

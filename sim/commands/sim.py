@@ -23,7 +23,7 @@ def _speed(text: str) -> tuple[float, float, float]:
 
 
 def _push(text: str):
-    from sim.push import Push
+    from quadwbc.sim.push import Push
 
     usage = "use T:FX,FY,FZ:DURATION, e.g. 3.0:0,12.5,0:0.1 (s, N in the world frame, s)"
     parts = text.split(":")
@@ -89,7 +89,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Validate, build, simulate, print the summary; exit 1 if the run diverged."""
-    from sim.scenario import ScenarioOptions, run_scenario
+    from quadwbc.sim.scenario import ScenarioOptions, run_scenario
 
     opt = ScenarioOptions(
         robot=args.robot, gait=args.gait, frequency=args.frequency,

@@ -45,7 +45,7 @@ def parse_measured(items: list[str], surfaces: tuple[str, ...]) -> dict[str, str
     Raises:
         sim.cli.CLIError: A surface given twice.
     """
-    from sim.cli import CLIError
+    from quadwbc.sim.cli import CLIError
 
     out: dict[str, str] = {}
     for item in items:
@@ -61,9 +61,9 @@ def parse_measured(items: list[str], surfaces: tuple[str, ...]) -> dict[str, str
 
 def run(args: argparse.Namespace) -> int:
     """Validate everything, run the study, print the summary and the outputs."""
-    from sim.cli import CLIError
-    from sim.measured import load_measured
-    from sim.study import StudyCase, run_surfaces
+    from quadwbc.sim.cli import CLIError
+    from quadwbc.sim.measured import load_measured
+    from quadwbc.sim.study import StudyCase, run_surfaces
 
     surfaces = tuple(s.strip() for s in args.surfaces.split(",") if s.strip())
     if not surfaces:

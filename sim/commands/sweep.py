@@ -7,7 +7,7 @@ from pathlib import Path
 
 
 def _floats(text: str, name: str) -> tuple[float, ...]:
-    from sim.cli import CLIError
+    from quadwbc.sim.cli import CLIError
 
     try:
         vals = tuple(float(x) for x in text.split(",") if x.strip())
@@ -19,7 +19,7 @@ def _floats(text: str, name: str) -> tuple[float, ...]:
 
 
 def _names(text: str, name: str) -> tuple[str, ...]:
-    from sim.cli import CLIError
+    from quadwbc.sim.cli import CLIError
 
     vals = tuple(x.strip() for x in text.split(",") if x.strip())
     if not vals:
@@ -55,9 +55,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Validate every case, run the sweep, print the table; exit 1 if a case failed."""
-    from sim.cli import CLIError
-    from sim.study import StudyCase
-    from sim.sweep import SweepError, SweepSpec, run_sweep
+    from quadwbc.sim.cli import CLIError
+    from quadwbc.sim.study import StudyCase
+    from quadwbc.sim.sweep import SweepError, SweepSpec, run_sweep
 
     try:
         seeds = tuple(int(x) for x in args.seeds.split(",") if x.strip())

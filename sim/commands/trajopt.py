@@ -34,10 +34,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _validate(args: argparse.Namespace) -> tuple[float, float, float]:
-    import models
-    from sim.cli import CLIError
-    from trajopt import GAIT_NAMES
-    from trajopt.solve import MODES
+    from quadwbc import models
+    from quadwbc.sim.cli import CLIError
+    from quadwbc.trajopt import GAIT_NAMES
+    from quadwbc.trajopt.solve import MODES
 
     if args.robot not in models.available():
         raise CLIError(f"unknown robot {args.robot!r}; available: {', '.join(models.available())}")
@@ -60,7 +60,7 @@ def _validate(args: argparse.Namespace) -> tuple[float, float, float]:
     if os.path.isdir(args.out):
         raise CLIError(f"--out: {args.out!r} is a directory; give a file name")
     speed = list(args.speed) + [0.0] * (3 - len(args.speed))
-    from trajopt.solve import check_request
+    from quadwbc.trajopt.solve import check_request
 
     check_request(args.robot, args.gait, args.frequency, args.cycles, speed, args.duty_factor,
                   args.clearance, args.mu, args.mode)
@@ -72,7 +72,7 @@ def run(args: argparse.Namespace) -> int:
     speed = _validate(args)
     import sys
 
-    import trajopt
+    from quadwbc import trajopt
 
     print(f"quad trajopt: {args.robot} {args.gait} at {args.frequency:g} Hz, {args.cycles} "
           f"cycle(s), speed {speed}, {args.mode} model; building the problem...", flush=True)

@@ -44,8 +44,8 @@ def load_log(path: str | os.PathLike, robot: str | None = None):
     """
     import numpy as np
 
-    import sim
-    from sim.cli import CLIError
+    from quadwbc import sim
+    from quadwbc.sim.cli import CLIError
 
     p = Path(path)
     if not p.exists():
@@ -68,7 +68,7 @@ def load_log(path: str | os.PathLike, robot: str | None = None):
     if robot is not None and name != robot:
         raise CLIError(f"{p} is a log of robot {name!r}, not {robot!r}")
     try:
-        import models
+        from quadwbc import models
 
         r = models.load(name)
     except Exception as exc:  # noqa: BLE001 - unknown robot in a foreign log
@@ -89,7 +89,7 @@ def writable_dir(path: str | os.PathLike, what: str) -> Path:
     Raises:
         CLIError: If it cannot be created or written (before any work is done).
     """
-    from sim.cli import CLIError
+    from quadwbc.sim.cli import CLIError
 
     d = Path(path).expanduser()
     if d.exists() and not d.is_dir():
@@ -113,9 +113,9 @@ def run(args: argparse.Namespace) -> int:
     import math
     import time
 
-    from sim.cli import CLIError
-    from sim.viz import VizStyle
-    from sim.viz_replay import Replay, build_replay_viewer, write_html
+    from quadwbc.sim.cli import CLIError
+    from quadwbc.sim.viz import VizStyle
+    from quadwbc.sim.viz_replay import Replay, build_replay_viewer, write_html
 
     if not (math.isfinite(args.fps) and 1.0 <= args.fps <= 240.0):
         raise CLIError(f"--fps {args.fps:g} is out of range; allowed: 1 to 240 frames/s")
@@ -149,10 +149,10 @@ def run(args: argparse.Namespace) -> int:
 
 
 def _load_reference(path: str, robot_name: str):
-    from sim.cli import CLIError
+    from quadwbc.sim.cli import CLIError
 
     try:
-        from trajopt.reference import Reference
+        from quadwbc.trajopt.reference import Reference
 
         ref = Reference.load(path)
     except FileNotFoundError as exc:

@@ -3,10 +3,10 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-import models
-from models import bionic16
-from models.errors import ParameterTableError
-from models.link_table import validate
+from quadwbc import models
+from quadwbc.models import bionic16
+from quadwbc.models.errors import ParameterTableError
+from quadwbc.models.link_table import validate
 
 
 def test_dimensions_seed000():

@@ -4,10 +4,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import models
-from models import fivebar12
-from models.closure import ClosureError, ClosureKinematics
-from models.kinematics import foot_positions, hip_positions_in_base
+from quadwbc import models
+from quadwbc.models import fivebar12
+from quadwbc.models.closure import ClosureError, ClosureKinematics
+from quadwbc.models.kinematics import foot_positions, hip_positions_in_base
 
 
 @pytest.fixture(scope="module")

@@ -6,10 +6,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import models
-from models.closure import ClosureKinematics
-from models.fivebar12 import GEOMETRY
-from models.fivebar_leg import (
+from quadwbc import models
+from quadwbc.models.closure import ClosureKinematics
+from quadwbc.models.fivebar12 import GEOMETRY
+from quadwbc.models.fivebar_leg import (
     FiveBarError,
     FiveBarGeometry,
     foot_position,

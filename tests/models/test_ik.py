@@ -1,10 +1,16 @@
 import numpy as np
 import pytest
 
-import models
-from models.errors import ModelError
-from models.ik import IKOptions, joint_accelerations, joint_velocities, solve_leg_ik, whole_body_ik
-from models.kinematics import FootKinematics, foot_positions
+from quadwbc import models
+from quadwbc.models.errors import ModelError
+from quadwbc.models.ik import (
+    IKOptions,
+    joint_accelerations,
+    joint_velocities,
+    solve_leg_ik,
+    whole_body_ik,
+)
+from quadwbc.models.kinematics import FootKinematics, foot_positions
 
 NAMES = models.available()
 
@@ -15,7 +21,7 @@ def _random_reachable(robot, rng):
     if not robot.loop_closures:
         q[7:] = np.clip(q[7:] + rng.uniform(-0.5, 0.5, robot.nj), robot.q_min, robot.q_max)
         return q
-    from models.closure import ClosureKinematics
+    from quadwbc.models.closure import ClosureKinematics
 
     ck = ClosureKinematics(robot)
     while True:
@@ -114,7 +120,7 @@ def test_velocity_and_acceleration_ik_reproduce_foot_motion(name):
 
 
 def test_closed_chain_ik_keeps_the_loops_closed():
-    from models.closed_chain import ClosedChainKinematics
+    from quadwbc.models.closed_chain import ClosedChainKinematics
 
     robot = models.load("fivebar12")
     ck = ClosedChainKinematics(robot)

@@ -2,8 +2,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import models
-from models.kinematics import FootKinematics, foot_positions
+from quadwbc import models
+from quadwbc.models.kinematics import FootKinematics, foot_positions
 
 
 @pytest.mark.parametrize("name", ["solo12", "go1", "anymal_c", "bionic16"])

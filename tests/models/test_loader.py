@@ -5,12 +5,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import models
-from models import erd
-from models.errors import DescriptionFileError, FrameNotFound, UnknownRobot
-from models.kinematics import foot_positions, leg_length
-from models.loader import build, build_models
-from models.registry import SPECS
+from quadwbc import models
+from quadwbc.models import erd
+from quadwbc.models.errors import DescriptionFileError, FrameNotFound, UnknownRobot
+from quadwbc.models.kinematics import foot_positions, leg_length
+from quadwbc.models.loader import build, build_models
+from quadwbc.models.registry import SPECS
 
 NAMES = models.available()
 

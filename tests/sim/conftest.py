@@ -1,6 +1,6 @@
 import pytest
 
-import models
+from quadwbc import models
 
 
 @pytest.fixture(scope="session")

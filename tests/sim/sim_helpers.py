@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from models import Command
+from quadwbc.models import Command
 
 
 def pd_hold(robot, kp, kd, q_des=None):

@@ -6,9 +6,9 @@ import numpy as np
 import pytest
 from sim_helpers import pd_hold, raised
 
-import sim
-from models import Command
-from sim import MotorModel, MotorParameters
+from quadwbc import sim
+from quadwbc.models import Command
+from quadwbc.sim import MotorModel, MotorParameters
 
 
 def test_torque_saturates_at_tau_max(solo):

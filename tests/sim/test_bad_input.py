@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from sim_helpers import HoldController, raised
 
-import sim
-from models import Command
-from sim import (
+from quadwbc import sim
+from quadwbc.models import Command
+from quadwbc.sim import (
     InvalidCommand,
     InvalidParameter,
     InvalidState,

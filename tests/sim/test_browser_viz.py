@@ -20,12 +20,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import models
-import sim
-from models import Command
-from sim.viz import ROBOT_NODE, Viewer
-from sim.viz_replay import Replay, build_replay_viewer, write_html
-from sim.viz_screenshot import (
+from quadwbc import models, sim
+from quadwbc.models import Command
+from quadwbc.sim.viz import ROBOT_NODE, Viewer
+from quadwbc.sim.viz_replay import Replay, build_replay_viewer, write_html
+from quadwbc.sim.viz_screenshot import (
     JS_ANIMATION_TIME,
     JS_MESH_COUNT,
     HeadlessPage,
@@ -222,7 +221,7 @@ def test_live_display_updates_the_pose(solo, tmp_path):
 
 def test_quad_view_serves_the_replay_live(sway_log, tmp_path):
     """``quad view run.npz``: prints a loopback URL whose page shows the robot."""
-    cmd = [sys.executable, "-m", "sim.cli", "view", sway_log.path]
+    cmd = [sys.executable, "-m", "quadwbc.sim.cli", "view", sway_log.path]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             cwd=ROOT, start_new_session=True)
     try:

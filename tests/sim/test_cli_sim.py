@@ -1,8 +1,8 @@
 import numpy as np
 import pytest
 
-import sim
-from sim.cli import main
+from quadwbc import sim
+from quadwbc.sim.cli import main
 
 
 def run_cli(capsys, *argv):
@@ -85,9 +85,9 @@ def test_wbc_controller_reports_qp_times(capsys, tmp_path):
 
 
 def test_tracks_a_saved_reference(capsys, tmp_path):
-    import models
-    from trajopt import GaitSchedule
-    from trajopt.heuristic import generate
+    from quadwbc import models
+    from quadwbc.trajopt import GaitSchedule
+    from quadwbc.trajopt.heuristic import generate
 
     g = GaitSchedule.named("trot")
     ref = generate(models.load("solo12"), g, (0.25, 0.0, 0.0), duration=g.period, dt=0.02)

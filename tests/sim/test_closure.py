@@ -7,12 +7,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import models
-from models import Command
-from sim.closure import ClosedChainDynamics, dynamics_for, kkt_acceleration
-from sim.dynamics import TreeDynamics
-from sim.errors import InvalidParameter
-from sim.simulator import Simulator
+from quadwbc import models
+from quadwbc.models import Command
+from quadwbc.sim.closure import ClosedChainDynamics, dynamics_for, kkt_acceleration
+from quadwbc.sim.dynamics import TreeDynamics
+from quadwbc.sim.errors import InvalidParameter
+from quadwbc.sim.simulator import Simulator
 
 
 @pytest.fixture(scope="module")
@@ -153,7 +153,7 @@ def test_errors_are_clear(robot):
 def test_compiled_contact_path_matches_numpy_reference(robot):
     """The simulator's numba contact kernel (tree foot kinematics) with the closed-chain
     acceleration gives the same trajectory as the numpy reference path."""
-    from sim.contact import numba_available
+    from quadwbc.sim.contact import numba_available
 
     if not numba_available():
         pytest.skip("numba not installed")

@@ -8,9 +8,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import models
-import sim
-from sim.closure import ClosedChainDynamics
+from quadwbc import models, sim
+from quadwbc.sim.closure import ClosedChainDynamics
 
 mujoco = pytest.importorskip("mujoco")
 

@@ -4,10 +4,10 @@ import numpy as np
 import pytest
 from sim_helpers import pd_hold, raised
 
-import sim
-from sim import Surface
-from sim.contact import ContactModel, numba_available
-from sim.terrain import Flat
+from quadwbc import sim
+from quadwbc.sim import Surface
+from quadwbc.sim.contact import ContactModel, numba_available
+from quadwbc.sim.terrain import Flat
 
 
 def _model(surface, dt=5e-4):
@@ -112,7 +112,7 @@ def test_jacobian_mapping_equals_pinocchio_external_forces(go1):
     with the force applied at the contact point (random state, points and forces)."""
     import pinocchio as pin
 
-    from sim.dynamics import TreeDynamics
+    from quadwbc.sim.dynamics import TreeDynamics
 
     rng = np.random.default_rng(0)
     m = go1.model

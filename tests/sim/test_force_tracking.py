@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import models
-from sim.errors import SimError
-from sim.force_tracking import force_tracking
-from trajopt import GaitSchedule
-from trajopt.heuristic import generate
+from quadwbc import models
+from quadwbc.sim.errors import SimError
+from quadwbc.sim.force_tracking import force_tracking
+from quadwbc.trajopt import GaitSchedule
+from quadwbc.trajopt.heuristic import generate
 
 DT = 1e-3
 

@@ -5,7 +5,7 @@ import pinocchio as pin
 import pytest
 from sim_helpers import raised
 
-import sim
+from quadwbc import sim
 
 
 @pytest.mark.parametrize("integrator", ["euler", "rk4"])

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from sim.measured import (
+from quadwbc.sim.measured import (
     MeasuredDataError,
     MeasuredForces,
     compare,

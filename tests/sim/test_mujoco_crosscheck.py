@@ -9,7 +9,7 @@ import pinocchio as pin
 import pytest
 from sim_helpers import pd_hold, raised
 
-import sim
+from quadwbc import sim
 
 mujoco = pytest.importorskip("mujoco")
 

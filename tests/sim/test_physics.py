@@ -6,8 +6,8 @@ import pinocchio as pin
 import pytest
 from sim_helpers import pd_hold, raised
 
-import sim
-from sim import Slope, Surface
+from quadwbc import sim
+from quadwbc.sim import Slope, Surface
 
 
 @pytest.mark.parametrize("name, kp, kd", [("solo12", 5.0, 0.1), ("go1", 40.0, 2.0)])

@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from sim_helpers import HoldController, raised
 
-import sim
-from sim import Log, SimulationDiverged
+from quadwbc import sim
+from quadwbc.sim import Log, SimulationDiverged
 
 
 def test_same_seed_gives_identical_log(solo, tmp_path):
@@ -134,7 +134,7 @@ def test_log_round_trip_csv_and_diagnostics(solo, tmp_path):
 def test_progress_bar_only_on_a_tty():
     import io
 
-    from sim.progress import Progress
+    from quadwbc.sim.progress import Progress
 
     plain = io.StringIO()
     p = Progress(1.0, stream=plain)

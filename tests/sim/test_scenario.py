@@ -3,16 +3,16 @@ import math
 import numpy as np
 import pytest
 
-import sim
-from sim.scenario import (
+from quadwbc import sim
+from quadwbc.sim.scenario import (
     ScenarioError,
     ScenarioOptions,
     build_scenario,
     parse_terrain,
     run_scenario,
 )
-from trajopt import GaitSchedule, TrajoptError
-from trajopt.heuristic import generate
+from quadwbc.trajopt import GaitSchedule, TrajoptError
+from quadwbc.trajopt.heuristic import generate
 
 
 @pytest.mark.parametrize(
@@ -61,7 +61,7 @@ def test_push_after_the_end_and_bad_terrain():
 def test_reference_for_another_robot_is_rejected(tmp_path):
     from dataclasses import replace
 
-    import models
+    from quadwbc import models
 
     solo = models.load("solo12")
     ref = generate(solo, GaitSchedule.named("stand"), (0, 0, 0), duration=0.1, dt=0.05)
@@ -82,7 +82,7 @@ def test_build_starts_at_rest_on_the_reference(tmp_path):
 
 
 def test_saved_reference_is_tracked_from_its_first_state(tmp_path):
-    import models
+    from quadwbc import models
 
     solo = models.load("solo12")
     g = GaitSchedule.named("trot")
@@ -151,7 +151,7 @@ class _FakeViewer:
 
 
 def test_live_view_wrapper_draws_the_true_state_and_delegates():
-    from sim.scenario import LiveView
+    from quadwbc.sim.scenario import LiveView
 
     sc = build_scenario(ScenarioOptions(controller="rnea-pd", gait="stand", speed=(0, 0, 0),
                                         duration=0.05))

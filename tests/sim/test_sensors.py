@@ -6,8 +6,8 @@ import pinocchio as pin
 import pytest
 from sim_helpers import HoldController, pd_hold, raised
 
-import sim
-from sim import ContactSwitch, EncoderModel, FootForceSensor, ImuModel, SensorSuite
+from quadwbc import sim
+from quadwbc.sim import ContactSwitch, EncoderModel, FootForceSensor, ImuModel, SensorSuite
 
 
 def _standing(robot, steps=1500):
@@ -64,7 +64,7 @@ def test_encoder_quantisation_and_noise():
 
 
 def sim_robot():
-    import models
+    from quadwbc import models
 
     return models.load("solo12")
 

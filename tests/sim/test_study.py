@@ -7,12 +7,12 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import models
-from sim.cli import main
-from sim.measured import save_measured
-from sim.servo_trot import ServoGaitConfig, ServoTrotController
-from sim.study import StudyCase, StudyError, impact_metrics, run_case, run_surfaces
-from trajopt.gait import GaitSchedule
+from quadwbc import models
+from quadwbc.sim.cli import main
+from quadwbc.sim.measured import save_measured
+from quadwbc.sim.servo_trot import ServoGaitConfig, ServoTrotController
+from quadwbc.sim.study import StudyCase, StudyError, impact_metrics, run_case, run_surfaces
+from quadwbc.trajopt.gait import GaitSchedule
 
 
 @pytest.fixture(scope="module")
@@ -105,8 +105,8 @@ def test_servo_targets_continuous_and_ik_matches_pinocchio(robot):
     P = np.array([ctrl.foot_targets(t) for t in ts])
     assert np.max(np.abs(np.diff(P, axis=0))) < 2e-4  # no jumps at touchdown/lift-off
     # the motor set-points put the Pinocchio closed chain's foot on the target
-    from models.closure import ClosureKinematics
-    from models.fivebar12 import leg_geometry
+    from quadwbc.models.closure import ClosureKinematics
+    from quadwbc.models.fivebar12 import leg_geometry
 
     ck = ClosureKinematics(robot)
     m, d = robot.model, robot.new_data()
@@ -141,7 +141,7 @@ def test_bad_case_one_clear_message(kw, message):
 
 
 def test_servo_controller_rejects_tree_robots():
-    from sim.errors import InvalidParameter
+    from quadwbc.sim.errors import InvalidParameter
 
     with pytest.raises(InvalidParameter, match="a five-bar quadruped"):
         ServoTrotController(models.load("solo12"), GaitSchedule.named("trot", 1.5))

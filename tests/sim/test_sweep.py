@@ -6,9 +6,9 @@ from dataclasses import replace
 
 import pytest
 
-from sim.cli import main
-from sim.study import StudyCase
-from sim.sweep import SweepError, SweepSpec, connect, run_distributed, run_serial, run_sweep
+from quadwbc.sim.cli import main
+from quadwbc.sim.study import StudyCase
+from quadwbc.sim.sweep import SweepError, SweepSpec, connect, run_distributed, run_serial, run_sweep
 
 BASE = StudyCase(frequency=2.0, duration=0.55, settle_time=0.0)
 

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-import sim
-from sim import Flat, Heightfield, Patch, Patches, Slope, Steps, make_terrain
+from quadwbc import sim
+from quadwbc.sim import Flat, Heightfield, Patch, Patches, Slope, Steps, make_terrain
 
 
 def _fd_normal(t, x, y, h=1e-6):
@@ -78,7 +78,7 @@ def test_patches_carry_their_surface(solo):
 
 def test_ice_patch_changes_friction_under_the_feet(solo):
     """A foot sliding at 0.5 m/s: full Coulomb force on hard ground, ~1/16 of it on ice."""
-    from sim.contact import ContactModel
+    from quadwbc.sim.contact import ContactModel
 
     t = make_terrain("ice_patch", x_min=0.5, x_max=1.5)
     surfaces = (sim.Surface.named("hard", solo), sim.Surface.named("ice", solo))

@@ -5,15 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import models
-import sim
-from sim.cli import main
+from quadwbc import models, sim
+from quadwbc.sim.cli import main
 
 
 @pytest.fixture(scope="module")
 def log_path(tmp_path_factory):
     """A short real run of solo12 standing under joint PD (0.2 s)."""
-    from models import Command
+    from quadwbc.models import Command
 
     robot = models.load("solo12")
 
@@ -117,7 +116,7 @@ def test_bad_options(log_path, tmp_path, capsys):
 
 
 def test_view_reference_of_another_robot(log_path, tmp_path, capsys):
-    from wbc.standing import standing_reference
+    from quadwbc.wbc.standing import standing_reference
 
     ref = standing_reference(models.load("go1"))
     ref.save(tmp_path / "go1_ref.npz")
@@ -137,8 +136,8 @@ def test_view_html_writes_one_file(log_path, tmp_path, capsys):
 
 def test_demo_runs_the_whole_pipeline(tmp_path, capsys):
     """``quad demo``: reference, WBC run, figures and the HTML replay, all written."""
-    import sim as sim_pkg
-    from trajopt.reference import Reference
+    from quadwbc import sim as sim_pkg
+    from quadwbc.trajopt.reference import Reference
 
     out = tmp_path / "demo"
     assert main(["demo", "--out", str(out), "--duration", "0.6"]) == 0

@@ -7,12 +7,11 @@ import socket
 import numpy as np
 import pytest
 
-import models
-import sim
-from sim import viz_terrain
-from sim.viz import FORCE_NODE, Viewer, VizStyle, rotation_y_to
-from sim.viz_replay import Replay, _decompose
-from sim.viz_server import VizServerError, start_server
+from quadwbc import models, sim
+from quadwbc.sim import viz_terrain
+from quadwbc.sim.viz import FORCE_NODE, Viewer, VizStyle, rotation_y_to
+from quadwbc.sim.viz_replay import Replay, _decompose
+from quadwbc.sim.viz_server import VizServerError, start_server
 
 
 @pytest.fixture(scope="module")
@@ -37,7 +36,7 @@ def test_rotation_y_to_maps_y_onto_the_direction():
 
 
 def test_force_arrows_start_at_the_sole_and_scale_with_the_force(solo, viewer):
-    from models.kinematics import foot_positions, leg_length
+    from quadwbc.models.kinematics import foot_positions, leg_length
 
     q = np.asarray(solo.q_nominal)
     weight = solo.mass * 9.81
@@ -196,8 +195,8 @@ def test_server_listens_on_loopback_only_and_takes_the_next_free_port():
 
 
 def test_live_view_controller_draws_at_the_frame_rate_and_forwards(solo):
-    from sim.viz_live import start_live_view
-    from wbc.standing import standing_reference
+    from quadwbc.sim.viz_live import start_live_view
+    from quadwbc.wbc.standing import standing_reference
 
     class Hold:
         calls = 0

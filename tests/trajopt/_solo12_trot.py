@@ -7,6 +7,6 @@ import functools
 
 @functools.cache
 def optimizer(mode: str = "kinodynamic"):
-    import trajopt
+    from quadwbc import trajopt
 
     return trajopt.TrajectoryOptimizer("solo12", "trot", 2, mode=mode)

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from sim.cli import main
-from trajopt import Reference
+from quadwbc.sim.cli import main
+from quadwbc.trajopt import Reference
 
 
 def test_trajopt_writes_a_reference_and_prints_progress(tmp_path, capfd):

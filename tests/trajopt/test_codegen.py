@@ -6,7 +6,7 @@ import casadi as ca
 import numpy as np
 import pytest
 
-from trajopt import codegen
+from quadwbc.trajopt import codegen
 
 
 @pytest.fixture

@@ -1,7 +1,13 @@
 import numpy as np
 import pytest
 
-from trajopt import GAIT_NAMES, GaitSchedule, InvalidGaitParameter, TrajoptError, UnknownGait
+from quadwbc.trajopt import (
+    GAIT_NAMES,
+    GaitSchedule,
+    InvalidGaitParameter,
+    TrajoptError,
+    UnknownGait,
+)
 
 
 def test_trot_pairs_diagonal_legs_half_a_period_apart():

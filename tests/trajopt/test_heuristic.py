@@ -4,10 +4,10 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import models
-from models.kinematics import FootKinematics, foot_positions, hip_positions_in_base
-from trajopt import GaitSchedule, InvalidHeuristicParameter
-from trajopt.heuristic import HeuristicOptions, generate
+from quadwbc import models
+from quadwbc.models.kinematics import FootKinematics, foot_positions, hip_positions_in_base
+from quadwbc.trajopt import GaitSchedule, InvalidHeuristicParameter
+from quadwbc.trajopt.heuristic import HeuristicOptions, generate
 
 G = 9.81
 
@@ -49,7 +49,7 @@ def test_contact_follows_the_gait_and_stance_feet_do_not_move(trot):
 
 
 def test_swing_clearance_and_soft_touchdown(solo, trot):
-    from models.kinematics import leg_length
+    from quadwbc.models.kinematics import leg_length
 
     apex = solo.foot_radius + 0.15 * leg_length(solo)
     assert trot.p_feet[:, :, 2].max() == pytest.approx(apex, abs=1e-4)
@@ -215,7 +215,7 @@ def test_start_up_reference_repeats_its_steady_last_period(solo):
 
 
 def _base_moment_residual(robot, ref):
-    from trajopt.external_forces import external_forces
+    from quadwbc.trajopt.external_forces import external_forces
 
     d = robot.new_data()
     out = []
@@ -241,7 +241,7 @@ def test_sway_keeps_the_pace_balanced_and_leaves_the_trot_alone(solo):
 
 
 def test_periodic_sway_solves_the_pendulum():
-    from trajopt.sway import PeriodicSway, center_of_pressure
+    from quadwbc.trajopt.sway import PeriodicSway, center_of_pressure
 
     P, w2 = 0.5, 40.0
     ints = [[(td, td + 0.3) for td in np.arange(-1.0, 2.0, P) + off]
@@ -309,9 +309,9 @@ def test_swing_clears_a_step_up(solo):
 
 
 def test_closed_chain_robot_keeps_its_loops_closed_and_passive_joints_free():
-    from models.closed_chain import ClosedChainKinematics
-    from sim.closure import kkt_acceleration
-    from trajopt.external_forces import external_forces
+    from quadwbc.models.closed_chain import ClosedChainKinematics
+    from quadwbc.sim.closure import kkt_acceleration
+    from quadwbc.trajopt.external_forces import external_forces
 
     five = models.load("fivebar12")
     g = GaitSchedule.named("trot")
@@ -357,7 +357,7 @@ def test_swaying_gait_sways_in_on_four_feet_before_stepping(solo):
 
 
 def test_force_distribution_stays_in_the_cone_when_the_balance_is_impossible():
-    from trajopt.heuristic import _distribute
+    from quadwbc.trajopt.heuristic import _distribute
 
     q = np.array([0, 0, 0.24, 0, 0, 0, 1.0])
     A_lin = np.hstack([np.eye(3), np.eye(3)])
@@ -387,7 +387,7 @@ def pace(solo):
 
 
 def test_pace_stance_narrows_to_the_hips_and_its_sway_fits_friction(solo, pace):
-    from trajopt.sway import PeriodicSway, fit_stance
+    from quadwbc.trajopt.sway import PeriodicSway, fit_stance
 
     hips_y = hip_positions_in_base(solo)[:, 1]
     nominal_y = (foot_positions(solo, solo.q_nominal) - solo.q_nominal[:3])[:, 1]
@@ -417,7 +417,7 @@ def test_pace_stance_narrows_to_the_hips_and_its_sway_fits_friction(solo, pace):
 def test_whole_body_centre_of_pressure_lies_on_the_support_line(solo, pace):
     """The RNEA base wrench (legs included) has its centre of pressure on the line of
     the two stance feet (lateral offset < 2 mm; 1.5-2 cm with the pendulum alone)."""
-    from trajopt.external_forces import external_forces
+    from quadwbc.trajopt.external_forces import external_forces
 
     d = solo.new_data()
     for pair in ([True, False, True, False], [False, True, False, True]):
@@ -439,7 +439,7 @@ def test_whole_body_centre_of_pressure_lies_on_the_support_line(solo, pace):
 
 
 def test_line_support_gaits_bounce_for_equal_foot_loads(solo, pace):
-    from trajopt.sway import line_support_axes
+    from quadwbc.trajopt.sway import line_support_axes
 
     two = _two_foot_knots(pace, [True, False, True, False])
     per_foot = pace.f_feet[two][:, [0, 2], 2].mean()
@@ -449,7 +449,7 @@ def test_line_support_gaits_bounce_for_equal_foot_loads(solo, pace):
     for name, expect in (("pace", (False, True)), ("bound", (True, False)),
                          ("trot", (False, False)), ("walk", (False, False))):
         g = GaitSchedule.named(name)
-        from trajopt.footholds import stance_intervals
+        from quadwbc.trajopt.footholds import stance_intervals
 
         ints = [stance_intervals(g, leg, 0.0, g.period, None) for leg in range(4)]
         nxy = np.array([[0.2, 0.15], [0.2, -0.15], [-0.2, 0.15], [-0.2, -0.15]])
@@ -474,7 +474,7 @@ def test_line_support_options_are_validated():
 def test_base_path_closed_form_matches_integrating_the_twist(speed):
     """BasePath's closed form = RK4 of ψ̇ = r ω, ṗ = R(ψ) r (vx, vy) (ramp included),
     forwards and backwards from the anchor pose at t = 0."""
-    from trajopt.footholds import BasePath, SpeedProfile
+    from quadwbc.trajopt.footholds import BasePath, SpeedProfile
 
     profile = SpeedProfile(speed, t_start=0.4, ramp_time=0.7)
     path = BasePath(profile, np.array([0.1, -0.2]), 0.3)

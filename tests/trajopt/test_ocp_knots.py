@@ -11,9 +11,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import models
-from trajopt.gait import GaitSchedule
-from trajopt.ocp import KinodynamicSettings, build_kinodynamic
+from quadwbc import models
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.ocp import KinodynamicSettings, build_kinodynamic
 
 NAMES = ("nlp_f", "nlp_g", "nlp_grad_f", "nlp_jac_g", "nlp_hess_l")
 
@@ -67,7 +67,7 @@ def test_same_nlp_and_derivatives(problems):
 
 def test_failed_compile_falls_back_to_the_vm(monkeypatch, tmp_path):
     """A compiler failure warns, names the functions, and leaves the same NLP (VM)."""
-    from trajopt import codegen
+    from quadwbc.trajopt import codegen
 
     monkeypatch.setenv("QUADWBC_CACHE", str(tmp_path))
     monkeypatch.setattr(codegen, "DEFAULT_FLAGS", ("-fno-such-flag-xyz",))

@@ -12,8 +12,8 @@ import pytest
 from _solo12_trot import optimizer
 from test_reference import OMEGA, P, make_reference
 
-import trajopt
-from trajopt import InvalidReference
+from quadwbc import trajopt
+from quadwbc.trajopt import InvalidReference
 
 FIELDS = ("q", "v", "a", "p_feet", "v_feet", "a_feet", "f_feet", "tau")
 
@@ -29,9 +29,9 @@ def _same_sample(a, b, atol):
 
 def _straight_reference():
     """Seed 000's heuristic trot over one cycle: a translation stride (dyaw = 0)."""
-    import models
-    from trajopt import heuristic
-    from trajopt.gait import GaitSchedule
+    from quadwbc import models
+    from quadwbc.trajopt import heuristic
+    from quadwbc.trajopt.gait import GaitSchedule
 
     return heuristic.generate(models.load("solo12"), GaitSchedule.named("trot", 1 / P),
                               speed=(0.3, 0.05, 0.0), duration=P, dt=0.01)

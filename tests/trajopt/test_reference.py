@@ -4,7 +4,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from trajopt import InvalidReference, Reference, ReferenceFileError, TrajoptError
+from quadwbc.trajopt import InvalidReference, Reference, ReferenceFileError, TrajoptError
 
 F = 1.5  # gait frequency [Hz]
 P = 1.0 / F

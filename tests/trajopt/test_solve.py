@@ -13,10 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import models
-import trajopt
-from models.kinematics import leg_length
-from trajopt.ocp import KinodynamicSettings
+from quadwbc import models, trajopt
+from quadwbc.models.kinematics import leg_length
+from quadwbc.trajopt.ocp import KinodynamicSettings
 
 sys.path.insert(0, str(Path(__file__).parent))
 from _rnea import rnea_with_foot_forces  # noqa: E402

@@ -10,10 +10,9 @@ import numpy as np
 import pytest
 from _rnea import rnea_with_foot_forces
 
-import models
-import trajopt
-from models.closure import ClosureKinematics
-from trajopt.ocp import KinodynamicSettings
+from quadwbc import models, trajopt
+from quadwbc.models.closure import ClosureKinematics
+from quadwbc.trajopt.ocp import KinodynamicSettings
 
 FREQUENCY, SPEED = 1.5, (0.1, 0.0, 0.0)
 
@@ -96,8 +95,8 @@ def test_srbd_mode_closes_the_loops_through_its_ik():
 
 def test_wbc_tracks_the_optimized_fivebar_trot(solved, tmp_path):
     """The optimized reference, tracked by the WBC on hard ground: no fall, loops closed."""
-    import sim
-    from sim.scenario import ScenarioOptions, run_scenario
+    from quadwbc import sim
+    from quadwbc.sim.scenario import ScenarioOptions, run_scenario
 
     robot, ref, _ = solved
     path, out = tmp_path / "fivebar_trot.npz", tmp_path / "run.npz"

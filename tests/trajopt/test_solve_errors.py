@@ -9,10 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-import models
-import trajopt
-from trajopt import InvalidSolveParameter, TrajoptFailed, UnknownGait
-from trajopt.ocp import KinodynamicSettings
+from quadwbc import models, trajopt
+from quadwbc.trajopt import InvalidSolveParameter, TrajoptFailed, UnknownGait
+from quadwbc.trajopt.ocp import KinodynamicSettings
 
 sys.path.insert(0, str(Path(__file__).parent))
 from _solo12_trot import optimizer  # noqa: E402

@@ -74,7 +74,7 @@ def test_srbd_warm_resolve(solved):
 
 def test_srbd_bound_is_refused_when_its_torques_exceed_the_limits():
     """SRBD has no torque model: the labelled solo12 bound needs > tau_max and is refused."""
-    import trajopt
+    from quadwbc import trajopt
 
     with pytest.raises(trajopt.TrajoptFailed, match=r"exceeds the torque limits once labelled: "
                                                     r"status Solve_Succeeded .* x tau_max"):
@@ -83,7 +83,7 @@ def test_srbd_bound_is_refused_when_its_torques_exceed_the_limits():
 
 @pytest.mark.parametrize("gait", ["pace", "walk"])
 def test_srbd_other_gaits(gait):
-    import trajopt
+    from quadwbc import trajopt
 
     ref, rep = trajopt.solve("solo12", gait, 1.5, 1, (0.3, 0.0, 0.0), mode="srbd")
     assert rep.success and ref.gait == gait
@@ -97,10 +97,10 @@ def test_srbd_other_gaits(gait):
 @pytest.mark.parametrize("name", ["solo12", "go1"])
 def test_batched_ik_agrees_with_knot_by_knot_ik(name):
     """trajectory_ik (all knots at once) = models.ik.whole_body_ik knot by knot."""
-    import models
-    from models.ik import ACCEPT, whole_body_ik
-    from models.kinematics import foot_positions
-    from trajopt.srbd_ik import solved, trajectory_ik
+    from quadwbc import models
+    from quadwbc.models.ik import ACCEPT, whole_body_ik
+    from quadwbc.models.kinematics import foot_positions
+    from quadwbc.trajopt.srbd_ik import solved, trajectory_ik
 
     robot = models.load(name)
     rng = np.random.default_rng(5)
@@ -127,8 +127,8 @@ def test_srbd_unreachable_footholds_name_the_knot():
     """A solution whose foothold lies out of the legs' reach: one line naming the knot."""
     from dataclasses import replace
 
-    from trajopt.errors import TrajoptError
-    from trajopt.solve import stride_of
+    from quadwbc.trajopt.errors import TrajoptError
+    from quadwbc.trajopt.solve import stride_of
 
     opt = optimizer("srbd")
     prob, ctx = opt.problem, opt.problem.ctx

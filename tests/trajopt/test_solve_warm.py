@@ -82,7 +82,7 @@ def test_failed_warm_resolve_falls_back_to_a_cold_solve(cold, caplog):
     import importlib
     import logging
 
-    solve_module = importlib.import_module("trajopt.solve")  # trajopt.solve is the function
+    solve_module = importlib.import_module("quadwbc.trajopt.solve")  # trajopt.solve is the function
 
     opt = optimizer()
     opt.solve(1.5, (0.3, 0.0, 0.0))
@@ -90,7 +90,7 @@ def test_failed_warm_resolve_falls_back_to_a_cold_solve(cold, caplog):
     opt._warm_solver = opt.problem.with_options(
         {**solve_module._WARM_OPTIONS, "ipopt.max_iter": 1})
     try:
-        with caplog.at_level(logging.INFO, logger="trajopt.solve"):
+        with caplog.at_level(logging.INFO, logger="quadwbc.trajopt.solve"):
             ref, rep = opt.solve(1.5, (0.35, 0.0, 0.0))
     finally:
         opt._warm_solver = saved

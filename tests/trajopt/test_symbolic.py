@@ -6,9 +6,9 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import models
-from trajopt.errors import UnknownFrame, UnsupportedJoint
-from trajopt.symbolic import SymbolicModel
+from quadwbc import models
+from quadwbc.trajopt.errors import UnknownFrame, UnsupportedJoint
+from quadwbc.trajopt.symbolic import SymbolicModel
 
 N_STATES = 100
 TOL = 1e-9

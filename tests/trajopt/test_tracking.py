@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from _solo12_trot import optimizer
 
-import models
+from quadwbc import models
 
 
 def test_the_optimized_trot_is_tracked_for_ten_seconds_and_its_force_error_reported(tmp_path):
-    from sim.scenario import ScenarioOptions, run_scenario
+    from quadwbc.sim.scenario import ScenarioOptions, run_scenario
 
     robot = models.load("solo12")
     ref, _ = optimizer().solve(1.5, (0.3, 0.0, 0.0), warm=False)

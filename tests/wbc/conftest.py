@@ -1,7 +1,6 @@
 import pytest
 
-import models
-import wbc
+from quadwbc import models, wbc
 
 
 @pytest.fixture(scope="session")
@@ -11,8 +10,8 @@ def solo12():
 
 @pytest.fixture(scope="session")
 def solo12_trot_reference(solo12):
-    from trajopt.gait import GaitSchedule
-    from trajopt.heuristic import generate
+    from quadwbc.trajopt.gait import GaitSchedule
+    from quadwbc.trajopt.heuristic import generate
 
     return generate(solo12, GaitSchedule.named("trot", 1.5), speed=(0.3, 0.0, 0.0), dt=0.005)
 

@@ -2,12 +2,11 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-import models
-import sim
-from trajopt import GaitSchedule
-from trajopt.heuristic import HeuristicOptions, generate
-from wbc.baseline import BASELINE_DIAGNOSTIC_KEYS, RneaPdConfig, RneaPdController
-from wbc.errors import WBCConfigError, WBCError
+from quadwbc import models, sim
+from quadwbc.trajopt import GaitSchedule
+from quadwbc.trajopt.heuristic import HeuristicOptions, generate
+from quadwbc.wbc.baseline import BASELINE_DIAGNOSTIC_KEYS, RneaPdConfig, RneaPdController
+from quadwbc.wbc.errors import WBCConfigError, WBCError
 
 
 @pytest.fixture(scope="module")

@@ -3,7 +3,7 @@
 import numpy as np
 from wbc_helpers import readings_for
 
-import wbc
+from quadwbc import wbc
 
 
 def _build(controller, t, q, v):
@@ -91,7 +91,7 @@ def test_problem_copy_is_independent(standing_controller, solo12):
 
 def test_line_weights_kernel_matches_weighted_variances():
     """_kernels.line_weights against numpy: activation-weighted variances, heading frame."""
-    from wbc import _kernels
+    from quadwbc.wbc import _kernels
 
     rng = np.random.default_rng(2)
     for _ in range(20):

@@ -8,11 +8,10 @@ import numpy as np
 import pytest
 from wbc_helpers import qp_forces, roll_pitch, run_closed_loop
 
-import models
-import wbc
-from models.kinematics import leg_length
-from trajopt.gait import GaitSchedule
-from trajopt.heuristic import generate
+from quadwbc import models, wbc
+from quadwbc.models.kinematics import leg_length
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.heuristic import generate
 
 ROBOTS = ["solo12", "go1", "anymal_c", "bionic16"]
 STAND_S, TROT_S = 5.0, 10.0  # the issue's must-show durations
@@ -116,7 +115,7 @@ def test_bound_at_its_default_duty_tracks_the_optimized_reference(solo12):
     torque_margin 0.85); a velocity dead zone of 0.02 m/s in the foothold feedback
     makes this one fall at 2.2 s.
     """
-    import trajopt
+    from quadwbc import trajopt
 
     cfg = wbc.WBCConfig()
     ref, report = trajopt.solve(solo12, "bound", 1.5, 1, (0.3, 0.0, 0.0), mu=0.6)
@@ -130,7 +129,7 @@ def test_base_position_rows_across_a_line_support_are_weighted_down():
     to line_weight across a front pair (a pace's side pair)."""
     import types
 
-    from wbc.tasks import BaseTask
+    from quadwbc.wbc.tasks import BaseTask
 
     task = BaseTask(1.0, 1.0, 1.0, 1.0, w_lin=10.0, w_ang=10.0, line_weight=0.3)
     feet = np.array([[0.2, 0.15, 0], [0.2, -0.15, 0], [-0.2, 0.15, 0], [-0.2, -0.15, 0]])
@@ -183,7 +182,7 @@ def test_solo12_trot_recovers_from_lateral_push(solo12, t_push, side):
     4.7 cm (+y at 1.0 s) and 0.9 cm (-y at 1.17 s)); roll and pitch within ±5° from
     1.5 s after the push on (measured: under 1.2° throughout); zero fallbacks.
     """
-    import sim
+    from quadwbc import sim
 
     ref = generate(solo12, GaitSchedule.named("trot", 1.5), speed=(0.3, 0.0, 0.0), dt=0.005)
     push = sim.Push(t_start=t_push, duration=0.1,

@@ -13,13 +13,11 @@ import pinocchio as pin
 import pytest
 from wbc_helpers import physics_dt_for, qp_forces, readings_for
 
-import models
-import sim
-import wbc
-from models.closure import ClosureKinematics
-from models.kinematics import FootKinematics
-from trajopt.gait import GaitSchedule
-from trajopt.heuristic import HeuristicOptions, generate
+from quadwbc import models, sim, wbc
+from quadwbc.models.closure import ClosureKinematics
+from quadwbc.models.kinematics import FootKinematics
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.heuristic import HeuristicOptions, generate
 
 STAND_S, TROT_S, SPEED = 3.0, 3.0, 0.1
 
@@ -166,8 +164,8 @@ def test_fivebar12_stands_and_trots(five, five_trot, surface):
 
 def test_fallback_qp_keeps_closure_and_passive_rows_hard(five, five_trot):
     """The relaxed QP slackens tasks' rows but never the closure or passive-torque rows."""
-    from wbc.fallback import relaxed_problem
-    from wbc.solvers import ProxSuiteBackend
+    from quadwbc.wbc.fallback import relaxed_problem
+    from quadwbc.wbc.solvers import ProxSuiteBackend
 
     c = wbc.WholeBodyController(five, wbc.WBCConfig(), reference=five_trot)
     t, q, v = next(_perturbed_states(five, five_trot, np.random.default_rng(5), 1))
@@ -188,7 +186,7 @@ def test_fallback_qp_keeps_closure_and_passive_rows_hard(five, five_trot):
 def test_closure_terms_equal_models_closure(five):
     """``RobotState``'s closure terms (read from its computeAllTerms data) equal
     ``ClosureKinematics.terms`` on and off the closure manifold."""
-    from wbc.robot_state import RobotState
+    from quadwbc.wbc.robot_state import RobotState
 
     st, ck = RobotState(five), ClosureKinematics(five)
     rng = np.random.default_rng(11)

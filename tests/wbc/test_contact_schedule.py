@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from wbc import ContactBlender
+from quadwbc.wbc import ContactBlender
 
 
 def test_activation_ramps_and_is_continuous(solo12_trot_reference):
@@ -58,8 +58,8 @@ def test_swing_progress_runs_from_lift_off_to_touchdown(solo12_trot_reference):
 
 
 def test_line_support_is_found_in_pace_and_bound_only():
-    from trajopt.gait import GaitSchedule
-    from wbc.contact_schedule import has_line_support
+    from quadwbc.trajopt.gait import GaitSchedule
+    from quadwbc.wbc.contact_schedule import has_line_support
 
     ts = np.arange(0.0, 2.0, 1e-3)
     for name, line in (("trot", False), ("walk", False), ("pace", True), ("bound", True),
@@ -72,10 +72,9 @@ def test_line_support_is_found_in_pace_and_bound_only():
 def test_foothold_feedback_defaults_follow_the_support_pattern():
     import math
 
-    import models
-    import wbc
-    from trajopt.gait import GaitSchedule
-    from trajopt.heuristic import generate
+    from quadwbc import models, wbc
+    from quadwbc.trajopt.gait import GaitSchedule
+    from quadwbc.trajopt.heuristic import generate
 
     robot = models.load("solo12")
     t_capture = math.sqrt(robot.base_height_nominal / 9.81)

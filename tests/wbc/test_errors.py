@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from wbc_helpers import readings_for
 
-import wbc
-from wbc import MissingGroundTruth, UnknownSolver, WBCConfig, WBCConfigError
+from quadwbc import wbc
+from quadwbc.wbc import MissingGroundTruth, UnknownSolver, WBCConfig, WBCConfigError
 
 
 @pytest.mark.parametrize("mu", [0.0, -0.3, float("nan")])
@@ -73,7 +73,7 @@ def test_unknown_solver(solo12):
 
 
 def test_reference_for_another_robot(solo12):
-    import models
+    from quadwbc import models
 
     ref = wbc.standing_reference(models.load("go1"))
     with pytest.raises(WBCConfigError, match=r"reference: made for robot 'go1', not 'solo12'"):

@@ -3,9 +3,9 @@
 import numpy as np
 from wbc_helpers import readings_for
 
-import wbc
-from wbc import WBCConfig
-from wbc.fallback import relaxed_problem
+from quadwbc import wbc
+from quadwbc.wbc import WBCConfig
+from quadwbc.wbc.fallback import relaxed_problem
 
 
 def test_infeasible_tick_falls_back_to_relaxed_qp(solo12):
@@ -24,7 +24,7 @@ def test_infeasible_tick_falls_back_to_relaxed_qp(solo12):
     # and it really needed the slack: the nominal problem is infeasible (quadprog agrees)
     import qpsolvers
 
-    from wbc.solvers import to_qpsolvers
+    from quadwbc.wbc.solvers import to_qpsolvers
 
     sol = qpsolvers.solve_problem(to_qpsolvers(c.builder.problem), solver="quadprog")
     assert not sol.found

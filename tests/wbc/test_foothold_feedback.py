@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from wbc import _kernels
+from quadwbc.wbc import _kernels
 
 
 def _dead(e, band):

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from wbc.constraints import pyramid_rows
+from quadwbc.wbc.constraints import pyramid_rows
 
 
 @pytest.mark.parametrize("facets", [4, 8])

@@ -9,9 +9,8 @@ import dataclasses
 import numpy as np
 from wbc_helpers import physics_dt_for
 
-import sim
-import wbc
-from wbc.solvers import proxsuite_backend
+from quadwbc import sim, wbc
+from quadwbc.wbc.solvers import proxsuite_backend
 
 #: Wall-clock columns (the only ones allowed to differ between two runs).
 TIMING = ("qp_solve_time_us", "tick_time_us")

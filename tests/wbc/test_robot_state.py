@@ -5,9 +5,9 @@ import pinocchio as pin
 import pytest
 from wbc_helpers import random_state
 
-import models
-from models.kinematics import FootKinematics
-from wbc import RobotState
+from quadwbc import models
+from quadwbc.models.kinematics import FootKinematics
+from quadwbc.wbc import RobotState
 
 
 @pytest.mark.parametrize("name", ["solo12", "bionic16"])
@@ -67,7 +67,7 @@ def test_dJv_is_the_derivative_of_foot_velocity_at_zero_acceleration(solo12):
 
 
 def test_kernel_log3_and_quaternion_match_pinocchio():
-    from wbc import _kernels
+    from quadwbc.wbc import _kernels
 
     rng = np.random.default_rng(4)
     out = np.zeros(3)

@@ -3,8 +3,8 @@
 import numpy as np
 import pytest
 
-import wbc
-from wbc.solvers import ProxSuiteBackend, make_backend
+from quadwbc import wbc
+from quadwbc.wbc.solvers import ProxSuiteBackend, make_backend
 
 pytestmark = pytest.mark.filterwarnings("ignore::PendingDeprecationWarning")
 

@@ -3,7 +3,7 @@
 import numpy as np
 from wbc_helpers import random_state
 
-from wbc import InverseDynamics, RobotState
+from quadwbc.wbc import InverseDynamics, RobotState
 
 
 def test_rnea_forms_agree_with_equations_of_motion(solo12):
@@ -24,7 +24,7 @@ def test_rnea_forms_agree_with_equations_of_motion(solo12):
 
 def test_static_stance_torques_balance_gravity(solo12):
     """Standing still with weight shared equally: base wrench residual is zero."""
-    import wbc
+    from quadwbc import wbc
 
     ref = wbc.standing_reference(solo12)
     st = RobotState(solo12)

@@ -2,7 +2,7 @@
 
 import numpy as np
 
-from models import SensorReadings, State
+from quadwbc.models import SensorReadings, State
 
 
 def readings_for(q, v, t=0.0):
@@ -31,7 +31,7 @@ def physics_dt_for(robot, control_dt=1e-3, cap=5e-4):
     import math
     import warnings
 
-    import sim
+    from quadwbc import sim
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -43,8 +43,7 @@ def run_closed_loop(robot, reference, duration, config=None, pushes=()):
     """WBC on the simulator (hard flat ground, 1 kHz control); returns (log, controller)."""
     import warnings
 
-    import sim
-    import wbc
+    from quadwbc import sim, wbc
 
     c = wbc.WholeBodyController(robot, config or wbc.WBCConfig(), reference=reference)
     with warnings.catch_warnings():
@@ -62,7 +61,7 @@ def roll_pitch(log):
 
 
 def qp_forces(log):
-    from models import LEG_NAMES
+    from quadwbc.models import LEG_NAMES
 
     return np.stack([np.stack([log.diagnostic(f"f_{leg}_{c}") for c in "xyz"], -1)
                      for leg in LEG_NAMES], 1)

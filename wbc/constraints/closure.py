@@ -24,10 +24,10 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from wbc.constraint import EqualityConstraint, InequalityConstraint
-from wbc.constraints.floating_base import FloatingBaseDynamics
-from wbc.context import TickContext
-from wbc.errors import WBCConfigError
+from quadwbc.wbc.constraint import EqualityConstraint, InequalityConstraint
+from quadwbc.wbc.constraints.floating_base import FloatingBaseDynamics
+from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.errors import WBCConfigError
 
 
 class LoopClosureConstraint(EqualityConstraint):

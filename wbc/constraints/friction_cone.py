@@ -6,10 +6,10 @@ import math
 
 import numpy as np
 
-from wbc import _kernels
-from wbc.constraint import INF, InequalityConstraint
-from wbc.context import TickContext
-from wbc.layout import VariableLayout
+from quadwbc.wbc import _kernels
+from quadwbc.wbc.constraint import INF, InequalityConstraint
+from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.layout import VariableLayout
 
 
 def pyramid_rows(mu: float, facets: int, normal: np.ndarray | None = None) -> np.ndarray:

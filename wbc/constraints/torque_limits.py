@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from wbc import _kernels
-from wbc.constraint import InequalityConstraint
-from wbc.context import TickContext
+from quadwbc.wbc import _kernels
+from quadwbc.wbc.constraint import InequalityConstraint
+from quadwbc.wbc.context import TickContext
 
 
 class TorqueLimits(InequalityConstraint):

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from wbc.errors import UnknownSolver
-from wbc.solvers.backend import QPBackend, QPSolution
-from wbc.solvers.proxsuite_backend import ProxSuiteBackend
-from wbc.solvers.qpsolvers_backend import QpsolversBackend, available_names, to_qpsolvers
+from quadwbc.wbc.errors import UnknownSolver
+from quadwbc.wbc.solvers.backend import QPBackend, QPSolution
+from quadwbc.wbc.solvers.proxsuite_backend import ProxSuiteBackend
+from quadwbc.wbc.solvers.qpsolvers_backend import QpsolversBackend, available_names, to_qpsolvers
 
 
 def make_backend(name: str, eps_abs: float = 1e-7, max_iter: int = 200) -> QPBackend:

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from wbc.problem import Problem
+from quadwbc.wbc.problem import Problem
 
 
 @dataclass(frozen=True)

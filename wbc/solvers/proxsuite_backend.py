@@ -49,9 +49,9 @@ def _import_proxsuite():
 
 proxsuite, PROXSUITE_BUILD = _import_proxsuite()
 
-from wbc import _kernels  # noqa: E402
-from wbc.problem import Problem  # noqa: E402
-from wbc.solvers.backend import QPBackend, QPSolution  # noqa: E402
+from quadwbc.wbc import _kernels  # noqa: E402
+from quadwbc.wbc.problem import Problem  # noqa: E402
+from quadwbc.wbc.solvers.backend import QPBackend, QPSolution  # noqa: E402
 
 _SOLVED = proxsuite.proxqp.QPSolverOutput.PROXQP_SOLVED
 

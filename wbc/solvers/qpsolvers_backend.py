@@ -8,10 +8,10 @@ import numpy as np
 import qpsolvers
 from scipy import sparse
 
-from wbc.constraint import INF
-from wbc.errors import UnknownSolver
-from wbc.problem import Problem
-from wbc.solvers.backend import QPBackend, QPSolution
+from quadwbc.wbc.constraint import INF
+from quadwbc.wbc.errors import UnknownSolver
+from quadwbc.wbc.problem import Problem
+from quadwbc.wbc.solvers.backend import QPBackend, QPSolution
 
 #: Backends that want scipy sparse matrices.
 _SPARSE = ("osqp",)

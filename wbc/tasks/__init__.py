@@ -1,11 +1,11 @@
 """Cost terms of the whole-body QP."""
 
-from wbc.tasks.base_task import BaseTask
-from wbc.tasks.contact_task import ContactAccelerationTask
-from wbc.tasks.force_task import ForceTask
-from wbc.tasks.posture_task import PostureTask
-from wbc.tasks.regularization_task import RegularizationTask
-from wbc.tasks.swing_foot_task import SwingFootTask
+from quadwbc.wbc.tasks.base_task import BaseTask
+from quadwbc.wbc.tasks.contact_task import ContactAccelerationTask
+from quadwbc.wbc.tasks.force_task import ForceTask
+from quadwbc.wbc.tasks.posture_task import PostureTask
+from quadwbc.wbc.tasks.regularization_task import RegularizationTask
+from quadwbc.wbc.tasks.swing_foot_task import SwingFootTask
 
 __all__ = [
     "BaseTask",

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from wbc.context import TickContext
-from wbc.task import Task
+from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.task import Task
 
 
 class ContactAccelerationTask(Task):

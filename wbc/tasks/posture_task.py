@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from wbc import _kernels
-from wbc.context import TickContext
-from wbc.layout import VariableLayout
-from wbc.task import Task
+from quadwbc.wbc import _kernels
+from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.layout import VariableLayout
+from quadwbc.wbc.task import Task
 
 
 class PostureTask(Task):

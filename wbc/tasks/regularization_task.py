@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from wbc.context import TickContext
-from wbc.layout import VariableLayout
-from wbc.task import Task
+from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.layout import VariableLayout
+from quadwbc.wbc.task import Task
 
 
 class RegularizationTask(Task):

@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 
-from wbc import _kernels
-from wbc.context import TickContext
-from wbc.task import Task
+from quadwbc.wbc import _kernels
+from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.task import Task
 
 
 class SwingFootTask(Task):
