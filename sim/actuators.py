@@ -12,9 +12,38 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from quadwbc.models import Robot
 from quadwbc.sim.errors import InvalidParameter
+
+
+@njit(cache=True, nogil=True)
+def drive_torque(tau_ff, kp, q_des, q, kd, v_des, v, lim, saturate):  # pragma: no cover
+    """One joint's PD drive: ``tau = tau_ff + kp (q_des - q) + kd (v_des - v)``.
+
+    Clipped to ``[-lim, lim]`` if ``saturate``; otherwise only a joint with ``lim = 0``
+    (passive) is zeroed. The only definition of the drive: :class:`Actuator` and the fused
+    evaluation (``sim.fused``) call it.
+    """
+    t = tau_ff + kp * (q_des - q) + kd * (v_des - v)
+    if saturate:
+        if t > lim:
+            t = lim
+        elif t < -lim:
+            t = -lim
+    elif lim == 0.0:
+        t = 0.0
+    return t
+
+
+@njit(cache=True, nogil=True)
+def drive_torques(tau_ff, q_des, v_des, kp, kd, q_j, v_j, tau_max, saturate, out
+                  ):  # pragma: no cover - compiled
+    """:func:`drive_torque` for every joint into ``out`` ``(nj,)``."""
+    for j in range(out.shape[0]):
+        out[j] = drive_torque(tau_ff[j], kp[j], q_des[j], q_j[j], kd[j], v_des[j], v_j[j],
+                              tau_max[j], saturate)
 
 
 class Actuator:
@@ -38,35 +67,31 @@ class Actuator:
         self.tau_max = np.where(act, np.asarray(robot.tau_max, dtype=float), 0.0)
         self.saturate = bool(saturate)
         self._tau = np.zeros(self.nj)
+        self._zero = np.zeros(self.nj)
+        self._no_limit = np.full(self.nj, np.inf)
         self.applied = np.zeros(self.nj)
 
     def reset(self) -> None:
         """Clear internal states."""
         self.applied.fill(0.0)
 
+    def _drive(self, cmd, q_j, v_j, tau_max, saturate: bool) -> np.ndarray:
+        z = self._zero
+        tau_ff, q_des, v_des, kp, kd = (z if x is None else x for x in cmd)
+        drive_torques(tau_ff, q_des, v_des, kp, kd, q_j, v_j, tau_max, saturate, self._tau)
+        return self._tau
+
     def demanded(self, cmd, q_j: np.ndarray, v_j: np.ndarray) -> np.ndarray:
-        """``tau_ff + kp (q_des - q) + kd (v_des - v)`` (unsaturated)."""
-        tau_ff, q_des, v_des, kp, kd = cmd
-        out = self._tau
-        out[:] = tau_ff
-        if kp is not None:
-            out += kp * (q_des - q_j)
-        if kd is not None:
-            out -= kd * (v_j - v_des) if v_des is not None else kd * v_j
-        return out
+        """``tau_ff + kp (q_des - q) + kd (v_des - v)`` (unsaturated; a None part is 0)."""
+        return self._drive(cmd, q_j, v_j, self._no_limit, True)
 
     def torque(self, cmd, q_j: np.ndarray, v_j: np.ndarray, commit: bool = True) -> np.ndarray:
-        """Applied joint torque ``(nj,)`` for a normalised command tuple.
+        """Applied joint torque ``(nj,)`` for a command tuple ``(tau_ff, q_des, v_des, kp, kd)``.
 
-        ``commit`` is False for intermediate integrator stages (internal states must not
-        take those demands).
+        A None part counts as 0. ``commit`` is False for intermediate integrator stages
+        (internal states must not take those demands).
         """
-        tau = self.demanded(cmd, q_j, v_j)
-        if self.saturate:
-            np.clip(tau, -self.tau_max, self.tau_max, out=tau)
-        else:
-            tau *= self.tau_max != 0.0
-        return tau
+        return self._drive(cmd, q_j, v_j, self.tau_max, self.saturate)
 
     def advance(self, dt: float, q_j: np.ndarray, v_j: np.ndarray) -> None:
         """Advance internal states by one physics step (nothing for the ideal drive)."""
@@ -151,8 +176,7 @@ class MotorModel(Actuator):
 
     def torque(self, cmd, q_j, v_j, commit: bool = True) -> np.ndarray:
         """Delivered torque plus friction."""
-        tau = self.demanded(cmd, q_j, v_j)
-        np.clip(tau, -self.tau_max, self.tau_max, out=tau)
+        tau = self._drive(cmd, q_j, v_j, self.tau_max, True)
         self._envelope(tau, v_j)
         p = self.params
         if math.isinf(p.bandwidth_hz):

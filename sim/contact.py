@@ -1,26 +1,12 @@
-"""Penalty contact between the foot spheres and the terrain (seed 001, eqs. 7-8).
+"""Penalty contact between the foot spheres and the terrain (the five-bar paper, eqs. 7-8).
 
-For each foot ``i`` with sphere centre ``p_i`` and radius ``r``, terrain height ``h`` and
-unit normal ``n`` at ``(p_x, p_y)``:
-
-* penetration ``delta = r - (p_z - h) n_z`` (sphere-plane distance), contact point
-  ``c = p - r n`` (the sphere bottom along the normal), penetration rate
-  ``delta_dot = -v_c . n`` with ``v_c`` the velocity of the foot's material point at ``c``;
-* normal force (eq. 8), only while ``delta > 0`` and never pulling:
-  ``F_n = max(0, K delta + B delta^m delta_dot)``;
-* tangential force (eq. 7): a spring-damper to the anchor set at touchdown,
-  ``F_t = -K_t e - B_t v_t``, where ``e = c_material - anchor`` is the tangential spring
-  deflection (integrated from the slip velocity ``v_t`` of the material point, so a
-  rolling foot does not stretch it) and ``v_t = v_c - (v_c . n) n``; clipped to the
-  Coulomb cone ``|F_t| <= mu F_n``. While clipped the anchor slides: ``e`` is reset to
-  ``-F_t / K_t`` so the spring alone carries the friction force (stick/slip). Each step
-  the deflection then follows the slip motion, ``e <- e + v_t dt``.
-
-The force returned is the force ON the robot, ``F = F_n n + F_t``, in the world frame.
-Everything is vectorised over the feet with preallocated buffers. ``fused_kernel()``
-returns the same law compiled with numba (if installed), fused with the joint-space
-mapping of ``sim.dynamics`` and the ideal joint drive, for speed; the numpy methods here are
-its reference implementation (the tests compare them).
+``ContactModel`` holds the per-foot contact state (terrain normal and height, law
+parameters, tangential spring deflection, forces, flags) in two arenas and evaluates the
+law of ``sim.contact_law`` (the ``@njit`` functions that define it, also called by the
+fused evaluation ``sim.fused``): :meth:`geometry` (penetration and contact points),
+:meth:`forces` (forces for given material-point velocities), :meth:`advance` (adopt the
+committed tangential state). The force returned is the force ON the robot,
+``F = F_n n + F_t``, in the world frame.
 """
 
 from __future__ import annotations
@@ -29,14 +15,32 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from quadwbc.sim.contact_law import (
+    BA_ACT,
+    BA_ACTS,
+    BA_ANY,
+    BA_COLS,
+    BA_GEO,
+    BA_IN,
+    BA_INN,
+    BA_SLIP,
+    COMMIT,
+    FA_C,
+    FA_COLS,
+    FA_D,
+    FA_E,
+    FA_EN,
+    FA_F,
+    FA_FS,
+    FA_FSUM,
+    FA_H,
+    FA_N,
+    FA_PAR,
+    STAGE,
+    forces_all,
+    geometry_all,
+)
 from quadwbc.sim.surface import Surface
-
-# column layout of ContactModel.fa / .ba (shared with the compiled kernel)
-FA_N, FA_H, FA_PAR, FA_E, FA_EN, FA_F, FA_FS, FA_C, FA_D = 0, 3, 4, 10, 13, 16, 19, 22, 25
-FA_FSUM = 26
-FA_COLS = 29
-BA_IN, BA_INN, BA_ACT, BA_ACTS, BA_SLIP, BA_GEO, BA_ANY = 0, 1, 2, 3, 4, 5, 6
-BA_COLS = 7
 
 
 class ContactModel:
@@ -84,18 +88,11 @@ class ContactModel:
         self.slipping = ba[:, BA_SLIP]
         #: Accumulators over committed evaluations (the kernel adds the force, ORs contact).
         self.force_sum, self.any_contact = fa[:, FA_FSUM:FA_FSUM + 3], ba[:, BA_ANY]
-        #: Penetrating at the last ``geometry`` call (numpy path).
+        #: Penetrating at the last :meth:`geometry` call.
         self.active = ba[:, BA_GEO]
         self._surface_index = np.full(n, -1, dtype=np.intp)
         self.set_surface_index(np.zeros(n, dtype=np.intp))
-        self.F_n = np.zeros(n)
         self._xy = np.zeros((n, 2))
-        self._s = np.zeros(n)
-        self._s2 = np.zeros(n)
-        self._vt = np.zeros((n, 3))
-        self._et = np.zeros((n, 3))
-        self._ft = np.zeros((n, 3))
-        self._any_exponent = bool(np.any(self._params[:, 2] != 0.0))
 
     def set_surface_index(self, idx: np.ndarray) -> None:
         """Select each foot's surface parameters (0 = default, ``i`` = patch ``i``)."""
@@ -113,75 +110,43 @@ class ContactModel:
         self.force.fill(0.0)
         self.force_scratch.fill(0.0)
         self.active_committed.fill(False)
-        self.F_n.fill(0.0)
 
     def geometry(self, p_centres: np.ndarray, terrain) -> None:
         """Penetration, normal and contact point of each sphere centred at ``p_centres``."""
         self._xy[:] = p_centres[:, :2]
-        terrain.query(self._xy, self.h, self.normal)
-        if not self.uniform:
-            self.set_surface_index(terrain.surface_index(self._xy[:, 0], self._xy[:, 1]))
-        # delta = r - (p_z - h) n_z
-        np.subtract(p_centres[:, 2], self.h, out=self.delta)
-        self.delta *= self.normal[:, 2]
-        np.subtract(self.radius, self.delta, out=self.delta)
-        np.greater(self.delta, 0.0, out=self.active)
-        np.multiply(self.normal, -self.radius, out=self.points)
-        self.points += p_centres
+        self._query(terrain)
+        geometry_all(self.fa, self.ba, p_centres, self.radius)
 
-    def forces(self, v_points: np.ndarray, commit: bool) -> np.ndarray:
-        """Contact forces on the robot ``(n, 3)`` for material-point velocities ``v_points``.
+    def query_terrain(self, terrain, p0, p1, p2, p3) -> None:
+        """Terrain height, normal and surface under the four foot centres ``p0..p3``."""
+        xy = self._xy
+        xy[0], xy[1], xy[2], xy[3] = p0[:2], p1[:2], p2[:2], p3[:2]
+        self._query(terrain)
+
+    def _query(self, terrain) -> None:
+        xy = self._xy
+        terrain.query(xy, self.h, self.normal)
+        if not self.uniform:
+            self.set_surface_index(terrain.surface_index(xy[:, 0], xy[:, 1]))
+
+    def evaluate(self, v_points: np.ndarray, mode: int) -> np.ndarray:
+        """The law at the last :meth:`geometry` for material-point velocities ``v_points``.
 
         Args:
             v_points: World velocity of each foot's material point at ``points`` [m/s].
-            commit: Update the tangential spring state (touchdown anchors, slip); False for
-                intermediate integrator stages.
+            mode: ``sim.contact_law.STAGE`` (intermediate integrator stage: scratch slots),
+                ``COMMIT`` (the step's evaluation: next tangential state, adopted by
+                :meth:`advance`) or ``COMMIT_IN_PLACE``.
+
+        Returns:
+            The forces on the robot ``(n, 3)`` (a view of the committed or scratch slot).
         """
-        n = self.normal
-        active = self.active
-        delta = np.maximum(self.delta, 0.0, out=self._s2)
-        vn = np.einsum("ij,ij->i", v_points, n, out=self._s)
-        # F_n = K delta + B delta^m delta_dot, delta_dot = -v_n
-        if self._any_exponent:
-            damp = self.B * np.power(delta, self.m) * vn
-        else:
-            damp = np.multiply(self.B, vn)
-        F_n = np.multiply(self.K, delta, out=self.F_n)
-        F_n -= damp
-        F_n *= active
-        np.maximum(F_n, 0.0, out=F_n)
-        # tangential velocity and spring deflection (projected on the tangent plane)
-        vt = self._vt
-        np.multiply(n, vn[:, None], out=vt)
-        np.subtract(v_points, vt, out=vt)
-        et = self._et
-        en = np.einsum("ij,ij->i", self.e, n)
-        np.multiply(n, en[:, None], out=et)
-        np.subtract(self.e, et, out=et)
-        et *= self.in_contact[:, None]  # a fresh touchdown starts with e = 0
-        ft = self._ft
-        np.multiply(et, -self.K_t[:, None], out=ft)
-        ft -= self.B_t[:, None] * vt
-        ft_norm = np.sqrt(np.einsum("ij,ij->i", ft, ft))
-        limit = self.mu * F_n
-        slip = np.greater(ft_norm, limit, out=self.slipping)
-        slip &= active
-        scale = np.where(slip, limit / np.maximum(ft_norm, 1e-300), 1.0)
-        scale *= active
-        ft *= scale[:, None]
-        F = self.force if commit else self.force_scratch
-        np.multiply(n, F_n[:, None], out=F)
-        F += ft
-        (self.active_committed if commit else self.active_scratch)[:] = active
-        if commit:
-            # e <- e' + v_t dt, e' = e_t (stick) or -F_t / K_t (slip: the anchor slides so
-            # that the spring alone carries the clipped force)
-            Kt = self.K_t
-            slip_e = np.divide(-ft, Kt[:, None], out=np.zeros_like(ft), where=Kt[:, None] > 0)
-            e1 = np.where(slip[:, None], slip_e, et) + vt * self.dt
-            self._e_next[:] = e1 * active[:, None]
-            self._in_next[:] = active
-        return F
+        forces_all(self.fa, self.ba, v_points, mode, self.dt)
+        return self.force if mode != STAGE else self.force_scratch
+
+    def forces(self, v_points: np.ndarray, commit: bool) -> np.ndarray:
+        """:meth:`evaluate` with ``COMMIT`` (``commit``) or ``STAGE``."""
+        return self.evaluate(v_points, COMMIT if commit else STAGE)
 
     def advance(self) -> None:
         """Adopt the tangential state computed by the last ``commit=True`` evaluation."""
@@ -203,195 +168,3 @@ class ContactModel:
         d = np.where(self.active, self.delta, 0.0)
         e2 = np.einsum("ij,ij->i", self.e, self.e) * self.in_contact
         return float(0.5 * np.dot(self.K, d * d) + 0.5 * np.dot(self.K_t, e2))
-
-
-_KERNEL = None
-
-
-def numba_available() -> bool:
-    """Whether numba can be imported (the fast contact kernel needs it)."""
-    try:
-        import numba  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-def fused_kernel():
-    """The compiled per-evaluation kernel (numba ``njit``, cached on disk), built on first use.
-
-    ``kernel(p0, p1, p2, p3, J, q, v, sup, fa, ba, sc, ta, gen, tau_ff, q_des, v_des, kp,
-    kd, mode)`` with the foot centres ``p0..p3``, the arenas ``fa``/``ba`` of
-    ``ContactModel``, ``sc = [radius, dt, do_pd, saturate]`` and ``ta = [tau_j (committed),
-    tau_j (scratch), tau_max, sum of committed tau_j]`` ``(4, nj)``, writes the contact
-    forces ``F`` (the law
-    of :meth:`ContactModel.forces`), the generalized force
-    ``gen = sum_i J_c,i^T F_i (+ [0, tau_j])`` and, if ``do_pd``, the ideal drive torque
-    ``tau_j = clip(tau_ff + kp (q_des - q) + kd (v_des - v), -tau_max, tau_max)``.
-    ``sup[i]`` lists the velocity indices of foot ``i``'s support (-1 padded); ``J`` is
-    Pinocchio's world joint Jacobian ``data.J`` (see ``sim.dynamics``).
-    """
-    global _KERNEL
-    if _KERNEL is None:
-        from numba import njit
-
-        _KERNEL = njit(cache=True, nogil=True)(_kernel_py)
-    return _KERNEL
-
-
-def _kernel_py(p0, p1, p2, p3, J, q, v, sup, fa, ba, sc, ta, gen, tau_ff, q_des, v_des, kp,
-               kd, mode):  # pragma: no cover - compiled
-    # mode 0: intermediate stage (scratch slots, state untouched); 1: commit, next state into
-    # e_next/in_next; 2: commit and update e/in_contact in place (one evaluation per step)
-    radius = sc[0]
-    dt = sc[1]
-    do_pd = sc[2] != 0.0
-    saturate = sc[3] != 0.0
-    commit = mode != 0
-    fcol = FA_F if commit else FA_FS
-    acol = BA_ACT if commit else BA_ACTS
-    ecol = FA_E if mode == 2 else FA_EN
-    icol = BA_IN if mode == 2 else BA_INN
-    nv = v.shape[0]
-    for j in range(nv):
-        gen[j] = 0.0
-    ns = sup.shape[1]
-    for i in range(4):
-        if i == 0:
-            p = p0
-        elif i == 1:
-            p = p1
-        elif i == 2:
-            p = p2
-        else:
-            p = p3
-        nx = fa[i, FA_N]
-        ny = fa[i, FA_N + 1]
-        nz = fa[i, FA_N + 2]
-        d = radius - (p[2] - fa[i, FA_H]) * nz
-        fa[i, FA_D] = d
-        cx = p[0] - radius * nx
-        cy = p[1] - radius * ny
-        cz = p[2] - radius * nz
-        fa[i, FA_C] = cx
-        fa[i, FA_C + 1] = cy
-        fa[i, FA_C + 2] = cz
-        if d <= 0.0:
-            ba[i, acol] = False  # (the force sum and any-contact flag are unchanged)
-            ba[i, BA_SLIP] = False
-            fa[i, fcol] = 0.0
-            fa[i, fcol + 1] = 0.0
-            fa[i, fcol + 2] = 0.0
-            if commit:
-                fa[i, ecol] = 0.0
-                fa[i, ecol + 1] = 0.0
-                fa[i, ecol + 2] = 0.0
-                ba[i, icol] = False
-            continue
-        ba[i, acol] = True
-        K = fa[i, FA_PAR]
-        B = fa[i, FA_PAR + 1]
-        m = fa[i, FA_PAR + 2]
-        Kt = fa[i, FA_PAR + 3]
-        Bt = fa[i, FA_PAR + 4]
-        mu = fa[i, FA_PAR + 5]
-        # material-point velocity v_c = J_lin v_i + (J_ang v_i) x c
-        lx = ly = lz = ax = ay = az = 0.0
-        for k in range(ns):
-            j = sup[i, k]
-            if j < 0:
-                break
-            vj = v[j]
-            lx += J[0, j] * vj
-            ly += J[1, j] * vj
-            lz += J[2, j] * vj
-            ax += J[3, j] * vj
-            ay += J[4, j] * vj
-            az += J[5, j] * vj
-        vx = lx + ay * cz - az * cy
-        vy = ly + az * cx - ax * cz
-        vz = lz + ax * cy - ay * cx
-        vn = vx * nx + vy * ny + vz * nz
-        # normal: F_n = max(0, K d + B d^m d_dot), d_dot = -v_n
-        if m != 0.0:
-            damp = B * d ** m * vn
-        else:
-            damp = B * vn
-        fn = K * d - damp
-        if fn < 0.0:
-            fn = 0.0
-        # tangential: spring deflection e (tangent plane) and slip velocity v_t
-        tvx = vx - vn * nx
-        tvy = vy - vn * ny
-        tvz = vz - vn * nz
-        if ba[i, BA_IN]:
-            e0 = fa[i, FA_E]
-            e1 = fa[i, FA_E + 1]
-            e2 = fa[i, FA_E + 2]
-            en = e0 * nx + e1 * ny + e2 * nz
-            ex = e0 - en * nx
-            ey = e1 - en * ny
-            ez = e2 - en * nz
-        else:
-            ex = ey = ez = 0.0
-        fx = -Kt * ex - Bt * tvx
-        fy = -Kt * ey - Bt * tvy
-        fz = -Kt * ez - Bt * tvz
-        fnorm = (fx * fx + fy * fy + fz * fz) ** 0.5
-        lim = mu * fn
-        slipping = fnorm > lim
-        ba[i, BA_SLIP] = slipping
-        if slipping:
-            sc_ = lim / fnorm
-            fx *= sc_
-            fy *= sc_
-            fz *= sc_
-        Fx = fn * nx + fx
-        Fy = fn * ny + fy
-        Fz = fn * nz + fz
-        fa[i, fcol] = Fx
-        fa[i, fcol + 1] = Fy
-        fa[i, fcol + 2] = Fz
-        if commit:
-            fa[i, FA_FSUM] += Fx
-            fa[i, FA_FSUM + 1] += Fy
-            fa[i, FA_FSUM + 2] += Fz
-            ba[i, BA_ANY] = True
-            if slipping:
-                if Kt > 0.0:
-                    ex = -fx / Kt
-                    ey = -fy / Kt
-                    ez = -fz / Kt
-                else:
-                    ex = ey = ez = 0.0
-            fa[i, ecol] = ex + tvx * dt
-            fa[i, ecol + 1] = ey + tvy * dt
-            fa[i, ecol + 2] = ez + tvz * dt
-            ba[i, icol] = True
-        # generalized force J_lin^T F + J_ang^T (c x F)
-        wx = cy * Fz - cz * Fy
-        wy = cz * Fx - cx * Fz
-        wz = cx * Fy - cy * Fx
-        for k in range(ns):
-            j = sup[i, k]
-            if j < 0:
-                break
-            gen[j] += (J[0, j] * Fx + J[1, j] * Fy + J[2, j] * Fz
-                       + J[3, j] * wx + J[4, j] * wy + J[5, j] * wz)
-    if do_pd:
-        row = 0 if commit else 1
-        nj = ta.shape[1]
-        for j in range(nj):
-            t = tau_ff[j] + kp[j] * (q_des[j] - q[7 + j]) + kd[j] * (v_des[j] - v[6 + j])
-            lim_j = ta[2, j]
-            if saturate:
-                if t > lim_j:
-                    t = lim_j
-                elif t < -lim_j:
-                    t = -lim_j
-            elif lim_j == 0.0:
-                t = 0.0
-            ta[row, j] = t
-            if commit:
-                ta[3, j] += t
-            gen[6 + j] += t

@@ -7,6 +7,9 @@ which the velocity of any point ``c`` on the body of foot ``i`` is
 ``v_c = J_lin v_i + (J_ang v_i) x c`` with ``v_i = v`` masked to foot ``i``'s support, and
 a force ``F`` applied at ``c`` maps to the generalized force
 ``tau_c = J_lin^T F + J_ang^T (c x F)`` (the same as Pinocchio external forces, cheaper).
+Both maps are written once, as the ``@njit`` functions :func:`point_velocity` and
+:func:`add_point_force` that the methods below and the fused evaluation (``sim.fused``)
+call.
 The acceleration is Pinocchio's ABA, ``a = ABA(q, v, tau + sum_i tau_c,i)``.
 
 A robot with closed chains (``robot.loop_closures``) needs a constrained solve; another
@@ -17,8 +20,61 @@ from __future__ import annotations
 
 import numpy as np
 import pinocchio as pin
+from numba import njit
 
 from quadwbc.models import Robot
+from quadwbc.sim.errors import InvalidParameter
+
+
+@njit(cache=True, nogil=True)
+def point_velocity(J, sup, i, v, cx, cy, cz):  # pragma: no cover - compiled
+    """``v_c = J_lin v_i + (J_ang v_i) x c`` of foot ``i``'s body at the world point ``c``.
+
+    ``J`` is the world joint Jacobian ``data.J``, ``sup[i]`` the velocity indices of foot
+    ``i``'s support (-1 padded): ``v_i`` is ``v`` masked to them.
+    """
+    lx = ly = lz = ax = ay = az = 0.0
+    for k in range(sup.shape[1]):
+        j = sup[i, k]
+        if j < 0:
+            break
+        vj = v[j]
+        lx += J[0, j] * vj
+        ly += J[1, j] * vj
+        lz += J[2, j] * vj
+        ax += J[3, j] * vj
+        ay += J[4, j] * vj
+        az += J[5, j] * vj
+    return lx + ay * cz - az * cy, ly + az * cx - ax * cz, lz + ax * cy - ay * cx
+
+
+@njit(cache=True, nogil=True)
+def add_point_force(J, sup, i, cx, cy, cz, Fx, Fy, Fz, gen):  # pragma: no cover - compiled
+    """``gen += J_lin^T F + J_ang^T (c x F)`` over foot ``i``'s support (``tau + J^T F``)."""
+    wx = cy * Fz - cz * Fy
+    wy = cz * Fx - cx * Fz
+    wz = cx * Fy - cy * Fx
+    for k in range(sup.shape[1]):
+        j = sup[i, k]
+        if j < 0:
+            break
+        gen[j] += (J[0, j] * Fx + J[1, j] * Fy + J[2, j] * Fz
+                   + J[3, j] * wx + J[4, j] * wy + J[5, j] * wz)
+
+
+@njit(cache=True, nogil=True)
+def _point_velocities(J, sup, v, points, out):  # pragma: no cover - compiled
+    for i in range(points.shape[0]):
+        out[i, 0], out[i, 1], out[i, 2] = point_velocity(J, sup, i, v, points[i, 0],
+                                                         points[i, 1], points[i, 2])
+
+
+@njit(cache=True, nogil=True)
+def _generalized_force(J, sup, points, forces, gen):  # pragma: no cover - compiled
+    gen[:] = 0.0
+    for i in range(points.shape[0]):
+        add_point_force(J, sup, i, points[i, 0], points[i, 1], points[i, 2], forces[i, 0],
+                        forces[i, 1], forces[i, 2], gen)
 
 
 class ForwardDynamics:
@@ -54,8 +110,6 @@ class TreeDynamics(ForwardDynamics):
 
     def __init__(self, robot: Robot):
         if robot.loop_closures:
-            from quadwbc.sim.errors import InvalidParameter
-
             raise InvalidParameter(
                 "dynamics", "TreeDynamics", f"a closed-chain ForwardDynamics for {robot.name} "
                 f"({len(robot.loop_closures)} loop closures)"
@@ -93,11 +147,7 @@ class TreeDynamics(ForwardDynamics):
             and not v.flags.owndata for v, f in zip(self.foot_views, self._fids)
         )
         self._P = np.zeros((k, 3))
-        self._vm = np.zeros((k, nv))
-        self._Vs = np.zeros((6, k))
         self._V = np.zeros((k, 3))
-        self._W = np.zeros((6, k))
-        self._T = np.zeros((nv, k))
         self._tau = np.zeros(nv)
 
     def update(self, q: np.ndarray) -> np.ndarray:
@@ -122,22 +172,14 @@ class TreeDynamics(ForwardDynamics):
         return tuple(self.data.oMf[f].translation.copy() for f in self._fids)
 
     def point_velocities(self, v: np.ndarray, points: np.ndarray) -> np.ndarray:
-        """``v_c = J_lin v_i + (J_ang v_i) x c``."""
-        np.multiply(self.mask, v, out=self._vm)
-        np.dot(self.J, self._vm.T, out=self._Vs)
-        Vs = self._Vs
-        V = self._V
-        V[:] = np.cross(Vs[3:].T, points)
-        V += Vs[:3].T
-        return V
+        """``v_c = J_lin v_i + (J_ang v_i) x c`` (:func:`point_velocity` per foot)."""
+        _point_velocities(self.J, self.support, v, points, self._V)
+        return self._V
 
     def generalized_force(self, points: np.ndarray, forces: np.ndarray) -> np.ndarray:
-        """``sum_i mask_i * (J_lin^T F_i + J_ang^T (c_i x F_i))``."""
-        W = self._W
-        W[:3] = forces.T
-        W[3:] = np.cross(points, forces).T
-        np.dot(self.J.T, W, out=self._T)
-        return np.einsum("ji,ij->j", self._T, self.mask, out=self._tau)
+        """``sum_i J_lin,i^T F_i + J_ang,i^T (c_i x F_i)`` (:func:`add_point_force` per foot)."""
+        _generalized_force(self.J, self.support, points, forces, self._tau)
+        return self._tau
 
     def acceleration(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """Pinocchio ABA."""

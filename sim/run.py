@@ -18,7 +18,7 @@ from pathlib import Path
 import numba
 import numpy as np
 
-from quadwbc.models import Command
+from quadwbc.models import Command, Controller, DiagnosedController, RowDiagnosedController
 from quadwbc.sim.errors import InvalidParameter, SimulationDiverged
 from quadwbc.sim.log import Log, LogRecorder
 from quadwbc.sim.progress import Progress
@@ -94,7 +94,7 @@ def _state_code(q: np.ndarray, v: np.ndarray, v_joint_max: np.ndarray, base_spee
 
 def _check(sim, limits: DivergenceLimits, e0: float, e_scale: float, v_joint_max,
            with_energy: bool) -> str | None:
-    q, v = sim._q, sim._v
+    q, v = sim.q_view, sim.v_view
     code, value, j = _state_code(q, v, v_joint_max, limits.base_speed, limits.base_rate)
     if code == 1:
         return "NaN/Inf in the state"
@@ -117,6 +117,25 @@ def _check(sim, limits: DivergenceLimits, e0: float, e_scale: float, v_joint_max
     return None
 
 
+def _diagnostics_of(controller) -> tuple:
+    """``(diagnostics, diagnostics_into, names)`` of a controller (None where absent).
+
+    The names are ``controller.diagnostic_names`` (``models.DiagnosedController``). A
+    controller that has ``diagnostics()`` but no ``diagnostic_names`` (written before the
+    protocol had it) is still accepted: ``names`` is None and the run loop takes the keys
+    of its first ``diagnostics()`` call; its ``diagnostics_into`` is used when present.
+    """
+    if isinstance(controller, DiagnosedController):
+        into = controller.diagnostics_into if isinstance(controller, RowDiagnosedController) \
+            else None
+        return controller.diagnostics, into, tuple(controller.diagnostic_names)
+    diagnostics = getattr(controller, "diagnostics", None)  # pre-protocol controllers
+    if not callable(diagnostics):
+        return None, None, None
+    into = getattr(controller, "diagnostics_into", None)
+    return diagnostics, into if callable(into) else None, None
+
+
 def run(simulator, controller, duration: float, control_dt: float, realtime: bool = False,
         pushes: Sequence[Push] = (), progress: bool | None = None,
         sensors: SensorSuite | None = None, log_path: str | Path | None = None,
@@ -127,11 +146,11 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
 
     Args:
         simulator: A ``sim.Simulator``.
-        controller: ``reset()`` and ``__call__(t, readings) -> models.Command``; optional
-            ``diagnostics() -> Mapping[str, float]`` (same keys every tick), logged. A
-            controller may also offer ``diagnostics_into(row)``, writing the same values
-            in the same order into the float array ``row`` (the log's row: no mapping is
-            built per tick); the names still come from ``diagnostics()`` at the first tick.
+        controller: A ``models.Controller`` (``reset()``, ``__call__(t, readings) ->
+            models.Command``). Its per-tick diagnostics are logged when it has
+            ``diagnostics()`` (``models.DiagnosedController``), written in place when it has
+            ``diagnostics_into(row)`` (``models.RowDiagnosedController``: no mapping per
+            tick); see :func:`_diagnostics_of` for where the column names come from.
         duration: Simulated time [s] (> 0).
         control_dt: Controller period [s], an integer multiple of ``physics_dt``.
         realtime: Pace the loop to wall-clock time.
@@ -166,16 +185,16 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     for p in pushes:
         if not isinstance(p, Push):
             raise InvalidParameter("pushes", p, "a sequence of sim.Push")
-    if not (callable(controller) and hasattr(controller, "reset")):
+    if not isinstance(controller, Controller):
         raise InvalidParameter("controller", type(controller).__name__,
-                               "an object with reset() and __call__(t, readings) -> Command")
+                               "an object with reset() and __call__(t, readings) -> Command "
+                               "(a models.Controller)")
     limits = DivergenceLimits() if limits is None else limits
     robot = simulator.robot
     sensors = SensorSuite(robot, seed=simulator.seed) if sensors is None else sensors
     n_ticks = int(math.floor(duration / control_dt + 1e-9))
     rec = LogRecorder(n_ticks, robot.nq, robot.nv, robot.nj)
-    diag_fn = getattr(controller, "diagnostics", None)
-    diag_into = getattr(controller, "diagnostics_into", None) if diag_fn is not None else None
+    diag_fn, diag_into, diag_names = _diagnostics_of(controller)
     meta = {
         **simulator.describe(),
         "control_dt": float(control_dt),
@@ -195,7 +214,8 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     controller.reset()
     sensors.reset()
     # load the compiled divergence check now (from numba's cache), not in the first tick
-    _state_code(simulator._q, simulator._v, v_joint_max, limits.base_speed, limits.base_rate)
+    _state_code(simulator.q_view, simulator.v_view, v_joint_max, limits.base_speed,
+                limits.base_rate)
     wall0 = time.perf_counter()
     t_start = simulator.t
     stop = "completed"
@@ -204,7 +224,7 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     try:
         for k in range(n_ticks):
             t = simulator.t
-            q0, v0 = simulator._q.copy(), simulator._v.copy()
+            q0, v0 = simulator.q, simulator.v
             readings = sensors.read(simulator)
             cmd = controller(t, readings)
             if not isinstance(cmd, Command):
@@ -213,7 +233,8 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
             diag = None
             if diag_fn is not None:
                 if k == 0:
-                    rec.set_diagnostic_names(tuple(diag_fn().keys()))
+                    rec.set_diagnostic_names(diag_names if diag_names is not None
+                                             else tuple(diag_fn().keys()))
                 if diag_into is not None:
                     diag_into(rec.diagnostics_row())  # written in place; append skips it
                 else:
@@ -270,7 +291,7 @@ def _advance_with_pushes(sim, pushes, n_sub: int) -> None:
     for _ in range(n_sub):
         active = [p for p in pushes if p.active(sim.t)]
         if active:
-            sim.external_force = sum(p.generalized_force(sim._q, sim.robot.nv) for p in active)
+            sim.external_force = sum(p.generalized_force(sim.q_view, sim.robot.nv) for p in active)
         else:
             sim.external_force = None
         sim.advance(1)

@@ -23,21 +23,13 @@ from quadwbc.sim.errors import InvalidParameter
 
 
 @numba.njit(cache=True, nogil=True)
-def _ideal_kernel(q: np.ndarray, v: np.ndarray, a: np.ndarray, F: np.ndarray,
-                  normal: np.ndarray, g: np.ndarray, out: np.ndarray) -> None:
-    """Exact readings (every model None) into ``out``, in the order of ``_ideal_views``.
+def specific_force(q, v, a, g):  # pragma: no cover - compiled
+    """Specific force ``f = acc - R^T g`` of the base, in the base frame [m/s^2].
 
-    The same operations as the general path: the quaternion's rotation matrix as
-    Eigen's ``toRotationMatrix``, specific force ``acc - R^T g`` with
-    ``acc = a_lin + ω × v_lin``, normal forces ``max(F_i · n_i, 0)``.
+    ``acc = a_lin + ω × v_lin`` is the base's classical acceleration from the spatial
+    ``a``, ``v``; ``R`` comes from the quaternion ``q[3:7]`` (xyzw) with the operations of
+    Eigen's ``toRotationMatrix``.
     """
-    nq, nv = q.shape[0], v.shape[0]
-    nj = nv - 6
-    for j in range(nj):
-        out[j] = q[7 + j]
-        out[nj + j] = v[6 + j]
-    o = 2 * nj
-    out[o], out[o + 1], out[o + 2] = v[3], v[4], v[5]
     x, y, z, w = q[3], q[4], q[5], q[6]
     tx, ty, tz = 2.0 * x, 2.0 * y, 2.0 * z
     twx, twy, twz = tx * w, ty * w, tz * w
@@ -50,14 +42,39 @@ def _ideal_kernel(q: np.ndarray, v: np.ndarray, a: np.ndarray, F: np.ndarray,
     acc0 = a[0] + wy * uz - wz * uy
     acc1 = a[1] + wz * ux - wx * uz
     acc2 = a[2] + wx * uy - wy * ux
-    out[o + 3] = acc0 - (R00 * g[0] + R10 * g[1] + R20 * g[2])
-    out[o + 4] = acc1 - (R01 * g[0] + R11 * g[1] + R21 * g[2])
-    out[o + 5] = acc2 - (R02 * g[0] + R12 * g[1] + R22 * g[2])
+    return (acc0 - (R00 * g[0] + R10 * g[1] + R20 * g[2]),
+            acc1 - (R01 * g[0] + R11 * g[1] + R21 * g[2]),
+            acc2 - (R02 * g[0] + R12 * g[1] + R22 * g[2]))
+
+
+@numba.njit(cache=True, nogil=True)
+def normal_force_reading(F, normal, i):  # pragma: no cover - compiled
+    """Normal contact force of foot ``i`` [N]: ``max(F_i . n_i, 0)``."""
+    fn = F[i, 0] * normal[i, 0] + F[i, 1] * normal[i, 1] + F[i, 2] * normal[i, 2]
+    return fn if fn > 0.0 else 0.0
+
+
+@numba.njit(cache=True, nogil=True)
+def _exact_readings(q: np.ndarray, v: np.ndarray, a: np.ndarray, F: np.ndarray,
+                    normal: np.ndarray, g: np.ndarray, out: np.ndarray
+                    ) -> None:  # pragma: no cover - compiled
+    """The exact readings into ``out``, in the order of ``_reading_views``.
+
+    Joint positions and velocities, gyro, :func:`specific_force`, orientation,
+    :func:`normal_force_reading` per foot, then the true ``q`` and ``v``.
+    """
+    nq, nv = q.shape[0], v.shape[0]
+    nj = nv - 6
+    for j in range(nj):
+        out[j] = q[7 + j]
+        out[nj + j] = v[6 + j]
+    o = 2 * nj
+    out[o], out[o + 1], out[o + 2] = v[3], v[4], v[5]
+    out[o + 3], out[o + 4], out[o + 5] = specific_force(q, v, a, g)
     for j in range(4):
         out[o + 6 + j] = q[3 + j]
     for i in range(4):
-        fn = F[i, 0] * normal[i, 0] + F[i, 1] * normal[i, 1] + F[i, 2] * normal[i, 2]
-        out[o + 10 + i] = fn if fn > 0.0 else 0.0
+        out[o + 10 + i] = normal_force_reading(F, normal, i)
     o += 14
     for j in range(nq):
         out[o + j] = q[j]
@@ -65,7 +82,13 @@ def _ideal_kernel(q: np.ndarray, v: np.ndarray, a: np.ndarray, F: np.ndarray,
         out[o + nq + j] = v[j]
 
 
-def _ideal_views(flat: np.ndarray, nq: int, nv: int) -> tuple:
+@numba.njit(cache=True, nogil=True)
+def _normal_forces(F, normal, out):  # pragma: no cover - compiled
+    for i in range(out.shape[0]):
+        out[i] = normal_force_reading(F, normal, i)
+
+
+def _reading_views(flat: np.ndarray, nq: int, nv: int) -> tuple:
     nj = nv - 6
     o = 2 * nj
     return (flat[:nj], flat[nj:o], flat[o:o + 3], flat[o + 3:o + 6], flat[o + 6:o + 10],
@@ -242,13 +265,13 @@ class SensorSuite:
         self.contact_switch = contact_switch
         self.seed = int(seed)
         self._g = np.ascontiguousarray(robot.gravity, dtype=float)
-        self._ideal = self.ideal
-        if self._ideal:  # load the compiled reader now (numba's cache), not in the first tick
-            nq, nv = robot.nq, robot.nv
-            q0 = np.zeros(nq)
-            q0[6] = 1.0
-            _ideal_kernel(q0, np.zeros(nv), np.zeros(nv), np.zeros((4, 3)), np.zeros((4, 3)),
-                          self._g, np.empty(2 * nv - 12 + 14 + nq + nv))
+        nq, nv = robot.nq, robot.nv
+        self._n_flat = 2 * nv - 12 + 14 + nq + nv
+        # load the compiled reader now (numba's cache), not in the first tick
+        q0 = np.zeros(nq)
+        q0[6] = 1.0
+        _exact_readings(q0, np.zeros(nv), np.zeros(nv), np.zeros((4, 3)), np.zeros((4, 3)),
+                        self._g, np.empty(self._n_flat))
         self._held = {
             "enc": _Held(encoders.rate_hz if encoders else None),
             "imu": _Held(imu.rate_hz if imu else None),
@@ -292,26 +315,18 @@ class SensorSuite:
     # -- true quantities -----------------------------------------------------------------
     def true_specific_force(self, sim) -> np.ndarray:
         """``R^T (a_world - g)`` of the base [m/s^2] from the last physics step."""
-        q, v = sim._q, sim._v
-        a = sim._a_last
-        R = pin.Quaternion(q[3:7]).toRotationMatrix()
-        wx, wy, wz, ux, uy, uz = v[3], v[4], v[5], v[0], v[1], v[2]
-        acc = np.array([a[0] + wy * uz - wz * uy, a[1] + wz * ux - wx * uz,
-                        a[2] + wx * uy - wy * ux])
-        return acc - R.T @ self._g
+        return np.array(specific_force(sim.q_view, sim.v_view, sim.acceleration_view, self._g))
 
     @staticmethod
     def true_normal_forces(sim) -> np.ndarray:
-        """Normal contact force per foot [N], ``F . n`` with the terrain normal."""
-        F = sim.contact_forces
-        n = sim.contact.normal
-        return np.maximum(np.einsum("ij,ij->i", F, n), 0.0)
+        """Normal contact force per foot [N], ``max(F . n, 0)`` with the terrain normal."""
+        out = np.empty(len(sim.contact_flags_view))
+        _normal_forces(sim.contact_forces_view, sim.contact.normal, out)
+        return out
 
-    # -- reading ---------------------------------------------------------------------------
+    # -- models ----------------------------------------------------------------------------
     def _encoders(self, q_j, v_j):
         m = self.encoders
-        if m is None:
-            return q_j.copy(), v_j.copy()
         rng = self.rng_enc
         qm = q_j + (rng.normal(0.0, m.noise_std, q_j.shape) if m.noise_std else 0.0)
         if m.resolution:
@@ -320,14 +335,8 @@ class SensorSuite:
                     if m.velocity_noise_std else 0.0)
         return qm, vm
 
-    def _imu(self, sim):
-        q, v = sim._q, sim._v
-        gyro = v[3:6].copy()
-        acc = self.true_specific_force(sim)
-        quat = q[3:7].copy()
+    def _imu(self, gyro, acc, quat):
         m = self.imu
-        if m is None:
-            return gyro, acc, quat
         rng = self.rng_imu
         gyro = gyro + self.gyro_bias + rng.normal(0.0, m.gyro_noise_std, 3)
         acc = acc + self.accel_bias + rng.normal(0.0, m.accel_noise_std, 3)
@@ -339,14 +348,19 @@ class SensorSuite:
 
     def _fsr(self, fn):
         m = self.foot_force
-        if m is None:
-            return fn.copy()
         y = self.fsr_gain * fn
         if m.noise_rel:
             y = y + self.rng_fsr.normal(0.0, 1.0, 4) * m.noise_rel * fn
         y = np.clip(y, 0.0, m.range_max)
         y[fn < m.range_min] = 0.0
         return y
+
+    def _sample(self, key: str, t: float, measure):
+        """The held sample of sensor ``key``, renewed by ``measure()`` when due."""
+        h = self._held[key]
+        if h.due(t) or h.value is None:
+            h.value = measure()
+        return h.value
 
     @property
     def ideal(self) -> bool:
@@ -355,56 +369,33 @@ class SensorSuite:
                 and self.contact_switch is None)
 
     def read(self, sim) -> SensorReadings:
-        """Readings at the simulator's current state (each sensor at its own rate)."""
-        if self._ideal:
-            return self._read_ideal(sim)
-        t = sim.t
-        q, v = sim._q, sim._v
-        h = self._held
-        if h["enc"].due(t) or h["enc"].value is None:
-            h["enc"].value = self._encoders(q[7:], v[6:])
-        if h["imu"].due(t) or h["imu"].value is None:
-            h["imu"].value = self._imu(sim)
-        fn = None
-        if h["fsr"].due(t) or h["fsr"].value is None:
-            fn = self.true_normal_forces(sim)
-            h["fsr"].value = self._fsr(fn)
-        if h["sw"].due(t) or h["sw"].value is None:
-            if self.contact_switch is None:
-                h["sw"].value = sim.contact_flags
-            else:
-                fn = self.true_normal_forces(sim) if fn is None else fn
-                h["sw"].value = fn > self.contact_switch.threshold
-        qj, vj = h["enc"].value
-        gyro, acc, quat = h["imu"].value
-        return SensorReadings(
-            t=t,
-            q_joints=qj.copy(),
-            v_joints=vj.copy(),
-            imu_angular_velocity_in_imu=gyro.copy(),
-            imu_specific_force_in_imu=acc.copy(),
-            imu_orientation_xyzw=quat.copy(),
-            foot_force_normal=h["fsr"].value.copy(),
-            contact=h["sw"].value.copy(),
-            ground_truth=State(t, q.copy(), v.copy()),
-        )
+        """Readings at the simulator's current state (each sensor at its own rate).
 
-    def _read_ideal(self, sim) -> SensorReadings:
-        """:meth:`read` of the ideal suite: one kernel into one fresh array (~5 µs).
-
-        The general path's values (exact copies of the state, the same specific force
-        and normal forces), without its dozen numpy calls.
+        One path: the exact readings (one compiled call into one fresh array), then each
+        sensor that has a model replaces its exact value by its held model sample.
         """
         t = sim.t
-        q, v = sim._q, sim._v
+        q, v = sim.q_view, sim.v_view
         nq, nv = q.shape[0], v.shape[0]
-        flat = np.empty(2 * nv - 12 + 14 + nq + nv)
-        _ideal_kernel(q, v, sim._a_last, sim._F, sim.contact.normal, self._g, flat)
-        qj, vj, gyro, acc, quat, fn, q_gt, v_gt = _ideal_views(flat, nq, nv)
+        flat = np.empty(self._n_flat)
+        _exact_readings(q, v, sim.acceleration_view, sim.contact_forces_view,
+                        sim.contact.normal, self._g, flat)
+        qj, vj, gyro, acc, quat, fn, q_gt, v_gt = _reading_views(flat, nq, nv)
+        contact = sim.contact_flags
+        if self.encoders is not None:
+            qj, vj = (x.copy() for x in self._sample("enc", t, lambda: self._encoders(qj, vj)))
+        if self.imu is not None:
+            gyro, acc, quat = (x.copy() for x in
+                               self._sample("imu", t, lambda: self._imu(gyro, acc, quat)))
+        if self.contact_switch is not None:
+            thr = self.contact_switch.threshold
+            contact = self._sample("sw", t, lambda: fn > thr).copy()
+        if self.foot_force is not None:
+            fn = self._sample("fsr", t, lambda: self._fsr(fn)).copy()
         return SensorReadings(
             t=t, q_joints=qj, v_joints=vj, imu_angular_velocity_in_imu=gyro,
             imu_specific_force_in_imu=acc, imu_orientation_xyzw=quat, foot_force_normal=fn,
-            contact=sim._flags.copy(), ground_truth=State(t, q_gt, v_gt))
+            contact=contact, ground_truth=State(t, q_gt, v_gt))
 
     def describe(self) -> dict:
         """JSON-able description."""

@@ -1,16 +1,19 @@
-"""``Simulator``: a floating-base quadruped on penalty-contact terrain (seed 000 + 001).
+"""``Simulator``: a floating-base quadruped on penalty-contact terrain.
 
-One physics step (semi-implicit Euler by default, RK4 on request) evaluates
-``a = ABA(q, v, S^T tau_joints + sum_i J_c,i^T F_i)``, with ``F_i`` the seed-001 contact
-force at foot ``i``'s contact point (``sim.contact``) and ``tau_joints`` from the actuator
-(joint PD evaluated at physics rate, saturation at ``robot.tau_max``).
+One physics step (semi-implicit Euler by default, RK4 on request; ``sim.integrators``)
+evaluates ``a = ABA(q, v, S^T tau_joints + sum_i J_c,i^T F_i)``, with ``F_i`` the contact
+force of the five-bar paper (eqs. 7-8, ``sim.contact_law``) at foot ``i``'s contact point
+and ``tau_joints`` from the actuator (the joint PD of the bionic-robot paper's actuator
+layer, evaluated at physics rate, saturation at ``robot.tau_max``).
 
 The contact's tangential state (touchdown anchors, slip) is updated once per step from the
-evaluation at the state at the start of the step (``commit``); RK4's intermediate stages
-see it frozen, so RK4 is fourth order in the smooth dynamics and first order in the
-stick/slip bookkeeping. With ``TreeDynamics`` and numba installed the contact law runs as
-one compiled kernel (``sim.contact.fused_kernel``); ``kernel="numpy"`` selects the
-reference implementation of the same equations.
+evaluation at the state at the start of the step; RK4's intermediate stages see it frozen.
+An evaluation is composed in one of two ways, chosen at construction (``kernel``), both
+calling the same ``@njit`` functions for each equation: ``"numba"``, the fused evaluation
+``sim.fused.evaluate`` (one compiled call per evaluation; needs the tree foot kinematics
+of ``TreeDynamics`` or ``ClosedChainDynamics``), or ``"numpy"``, the readable composition
+of the ``ForwardDynamics``, ``ContactModel`` and ``Actuator`` methods (any
+``ForwardDynamics``).
 """
 
 from __future__ import annotations
@@ -24,41 +27,36 @@ import pinocchio as pin
 from quadwbc.models import Command, Robot, State
 from quadwbc.sim.actuators import Actuator
 from quadwbc.sim.closure import ClosedChainDynamics
+from quadwbc.sim.command_input import normalise_command
 from quadwbc.sim.contact import ContactModel
+from quadwbc.sim.contact_law import COMMIT_IN_PLACE, STAGE
 from quadwbc.sim.dynamics import ForwardDynamics, TreeDynamics
 from quadwbc.sim.errors import (
-    InvalidCommand,
     InvalidParameter,
     InvalidState,
     RobotInTerrain,
     TimestepTooLarge,
     UnknownName,
 )
-from quadwbc.sim.integrators import INTEGRATORS, euler_step, rk4_step
+from quadwbc.sim.fused import evaluate as fused_evaluate
+from quadwbc.sim.integrators import INTEGRATORS, EulerStepper, RK4Stepper
+from quadwbc.sim.stability import (  # noqa: F401 - STABILITY_SAFETY, stability_bound re-exported
+    STABILITY_SAFETY,
+    SimWarning,
+    contact_stability,
+    foot_effective_masses,
+    stability_bound,
+)
 from quadwbc.sim.surface import Surface, resolve_surface
 from quadwbc.sim.terrain import Flat, Terrain, resolve_terrain
 
-
-class SimWarning(UserWarning):
-    """A setting that works but is close to a limit (e.g. physics_dt near the bound)."""
+KERNELS: tuple[str, ...] = ("auto", "numba", "numpy")
 
 
-#: Fraction of the stability bound above which a SimWarning is issued.
-STABILITY_SAFETY = 0.5
-
-
-def stability_bound(K: float, B: float, m_eff: float) -> float:
-    """Largest stable semi-implicit Euler step [s] for ``m_eff x'' + B x' + K x = 0``.
-
-    With ``w^2 = K / m_eff`` and ``c = B / m_eff``, the step matrix has trace
-    ``2 - h^2 w^2 - h c`` and determinant ``1 - h c``; it is stable iff
-    ``h < (sqrt(c^2 + 4 w^2) - c) / w^2`` (= ``2 / w`` without damping).
-    """
-    w2 = K / m_eff
-    c = B / m_eff
-    if w2 <= 0:
-        return 2.0 / c if c > 0 else math.inf
-    return (math.sqrt(c * c + 4.0 * w2) - c) / w2
+def _readonly(x: np.ndarray) -> np.ndarray:
+    view = x.view()
+    view.flags.writeable = False
+    return view
 
 
 class Simulator:
@@ -67,23 +65,24 @@ class Simulator:
     Args:
         robot: The robot (``models.load(name)``).
         terrain: A ``sim`` terrain or its name (``sim.terrain.TERRAIN_NAMES``).
-        surface: The default ``Surface`` or a name (``"seed001"``, ``"hard"``, ``"soft"``,
-            ``"ice"``); terrain patches may carry their own.
+        surface: The default ``Surface`` or a name (``sim.SURFACE_NAMES``); terrain patches
+            may carry their own.
         physics_dt: Physics step [s] (> 0 and below the contact stability bound).
         integrator: ``"euler"`` (semi-implicit, default) or ``"rk4"``.
         actuator: An ``Actuator`` (default: ideal drive with saturation at ``tau_max``).
         seed: Seed of ``self.rng`` (recorded in logs; pushes and noise draw from their own
             generators seeded from it).
-        dynamics: A ``ForwardDynamics`` (default ``TreeDynamics``; closed-chain robots need
-            their own).
+        dynamics: A ``ForwardDynamics`` (default ``TreeDynamics``; closed-chain robots get
+            ``ClosedChainDynamics``).
         check_timestep: Raise ``TimestepTooLarge`` above the stability bound (default True).
-        kernel: ``"auto"`` (the compiled numba contact kernel when numba is installed and the
-            dynamics is ``TreeDynamics``), ``"numba"`` or ``"numpy"`` (the reference
-            implementation, same equations).
+        kernel: How an evaluation is composed (module docstring): ``"auto"`` (``"numba"``
+            when the dynamics has tree foot kinematics, else ``"numpy"``), ``"numba"``
+            (the fused evaluation) or ``"numpy"`` (the per-method composition). Both call
+            the same compiled equations and agree to rounding.
 
     Raises:
-        InvalidParameter: A bad physics_dt, integrator or argument type.
-        UnknownName: An unknown surface, terrain or integrator name.
+        InvalidParameter: A bad physics_dt, integrator, kernel or argument type.
+        UnknownName: An unknown surface, terrain, integrator or kernel name.
         TimestepTooLarge: physics_dt above the stability bound of the stiffest surface.
     """
 
@@ -99,6 +98,8 @@ class Simulator:
             raise InvalidParameter("physics_dt", physics_dt, "a finite step > 0 s")
         if integrator not in INTEGRATORS:
             raise UnknownName("integrator", integrator, INTEGRATORS)
+        if kernel not in KERNELS:
+            raise UnknownName("kernel", kernel, KERNELS)
         self.robot = robot
         self.model = robot.model
         self.physics_dt = float(physics_dt)
@@ -117,8 +118,9 @@ class Simulator:
         self.contact = ContactModel(len(robot.foot_frame_ids), robot.foot_radius,
                                     self.surfaces, self.physics_dt)
         self._energy_data = robot.new_data()
-        self.m_eff = self._foot_effective_masses()
-        self.stability_dt = self._stability_bound()
+        self.m_eff = foot_effective_masses(robot)
+        self.stability_dt, self._bound_detail = contact_stability(robot, self.surfaces,
+                                                                  self.m_eff)
         if check_timestep and self.physics_dt > self.stability_dt:
             raise TimestepTooLarge(self.physics_dt, self.stability_dt, self._bound_detail)
         if check_timestep and self.physics_dt > STABILITY_SAFETY * self.stability_dt:
@@ -127,94 +129,54 @@ class Simulator:
                 f"stability bound {self.stability_dt:.3g} s ({self._bound_detail})",
                 SimWarning, stacklevel=2,
             )
-        nv, nj = robot.nv, robot.nj
-        self._tau_full = np.zeros(nv)
+        nv, nj, k = robot.nv, robot.nj, len(robot.foot_frame_ids)
+        self._q, self._v = np.zeros(robot.nq), np.zeros(nv)  # the state buffers (fixed)
         self._zero_j = np.zeros(nj)
-        self._cmd = (self._zero_j, None, None, None, None)
-        # views into the contact arenas (written by the committed evaluation of each step)
-        self._F = self.contact.force
-        self._flags = self.contact.active_committed
-        #: Joint torque rows: applied at the committed evaluation, scratch, tau_max, sum.
+        #: The held command ``(tau_ff, q_des, v_des, kp, kd)``, zeros for absent parts.
+        self._cmd = (self._zero_j,) * 5
+        self._last_cmd = None
+        #: Joint torque rows: applied at the committed evaluation, stage, tau_max, sum.
         self._ta = np.zeros((4, nj))
+        self._ta[2] = self.actuator.tau_max
         self._tau_applied = self._ta[0]
+        self._gen = np.zeros(nv)
         self._a_last = np.zeros(nv)
+        self._views = tuple(_readonly(x) for x in (self._q, self._v, self.contact.force,
+                                                     self.contact.active_committed))
         #: Extra generalized force ``(nv,)`` added at every evaluation (pushes), or None.
         self.external_force: np.ndarray | None = None
-        self.tick_force = np.zeros((len(robot.foot_frame_ids), 3))
+        self.tick_force = np.zeros((k, 3))
         self.tick_tau = np.zeros(nj)
-        self.tick_contact = np.zeros(len(robot.foot_frame_ids), dtype=bool)
+        self.tick_contact = np.zeros(k, dtype=bool)
         self.n_steps = 0
-        self._init_kernel(kernel)
+        self._compose(kernel)
         self.reset()
 
-    # -- setup -----------------------------------------------------------------------
-    def _init_kernel(self, kernel: str) -> None:
-        from quadwbc.sim.contact import fused_kernel, numba_available
-
-        kernels = ("auto", "numba", "numpy")
-        if kernel not in kernels:
-            raise UnknownName("kernel", kernel, kernels)
-        tree = type(self.dynamics) in (TreeDynamics, ClosedChainDynamics)  # tree foot kinematics
-        self._tree = type(self.dynamics) is TreeDynamics
-        if kernel == "numba" and not (numba_available() and tree):
-            raise InvalidParameter("kernel", kernel, "'numba' needs numba installed and "
-                                   "TreeDynamics; use 'auto' or 'numpy'")
-        use = kernel == "numba" or (kernel == "auto" and tree and numba_available())
-        self.kernel = "numba" if use else "numpy"
-        self._kernel = fused_kernel() if use else None
-        self._views_ok = bool(getattr(self.dynamics, "_views_ok", False))
-        self._ideal_drive = type(self.actuator) is Actuator
-        nj, nv = self.robot.nj, self.robot.nv
+    def _compose(self, kernel: str) -> None:
+        """Choose the evaluation (fused or per-method) and the stepper, once."""
+        dyn = self.dynamics
+        tree_feet = type(dyn) in (TreeDynamics, ClosedChainDynamics) and dyn._views_ok
+        if kernel == "numba" and not tree_feet:
+            raise InvalidParameter("kernel", kernel, "'numba' needs the tree foot kinematics "
+                                   "of TreeDynamics or ClosedChainDynamics; use 'auto' or "
+                                   "'numpy'")
+        fused = kernel == "numba" or (kernel == "auto" and tree_feet)
+        self.kernel = "numba" if fused else "numpy"
+        self._tree = type(dyn) is TreeDynamics
         self._flat = isinstance(self.terrain, Flat)
-        self._gen = np.zeros(nv)
-        self._dv = np.zeros(nv)
-        self._ta[2] = self.actuator.tau_max
-        self._kargs = None
-        self._pd_zero = np.zeros(nj)
-        self._cmd_full = (self._pd_zero, self._pd_zero, self._pd_zero, self._pd_zero,
-                          self._pd_zero)
-        self._last_cmd = None
-        self._sc = np.array([self.contact.radius, self.physics_dt, float(self._ideal_drive),
-                             float(self.actuator.saturate)])
-        if self._flat:
-            self.terrain.query(np.zeros((len(self._flags), 2)), self.contact.h,
+        self._ideal_drive = type(self.actuator) is Actuator
+        self._drive_in_kernel = fused and self._ideal_drive
+        self._post_step = not (self._tree and self._ideal_drive)
+        self._sc = np.array([self.contact.radius, self.physics_dt,
+                             float(self._drive_in_kernel), float(self.actuator.saturate)])
+        evaluate = self._evaluate_fused if fused else self._evaluate_methods
+        self._stepper = (EulerStepper(self.model, self.physics_dt, evaluate)
+                         if self.integrator == "euler" else
+                         RK4Stepper(self.model, self.physics_dt, evaluate, self.contact.advance))
+        self._kargs = self._kernel_args(self._q, self._v, COMMIT_IN_PLACE) if fused else None
+        if self._flat:  # height and normal are the same everywhere: queried once
+            self.terrain.query(np.zeros((len(self.tick_contact), 2)), self.contact.h,
                                self.contact.normal)
-
-    def _foot_effective_masses(self) -> np.ndarray:
-        """Operational-space mass of each foot at ``q_nominal`` along z and x, y: ``(4, 3)``.
-
-        ``m_eff,d = 1 / (d^T J M^-1 J^T d)`` with ``J`` the foot's linear Jacobian.
-        """
-        m, d = self.model, self.robot.new_data()
-        q = self.robot.q_nominal
-        pin.computeJointJacobians(m, d, q)
-        pin.framesForwardKinematics(m, d, q)
-        Minv = pin.computeMinverse(m, d, q)
-        Minv = np.triu(Minv) + np.triu(Minv, 1).T
-        out = np.zeros((len(self.robot.foot_frame_ids), 3))
-        for i, f in enumerate(self.robot.foot_frame_ids):
-            J = pin.getFrameJacobian(m, d, f, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3]
-            G = J @ Minv @ J.T
-            out[i] = 1.0 / np.diag(G)
-        return out
-
-    def _stability_bound(self) -> float:
-        m_n = float(self.m_eff[:, 2].min())
-        m_t = float(self.m_eff[:, :2].min())
-        best, detail = math.inf, ""
-        for s in self.surfaces:
-            load = self.robot.mass * 9.81 / 4.0
-            B_n = s.B * (load / s.K) ** s.m if s.m else s.B
-            for K, B, m_e, which in ((s.K, B_n, m_n, "normal"), (s.K_t, s.B_t, m_t, "tangential")):
-                h = stability_bound(K, B, m_e)
-                if h < best:
-                    best = h
-                    detail = (f"semi-implicit Euler bound (sqrt(c^2+4w^2)-c)/w^2 with "
-                              f"w^2 = K/m_eff, c = B/m_eff; {which} K = {K:.4g} N/m, "
-                              f"B = {B:.4g} N·s/m of surface {s.name!r}, foot "
-                              f"m_eff = {m_e:.4g} kg")
-        self._bound_detail = detail
-        return best
 
     # -- state -----------------------------------------------------------------------
     def reset(self, q: np.ndarray | None = None, v: np.ndarray | None = None,
@@ -246,20 +208,20 @@ class Simulator:
         h = float(self.terrain.height(q[0], q[1]))
         if q[2] < h:
             raise RobotInTerrain("base", h - q[2], 0.0)
-        self.contact.reset()
-        P = self.dynamics.update(q)
-        self.contact.geometry(P, self.terrain)
+        con = self.contact
+        con.reset()
+        con.geometry(self.dynamics.update(q), self.terrain)
         limit = 0.5 * r.foot_radius
-        worst = int(np.argmax(self.contact.delta))
-        if self.contact.delta[worst] > limit:
-            raise RobotInTerrain(f"foot {r.leg_names[worst]}", float(self.contact.delta[worst]),
-                                 limit)
+        worst = int(np.argmax(con.delta))
+        if con.delta[worst] > limit:
+            raise RobotInTerrain(f"foot {r.leg_names[worst]}", float(con.delta[worst]), limit)
         # feet already touching start stuck where they are
-        self.contact.in_contact[:] = self.contact.active
-        self._q, self._v, self._t, self._t0 = q, v, float(t), float(t)
-        self._rebuild()
-        self._F.fill(0.0)
-        self._flags[:] = self.contact.active
+        con.in_contact[:] = con.active
+        self._q[:] = q
+        self._v[:] = v
+        self._t, self._t0 = float(t), float(t)
+        con.force.fill(0.0)
+        con.active_committed[:] = con.active
         self._tau_applied.fill(0.0)
         self._a_last = np.zeros(r.nv)
         self.actuator.reset()
@@ -296,20 +258,20 @@ class Simulator:
 
     @property
     def contact_forces(self) -> np.ndarray:
-        """Force ON the robot at each foot [N], world frame, ``(4, 3)``, leg order.
+        """Force ON the robot at each foot [N], world frame, ``(4, 3)``, leg order (a copy).
 
         The forces applied during the last step (evaluated at the state before it).
         """
-        return self._F.copy()
+        return self.contact.force.copy()
 
     @property
     def contact_flags(self) -> np.ndarray:
-        """Whether each foot sphere penetrated the terrain during the last step, ``(4,)``."""
-        return self._flags.copy()
+        """Whether each foot sphere penetrated the terrain during the last step (a copy)."""
+        return self.contact.active_committed.copy()
 
     @property
     def last_acceleration(self) -> np.ndarray:
-        """``dv/dt`` used by the last step (at the state before it), ``(nv,)``."""
+        """``dv/dt`` used by the last step (at the state before it), ``(nv,)`` (a copy)."""
         return self._a_last.copy()
 
     @property
@@ -317,97 +279,74 @@ class Simulator:
         """Joint torques the actuator applied during the last step [N·m], ``(nj,)``."""
         return self._tau_applied.copy()
 
-    # -- stepping ----------------------------------------------------------------------
-    def _normalise(self, cmd) -> tuple:
-        nj = self.robot.nj
-        if isinstance(cmd, Command):
-            parts = []
-            for name in ("tau", "q_des", "v_des", "kp", "kd"):
-                x = getattr(cmd, name)
-                if x is None:
-                    parts.append(None)
-                    continue
-                x = np.asarray(x, dtype=float)
-                if x.shape != (nj,):
-                    if x.ndim != 0:
-                        raise InvalidCommand(f"Command.{name} has shape {x.shape}; "
-                                             f"{self.robot.name} needs ({nj},), one value per "
-                                             f"joint")
-                    x = np.full(nj, float(x))
-                if not np.isfinite(x).all():
-                    raise InvalidCommand(f"Command.{name} has non-finite entries (NaN/Inf)")
-                parts.append(x)
-            tau, q_des, v_des, kp, kd = parts
-            if tau is None:
-                tau = self._zero_j
-            if kp is not None and q_des is None:
-                raise InvalidCommand("Command.kp given without q_des")
-            return tau, q_des, v_des, kp, kd
-        tau = np.asarray(cmd, dtype=float)
-        if tau.shape != (nj,):
-            raise InvalidCommand(f"tau has shape {tau.shape}; {self.robot.name} needs ({nj},), "
-                                 f"one torque per joint (or a models.Command)")
-        if not np.isfinite(tau).all():
-            raise InvalidCommand("tau has non-finite entries (NaN/Inf)")
-        return tau, None, None, None, None
+    # read-only views: no copy, they follow the state (for the run loop and the sensors)
+    @property
+    def q_view(self) -> np.ndarray:
+        """:attr:`q` as a read-only view of the state buffer (changes with every step)."""
+        return self._views[0]
 
+    @property
+    def v_view(self) -> np.ndarray:
+        """:attr:`v` as a read-only view of the state buffer."""
+        return self._views[1]
+
+    @property
+    def contact_forces_view(self) -> np.ndarray:
+        """:attr:`contact_forces` as a read-only view."""
+        return self._views[2]
+
+    @property
+    def contact_flags_view(self) -> np.ndarray:
+        """:attr:`contact_flags` as a read-only view."""
+        return self._views[3]
+
+    @property
+    def acceleration_view(self) -> np.ndarray:
+        """:attr:`last_acceleration` as a read-only view (valid until the next step)."""
+        return _readonly(self._a_last)
+
+    # -- stepping ----------------------------------------------------------------------
     def _kernel_args(self, q: np.ndarray, v: np.ndarray, mode: int) -> tuple:
         dyn, con = self.dynamics, self.contact
         return (*dyn.foot_views, dyn.J, q, v, dyn.support, con.fa, con.ba, self._sc, self._ta,
-                self._gen, *self._cmd_full, mode)
+                self._gen, *self._cmd, mode)
 
-    def _terrain_query(self, con, P) -> None:
-        xy = con._xy
-        xy[0], xy[1], xy[2], xy[3] = P[0][:2], P[1][:2], P[2][:2], P[3][:2]
-        self.terrain.query(xy, con.h, con.normal)
-        if not con.uniform:
-            con.set_surface_index(self.terrain.surface_index(xy[:, 0], xy[:, 1]))
-
-    def _accel(self, q: np.ndarray, v: np.ndarray, commit: bool, mode: int | None = None
-               ) -> np.ndarray:
-        """``dv/dt`` at ``(q, v)``; ``commit`` marks the evaluation at the step start."""
-        if self._kernel is None or not self._views_ok:
-            return self._accel_numpy(q, v, commit)
-        dyn, con = self.dynamics, self.contact
-        P = dyn.update_kinematics(q)
+    def _evaluate_fused(self, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray:
+        """``dv/dt`` at ``(q, v)`` by the fused evaluation (``COMMIT_IN_PLACE``: the buffers)."""
+        dyn = self.dynamics
+        data = dyn.data
+        pin.computeJointJacobians(self.model, data, q)
+        pin.updateFramePlacements(self.model, data)
         if not self._flat:
-            self._terrain_query(con, P)
-        if mode is None:
-            mode = 1 if commit else 0
-        self._kernel(*self._kernel_args(q, v, mode))
-        return self._finish(q, v, commit)
+            self.contact.query_terrain(self.terrain, *dyn.foot_views)
+        fused_evaluate(*(self._kargs if mode == COMMIT_IN_PLACE else
+                         self._kernel_args(q, v, mode)))
+        return self._finish(q, v, mode, self._gen)
 
-    def _finish(self, q, v, commit) -> np.ndarray:
+    def _evaluate_methods(self, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray:
+        """``dv/dt`` at ``(q, v)`` from the ``ForwardDynamics`` / ``ContactModel`` methods."""
+        dyn, con = self.dynamics, self.contact
+        con.geometry(dyn.update(q), self.terrain)
+        F = con.evaluate(dyn.point_velocities(v, con.points), mode)
         gen = self._gen
-        if not self._ideal_drive:
+        gen[:] = dyn.generalized_force(con.points, F)
+        return self._finish(q, v, mode, gen)
+
+    def _finish(self, q: np.ndarray, v: np.ndarray, mode: int, gen: np.ndarray) -> np.ndarray:
+        """Joint torques (unless the fused evaluation applied them), pushes, then ABA."""
+        if not self._drive_in_kernel:
+            commit = mode != STAGE
             tau_j = self._ta[0 if commit else 1]
             tau_j[:] = self.actuator.torque(self._cmd, q[7:], v[6:], commit)
+            if commit:
+                self._ta[3] += tau_j
             gen[6:] += tau_j
         if self.external_force is not None:
             gen += self.external_force
         a = pin.aba(self.model, self.dynamics.data, q, v, gen) if self._tree else \
             self.dynamics.acceleration(q, v, gen)
-        if commit:
+        if mode != STAGE:
             self._a_last = a
-        return a
-
-    def _accel_numpy(self, q: np.ndarray, v: np.ndarray, commit: bool) -> np.ndarray:
-        """The reference evaluation (numpy contact law, ``ForwardDynamics`` interface)."""
-        dyn, con = self.dynamics, self.contact
-        P = dyn.update(q)
-        con.geometry(P, self.terrain)
-        V = dyn.point_velocities(v, con.points)
-        F = con.forces(V, commit)
-        tau_j = self.actuator.torque(self._cmd, q[7:], v[6:], commit)
-        tau = self._tau_full
-        tau[:] = dyn.generalized_force(con.points, F)
-        tau[6:] += tau_j
-        if self.external_force is not None:
-            tau += self.external_force
-        a = dyn.acceleration(q, v, tau)
-        if commit:
-            self._tau_applied[:] = tau_j
-            self._a_last = a.copy()
         return a
 
     def step(self, cmd=None) -> None:
@@ -427,89 +366,49 @@ class Simulator:
         self._t = self._t0 + self.n_steps * self.physics_dt
 
     def _step_once(self) -> None:
-        dt = self.physics_dt
-        con = self.contact
-        if self.integrator == "euler":
-            q, v = self._q, self._v
-            if self._kargs is not None:  # compiled path, one evaluation updating in place
-                dyn = self.dynamics
-                pin.computeJointJacobians(self.model, dyn.data, q)
-                pin.updateFramePlacements(self.model, dyn.data)
-                if not self._flat:
-                    self._terrain_query(con, dyn.foot_views)
-                self._kernel(*self._kargs)
-                a = self._finish(q, v, True)
-                dv = np.multiply(a, dt, out=self._dv)
-                v += dv
-                q[:] = pin.integrate(self.model, q, dt * v)
-            else:  # reference path (numpy contact or another ForwardDynamics)
-                q1, v1 = euler_step(self.model, self._accel, q, v, dt)
+        q, v = self._q, self._v
+        self._stepper.step(q, v)
+        if self._post_step:
+            if not self._tree:
+                q1, v1 = self.dynamics.constrain(q, v)
                 q[:] = q1
                 v[:] = v1
-                con.e[:] = con._e_next
-                con.in_contact[:] = con._in_next
-        else:
-            q1, v1 = rk4_step(self.model, self._accel, self._q, self._v, dt)
-            self._q[:] = q1
-            self._v[:] = v1
-            con.e[:] = con._e_next
-            con.in_contact[:] = con._in_next
-        if not self._tree:
-            q1, v1 = self.dynamics.constrain(self._q, self._v)
-            self._q[:] = q1
-            self._v[:] = v1
-        if not self._ideal_drive:
-            self.actuator.advance(dt, self._q[7:], self._v[6:])
+            if not self._ideal_drive:
+                self.actuator.advance(self.physics_dt, q[7:], v[6:])
         self.n_steps += 1
-
-    def _rebuild(self) -> None:
-        """Precompute the kernel arguments of the Euler fast path (state buffers are fixed)."""
-        fast = (self._kernel is not None and self._views_ok and self.integrator == "euler")
-        self._kargs = self._kernel_args(self._q, self._v, 2) if fast else None
 
     def set_command(self, cmd) -> None:
         """Validate and hold ``cmd`` for the following :meth:`step` / :meth:`advance` calls."""
+        z = self._zero_j
         if cmd is None:
-            self._cmd = (self._zero_j, None, None, None, None)
+            self._cmd = (z,) * 5
         else:
-            self._cmd = self._normalise(cmd)
-        z = self._pd_zero
-        self._cmd_full = tuple(z if x is None else x for x in self._cmd)
+            self._cmd = tuple(z if x is None else x
+                              for x in normalise_command(cmd, self.robot.nj, self.robot.name))
         # a Command object is validated once (it is frozen); arrays are re-validated
         self._last_cmd = cmd if isinstance(cmd, Command) else None
-        self._rebuild()
+        if self._kargs is not None:
+            self._kargs = self._kernel_args(self._q, self._v, COMMIT_IN_PLACE)
 
     def advance(self, n: int = 1) -> None:
         """``n`` physics steps under the held command (no re-validation).
 
         Fills ``tick_force`` / ``tick_tau`` (means over the ``n`` steps) and
-        ``tick_contact`` (any contact during them).
+        ``tick_contact`` (any contact during them); the committed evaluations accumulate
+        the sums.
         """
         con = self.contact
-        fsum, tsum, csum = con.force_sum, self._ta[3], con.any_contact
-        fsum.fill(0.0)
-        tsum.fill(0.0)
-        csum.fill(False)
+        con.force_sum.fill(0.0)
+        self._ta[3].fill(0.0)
+        con.any_contact.fill(False)
         step = self._step_once
-        compiled = self._kernel is not None and self._views_ok
-        if compiled and self._ideal_drive:
-            for _ in range(n):  # the compiled kernel accumulates the sums
-                step()
-        elif compiled:
-            for _ in range(n):
-                step()
-                tsum += self._tau_applied
-        else:
-            for _ in range(n):
-                step()
-                fsum += self._F
-                tsum += self._tau_applied
-                csum |= self._flags
+        for _ in range(n):
+            step()
         self._t = self._t0 + self.n_steps * self.physics_dt
         if n:
-            np.divide(fsum, n, out=self.tick_force)
-            np.divide(tsum, n, out=self.tick_tau)
-            self.tick_contact[:] = csum
+            np.divide(con.force_sum, n, out=self.tick_force)
+            np.divide(self._ta[3], n, out=self.tick_tau)
+            self.tick_contact[:] = con.any_contact
 
     # -- energy ------------------------------------------------------------------------
     def energy(self) -> float:

@@ -151,12 +151,8 @@ def test_errors_are_clear(robot):
 
 
 def test_compiled_contact_path_matches_numpy_reference(robot):
-    """The simulator's numba contact kernel (tree foot kinematics) with the closed-chain
-    acceleration gives the same trajectory as the numpy reference path."""
-    from quadwbc.sim.contact import numba_available
-
-    if not numba_available():
-        pytest.skip("numba not installed")
+    """The simulator's fused evaluation (tree foot kinematics) with the closed-chain
+    acceleration gives the same trajectory as the per-method composition."""
     sims = []
     for kernel in ("numba", "numpy"):
         with warnings.catch_warnings():

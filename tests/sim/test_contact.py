@@ -1,4 +1,5 @@
-"""The contact law (seed 001 eqs. 7-8) and the compiled kernel against its numpy reference."""
+"""The contact law (the five-bar paper, eqs. 7-8) and the fused evaluation against the
+per-method composition (both built from the same compiled equations)."""
 
 import numpy as np
 import pytest
@@ -6,7 +7,7 @@ from sim_helpers import pd_hold, raised
 
 from quadwbc import sim
 from quadwbc.sim import Surface
-from quadwbc.sim.contact import ContactModel, numba_available
+from quadwbc.sim.contact import ContactModel
 from quadwbc.sim.terrain import Flat
 
 
@@ -65,7 +66,6 @@ def test_tangential_spring_sticks_then_slides_on_the_coulomb_cone():
     assert F[0, 0] == pytest.approx(-2000 * (5.0 / 2000 - 0.5 * dt)) and not c.slipping.any()
 
 
-@pytest.mark.skipif(not numba_available(), reason="numba not installed")
 @pytest.mark.parametrize("terrain, integrator", [("flat", "euler"), ("slope", "rk4"),
                                                  ("ice_patch", "euler")])
 def test_compiled_kernel_matches_numpy_reference(solo, terrain, integrator):
@@ -90,7 +90,6 @@ def test_compiled_kernel_matches_numpy_reference(solo, terrain, integrator):
     np.testing.assert_allclose(logs[0], logs[1], rtol=0, atol=1e-9)
 
 
-@pytest.mark.skipif(not numba_available(), reason="numba not installed")
 def test_tick_means_of_compiled_and_numpy_paths_agree(solo):
     out = []
     for kernel in ("numba", "numpy"):

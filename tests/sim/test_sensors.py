@@ -95,7 +95,7 @@ def test_imu_bias_and_noise_statistics(solo):
     imu = ImuModel(gyro_noise_std=0.01, gyro_bias_std=0.05, accel_noise_std=0.0,
                    accel_bias_std=0.0, orientation_noise_std=0.0)
     suite = SensorSuite(solo, imu=imu, seed=11)
-    g = np.array([suite._imu(s)[0] for _ in range(2000)])
+    g = np.array([suite.read(s).imu_angular_velocity_in_imu for _ in range(2000)])
     np.testing.assert_allclose(g.mean(0), suite.gyro_bias + s.v[3:6], atol=0.002)
     np.testing.assert_allclose(g.std(0), 0.01, rtol=0.1)
     assert np.linalg.norm(suite.gyro_bias) > 0.01  # a bias was drawn

@@ -1,0 +1,52 @@
+"""Validation of the command a controller hands to the simulator.
+
+A command is joint torques ``(nj,)`` or a ``models.Command`` (feed-forward torque plus a
+joint PD ``tau = tau_ff + kp (q_des - q) + kd (v_des - v)``, evaluated at physics rate by
+the actuator). :func:`normalise_command` checks shapes and finiteness once and returns the
+tuple ``(tau_ff, q_des, v_des, kp, kd)`` the actuator and the fused evaluation read.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from quadwbc.models import Command
+from quadwbc.sim.errors import InvalidCommand
+
+_PARTS = ("tau", "q_des", "v_des", "kp", "kd")
+
+
+def normalise_command(cmd, nj: int, robot_name: str) -> tuple:
+    """``(tau_ff, q_des, v_des, kp, kd)``, each ``(nj,)`` floats or None (absent: 0).
+
+    A scalar part of a ``Command`` is broadcast to every joint.
+
+    Raises:
+        InvalidCommand: A wrong length, non-finite entries, or ``kp`` without ``q_des``.
+    """
+    if isinstance(cmd, Command):
+        parts = []
+        for name in _PARTS:
+            x = getattr(cmd, name)
+            if x is None:
+                parts.append(None)
+                continue
+            x = np.asarray(x, dtype=float)
+            if x.shape != (nj,):
+                if x.ndim != 0:
+                    raise InvalidCommand(f"Command.{name} has shape {x.shape}; {robot_name} "
+                                         f"needs ({nj},), one value per joint")
+                x = np.full(nj, float(x))
+            if not np.isfinite(x).all():
+                raise InvalidCommand(f"Command.{name} has non-finite entries (NaN/Inf)")
+            parts.append(x)
+        if parts[3] is not None and parts[1] is None:
+            raise InvalidCommand("Command.kp given without q_des")
+        return tuple(parts)
+    tau = np.asarray(cmd, dtype=float)
+    if tau.shape != (nj,):
+        raise InvalidCommand(f"tau has shape {tau.shape}; {robot_name} needs ({nj},), "
+                             f"one torque per joint (or a models.Command)")
+    if not np.isfinite(tau).all():
+        raise InvalidCommand("tau has non-finite entries (NaN/Inf)")
+    return tau, None, None, None, None
