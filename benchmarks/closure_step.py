@@ -4,7 +4,8 @@ Both hold fivebar12 standing on four sphere feet under a joint PD on the 12 serv
 (passive joints free) at physics_dt = 0.5 ms, single thread:
 
 * ``sim``: ``Simulator.advance(n)`` with ``ClosedChainDynamics`` (Pinocchio
-  ``constraintDynamics`` + Baumgarte + post-step projection), numpy contact path;
+  ``constraintDynamics`` + Baumgarte + post-step projection), the fused contact
+  evaluation (``sim.fused``) on the cut tree's foot kinematics;
 * ``mujoco``: the same URDF (``benchmarks/sim_step.py``'s converter), the four loops closed
   by ``connect`` equalities between sites at the two copies of joint c, PD torques from
   Python into ``qfrc_applied``, ``mj_step``.

@@ -164,8 +164,9 @@ class ClosedChainDynamics(ForwardDynamics):
         return self.tree.foot_views
 
     @property
-    def _views_ok(self) -> bool:
-        return bool(getattr(self.tree, "_views_ok", False))
+    def foot_views_ok(self) -> bool:
+        """Whether ``foot_views`` alias ``data.oMf`` (cut tree)."""
+        return self.tree.foot_views_ok
 
     def update_kinematics(self, q: np.ndarray):
         """``computeJointJacobians`` + ``updateFramePlacements`` of the cut tree."""

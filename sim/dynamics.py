@@ -142,7 +142,8 @@ class TreeDynamics(ForwardDynamics):
         #: Views of ``data.oMf[foot].translation`` (valid after :meth:`update_kinematics`).
         self.foot_views = tuple(self.data.oMf[f].translation for f in self._fids)
         pin.framesForwardKinematics(self.model, self.data, robot.q_nominal)
-        self._views_ok = all(
+        #: Whether ``foot_views`` alias ``data.oMf`` (the fused evaluation needs it).
+        self.foot_views_ok = all(
             v.base is None and np.array_equal(v, self.data.oMf[f].translation)
             and not v.flags.owndata for v, f in zip(self.foot_views, self._fids)
         )
@@ -167,7 +168,7 @@ class TreeDynamics(ForwardDynamics):
         """``computeJointJacobians`` + ``updateFramePlacements``; returns ``foot_views``."""
         pin.computeJointJacobians(self.model, self.data, q)
         pin.updateFramePlacements(self.model, self.data)
-        if self._views_ok:
+        if self.foot_views_ok:
             return self.foot_views
         return tuple(self.data.oMf[f].translation.copy() for f in self._fids)
 

@@ -85,6 +85,5 @@ class RK4Stepper:
         self.adopt()
 
 
-#: Integrator names and their stepper classes.
-STEPPERS: dict[str, type] = {"euler": EulerStepper, "rk4": RK4Stepper}
-INTEGRATORS: tuple[str, ...] = tuple(STEPPERS)
+#: Integrator names (``Simulator(integrator=...)``): EulerStepper, RK4Stepper.
+INTEGRATORS: tuple[str, ...] = ("euler", "rk4")

@@ -155,7 +155,7 @@ class Simulator:
     def _compose(self, kernel: str) -> None:
         """Choose the evaluation (fused or per-method) and the stepper, once."""
         dyn = self.dynamics
-        tree_feet = type(dyn) in (TreeDynamics, ClosedChainDynamics) and dyn._views_ok
+        tree_feet = type(dyn) in (TreeDynamics, ClosedChainDynamics) and dyn.foot_views_ok
         if kernel == "numba" and not tree_feet:
             raise InvalidParameter("kernel", kernel, "'numba' needs the tree foot kinematics "
                                    "of TreeDynamics or ClosedChainDynamics; use 'auto' or "

@@ -1,4 +1,4 @@
-"""Ground surfaces: the contact-law parameters of seed 001 (eqs. 7-8).
+"""Ground surfaces: the contact-law parameters of the five-bar paper (eqs. 7-8).
 
 Normal force (eq. 8), with penetration ``delta >= 0`` and its rate ``delta_dot``:
 ``F_n = max(0, K delta + B delta^m delta_dot)`` (never pulling).
@@ -35,13 +35,25 @@ if TYPE_CHECKING:
 
 GRAVITY = 9.81
 
-#: Named surfaces that scale with the robot mass: (static sinkage [m], damping ratio, mu).
-_SCALED = {
-    "hard": (1.5e-3, 0.5, 0.8),
-    "soft": (6.0e-3, 1.0, 0.6),
-    "ice": (1.5e-3, 0.5, 0.05),
-}
-SURFACE_NAMES: tuple[str, ...] = ("seed001", "hard", "soft", "ice")
+
+
+@dataclass(frozen=True)
+class ScaledSurface:
+    """A named surface whose stiffness scales with the robot mass ``M``.
+
+    ``K = M g / (4 sinkage)`` (static sinkage under a quarter of the weight),
+    ``B = 2 zeta sqrt(K M / 4)`` (damping ratio ``zeta`` for a quarter of the mass),
+    ``m = 0``, ``K_t = K``, ``B_t = B``.
+
+    Attributes:
+        sinkage: Static sinkage per foot [m].
+        zeta: Damping ratio.
+        mu: Coulomb friction coefficient.
+    """
+
+    sinkage: float
+    zeta: float
+    mu: float
 
 
 @dataclass(frozen=True)
@@ -119,10 +131,11 @@ class Surface:
             UnknownSurface: The name does not exist (the message lists the names).
             InvalidParameter: A robot-scaled surface without a robot or mass.
         """
-        if name == "seed001":
-            return cls("seed001", K=5000.0, B=10.0, m=0.0, mu=0.8)
-        if name not in _SCALED:
+        if name not in SURFACES:
             raise UnknownSurface(name, SURFACE_NAMES)
+        entry = SURFACES[name]
+        if isinstance(entry, Surface):
+            return entry
         if mass is None:
             if robot is None:
                 raise InvalidParameter(
@@ -132,10 +145,20 @@ class Surface:
             mass = robot.mass
         if not math.isfinite(mass) or mass <= 0:
             raise InvalidParameter("mass", mass, "> 0 kg")
-        sinkage, zeta, mu = _SCALED[name]
-        K = mass * GRAVITY / 4.0 / sinkage
-        B = 2.0 * zeta * math.sqrt(K * mass / 4.0)
-        return cls(name, K=K, B=B, m=0.0, mu=mu)
+        K = mass * GRAVITY / 4.0 / entry.sinkage
+        B = 2.0 * entry.zeta * math.sqrt(K * mass / 4.0)
+        return cls(name, K=K, B=B, m=0.0, mu=entry.mu)
+
+
+#: The named surfaces (the registry; see the module docstring for the values): a fixed
+#: ``Surface`` or a ``ScaledSurface`` resolved with the robot mass.
+SURFACES: dict[str, Surface | ScaledSurface] = {
+    "seed001": Surface("seed001", K=5000.0, B=10.0, m=0.0, mu=0.8),
+    "hard": ScaledSurface(sinkage=1.5e-3, zeta=0.5, mu=0.8),
+    "soft": ScaledSurface(sinkage=6.0e-3, zeta=1.0, mu=0.6),
+    "ice": ScaledSurface(sinkage=1.5e-3, zeta=0.5, mu=0.05),
+}
+SURFACE_NAMES: tuple[str, ...] = tuple(SURFACES)
 
 
 def resolve_surface(surface: str | Surface, robot: Robot | None) -> Surface:

@@ -153,3 +153,58 @@ def test_progress_bar_only_on_a_tty():
     out = tty.getvalue()
     assert "sim    1.00/2.00 s" in out and " 50%" in out
     assert "100%" in out and out.endswith("\n")
+
+
+def test_diagnostic_names_come_from_the_protocol_or_the_first_call(solo):
+    """A ``models.DiagnosedController`` names its columns by ``diagnostic_names`` (and a
+    ``RowDiagnosedController`` writes them in place); a controller with only
+    ``diagnostics()`` still gets the keys of its first call."""
+    from quadwbc.models import DiagnosedController, RowDiagnosedController
+
+    class Named(HoldController):
+        diagnostic_names = ("b", "a")
+
+        def diagnostics(self):
+            return {"a": 1.0, "b": 2.0 + self.calls}
+
+    class Row(Named):
+        def diagnostics_into(self, row):
+            row[0], row[1] = 2.0 + self.calls, 1.0
+
+    class Keys(HoldController):
+        def diagnostics(self):
+            return {"a": 1.0, "b": 2.0 + self.calls}
+
+    assert isinstance(Named(solo), DiagnosedController)
+    assert isinstance(Row(solo), RowDiagnosedController)
+    assert not isinstance(Keys(solo), DiagnosedController)
+    logs = {}
+    for cls in (Named, Row, Keys):
+        s = sim.Simulator(solo)
+        s.reset(raised(solo.q_nominal, 0.005))
+        logs[cls.__name__] = sim.run(s, cls(solo), 0.02, 2e-3)
+    assert logs["Named"].diagnostic_names == ("b", "a")
+    assert logs["Keys"].diagnostic_names == ("a", "b")
+    for log in logs.values():
+        np.testing.assert_array_equal(log.diagnostic("b"), 3.0 + np.arange(10))
+        np.testing.assert_array_equal(log.diagnostic("a"), 1.0)
+    np.testing.assert_array_equal(logs["Row"].diagnostics, logs["Named"].diagnostics)
+
+
+def test_state_views_are_read_only_and_follow_the_state(solo):
+    s = sim.Simulator(solo)
+    views = (s.q_view, s.v_view, s.acceleration_view, s.contact_forces_view,
+             s.contact_flags_view)
+    for x in views:
+        assert not x.flags.writeable
+        with pytest.raises(ValueError):
+            x[0] = 1.0
+    q_view = s.q_view
+    s.advance(20)
+    np.testing.assert_array_equal(q_view, s.q)  # no copy: it follows the state
+    np.testing.assert_array_equal(s.v_view, s.v)
+    np.testing.assert_array_equal(s.acceleration_view, s.last_acceleration)
+    np.testing.assert_array_equal(s.contact_forces_view, s.contact_forces)
+    np.testing.assert_array_equal(s.contact_flags_view, s.contact_flags)
+    s.reset()
+    np.testing.assert_array_equal(q_view, s.q)
