@@ -1,5 +1,8 @@
 """Shared helpers of the sim tests."""
 
+import importlib.util
+from pathlib import Path
+
 import numpy as np
 
 from quadwbc.models import Command
@@ -31,3 +34,12 @@ def raised(q, dz):
     q = np.array(q, dtype=float)
     q[2] += dz
     return q
+
+
+def sim_step_bench():
+    """``benchmarks/sim_step.py`` as a module (its MuJoCo scene and URDF converter)."""
+    spec = importlib.util.spec_from_file_location(
+        "sim_step_bench", Path(__file__).resolve().parents[2] / "benchmarks" / "sim_step.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    return bench

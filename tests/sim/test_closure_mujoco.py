@@ -1,22 +1,17 @@
 """Closed-chain dynamics vs MuJoCo: fivebar12 in free flight, the loops closed in MuJoCo by
 stiff `connect` equalities between sites at the two copies of each joint c."""
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pinocchio as pin
 import pytest
+from sim_helpers import sim_step_bench
 
 from quadwbc import models, sim
 from quadwbc.sim.closure import ClosedChainDynamics
 
 mujoco = pytest.importorskip("mujoco")
 
-_spec = importlib.util.spec_from_file_location(
-    "sim_step_bench", Path(__file__).resolve().parents[2] / "benchmarks" / "sim_step.py")
-bench = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(bench)
+bench = sim_step_bench()
 
 
 def _mujoco_fivebar(robot, dt):

@@ -1,22 +1,16 @@
 """Cross-check against MuJoCo (test-only dependency) on the same robot converted from the
 same URDF (benchmarks/sim_step.py's converter): free flight, sliding on an incline, landing."""
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pinocchio as pin
 import pytest
-from sim_helpers import pd_hold, raised
+from sim_helpers import pd_hold, raised, sim_step_bench
 
 from quadwbc import sim
 
 mujoco = pytest.importorskip("mujoco")
 
-_spec = importlib.util.spec_from_file_location(
-    "sim_step_bench", Path(__file__).resolve().parents[2] / "benchmarks" / "sim_step.py")
-bench = importlib.util.module_from_spec(_spec)
-_spec.loader.exec_module(bench)
+bench = sim_step_bench()
 
 
 def _mj_state_to_pin(scene, robot):
