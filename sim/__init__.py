@@ -25,11 +25,18 @@ from quadwbc.sim.run import DivergenceLimits, run
 from quadwbc.sim.sensors import ContactSwitch, EncoderModel, FootForceSensor, ImuModel, SensorSuite
 from quadwbc.sim.simulator import Simulator, SimWarning
 from quadwbc.sim.surface import SURFACE_NAMES, Surface
-from quadwbc.sim.terrain import TERRAIN_NAMES, Flat, Terrain, make_terrain
-from quadwbc.sim.terrain_heightfield import Heightfield
-from quadwbc.sim.terrain_patches import Patch, Patches, ice_patch
-from quadwbc.sim.terrain_slope import Slope
-from quadwbc.sim.terrain_steps import Steps
+from quadwbc.sim.terrain import (
+    TERRAIN_NAMES,
+    Flat,
+    Heightfield,
+    Patch,
+    Patches,
+    Slope,
+    Steps,
+    Terrain,
+    ice_patch,
+    make_terrain,
+)
 
 __all__ = [
     "Actuator",

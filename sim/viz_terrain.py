@@ -386,7 +386,7 @@ def terrain_from_description(spec: dict):
         raise ValueError(f"terrain description {spec!r} has no 'kind'")
     params = {k: v for k, v in spec.items() if k != "kind"}
     if spec["kind"] == "patches":
-        from quadwbc.sim.terrain_patches import Patch, Patches
+        from quadwbc.sim.terrain import Patch, Patches
 
         base = terrain_from_description(params.get("base", {"kind": "flat"}))
         patches = tuple(Patch(**p) for p in params.get("patches", ()))

@@ -113,3 +113,27 @@ def test_robot_stands_on_each_terrain(solo, terrain):
     # the contact forces carry the weight (vertical) and hold it (horizontal ~ 0 on average)
     mean = np.mean(fz, axis=0)
     assert abs(mean[2] - solo.mass * 9.81) < 0.03 * solo.mass * 9.81
+
+
+def test_terrain_names_come_from_the_registry():
+    from quadwbc.sim.terrain import registry
+
+    assert sim.TERRAIN_NAMES == registry.terrain_names()
+    assert sim.TERRAIN_NAMES == ("flat", "slope", "steps", "stairs", "heightfield", "rough",
+                                 "ice_patch")
+
+
+def test_a_terrain_registers_itself():
+    from quadwbc.sim.terrain import registry
+
+    @registry.register_terrain("test_wedge")
+    class Wedge(Flat):
+        kind = "wedge"
+
+    try:
+        assert isinstance(make_terrain("test_wedge", height=0.1), Wedge)
+        assert "test_wedge" in registry.terrain_names()
+        with pytest.raises(sim.InvalidParameter, match="test_wedge"):
+            registry.register_terrain("test_wedge")(Slope)
+    finally:
+        registry._FACTORIES.pop("test_wedge")

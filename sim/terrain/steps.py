@@ -8,9 +8,11 @@ from typing import Any
 import numpy as np
 
 from quadwbc.sim.errors import InvalidParameter
-from quadwbc.sim.terrain import Terrain
+from quadwbc.sim.terrain.base import Terrain
+from quadwbc.sim.terrain.registry import register_terrain
 
 
+@register_terrain("steps", "stairs")
 class Steps(Terrain):
     """A staircase along +x: flat at 0 before ``x_start``, then ``n_steps`` treads.
 

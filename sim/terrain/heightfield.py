@@ -8,9 +8,11 @@ from typing import Any
 import numpy as np
 
 from quadwbc.sim.errors import InvalidParameter
-from quadwbc.sim.terrain import Terrain
+from quadwbc.sim.terrain.base import Terrain
+from quadwbc.sim.terrain.registry import register_terrain
 
 
+@register_terrain("heightfield", "rough")
 class Heightfield(Terrain):
     """Heights on a regular grid, interpolated bilinearly (exact height and normal).
 

@@ -9,7 +9,9 @@ from typing import Any
 import numpy as np
 
 from quadwbc.sim.errors import InvalidParameter
-from quadwbc.sim.terrain import Flat, Terrain
+from quadwbc.sim.terrain.base import Terrain
+from quadwbc.sim.terrain.flat import Flat
+from quadwbc.sim.terrain.registry import register_terrain
 
 
 @dataclass(frozen=True)
@@ -101,6 +103,7 @@ class Patches(Terrain):
         }
 
 
+@register_terrain("ice_patch")
 def ice_patch(x_min: float = 0.5, x_max: float = 1.5, y_min: float = -1.0,
               y_max: float = 1.0, base: Terrain | None = None) -> Patches:
     """An ``ice`` patch on flat ground (the seed's "ice patch on hard ground" scene)."""

@@ -8,9 +8,11 @@ from typing import Any
 import numpy as np
 
 from quadwbc.sim.errors import InvalidParameter
-from quadwbc.sim.terrain import Terrain
+from quadwbc.sim.terrain.base import Terrain
+from quadwbc.sim.terrain.registry import register_terrain
 
 
+@register_terrain("slope")
 class Slope(Terrain):
     """A plane through ``(0, 0, height)`` rising at ``slope_deg`` towards ``direction_deg``.
 

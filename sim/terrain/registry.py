@@ -1,0 +1,65 @@
+"""The terrain registry: name → factory, filled by the terrain modules themselves.
+
+Each terrain module decorates its class (or factory function) with
+:func:`register_terrain`; the package imports every module of this folder, so a new
+terrain is one new file. :func:`make_terrain` builds one by name.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import TypeVar
+
+from quadwbc.sim.errors import InvalidParameter, UnknownTerrain
+from quadwbc.sim.terrain.base import Terrain
+
+F = TypeVar("F", bound=Callable[..., Terrain])
+
+#: Name → factory (a ``Terrain`` subclass or a function returning one), in registration order.
+_FACTORIES: dict[str, Callable[..., Terrain]] = {}
+
+
+def register_terrain(*names: str) -> Callable[[F], F]:
+    """Class or function decorator: ``make_terrain(name, **params)`` calls it for each name.
+
+    Raises:
+        InvalidParameter: A name is already registered by another factory.
+    """
+
+    def decorate(factory: F) -> F:
+        for name in names:
+            if _FACTORIES.get(name, factory) is not factory:
+                raise InvalidParameter("terrain name", name, "a name not registered yet")
+            _FACTORIES[name] = factory
+        return factory
+
+    return decorate
+
+
+def terrain_names() -> tuple[str, ...]:
+    """Every registered terrain name, in registration order."""
+    return tuple(_FACTORIES)
+
+
+def make_terrain(name: str, **params) -> Terrain:
+    """Build a registered terrain by name with its keyword parameters.
+
+    The parameters are those of the registered class or function (e.g.
+    ``make_terrain("slope", slope_deg=5)`` is ``Slope(slope_deg=5)``).
+
+    Raises:
+        UnknownTerrain: The name does not exist (the message lists the names).
+    """
+    if name not in _FACTORIES:
+        raise UnknownTerrain(name, terrain_names())
+    return _FACTORIES[name](**params)
+
+
+def resolve_terrain(terrain: str | Terrain) -> Terrain:
+    """A ``Terrain`` from a name (default parameters) or a ``Terrain``."""
+    if isinstance(terrain, Terrain):
+        return terrain
+    if isinstance(terrain, str):
+        return make_terrain(terrain)
+    raise InvalidParameter("terrain", terrain,
+                           f"a sim Terrain or one of {', '.join(terrain_names())}")
