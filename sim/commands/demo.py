@@ -144,7 +144,7 @@ def run(args: argparse.Namespace) -> int:
     files = plots.write_all(log, robot, out / "figs")
     _done(t0, f"{len(files)} files in figs/")
 
-    from quadwbc.sim.viz_replay import Replay, write_html
+    from quadwbc.sim.viz.replay import Replay, write_html
 
     t0 = _step(4, "writing the standalone meshcat replay")
     with _Ticker("meshes and animation"):

@@ -115,7 +115,7 @@ def run(args: argparse.Namespace) -> int:
 
     from quadwbc.sim.cli import CLIError
     from quadwbc.sim.viz import VizStyle
-    from quadwbc.sim.viz_replay import Replay, build_replay_viewer, write_html
+    from quadwbc.sim.viz.replay import Replay, build_replay_viewer, write_html
 
     if not (math.isfinite(args.fps) and 1.0 <= args.fps <= 240.0):
         raise CLIError(f"--fps {args.fps:g} is out of range; allowed: 1 to 240 frames/s")

@@ -8,10 +8,15 @@ run for that many milliseconds before the picture is taken.
 
 from __future__ import annotations
 
+import base64
+import json
 import os
 import shutil
+import signal
 import subprocess
 import tempfile
+import time
+import urllib.request
 from pathlib import Path
 
 from quadwbc.sim.errors import SimError
@@ -88,10 +93,7 @@ class HeadlessPage:
     """
 
     def __init__(self, width: int = 800, height: int = 600, timeout: float = 30.0):
-        import json
-        import time
-        import urllib.request
-
+        # websockets is a dev extra (the browser tests), not a dependency of the package
         from websockets.sync.client import connect
 
         exe = find_chromium()
@@ -150,8 +152,6 @@ class HeadlessPage:
 
     def wait_for(self, expression: str, timeout: float = 30.0, poll: float = 0.1) -> bool:
         """Poll until ``expression`` is truthy; returns False on time-out."""
-        import time
-
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             if self.evaluate(expression):
@@ -166,8 +166,6 @@ class HeadlessPage:
         A live meshcat page receives its scene as a stream of messages; it is
         complete when the number of meshes stops growing.
         """
-        import time
-
         deadline = time.monotonic() + timeout
         last, since = None, time.monotonic()
         while time.monotonic() < deadline:
@@ -182,8 +180,6 @@ class HeadlessPage:
 
     def screenshot(self, out_png: str | os.PathLike) -> Path:
         """Write the current viewport as a PNG."""
-        import base64
-
         res = self.call("Page.captureScreenshot", format="png")
         out = Path(out_png)
         out.write_bytes(base64.b64decode(res["data"]))
@@ -195,8 +191,6 @@ class HeadlessPage:
             self._cm.__exit__(None, None, None)
             self._ws = None
         if self._proc.poll() is None:
-            import signal
-
             try:  # chromium's own helpers share its process group (its own session)
                 os.killpg(self._proc.pid, signal.SIGKILL)
             except ProcessLookupError:

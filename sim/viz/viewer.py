@@ -3,7 +3,7 @@
 The robot is drawn by Pinocchio's ``MeshcatVisualizer`` from ``robot.visual_model``;
 this module adds the world around it:
 
-- the terrain (``sim.viz_terrain``), coloured by the type of its surface;
+- the terrain (``sim.viz.terrain``), coloured by the type of its surface;
 - at each foot an arrow of the ground reaction force, length proportional to
   its magnitude: ``L = |F| / (m g) * scale_length`` with ``scale_length`` the
   robot's leg length, so the whole weight on one foot draws one leg length;
@@ -12,9 +12,9 @@ this module adds the world around it:
 - optionally the foot targets (small spheres) and the base reference (a triad).
 
 The viewer runs either live (a meshcat server on 127.0.0.1, see
-``sim.viz_server``) or as a recorder whose scene is exported to one
+``sim.viz.server``) or as a recorder whose scene is exported to one
 standalone HTML file (``static_html``) that replays offline from disk with
-meshcat's animation controls (``sim.viz_replay``).
+meshcat's animation controls (``sim.viz.replay``).
 """
 
 from __future__ import annotations
@@ -26,12 +26,14 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import pinocchio as pin
 
-from quadwbc.sim.viz_server import ServerInfo, VizServerError, start_server
+from quadwbc.models.kinematics import leg_length
+from quadwbc.sim.viz import terrain as viz_terrain
+from quadwbc.sim.viz._meshcat import MeshcatVisualizer, meshcat, mg
+from quadwbc.sim.viz.server import ServerInfo, VizServerError, start_server
 
 if TYPE_CHECKING:  # pragma: no cover
-    import meshcat
-
     from quadwbc.models import Robot
 
 #: meshcat path of the robot (Pinocchio's ``rootNodeName``).
@@ -133,10 +135,6 @@ class Viewer:
     def __init__(self, robot: Robot, visualizer: meshcat.Visualizer,
                  server: ServerInfo | None = None, style: VizStyle | None = None,
                  _proc=None):
-        from pinocchio.visualize import MeshcatVisualizer
-
-        from quadwbc.models.kinematics import leg_length
-
         self.robot = robot
         self.vis = visualizer
         self.server = server
@@ -178,7 +176,6 @@ class Viewer:
             VizServerError: If the server cannot listen.
         """
         proc, info = start_server(port, exact=exact_port)
-        meshcat = _import_meshcat()
         with _quiet():
             vis = meshcat.Visualizer(zmq_url=info.zmq_url)
         return cls(robot, vis, info, style, _proc=proc)
@@ -204,7 +201,7 @@ class Viewer:
         self.close()
 
     def draw_terrain(self, terrain=None, surface=None, *, extent=None) -> None:
-        """Draw the terrain, coloured by the surface type (see ``sim.viz_terrain``).
+        """Draw the terrain, coloured by the surface type (see ``sim.viz.terrain``).
 
         Args:
             terrain: A ``sim`` terrain (Flat, Slope, Steps, Heightfield, Patches)
@@ -213,8 +210,6 @@ class Viewer:
                 colour and the friction coefficient of the cones.
             extent: ``(x_min, x_max, y_min, y_max)`` [m] to draw.
         """
-        from quadwbc.sim import viz_terrain
-
         self.vis[TERRAIN_NODE].delete()
         for item in viz_terrain.terrain_items(terrain, surface, extent=extent):
             node = self.vis[f"{TERRAIN_NODE}/{item.name}"]
@@ -235,8 +230,6 @@ class Viewer:
         self.vis["/Cameras/default/rotated/<object>"].set_property("position", [x, z, -y])
 
     def _build_overlays(self) -> None:
-        import meshcat.geometry as mg
-
         if self._overlays_built:
             return
         w = 0.012 * self._leg_length / 0.2
@@ -291,8 +284,6 @@ class Viewer:
         Returns:
             meshcat path -> 4x4 transform (hidden nodes get a zero scale).
         """
-        import pinocchio as pin
-
         st = self.style
         out: dict[str, np.ndarray] = {}
         legs = self.robot.leg_names
@@ -346,8 +337,6 @@ class Viewer:
         Each bone is a unit cylinder along y, stretched from a joint origin to the
         next joint (or to a foot / loop-closure frame) of the same link.
         """
-        import pinocchio as pin
-
         if not self._bones:
             return {}
         model, data = self.robot.model, self._data
@@ -423,17 +412,6 @@ def _bones_of(robot, geometry_model) -> list[tuple[str, int, str, int]]:
             if frame.name in special and int(frame.parentJoint) == j:
                 bones.append((f"{model.names[j]}__{frame.name}", j, "frame", fid))
     return bones
-
-
-def _import_meshcat():
-    """``import meshcat`` without its pyzmq-17 deprecation warning (an import-time notice)."""
-    import warnings
-
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", category=DeprecationWarning, module="meshcat")
-        warnings.filterwarnings("ignore", message=".*zmq.eventloop.ioloop is deprecated.*")
-        import meshcat
-    return meshcat
 
 
 @contextlib.contextmanager

@@ -9,10 +9,15 @@ ground brown, ice pale blue, other surfaces by their stiffness and friction.
 
 from __future__ import annotations
 
+import json
 import math
 from dataclasses import dataclass
 
 import numpy as np
+
+from quadwbc.sim.surface import Surface
+from quadwbc.sim.terrain import Patch, Patches, make_terrain
+from quadwbc.sim.viz._meshcat import mg
 
 #: Default drawn extent (x_min, x_max, y_min, y_max) [m].
 DEFAULT_EXTENT = (-2.0, 4.0, -2.0, 2.0)
@@ -92,8 +97,6 @@ def friction_coefficient(surface) -> float | None:
         return None
     if isinstance(surface, str):
         try:
-            from quadwbc.sim.surface import Surface
-
             # The named surfaces' mu does not depend on the mass they scale with.
             surface = Surface.named(surface, mass=1.0)
         except Exception:  # noqa: BLE001 - an unknown name simply has no cone
@@ -102,8 +105,6 @@ def friction_coefficient(surface) -> float | None:
 
 
 def _material(color: int, vertex_colors: bool = False):
-    import meshcat.geometry as mg
-
     mat = mg.MeshLambertMaterial(color=0xFFFFFF if vertex_colors else color)
     if vertex_colors:
         mat.vertexColors = True
@@ -123,8 +124,6 @@ def terrain_items(terrain, surface=None, *, extent=None) -> list[TerrainItem]:
         surface: The ground's surface (object or name), for the colour.
         extent: ``(x_min, x_max, y_min, y_max)`` [m]; default ``DEFAULT_EXTENT``.
     """
-    import meshcat.geometry as mg
-
     x0, x1, y0, y1 = DEFAULT_EXTENT if extent is None else extent
     color = surface_color(surface)
     plane = None if terrain is None else _plane_fit(terrain, (x0, x1, y0, y1))
@@ -151,8 +150,6 @@ def _grid_lines(extent, plane, color: int, spacing: float = GRID_LINE_SPACING) -
     They make the motion over a uniform ground readable. The item's ``material``
     is None: ``geometry`` is a whole meshcat ``LineSegments`` object.
     """
-    import meshcat.geometry as mg
-
     x0, x1, y0, y1 = extent
     a, b, c = plane
     pts = []
@@ -210,8 +207,6 @@ def _sampled(terrain, surface, extent) -> TerrainItem:
     height of its centre, and neighbouring cells at different heights are
     joined by vertical faces.
     """
-    import meshcat.geometry as mg
-
     x0, x1, y0, y1 = extent
     h = GRID_SPACING
     nx = max(2, int(round((x1 - x0) / h)))
@@ -310,8 +305,6 @@ def _has_jumps(terrain, Z, xc, yc) -> bool:
 
 def _smooth(terrain, surface, xs, ys) -> TerrainItem:
     """A smooth triangulated grid through ``height`` at the grid nodes."""
-    import meshcat.geometry as mg
-
     gx, gy = np.meshgrid(xs, ys, indexing="ij")
     gz = _heights(terrain, gx, gy)
     verts = np.column_stack([gx.ravel(), gy.ravel(), gz.ravel()])
@@ -351,8 +344,6 @@ def terrain_from_metadata(meta: dict):
     spec = meta.get("terrain")
     if isinstance(spec, str):
         try:
-            import json
-
             spec = json.loads(spec)
         except ValueError:
             spec = {"kind": spec}
@@ -370,8 +361,6 @@ def surface_from_metadata(meta: dict):
     first = surfaces[0]
     if isinstance(first, str):
         return first
-    from quadwbc.sim.surface import Surface
-
     try:
         return Surface(**first)
     except (TypeError, ValueError):
@@ -380,14 +369,10 @@ def surface_from_metadata(meta: dict):
 
 def terrain_from_description(spec: dict):
     """A ``sim`` terrain from its ``describe()`` dictionary."""
-    from quadwbc.sim.terrain import make_terrain
-
     if not isinstance(spec, dict) or "kind" not in spec:
         raise ValueError(f"terrain description {spec!r} has no 'kind'")
     params = {k: v for k, v in spec.items() if k != "kind"}
     if spec["kind"] == "patches":
-        from quadwbc.sim.terrain import Patch, Patches
-
         base = terrain_from_description(params.get("base", {"kind": "flat"}))
         patches = tuple(Patch(**p) for p in params.get("patches", ()))
         return Patches(base, patches)

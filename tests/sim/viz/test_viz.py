@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 
 from quadwbc import models, sim
-from quadwbc.sim import viz_terrain
 from quadwbc.sim.viz import FORCE_NODE, Viewer, VizStyle, rotation_y_to
-from quadwbc.sim.viz_replay import Replay, _decompose
-from quadwbc.sim.viz_server import VizServerError, start_server
+from quadwbc.sim.viz import terrain as viz_terrain
+from quadwbc.sim.viz.replay import Replay, _decompose
+from quadwbc.sim.viz.server import VizServerError, start_server
 
 
 @pytest.fixture(scope="module")
@@ -195,7 +195,7 @@ def test_server_listens_on_loopback_only_and_takes_the_next_free_port():
 
 
 def test_live_view_controller_draws_at_the_frame_rate_and_forwards(solo):
-    from quadwbc.sim.viz_live import start_live_view
+    from quadwbc.sim.viz.live import start_live_view
     from quadwbc.wbc.standing import standing_reference
 
     class Hold:

@@ -23,8 +23,8 @@ import pytest
 from quadwbc import models, sim
 from quadwbc.models import Command
 from quadwbc.sim.viz import ROBOT_NODE, Viewer
-from quadwbc.sim.viz_replay import Replay, build_replay_viewer, write_html
-from quadwbc.sim.viz_screenshot import (
+from quadwbc.sim.viz.replay import Replay, build_replay_viewer, write_html
+from quadwbc.sim.viz.screenshot import (
     JS_ANIMATION_TIME,
     JS_MESH_COUNT,
     HeadlessPage,
@@ -32,7 +32,7 @@ from quadwbc.sim.viz_screenshot import (
     screenshot,
 )
 
-ROOT = Path(__file__).resolve().parents[2]
+ROOT = Path(__file__).resolve().parents[3]
 
 if find_chromium() is None:
     if os.environ.get("QUADWBC_REQUIRE_BROWSER"):

@@ -15,9 +15,12 @@ import os
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
-from quadwbc.sim.viz import ROBOT_NODE, Viewer, VizStyle
-from quadwbc.sim.viz_server import VizServerError
+from quadwbc.sim.viz._meshcat import Animation
+from quadwbc.sim.viz.server import VizServerError
+from quadwbc.sim.viz.terrain import surface_from_metadata, terrain_from_metadata
+from quadwbc.sim.viz.viewer import ROBOT_NODE, Viewer, VizStyle
 
 
 @dataclass(frozen=True)
@@ -73,8 +76,6 @@ class Replay:
                 positions and base pose, sampled at the log's times, become the
                 foot targets and the base reference.
         """
-        from quadwbc.sim.viz_terrain import surface_from_metadata, terrain_from_metadata
-
         meta = dict(log.metadata or {})
         t = np.asarray(log.t, dtype=float)
         p_target = q_ref = None
@@ -102,8 +103,6 @@ class Replay:
 
 def _decompose(T: np.ndarray) -> tuple[list[float], list[float], list[float]]:
     """Position, quaternion [x, y, z, w] and scale of a 4x4 transform ``R diag(s)``."""
-    import pinocchio as pin
-
     A = T[:3, :3]
     s = np.linalg.norm(A, axis=0)
     R = A / np.where(s > 0, s, 1.0)
@@ -128,9 +127,6 @@ def animate(viewer: Viewer, replay: Replay, *, follow: bool = True) -> int:
         replay: The motion.
         follow: Move the camera's orbit centre with the base (x, y).
     """
-    import pinocchio as pin
-    from meshcat.animation import Animation
-
     robot = viewer.robot
     if replay.q.shape[1] != robot.nq:
         raise VizServerError(

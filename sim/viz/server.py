@@ -6,7 +6,7 @@ ZMQWebSocketBridge``) with the host fixed to the loopback address and the port
 chosen by the caller: an exact port (in use -> a clear error) or the first
 free port from a start value.
 
-Run as ``python -m sim.viz_server --port 7000 [--exact]``. The child prints
+Run as ``python -m quadwbc.sim.viz.server --port 7000 [--exact]``. The child prints
 ``zmq_url=...`` and ``web_url=...`` lines once it listens, or one
 ``error=...`` line and exits 1.
 """
@@ -24,7 +24,11 @@ import sys
 import time
 from dataclasses import dataclass
 
+import tornado.ioloop
+import tornado.web
+
 from quadwbc.sim.errors import SimError
+from quadwbc.sim.viz._meshcat import zmqserver as zs
 
 #: The only address the server binds to.
 HOST = "127.0.0.1"
@@ -86,14 +90,11 @@ def start_server(port: int | None = None, *, exact: bool = False,
     if port is not None and not (1 <= int(port) <= 65535):
         raise VizServerError(f"port {port} is out of range; allowed: 1..65535")
     start = DEFAULT_WEB_PORT if port is None else int(port)
-    cmd = [sys.executable, "-u", "-m", "quadwbc.sim.viz_server", "--port", str(start)]
+    cmd = [sys.executable, "-u", "-m", "quadwbc.sim.viz.server", "--port", str(start)]
     if exact:
         cmd.append("--exact")
-    env = dict(os.environ)
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    env["PYTHONPATH"] = root + os.pathsep + env.get("PYTHONPATH", "")
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
-                            env=env, start_new_session=True)
+                            start_new_session=True)
     atexit.register(_stop, proc)
     lines: dict[str, str] = {}
     buf = b""
@@ -135,9 +136,6 @@ def _loopback_bridge_class():
     meshcat calls ``app.listen(port)``, which tornado binds to every interface;
     the application returned here forces ``address=HOST``.
     """
-    import tornado.web
-    from meshcat.servers import zmqserver as zs
-
     class LoopbackApplication(tornado.web.Application):
         def listen(self, port, address=None, **kwargs):  # noqa: D102
             return super().listen(port, address=HOST, **kwargs)
@@ -154,8 +152,6 @@ def _loopback_bridge_class():
 
 
 def _serve(port: int, exact: bool) -> int:
-    import tornado.ioloop
-
     ZMQWebSocketBridge = _loopback_bridge_class()
 
     candidates = [port] if exact else list(range(port, min(port + PORT_ATTEMPTS, 65536)))

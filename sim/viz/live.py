@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from quadwbc.sim.viz import Viewer, VizStyle
+from quadwbc.sim.viz.viewer import Viewer, VizStyle
 
 
 class LiveViewController:
