@@ -28,8 +28,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from quadwbc.sim.analysis.force_tracking import ForceTracking, force_tracking
 from quadwbc.sim.errors import SimError
-from quadwbc.sim.force_tracking import ForceTracking, force_tracking
 
 logger = logging.getLogger(__name__)
 

@@ -203,7 +203,7 @@ class CaseResult:
 
 
 def _peak_stats(t, f, period, t0, t1) -> PeakStats:
-    from quadwbc.sim.measured import cycle_peaks
+    from quadwbc.sim.analysis.measured import cycle_peaks
 
     p = cycle_peaks(t, f, period, t0, t1)
     if p.size == 0:
@@ -415,7 +415,7 @@ def write_figures(results: list[CaseResult], logs: list, out_dir: str | Path,
                   leg: str = "LF") -> list[Path]:
     """Seed 001's Figs. 5–8 (via :mod:`sim.plots`) and a true-vs-sensor GCF figure."""
     from quadwbc import models
-    from quadwbc.sim import plots
+    from quadwbc.sim.analysis import plots
 
     out = Path(out_dir)
     files: list[Path] = []
@@ -436,9 +436,8 @@ def write_figures(results: list[CaseResult], logs: list, out_dir: str | Path,
 
 
 def _sensor_figure(log, result: CaseResult):
-    from quadwbc.sim.plots import _pyplot
+    import matplotlib.pyplot as plt
 
-    plt = _pyplot()
     fig, axes = plt.subplots(2, 2, figsize=(9, 5.6), sharex=True, sharey=True,
                              constrained_layout=True)
     t = np.asarray(log.t)
@@ -478,7 +477,7 @@ def run_surfaces(base: StudyCase, surfaces: tuple[str, ...], out_dir: str | Path
     """
     from dataclasses import replace
 
-    from quadwbc.sim.measured import compare, comparison_table, load_measured
+    from quadwbc.sim.analysis.measured import compare, comparison_table, load_measured
 
     if not surfaces:
         raise StudyError("no surfaces given; e.g. --surfaces hard,soft")

@@ -138,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
           f"{s.base_height_range[0]:.3f}-{s.base_height_range[1]:.3f} m{forces}, "
           f"{s.stop_reason}")
 
-    from quadwbc.sim import plots
+    from quadwbc.sim.analysis import plots
 
     t0 = _step(3, "writing the figures")
     files = plots.write_all(log, robot, out / "figs")

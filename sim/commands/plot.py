@@ -26,9 +26,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Validate everything, then write the figures and list them."""
+    from quadwbc.sim.analysis.plots import LEG_NAMES, write_all
     from quadwbc.sim.cli import CLIError
     from quadwbc.sim.commands.view import load_log, writable_dir
-    from quadwbc.sim.plots import LEG_NAMES, write_all
 
     if args.leg not in LEG_NAMES:
         raise CLIError(f"--leg {args.leg!r} is not a leg; allowed: {', '.join(LEG_NAMES)}")

@@ -61,8 +61,8 @@ def parse_measured(items: list[str], surfaces: tuple[str, ...]) -> dict[str, str
 
 def run(args: argparse.Namespace) -> int:
     """Validate everything, run the study, print the summary and the outputs."""
+    from quadwbc.sim.analysis.measured import load_measured
     from quadwbc.sim.cli import CLIError
-    from quadwbc.sim.measured import load_measured
     from quadwbc.sim.study import StudyCase, run_surfaces
 
     surfaces = tuple(s.strip() for s in args.surfaces.split(",") if s.strip())

@@ -8,8 +8,8 @@ import pinocchio as pin
 import pytest
 
 from quadwbc import models
+from quadwbc.sim.analysis.measured import save_measured
 from quadwbc.sim.cli import main
-from quadwbc.sim.measured import save_measured
 from quadwbc.sim.servo_trot import ServoGaitConfig, ServoTrotController
 from quadwbc.sim.study import StudyCase, StudyError, impact_metrics, run_case, run_surfaces
 from quadwbc.trajopt.gait import GaitSchedule

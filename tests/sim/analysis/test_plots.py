@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from quadwbc import models, sim
-from quadwbc.sim import plots
+from quadwbc.sim.analysis import plots
 from quadwbc.sim.cli import main
 
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from quadwbc.sim.measured import (
+from quadwbc.sim.analysis.measured import (
     MeasuredDataError,
     MeasuredForces,
     compare,

@@ -18,6 +18,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+# No backend is forced: headless machines get Agg, notebooks keep inline display.
+import matplotlib.pyplot as plt
 import numpy as np
 
 from quadwbc.sim.errors import SimError
@@ -44,13 +46,6 @@ class Window:
     t1: float
     period: float
     cycles: int
-
-
-def _pyplot():
-    # No backend is forced: headless machines get Agg, notebooks keep inline display.
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def leg_index(leg: str) -> int:
@@ -152,7 +147,6 @@ def joint_torques(log, robot, leg: str = "LF", cycles: int = DEFAULT_CYCLES):
 
 def _leg_series(log, robot, leg, cycles, kind):
     _check_robot(log, robot)
-    plt = _pyplot()
     win = gait_window(log, leg, cycles)
     t = np.asarray(log.t)
     sel = (t >= win.t0) & (t <= win.t1)
@@ -177,7 +171,6 @@ def actuator_torques(log, robot, leg: str = "LF", ncm: bool = False,
                      cycles: int = DEFAULT_CYCLES):
     """Each actuated joint of a leg in its own panel (seed 001 Fig. 6), N·m or N·cm."""
     _check_robot(log, robot)
-    plt = _pyplot()
     joints = [j for j in _leg_joints(robot, leg) if bool(robot.actuated[j[2]])]
     win = gait_window(log, leg, cycles)
     t = np.asarray(log.t)
@@ -203,7 +196,6 @@ def actuator_torques(log, robot, leg: str = "LF", ncm: bool = False,
 def contact_forces(log, robot):
     """Ground contact force of each leg in four panels (seed 001 Fig. 7) [N]."""
     _check_robot(log, robot)
-    plt = _pyplot()
     t = np.asarray(log.t)
     f = np.asarray(log.f_contact)
     fig, axes = plt.subplots(2, 2, figsize=(9, 5.6), sharex=True, sharey=True,
@@ -233,7 +225,6 @@ def surface_comparison(log_a, log_b, robot, labels: tuple[str, str] | None = Non
     """Normal contact force of each leg for two runs overlaid (seed 001 Fig. 8) [N]."""
     _check_robot(log_a, robot)
     _check_robot(log_b, robot)
-    plt = _pyplot()
     if labels is None:
         labels = (_surface_label(log_a), _surface_label(log_b))
     fig, axes = plt.subplots(2, 2, figsize=(9, 5.6), sharex=True, sharey=True,
@@ -263,7 +254,6 @@ def _surface_label(log) -> str:
 
 def save_figure(fig, out_dir: str | Path, name: str) -> tuple[Path, Path]:
     """Write ``fig`` as ``out_dir/name.png`` (150 dpi) and ``.pdf``; closes it."""
-    plt = _pyplot()
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     png, pdf = out_dir / f"{name}.png", out_dir / f"{name}.pdf"

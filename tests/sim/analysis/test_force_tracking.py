@@ -1,4 +1,4 @@
-"""sim.force_tracking: the run's ground forces against the reference's force plan."""
+"""sim.analysis.force_tracking: the run's ground forces against the reference's force plan."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from quadwbc import models
+from quadwbc.sim.analysis.force_tracking import force_tracking
 from quadwbc.sim.errors import SimError
-from quadwbc.sim.force_tracking import force_tracking
 from quadwbc.trajopt import GaitSchedule
 from quadwbc.trajopt.heuristic import generate
 

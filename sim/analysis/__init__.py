@@ -1,0 +1,35 @@
+"""Analysis of run logs: the papers' figures, measured-force comparisons, force tracking.
+
+``plots`` (figures from ``sim.Log``; imports matplotlib), ``measured`` (measured
+ground-force CSVs against simulated ones) and ``force_tracking`` (the run's ground
+forces against a reference's force plan).
+"""
+
+from quadwbc.sim.analysis import plots
+from quadwbc.sim.analysis.force_tracking import ForceTracking, force_tracking
+from quadwbc.sim.analysis.measured import (
+    LegComparison,
+    MeasuredDataError,
+    MeasuredForces,
+    compare,
+    comparison_table,
+    cycle_peaks,
+    load_measured,
+    phase_lag,
+    save_measured,
+)
+
+__all__ = [
+    "ForceTracking",
+    "LegComparison",
+    "MeasuredDataError",
+    "MeasuredForces",
+    "compare",
+    "comparison_table",
+    "cycle_peaks",
+    "force_tracking",
+    "load_measured",
+    "phase_lag",
+    "plots",
+    "save_measured",
+]
