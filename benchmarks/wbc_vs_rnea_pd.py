@@ -18,7 +18,7 @@ import argparse
 import numpy as np
 import pinocchio as pin
 
-from quadwbc.sim.scenario import ScenarioOptions, run_scenario
+from quadwbc.sim.app import ScenarioOptions, run_scenario
 
 
 def metrics(res, t_steady: float) -> dict[str, float]:

@@ -1,11 +1,11 @@
 """Analysis of run logs: the papers' figures, measured-force comparisons, force tracking.
 
-``plots`` (figures from ``sim.Log``; imports matplotlib), ``measured`` (measured
-ground-force CSVs against simulated ones) and ``force_tracking`` (the run's ground
-forces against a reference's force plan).
+``plots`` (figures from ``sim.Log``), ``measured`` (measured ground-force CSVs against
+simulated ones) and ``force_tracking`` (the run's ground forces against a reference's
+force plan). ``plots`` imports matplotlib, so it is not imported here:
+``from quadwbc.sim.analysis import plots``.
 """
 
-from quadwbc.sim.analysis import plots
 from quadwbc.sim.analysis.force_tracking import ForceTracking, force_tracking
 from quadwbc.sim.analysis.measured import (
     LegComparison,
@@ -30,6 +30,5 @@ __all__ = [
     "force_tracking",
     "load_measured",
     "phase_lag",
-    "plots",
     "save_measured",
 ]

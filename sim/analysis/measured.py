@@ -27,9 +27,10 @@ from pathlib import Path
 
 import numpy as np
 
+from quadwbc.models import LEG_NAMES
 from quadwbc.sim.errors import SimError
 
-LEGS = ("LF", "RF", "LH", "RH")
+LEGS = LEG_NAMES
 COLUMNS = ("time",) + LEGS
 
 

@@ -22,9 +22,9 @@ from pathlib import Path
 import matplotlib.pyplot as plt
 import numpy as np
 
+from quadwbc.models import LEG_NAMES
 from quadwbc.sim.errors import SimError
 
-LEG_NAMES = ("LF", "RF", "LH", "RH")
 LEG_TITLES = {"LF": "left front (LF)", "RF": "right front (RF)", "LH": "left hind (LH)",
               "RH": "right hind (RH)"}
 #: Gait cycles shown by the per-leg plots (the last ones of the run).

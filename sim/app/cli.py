@@ -1,6 +1,6 @@
 """The ``quad`` command line (the app layer).
 
-Each sub-command lives in ``sim/commands/<name>.py`` and exposes
+Each sub-command lives in ``sim/app/commands/<name>.py`` and exposes
 ``register(subparsers)``, which adds its parser and sets ``func(args) -> int``.
 Errors of any package become one line on stderr and a non-zero exit.
 """
@@ -8,31 +8,21 @@ Errors of any package become one line on stderr and a non-zero exit.
 from __future__ import annotations
 
 import argparse
-import importlib
 import logging
 import sys
 
-#: Sub-command modules under ``sim.commands``, in ``quad --help`` order.
-COMMANDS = ("robots", "trajopt", "sim", "view", "plot", "demo", "study", "sweep")
+from quadwbc.models.errors import ModelError
+from quadwbc.sim.app.commands import demo, plot, robots, sim, study, sweep, trajopt, view
+from quadwbc.sim.app.errors import CLIError
+from quadwbc.sim.errors import SimError
+from quadwbc.trajopt.errors import TrajoptError
+from quadwbc.wbc.errors import WBCError
 
-
-class CLIError(Exception):
-    """Bad command-line input: the message says what was wrong and what is allowed."""
-
-
-def _error_roots() -> tuple[type[BaseException], ...]:
-    roots: list[type[BaseException]] = [CLIError]
-    for module, name in (
-        ("quadwbc.models.errors", "ModelError"),
-        ("quadwbc.sim.errors", "SimError"),
-        ("quadwbc.wbc.errors", "WBCError"),
-        ("quadwbc.trajopt.errors", "TrajoptError"),
-    ):
-        try:
-            roots.append(getattr(importlib.import_module(module), name))
-        except (ImportError, AttributeError):
-            pass
-    return tuple(roots)
+#: The sub-command modules, in ``quad --help`` order.
+COMMANDS = (robots, trajopt, sim, view, plot, demo, study, sweep)
+#: The exceptions ``quad`` reports as one line (exit code 2).
+ERROR_ROOTS: tuple[type[BaseException], ...] = (CLIError, ModelError, SimError, WBCError,
+                                                TrajoptError)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -43,8 +33,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("-v", "--verbose", action="store_true", help="debug logging")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     sub.required = True
-    for name in COMMANDS:
-        importlib.import_module(f"quadwbc.sim.commands.{name}").register(sub)
+    for command in COMMANDS:
+        command.register(sub)
     return parser
 
 
@@ -57,7 +47,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     try:
         return int(args.func(args) or 0)
-    except _error_roots() as exc:
+    except ERROR_ROOTS as exc:
         print(f"quad {args.command}: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:

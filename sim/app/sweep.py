@@ -1,9 +1,9 @@
 """Parameter sweeps of the study on dask.distributed (or serially, for reference).
 
 A :class:`SweepSpec` is the product surfaces × gait frequency × speed × robot × seed
-of :class:`sim.study.StudyCase`. Each case runs in a worker process through
+of :class:`sim.app.study_case.StudyCase`. Each case runs in a worker process through
 :func:`run_case_safe`, which saves its log (when given an output directory) and
-returns the :class:`~sim.study.CaseResult` — or, when the case raises, the error as
+returns the :class:`~sim.app.study_metrics.CaseResult` — or, when the case raises, the error as
 one line, so a failed case is reported and the others still finish and are saved.
 Every case is deterministic (seeded), so the distributed results equal a serial run
 field for field (wall time and file paths aside).
@@ -20,12 +20,10 @@ import time
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 
-from quadwbc.sim.errors import SimError
-from quadwbc.sim.study import CaseResult, StudyCase
-
-
-class SweepError(SimError):
-    """Bad sweep input or an unusable scheduler: one line saying what and what to do."""
+from quadwbc.sim.app.errors import SweepError
+from quadwbc.sim.app.study import run_case
+from quadwbc.sim.app.study_case import StudyCase
+from quadwbc.sim.app.study_metrics import CaseResult
 
 
 @dataclass(frozen=True)
@@ -53,7 +51,7 @@ class SweepSpec:
 
         Raises:
             SweepError: An empty axis.
-            sim.study.StudyError: A bad value on an axis.
+            sim.app.errors.StudyError: A bad value on an axis.
         """
         for name in ("robots", "surfaces", "frequencies", "speeds", "seeds"):
             if not getattr(self, name):
@@ -80,8 +78,6 @@ class CaseOutcome:
 
 def run_case_safe(case: StudyCase, out_dir: str | None = None) -> CaseOutcome:
     """Run one case; any exception becomes ``CaseOutcome.error`` (``Type: message``)."""
-    from quadwbc.sim.study import run_case
-
     try:
         result, _ = run_case(case, out_dir, progress=False)
         return CaseOutcome(case, result)
@@ -101,6 +97,7 @@ def connect(scheduler: str | None, n_workers: int = 2, timeout: float = 5.0):
     Raises:
         SweepError: Malformed address or a scheduler that cannot be reached.
     """
+    # dask.distributed is a heavy import that only a distributed sweep needs
     from dask.distributed import Client, LocalCluster
 
     if scheduler is None:

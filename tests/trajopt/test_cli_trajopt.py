@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from quadwbc.sim.cli import main
+from quadwbc.sim.app.cli import main
 from quadwbc.trajopt import Reference
 
 

@@ -96,7 +96,7 @@ def test_srbd_mode_closes_the_loops_through_its_ik():
 def test_wbc_tracks_the_optimized_fivebar_trot(solved, tmp_path):
     """The optimized reference, tracked by the WBC on hard ground: no fall, loops closed."""
     from quadwbc import sim
-    from quadwbc.sim.scenario import ScenarioOptions, run_scenario
+    from quadwbc.sim.app import ScenarioOptions, run_scenario
 
     robot, ref, _ = solved
     path, out = tmp_path / "fivebar_trot.npz", tmp_path / "run.npz"

@@ -10,7 +10,7 @@ from quadwbc import models
 
 
 def test_the_optimized_trot_is_tracked_for_ten_seconds_and_its_force_error_reported(tmp_path):
-    from quadwbc.sim.scenario import ScenarioOptions, run_scenario
+    from quadwbc.sim.app import ScenarioOptions, run_scenario
 
     robot = models.load("solo12")
     ref, _ = optimizer().solve(1.5, (0.3, 0.0, 0.0), warm=False)

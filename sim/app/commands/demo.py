@@ -14,8 +14,15 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+import threading
 import time
 from pathlib import Path
+
+from quadwbc import models, trajopt
+from quadwbc.sim.app.errors import CLIError
+from quadwbc.sim.app.files import writable_dir
+from quadwbc.sim.app.options import ScenarioOptions
+from quadwbc.sim.app.scenario import run_scenario
 
 #: The embedded defaults of the demo.
 ROBOT = "solo12"
@@ -58,8 +65,6 @@ class _Ticker:
 
     def __enter__(self):
         if self.enabled:
-            import threading
-
             self._stop = threading.Event()
             t0 = time.perf_counter()
 
@@ -82,8 +87,6 @@ class _Ticker:
 
 def optimize(robot, out_dir: Path):
     """Step 1: the optimized trot (``trajopt.solve``); returns (reference, description)."""
-    from quadwbc import trajopt
-
     with _Ticker("building and solving the nonlinear program (IPOPT)"):
         ref, report = trajopt.solve(robot, gait=GAIT, frequency=FREQUENCY, cycles=CYCLES,
                                     speed=SPEED)
@@ -104,16 +107,14 @@ def _report_text(report) -> str:
 
 def run(args: argparse.Namespace) -> int:
     """The four steps; exit 0 when the robot trotted the whole run, 1 if it fell."""
-    from quadwbc.sim.cli import CLIError
-    from quadwbc.sim.commands.view import writable_dir
+    # matplotlib and meshcat are heavy imports that only this command needs (not `quad --help`)
+    from quadwbc.sim.analysis import plots
+    from quadwbc.sim.viz.replay import Replay, write_html
 
     if not (math.isfinite(args.duration) and 0.5 <= args.duration <= 60.0):
         raise CLIError(f"--duration {args.duration:g} is out of range; allowed: 0.5 to 60 s")
     out = writable_dir(args.out, "output directory").resolve()
     t_all = time.perf_counter()
-
-    from quadwbc import models
-
     robot = models.load(ROBOT)
     t0 = _step(1, f"optimizing a {ROBOT} {GAIT} with CasADi/IPOPT ({CYCLES} cycles at "
                f"{FREQUENCY:g} Hz, {SPEED[0]:g} m/s)")
@@ -121,8 +122,6 @@ def run(args: argparse.Namespace) -> int:
     ref_path = out / "trot.npz"
     ref.save(ref_path)
     _done(t0, f"{desc}; saved {ref_path.name}")
-
-    from quadwbc.sim.scenario import ScenarioOptions, run_scenario
 
     t0 = _step(2, f"simulating the whole-body controller tracking it on {SURFACE} ground "
                f"for {args.duration:g} s")
@@ -138,13 +137,9 @@ def run(args: argparse.Namespace) -> int:
           f"{s.base_height_range[0]:.3f}-{s.base_height_range[1]:.3f} m{forces}, "
           f"{s.stop_reason}")
 
-    from quadwbc.sim.analysis import plots
-
     t0 = _step(3, "writing the figures")
     files = plots.write_all(log, robot, out / "figs")
     _done(t0, f"{len(files)} files in figs/")
-
-    from quadwbc.sim.viz.replay import Replay, write_html
 
     t0 = _step(4, "writing the standalone meshcat replay")
     with _Ticker("meshes and animation"):

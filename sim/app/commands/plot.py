@@ -9,6 +9,12 @@ from __future__ import annotations
 
 import argparse
 
+from quadwbc import models
+from quadwbc.models import LEG_NAMES
+from quadwbc.sim.app.errors import CLIError
+from quadwbc.sim.app.files import load_log, writable_dir
+from quadwbc.sim.app.names import one_of
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``plot`` sub-command."""
@@ -17,18 +23,18 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("log", help="run log (.npz)")
     p.add_argument("other", nargs="?", help="second run log to overlay (e.g. soft ground)")
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
-    p.add_argument("--leg", default="LF", help="leg of the per-leg figures: LF, RF, LH, RH "
-                   "(default LF)")
+    p.add_argument("--leg", default="LF", help="leg of the per-leg figures: "
+                   f"{one_of(LEG_NAMES)} (default LF)")
     p.add_argument("--ncm", action="store_true", help="actuator torques in N·cm (seed 001)")
-    p.add_argument("--robot", help="expected robot name (error if a log is of another robot)")
+    p.add_argument("--robot", help="expected robot name (error if a log is of another robot): "
+                   f"{one_of(models.available())}")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Validate everything, then write the figures and list them."""
-    from quadwbc.sim.analysis.plots import LEG_NAMES, write_all
-    from quadwbc.sim.cli import CLIError
-    from quadwbc.sim.commands.view import load_log, writable_dir
+    # matplotlib is a heavy import that only this command needs (not `quad --help`)
+    from quadwbc.sim.analysis.plots import write_all
 
     if args.leg not in LEG_NAMES:
         raise CLIError(f"--leg {args.leg!r} is not a leg; allowed: {', '.join(LEG_NAMES)}")

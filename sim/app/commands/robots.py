@@ -4,19 +4,20 @@ from __future__ import annotations
 
 import argparse
 
+from quadwbc import models
+from quadwbc.models.kinematics import leg_length
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``robots`` sub-command."""
     p = sub.add_parser("robots", help="list the robots of the registry")
-    p.add_argument("names", nargs="*", metavar="NAME", help="only these robots (default: all)")
+    p.add_argument("names", nargs="*", metavar="NAME", help="only these robots (default: all: "
+                   f"{', '.join(models.available())})")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     """Print name, actuated joints, mass, base height, leg length and source."""
-    from quadwbc import models
-    from quadwbc.models.kinematics import leg_length
-
     rows = [("name", "joints", "mass [kg]", "base height [m]", "leg length [m]", "source")]
     robots = [models.load(name) for name in (args.names or models.available())]
     for r in robots:

@@ -6,6 +6,16 @@ import argparse
 import math
 import sys
 
+from quadwbc import models
+from quadwbc.sim.app.names import one_of
+from quadwbc.sim.app.options import CONTROLLERS, ScenarioOptions
+from quadwbc.sim.app.scenario import run_scenario
+from quadwbc.sim.integrators import INTEGRATORS
+from quadwbc.sim.push import Push
+from quadwbc.sim.surface import SURFACE_NAMES
+from quadwbc.sim.terrain import TERRAIN_NAMES
+from quadwbc.trajopt.gait import GAIT_NAMES
+
 
 def _speed(text: str) -> tuple[float, float, float]:
     parts = text.split(",")
@@ -23,8 +33,6 @@ def _speed(text: str) -> tuple[float, float, float]:
 
 
 def _push(text: str):
-    from quadwbc.sim.push import Push
-
     usage = "use T:FX,FY,FZ:DURATION, e.g. 3.0:0,12.5,0:0.1 (s, N in the world frame, s)"
     parts = text.split(":")
     if len(parts) != 3:
@@ -50,18 +58,21 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Simulate a robot with the whole-body QP controller (or the seed-000 "
                     "RNEA-PD baseline) tracking a heuristic gait reference or a saved "
                     "trajopt reference; print a summary and save the log.")
-    p.add_argument("--robot", default="solo12", help="registry name (quad robots)")
-    p.add_argument("--gait", default="trot", help="trot, pace, walk, bound or stand")
+    p.add_argument("--robot", default="solo12",
+                   help=f"registry name: {one_of(models.available())} (default solo12)")
+    p.add_argument("--gait", default="trot", help=f"{one_of(GAIT_NAMES)} (default trot)")
     p.add_argument("--frequency", type=float, default=1.5, help="gait frequency [Hz]")
     p.add_argument("--duty-factor", type=float, default=None,
                    help="stance fraction in (0, 1) (default: the gait's)")
     p.add_argument("--speed", type=_speed, default=(0.3, 0.0, 0.0),
                    help="vx [m/s] or vx,vy,yaw_rate (default 0.3)")
     p.add_argument("--duration", type=float, default=10.0, help="simulated time [s]")
-    p.add_argument("--surface", default="hard", help="seed001, hard, soft or ice")
+    p.add_argument("--surface", default="hard", help=f"{one_of(SURFACE_NAMES)} (default hard)")
     p.add_argument("--terrain", default="flat",
-                   help="NAME or NAME:key=value,... (e.g. slope:slope_deg=5)")
-    p.add_argument("--controller", default="wbc", help="wbc (QP) or rnea-pd (baseline)")
+                   help="NAME or NAME:key=value,... (e.g. slope:slope_deg=5) with NAME "
+                        f"{one_of(TERRAIN_NAMES)} (default flat)")
+    p.add_argument("--controller", default="wbc",
+                   help=f"{one_of(CONTROLLERS)} (default wbc: the QP; rnea-pd: the baseline)")
     p.add_argument("--push", type=_push, action="append", default=[],
                    metavar="T:FX,FY,FZ:DURATION", help="push the base (repeatable)")
     p.add_argument("--reference", default=None, metavar="FILE.npz",
@@ -74,7 +85,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="physics step [s] (default: <= 0.5 ms and well inside the contact "
                         "stability bound)")
     p.add_argument("--control-dt", type=float, default=1e-3, help="control period [s]")
-    p.add_argument("--integrator", default="euler", help="euler or rk4")
+    p.add_argument("--integrator", default="euler",
+                   help=f"{one_of(INTEGRATORS)} (default euler)")
     p.add_argument("--seed", type=int, default=0, help="simulator seed")
     p.add_argument("--out", default=None, help="save the log here (.npz)")
     p.add_argument("--viz", action="store_true",
@@ -89,8 +101,6 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Validate, build, simulate, print the summary; exit 1 if the run diverged."""
-    from quadwbc.sim.scenario import ScenarioOptions, run_scenario
-
     opt = ScenarioOptions(
         robot=args.robot, gait=args.gait, frequency=args.frequency,
         duty_factor=args.duty_factor, speed=args.speed, duration=args.duration,

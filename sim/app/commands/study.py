@@ -4,7 +4,16 @@ from __future__ import annotations
 
 import argparse
 import os
+from dataclasses import replace
 from pathlib import Path
+
+from quadwbc import models
+from quadwbc.sim.analysis.measured import load_measured
+from quadwbc.sim.app.errors import CLIError
+from quadwbc.sim.app.names import one_of
+from quadwbc.sim.app.study import run_surfaces
+from quadwbc.sim.app.study_case import STUDY_CONTROLLERS, STUDY_GAITS, StudyCase
+from quadwbc.sim.surface import SURFACE_NAMES
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -17,17 +26,20 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Run the gait on each surface and write per-leg ground-contact-force "
                     "traces (true and sensor), per-cycle peak statistics, actuator torque "
                     "peaks in N·cm, seed-001 figures (Figs. 5-8) and summary.txt/json.")
-    s.add_argument("--robot", default="fivebar12", help="registry name (default fivebar12)")
+    s.add_argument("--robot", default="fivebar12",
+                   help=f"registry name: {one_of(models.available())} (default fivebar12)")
     s.add_argument("--surfaces", default="hard,soft",
-                   help="comma-separated surface names (default hard,soft)")
-    s.add_argument("--gait", default="trot", help="gait name (default trot)")
+                   help=f"comma-separated surface names of {', '.join(SURFACE_NAMES)} "
+                        "(default hard,soft)")
+    s.add_argument("--gait", default="trot", help=f"{one_of(STUDY_GAITS)} (default trot)")
     s.add_argument("--frequency", type=float, default=1.5, help="gait frequency [Hz]")
     s.add_argument("--speed", type=float, default=0.1, help="forward speed [m/s]")
     s.add_argument("--duration", type=float, default=10.0, help="simulated time per surface [s]")
     s.add_argument("--settle", type=float, default=2.0,
                    help="cycles starting before this time are not analysed [s]")
     s.add_argument("--controller", default="servo",
-                   help="servo (five-bar position servos, default), wbc or rnea-pd")
+                   help=f"{one_of(STUDY_CONTROLLERS)} (default servo: the five-bar position "
+                        "servos)")
     s.add_argument("--seed", type=int, default=0, help="simulator seed")
     s.add_argument("--physics-dt", type=float, default=5e-4, help="physics step [s]")
     s.add_argument("--control-dt", type=float, default=2e-3, help="control period [s]")
@@ -43,10 +55,8 @@ def parse_measured(items: list[str], surfaces: tuple[str, ...]) -> dict[str, str
     """``[SURFACE=]FILE`` items → surface → file.
 
     Raises:
-        sim.cli.CLIError: A surface given twice.
+        sim.app.errors.CLIError: A surface given twice.
     """
-    from quadwbc.sim.cli import CLIError
-
     out: dict[str, str] = {}
     for item in items:
         surf, eq, path = item.partition("=")
@@ -61,10 +71,6 @@ def parse_measured(items: list[str], surfaces: tuple[str, ...]) -> dict[str, str
 
 def run(args: argparse.Namespace) -> int:
     """Validate everything, run the study, print the summary and the outputs."""
-    from quadwbc.sim.analysis.measured import load_measured
-    from quadwbc.sim.cli import CLIError
-    from quadwbc.sim.study import StudyCase, run_surfaces
-
     surfaces = tuple(s.strip() for s in args.surfaces.split(",") if s.strip())
     if not surfaces:
         raise CLIError("--surfaces is empty; e.g. --surfaces hard,soft")
@@ -74,8 +80,6 @@ def run(args: argparse.Namespace) -> int:
                      frequency=args.frequency, speed=args.speed, duration=args.duration,
                      seed=args.seed, controller=args.controller, physics_dt=args.physics_dt,
                      control_dt=args.control_dt, settle_time=args.settle)
-    from dataclasses import replace
-
     for s in surfaces[1:]:
         replace(base, surface=s)  # validates the name before any work
     measured = parse_measured(args.measured, surfaces)

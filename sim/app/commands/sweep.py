@@ -5,10 +5,15 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from quadwbc import models
+from quadwbc.sim.app.errors import CLIError, SweepError
+from quadwbc.sim.app.names import one_of
+from quadwbc.sim.app.study_case import STUDY_CONTROLLERS, STUDY_GAITS, StudyCase
+from quadwbc.sim.app.sweep import SweepSpec, run_sweep
+from quadwbc.sim.surface import SURFACE_NAMES
+
 
 def _floats(text: str, name: str) -> tuple[float, ...]:
-    from quadwbc.sim.cli import CLIError
-
     try:
         vals = tuple(float(x) for x in text.split(",") if x.strip())
     except ValueError:
@@ -19,8 +24,6 @@ def _floats(text: str, name: str) -> tuple[float, ...]:
 
 
 def _names(text: str, name: str) -> tuple[str, ...]:
-    from quadwbc.sim.cli import CLIError
-
     vals = tuple(x.strip() for x in text.split(",") if x.strip())
     if not vals:
         raise CLIError(f"--{name} is empty")
@@ -34,15 +37,18 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Run the study case for every combination of the comma-separated "
                     "values, in parallel on an embedded dask LocalCluster (default) or an "
                     "existing scheduler. A failed case is reported; the others are saved.")
-    p.add_argument("--robots", default="fivebar12", help="robot names (default fivebar12)")
-    p.add_argument("--surfaces", default="hard,soft", help="surface names (default hard,soft)")
+    p.add_argument("--robots", default="fivebar12",
+                   help=f"robot names of {', '.join(models.available())} (default fivebar12)")
+    p.add_argument("--surfaces", default="hard,soft",
+                   help=f"surface names of {', '.join(SURFACE_NAMES)} (default hard,soft)")
     p.add_argument("--frequencies", default="1.5", help="gait frequencies [Hz] (default 1.5)")
     p.add_argument("--speeds", default="0.1", help="forward speeds [m/s] (default 0.1)")
     p.add_argument("--seeds", default="0", help="simulator seeds (default 0)")
-    p.add_argument("--gait", default="trot", help="gait name (default trot)")
+    p.add_argument("--gait", default="trot", help=f"{one_of(STUDY_GAITS)} (default trot)")
     p.add_argument("--duration", type=float, default=4.0, help="simulated time per case [s]")
     p.add_argument("--settle", type=float, default=1.0, help="analysis starts after this [s]")
-    p.add_argument("--controller", default="servo", help="servo (default), wbc or rnea-pd")
+    p.add_argument("--controller", default="servo",
+                   help=f"{one_of(STUDY_CONTROLLERS)} (default servo)")
     p.add_argument("--physics-dt", type=float, default=5e-4, help="physics step [s]")
     p.add_argument("--control-dt", type=float, default=2e-3, help="control period [s]")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
@@ -55,10 +61,6 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Validate every case, run the sweep, print the table; exit 1 if a case failed."""
-    from quadwbc.sim.cli import CLIError
-    from quadwbc.sim.study import StudyCase
-    from quadwbc.sim.sweep import SweepError, SweepSpec, run_sweep
-
     try:
         seeds = tuple(int(x) for x in args.seeds.split(",") if x.strip())
     except ValueError:

@@ -5,7 +5,14 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import sys
 import tempfile
+
+from quadwbc import models, trajopt
+from quadwbc.sim.app.errors import CLIError
+from quadwbc.sim.app.names import one_of, require_name
+from quadwbc.trajopt import GAIT_NAMES
+from quadwbc.trajopt.solve import MODES, check_request
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -14,8 +21,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         "trajopt", help="optimize a gait reference (CasADi + IPOPT) and save it as .npz",
         description="Optimize a periodic gait reference (kinodynamic or single-rigid-body "
         "model, IPOPT with MUMPS) and write it as a trajopt.Reference .npz.")
-    p.add_argument("--robot", default="solo12", help="registry name (see `quad robots`)")
-    p.add_argument("--gait", default="trot", help="trot, pace, walk, bound or stand")
+    p.add_argument("--robot", default="solo12",
+                   help=f"registry name: {one_of(models.available())} (default solo12)")
+    p.add_argument("--gait", default="trot", help=f"{one_of(GAIT_NAMES)} (default trot)")
     p.add_argument("--frequency", type=float, default=1.5, help="gait frequency [Hz]")
     p.add_argument("--cycles", type=int, default=2, help="gait cycles in the horizon (>= 1)")
     p.add_argument("--all-cycles", action="store_true",
@@ -24,7 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                    "commands, 1/cycles of the work)")
     p.add_argument("--speed", type=float, nargs="+", default=[0.3], metavar="V",
                    help="commanded vx [m/s] (and optionally vy [m/s], yaw rate [rad/s])")
-    p.add_argument("--mode", default="kinodynamic", help="kinodynamic or srbd")
+    p.add_argument("--mode", default="kinodynamic", help=f"{one_of(MODES)} (default kinodynamic)")
     p.add_argument("--duty-factor", type=float, default=None, help="stance fraction")
     p.add_argument("--clearance", type=float, default=None, help="swing apex height [m]")
     p.add_argument("--mu", type=float, default=0.6, help="friction coefficient")
@@ -34,17 +42,9 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def _validate(args: argparse.Namespace) -> tuple[float, float, float]:
-    from quadwbc import models
-    from quadwbc.sim.cli import CLIError
-    from quadwbc.trajopt import GAIT_NAMES
-    from quadwbc.trajopt.solve import MODES
-
-    if args.robot not in models.available():
-        raise CLIError(f"unknown robot {args.robot!r}; available: {', '.join(models.available())}")
-    if args.gait not in GAIT_NAMES:
-        raise CLIError(f"unknown gait {args.gait!r}; available: {', '.join(GAIT_NAMES)}")
-    if args.mode not in MODES:
-        raise CLIError(f"unknown mode {args.mode!r}; available: {', '.join(MODES)}")
+    require_name("robot", args.robot, models.available(), CLIError)
+    require_name("gait", args.gait, GAIT_NAMES, CLIError)
+    require_name("mode", args.mode, MODES, CLIError)
     if not (math.isfinite(args.frequency) and args.frequency > 0):
         raise CLIError(f"--frequency must be > 0 [Hz], got {args.frequency}")
     if args.cycles < 1:
@@ -60,8 +60,6 @@ def _validate(args: argparse.Namespace) -> tuple[float, float, float]:
     if os.path.isdir(args.out):
         raise CLIError(f"--out: {args.out!r} is a directory; give a file name")
     speed = list(args.speed) + [0.0] * (3 - len(args.speed))
-    from quadwbc.trajopt.solve import check_request
-
     check_request(args.robot, args.gait, args.frequency, args.cycles, speed, args.duty_factor,
                   args.clearance, args.mu, args.mode)
     return speed[0], speed[1], speed[2]
@@ -70,10 +68,6 @@ def _validate(args: argparse.Namespace) -> tuple[float, float, float]:
 def run(args: argparse.Namespace) -> int:
     """Validate, build, solve (IPOPT log on stdout), save atomically, print the report."""
     speed = _validate(args)
-    import sys
-
-    from quadwbc import trajopt
-
     print(f"quad trajopt: {args.robot} {args.gait} at {args.frequency:g} Hz, {args.cycles} "
           f"cycle(s), speed {speed}, {args.mode} model; building the problem...", flush=True)
     opt = trajopt.TrajectoryOptimizer(args.robot, args.gait, args.cycles, mode=args.mode,

@@ -9,10 +9,11 @@ from disk.
 from __future__ import annotations
 
 import argparse
-import os
-import tempfile
-import zipfile
-from pathlib import Path
+import math
+import time
+
+from quadwbc.sim.app.errors import CLIError
+from quadwbc.sim.app.files import load_log, load_reference, writable_file
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -35,87 +36,11 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def load_log(path: str | os.PathLike, robot: str | None = None):
-    """Load a ``sim.Log`` for a command, or raise ``CLIError`` with one clear line.
-
-    Args:
-        path: The ``.npz`` file.
-        robot: If given, the log must be of this robot.
-    """
-    import numpy as np
-
-    from quadwbc import sim
-    from quadwbc.sim.cli import CLIError
-
-    p = Path(path)
-    if not p.exists():
-        raise CLIError(f"log file {p} does not exist")
-    if not p.is_file():
-        raise CLIError(f"log path {p} is not a file")
-    try:
-        log = sim.Log.load(p)
-    except sim.SimError as exc:
-        msg = _first_line(exc)
-        if "pickled" in msg:  # numpy's wording for a file that is not an .npz archive
-            msg = f"{p} is not a sim.Log .npz file (not an .npz archive)"
-        raise CLIError(msg) from exc
-    except (zipfile.BadZipFile, EOFError, OSError, ValueError) as exc:
-        raise CLIError(f"{p} is not a readable sim.Log .npz (truncated or another format: "
-                       f"{_first_line(exc)})") from exc
-    if len(log) == 0 or log.q.ndim != 2 or not np.all(np.isfinite(log.q)):
-        raise CLIError(f"{p} holds no usable samples ({len(log)} rows)")
-    name = str(log.metadata.get("robot", ""))
-    if robot is not None and name != robot:
-        raise CLIError(f"{p} is a log of robot {name!r}, not {robot!r}")
-    try:
-        from quadwbc import models
-
-        r = models.load(name)
-    except Exception as exc:  # noqa: BLE001 - unknown robot in a foreign log
-        raise CLIError(f"{p} names robot {name!r}, which is not in the registry") from exc
-    if log.q.shape[1] != r.nq:
-        raise CLIError(f"{p} has q of width {log.q.shape[1]} but robot {name} has nq={r.nq}")
-    return log, r
-
-
-def writable_file(path: str | os.PathLike, what: str) -> Path:
-    """Create the parent directory of an output file and check it is writable."""
-    return Path(writable_dir(Path(path).expanduser().resolve().parent, what)) / Path(path).name
-
-
-def writable_dir(path: str | os.PathLike, what: str) -> Path:
-    """Create ``path`` (and parents) and check a file can be written in it.
-
-    Raises:
-        CLIError: If it cannot be created or written (before any work is done).
-    """
-    from quadwbc.sim.cli import CLIError
-
-    d = Path(path).expanduser()
-    if d.exists() and not d.is_dir():
-        raise CLIError(f"{what} {d} exists and is not a directory")
-    try:
-        d.mkdir(parents=True, exist_ok=True)
-        with tempfile.NamedTemporaryFile(dir=d, prefix=".quad-write-test-"):
-            pass
-    except OSError as exc:
-        raise CLIError(f"{what} {d} is not writable ({exc.strerror or exc})") from exc
-    return d
-
-
-def _first_line(exc: BaseException) -> str:
-    text = str(exc).strip() or type(exc).__name__
-    return text.splitlines()[0]
-
-
 def run(args: argparse.Namespace) -> int:
     """Replay live until Ctrl-C, or write ``--html``."""
-    import math
-    import time
-
-    from quadwbc.sim.cli import CLIError
-    from quadwbc.sim.viz import VizStyle
+    # meshcat (the viewer) is a heavy import that only this command needs
     from quadwbc.sim.viz.replay import Replay, build_replay_viewer, write_html
+    from quadwbc.sim.viz.viewer import VizStyle
 
     if not (math.isfinite(args.fps) and 1.0 <= args.fps <= 240.0):
         raise CLIError(f"--fps {args.fps:g} is out of range; allowed: 1 to 240 frames/s")
@@ -125,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
     log, robot = load_log(args.log, args.robot)
     reference = None
     if args.reference:
-        reference = _load_reference(args.reference, robot.name)
+        reference = load_reference(args.reference, robot.name)
     replay = Replay.from_log(log, reference)
     style = VizStyle(fps=args.fps, show_friction_cones=args.cones, geometry=args.geometry)
     if out is not None:
@@ -146,20 +71,3 @@ def run(args: argparse.Namespace) -> int:
         except KeyboardInterrupt:
             print("stopped the viewer")
     return 0
-
-
-def _load_reference(path: str, robot_name: str):
-    from quadwbc.sim.cli import CLIError
-
-    try:
-        from quadwbc.trajopt.reference import Reference
-
-        ref = Reference.load(path)
-    except FileNotFoundError as exc:
-        raise CLIError(f"reference file {path} does not exist") from exc
-    except Exception as exc:  # noqa: BLE001 - any unreadable file
-        raise CLIError(f"{path} is not a trajopt.Reference .npz ({_first_line(exc)})") from exc
-    if ref.robot_name != robot_name:
-        raise CLIError(f"reference {path} is for robot {ref.robot_name!r}, the log for "
-                       f"{robot_name!r}")
-    return ref

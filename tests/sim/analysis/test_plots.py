@@ -9,7 +9,7 @@ import pytest
 
 from quadwbc import models, sim
 from quadwbc.sim.analysis import plots
-from quadwbc.sim.cli import main
+from quadwbc.sim.app.cli import main
 
 
 @pytest.fixture(scope="module")
@@ -20,7 +20,7 @@ def solo():
 @pytest.fixture(scope="module")
 def trot_log(solo, tmp_path_factory):
     """A real 2.5 s WBC trot of solo12 on hard ground (stand, ramp, then trot at 1.5 Hz)."""
-    from quadwbc.sim.scenario import ScenarioOptions, run_scenario
+    from quadwbc.sim.app import ScenarioOptions, run_scenario
 
     out = tmp_path_factory.mktemp("plots") / "trot.npz"
     opt = ScenarioOptions(robot="solo12", duration=3.2, surface="hard", out=str(out),

@@ -1,7 +1,7 @@
 import subprocess
 import sys
 
-from quadwbc.sim.cli import main
+from quadwbc.sim.app.cli import main
 
 
 def test_quad_robots_table(capsys):
@@ -22,7 +22,8 @@ def test_quad_robots_selected(capsys):
 
 def test_unknown_robot_is_one_line_and_nonzero_exit():
     proc = subprocess.run(
-        [sys.executable, "-m", "quadwbc.sim.cli", "robots", "spot"], capture_output=True, text=True
+        [sys.executable, "-m", "quadwbc.sim.app.cli", "robots", "spot"], capture_output=True,
+        text=True,
     )
     assert proc.returncode == 2
     lines = proc.stderr.strip().splitlines()

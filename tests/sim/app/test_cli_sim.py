@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from quadwbc import sim
-from quadwbc.sim.cli import main
+from quadwbc.sim.app.cli import main
 
 
 def run_cli(capsys, *argv):

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from quadwbc import sim
-from quadwbc.sim.scenario import (
+from quadwbc.sim.app import (
     ScenarioError,
     ScenarioOptions,
     build_scenario,
@@ -151,12 +151,12 @@ class _FakeViewer:
 
 
 def test_live_view_wrapper_draws_the_true_state_and_delegates():
-    from quadwbc.sim.scenario import LiveView
+    from quadwbc.sim.viz.live import LiveViewController
 
     sc = build_scenario(ScenarioOptions(controller="rnea-pd", gait="stand", speed=(0, 0, 0),
                                         duration=0.05))
     viewer = _FakeViewer()
-    wrapped = LiveView(sc.controller, viewer, sc.simulator, sc.reference)
+    wrapped = LiveViewController(sc.controller, sc.simulator, viewer, sc.reference)
     log = sim.run(sc.simulator, wrapped, 0.05, 1e-3, progress=False)
     assert len(viewer.calls) == len(log) == 50
     t, q, overlays = viewer.calls[10]

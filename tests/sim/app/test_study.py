@@ -9,9 +9,9 @@ import pytest
 
 from quadwbc import models
 from quadwbc.sim.analysis.measured import save_measured
-from quadwbc.sim.cli import main
+from quadwbc.sim.app import StudyCase, StudyError, impact_metrics, run_case, run_surfaces
+from quadwbc.sim.app.cli import main
 from quadwbc.sim.servo_trot import ServoGaitConfig, ServoTrotController
-from quadwbc.sim.study import StudyCase, StudyError, impact_metrics, run_case, run_surfaces
 from quadwbc.trajopt.gait import GaitSchedule
 
 

@@ -6,9 +6,9 @@ from dataclasses import replace
 
 import pytest
 
-from quadwbc.sim.cli import main
-from quadwbc.sim.study import StudyCase
-from quadwbc.sim.sweep import SweepError, SweepSpec, connect, run_distributed, run_serial, run_sweep
+from quadwbc.sim.app import StudyCase, SweepError
+from quadwbc.sim.app.cli import main
+from quadwbc.sim.app.sweep import SweepSpec, connect, run_distributed, run_serial, run_sweep
 
 BASE = StudyCase(frequency=2.0, duration=0.55, settle_time=0.0)
 

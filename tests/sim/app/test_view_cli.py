@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from quadwbc import models, sim
-from quadwbc.sim.cli import main
+from quadwbc.sim.app.cli import main
 
 
 @pytest.fixture(scope="module")

@@ -221,7 +221,7 @@ def test_live_display_updates_the_pose(solo, tmp_path):
 
 def test_quad_view_serves_the_replay_live(sway_log, tmp_path):
     """``quad view run.npz``: prints a loopback URL whose page shows the robot."""
-    cmd = [sys.executable, "-m", "quadwbc.sim.cli", "view", sway_log.path]
+    cmd = [sys.executable, "-m", "quadwbc.sim.app.cli", "view", sway_log.path]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             cwd=ROOT, start_new_session=True)
     try:

@@ -1,0 +1,184 @@
+"""The options of one run (``quad sim``, the demo, the study's WBC cases), validated.
+
+:class:`ScenarioOptions` checks every field against its registry (robots, gaits,
+surfaces, terrains, controllers, integrators) before any model is loaded or any work
+is done; a bad value raises :class:`~sim.app.errors.ScenarioError` in one line.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from pathlib import Path
+
+from quadwbc import models
+from quadwbc.sim.app.errors import ScenarioError
+from quadwbc.sim.app.names import require_name
+from quadwbc.sim.integrators import INTEGRATORS
+from quadwbc.sim.push import Push
+from quadwbc.sim.surface import SURFACE_NAMES
+from quadwbc.sim.terrain import Terrain, make_terrain
+from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
+from quadwbc.trajopt.reference import Reference
+
+#: Controllers ``quad sim --controller`` knows.
+CONTROLLERS: tuple[str, ...] = ("wbc", "rnea-pd")
+
+
+def finite_number(x) -> bool:
+    """``x`` is a finite int or float (not a bool)."""
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def parse_terrain(spec: str) -> Terrain:
+    """``NAME`` or ``NAME:key=value,key=value`` → a ``sim`` terrain.
+
+    Raises:
+        ScenarioError: Malformed parameters.
+        sim.errors.UnknownTerrain: Unknown name (lists the names).
+    """
+    name, _, rest = spec.partition(":")
+    params = {}
+    if rest:
+        for item in rest.split(","):
+            key, eq, val = item.partition("=")
+            if not eq or not key:
+                raise ScenarioError(
+                    f"terrain {spec!r}: parameters must be key=value pairs separated by ',' "
+                    "(e.g. slope:slope_deg=5)"
+                )
+            try:
+                params[key.strip()] = int(val) if key.strip() == "seed" else float(val)
+            except ValueError as exc:
+                raise ScenarioError(f"terrain {spec!r}: {key}={val!r} is not a number") from exc
+    try:
+        return make_terrain(name.strip(), **params)
+    except TypeError as exc:
+        raise ScenarioError(f"terrain {spec!r}: {exc}") from exc
+
+
+@dataclass(frozen=True)
+class ScenarioOptions:
+    """Everything one run needs (validated on construction).
+
+    Attributes:
+        robot: Registry name.
+        gait: Gait name (for a generated reference).
+        frequency: Gait frequency [Hz].
+        duty_factor: Duty factor (None: the gait's default).
+        speed: Commanded ``(vx, vy, yaw_rate)`` [m/s, m/s, rad/s].
+        duration: Simulated time [s].
+        surface: Surface name (``sim.SURFACE_NAMES``).
+        terrain: Terrain spec (``NAME[:key=value,...]``, ``sim.TERRAIN_NAMES``).
+        controller: ``"wbc"`` (QP whole-body controller) or ``"rnea-pd"`` (baseline).
+        pushes: ``sim.Push`` disturbances.
+        reference_path: A saved ``trajopt.Reference`` to track instead of generating one.
+        stand_time: Standing time before the gait (generated reference) [s].
+        ramp_time: Speed ramp after standing (generated reference) [s].
+        reference_dt: Knot spacing of the generated reference [s].
+        physics_dt: Physics step [s]; None: the largest ``control_dt / n`` that is at
+            most 0.5 ms and at most ``sim.simulator.STABILITY_SAFETY`` times the
+            contact stability bound of the robot on the chosen surface.
+        control_dt: Control period [s].
+        integrator: ``"euler"`` or ``"rk4"``.
+        seed: Simulator seed.
+        out: Where to save the log (None: not saved).
+        viz: Show the run live in meshcat (browser), paced to real time.
+        viz_port: Web port of the live view (None: the first free one from 7000).
+        realtime: Pace the run to wall-clock time (implied by ``viz``).
+    """
+
+    robot: str = "solo12"
+    gait: str = "trot"
+    frequency: float = 1.5
+    duty_factor: float | None = None
+    speed: tuple[float, float, float] = (0.3, 0.0, 0.0)
+    duration: float = 10.0
+    surface: str = "hard"
+    terrain: str = "flat"
+    controller: str = "wbc"
+    pushes: tuple = ()
+    reference_path: str | None = None
+    stand_time: float = 0.5
+    ramp_time: float = 1.0
+    reference_dt: float = 0.01
+    physics_dt: float | None = None
+    control_dt: float = 1e-3
+    integrator: str = "euler"
+    seed: int = 0
+    out: str | None = None
+    viz: bool = False
+    viz_port: int | None = None
+    realtime: bool = False
+
+    def __post_init__(self):
+        require_name("robot", self.robot, models.available(), ScenarioError)
+        if self.reference_path is None:
+            require_name("gait", self.gait, GAIT_NAMES, ScenarioError)
+        if not (finite_number(self.frequency) and self.frequency > 0):
+            raise ScenarioError(f"frequency must be > 0 Hz, got {self.frequency!r}")
+        if self.duty_factor is not None and not (
+                finite_number(self.duty_factor) and 0 < self.duty_factor < 1):
+            raise ScenarioError(f"duty factor must lie in (0, 1), got {self.duty_factor!r}")
+        if self.reference_path is None:
+            GaitSchedule.named(self.gait, self.frequency, self.duty_factor)  # raises if bad
+        sp = tuple(self.speed)
+        if len(sp) != 3 or not all(finite_number(float(s)) for s in sp):
+            raise ScenarioError(
+                f"speed must be vx or vx,vy,yaw_rate (finite numbers), got {self.speed!r}"
+            )
+        object.__setattr__(self, "speed", tuple(float(s) for s in sp))
+        if self.reference_path is None and self.gait == "stand" and any(self.speed):
+            raise ScenarioError("gait 'stand' cannot move: use --speed 0 or a stepping gait")
+        for name, lo in (("duration", 0.0), ("reference_dt", 0.0), ("physics_dt", 0.0),
+                         ("control_dt", 0.0)):
+            val = getattr(self, name)
+            if name == "physics_dt" and val is None:
+                continue
+            if not (finite_number(val) and val > lo):
+                raise ScenarioError(f"{name} must be > 0 s, got {val!r}")
+        for name in ("stand_time", "ramp_time"):
+            val = getattr(self, name)
+            if not (finite_number(val) and val >= 0):
+                raise ScenarioError(f"{name} must be >= 0 s, got {val!r}")
+        require_name("surface", self.surface, SURFACE_NAMES, ScenarioError)
+        require_name("controller", self.controller, CONTROLLERS, ScenarioError)
+        if self.integrator not in INTEGRATORS:
+            raise ScenarioError(f"unknown integrator {self.integrator!r}; use "
+                                f"{' or '.join(INTEGRATORS)}")
+        for p in self.pushes:
+            if not isinstance(p, Push):
+                raise ScenarioError(f"pushes must be sim.Push objects, got {type(p).__name__}")
+            if p.t_start >= self.duration:
+                raise ScenarioError(
+                    f"push at t = {p.t_start:g} s starts after the run ends "
+                    f"({self.duration:g} s)"
+                )
+        if self.reference_path is not None:
+            if not os.path.isfile(self.reference_path):
+                raise ScenarioError(f"reference file {self.reference_path!r} does not exist")
+            name = Reference.load(self.reference_path).robot_name
+            if name != self.robot:
+                raise ScenarioError(
+                    f"reference {self.reference_path!r} was made for {name!r}, not "
+                    f"{self.robot!r}; pass --robot {name}"
+                )
+        parse_terrain(self.terrain)
+        if self.out is not None:
+            check_writable(self.out)
+        if self.viz_port is not None and not (isinstance(self.viz_port, int)
+                                               and 1 <= self.viz_port <= 65535):
+            raise ScenarioError(f"viz port must be in 1..65535, got {self.viz_port!r}")
+
+
+def check_writable(path: str) -> None:
+    """Raise :class:`ScenarioError` unless ``path`` can be created or overwritten."""
+    p = Path(path)
+    if p.is_dir():
+        raise ScenarioError(f"--out {path!r} is a directory; give a file name like run.npz")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise ScenarioError(f"cannot write {path!r}: directory {str(parent)!r} does not exist")
+    if (p.exists() and not os.access(p, os.W_OK)) or not os.access(parent, os.W_OK):
+        raise ScenarioError(f"cannot write {path!r}: permission denied")

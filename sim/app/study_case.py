@@ -1,0 +1,79 @@
+"""One case of the surfaces study (the five-bar paper's experiment): robot, surface, gait, ...
+
+A :class:`StudyCase` is validated on construction against the registries (robots,
+surfaces, gaits, study controllers); a bad value raises
+:class:`~sim.app.errors.StudyError` in one line.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from quadwbc import models
+from quadwbc.sim.app.errors import StudyError
+from quadwbc.sim.app.names import require_name
+from quadwbc.sim.app.options import finite_number
+from quadwbc.sim.surface import SURFACE_NAMES
+from quadwbc.trajopt.gait import GAIT_NAMES
+
+#: Controllers a study case can use.
+STUDY_CONTROLLERS: tuple[str, ...] = ("servo", "wbc", "rnea-pd")
+#: Gaits a study case can use (the stepping gaits: not ``stand``).
+STUDY_GAITS: tuple[str, ...] = tuple(g for g in GAIT_NAMES if g != "stand")
+
+
+@dataclass(frozen=True)
+class StudyCase:
+    """One run of the study (validated on construction).
+
+    Attributes:
+        robot: Registry name.
+        surface: Surface name (``sim.SURFACE_NAMES``).
+        gait: Gait name (``trajopt.gait.GAIT_NAMES``).
+        frequency: Gait frequency [Hz].
+        speed: Forward speed [m/s].
+        duration: Simulated time [s].
+        seed: Simulator (and sensor) seed.
+        controller: One of ``STUDY_CONTROLLERS``.
+        physics_dt: Physics step [s].
+        control_dt: Control period [s] (an integer multiple of ``physics_dt``).
+        settle_time: Cycles starting before this time are not analysed [s].
+    """
+
+    robot: str = "fivebar12"
+    surface: str = "hard"
+    gait: str = "trot"
+    frequency: float = 1.5
+    speed: float = 0.1
+    duration: float = 10.0
+    seed: int = 0
+    controller: str = "servo"
+    physics_dt: float = 5e-4
+    control_dt: float = 2e-3
+    settle_time: float = 2.0
+
+    def __post_init__(self):
+        require_name("robot", self.robot, models.available(), StudyError)
+        require_name("surface", self.surface, SURFACE_NAMES, StudyError)
+        require_name("gait", self.gait, STUDY_GAITS, StudyError)
+        require_name("controller", self.controller, STUDY_CONTROLLERS, StudyError)
+        for name in ("frequency", "duration", "physics_dt", "control_dt"):
+            x = getattr(self, name)
+            if not (finite_number(x) and x > 0):
+                raise StudyError(f"{name} must be a finite number > 0, got {x!r}")
+        if not (finite_number(self.speed) and abs(self.speed) <= 2.0):
+            raise StudyError(f"speed must be a finite number in [-2, 2] m/s, got {self.speed!r}")
+        if not (finite_number(self.settle_time) and self.settle_time >= 0):
+            raise StudyError(f"settle_time must be >= 0 s, got {self.settle_time!r}")
+        if self.settle_time + 1.0 / self.frequency > self.duration:
+            raise StudyError(
+                f"duration {self.duration:g} s leaves no whole gait cycle after settle_time "
+                f"{self.settle_time:g} s at {self.frequency:g} Hz; use a longer duration")
+        if not isinstance(self.seed, int) or isinstance(self.seed, bool):
+            raise StudyError(f"seed must be an integer, got {self.seed!r}")
+
+    @property
+    def name(self) -> str:
+        """A file-name-safe label."""
+        return (f"{self.robot}_{self.surface}_{self.gait}{self.frequency:g}Hz_"
+                f"v{self.speed:g}_{self.controller}_s{self.seed}")
