@@ -20,6 +20,7 @@ import pinocchio as pin
 
 from quadwbc.models import Robot, SensorReadings, State
 from quadwbc.sim.errors import InvalidParameter
+from quadwbc.sim.simulator import readonly_view
 
 
 @numba.njit(cache=True, nogil=True)
@@ -267,11 +268,13 @@ class SensorSuite:
         self._g = np.ascontiguousarray(robot.gravity, dtype=float)
         nq, nv = robot.nq, robot.nv
         self._n_flat = 2 * nv - 12 + 14 + nq + nv
-        # load the compiled reader now (numba's cache), not in the first tick
+        # load the compiled reader now (numba's cache), not in the first tick: with the
+        # argument types of read() (read-only state views, per-foot arena column views)
         q0 = np.zeros(nq)
         q0[6] = 1.0
-        _exact_readings(q0, np.zeros(nv), np.zeros(nv), np.zeros((4, 3)), np.zeros((4, 3)),
-                        self._g, np.empty(self._n_flat))
+        arena = np.zeros((4, 6))
+        q0, v0, a0, F0 = (readonly_view(x) for x in (q0, np.zeros(nv), np.zeros(nv), arena[:, :3]))
+        _exact_readings(q0, v0, a0, F0, arena[:, 3:], self._g, np.empty(self._n_flat))
         self._held = {
             "enc": _Held(encoders.rate_hz if encoders else None),
             "imu": _Held(imu.rate_hz if imu else None),

@@ -53,7 +53,8 @@ from quadwbc.sim.terrain import Flat, Terrain, resolve_terrain
 KERNELS: tuple[str, ...] = ("auto", "numba", "numpy")
 
 
-def _readonly(x: np.ndarray) -> np.ndarray:
+def readonly_view(x: np.ndarray) -> np.ndarray:
+    """A view of ``x`` that cannot be written through (no copy)."""
     view = x.view()
     view.flags.writeable = False
     return view
@@ -141,7 +142,7 @@ class Simulator:
         self._tau_applied = self._ta[0]
         self._gen = np.zeros(nv)
         self._a_last = np.zeros(nv)
-        self._views = tuple(_readonly(x) for x in (self._q, self._v, self.contact.force,
+        self._views = tuple(readonly_view(x) for x in (self._q, self._v, self.contact.force,
                                                      self.contact.active_committed))
         #: Extra generalized force ``(nv,)`` added at every evaluation (pushes), or None.
         self.external_force: np.ndarray | None = None
@@ -303,7 +304,7 @@ class Simulator:
     @property
     def acceleration_view(self) -> np.ndarray:
         """:attr:`last_acceleration` as a read-only view (valid until the next step)."""
-        return _readonly(self._a_last)
+        return readonly_view(self._a_last)
 
     # -- stepping ----------------------------------------------------------------------
     def _kernel_args(self, q: np.ndarray, v: np.ndarray, mode: int) -> tuple:

@@ -126,3 +126,21 @@ def test_same_seed_same_noisy_log_and_different_seed_differs(solo):
     assert a.equals(b)
     assert not np.array_equal(a.imu_angular_velocity, c.imu_angular_velocity)
     np.testing.assert_array_equal(a.q, c.q)  # noise does not touch the physics here
+
+
+def test_models_without_noise_read_like_the_ideal_suite(solo):
+    """One read path: every model with zero noise, bias, gain error and quantisation (and
+    an unbounded FSR) reads the exact values of the ideal suite."""
+    s = _standing(solo, 400)
+    quiet = SensorSuite(
+        solo, EncoderModel(resolution=0.0, velocity_noise_std=0.0),
+        ImuModel(gyro_noise_std=0.0, gyro_bias_std=0.0, accel_noise_std=0.0,
+                 accel_bias_std=0.0, orientation_noise_std=0.0),
+        FootForceSensor(range_min=0.0, range_max=1e9, gain_error=0.0, noise_rel=0.0))
+    ideal, r = SensorSuite(solo).read(s), quiet.read(s)
+    for name in ("q_joints", "v_joints", "imu_angular_velocity_in_imu",
+                 "imu_specific_force_in_imu", "imu_orientation_xyzw", "foot_force_normal",
+                 "contact"):
+        np.testing.assert_array_equal(getattr(r, name), getattr(ideal, name), err_msg=name)
+    np.testing.assert_array_equal(r.foot_force_normal, SensorSuite.true_normal_forces(s))
+    np.testing.assert_array_equal(r.imu_specific_force_in_imu, quiet.true_specific_force(s))
