@@ -65,6 +65,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
+from quadwbc.models.description import build_geometry, build_model
 from quadwbc.models.errors import ModelError
 from quadwbc.models.fivebar_leg import FiveBarGeometry, inverse_kinematics, passive_angles
 from quadwbc.models.legs import LEG_NAMES
@@ -307,22 +308,13 @@ def write_urdf(path: Path = URDF_PATH) -> Path:
     return path
 
 
-@dataclass(frozen=True)
-class FivebarSpec(RobotSpec):
-    """A registry spec that builds its own ``Robot`` (closed chains, passive joints)."""
-
-    def build_robot(self) -> Robot:
-        """Build the robot (see :func:`build_robot`)."""
-        return build_robot(self)
-
-
-def fivebar12_spec() -> FivebarSpec:
+def fivebar12_spec() -> RobotSpec:
     """Registry entry; validates the table (raises ``ParameterTableError``)."""
     body, links = table()
     _validate(body, links)
     src = "fivebar12 parameter table (models/fivebar12.py)"
     servo = "MG996R servo at 6 V (11 kg·cm stall, 0.14 s/60°); passive joints: none"
-    return FivebarSpec(
+    return RobotSpec(
         name="fivebar12",
         urdf=str(URDF_PATH),
         srdf=None,
@@ -336,6 +328,7 @@ def fivebar12_spec() -> FivebarSpec:
         torque=LimitOverride(None, servo),
         origin="seed 001 five-bar quadruped (generated URDF)",
         q_joints_standing=tuple(standing_leg_angles() for _ in LEG_NAMES),
+        builder=build_robot,
     )
 
 
@@ -356,8 +349,6 @@ def build_robot(spec: RobotSpec | None = None) -> Robot:
         DescriptionFileError: The URDF is missing or malformed.
         ModelError: The standing pose violates a closure or the joint limits.
     """
-    from quadwbc.models.loader import build_geometry, build_model
-
     spec = spec or fivebar12_spec()
     model = build_model(Path(spec.urdf))
     foot_ids = tuple(int(model.getFrameId(f)) for f in spec.foot_frames)

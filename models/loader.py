@@ -1,4 +1,9 @@
-"""``models.load(name) -> Robot`` and ``models.available()``."""
+"""``models.load(name) -> Robot``, ``models.available()`` and the URDF + SRDF builder.
+
+Every name is a spec of ``models.registry.SPECS``; a spec's ``builder`` builds it, or
+:func:`build` (a URDF with an SRDF standing pose or standing angles, a tree of actuated
+joints: the example-robot-data robots and ``bionic16``) when it has none.
+"""
 
 from __future__ import annotations
 
@@ -9,7 +14,9 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc.models import erd
+from quadwbc.models.description import build_geometry, build_model
 from quadwbc.models.errors import DescriptionFileError, FrameNotFound, ModelError, UnknownRobot
+from quadwbc.models.registry import SPECS
 from quadwbc.models.robot import LimitSources, Robot
 from quadwbc.models.spec import RobotSpec
 from quadwbc.models.srdf import read_group_state
@@ -18,17 +25,9 @@ from quadwbc.models.srdf import read_group_state
 STANDING_TOLERANCE = 1e-3
 
 
-def _specs() -> dict[str, RobotSpec]:
-    from quadwbc.models.bionic16 import bionic16_spec
-    from quadwbc.models.fivebar12 import fivebar12_spec
-    from quadwbc.models.registry import SPECS
-
-    return {**SPECS, "bionic16": bionic16_spec(), "fivebar12": fivebar12_spec()}
-
-
 def available() -> tuple[str, ...]:
     """Names accepted by :func:`load`, in registry order."""
-    return tuple(_specs())
+    return tuple(SPECS)
 
 
 def load(name: str) -> Robot:
@@ -44,62 +43,20 @@ def load(name: str) -> Robot:
         UnknownRobot: ``name`` is not in the registry (the error lists the names).
         DescriptionFileError: A description file is missing or malformed.
     """
-    specs = _specs()
-    if name not in specs:
-        raise UnknownRobot(name, tuple(specs))
+    if name not in SPECS:
+        raise UnknownRobot(name, tuple(SPECS))
     return _load_cached(name)
 
 
 @functools.cache
 def _load_cached(name: str) -> Robot:
-    spec = _specs()[name]
-    return spec.build_robot() if hasattr(spec, "build_robot") else build(spec)
+    spec = SPECS[name]
+    return (spec.builder or build)(spec)
 
 
 def _urdf_path(spec: RobotSpec) -> Path:
     p = Path(spec.urdf)
     return p if p.is_absolute() else erd.robots_dir() / p
-
-
-def build_model(urdf: Path) -> pin.Model:
-    """Parse a URDF into a model with a free-flyer root joint (no geometry).
-
-    Raises:
-        DescriptionFileError: The file is missing or Pinocchio cannot parse it.
-    """
-    if not urdf.is_file():
-        raise DescriptionFileError(str(urdf), "URDF file not found")
-    try:
-        model = pin.buildModelFromUrdf(str(urdf), pin.JointModelFreeFlyer())
-    except (RuntimeError, ValueError) as exc:
-        raise DescriptionFileError(str(urdf), f"malformed URDF: {exc}") from exc
-    if model.njoints < 2 or model.joints[1].shortname() != "JointModelFreeFlyer":
-        raise DescriptionFileError(str(urdf), "no floating base could be attached")
-    return model
-
-
-def build_geometry(urdf: Path, model: pin.Model) -> tuple[pin.GeometryModel, pin.GeometryModel]:
-    """Collision and visual geometry of ``model`` from its URDF.
-
-    Mesh URIs (``package://example-robot-data/...``) resolve through the installed
-    example-robot-data.
-
-    Raises:
-        DescriptionFileError: Pinocchio cannot read the geometry.
-    """
-    try:
-        return tuple(  # type: ignore[return-value]
-            pin.buildGeomFromUrdf(model, str(urdf), kind, package_dirs=erd.package_dirs())
-            for kind in (pin.GeometryType.COLLISION, pin.GeometryType.VISUAL)
-        )
-    except (RuntimeError, ValueError) as exc:
-        raise DescriptionFileError(str(urdf), f"cannot load geometry: {exc}") from exc
-
-
-def build_models(urdf: Path) -> tuple[pin.Model, pin.GeometryModel, pin.GeometryModel]:
-    """Model, collision and visual geometry at once (see :func:`build_model`)."""
-    model = build_model(urdf)
-    return (model, *build_geometry(urdf, model))
 
 
 def _leg_joints(model: pin.Model, foot_id: int) -> list[int]:

@@ -1,9 +1,16 @@
-"""The robot registry: every name ``models.load`` accepts and how it is built."""
+"""The robot registry: every name ``models.load`` accepts and how it is built.
+
+One source of truth: an example-robot-data robot is one ``RobotSpec`` here; the
+generated robots (``bionic16``, the bionic-robot paper's; ``fivebar12``, the five-bar
+paper's) contribute their spec from their own module, in the same table.
+"""
 
 from __future__ import annotations
 
 import math
 
+from quadwbc.models.bionic16 import bionic16_spec
+from quadwbc.models.fivebar12 import fivebar12_spec
 from quadwbc.models.spec import LimitOverride, RobotSpec
 
 _URDF = "URDF of example-robot-data"
@@ -103,5 +110,7 @@ SPECS: dict[str, RobotSpec] = {
             torque=LimitOverride(None, _URDF + " (hydraulic actuators, 150 N·m)"),
             origin="IIT HyQ (example-robot-data)",
         ),
+        bionic16_spec(),
+        fivebar12_spec(),
     )
 }

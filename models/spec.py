@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from quadwbc.models.robot import Robot
 
 
 @dataclass(frozen=True)
@@ -44,6 +49,8 @@ class RobotSpec:
         velocity: Velocity limit override and source.
         torque: Torque limit override and source.
         origin: Human-readable origin of the description.
+        builder: Builds the ``Robot`` from this spec (closed chains, passive joints);
+            None: ``models.loader.build`` (URDF + standing pose, all joints actuated).
     """
 
     name: str
@@ -59,3 +66,4 @@ class RobotSpec:
     torque: LimitOverride
     origin: str
     q_joints_standing: tuple[tuple[float, ...], ...] | None = None
+    builder: Callable[[RobotSpec], Robot] | None = None

@@ -7,9 +7,10 @@ import pytest
 
 from quadwbc import models
 from quadwbc.models import erd
+from quadwbc.models.description import build_models
 from quadwbc.models.errors import DescriptionFileError, FrameNotFound, UnknownRobot
 from quadwbc.models.kinematics import foot_positions, leg_length
-from quadwbc.models.loader import build, build_models
+from quadwbc.models.loader import build
 from quadwbc.models.registry import SPECS
 
 NAMES = models.available()
