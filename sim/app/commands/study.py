@@ -16,6 +16,22 @@ from quadwbc.sim.app.study_case import STUDY_CONTROLLERS, STUDY_GAITS, StudyCase
 from quadwbc.sim.surface import SURFACE_NAMES
 
 
+def add_case_arguments(p: argparse.ArgumentParser, duration: float, settle: float,
+                       per: str) -> None:
+    """The study-case settings shared by ``quad study surfaces`` and ``quad sweep``."""
+    p.add_argument("--gait", default="trot", help=f"{one_of(STUDY_GAITS)} (default trot)")
+    p.add_argument("--duration", type=float, default=duration,
+                   help=f"simulated time per {per} [s] (default {duration:g})")
+    p.add_argument("--settle", type=float, default=settle,
+                   help=f"cycles starting before this time are not analysed [s] "
+                        f"(default {settle:g})")
+    p.add_argument("--controller", default="servo",
+                   help=f"{one_of(STUDY_CONTROLLERS)} (default servo: the five-bar position "
+                        "servos)")
+    p.add_argument("--physics-dt", type=float, default=5e-4, help="physics step [s]")
+    p.add_argument("--control-dt", type=float, default=2e-3, help="control period [s]")
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``study`` sub-command."""
     p = sub.add_parser("study", help="seed 001's studies (surfaces: GCF on hard vs soft ground)")
@@ -31,18 +47,10 @@ def register(sub: argparse._SubParsersAction) -> None:
     s.add_argument("--surfaces", default="hard,soft",
                    help=f"comma-separated surface names of {', '.join(SURFACE_NAMES)} "
                         "(default hard,soft)")
-    s.add_argument("--gait", default="trot", help=f"{one_of(STUDY_GAITS)} (default trot)")
     s.add_argument("--frequency", type=float, default=1.5, help="gait frequency [Hz]")
     s.add_argument("--speed", type=float, default=0.1, help="forward speed [m/s]")
-    s.add_argument("--duration", type=float, default=10.0, help="simulated time per surface [s]")
-    s.add_argument("--settle", type=float, default=2.0,
-                   help="cycles starting before this time are not analysed [s]")
-    s.add_argument("--controller", default="servo",
-                   help=f"{one_of(STUDY_CONTROLLERS)} (default servo: the five-bar position "
-                        "servos)")
     s.add_argument("--seed", type=int, default=0, help="simulator seed")
-    s.add_argument("--physics-dt", type=float, default=5e-4, help="physics step [s]")
-    s.add_argument("--control-dt", type=float, default=2e-3, help="control period [s]")
+    add_case_arguments(s, duration=10.0, settle=2.0, per="surface")
     s.add_argument("--measured", action="append", default=[], metavar="[SURFACE=]FILE.csv",
                    help="measured forces (columns time, LF, RF, LH, RH [N]) to compare with; "
                         "FILE alone applies to the first surface; repeatable")

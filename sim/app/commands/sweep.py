@@ -6,9 +6,9 @@ import argparse
 from pathlib import Path
 
 from quadwbc import models
+from quadwbc.sim.app.commands.study import add_case_arguments
 from quadwbc.sim.app.errors import CLIError, SweepError
-from quadwbc.sim.app.names import one_of
-from quadwbc.sim.app.study_case import STUDY_CONTROLLERS, STUDY_GAITS, StudyCase
+from quadwbc.sim.app.study_case import StudyCase
 from quadwbc.sim.app.sweep import SweepSpec, run_sweep
 from quadwbc.sim.surface import SURFACE_NAMES
 
@@ -44,13 +44,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--frequencies", default="1.5", help="gait frequencies [Hz] (default 1.5)")
     p.add_argument("--speeds", default="0.1", help="forward speeds [m/s] (default 0.1)")
     p.add_argument("--seeds", default="0", help="simulator seeds (default 0)")
-    p.add_argument("--gait", default="trot", help=f"{one_of(STUDY_GAITS)} (default trot)")
-    p.add_argument("--duration", type=float, default=4.0, help="simulated time per case [s]")
-    p.add_argument("--settle", type=float, default=1.0, help="analysis starts after this [s]")
-    p.add_argument("--controller", default="servo",
-                   help=f"{one_of(STUDY_CONTROLLERS)} (default servo)")
-    p.add_argument("--physics-dt", type=float, default=5e-4, help="physics step [s]")
-    p.add_argument("--control-dt", type=float, default=2e-3, help="control period [s]")
+    add_case_arguments(p, duration=4.0, settle=1.0, per="case")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                    help="an existing dask scheduler (default: an embedded LocalCluster)")
     p.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes")
