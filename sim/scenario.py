@@ -261,7 +261,7 @@ def make_reference(opt: ScenarioOptions, robot):
 def make_controller(opt: ScenarioOptions, robot, reference):
     """The controller named by ``opt.controller`` (the WBC is imported lazily)."""
     if opt.controller == "rnea-pd":
-        from quadwbc.wbc.baseline import RneaPdController
+        from quadwbc.wbc.controllers import RneaPdController
 
         return RneaPdController(robot, reference)
     from quadwbc import wbc

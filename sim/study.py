@@ -19,7 +19,7 @@ controller). :func:`run_case` simulates it and reduces the log to a
 CSVs, seed-001-style figures (Figs. 5–8 through :mod:`sim.plots`) and a summary
 table that puts the hard-ground peaks next to the paper's 12–14 N.
 
-Controllers: ``servo`` (:class:`sim.servo_trot.ServoTrotController`, the five-bar
+Controllers: ``servo`` (:class:`wbc.ServoTrotController`, the five-bar
 robot's position servos with the eq.-6 feed-forward — what seed 001's robot runs)
 and ``wbc`` / ``rnea-pd`` (``sim.scenario``'s controllers on the heuristic
 reference; the WBC rejects robots with passive joints).
@@ -216,7 +216,7 @@ def _controller(case: StudyCase, robot, sim):
 
     gait = GaitSchedule.named(case.gait, case.frequency)
     if case.controller == "servo":
-        from quadwbc.sim.servo_trot import ServoGaitConfig, ServoTrotController
+        from quadwbc.wbc.controllers.servo_trot import ServoGaitConfig, ServoTrotController
 
         return ServoTrotController(robot, gait, ServoGaitConfig(speed=case.speed))
     from quadwbc.sim.scenario import ScenarioOptions, make_controller, make_reference

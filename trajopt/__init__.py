@@ -14,6 +14,7 @@ from quadwbc.trajopt.errors import (
 )
 from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
 from quadwbc.trajopt.reference import Reference, ReferenceSample
+from quadwbc.trajopt.reference_source import BufferedReferenceSource, ReferenceSource
 from quadwbc.trajopt.report import SolverReport
 from quadwbc.trajopt.solve import TrajectoryOptimizer, solve  # the function shadows the module
 from quadwbc.trajopt.symbolic import SymbolicModel
@@ -27,6 +28,8 @@ __all__ = [
     "Reference",
     "ReferenceFileError",
     "ReferenceSample",
+    "ReferenceSource",
+    "BufferedReferenceSource",
     "InvalidSolveParameter",
     "SolverReport",
     "SymbolicModel",

@@ -2,44 +2,43 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
 
-from quadwbc.wbc import _kernels
-from quadwbc.wbc.constraint import EqualityConstraint, InequalityConstraint
 from quadwbc.wbc.context import TickContext
 from quadwbc.wbc.errors import WBCError
+from quadwbc.wbc.kernels.hessian import hessian
 from quadwbc.wbc.layout import VariableLayout
 from quadwbc.wbc.problem import Problem
-from quadwbc.wbc.task import Task
+from quadwbc.wbc.stack import Stack
 
 
 class ProblemBuilder:
     """Owns the QP arrays; each task/constraint writes its own block every tick.
 
-    The tasks' rows are stacked into ``T`` (``m × n``), targets ``t`` and per-row
-    weights ``w``; the cost is ``Σ_k w_k (T_k x - t_k)²``, i.e. ``H = Tᵀ W T`` and
-    ``g = -Tᵀ W t``; the rows of diagonal tasks (see :class:`Task`) go straight to
-    the diagonal of ``H``. Equalities and inequalities are written directly into
+    The tasks' rows are stacked into ``T`` (``m × n``), targets ``t``, row weights
+    ``w`` (written by the tasks) and registration weights ``s`` (constant, from the
+    stack); the cost is ``Σ_k s_k w_k (T_k x - t_k)²``, i.e. ``H = Tᵀ S W T`` and
+    ``g = -Tᵀ S W t``; the rows of diagonal tasks (see :class:`wbc.Task`) go straight
+    to the diagonal of ``H``. Equalities and inequalities are written directly into
     ``A, b`` and ``C, l, u``. Constant blocks are written once by ``setup``.
 
     Args:
         layout: Decision-vector layout.
-        tasks: Cost terms.
-        equalities: Equality constraints.
-        inequalities: Inequality constraints.
+        stack: The registered tasks and constraints.
+
+    Attributes:
+        tasks, equalities, inequalities: The registered objects in row order.
+        s: Registration weight of each task row, ``(m,)``.
     """
 
-    def __init__(self, layout: VariableLayout, tasks: Sequence[Task],
-                 equalities: Sequence[EqualityConstraint],
-                 inequalities: Sequence[InequalityConstraint]):
+    def __init__(self, layout: VariableLayout, stack: Stack):
         self.layout = layout
         # Dense tasks first: their rows form the block T[:m_dense] multiplied out.
-        tasks = sorted(tasks, key=lambda task: task.diagonal)
-        self.tasks = tuple(tasks)
-        self.equalities = tuple(equalities)
-        self.inequalities = tuple(inequalities)
+        entries = sorted(stack.tasks, key=lambda e: e.task.diagonal)
+        self.tasks = tuple(e.task for e in entries)
+        eqs, ins = stack.equalities, stack.inequalities
+        self.equalities = tuple(e.constraint for e in eqs)
+        self.inequalities = tuple(e.constraint for e in ins)
         n = layout.n
         m = sum(t.dim for t in self.tasks)
         n_eq = sum(c.dim for c in self.equalities)
@@ -47,6 +46,7 @@ class ProblemBuilder:
         self.T = np.zeros((m, n))
         self.t = np.zeros(m)
         self.w = np.zeros(m)
+        self.s = np.zeros(m)
         m_dense = sum(t.dim for t in self.tasks if not t.diagonal)
         self._Tw = np.zeros((m_dense, n))
         self._sw = np.zeros(m_dense)
@@ -59,9 +59,11 @@ class ProblemBuilder:
         soft_in = np.zeros(n_in, bool)
         self._task_views = []
         k = 0
-        for task in self.tasks:
+        for e in entries:
+            task = e.task
             r = slice(k, k + task.dim)
-            task_rows[task.name] = r
+            task_rows[e.name] = r
+            self.s[r] = e.weight
             views = (self.T[r], self.t[r], self.w[r])
             task.setup(layout, *views)
             self._task_views.append((task, views))
@@ -71,18 +73,17 @@ class ProblemBuilder:
         D = self.T[md:]
         nz = D != 0.0
         if md < m and not np.all(nz.sum(axis=1) == 1):
-            bad = [t.name for t in self.tasks if t.diagonal
-                   and not np.all((self.T[task_rows[t.name]] != 0).sum(axis=1) == 1)]
+            bad = [e.name for e in entries if e.task.diagonal
+                   and not np.all((self.T[task_rows[e.name]] != 0).sum(axis=1) == 1)]
             raise WBCError(f"wbc: diagonal task(s) {bad} must have one nonzero per row")
         self._diag_cols = np.argmax(nz, axis=1) if md < m else np.zeros(0, int)
         self._diag_coef = D[np.arange(m - md), self._diag_cols] if md < m else np.zeros(0)
-        self._diag_coef2 = self._diag_coef ** 2
-        self._diag_idx = self._diag_cols * (n + 1)
         self._eq_views = []
         k = 0
-        for c in self.equalities:
+        for e in eqs:
+            c = e.constraint
             r = slice(k, k + c.dim)
-            eq_rows[c.name] = r
+            eq_rows[e.name] = r
             soft_eq[r] = c.soft_in_fallback
             views = (A[r], b[r])
             c.setup(layout, *views)
@@ -90,9 +91,11 @@ class ProblemBuilder:
             k += c.dim
         self._in_views = []
         k = 0
-        for c in self.inequalities:
+        self._in_names = tuple(e.name for e in ins)
+        for e in ins:
+            c = e.constraint
             r = slice(k, k + c.dim)
-            in_rows[c.name] = r
+            in_rows[e.name] = r
             soft_in[r] = c.soft_in_fallback
             views = (C[r], l[r], u[r])
             c.setup(layout, *views)
@@ -111,14 +114,14 @@ class ProblemBuilder:
         for c, views in self._in_views:
             c.update(ctx, *views)
         p = self.problem
-        _kernels.hessian(self.T, self.t, self.w, self._m_dense, self._diag_cols,
-                         self._diag_coef, p.H, p.g)
+        hessian(self.T, self.t, self.w, self.s, self._m_dense, self._diag_cols,
+                self._diag_coef, p.H, p.g)
         return p
 
     def fallback_bounds(self) -> tuple[np.ndarray, np.ndarray]:
         """Copies of ``l, u`` with each inequality's fallback loosening applied."""
         l, u = self.problem.l.copy(), self.problem.u.copy()
-        for c in self.inequalities:
-            r = self.problem.in_rows[c.name]
+        for name, c in zip(self._in_names, self.inequalities):
+            r = self.problem.in_rows[name]
             c.fallback_bounds(l[r], u[r])
         return l, u

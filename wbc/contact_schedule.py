@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from quadwbc.wbc import _kernels
+from quadwbc.wbc.kernels.schedule import blend
 
 #: Leg pairs that form a line support beside the centre of mass: the two left, the two
 #: right, the two front and the two hind feet (legs in the order LF, RF, LH, RH).
@@ -96,9 +96,8 @@ class ContactBlender:
 
     def update(self, t: float) -> None:
         """Set :attr:`stance`, :attr:`activation` and :attr:`swing_progress` at ``t`` [s]."""
-        _kernels.blend(self._local_time(t), self._td, self._lo, self._counts, self.blend_time,
-                       self.stance, self.activation, self.swing_progress,
-                       self.swing_duration)
+        blend(self._local_time(t), self._td, self._lo, self._counts, self.blend_time,
+              self.stance, self.activation, self.swing_progress, self.swing_duration)
 
     def all_swing_times(self, t: np.ndarray, contact: np.ndarray) -> np.ndarray:
         """Sample times at which all four feet are in swing (a flight phase)."""

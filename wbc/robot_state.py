@@ -6,8 +6,8 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc.models import Robot
-from quadwbc.wbc import _kernels
 from quadwbc.wbc.closure_terms import ClosureTerms
+from quadwbc.wbc.kernels.robot_state import state_terms, state_terms_drift
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 _F64 = np.dtype(np.float64)
@@ -22,7 +22,7 @@ class RobotState:
     rows) from the joint Jacobians ``data.J`` (a kernel, equal to
     ``getFrameJacobian``: tests/wbc/test_robot_state.py) and ``J̇_i v`` (the foot's
     classical acceleration at ``v̇ = 0``, ``getFrameClassicalAcceleration``) from the
-    same Jacobians and ``v`` (:func:`wbc._kernels.foot_drift`, equal to Pinocchio's to
+    same Jacobians and ``v`` (:func:`wbc.kernels.foot_drift`, equal to Pinocchio's to
     1e-14; Pinocchio's call for joints the kernel does not cover). Arrays are
     preallocated and overwritten in place.
 
@@ -102,10 +102,9 @@ class RobotState:
         pin.updateFramePlacements(m, d)
         pv = self._p_views
         if self._drift_kernel:
-            _kernels.state_terms_drift(d.M, d.nle, d.J, pv[0], pv[1], pv[2], pv[3],
-                                       self._chains, self._joint_start, q, v, self.q,
-                                       self.v, self.p_feet, self.M, self.h, self.J_feet,
-                                       self.v_feet, self.dJv_feet)
+            state_terms_drift(d.M, d.nle, d.J, pv[0], pv[1], pv[2], pv[3], self._chains,
+                              self._joint_start, q, v, self.q, self.v, self.p_feet, self.M,
+                              self.h, self.J_feet, self.v_feet, self.dJv_feet)
         else:
             self.q[:] = q
             self.v[:] = v
@@ -114,8 +113,8 @@ class RobotState:
             dJv = self.dJv_feet
             for i, fid in enumerate(self._fids):
                 dJv[i] = pin.getFrameClassicalAcceleration(m, d, fid, LWA).linear
-            _kernels.state_terms(d.M, d.nle, d.J, p, self._chains, self.v, self.M, self.h,
-                                 self.J_feet, self.v_feet)
+            state_terms(d.M, d.nle, d.J, p, self._chains, self.v, self.M, self.h,
+                        self.J_feet, self.v_feet)
         if self.closure is not None:
             self.closure.update(d, self.v)
 

@@ -6,8 +6,8 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc.models import Robot
-from quadwbc.wbc import _kernels
 from quadwbc.wbc._fast import cross
+from quadwbc.wbc.kernels.solution import minus_jt_f
 from quadwbc.wbc.robot_state import RobotState
 
 
@@ -49,8 +49,8 @@ class InverseDynamics:
         at a quarter of the cost from Python: one ``pin.rnea`` and one product with
         the stacked foot Jacobians already in ``state``.
         """
-        _kernels.minus_jt_f(pin.rnea(self.model, self.data, state.q, state.v, dv),
-                            state.J_stack, forces.reshape(12), self.tau)
+        minus_jt_f(pin.rnea(self.model, self.data, state.q, state.v, dv), state.J_stack,
+                   forces.reshape(12), self.tau)
         if closure_forces is not None and closure_forces.size:
             self.tau -= state.J_c.T @ closure_forces
         return self.tau

@@ -10,7 +10,7 @@ import pytest
 from quadwbc import models
 from quadwbc.sim.cli import main
 from quadwbc.sim.measured import save_measured
-from quadwbc.sim.servo_trot import ServoGaitConfig, ServoTrotController
+from quadwbc.wbc.controllers.servo_trot import ServoGaitConfig, ServoTrotController
 from quadwbc.sim.study import StudyCase, StudyError, impact_metrics, run_case, run_surfaces
 from quadwbc.trajopt.gait import GaitSchedule
 
@@ -141,9 +141,9 @@ def test_bad_case_one_clear_message(kw, message):
 
 
 def test_servo_controller_rejects_tree_robots():
-    from quadwbc.sim.errors import InvalidParameter
+    from quadwbc.wbc.errors import WBCConfigError
 
-    with pytest.raises(InvalidParameter, match="a five-bar quadruped"):
+    with pytest.raises(WBCConfigError, match="a five-bar quadruped"):
         ServoTrotController(models.load("solo12"), GaitSchedule.named("trot", 1.5))
 
 

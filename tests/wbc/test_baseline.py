@@ -5,7 +5,7 @@ import pytest
 from quadwbc import models, sim
 from quadwbc.trajopt import GaitSchedule
 from quadwbc.trajopt.heuristic import HeuristicOptions, generate
-from quadwbc.wbc.baseline import BASELINE_DIAGNOSTIC_KEYS, RneaPdConfig, RneaPdController
+from quadwbc.wbc.controllers import BASELINE_DIAGNOSTIC_KEYS, RneaPdConfig, RneaPdController
 from quadwbc.wbc.errors import WBCConfigError, WBCError
 
 

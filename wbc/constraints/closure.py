@@ -1,6 +1,6 @@
-"""Loop closures in the QP: closure acceleration rows, closure forces, passive joints.
+"""Loop closures in the QP: closure acceleration rows and passive joints.
 
-For a robot with ``loop_closures`` (seed 001's five-bar legs) the decision vector
+For a robot with ``loop_closures`` (the five-bar paper's legs) the decision vector
 gains the closure forces ``λ`` (``VariableLayout.closure``) and the equations of
 motion read
 
@@ -9,25 +9,24 @@ motion read
 with ``S`` selecting the actuated joints. The objects here contribute
 
 * :class:`LoopClosureConstraint`: ``J_c v̇ = −J̇_c v − 2ω J_c v − ω² φ`` (Baumgarte),
-* :class:`ClosedChainFloatingBase`: the six base rows with ``−J_{c,b}ᵀ λ``,
 * :class:`PassiveJointTorque`: ``M_p v̇ + h_p − J_{f,p}ᵀ f − J_{c,p}ᵀ λ = 0`` (the
-  RNEA torque of each passive joint is zero),
-* :class:`ActuatedTorqueLimits`: ``|M_a v̇ + h_a − J_{f,a}ᵀ f − J_{c,a}ᵀ λ| <= τ_max``
-  on the actuated joints only.
+  RNEA torque of each passive joint is zero).
 
+The six base rows with ``−J_{c,b}ᵀ λ`` are :class:`FloatingBaseDynamics`, the limits
+on the actuated joints :class:`TorqueLimits` with ``joints_v`` (both write the rows of
+the equations of motion through :func:`wbc.kernels.eom_rows`).
 ``φ``, ``J_c`` and ``J̇_c v`` come from ``models.closure.ClosureKinematics`` through
 :class:`wbc.robot_state.RobotState` (``phi_c``, ``J_c``, ``dJv_c``).
 """
 
 from __future__ import annotations
 
-import numba
 import numpy as np
 
-from quadwbc.wbc.constraint import EqualityConstraint, InequalityConstraint
-from quadwbc.wbc.constraints.floating_base import FloatingBaseDynamics
+from quadwbc.wbc.constraints.constraint import EqualityConstraint
 from quadwbc.wbc.context import TickContext
 from quadwbc.wbc.errors import WBCConfigError
+from quadwbc.wbc.kernels.dynamics import eom_rows
 
 
 class LoopClosureConstraint(EqualityConstraint):
@@ -44,7 +43,6 @@ class LoopClosureConstraint(EqualityConstraint):
         omega: Baumgarte rate ω [rad/s], finite and >= 0.
     """
 
-    name = "loop_closure"
     soft_in_fallback = False
 
     def __init__(self, dim: int, omega: float):
@@ -64,39 +62,6 @@ class LoopClosureConstraint(EqualityConstraint):
         b -= (w * w) * s.phi_c
 
 
-class ClosedChainFloatingBase(FloatingBaseDynamics):
-    """:class:`FloatingBaseDynamics` plus the closure forces: ``… − J_{c,b}ᵀ λ``."""
-
-    def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray) -> None:
-        """Tree rows, then the ``λ`` columns."""
-        super().update(ctx, A, b)
-        A[:, ctx.layout.closure] = -ctx.state.J_c[:, :6].T
-
-
-@numba.njit(cache=True, nogil=True, fastmath=False)
-def _rows_kernel(M: np.ndarray, J_f: np.ndarray, J_c: np.ndarray, h: np.ndarray,
-                 rows: np.ndarray, A: np.ndarray, rhs: np.ndarray) -> None:
-    nv, nf, nc = M.shape[0], J_f.shape[0], J_c.shape[0]
-    for k in range(rows.shape[0]):
-        r = rows[k]
-        for c in range(nv):
-            A[k, c] = M[r, c]
-        for c in range(nf):
-            A[k, nv + c] = -J_f[c, r]
-        for c in range(nc):
-            A[k, nv + nf + c] = -J_c[c, r]
-        rhs[k] = -h[r]
-
-
-def _dynamics_rows(ctx: TickContext, rows: np.ndarray, A: np.ndarray, rhs: np.ndarray) -> None:
-    """Rows ``rows`` of ``[M, −J_fᵀ, −J_cᵀ]`` into ``A`` and ``−h`` into ``rhs``.
-
-    (Columns in the layout's order ``[v̇, f, λ]``, as ``VariableLayout`` places them.)
-    """
-    s = ctx.state
-    _rows_kernel(s.M, s.J_stack, s.J_c, s.h, rows, A, rhs)
-
-
 class PassiveJointTorque(EqualityConstraint):
     """``M_p v̇ + h_p − J_{f,p}ᵀ f − J_{c,p}ᵀ λ = 0``: no torque on a passive joint.
 
@@ -104,7 +69,6 @@ class PassiveJointTorque(EqualityConstraint):
         passive_v: Velocity indices of the passive joints.
     """
 
-    name = "passive_torque"
     soft_in_fallback = False
 
     def __init__(self, passive_v: np.ndarray):
@@ -113,32 +77,5 @@ class PassiveJointTorque(EqualityConstraint):
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray) -> None:
         """Copy the passive rows of the equations of motion."""
-        _dynamics_rows(ctx, self.rows, A, b)
-
-
-class ActuatedTorqueLimits(InequalityConstraint):
-    """``−τ_max <= M_a v̇ + h_a − J_{f,a}ᵀ f − J_{c,a}ᵀ λ <= τ_max`` (actuated joints).
-
-    The torque RNEA returns for this solution minus the closure forces' share
-    (:meth:`wbc.torques.InverseDynamics.compute` with ``closure_forces``).
-
-    Args:
-        actuated_v: Velocity indices of the actuated joints.
-        tau_max: Their torque limits [N·m], same length.
-    """
-
-    name = "torque_limits"
-
-    def __init__(self, actuated_v: np.ndarray, tau_max: np.ndarray):
-        self.rows = np.asarray(actuated_v, int).copy()
-        self.tau_max = np.asarray(tau_max, float).copy()
-        if self.tau_max.shape != self.rows.shape:
-            raise WBCConfigError("tau_max", f"needs {len(self.rows)} actuated limits, got "
-                                 f"{self.tau_max.shape}")
-        super().__init__(len(self.rows))
-
-    def update(self, ctx: TickContext, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
-        """Copy the actuated rows and shift the bounds by ``h_a``."""
-        _dynamics_rows(ctx, self.rows, C, l)  # l = -h_a
-        np.add(l, self.tau_max, out=u)
-        np.subtract(l, self.tau_max, out=l)
+        s = ctx.state
+        eom_rows(s.M, s.J_stack, s.J_c, s.h, self.rows, A, b)

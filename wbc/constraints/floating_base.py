@@ -4,26 +4,27 @@ from __future__ import annotations
 
 import numpy as np
 
-from quadwbc.wbc import _kernels
-from quadwbc.wbc.constraint import EqualityConstraint
+from quadwbc.wbc.constraints.constraint import EqualityConstraint
 from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.kernels.dynamics import eom_rows
 
 
 class FloatingBaseDynamics(EqualityConstraint):
-    """``M_b v̇ + h_b = Σ_i J_{i,b}ᵀ f_i`` (6 rows): the base is moved by foot forces only.
+    """``M_b v̇ + h_b = Σ_i J_{i,b}ᵀ f_i + J_{c,b}ᵀ λ`` (6 rows): only contact moves the base.
 
     ``M_b``, ``h_b`` are the first six rows of ``M`` and ``h``; ``J_{i,b}`` the first six
-    columns of foot ``i``'s Jacobian; ``f_i`` the world-frame force on the robot.
-    Kept hard in the fallback QP (any wrench can be met by some base acceleration).
+    columns of foot ``i``'s Jacobian; ``f_i`` the world-frame force on the robot; ``λ``
+    the closure forces (robots with loop closures; none for a tree). Kept hard in the
+    fallback QP (any wrench can be met by some base acceleration).
     """
 
-    name = "floating_base"
     soft_in_fallback = False
 
     def __init__(self):
         super().__init__(6)
+        self.rows = np.arange(6)
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray) -> None:
-        """Copy ``M_b``, ``-J_bᵀ`` and ``-h_b``."""
+        """Copy ``[M_b, −J_{f,b}ᵀ, −J_{c,b}ᵀ]`` and ``−h_b``."""
         s = ctx.state
-        _kernels.dynamics_rows(s.M, s.J_stack, s.h, 0, 6, A, b)
+        eom_rows(s.M, s.J_stack, s.J_c, s.h, self.rows, A, b)

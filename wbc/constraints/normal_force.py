@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from quadwbc.wbc import _kernels
-from quadwbc.wbc.constraint import InequalityConstraint
+from quadwbc.wbc.constraints.constraint import InequalityConstraint
 from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.kernels.contact import normal_bounds
 from quadwbc.wbc.layout import VariableLayout
 
 
@@ -26,7 +26,6 @@ class NormalForceBounds(InequalityConstraint):
             The fallback QP gets the bounds back.
     """
 
-    name = "normal_force"
     soft_in_fallback = False
 
     def __init__(self, f_min: float, f_max: float, swing_rows_free: bool = False):
@@ -43,8 +42,8 @@ class NormalForceBounds(InequalityConstraint):
     def update(self, ctx: TickContext, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
         """Scale the bounds by the activation."""
         self._activation = ctx.activation
-        _kernels.normal_bounds(ctx.activation, ctx.stance, self.f_min, self.f_max,
-                               self.swing_rows_free, l, u)
+        normal_bounds(ctx.activation, ctx.stance, self.f_min, self.f_max,
+                      self.swing_rows_free, l, u)
 
     def fallback_bounds(self, l: np.ndarray, u: np.ndarray) -> None:
         """Drop the minimum load: the fallback may unload any foot (``u = s f_max``)."""

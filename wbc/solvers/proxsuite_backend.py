@@ -49,7 +49,7 @@ def _import_proxsuite():
 
 proxsuite, PROXSUITE_BUILD = _import_proxsuite()
 
-from quadwbc.wbc import _kernels  # noqa: E402
+from quadwbc.wbc.kernels.solution import all_finite, complementarity  # noqa: E402
 from quadwbc.wbc.problem import Problem  # noqa: E402
 from quadwbc.wbc.solvers.backend import QPBackend, QPSolution  # noqa: E402
 
@@ -207,7 +207,7 @@ class ProxSuiteBackend(QPBackend):
         """``(info, x, iterations, found, complementarity gap, active rows)`` of a solve."""
         res = qp.results
         info, x = res.info, res.x
-        found = info.status == _SOLVED and _kernels.all_finite(x, x)
-        comp, n_active = (_kernels.complementarity(p.C, x, res.z, p.l, p.u) if p.n_in
+        found = info.status == _SOLVED and all_finite(x, x)
+        comp, n_active = (complementarity(p.C, x, res.z, p.l, p.u) if p.n_in
                           else (0.0, 0))
         return info, x, int(info.iter), found, comp, n_active

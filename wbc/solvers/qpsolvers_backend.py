@@ -8,7 +8,7 @@ import numpy as np
 import qpsolvers
 from scipy import sparse
 
-from quadwbc.wbc.constraint import INF
+from quadwbc.wbc.constraints.constraint import INF
 from quadwbc.wbc.errors import UnknownSolver
 from quadwbc.wbc.problem import Problem
 from quadwbc.wbc.solvers.backend import QPBackend, QPSolution

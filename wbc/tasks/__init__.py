@@ -1,17 +1,19 @@
-"""Cost terms of the whole-body QP."""
+"""Cost terms of the whole-body QP (registered by name and weight in a ``Stack``)."""
 
-from quadwbc.wbc.tasks.base_task import BaseTask
-from quadwbc.wbc.tasks.contact_task import ContactAccelerationTask
-from quadwbc.wbc.tasks.force_task import ForceTask
-from quadwbc.wbc.tasks.posture_task import PostureTask
-from quadwbc.wbc.tasks.regularization_task import RegularizationTask
-from quadwbc.wbc.tasks.swing_foot_task import SwingFootTask
+from quadwbc.wbc.tasks.base_pose import BasePoseTask
+from quadwbc.wbc.tasks.contact_acceleration import ContactAccelerationTask
+from quadwbc.wbc.tasks.force import ForceTask
+from quadwbc.wbc.tasks.posture import PostureTask
+from quadwbc.wbc.tasks.regularization import RegularizationTask
+from quadwbc.wbc.tasks.swing_foot import SwingFootTask
+from quadwbc.wbc.tasks.task import Task
 
 __all__ = [
-    "BaseTask",
+    "BasePoseTask",
     "ContactAccelerationTask",
     "ForceTask",
     "PostureTask",
     "RegularizationTask",
     "SwingFootTask",
+    "Task",
 ]

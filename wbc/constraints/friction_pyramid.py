@@ -6,9 +6,9 @@ import math
 
 import numpy as np
 
-from quadwbc.wbc import _kernels
-from quadwbc.wbc.constraint import INF, InequalityConstraint
+from quadwbc.wbc.constraints.constraint import INF, InequalityConstraint
 from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.kernels.contact import facet_bounds
 from quadwbc.wbc.layout import VariableLayout
 
 
@@ -56,7 +56,6 @@ class FrictionPyramid(InequalityConstraint):
             the bounds back.
     """
 
-    name = "friction"
     soft_in_fallback = False
 
     def __init__(self, mu: float, facets: int, swing_rows_free: bool = False):
@@ -76,7 +75,7 @@ class FrictionPyramid(InequalityConstraint):
     def update(self, ctx: TickContext, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
         """Nothing changes (with ``swing_rows_free``: the swing feet's bounds)."""
         if self.swing_rows_free:
-            _kernels.facet_bounds(ctx.stance, self.facets, True, u)
+            facet_bounds(ctx.stance, self.facets, True, u)
 
     def fallback_bounds(self, l: np.ndarray, u: np.ndarray) -> None:
         """Every foot inside its pyramid (a swing foot's force is zero only through it)."""

@@ -14,19 +14,20 @@ INF = 1e20
 
 
 class EqualityConstraint(ABC):
-    """Rows ``A x = b``.
+    """Rows ``A x = b``, registered by name in a :class:`wbc.Stack`.
 
     Attributes:
-        name: Short name used in the problem's row map.
         dim: Number of rows.
         soft_in_fallback: Whether the relaxed fallback QP puts slacks on these rows.
     """
 
-    name: str = "equality"
     soft_in_fallback: bool = True
 
     def __init__(self, dim: int):
         self.dim = dim
+
+    def reset(self) -> None:  # noqa: B027
+        """Forget any state of a previous run (default: nothing)."""
 
     def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray) -> None:  # noqa: B027
         """Write the constant part (default: nothing)."""
@@ -37,19 +38,20 @@ class EqualityConstraint(ABC):
 
 
 class InequalityConstraint(ABC):
-    """Rows ``l <= C x <= u``.
+    """Rows ``l <= C x <= u``, registered by name in a :class:`wbc.Stack`.
 
     Attributes:
-        name: Short name used in the problem's row map.
         dim: Number of rows.
         soft_in_fallback: Whether the relaxed fallback QP puts slacks on these rows.
     """
 
-    name: str = "inequality"
     soft_in_fallback: bool = True
 
     def __init__(self, dim: int):
         self.dim = dim
+
+    def reset(self) -> None:  # noqa: B027
+        """Forget any state of a previous run (default: nothing)."""
 
     def setup(self, layout: VariableLayout, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:  # noqa: B027
         """Write the constant part (default: nothing)."""

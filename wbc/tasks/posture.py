@@ -4,28 +4,34 @@ from __future__ import annotations
 
 import numpy as np
 
-from quadwbc.wbc import _kernels
 from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.kernels.posture import posture_rows
 from quadwbc.wbc.layout import VariableLayout
-from quadwbc.wbc.task import Task
+from quadwbc.wbc.tasks.task import Task
 
 
 class PostureTask(Task):
-    """Rows ``v̇_j = a_ref_j + kp (q_ref_j - q_j) + kd (v_ref_j - v_j)`` for every joint."""
+    """Rows ``v̇_j = a_ref_j + kp (q_ref_j - q_j) + kd (v_ref_j - v_j)`` for every joint.
 
-    name = "posture"
+    Row weights 1 (times the registration's weight). Error: ``|q_ref_j − q_j|`` [rad].
+
+    Args:
+        nj: Number of joints.
+        kp, kd: Joint PD gains (1/s², 1/s).
+    """
+
     diagonal = True
 
-    def __init__(self, nj: int, kp: float, kd: float, weight: float):
+    def __init__(self, nj: int, kp: float, kd: float):
         super().__init__(nj)
-        self.kp, self.kd, self.weight = kp, kd, weight
+        self.kp, self.kd = kp, kd
 
     def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Identity on the joint accelerations."""
         A[:, 6:layout.nv] = np.eye(self.dim)
-        w[:] = self.weight
+        w[:] = 1.0
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Desired joint accelerations of this tick."""
         s, ref = ctx.state, ctx.ref
-        self.error = _kernels.posture_rows(s.q, s.v, ref.q, ref.v, ref.a, self.kp, self.kd, b)
+        self.errors[0] = posture_rows(s.q, s.v, ref.q, ref.v, ref.a, self.kp, self.kd, b)

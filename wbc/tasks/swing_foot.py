@@ -6,16 +6,17 @@ import math
 
 import numpy as np
 
-from quadwbc.wbc import _kernels
 from quadwbc.wbc.context import TickContext
-from quadwbc.wbc.task import Task
+from quadwbc.wbc.kernels.swing_foot import foot_rows, foothold_targets, swing_weights
+from quadwbc.wbc.tasks.task import Task
 
 
 class SwingFootTask(Task):
     """Track the reference position of every foot in swing (3 rows per foot).
 
     Rows of foot ``i``: ``J_i v̇ = a_ref + kp (p_des - p) + kd (v_des - ṗ) - J̇_i v``,
-    weight ``w`` while the reference has the foot in swing, 0 in stance.
+    weight 1 while the reference has the foot in swing, 0 in stance (times the
+    registration's weight). Error: the largest swing foot's ``|p_des − p|`` [m].
 
     Foothold feedback (Raibert's rule, a capture-point step): the reference footholds
     are shifted in the horizontal plane by the base's tracking error,
@@ -34,16 +35,22 @@ class SwingFootTask(Task):
 
     and ``v_des = v_ref + σ̇ (Δ - Δ_lo)``. With zero gains the task tracks the
     reference footholds exactly.
+
+    Args:
+        kp, kd: Foot position PD gains (1/s², 1/s).
+        foothold_kp: Foothold shift per metre of base position error.
+        foothold_kv: Foothold shift per m/s of base velocity error [s].
+        max_offset: Clip of the velocity term [m].
+        deadband_position: Dead zone of the position error [m].
+        deadband_velocity: Dead zone of the velocity error [m/s].
     """
 
-    name = "swing"
-
-    def __init__(self, kp: float, kd: float, weight: float, foothold_kp: float = 0.0,
+    def __init__(self, kp: float, kd: float, foothold_kp: float = 0.0,
                  foothold_kv: float = 0.0, max_offset: float = math.inf,
                  deadband_position: float = 0.0, deadband_velocity: float = 0.0):
         super().__init__(12)
         self.deadband_position, self.deadband_velocity = deadband_position, deadband_velocity
-        self.kp, self.kd, self.weight = kp, kd, weight
+        self.kp, self.kd = kp, kd
         self.foothold_kp, self.foothold_kv, self.max_offset = foothold_kp, foothold_kv, max_offset
         self.offset = np.zeros(3)
         self._d_lo = np.zeros((4, 3))
@@ -62,17 +69,16 @@ class SwingFootTask(Task):
         """Write all four feet's rows at once; stance feet get weight 0."""
         s, ref = ctx.state, ctx.ref
         stance = ctx.stance
-        if not _kernels.swing_weights(stance, self.weight, w):
+        if not swing_weights(stance, 1.0, w):
             self._was_stance[:] = True
-            self.error = 0.0
+            self.errors[0] = 0.0
             return
         p_des, v_des = ref.p_feet, ref.v_feet
         if self.foothold_kp or self.foothold_kv:
             p_des, v_des = self._p_des, self._v_des
-            _kernels.foothold_targets(s.R_base, s.v, s.p_base, ref.q, ref.v, ref.p_feet,
-                                      ref.v_feet, stance, self._was_stance, s.p_feet,
-                                      self._d_lo, ctx.swing_progress, ctx.swing_duration,
-                                      self._params, self.offset, p_des, v_des)
-        self.error = _kernels.foot_rows(s.J_stack, p_des, v_des, ref.a_feet, s.p_feet,
-                                        s.v_feet, s.dJv_feet, stance, self.kp, self.kd,
-                                        A, b)
+            foothold_targets(s.R_base, s.v, s.p_base, ref.q, ref.v, ref.p_feet, ref.v_feet,
+                             stance, self._was_stance, s.p_feet, self._d_lo,
+                             ctx.swing_progress, ctx.swing_duration, self._params,
+                             self.offset, p_des, v_des)
+        self.errors[0] = foot_rows(s.J_stack, p_des, v_des, ref.a_feet, s.p_feet, s.v_feet,
+                                   s.dJv_feet, stance, self.kp, self.kd, A, b)

@@ -5,17 +5,16 @@ from __future__ import annotations
 import numpy as np
 
 from quadwbc.wbc.context import TickContext
-from quadwbc.wbc.task import Task
+from quadwbc.wbc.tasks.task import Task
 
 
 class ContactAccelerationTask(Task):
-    """Rows ``J_i v̇ = -J̇_i v`` of each stance foot, weight ``w`` (0 in swing)."""
+    """Rows ``J_i v̇ = -J̇_i v`` of each stance foot, row weight 1 (0 in swing)."""
 
-    name = "contact"
+    error_names = ()
 
-    def __init__(self, weight: float):
+    def __init__(self):
         super().__init__(12)
-        self.weight = weight
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Write the stance feet's rows; swing feet get weight 0."""
@@ -25,6 +24,6 @@ class ContactAccelerationTask(Task):
             if ctx.stance[i]:
                 A[r, :nv] = s.J_feet[i]
                 b[r] = -s.dJv_feet[i]
-                w[r] = self.weight
+                w[r] = 1.0
             else:
                 w[r] = 0.0

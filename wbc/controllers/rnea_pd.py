@@ -1,13 +1,13 @@
-"""Seed 000's baseline controller: RNEA feed-forward on the reference plus joint PD.
+"""The bionic-robot paper's controller, the baseline: RNEA feed-forward plus joint PD.
 
 At every control tick, with the reference sample ``(q^d, q̇^d, q̈^d, F_grf)``:
 
     u_ff = [ rnea(q*, q̇^d, q̈^d, F^e(F_grf)) ]_joints
-         = s_iᵀ [ M(q*) q̈^d + C(q*, q̇^d) q̇^d + g(q*) − Jᵀ(q*) F_grf ]      (seed 000)
+         = s_iᵀ [ M(q*) q̈^d + C(q*, q̇^d) q̇^d + g(q*) − Jᵀ(q*) F_grf ]
 
 where ``F^e`` are the reference ground reaction forces of the stance feet as
 Pinocchio external forces (zero for swing feet) and ``q*`` is the desired
-configuration (seed 000's inputs, ``feedforward="desired"``) or the measured one
+configuration (the bionic-robot paper's inputs, ``feedforward="desired"``) or the measured one
 (``feedforward="measured"``: measured base pose and joints, needs ground truth).
 The command adds a joint PD around the reference, evaluated by the drive at physics
 rate:
@@ -31,8 +31,10 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc.models import Command, Robot, SensorReadings
+from quadwbc.models.closed_chain import ClosedChainKinematics
 from quadwbc.models.kinematics import leg_length
 from quadwbc.trajopt.external_forces import external_forces
+from quadwbc.trajopt.reference_source import ReferenceSource
 from quadwbc.wbc.errors import WBCConfigError
 
 #: Keys of :meth:`RneaPdController.diagnostics`, in order.
@@ -60,7 +62,8 @@ class RneaPdConfig:
         kd: Velocity gain per joint [N·m·s/rad]; None: ``kd_ratio · kp``.
         kp_scale: ``kp / (m g L)`` when ``kp`` is None [1/rad].
         kd_ratio: ``kd / kp`` when ``kd`` is None [s].
-        feedforward: ``"desired"`` (RNEA at the reference configuration, seed 000) or
+        feedforward: ``"desired"`` (RNEA at the reference configuration, as the
+            bionic-robot paper) or
             ``"measured"`` (at the measured configuration, needs ground truth).
         use_reference_forces: Include ``−Jᵀ F_grf`` (False: RNEA of the free motion).
     """
@@ -90,31 +93,38 @@ class RneaPdConfig:
 
 
 class RneaPdController:
-    """The seed-000 baseline (see the module docstring), a controller for ``sim.run``.
+    """The RNEA-PD baseline (see the module docstring), a ``models.DiagnosedController``.
 
     Args:
         robot: The robot.
-        reference: A ``trajopt.Reference`` made for this robot.
+        reference: A :class:`trajopt.ReferenceSource` made for this robot.
         config: Gains and mode.
+
+    Attributes:
+        diagnostic_names: :data:`BASELINE_DIAGNOSTIC_KEYS`.
 
     Raises:
         WBCConfigError: A reference for another robot or of the wrong size, or gains
             of the wrong length.
     """
 
-    def __init__(self, robot: Robot, reference, config: RneaPdConfig | None = None):
+    diagnostic_names: tuple[str, ...] = BASELINE_DIAGNOSTIC_KEYS
+
+    def __init__(self, robot: Robot, reference: ReferenceSource,
+                 config: RneaPdConfig | None = None):
         self.robot = robot
         self.config = config = config or RneaPdConfig()
-        if reference is None or not hasattr(reference, "sample"):
-            raise WBCConfigError("reference", "a trajopt.Reference is required")
+        if not isinstance(reference, ReferenceSource):
+            raise WBCConfigError("reference", "a trajopt.Reference is required (a "
+                                 "trajopt.ReferenceSource: robot_name, t, contact, period, "
+                                 "sample(t))")
         if reference.robot_name != robot.name:
             raise WBCConfigError(
                 "reference", f"made for robot {reference.robot_name!r}, not {robot.name!r}"
             )
-        if reference.q.shape[1] != robot.nq:
-            raise WBCConfigError(
-                "reference", f"has nq = {reference.q.shape[1]}, {robot.name} has {robot.nq}"
-            )
+        nq = len(reference.sample(float(np.asarray(reference.t)[0])).q)
+        if nq != robot.nq:
+            raise WBCConfigError("reference", f"has nq = {nq}, {robot.name} has {robot.nq}")
         self.reference = reference
         nj = robot.nj
         scale = robot.mass * float(np.linalg.norm(robot.gravity)) * leg_length(robot)
@@ -124,8 +134,6 @@ class RneaPdController:
         self.kd = self._per_joint("kd", kd, nj)
         self._closed = None
         if robot.loop_closures:  # passive joints: no motor, no PD, no feed-forward
-            from quadwbc.models.closed_chain import ClosedChainKinematics
-
             self._closed = ClosedChainKinematics(robot)
             passive = ~np.asarray(robot.actuated, bool)
             for name in ("kp", "kd"):

@@ -6,14 +6,21 @@ import numpy as np
 
 from quadwbc.wbc.context import TickContext
 from quadwbc.wbc.layout import VariableLayout
-from quadwbc.wbc.task import Task
+from quadwbc.wbc.tasks.task import Task
 
 
 class RegularizationTask(Task):
-    """Rows ``v̇ = 0`` (weight ``w_dv``) and ``f / (m g) = 0`` (weight ``w_f``)."""
+    """Rows ``v̇ = 0`` (row weight ``w_dv``) and ``f / (m g) = 0`` (row weight ``w_f``).
 
-    name = "regularization"
+    Args:
+        n: Number of decision variables.
+        w_dv: Relative weight of the ``v̇`` rows.
+        w_f: Relative weight of the force rows.
+        weight_scale: The force scale ``m g`` [N].
+    """
+
     diagonal = True
+    error_names = ()
 
     def __init__(self, n: int, w_dv: float, w_f: float, weight_scale: float):
         super().__init__(n)

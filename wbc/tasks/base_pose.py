@@ -6,13 +6,13 @@ import math
 
 import numpy as np
 
-from quadwbc.wbc import _kernels
 from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.kernels.base_pose import base_pose_targets, line_weights
 from quadwbc.wbc.layout import VariableLayout
-from quadwbc.wbc.task import Task
+from quadwbc.wbc.tasks.task import Task
 
 
-class BaseTask(Task):
+class BasePoseTask(Task):
     """Track the base pose of the reference (6 rows on ``v̇_base``).
 
     With ``R`` the base orientation, ``ν = (v_b, ω_b)`` the base twist in the base
@@ -31,42 +31,58 @@ class BaseTask(Task):
     attitude rows is to let the body fall. Across a line of two stance feet the
     horizontal position row is weighted down (``line_weight``, :meth:`_line_weights`).
     The reference ``v``/``a`` are Pinocchio velocities/derivatives (base frame).
+
+    Row weights: 1 on the position rows (the registration's weight), ``orientation_weight``
+    on the orientation rows. Errors: ``position`` ``|p_ref − p|`` [m] and ``orientation``
+    ``|log3(R_ref Rᵀ)|`` [rad].
+
+    Args:
+        kp_lin, kd_lin: Position PD gains (1/s², 1/s).
+        kp_ang, kd_ang: Orientation PD gains (1/s², 1/s).
+        orientation_weight: Weight of the orientation rows relative to the position rows.
+        max_position_error: Clip of the horizontal position error [m].
+        max_horizontal_acceleration: Clip of the horizontal ``p̈_des`` [m/s²].
+        line_weight: Floor of the horizontal position rows' weight on a line support.
     """
 
-    name = "base"
     diagonal = True
+    error_names = ("position", "orientation")
 
     def __init__(self, kp_lin: float, kd_lin: float, kp_ang: float, kd_ang: float,
-                 w_lin: float, w_ang: float, max_position_error: float = math.inf,
+                 orientation_weight: float = 1.0, max_position_error: float = math.inf,
                  max_horizontal_acceleration: float = math.inf, line_weight: float = 0.3):
         super().__init__(6)
         self.max_position_error = max_position_error
         self.max_horizontal_acceleration = max_horizontal_acceleration
         self.kp_lin, self.kd_lin, self.kp_ang, self.kd_ang = kp_lin, kd_lin, kp_ang, kd_ang
-        self.w_lin, self.w_ang = w_lin, w_ang
-        self.position_error = 0.0
-        self.orientation_error = 0.0
+        self.orientation_weight = orientation_weight
         self._gains = np.array([kp_lin, kd_lin, kp_ang, kd_ang, max_position_error,
                                 max_horizontal_acceleration], float)
-        self._errors = np.zeros(2)
         self.line_weight = line_weight
+
+    @property
+    def position_error(self) -> float:
+        """``|p_ref − p|`` at the last update [m]."""
+        return float(self.errors[0])
+
+    @property
+    def orientation_error(self) -> float:
+        """``|log3(R_ref Rᵀ)|`` at the last update [rad]."""
+        return float(self.errors[1])
 
     def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Identity on the six base accelerations."""
         A[:, :6] = np.eye(6)
-        w[:3] = self.w_lin
-        w[3:] = self.w_ang
+        w[:3] = 1.0
+        w[3:] = self.orientation_weight
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Desired base accelerations of this tick (see class docstring)."""
         s, ref = ctx.state, ctx.ref
-        _kernels.base_task(s.R_base, s.v, s.p_base, ref.q, ref.v, ref.a, self._gains, b,
-                           self._errors)
+        base_pose_targets(s.R_base, s.v, s.p_base, ref.q, ref.v, ref.a, self._gains, b,
+                          self.errors)
         if self.line_weight < 1.0 and ctx.activation is not None:
             self._line_weights(ctx, w)
-        self.position_error = float(self._errors[0])
-        self.orientation_error = float(self._errors[1])
-        self.error = self.position_error + self.orientation_error
 
     def _line_weights(self, ctx: TickContext, w: np.ndarray) -> None:
         """Weight down the horizontal position rows across a line of two stance feet.
@@ -78,12 +94,12 @@ class BaseTask(Task):
         coordinate then trades attitude for position. With ``a_i`` the blended
         activations and ``σ²`` the activation-weighted variance of the stance feet's
         base-frame x (y) coordinates relative to that of all four reference feet, the
-        x (y) row weight is ``w_lin · clip(σ²_rel / 0.25, line_weight, 1)``: full on
+        x (y) row weight is ``clip(σ²_rel / 0.25, line_weight, 1)``: full on
         four, three or two diagonal feet (trot: unchanged), ``line_weight`` across a
         line of two; the position error there is corrected by the foothold feedback
         (capture point) and on the next four-foot support. ``line_weight`` 0.3: solo12's
         pace at duty 0.6 runs 10 s with a 2.2 cm dip and 1.6° roll (0.1: 10 cm dip and
         6.2° roll at 7 s; 1.0: 9.7 cm / 6.0°; 0.2 and 0.5 as good as 0.3).
         """
-        _kernels.line_weights(ctx.state.R_base, ctx.state.p_feet, ctx.ref.p_feet,
-                              ctx.activation, self.w_lin, self.line_weight, w)
+        line_weights(ctx.state.R_base, ctx.state.p_feet, ctx.ref.p_feet, ctx.activation,
+                     1.0, self.line_weight, w)

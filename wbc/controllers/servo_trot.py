@@ -1,8 +1,8 @@
-"""A position-servo gait controller for the five-bar quadruped (seed 001's own control).
+"""A position-servo gait controller for the five-bar quadruped (the five-bar paper's control).
 
-Seed 001's robot walks with hobby servos: the Raspberry Pi sends joint-angle
+The five-bar paper's robot walks with hobby servos: the Raspberry Pi sends joint-angle
 set-points, each servo closes a position loop. This controller does the same, with
-the seed's analytic leg model doing the work:
+the paper's analytic leg model doing the work:
 
 * a gait schedule (``trajopt.GaitSchedule``) gives each leg its phase ``φ``;
 * the foot follows, in the leg plane (``x`` forward, ``y`` down from motor ``a``,
@@ -39,7 +39,9 @@ from quadwbc.models.fivebar_leg import (
     inverse_kinematics,
     static_torques,
 )
-from quadwbc.sim.errors import InvalidParameter
+from quadwbc.models.kinematics import hip_positions_in_base
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.wbc.errors import WBCConfigError
 
 
 @dataclass(frozen=True)
@@ -68,13 +70,16 @@ class ServoGaitConfig:
         for name in ("swing_height", "kp", "kd", "k_attitude", "ramp_time"):
             x = getattr(self, name)
             if not isinstance(x, (int, float)) or not math.isfinite(x) or x < 0:
-                raise InvalidParameter(f"ServoGaitConfig.{name}", x, "a finite value >= 0")
+                raise WBCConfigError(name, f"must be a finite value >= 0, got {x!r}")
         if not isinstance(self.speed, (int, float)) or not math.isfinite(self.speed):
-            raise InvalidParameter("ServoGaitConfig.speed", self.speed, "a finite speed [m/s]")
+            raise WBCConfigError("speed", f"must be a finite speed [m/s], got {self.speed!r}")
 
 
 class ServoTrotController:
     """Position-servo gait for a five-bar robot (``models.fivebar12``); see the module doc.
+
+    A ``models.DiagnosedController``: ``diagnostic_names`` are ``roll``, ``pitch`` (the
+    IMU attitude seen [rad]) and ``foot_y_<leg>`` (the commanded foot depths [m]).
 
     The leg geometry and the standing foot point are read from the robot's model
     (:func:`models.fivebar12.leg_geometry`), per leg.
@@ -86,23 +91,22 @@ class ServoTrotController:
         config: Gait and servo settings.
 
     Raises:
-        InvalidParameter: A robot with another leg layout.
+        WBCConfigError: A robot with another leg layout.
     """
 
-    def __init__(self, robot: Robot, gait, config: ServoGaitConfig | None = None):
+    def __init__(self, robot: Robot, gait: GaitSchedule, config: ServoGaitConfig | None = None):
         self.robot, self.gait = robot, gait
         self.config = config or ServoGaitConfig()
         try:
             legs = [leg_geometry(robot, i) for i in range(4)]
         except ModelError as exc:
-            raise InvalidParameter("robot", robot.name, f"a five-bar quadruped ({exc})") from exc
+            raise WBCConfigError("robot", f"{robot.name!r} is not a five-bar quadruped "
+                                 f"({exc})") from exc
         self.geometries: list[FiveBarGeometry] = [g for g, _ in legs]
         self._x0 = np.array([f[0] for _, f in legs])
         self._H = np.array([f[1] for _, f in legs])
         idx = np.array(robot.leg_v_indices) - 6  # (4, 5) joint indices
         self._hip, self._a, self._e = idx[:, 0], idx[:, 1], idx[:, 3]
-        from quadwbc.models.kinematics import hip_positions_in_base
-
         self._hips = hip_positions_in_base(robot)
         self._weight = robot.weight
         nj = robot.nj
@@ -110,6 +114,8 @@ class ServoTrotController:
         self._kd = np.where(robot.actuated, self.config.kd, 0.0)
         self._q_des = np.array(robot.q_nominal[7:])
         self._tau = np.zeros(nj)
+        self.diagnostic_names: tuple[str, ...] = (
+            "roll", "pitch", *(f"foot_y_{leg}" for leg in robot.leg_names))
         self._diag: dict[str, float] = {}
 
     def reset(self) -> None:
@@ -173,5 +179,4 @@ class ServoTrotController:
 
     def diagnostics(self) -> dict[str, float]:
         """Body attitude seen and the commanded foot depths."""
-        return dict(self._diag) if self._diag else {
-            "roll": 0.0, "pitch": 0.0, **{f"foot_y_{leg}": 0.0 for leg in self.robot.leg_names}}
+        return dict(self._diag) if self._diag else dict.fromkeys(self.diagnostic_names, 0.0)

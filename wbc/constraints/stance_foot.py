@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from quadwbc.wbc import _kernels
-from quadwbc.wbc.constraint import EqualityConstraint
+from quadwbc.wbc.constraints.constraint import EqualityConstraint
 from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.kernels.contact import contact_rows
 
 
 class StanceFootConstraint(EqualityConstraint):
@@ -27,8 +27,6 @@ class StanceFootConstraint(EqualityConstraint):
         swing_forces_zero: Write ``f_i = 0`` on a swing foot's rows instead of ``0 = 0``.
     """
 
-    name = "stance_feet"
-
     def __init__(self, swing_forces_zero: bool = False):
         super().__init__(12)
         self.swing_forces_zero = bool(swing_forces_zero)
@@ -36,5 +34,5 @@ class StanceFootConstraint(EqualityConstraint):
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray) -> None:
         """Write stance rows; zero rows (or ``f_i = 0``) for swing feet."""
         s = ctx.state
-        _kernels.contact_rows(s.J_stack, s.dJv_feet, ctx.stance, ctx.layout.nv,
-                              self.swing_forces_zero, A, b)
+        contact_rows(s.J_stack, s.dJv_feet, ctx.stance, ctx.layout.nv,
+                     self.swing_forces_zero, A, b)

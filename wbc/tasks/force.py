@@ -4,21 +4,24 @@ from __future__ import annotations
 
 import numpy as np
 
-from quadwbc.wbc import _kernels
 from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.kernels.force import force_rows
 from quadwbc.wbc.layout import VariableLayout
-from quadwbc.wbc.task import Task
+from quadwbc.wbc.tasks.task import Task
 
 
 class ForceTask(Task):
-    """Rows ``f_i / (m g) = f_ref_i / (m g)``, weight ``w · activation_i`` (blended)."""
+    """Rows ``f_i / (m g) = f_ref_i / (m g)``, row weight ``activation_i`` (blended).
 
-    name = "force"
+    Args:
+        weight_scale: The force scale ``m g`` [N].
+    """
+
     diagonal = True
+    error_names = ()
 
-    def __init__(self, weight: float, weight_scale: float):
+    def __init__(self, weight_scale: float):
         super().__init__(12)
-        self.weight = weight
         self.weight_scale = weight_scale
 
     def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
@@ -27,5 +30,4 @@ class ForceTask(Task):
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Write targets and the blended weights."""
-        _kernels.force_rows(ctx.ref.f_feet, ctx.activation, self.weight_scale, self.weight,
-                            b, w)
+        force_rows(ctx.ref.f_feet, ctx.activation, self.weight_scale, 1.0, b, w)
