@@ -24,8 +24,9 @@ def test_hessian_is_sum_of_weighted_task_rows(solo12, solo12_trot_reference):
         s = ref.sample(t)
         p = _build(c, t, s.q, s.v)
         B = c.builder
-        H = B.T.T @ (B.w[:, None] * B.T)
-        g = -B.T.T @ (B.w * B.t)
+        sw = B.s * B.w  # registration weight x row weight
+        H = B.T.T @ (sw[:, None] * B.T)
+        g = -B.T.T @ (sw * B.t)
         np.testing.assert_allclose(p.H, H, atol=1e-9 * np.abs(H).max())
         np.testing.assert_allclose(p.g, g, atol=1e-9 * max(1.0, np.abs(g).max()))
         shapes.add((p.n, p.n_eq, p.n_in))
@@ -37,10 +38,10 @@ def test_hessian_is_sum_of_weighted_task_rows(solo12, solo12_trot_reference):
         seen_swing |= bool(swing.any())
         assert np.all(p.u[rows][swing] >= 1e20) and np.all(p.l[rows][swing] <= -1e20)
         s_act = c.blender.activation[stance]
-        np.testing.assert_array_equal(p.u[rows][stance], s_act * c.config.f_max_per_weight
+        np.testing.assert_array_equal(p.u[rows][stance], s_act * c.config.contact.f_max_per_weight
                                       * c.weight)
         fr = p.in_rows["friction"]
-        k = c.config.friction_facets
+        k = c.config.friction.facets
         np.testing.assert_array_equal(p.u[fr].reshape(4, k)[swing], 1e20)
         np.testing.assert_array_equal(p.u[fr].reshape(4, k)[stance], 0.0)
         A = p.A[p.eq_rows["stance_feet"]].reshape(4, 3, p.n)
@@ -87,29 +88,3 @@ def test_problem_copy_is_independent(standing_controller, solo12):
     q[2] -= 0.01
     c(0.001, readings_for(q, np.zeros(solo12.nv)))
     assert not np.allclose(snap.g, c.builder.problem.g)
-
-
-def test_line_weights_kernel_matches_weighted_variances():
-    """_kernels.line_weights against numpy: activation-weighted variances, heading frame."""
-    from quadwbc.wbc import _kernels
-
-    rng = np.random.default_rng(2)
-    for _ in range(20):
-        yaw = rng.uniform(-np.pi, np.pi)
-        R = np.array([[np.cos(yaw), -np.sin(yaw), 0.0], [np.sin(yaw), np.cos(yaw), 0.0],
-                      [0.0, 0.0, 1.0]])
-        P = rng.normal(0.0, 0.2, (4, 3))
-        Pr = P + rng.normal(0.0, 0.02, (4, 3))
-        a = rng.uniform(0.0, 1.0, 4) * (rng.uniform(size=4) < 0.7)
-        w = np.zeros(6)
-        _kernels.line_weights(R, P, Pr, a, 2.0, 0.3, w)
-        if a.sum() <= 1e-9:
-            np.testing.assert_array_equal(w[:2], 2.0)
-            continue
-        xy = P[:, :2] @ R[:2, :2]  # heading-frame coordinates
-        xyr = Pr[:, :2] @ R[:2, :2]
-        mean = a @ xy / a.sum()
-        var = a @ (xy - mean) ** 2 / a.sum()
-        var_ref = xyr.var(axis=0)
-        expect = 2.0 * np.clip(var / (0.25 * var_ref), 0.3, 1.0)
-        np.testing.assert_allclose(w[:2], expect, rtol=1e-9, atol=1e-12)

@@ -125,18 +125,18 @@ def test_bound_at_its_default_duty_tracks_the_optimized_reference(solo12):
 
 
 def test_base_position_rows_across_a_line_support_are_weighted_down():
-    """BaseTask: the x (y) row keeps its weight on four or two diagonal feet and drops
+    """BasePoseTask: the x (y) row keeps its weight on four or two diagonal feet and drops
     to line_weight across a front pair (a pace's side pair)."""
     import types
 
-    from quadwbc.wbc.tasks import BaseTask
+    from quadwbc.wbc.tasks import BasePoseTask
 
-    task = BaseTask(1.0, 1.0, 1.0, 1.0, w_lin=10.0, w_ang=10.0, line_weight=0.3)
+    task = BasePoseTask(1.0, 1.0, 1.0, 1.0, line_weight=0.3)
     feet = np.array([[0.2, 0.15, 0], [0.2, -0.15, 0], [-0.2, 0.15, 0], [-0.2, -0.15, 0]])
     yaw = 0.7  # the spread is measured in the heading frame
     R = np.array([[np.cos(yaw), -np.sin(yaw), 0], [np.sin(yaw), np.cos(yaw), 0], [0, 0, 1]])
-    for act, expect in (([1, 1, 1, 1], (10, 10)), ([1, 0, 0, 1], (10, 10)),
-                        ([1, 1, 0, 0], (3, 10)), ([1, 0, 1, 0], (10, 3))):
+    for act, expect in (([1, 1, 1, 1], (1, 1)), ([1, 0, 0, 1], (1, 1)),
+                        ([1, 1, 0, 0], (0.3, 1)), ([1, 0, 1, 0], (1, 0.3))):
         ctx = types.SimpleNamespace(
             activation=np.array(act, float),
             state=types.SimpleNamespace(R_base=R, p_feet=feet @ R.T),

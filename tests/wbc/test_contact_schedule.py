@@ -80,11 +80,11 @@ def test_foothold_feedback_defaults_follow_the_support_pattern():
     t_capture = math.sqrt(robot.base_height_nominal / 9.81)
     for name, kv, dz in (("trot", 0.35, (0.03, 0.3)), ("pace", t_capture, (0.0, 0.0))):
         ref = generate(robot, GaitSchedule.named(name, 1.5), speed=(0.3, 0, 0), duration=1.0)
-        task = wbc.WholeBodyController(robot, wbc.WBCConfig(), reference=ref).swing_task
+        task = wbc.WholeBodyController(robot, wbc.WBCConfig(), reference=ref).stack["swing"]
         assert task.foothold_kv == kv
         assert (task.deadband_position, task.deadband_velocity) == dz
     # an explicit value wins over the pattern's default
     ref = generate(robot, GaitSchedule.named("pace", 1.5), speed=(0.3, 0, 0), duration=1.0)
     cfg = wbc.WBCConfig(foothold_kv=0.2, foothold_deadband_velocity=0.1)
-    task = wbc.WholeBodyController(robot, cfg, reference=ref).swing_task
+    task = wbc.WholeBodyController(robot, cfg, reference=ref).stack["swing"]
     assert (task.foothold_kv, task.deadband_position, task.deadband_velocity) == (0.2, 0.0, 0.1)

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from quadwbc.wbc import _kernels
+from quadwbc.wbc.kernels import foothold_targets
 
 
 def _dead(e, band):
@@ -55,7 +55,7 @@ def test_kernel_matches_numpy_twin():
             d_t, d_lo_t, p_t, v_t = _numpy_twin(**inp, params=params)
             d, p_des, v_des = np.zeros(3), np.zeros((4, 3)), np.zeros((4, 3))
             was, d_lo = inp["was_stance"].copy(), inp["d_lo"].copy()
-            _kernels.foothold_targets(inp["R"], inp["v"], inp["p"], inp["q_ref"],
+            foothold_targets(inp["R"], inp["v"], inp["p"], inp["q_ref"],
                                       inp["v_ref"], inp["p_ref"], inp["v_feet_ref"],
                                       inp["stance"], was, inp["p_feet"], d_lo,
                                       inp["progress"], inp["duration"], params, d, p_des,
@@ -76,7 +76,7 @@ def test_body_moving_sideways_steps_further_sideways():
     p_ref = np.zeros((4, 3))
     d, p_des, v_des = np.zeros(3), np.zeros((4, 3)), np.zeros((4, 3))
     params = np.array([1.0, 0.35, 0.16, 0.03, 0.3])
-    _kernels.foothold_targets(eye, v, np.array([0.0, 0.05, 0.24]), q_ref, np.zeros(6),
+    foothold_targets(eye, v, np.array([0.0, 0.05, 0.24]), q_ref, np.zeros(6),
                               p_ref, np.zeros((4, 3)), np.zeros(4, bool),
                               np.zeros(4, bool), np.zeros((4, 3)), np.zeros((4, 3)),
                               np.ones(4), np.full(4, 0.3), params, d, p_des, v_des)

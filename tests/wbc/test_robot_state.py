@@ -67,7 +67,7 @@ def test_dJv_is_the_derivative_of_foot_velocity_at_zero_acceleration(solo12):
 
 
 def test_kernel_log3_and_quaternion_match_pinocchio():
-    from quadwbc.wbc import _kernels
+    from quadwbc.wbc.kernels import log3, quat_to_rot
 
     rng = np.random.default_rng(4)
     out = np.zeros(3)
@@ -77,11 +77,11 @@ def test_kernel_log3_and_quaternion_match_pinocchio():
         axis = rng.standard_normal(3)
         axis /= np.linalg.norm(axis)
         Rp = pin.exp3(a * axis)
-        _kernels.log3(Rp, out)
+        log3(Rp, out)
         if a < np.pi - 1e-3:
             np.testing.assert_allclose(out, pin.log3(Rp), atol=1e-9)
         else:  # at π the sign of the axis is a convention: compare the rotation
             np.testing.assert_allclose(pin.exp3(out), Rp, atol=1e-6)
         quat = pin.Quaternion(Rp).coeffs()
-        _kernels.quat_to_rot(quat, R)
+        quat_to_rot(quat, R)
         np.testing.assert_allclose(R, Rp, atol=1e-12)
