@@ -11,11 +11,12 @@ Usage: .venv/bin/python benchmarks/wbc_tick.py [--robot solo12] [--duration 3]
 3. The QP of every replayed tick is solved again by each qpsolvers backend (one-shot,
    as qpsolvers does) and by a tight reference (ProxQP cold, eps_abs = 1e-11): solve
    time side by side and the largest / p99 foot-force difference to the tight answer.
-   Also the tick split into its parts (robot state, reference sample, contact blend,
-   QP build, QP update + solve, RNEA + clip), each timed on the same replayed ticks.
+   Also the tick split into its phases (``WholeBodyController.update_state``,
+   ``sample_reference``, ``update_contacts``, ``build``, ``solve``, ``torques``: the
+   methods ``__call__`` calls in order), each timed on the same replayed ticks.
 4. The closed loop's real-time factor (simulated s per wall s, and per CPU s of this
    process, which other jobs on the machine disturb less) with the WBC, with the RNEA-PD
-   baseline (wbc.baseline) in the same simulator as the peer, and with the WBC's own
+   baseline (wbc.RneaPdController) in the same simulator as the peer, and with the WBC's own
    recorded commands replayed open loop (no controller: the same trajectory, so its
    time is the floor set by physics, sensors and logging).
 
@@ -113,34 +114,27 @@ def closed_loop(robot, ref, controller, duration):
 
 
 def tick_parts(c, ticks):
-    """Time the parts of ``WholeBodyController.__call__`` in its order, per tick [µs]."""
-    parts = {k: [] for k in ("robot state (Pinocchio terms, foot Jacobians, J̇v)",
-                             "reference sample", "contact blend", "QP build (tasks, "
-                             "constraints, Hessian)", "QP update + solve (backend)",
-                             "RNEA torques + clip")}
+    """Time the phases of ``WholeBodyController.__call__``, in its order, per tick [µs]."""
+    parts = {k: [] for k in ("update_state (finite check, Pinocchio terms, foot Jacobians, "
+                             "J̇v)", "sample_reference", "update_contacts (contact blend)",
+                             "build (tasks, constraints, Hessian)",
+                             "solve (QP update + solve, fallback)", "torques (RNEA + clip)")}
     keys = list(parts)
     pc = time.perf_counter
     c.reset()
-    buf = c._ref_buffer
     for t, r in ticks:
-        gt = r.ground_truth
         t0 = pc()
-        c.state.update(gt.q, gt.v)
+        c.update_state(r)
         t1 = pc()
-        c.ctx.t = t
-        c.ctx.ref = c.reference.sample_into(t, buf)
+        c.sample_reference(t)
         t2 = pc()
-        c.blender.update(t)
+        c.update_contacts(t)
         t3 = pc()
-        p = c.builder.build(c.ctx)
+        p = c.build()
         t4 = pc()
-        sol = c.backend.solve(p)
+        sol, _, _ = c.solve(p)
         t5 = pc()
-        x = sol.x
-        tau_full = c.inverse_dynamics.compute(
-            c.state, x[c.layout.dv], x[c.layout.forces],
-            x[c.layout.closure] if c.layout.n_closure else None)
-        wbc._kernels.clip_torques(tau_full, c.tau_max, np.empty(c.robot.nj))
+        c.torques(sol)
         t6 = pc()
         for k, a, b in zip(keys, (t0, t1, t2, t3, t4, t5), (t1, t2, t3, t4, t5, t6)):
             parts[k].append((b - a) * 1e6)
@@ -167,6 +161,8 @@ def main() -> int:
 
     # -- 2. replay: per-tick time, readings -> Command
     times, solve, problems = [], [], []
+    i_solve = wbc.DIAGNOSTIC_KEYS.index("qp_solve_time_us")
+    row = np.zeros(len(wbc.DIAGNOSTIC_KEYS))
     parts = None
     resets = rebuilds = 0
     for r in range(args.rounds):
@@ -176,7 +172,8 @@ def main() -> int:
             t0 = time.perf_counter()
             c(t, readings)
             times.append(time.perf_counter() - t0)
-            solve.append(c._dvals[wbc.DIAGNOSTIC_KEYS.index("qp_solve_time_us")])
+            c.diagnostics_into(row)
+            solve.append(row[i_solve])
             if r == 0:
                 problems.append(c.builder.problem.copy())
         resets += c.backend.mu_resets
@@ -203,14 +200,14 @@ def main() -> int:
           f"{np.median(times - solve):.1f} | {(times - solve).mean():.1f} | "
           f"{np.percentile(times - solve, 99):.1f} |")
     print()
-    print("the parts, timed separately on the same ticks (medians do not add up exactly):")
+    print("the phases, timed separately on the same ticks (medians do not add up exactly):")
     print()
-    print("| part | median µs | mean µs |")
+    print("| phase | median µs | mean µs |")
     print("|---|---|---|")
     for k, v in parts.items():
         print(f"| {k} | {np.median(v):.1f} | {v.mean():.1f} |")
     total = sum(np.median(v) for v in parts.values())
-    print(f"| sum of the medians (the rest of __call__: finite checks, diagnostics, "
+    print(f"| sum of the medians (the rest of __call__: diagnostics, "
           f"Command) | {total:.1f} | |")
     print()
 
@@ -253,13 +250,11 @@ def main() -> int:
     print()
 
     # -- 4. real-time factor of the closed loop, WBC vs the RNEA-PD baseline
-    from quadwbc.wbc.baseline import RneaPdController
-
     rows = []
     for _ in range(2):
         rec_cmd = CommandRecorder(wbc.WholeBodyController(robot, cfg, reference=ref))
         _, rt_wbc, cpu_wbc = closed_loop(robot, ref, rec_cmd, args.loop_duration)
-        _, rt_pd, cpu_pd = closed_loop(robot, ref, RneaPdController(robot, ref),
+        _, rt_pd, cpu_pd = closed_loop(robot, ref, wbc.RneaPdController(robot, ref),
                                        args.loop_duration)
         _, rt_open, cpu_open = closed_loop(robot, ref, Replay(rec_cmd.commands),
                                            args.loop_duration)

@@ -13,11 +13,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
-from quadwbc.wbc.constraints.constraint import EqualityConstraint, InequalityConstraint
+from quadwbc.wbc.constraints.constraint import (
+    Constraint,
+    EqualityConstraint,
+    InequalityConstraint,
+)
 from quadwbc.wbc.errors import WBCConfigError
 from quadwbc.wbc.tasks.task import Task
-
-Constraint = EqualityConstraint | InequalityConstraint
 
 
 @dataclass(frozen=True)
@@ -78,7 +80,7 @@ class Stack:
     def add_constraint(self, name: str, constraint: Constraint) -> Stack:
         """Register an equality or inequality ``constraint`` under ``name``."""
         self._check_new(name)
-        if not isinstance(constraint, (EqualityConstraint, InequalityConstraint)):
+        if not isinstance(constraint, Constraint):
             raise WBCConfigError(name, "a constraint must be a wbc.EqualityConstraint or "
                                  f"wbc.InequalityConstraint, got {type(constraint).__name__}")
         self.constraints.append(ConstraintEntry(name, constraint))

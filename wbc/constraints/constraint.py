@@ -13,8 +13,8 @@ from quadwbc.wbc.layout import VariableLayout
 INF = 1e20
 
 
-class EqualityConstraint(ABC):
-    """Rows ``A x = b``, registered by name in a :class:`wbc.Stack`.
+class Constraint(ABC):  # noqa: B024 (abstract through its two kinds)
+    """Rows of the QP that must hold, registered by name in a :class:`wbc.Stack`.
 
     Attributes:
         dim: Number of rows.
@@ -28,6 +28,10 @@ class EqualityConstraint(ABC):
 
     def reset(self) -> None:  # noqa: B027
         """Forget any state of a previous run (default: nothing)."""
+
+
+class EqualityConstraint(Constraint):
+    """Rows ``A x = b``."""
 
     def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray) -> None:  # noqa: B027
         """Write the constant part (default: nothing)."""
@@ -37,21 +41,8 @@ class EqualityConstraint(ABC):
         """Write the rows of this tick."""
 
 
-class InequalityConstraint(ABC):
-    """Rows ``l <= C x <= u``, registered by name in a :class:`wbc.Stack`.
-
-    Attributes:
-        dim: Number of rows.
-        soft_in_fallback: Whether the relaxed fallback QP puts slacks on these rows.
-    """
-
-    soft_in_fallback: bool = True
-
-    def __init__(self, dim: int):
-        self.dim = dim
-
-    def reset(self) -> None:  # noqa: B027
-        """Forget any state of a previous run (default: nothing)."""
+class InequalityConstraint(Constraint):
+    """Rows ``l <= C x <= u``."""
 
     def setup(self, layout: VariableLayout, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:  # noqa: B027
         """Write the constant part (default: nothing)."""
