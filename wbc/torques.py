@@ -12,7 +12,7 @@ from quadwbc.wbc.robot_state import RobotState
 
 
 class InverseDynamics:
-    """``τ = RNEA(q, v, v̇, f_ext)`` — seed 000's ``u = M q̈ + C q̇ + g - Jᵀ F_grf``.
+    """``τ = RNEA(q, v, v̇, f_ext)``, the bionic-robot paper's ``u = M q̈ + C q̇ + g − Jᵀ F``.
 
     Each foot force ``f_i`` (world frame, on the robot, at the foot-sphere centre)
     becomes a spatial force on the foot's parent joint, expressed in that joint's
