@@ -6,13 +6,13 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc.models import Robot
-from quadwbc.wbc import _kernels
 from quadwbc.wbc._fast import cross
+from quadwbc.wbc.kernels.solution import minus_jt_f
 from quadwbc.wbc.robot_state import RobotState
 
 
 class InverseDynamics:
-    """``τ = RNEA(q, v, v̇, f_ext)`` — seed 000's ``u = M q̈ + C q̇ + g - Jᵀ F_grf``.
+    """``τ = RNEA(q, v, v̇, f_ext)``, the bionic-robot paper's ``u = M q̈ + C q̇ + g − Jᵀ F``.
 
     Each foot force ``f_i`` (world frame, on the robot, at the foot-sphere centre)
     becomes a spatial force on the foot's parent joint, expressed in that joint's
@@ -49,8 +49,8 @@ class InverseDynamics:
         at a quarter of the cost from Python: one ``pin.rnea`` and one product with
         the stacked foot Jacobians already in ``state``.
         """
-        _kernels.minus_jt_f(pin.rnea(self.model, self.data, state.q, state.v, dv),
-                            state.J_stack, forces.reshape(12), self.tau)
+        minus_jt_f(pin.rnea(self.model, self.data, state.q, state.v, dv), state.J_stack,
+                   forces.reshape(12), self.tau)
         if closure_forces is not None and closure_forces.size:
             self.tau -= state.J_c.T @ closure_forces
         return self.tau

@@ -38,7 +38,7 @@ from quadwbc.trajopt.gait import GaitSchedule
 from quadwbc.trajopt.heuristic import HeuristicOptions, generate
 from quadwbc.trajopt.reference import Reference
 from quadwbc.wbc import WBCConfig, WholeBodyController
-from quadwbc.wbc.baseline import RneaPdController
+from quadwbc.wbc.controllers import RneaPdController
 
 logger = logging.getLogger(__name__)
 

@@ -19,7 +19,7 @@ controller). :func:`run_case` simulates it and reduces the log to a
 CSVs, seed-001-style figures (Figs. 5–8 through :mod:`sim.analysis.plots`) and a summary
 table that puts the hard-ground peaks next to the paper's 12–14 N.
 
-Controllers: ``servo`` (:class:`sim.servo_trot.ServoTrotController`, the five-bar
+Controllers: ``servo`` (:class:`wbc.controllers.ServoTrotController`, the five-bar
 robot's position servos with the eq.-6 feed-forward — what seed 001's robot runs)
 and ``wbc`` / ``rnea-pd`` (``sim.app.scenario``'s controllers on the heuristic
 reference; the WBC rejects robots with passive joints).
@@ -48,7 +48,7 @@ from quadwbc.sim.app.study_report import summary_table
 from quadwbc.sim.errors import SimulationDiverged
 from quadwbc.sim.run import run
 from quadwbc.sim.sensors import FootForceSensor, SensorSuite
-from quadwbc.sim.servo_trot import ServoGaitConfig, ServoTrotController
+from quadwbc.wbc.controllers.servo_trot import ServoGaitConfig, ServoTrotController
 from quadwbc.sim.simulator import Simulator
 from quadwbc.trajopt.gait import GaitSchedule
 
