@@ -42,10 +42,13 @@ from quadwbc.models.robot import Robot
 from quadwbc.trajopt.errors import InvalidSolveParameter, TrajoptError, TrajoptFailed
 from quadwbc.trajopt.footholds import SPEED_EXPECTED, speed_triple, twist_displacement
 from quadwbc.trajopt.gait import GaitSchedule
-from quadwbc.trajopt.ocp import KinodynamicSettings, build_kinodynamic
-from quadwbc.trajopt.ocp_output import build_reference, guess_from_reference, simple_guess
+from quadwbc.trajopt.ocp.closure import supported
+from quadwbc.trajopt.ocp.kinodynamic import build_kinodynamic
+from quadwbc.trajopt.ocp.output import build_reference, guess_from_reference, simple_guess
+from quadwbc.trajopt.ocp.settings import KinodynamicSettings
 from quadwbc.trajopt.reference import Reference
 from quadwbc.trajopt.report import SolverReport
+from quadwbc.trajopt.srbd.problem import build_srbd
 
 log = logging.getLogger(__name__)
 
@@ -152,13 +155,11 @@ def _check_tree(robot: Robot) -> None:
     """Refuse robots the problems cannot model.
 
     Allowed: trees with every joint driven, and closed chains with one closure row per
-    passive joint (:func:`trajopt.ocp_closure.supported`, e.g. fivebar12). The
+    passive joint (:func:`trajopt.ocp.closure.supported`, e.g. fivebar12). The
     kinodynamic mode closes the loops at every knot and carries the closure forces;
     the srbd mode gets them from its closed-chain IK and the labelled motor torques
-    (:func:`trajopt.ocp_output.build_reference`), checked against the motor limits.
+    (:func:`trajopt.ocp.output.build_reference`), checked against the motor limits.
     """
-    from quadwbc.trajopt.ocp_closure import supported
-
     if np.all(robot.actuated) and not robot.loop_closures:
         return
     if not supported(robot):
@@ -294,8 +295,6 @@ class TrajectoryOptimizer:
             self.problem = build_kinodynamic(robot, self._pattern, self.solved_cycles,
                                              self.settings)
         else:
-            from quadwbc.trajopt.srbd import build_srbd
-
             self.problem = build_srbd(robot, self._pattern, self.solved_cycles, self.settings)
         self.build_time = time.perf_counter() - t0
         self._last = None

@@ -357,7 +357,7 @@ def test_swaying_gait_sways_in_on_four_feet_before_stepping(solo):
 
 
 def test_force_distribution_stays_in_the_cone_when_the_balance_is_impossible():
-    from quadwbc.trajopt.heuristic import _distribute
+    from quadwbc.trajopt.heuristic.forces import distribute_forces
 
     q = np.array([0, 0, 0.24, 0, 0, 0, 1.0])
     A_lin = np.hstack([np.eye(3), np.eye(3)])
@@ -367,7 +367,7 @@ def test_force_distribution_stays_in_the_cone_when_the_balance_is_impossible():
                          ([30.0, 0.0, 20.0], False),  # beyond friction: vertical kept
                          ([0.0, 0.0, -5.0], False)):  # a pull: nothing but the cone
         b = np.concatenate([b_lin, np.zeros(3)])
-        f = _distribute(A_lin, A_ang, b, q, 2, 1e3, mu)
+        f = distribute_forces(A_lin, A_ang, b, q, 2, 1e3, mu)
         assert np.all(f[:, 2] >= -1e-9)
         assert np.all(np.abs(f[:, :2]) <= mu * f[:, 2:] + 1e-9)
         if exact:

@@ -1,4 +1,4 @@
-"""trajopt.ocp_output.build_reference: batched labelling = Pinocchio knot by knot."""
+"""trajopt.ocp.output.build_reference: batched labelling = Pinocchio knot by knot."""
 
 from __future__ import annotations
 
@@ -11,8 +11,8 @@ import pytest
 
 from quadwbc import models
 from quadwbc.trajopt.gait import GaitSchedule
-from quadwbc.trajopt.ocp_output import _to_pinocchio_knots, build_reference, to_pinocchio
-from quadwbc.trajopt.ocp_schedule import KnotSchedule
+from quadwbc.trajopt.ocp.output import _to_pinocchio_knots, build_reference, to_pinocchio
+from quadwbc.trajopt.ocp.schedule import KnotSchedule
 
 sys.path.insert(0, str(Path(__file__).parent))
 from _rnea import rnea_with_foot_forces  # noqa: E402
@@ -74,7 +74,7 @@ def test_batched_knot_conversion_is_to_pinocchio():
 
 
 def test_adjugate_inverse_is_the_inverse():
-    from quadwbc.trajopt.srbd_ik import _inv3
+    from quadwbc.trajopt.srbd.ik import _inv3
 
     A = np.random.default_rng(6).normal(size=(5, 4, 3, 3))
     np.testing.assert_allclose(_inv3(A) @ A, np.broadcast_to(np.eye(3), A.shape), atol=1e-12)

@@ -100,7 +100,7 @@ def test_batched_ik_agrees_with_knot_by_knot_ik(name):
     from quadwbc import models
     from quadwbc.models.ik import ACCEPT, whole_body_ik
     from quadwbc.models.kinematics import foot_positions
-    from quadwbc.trajopt.srbd_ik import solved, trajectory_ik
+    from quadwbc.trajopt.srbd.ik import solved, trajectory_ik
 
     robot = models.load(name)
     rng = np.random.default_rng(5)
