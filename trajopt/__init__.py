@@ -12,14 +12,17 @@ from quadwbc.trajopt.errors import (
     UnknownGait,
     UnsupportedJoint,
 )
-from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.gaits import GAIT_NAMES, GAITS, GaitPattern
 from quadwbc.trajopt.reference import Reference, ReferenceSample
 from quadwbc.trajopt.report import SolverReport
 from quadwbc.trajopt.solve import TrajectoryOptimizer, solve  # the function shadows the module
 from quadwbc.trajopt.symbolic import SymbolicModel
 
 __all__ = [
+    "GAITS",
     "GAIT_NAMES",
+    "GaitPattern",
     "GaitSchedule",
     "InvalidGaitParameter",
     "InvalidHeuristicParameter",

@@ -8,18 +8,8 @@ and is in stance iff ``phase_i(t) < duty_factor``. A leg therefore touches down 
 its phase wraps to 0 and lifts off when it reaches the duty factor; stance lasts
 ``duty_factor / frequency`` seconds and swing ``(1 − duty_factor) / frequency``.
 
-Default duty factors of the named gaits (chosen here; the issue leaves them open):
-
-- ``trot`` 0.6 — diagonal pairs (LF+RH, RF+LH) half a period apart; 0.6 gives two
-  short four-foot support phases per cycle (10 % of the period each), so touchdown
-  and lift-off of the two pairs never coincide and contact forces can be handed over
-  smoothly. 0.5 is the "pure" trot with instantaneous switching.
-- ``pace`` 0.6 — lateral pairs (LF+LH, RF+RH) half a period apart, same reasoning.
-- ``bound`` 0.6 — front pair and hind pair half a period apart.
-- ``walk`` 0.75 — a lateral-sequence walk (touchdowns LH, LF, RH, RF a quarter
-  period apart): three or four feet on the ground at all times.
-- ``stand`` — every foot always in stance (``duty_factor = 1``, the only schedule
-  allowed to have it). ``frequency`` then only sets the period used for bookkeeping.
+The named gaits (phase offsets, default duty factors) are the registry
+:data:`trajopt.gaits.GAITS`.
 
 A duty factor below 0.5 on the pair gaits produces flight phases (no foot on the
 ground); it is allowed here, and a consumer that cannot fly must reject it itself.
@@ -33,21 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from quadwbc.trajopt.errors import InvalidGaitParameter, UnknownGait
+from quadwbc.trajopt.gaits import GAIT_NAMES, GAITS
 
-#: Phase offsets (LF, RF, LH, RH) of the named gaits.
-_OFFSETS: dict[str, tuple[float, float, float, float]] = {
-    "trot": (0.0, 0.5, 0.5, 0.0),
-    "pace": (0.0, 0.5, 0.0, 0.5),
-    "bound": (0.0, 0.0, 0.5, 0.5),
-    "walk": (0.75, 0.25, 0.0, 0.5),
-    "stand": (0.0, 0.0, 0.0, 0.0),
-}
-
-#: Default duty factors of the named gaits (module docstring explains the choice).
-_DUTY: dict[str, float] = {"trot": 0.6, "pace": 0.6, "bound": 0.6, "walk": 0.75, "stand": 1.0}
-
-#: Names accepted by :meth:`GaitSchedule.named`.
-GAIT_NAMES: tuple[str, ...] = tuple(_OFFSETS)
+__all__ = ["GAIT_NAMES", "GaitSchedule"]
 
 
 @dataclass(frozen=True)
@@ -101,10 +79,10 @@ class GaitSchedule:
     def named(
         cls, name: str, frequency: float = 1.5, duty_factor: float | None = None
     ) -> GaitSchedule:
-        """One of the named gaits (see the module docstring for the phase offsets).
+        """One of the named gaits of the registry (:data:`trajopt.gaits.GAITS`).
 
         Args:
-            name: ``"trot"``, ``"pace"``, ``"walk"``, ``"bound"`` or ``"stand"``.
+            name: A key of the registry (:data:`GAIT_NAMES`).
             frequency: Cycles per second [Hz].
             duty_factor: Stance fraction; the gait's default when None.
 
@@ -112,10 +90,11 @@ class GaitSchedule:
             UnknownGait: ``name`` is not one of the named gaits.
             InvalidGaitParameter: Bad frequency or duty factor.
         """
-        if name not in _OFFSETS:
+        if name not in GAITS:
             raise UnknownGait(name, GAIT_NAMES)
-        d = _DUTY[name] if duty_factor is None else duty_factor
-        return cls(name, frequency, d, _OFFSETS[name])
+        pattern = GAITS[name]
+        d = pattern.duty_factor if duty_factor is None else duty_factor
+        return cls(name, frequency, d, pattern.phase_offsets)
 
     @property
     def period(self) -> float:

@@ -35,24 +35,30 @@ from dataclasses import replace
 
 import numpy as np
 
-from quadwbc import models
 from quadwbc.models.errors import ModelError
-from quadwbc.models.kinematics import leg_length
 from quadwbc.models.robot import Robot
+from quadwbc.trajopt import heuristic
 from quadwbc.trajopt.errors import InvalidSolveParameter, TrajoptError, TrajoptFailed
-from quadwbc.trajopt.footholds import SPEED_EXPECTED, speed_triple, twist_displacement
 from quadwbc.trajopt.gait import GaitSchedule
-from quadwbc.trajopt.ocp.closure import supported
 from quadwbc.trajopt.ocp.kinodynamic import build_kinodynamic
 from quadwbc.trajopt.ocp.output import build_reference, guess_from_reference, simple_guess
 from quadwbc.trajopt.ocp.settings import KinodynamicSettings
 from quadwbc.trajopt.reference import Reference
 from quadwbc.trajopt.report import SolverReport
+from quadwbc.trajopt.request import (
+    MODES,
+    check_problem,
+    check_request,
+    check_request_values,
+    check_schedule,
+    stride_of,
+)
+from quadwbc.trajopt.request_limits import RequestLimits
 from quadwbc.trajopt.srbd.problem import build_srbd
 
-log = logging.getLogger(__name__)
+__all__ = ["MODES", "TrajectoryOptimizer", "check_request", "solve", "stride_of"]
 
-MODES = ("kinodynamic", "srbd")
+log = logging.getLogger(__name__)
 
 #: Constraint violation above which a solve counts as failed (issue 5).
 VIOLATION_TOLERANCE = 1e-6
@@ -75,186 +81,6 @@ _WARM_OPTIONS = {
     "ipopt.warm_start_slack_bound_push": 1e-6,
     "ipopt.warm_start_mult_bound_push": 1e-6,
 }
-
-
-def stride_of(speed: Sequence[float], duration: float) -> tuple[float, float, float]:
-    """Planar displacement ``(dx, dy, dyaw)`` of a constant twist over ``duration``.
-
-    See :func:`trajopt.footholds.twist_displacement`.
-    """
-    return twist_displacement(speed, float(duration))
-
-
-def _check_speed(speed) -> tuple[float, float, float]:
-    values = speed_triple(speed)
-    if values is None:
-        raise InvalidSolveParameter("speed", f"{SPEED_EXPECTED}, got {speed!r}")
-    return values
-
-
-def _check_request(frequency, speed, clearance, mu) -> tuple[float, float, float]:
-    """Validate the per-solve arguments; returns the speed as 3 floats."""
-    if isinstance(frequency, bool) or not (
-            isinstance(frequency, (int, float)) and math.isfinite(frequency) and frequency > 0):
-        raise InvalidSolveParameter("frequency", f"must be a finite number > 0 [Hz], "
-                                    f"got {frequency!r}")
-    speed = _check_speed(speed)
-    if clearance is not None and not (isinstance(clearance, (int, float))
-                                      and math.isfinite(clearance) and clearance >= 0):
-        raise InvalidSolveParameter("clearance", f"must be a number >= 0 [m], got {clearance!r}")
-    if not (isinstance(mu, (int, float)) and math.isfinite(mu) and mu > 0):
-        raise InvalidSolveParameter("mu", f"must be a number > 0, got {mu!r}")
-    return speed
-
-
-def _check_schedule(gait: GaitSchedule, knots: int) -> None:
-    """The contact switches must fall on knots: ``duty·n`` and ``offset·n`` integers."""
-    vals = [gait.duty_factor, *gait.phase_offsets]
-    if any(abs(v * knots - round(v * knots)) > 1e-9 for v in vals):
-        raise InvalidSolveParameter(
-            "knots_per_cycle", f"{knots} knots per cycle do not put the contact switches of "
-            f"{gait.name} (duty {gait.duty_factor:g}, offsets {gait.phase_offsets}) on "
-            "knots; choose a multiple of the denominators (e.g. 20)")
-
-
-def check_request(robot: Robot | str, gait: str = "trot", frequency: float = 1.5,
-                  cycles: int = 2, speed: Sequence[float] = (0.3, 0.0, 0.0),
-                  duty_factor: float | None = None, clearance: float | None = None,
-                  mu: float = 0.6, mode: str = "kinodynamic") -> None:
-    """Validate a request without building anything (what the CLI runs first).
-
-    Raises:
-        InvalidSolveParameter, UnknownGait: The first bad argument.
-    """
-    robot = _check_problem(robot, mode, cycles)
-    speed = _check_request(frequency, speed, clearance, mu)
-    schedule = GaitSchedule.named(gait, float(frequency), duty_factor)
-    limits = _RequestLimits(robot)
-    limits.check_reach(schedule, speed)
-    limits.check_swing(schedule, 0.15 * limits.leg_length if clearance is None else clearance)
-
-
-def _check_problem(robot: Robot | str, mode: str, cycles: int) -> Robot:
-    """The robot (loaded by name), checked with the mode and cycle count that fix a problem.
-
-    Raises:
-        InvalidSolveParameter: Unknown mode or ``cycles`` not an integer >= 1.
-    """
-    if isinstance(robot, str):
-        robot = models.load(robot)
-    if mode not in MODES:
-        raise InvalidSolveParameter("mode", f"unknown mode {mode!r}; allowed: "
-                                    f"{', '.join(MODES)}")
-    _check_tree(robot)
-    if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
-        raise InvalidSolveParameter("cycles", f"must be an integer >= 1, got {cycles!r}")
-    return robot
-
-
-def _check_tree(robot: Robot) -> None:
-    """Refuse robots the problems cannot model.
-
-    Allowed: trees with every joint driven, and closed chains with one closure row per
-    passive joint (:func:`trajopt.ocp.closure.supported`, e.g. fivebar12). The
-    kinodynamic mode closes the loops at every knot and carries the closure forces;
-    the srbd mode gets them from its closed-chain IK and the labelled motor torques
-    (:func:`trajopt.ocp.output.build_reference`), checked against the motor limits.
-    """
-    if np.all(robot.actuated) and not robot.loop_closures:
-        return
-    if not supported(robot):
-        raise InvalidSolveParameter(
-            "robot", f"{robot.name} has passive joints not determined by one loop-closure "
-            "row each, which the trajopt problems do not model; use a tree robot (solo12, "
-            "go1, anymal_c, ...) or a closed-chain one like fivebar12")
-
-
-class _RequestLimits:
-    """What the frequency and speed checks need from a robot, computed once.
-
-    The nominal pose's foot Jacobians (leg columns, world-aligned), the hip height
-    above the feet, the leg length and the hips' largest planar radius depend only on
-    the robot; :meth:`check_swing` and :meth:`check_reach` apply them to a request.
-    """
-
-    def __init__(self, robot: Robot):
-        import pinocchio as pin
-
-        from quadwbc.models.kinematics import hip_positions_in_base
-
-        self.robot = robot
-        m, d = robot.model, robot.new_data()
-        self.data = d  #: work space (also of the kinodynamic labelling)
-        q = robot.q_nominal
-        pin.computeJointJacobians(m, d, q)
-        pin.framesForwardKinematics(m, d, q)
-        self._legs = []
-        for i, fid in enumerate(robot.foot_frame_ids):
-            idx = np.array(robot.leg_v_indices[i])
-            J = pin.getFrameJacobian(m, d, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3, idx]
-            lim = np.asarray(robot.tau_max)[idx - 6]
-            self._legs.append((idx, J.copy(), lim, lim > 0))
-        hips = hip_positions_in_base(robot)
-        feet = np.array([d.oMf[f].translation for f in robot.foot_frame_ids])
-        h = float(np.mean(q[2] + hips[:, 2] - feet[:, 2]))
-        self.leg_length = leg_length(robot)
-        L = self.leg_length
-        self.sweep_max = 2.0 * math.sqrt(max(L * L - h * h, 0.0))
-        self.hip_radius = float(np.max(np.linalg.norm(hips[:, :2], axis=1)))
-
-    def check_swing(self, gait: GaitSchedule, clearance: float) -> None:
-        """Reject frequencies whose swing is too short for the legs' torques.
-
-        Rising by ``h`` from rest and stopping at the apex within half a swing needs a
-        vertical foot acceleration of at least ``16 h / t_sw²`` (bang-bang). At the
-        nominal pose, the joint accelerations ``J⁺ a`` of that foot alone (base held)
-        need ``τ = RNEA(q, 0, q̈)``; if some leg's ``|τ|`` exceeds ``tau_max`` no trot at
-        this frequency can lift its feet by the clearance.
-        """
-        import pinocchio as pin
-
-        robot = self.robot
-        t_sw = (1.0 - gait.duty_factor) / gait.frequency
-        if gait.duty_factor >= 1.0 or clearance <= 0:
-            return
-        acc = 16.0 * clearance / t_sw**2
-        q = robot.q_nominal
-        worst, where = 0.0, ""
-        zero = np.zeros(robot.nv)
-        for idx, J, lim, act in self._legs:
-            qdd = np.zeros(robot.nv)
-            qdd[idx] = np.linalg.lstsq(J, np.array([0.0, 0.0, acc]), rcond=None)[0]
-            tau = pin.rnea(robot.model, self.data, q, zero, qdd)[idx]
-            ratio = np.abs(tau[act]) / lim[act]
-            if ratio.size and ratio.max() > worst:
-                worst = float(ratio.max())
-                where = robot.joint_names[int(idx[act][np.argmax(ratio)]) - 6]
-        if worst > 1.0:
-            raise InvalidSolveParameter(
-                "frequency", f"{gait.frequency:g} Hz leaves {t_sw * 1e3:.0f} ms per swing; "
-                f"lifting a foot {clearance * 1e3:.0f} mm in it needs >= {acc:.0f} m/s² of "
-                f"foot acceleration, i.e. {worst:.2f} x the torque limit of {where} on "
-                f"{robot.name} even with the body held; lower the frequency (or the "
-                "clearance)")
-
-    def check_reach(self, gait: GaitSchedule, speed) -> None:
-        """Reject speeds whose stance sweep exceeds what a leg can reach.
-
-        During one stance (``duty / f`` seconds) a hip travels ``|v| + |ω| r_hip`` times
-        that duration relative to its planted foot; a leg of length ``L`` whose hip is
-        ``h`` above the foot at the nominal pose sweeps at most ``2 √(L² − h²)``.
-        """
-        if gait.duty_factor >= 1.0:
-            return
-        sweep_max = self.sweep_max
-        hip_speed = math.hypot(speed[0], speed[1]) + abs(speed[2]) * self.hip_radius
-        sweep = hip_speed * gait.duty_factor / gait.frequency
-        if sweep > sweep_max:
-            raise InvalidSolveParameter(
-                "speed", f"{hip_speed:g} m/s at {gait.frequency:g} Hz ({gait.name}, duty "
-                f"{gait.duty_factor:g}) sweeps each stance foot {sweep:.2f} m under the hip; "
-                f"{self.robot.name}'s legs reach at most {sweep_max:.2f} m, so |v| <= "
-                f"{sweep_max * gait.frequency / gait.duty_factor:.2f} m/s at this frequency")
 
 
 class TrajectoryOptimizer:
@@ -281,15 +107,15 @@ class TrajectoryOptimizer:
     def __init__(self, robot: Robot | str, gait: str = "trot", cycles: int = 2,
                  mode: str = "kinodynamic", duty_factor: float | None = None,
                  settings: KinodynamicSettings | None = None, one_cycle: bool = True):
-        robot = _check_problem(robot, mode, cycles)
+        robot = check_problem(robot, mode, cycles)
         self.robot = robot
         self.mode = mode
         self.cycles = int(cycles)
         self.solved_cycles = 1 if one_cycle else self.cycles
         self.settings = settings or KinodynamicSettings()
         self._pattern = GaitSchedule.named(gait, 1.0, duty_factor)
-        _check_schedule(self._pattern, self.settings.knots_per_cycle)
-        self._limits = _RequestLimits(robot)
+        check_schedule(self._pattern, self.settings.knots_per_cycle)
+        self._limits = RequestLimits(robot)
         t0 = time.perf_counter()
         if mode == "kinodynamic":
             self.problem = build_kinodynamic(robot, self._pattern, self.solved_cycles,
@@ -339,7 +165,7 @@ class TrajectoryOptimizer:
             TrajoptFailed: IPOPT did not converge to a point within the violation
                 tolerance (the exception carries the report).
         """
-        speed = _check_request(frequency, speed, clearance, mu)
+        speed = check_request_values(frequency, speed, clearance, mu)
         clearance = self.default_clearance() if clearance is None else float(clearance)
         gait = replace(self._pattern, frequency=float(frequency))
         self._limits.check_reach(gait, speed)
@@ -431,8 +257,6 @@ class TrajectoryOptimizer:
         """Heuristic reference (seed 000's generator) when available, else standing."""
         if self.mode == "kinodynamic":
             try:
-                from quadwbc.trajopt import heuristic
-
                 ref = heuristic.generate(self.robot, gait, speed=speed,
                                          duration=schedule.n_intervals * dt, dt=dt)
                 return guess_from_reference(self.robot, ref, schedule, dt)

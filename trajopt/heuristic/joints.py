@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from quadwbc.models.closed_chain import ClosedChainKinematics
 from quadwbc.models.ik import whole_body_ik
 from quadwbc.models.legs import LEG_NAMES
 from quadwbc.trajopt.errors import InvalidHeuristicParameter
@@ -22,8 +23,6 @@ def label_joints(robot, data, t, Q, V, A, PF, VF, AF, sp, clearance, h):
     n = len(t)
     cck = None
     if robot.loop_closures:
-        from quadwbc.models.closed_chain import ClosedChainKinematics
-
         cck = ClosedChainKinematics(robot)
     q_seed = np.array(robot.q_nominal)
     for k in range(n):

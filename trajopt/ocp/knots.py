@@ -27,6 +27,7 @@ from pathlib import Path
 
 import casadi as ca
 
+from quadwbc.trajopt import codegen
 from quadwbc.trajopt.symbolic import SymbolicModel
 
 #: The functions evaluated at every knot k < N (compiled by KnotFunctions.compile).
@@ -131,15 +132,14 @@ class KnotFunctions:
         serialized stage function, the function's name and this module's source
         (which fixes how the derivatives are generated from the stage function).
         """
-        from quadwbc.trajopt.codegen import DEFAULT_FLAGS, Lazy, compile_functions
-
         base = self.stage.serialize() + _SOURCE_KEY
         # The stage with its reverse derivative: the NLP itself (whose gradient CasADi
         # takes once per solve, for IPOPT's final multipliers) runs native too.
-        items = [Lazy("knot_stage", base, lambda: self.stage, reverse=True)] + [
-            Lazy(f"knot_{n}", base + n, lambda n=n: self.function(n)) for n in _PER_KNOT[1:]]
-        fns, self.compile_report = compile_functions(
-            items, DEFAULT_FLAGS if flags is None else flags, prepare=_cse)
+        items = [codegen.Lazy("knot_stage", base, lambda: self.stage, reverse=True)] + [
+            codegen.Lazy(f"knot_{n}", base + n, lambda n=n: self.function(n))
+            for n in _PER_KNOT[1:]]
+        fns, self.compile_report = codegen.compile_functions(
+            items, codegen.DEFAULT_FLAGS if flags is None else flags, prepare=_cse)
         self._native = dict(zip(_PER_KNOT, fns, strict=True))
 
     def simplify(self) -> None:

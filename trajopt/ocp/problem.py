@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from quadwbc.trajopt.codegen import DEFAULT_FLAGS, compile_functions
+from quadwbc.trajopt import codegen as native  # (the ``codegen`` argument shadows the name)
 from quadwbc.trajopt.ocp.constraints.base import Constraint
 from quadwbc.trajopt.ocp.costs.cost_sum import CostSum
 from quadwbc.trajopt.ocp.derivatives import ComposedNLP
@@ -165,8 +165,8 @@ class OCPProblem:
         for fn, key in keys.items():
             options[key] = self.solver.get_function(fn)
         if codegen and knots is None:
-            fns, self.compile_report = compile_functions(
-                [options[k] for k in keys.values()], flags or DEFAULT_FLAGS)
+            fns, self.compile_report = native.compile_functions(
+                [options[k] for k in keys.values()], flags or native.DEFAULT_FLAGS)
             options.update(zip(keys.values(), fns, strict=True))
             self.solver = ca.nlpsol("trajopt", "ipopt", nlp, options)
         self._options = options

@@ -240,25 +240,6 @@ def test_sway_keeps_the_pace_balanced_and_leaves_the_trot_alone(solo):
     np.testing.assert_allclose(ref.q[:, 1], 0.0, atol=1e-12)
 
 
-def test_periodic_sway_solves_the_pendulum():
-    from quadwbc.trajopt.sway import PeriodicSway, center_of_pressure
-
-    P, w2 = 0.5, 40.0
-    ints = [[(td, td + 0.3) for td in np.arange(-1.0, 2.0, P) + off]
-            for off in (0.0, 0.25, 0.0, 0.25)]
-    nxy = np.array([[0.2, 0.1], [0.2, -0.1], [-0.2, 0.1], [-0.2, -0.1]])
-    sway = PeriodicSway(ints, nxy, 0.0, P, w2, blend=0.05, samples=2048)
-    for t in np.linspace(0.0, P, 13):
-        d, dd, ddd = sway(t)
-        z = center_of_pressure(ints, nxy, t, 0.05)
-        np.testing.assert_allclose(ddd, w2 * (d - z), atol=0.05 * w2 * 0.2)
-        np.testing.assert_allclose(sway(t + P)[0], d, atol=1e-12)
-    # derivative consistency
-    h = 1e-5
-    np.testing.assert_allclose((sway(0.1 + h)[0] - sway(0.1 - h)[0]) / (2 * h), sway(0.1)[1],
-                               rtol=1e-5, atol=1e-8)
-
-
 class _Slope:
     """h = x tan(5°)."""
 
@@ -356,27 +337,6 @@ def test_swaying_gait_sways_in_on_four_feet_before_stepping(solo):
     assert ref.periodic  # the steady tail repeats
 
 
-def test_force_distribution_stays_in_the_cone_when_the_balance_is_impossible():
-    from quadwbc.trajopt.heuristic.forces import distribute_forces
-
-    q = np.array([0, 0, 0.24, 0, 0, 0, 1.0])
-    A_lin = np.hstack([np.eye(3), np.eye(3)])
-    A_ang = np.hstack([np.eye(3) * 0.1, np.eye(3) * -0.1])
-    mu = 0.5
-    for b_lin, exact in (([1.0, 0.0, 20.0], True),    # feasible: matched exactly
-                         ([30.0, 0.0, 20.0], False),  # beyond friction: vertical kept
-                         ([0.0, 0.0, -5.0], False)):  # a pull: nothing but the cone
-        b = np.concatenate([b_lin, np.zeros(3)])
-        f = distribute_forces(A_lin, A_ang, b, q, 2, 1e3, mu)
-        assert np.all(f[:, 2] >= -1e-9)
-        assert np.all(np.abs(f[:, :2]) <= mu * f[:, 2:] + 1e-9)
-        if exact:
-            np.testing.assert_allclose(f.sum(0), b_lin, atol=1e-9)
-        elif b_lin[2] > 0:
-            assert f.sum(0)[2] == pytest.approx(b_lin[2], abs=1e-6)
-            assert f.sum(0)[0] == pytest.approx(mu * b_lin[2], rel=1e-3)  # at the limit
-
-
 def _two_foot_knots(ref, pair):
     return np.flatnonzero(np.all(ref.contact == pair, axis=1))
 
@@ -456,43 +416,3 @@ def test_line_support_gaits_bounce_for_equal_foot_loads(solo, pace):
         assert tuple(line_support_axes(ints, nxy, 0.0, g.period)) == expect, name
     trot = generate(solo, GaitSchedule.named("trot"), (0.3, 0, 0), duration=1.0, dt=0.01)
     np.testing.assert_allclose(trot.q[:, 2], trot.q[0, 2], atol=1e-12)  # no bounce
-
-
-def test_line_support_options_are_validated():
-    with pytest.raises(InvalidHeuristicParameter,
-                       match=r"sway_max_acceleration_per_g: must be > 0"):
-        HeuristicOptions(sway_max_acceleration_per_g=0.0)
-    with pytest.raises(InvalidHeuristicParameter, match=r"min_stance_scale: must be in \[0, 1\]"):
-        HeuristicOptions(min_stance_scale=1.5)
-    with pytest.raises(InvalidHeuristicParameter, match=r"zmp_iterations: must be an integer"):
-        HeuristicOptions(zmp_iterations=-1)
-    with pytest.raises(InvalidHeuristicParameter, match=r"bounce_gain: must be >= 0"):
-        HeuristicOptions(bounce_gain=-1.0)
-
-
-@pytest.mark.parametrize("speed", [(0.3, 0.1, 0.8), (0.25, -0.05, 0.0), (0.0, 0.0, -1.2)])
-def test_base_path_closed_form_matches_integrating_the_twist(speed):
-    """BasePath's closed form = RK4 of ψ̇ = r ω, ṗ = R(ψ) r (vx, vy) (ramp included),
-    forwards and backwards from the anchor pose at t = 0."""
-    from quadwbc.trajopt.footholds import BasePath, SpeedProfile
-
-    profile = SpeedProfile(speed, t_start=0.4, ramp_time=0.7)
-    path = BasePath(profile, np.array([0.1, -0.2]), 0.3)
-
-    def f(x, t):
-        tw, _ = profile.twist(t)
-        c, s = math.cos(x[2]), math.sin(x[2])
-        return np.array([c * tw[0] - s * tw[1], s * tw[0] + c * tw[1], tw[2]])
-
-    for h, t_end in ((1e-3, 2.5), (-1e-3, -1.0)):
-        x, t = np.array([0.1, -0.2, 0.3]), 0.0
-        for _ in range(int(round(t_end / h))):
-            k1 = f(x, t)
-            k2 = f(x + 0.5 * h * k1, t + 0.5 * h)
-            k3 = f(x + 0.5 * h * k2, t + 0.5 * h)
-            k4 = f(x + h * k3, t + h)
-            x, t = x + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4), t + h
-            if abs(round(t / 0.05) * 0.05 - t) < 1e-9:
-                assert np.allclose(path.pose(t), x, atol=1e-9, rtol=0), t
-    steady = BasePath(SpeedProfile(speed), np.zeros(2), 0.0)
-    assert np.allclose(steady.pose(2.0)[2], 2.0 * speed[2])

@@ -14,7 +14,7 @@ from quadwbc.trajopt.gait import GaitSchedule
 from quadwbc.trajopt.ocp.output import _to_pinocchio_knots, build_reference, to_pinocchio
 from quadwbc.trajopt.ocp.schedule import KnotSchedule
 
-sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).parents[1]))  # the shared oracles of tests/trajopt
 from _rnea import rnea_with_foot_forces  # noqa: E402
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED

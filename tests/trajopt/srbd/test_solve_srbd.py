@@ -9,7 +9,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-sys.path.insert(0, str(Path(__file__).parent))
+sys.path.insert(0, str(Path(__file__).parents[1]))  # the shared oracles of tests/trajopt
 from _rnea import rnea_with_foot_forces  # noqa: E402
 from _solo12_trot import optimizer  # noqa: E402
 
