@@ -16,13 +16,14 @@ from quadwbc.trajopt.ocp.coordinates import pinocchio_state, rot_z
 from quadwbc.trajopt.ocp.knots import KnotFunctions
 from quadwbc.trajopt.ocp.parameters import PARAMETER_NAMES
 from quadwbc.trajopt.ocp.schedule import KnotSchedule
+from quadwbc.trajopt.ocp.term_context import TermContext
 from quadwbc.trajopt.ocp.variables import OCPVariables
 from quadwbc.trajopt.symbolic import SymbolicModel
 
 #: Name of the closure-force block of the decision vector (``N × n_c`` values).
 CLOSURE_VARIABLE = "closure_forces"
 
-class OCPContext:
+class OCPContext(TermContext):
     """Variables, parameters and per-knot expressions of one problem.
 
     Attributes:
@@ -122,19 +123,6 @@ class OCPContext:
         """
         N = self.n_intervals
         return self.knots.inputs(self.x, self.u, self._f[:N])
-
-    @property
-    def n_intervals(self) -> int:
-        """``N``."""
-        return self.schedule.n_intervals
-
-    def param(self, name: str) -> ca.SX:
-        """The parameter called ``name`` (one of ``PARAMETER_NAMES``)."""
-        return self.p[PARAMETER_NAMES.index(name)]
-
-    def scaled_forces(self, k: int) -> ca.SX:
-        """``F / (m g)`` at knot ``k = 0..N``, (3, 4), zero columns in swing."""
-        return self._f[k]
 
     def forces(self, k: int) -> ca.SX:
         """Physical ground reaction forces [N] at knot ``k``, (3, 4), zero in swing."""

@@ -8,13 +8,15 @@ import only this protocol, not the SRBD package that composes them.
 
 from __future__ import annotations
 
+from typing import Protocol
+
 import casadi as ca
 import numpy as np
 
 from quadwbc.trajopt.ocp.term_context import TermContext
 
 
-class RigidBodyContext(TermContext):
+class RigidBodyContext(TermContext, Protocol):
     """A :class:`TermContext` whose ``x_k = [c, rpy]`` is the body's CoM and attitude.
 
     Attributes:

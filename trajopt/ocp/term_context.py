@@ -15,12 +15,16 @@ from typing import Protocol
 import casadi as ca
 
 from quadwbc.models.robot import Robot
+from quadwbc.trajopt.ocp.parameters import PARAMETER_NAMES
 from quadwbc.trajopt.ocp.schedule import KnotSchedule
 from quadwbc.trajopt.ocp.variables import OCPVariables
 
 
 class TermContext(Protocol):
     """Variables, parameters and knot expressions shared by the problems.
+
+    Both contexts subclass it explicitly, which gives them the three accessors below
+    (they need ``schedule``, ``p`` and the scaled forces ``_f`` at knots ``0..N``).
 
     Attributes:
         robot: The robot.
@@ -42,12 +46,17 @@ class TermContext(Protocol):
     g: float
     weight: float
 
+    _f: list
+
     @property
     def n_intervals(self) -> int:
         """``N``."""
+        return self.schedule.n_intervals
 
     def param(self, name: str) -> ca.SX:
-        """The parameter called ``name``."""
+        """The parameter called ``name`` (one of ``PARAMETER_NAMES``)."""
+        return self.p[PARAMETER_NAMES.index(name)]
 
     def scaled_forces(self, k: int) -> ca.SX:
         """``F / (m g)`` at knot ``k = 0..N``, (3, 4), zero columns in swing."""
+        return self._f[k]

@@ -10,12 +10,13 @@ from quadwbc.models.kinematics import leg_length
 from quadwbc.models.robot import Robot
 from quadwbc.trajopt.ocp.coordinates import rot_z, rotation_rpy
 from quadwbc.trajopt.ocp.parameters import PARAMETER_NAMES
+from quadwbc.trajopt.ocp.rigid_body_context import RigidBodyContext
 from quadwbc.trajopt.ocp.schedule import KnotSchedule
 from quadwbc.trajopt.ocp.variables import OCPVariables
 from quadwbc.trajopt.srbd.segments import stance_segments
 
 
-class SRBDContext:
+class SRBDContext(RigidBodyContext):
     """Variables, parameters and expressions of the single-rigid-body problem.
 
     ``x_k = [c (3), rpy (3)]`` (centre of mass, base attitude), ``u_k = ẋ_k``;
@@ -90,19 +91,6 @@ class SRBDContext:
                 while swing[(a + n) % N]:
                     n += 1
                 self.swing_runs.append((i, int(a), n))
-
-    @property
-    def n_intervals(self) -> int:
-        """``N``."""
-        return self.schedule.n_intervals
-
-    def param(self, name: str) -> ca.SX:
-        """The parameter called ``name``."""
-        return self.p[PARAMETER_NAMES.index(name)]
-
-    def scaled_forces(self, k: int) -> ca.SX:
-        """``F / (m g)`` at knot ``k = 0..N``, (3, 4)."""
-        return self._f[k]
 
     def foothold(self, k: int, i: int) -> ca.SX | None:
         """World position of leg ``i``'s foot centre at stance knot ``k`` (None in swing)."""
