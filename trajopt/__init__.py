@@ -1,4 +1,10 @@
-"""Gaits, the Reference type, the heuristic (seed 000) reference generator and the optimizer."""
+"""Gaits, the Reference type, the heuristic reference generator and the optimizer.
+
+Packages: :mod:`.ocp` (the optimal-control terms and problem, CasADi/IPOPT),
+:mod:`.srbd` (the single-rigid-body mode), :mod:`.heuristic` (the heuristic
+generator), :mod:`.reference` (the Reference type); the gait registry is
+:mod:`.gaits`.
+"""
 
 from quadwbc.trajopt.errors import (
     InvalidGaitParameter,

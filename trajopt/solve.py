@@ -40,8 +40,9 @@ from quadwbc.models.robot import Robot
 from quadwbc.trajopt import heuristic
 from quadwbc.trajopt.errors import InvalidSolveParameter, TrajoptError, TrajoptFailed
 from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.ocp.initial_guess import guess_from_reference, simple_guess
 from quadwbc.trajopt.ocp.kinodynamic import build_kinodynamic
-from quadwbc.trajopt.ocp.output import build_reference, guess_from_reference, simple_guess
+from quadwbc.trajopt.ocp.output import build_reference
 from quadwbc.trajopt.ocp.settings import KinodynamicSettings
 from quadwbc.trajopt.reference import Reference
 from quadwbc.trajopt.report import SolverReport

@@ -11,7 +11,8 @@ import pytest
 
 from quadwbc import models
 from quadwbc.trajopt.gait import GaitSchedule
-from quadwbc.trajopt.ocp.output import _to_pinocchio_knots, build_reference, to_pinocchio
+from quadwbc.trajopt.ocp.numeric_coordinates import to_pinocchio, to_pinocchio_knots
+from quadwbc.trajopt.ocp.output import build_reference
 from quadwbc.trajopt.ocp.schedule import KnotSchedule
 
 sys.path.insert(0, str(Path(__file__).parents[1]))  # the shared oracles of tests/trajopt
@@ -66,7 +67,7 @@ def test_labelled_feet_and_torques_are_pinocchio_knot_by_knot(name):
 def test_batched_knot_conversion_is_to_pinocchio():
     robot = models.load("solo12")
     x, u, _ = _trajectory(robot, 7, seed=4)
-    q, v = _to_pinocchio_knots(x, u)
+    q, v = to_pinocchio_knots(x, u)
     for k in range(7):
         qk, vk = to_pinocchio(x[k], u[k])
         np.testing.assert_allclose(q[k], qk, atol=1e-15)
