@@ -1,4 +1,10 @@
-"""Gaits, the Reference type, the heuristic (seed 000) reference generator and the optimizer."""
+"""Gaits, the Reference type, the heuristic reference generator and the optimizer.
+
+Packages: :mod:`.ocp` (the optimal-control terms and problem, CasADi/IPOPT),
+:mod:`.srbd` (the single-rigid-body mode), :mod:`.heuristic` (the heuristic
+generator), :mod:`.reference` (the Reference type); the gait registry is
+:mod:`.gaits`.
+"""
 
 from quadwbc.trajopt.errors import (
     InvalidGaitParameter,
@@ -12,7 +18,8 @@ from quadwbc.trajopt.errors import (
     UnknownGait,
     UnsupportedJoint,
 )
-from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
+from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.gaits import GAIT_NAMES, GAITS, GaitPattern
 from quadwbc.trajopt.reference import Reference, ReferenceSample
 from quadwbc.trajopt.reference_source import BufferedReferenceSource, ReferenceSource
 from quadwbc.trajopt.report import SolverReport
@@ -20,7 +27,9 @@ from quadwbc.trajopt.solve import TrajectoryOptimizer, solve  # the function sha
 from quadwbc.trajopt.symbolic import SymbolicModel
 
 __all__ = [
+    "GAITS",
     "GAIT_NAMES",
+    "GaitPattern",
     "GaitSchedule",
     "InvalidGaitParameter",
     "InvalidHeuristicParameter",
