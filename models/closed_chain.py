@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from quadwbc.models.closure import ClosureKinematics
 from quadwbc.models.robot import Robot
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -29,8 +30,6 @@ class ClosedChainKinematics:
     """IK, joint rates and motor torques of a closed-chain robot (one ``pin.Data``)."""
 
     def __init__(self, robot: Robot):
-        from quadwbc.models.closure import ClosureKinematics
-
         self.robot = robot
         self.ck = ClosureKinematics(robot)
         self.data = robot.new_data()

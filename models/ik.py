@@ -21,7 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from quadwbc.models.closed_chain import ClosedChainKinematics
 from quadwbc.models.errors import ModelError
+from quadwbc.models.kinematics import foot_positions
 from quadwbc.models.robot import Robot
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
@@ -262,9 +264,6 @@ def _closed_chain_ik(robot: Robot, q: np.ndarray, P: np.ndarray) -> WholeBodyIKR
     (:class:`models.closed_chain.ClosedChainKinematics`); success also needs every
     closure gap below :data:`ACCEPT`.
     """
-    from quadwbc.models.closed_chain import ClosedChainKinematics
-    from quadwbc.models.kinematics import foot_positions
-
     ck = ClosedChainKinematics(robot)
     q, _ = ck.ik(q, P)
     res = np.linalg.norm(foot_positions(robot, q) - P, axis=1)

@@ -48,9 +48,9 @@ from quadwbc.sim.app.study_report import summary_table
 from quadwbc.sim.errors import SimulationDiverged
 from quadwbc.sim.run import run
 from quadwbc.sim.sensors import FootForceSensor, SensorSuite
-from quadwbc.wbc.controllers.servo_trot import ServoGaitConfig, ServoTrotController
 from quadwbc.sim.simulator import Simulator
 from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.wbc.controllers.servo_trot import ServoGaitConfig, ServoTrotController
 
 logger = logging.getLogger(__name__)
 

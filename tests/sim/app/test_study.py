@@ -11,8 +11,8 @@ from quadwbc import models
 from quadwbc.sim.analysis.measured import save_measured
 from quadwbc.sim.app import StudyCase, StudyError, impact_metrics, run_case, run_surfaces
 from quadwbc.sim.app.cli import main
-from quadwbc.wbc.controllers.servo_trot import ServoGaitConfig, ServoTrotController
 from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.wbc.controllers.servo_trot import ServoGaitConfig, ServoTrotController
 
 
 @pytest.fixture(scope="module")
