@@ -10,9 +10,9 @@ import pytest
 from quadwbc import models
 from quadwbc.sim.cli import main
 from quadwbc.sim.measured import save_measured
-from quadwbc.wbc.controllers.servo_trot import ServoGaitConfig, ServoTrotController
 from quadwbc.sim.study import StudyCase, StudyError, impact_metrics, run_case, run_surfaces
 from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.wbc.controllers.servo_trot import ServoGaitConfig, ServoTrotController
 
 
 @pytest.fixture(scope="module")
