@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pinocchio as pin
 
-from quadwbc.models import erd
+from quadwbc.models.erd import package_dirs
 from quadwbc.models.errors import DescriptionFileError
 
 
@@ -42,7 +42,7 @@ def build_geometry(urdf: Path, model: pin.Model) -> tuple[pin.GeometryModel, pin
     """
     try:
         return tuple(  # type: ignore[return-value]
-            pin.buildGeomFromUrdf(model, str(urdf), kind, package_dirs=erd.package_dirs())
+            pin.buildGeomFromUrdf(model, str(urdf), kind, package_dirs=package_dirs())
             for kind in (pin.GeometryType.COLLISION, pin.GeometryType.VISUAL)
         )
     except (RuntimeError, ValueError) as exc:

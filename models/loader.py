@@ -13,8 +13,8 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from quadwbc.models import erd
 from quadwbc.models.description import build_geometry, build_model
+from quadwbc.models.erd import robots_dir
 from quadwbc.models.errors import DescriptionFileError, FrameNotFound, ModelError, UnknownRobot
 from quadwbc.models.registry import SPECS
 from quadwbc.models.robot import LimitSources, Robot
@@ -56,7 +56,7 @@ def _load_cached(name: str) -> Robot:
 
 def _urdf_path(spec: RobotSpec) -> Path:
     p = Path(spec.urdf)
-    return p if p.is_absolute() else erd.robots_dir() / p
+    return p if p.is_absolute() else robots_dir() / p
 
 
 def _leg_joints(model: pin.Model, foot_id: int) -> list[int]:
@@ -73,7 +73,7 @@ def _standing_joints(spec: RobotSpec, model: pin.Model, legs: list[list[int]]) -
     q = pin.neutral(model)
     if spec.srdf is not None:
         path = Path(spec.srdf)
-        path = path if path.is_absolute() else erd.robots_dir() / path
+        path = path if path.is_absolute() else robots_dir() / path
         values = read_group_state(path, spec.srdf_state or "standing")
         for jid in range(2, model.njoints):
             name = model.names[jid]

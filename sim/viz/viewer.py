@@ -29,9 +29,9 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc.models.kinematics import leg_length
-from quadwbc.sim.viz import terrain as viz_terrain
 from quadwbc.sim.viz._meshcat import MeshcatVisualizer, meshcat, mg
 from quadwbc.sim.viz.server import ServerInfo, VizServerError, start_server
+from quadwbc.sim.viz.terrain import friction_coefficient, terrain_items
 
 if TYPE_CHECKING:  # pragma: no cover
     from quadwbc.models import Robot
@@ -211,14 +211,14 @@ class Viewer:
             extent: ``(x_min, x_max, y_min, y_max)`` [m] to draw.
         """
         self.vis[TERRAIN_NODE].delete()
-        for item in viz_terrain.terrain_items(terrain, surface, extent=extent):
+        for item in terrain_items(terrain, surface, extent=extent):
             node = self.vis[f"{TERRAIN_NODE}/{item.name}"]
             if item.material is None:  # a complete meshcat object (grid lines)
                 node.set_object(item.geometry)
             else:
                 node.set_object(item.geometry, item.material)
             node.set_transform(item.transform)
-        self._mu = viz_terrain.friction_coefficient(surface)
+        self._mu = friction_coefficient(surface)
 
     def set_camera(self, target, offset=(1.1, -1.2, 0.6)) -> None:
         """Orbit the camera about ``target`` [m, world] from ``target + offset``."""
