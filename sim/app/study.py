@@ -130,13 +130,13 @@ def run_surfaces(base: StudyCase, surfaces: tuple[str, ...], out_dir: str | Path
         base: The case settings (its ``surface`` is replaced by each of ``surfaces``).
         surfaces: Surface names.
         out_dir: Output directory.
-        measured: Surface → measured-force CSV to compare with (``sim.measured``).
+        measured: Surface → measured-force CSV to compare with (``sim.analysis.measured``).
         progress: Progress bars.
         figures: Write the figures.
 
     Raises:
         StudyError: Bad surfaces, or a measured file for a surface not studied.
-        sim.measured.MeasuredDataError: A malformed measured file (checked first).
+        sim.analysis.measured.MeasuredDataError: A malformed measured file (checked first).
     """
     if not surfaces:
         raise StudyError("no surfaces given; e.g. --surfaces hard,soft")

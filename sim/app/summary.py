@@ -41,7 +41,7 @@ class Summary:
         real_time_factor: Simulated time / wall time.
         log_path: Where the log was saved.
         force_tracking: The run's ground forces against the reference's force plan
-            after the start-up (:class:`sim.force_tracking.ForceTracking`; None
+            after the start-up (:class:`sim.analysis.force_tracking.ForceTracking`; None
             without a reference or a steady part).
     """
 
