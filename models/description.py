@@ -1,4 +1,4 @@
-"""URDF → Pinocchio: the free-flyer model and its collision and visual geometry.
+"""URDF → Pinocchio: the free-flyer model, its geometry, and the ``Robot`` built on them.
 
 Used by every builder of the registry (the example-robot-data robots in
 ``models.loader`` and the generated robots ``bionic16`` / ``fivebar12``).
@@ -6,12 +6,16 @@ Used by every builder of the registry (the example-robot-data robots in
 
 from __future__ import annotations
 
+import functools
 from pathlib import Path
 
+import numpy as np
 import pinocchio as pin
 
 from quadwbc.models.erd import package_dirs
 from quadwbc.models.errors import DescriptionFileError
+from quadwbc.models.robot import LimitSources, LoopClosure, Robot
+from quadwbc.models.spec import RobotSpec
 
 
 def build_model(urdf: Path) -> pin.Model:
@@ -53,3 +57,48 @@ def build_models(urdf: Path) -> tuple[pin.Model, pin.GeometryModel, pin.Geometry
     """Model, collision and visual geometry at once (see :func:`build_model`)."""
     model = build_model(urdf)
     return (model, *build_geometry(urdf, model))
+
+
+def assemble_robot(spec: RobotSpec, urdf: Path, model: pin.Model, foot_ids, legs,
+                   q_nominal: np.ndarray, q_min: np.ndarray, q_max: np.ndarray,
+                   v_max: np.ndarray, tau_max: np.ndarray, actuated: np.ndarray,
+                   loop_closures: tuple[LoopClosure, ...] = ()) -> Robot:
+    """The ``Robot`` of a spec whose ``model`` was built from ``urdf``.
+
+    The mass is the sum of the model's link masses; the geometry is loaded on first use.
+
+    Args:
+        spec: The registry spec (name, feet, limit sources, origin).
+        urdf: The URDF the model was built from.
+        model: The free-flyer model.
+        foot_ids: The foot frame ids, LF, RF, LH, RH.
+        legs: Per leg its joint ids, hip to foot.
+        q_nominal: Standing configuration (nq,).
+        q_min: Lower joint position limits (nv - 6,) [rad].
+        q_max: Upper joint position limits (nv - 6,) [rad].
+        v_max: Joint velocity limits (nv - 6,) [rad/s].
+        tau_max: Joint torque limits (nv - 6,) [N·m] (0 for passive joints).
+        actuated: Per joint, whether it carries a motor.
+        loop_closures: The closed chains (empty for trees).
+    """
+    return Robot(
+        name=spec.name,
+        model=model,
+        geometry=functools.partial(build_geometry, urdf, model),
+        foot_frames=tuple(spec.foot_frames),  # type: ignore[arg-type]
+        foot_frame_ids=tuple(int(i) for i in foot_ids),  # type: ignore[arg-type]
+        foot_radius=float(spec.foot_radius),
+        leg_joint_names=tuple(tuple(model.names[j] for j in c) for c in legs),
+        leg_v_indices=tuple(tuple(int(model.joints[j].idx_v) for j in c) for c in legs),
+        q_nominal=q_nominal,
+        mass=float(sum(i.mass for i in model.inertias)),
+        q_min=q_min,
+        q_max=q_max,
+        v_max=v_max,
+        tau_max=tau_max,
+        limit_sources=LimitSources(position=spec.position_source,
+                                   velocity=spec.velocity.source, torque=spec.torque.source),
+        source=f"{spec.origin}: {urdf}",
+        loop_closures=loop_closures,
+        actuated=actuated,
+    )

@@ -57,7 +57,6 @@ round-off with the four foot spheres on z = 0. Regenerate the URDF with
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -65,12 +64,12 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from quadwbc.models.description import build_geometry, build_model
+from quadwbc.models.description import assemble_robot, build_model
 from quadwbc.models.errors import ModelError
 from quadwbc.models.fivebar_leg import FiveBarGeometry, inverse_kinematics, passive_angles
 from quadwbc.models.legs import LEG_NAMES
 from quadwbc.models.link_table import BodyParams, LinkParams, to_urdf, validate
-from quadwbc.models.robot import LimitSources, LoopClosure, Robot
+from quadwbc.models.robot import LoopClosure, Robot
 from quadwbc.models.spec import LimitOverride, RobotSpec
 
 URDF_PATH = Path(__file__).parent / "urdf" / "fivebar12.urdf"
@@ -381,27 +380,8 @@ def build_robot(spec: RobotSpec | None = None) -> Robot:
     lo, hi = model.lowerPositionLimit[7:].copy(), model.upperPositionLimit[7:].copy()
     if np.any(q[7:] < lo) or np.any(q[7:] > hi):
         raise ModelError("fivebar12: standing pose violates the joint position limits")
-    return Robot(
-        name=spec.name,
-        model=model,
-        geometry=functools.partial(build_geometry, Path(spec.urdf), model),
-        foot_frames=tuple(spec.foot_frames),  # type: ignore[arg-type]
-        foot_frame_ids=foot_ids,  # type: ignore[arg-type]
-        foot_radius=float(spec.foot_radius),
-        leg_joint_names=tuple(tuple(model.names[j] for j in c) for c in legs),
-        leg_v_indices=tuple(tuple(int(model.joints[j].idx_v) for j in c) for c in legs),
-        q_nominal=q,
-        mass=float(sum(i.mass for i in model.inertias)),
-        q_min=lo,
-        q_max=hi,
-        v_max=model.velocityLimit[6:].copy(),
-        tau_max=tau_max,
-        limit_sources=LimitSources(position=spec.position_source,
-                                   velocity=spec.velocity.source, torque=spec.torque.source),
-        source=f"{spec.origin}: {spec.urdf}",
-        loop_closures=closures,
-        actuated=actuated,
-    )
+    return assemble_robot(spec, Path(spec.urdf), model, foot_ids, legs, q, lo, hi,
+                          model.velocityLimit[6:].copy(), tau_max, actuated, closures)
 
 
 if __name__ == "__main__":

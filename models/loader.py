@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from quadwbc.models.description import build_geometry, build_model
+from quadwbc.models.description import assemble_robot, build_model
 from quadwbc.models.erd import robots_dir
 from quadwbc.models.errors import DescriptionFileError, FrameNotFound, ModelError, UnknownRobot
 from quadwbc.models.registry import SPECS
-from quadwbc.models.robot import LimitSources, Robot
+from quadwbc.models.robot import Robot
 from quadwbc.models.spec import RobotSpec
 from quadwbc.models.srdf import read_group_state
 
@@ -147,24 +147,5 @@ def build(spec: RobotSpec) -> Robot:
     if np.any(q_nom[7:] < lo - 1e-9) or np.any(q_nom[7:] > hi + 1e-9):
         raise ModelError(f"{spec.name}: standing pose violates the joint position limits")
 
-    return Robot(
-        name=spec.name,
-        model=model,
-        geometry=functools.partial(build_geometry, urdf, model),
-        foot_frames=tuple(spec.foot_frames),
-        foot_frame_ids=tuple(int(i) for i in foot_ids),
-        foot_radius=float(spec.foot_radius),
-        leg_joint_names=tuple(tuple(model.names[j] for j in c) for c in legs),
-        leg_v_indices=tuple(tuple(int(model.joints[j].idx_v) for j in c) for c in legs),
-        q_nominal=q_nom,
-        mass=float(sum(i.mass for i in model.inertias)),
-        q_min=lo,
-        q_max=hi,
-        v_max=v_max,
-        tau_max=tau_max,
-        limit_sources=LimitSources(
-            position=spec.position_source, velocity=spec.velocity.source, torque=spec.torque.source
-        ),
-        source=f"{spec.origin}: {urdf}",
-        actuated=np.ones(model.nv - 6, dtype=bool),
-    )
+    return assemble_robot(spec, urdf, model, foot_ids, legs, q_nom, lo, hi, v_max, tau_max,
+                          np.ones(model.nv - 6, dtype=bool))
