@@ -92,3 +92,14 @@ def test_stand_duty_factor_must_be_one_and_bad_offsets():
         GaitSchedule("x", 1.0, 0.5, (0.0, 0.5, 1.0, 0.0))
     with pytest.raises(InvalidGaitParameter, match="4 values"):
         GaitSchedule("x", 1.0, 0.5, (0.0, 0.5))
+
+
+def test_the_registry_is_the_one_source_of_gait_names():
+    from quadwbc.trajopt import GAITS
+
+    assert GAIT_NAMES == tuple(GAITS)
+    for name, pattern in GAITS.items():
+        g = GaitSchedule.named(name)
+        assert g.phase_offsets == pattern.phase_offsets
+        assert g.duty_factor == pattern.duty_factor
+        assert pattern.description
