@@ -137,6 +137,3 @@ def standing_joints(leg: str) -> tuple[float, ...]:
     """Standing angles of one leg (hip AA, hip FE, knee, ankle) [rad]."""
     return STANDING if leg[1] == "F" else tuple(-x if i else x for i, x in enumerate(STANDING))
 
-
-if __name__ == "__main__":
-    print(write_urdf())

@@ -52,7 +52,7 @@ limits of the 12 motors):
 The standing pose ``q_nominal`` is solved with the analytic leg IK
 (:func:`models.fivebar_leg.inverse_kinematics`) and satisfies the closures to
 round-off with the four foot spheres on z = 0. Regenerate the URDF with
-``python -m models.fivebar12``.
+``python -m quadwbc.models.generate_urdfs``.
 """
 
 from __future__ import annotations
@@ -383,9 +383,6 @@ def build_robot(spec: RobotSpec | None = None) -> Robot:
     return assemble_robot(spec, Path(spec.urdf), model, foot_ids, legs, q, lo, hi,
                           model.velocityLimit[6:].copy(), tau_max, actuated, closures)
 
-
-if __name__ == "__main__":
-    print(write_urdf())
 
 
 def leg_geometry(robot: Robot, leg: int = 0) -> tuple[FiveBarGeometry, np.ndarray]:
