@@ -10,7 +10,7 @@ same run. The default rows solve the one-cycle problem and repeat it (what
 (``one_cycle=False``) solve the 40-interval problem itself. The peer: a minimal
 single-rigid-body trot written the quick way with CasADi Opti (40 knots, fixed
 Raibert footholds, friction pyramid, expanded to SX, IPOPT/MUMPS) — the "quick SRBD
-probe" of issue 5. TOWR's published figure (< 100 ms per trot cycle, C++/ifopt, not
+probe". TOWR's published figure (< 100 ms per trot cycle, C++/ifopt, not
 installed here) is quoted for context only.
 
 Usage: ``.venv/bin/python -P benchmarks/trajopt.py [--repeats 3]``. Prints two tables

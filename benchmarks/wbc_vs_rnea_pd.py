@@ -1,4 +1,4 @@
-"""The QP whole-body controller and the seed-000 RNEA-PD baseline on the same trot.
+"""The QP whole-body controller and the bionic-robot paper's RNEA-PD baseline on the same trot.
 
 Usage: .venv/bin/python benchmarks/wbc_vs_rnea_pd.py [--robot solo12] [--speed 0.3]
        [--duration 10]

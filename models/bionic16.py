@@ -1,6 +1,6 @@
-"""``bionic16``: seed 000's 16-DoF quadruped, built from a link parameter table.
+"""``bionic16``: the bionic-robot paper's 16-DoF quadruped, built from a link parameter table.
 
-Seed 000 specifies the structure (torso + four legs, each with hip abduction/
+The bionic-robot paper specifies the structure (torso + four legs, each with hip abduction/
 adduction about x, hip flexion/extension about y, knee about y and ankle about y;
 joints q1..q16 ordered LF, RF, LH, RH) but no dimensions. We chose those of a
 plausible mid-size electric quadruped, between Unitree Go1 (12 kg) and ANYmal C
@@ -22,7 +22,7 @@ torque limits      HAA/HFE 60 N·m, knee 80 N·m, ankle 30 N·m  ~2× static nee
 velocity limits    15 rad/s                                   mid-size drives
 =================  =========================================  ==================
 
-Joints are named ``q01_LF_hip_aa`` … ``q16_RH_ankle``: seed 000's q1..q16, in its
+Joints are named ``q01_LF_hip_aa`` … ``q16_RH_ankle``: the bionic-robot paper's q1..q16, in its
 order LF, RF, LH, RH (Pinocchio orders sibling subtrees by joint name).
 
 Front legs bend their knees backward (knee angle negative), hind legs forward
@@ -128,7 +128,7 @@ def bionic16_spec() -> RobotSpec:
         position_source=src,
         velocity=LimitOverride(None, src),
         torque=LimitOverride(None, src),
-        origin="seed 000 bionic quadruped (generated URDF)",
+        origin="the bionic-robot paper's quadruped (generated URDF)",
         q_joints_standing=tuple(standing_joints(leg) for leg in ("LF", "RF", "LH", "RH")),
     )
 

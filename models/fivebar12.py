@@ -1,7 +1,7 @@
-"""``fivebar12``: seed 001's five-bar quadruped, built from a parameter table.
+"""``fivebar12``: the five-bar paper's quadruped, built from a parameter table.
 
 Each leg has a hip abduction servo (axis ``x``, in the torso corner) turning a
-bracket that carries the two servos of a planar five-bar linkage (seed 001,
+bracket that carries the two servos of a planar five-bar linkage (the five-bar paper,
 Sec. 2.2 and Fig. 3): motor ``a`` (point 1) drives crank 1, motor ``e``
 (point 4) drives crank 3; couplers 2 and 4 meet at the passive joint ``c``; a
 curved foot extension on coupler 2 ends in the foot sphere (r = 2 cm). In the
@@ -9,21 +9,21 @@ tree the loop is cut at ``c``: the chains hip → a → b and hip → e → d ar
 joints (``b``, ``d`` passive), and one :class:`~models.robot.LoopClosure` per
 leg makes the two copies of ``c`` coincide in the leg plane. 12 of the 20 tree
 joints are actuated (hip, a, e per leg). All legs are identical (not mirrored
-front/hind), as on the prototype of seed 001's Fig. 2.
+front/hind), as on the prototype of the five-bar paper's Fig. 2.
 
 Geometry (``models.fivebar_leg`` for the planar frame and equations):
 
 ================  ============  ==============================================
 quantity          value         source
 ================  ============  ==============================================
-torso             450×250×150   seed 001 Sec. 2.1
-ground bar L5     28 mm         seed 001 (motor a behind motor e, along x)
-crank 1 L1        100 mm        seed 001 "first link"
-coupler 2 L2      100 mm        seed 001 "second link"
-crank 3 L3        88 mm         seed 001 "third link"
+torso             450×250×150   the five-bar paper, Sec. 2.1
+ground bar L5     28 mm         the five-bar paper (motor a behind motor e, along x)
+crank 1 L1        100 mm        the five-bar paper: "first link"
+coupler 2 L2      100 mm        the five-bar paper: "second link"
+crank 3 L3        88 mm         the five-bar paper: "third link"
 coupler 4 L4      100 mm        **our choice**: the paper gives no fourth length;
                                 equal to L2 (the "mirror" link of the text)
-foot chord        92.24 mm      seed 001 "curved extension", on coupler 2
+foot chord        92.24 mm      the five-bar paper: "curved extension", on coupler 2
 foot chord angle  30°           **our choice**: from coupler 2's direction
 hip axes          (±0.19, ±0.105, 0) m   corner brackets inside the torso
 leg planes        0.04 m outside the hip axes (y = ±0.145 m, clear of the torso)
@@ -320,12 +320,12 @@ def fivebar12_spec() -> RobotSpec:
         srdf_state=None,
         foot_frames=("LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"),
         foot_radius=FOOT_RADIUS,
-        foot_radius_source="seed 001: sphere of r = 2 cm at the foot",
+        foot_radius_source="the five-bar paper: sphere of r = 2 cm at the foot",
         position_limits=None,
         position_source=src + "; servo range ±90° about standing",
         velocity=LimitOverride(None, servo),
         torque=LimitOverride(None, servo),
-        origin="seed 001 five-bar quadruped (generated URDF)",
+        origin="the five-bar paper's quadruped (generated URDF)",
         q_joints_standing=tuple(standing_leg_angles() for _ in LEG_NAMES),
         builder=build_robot,
     )

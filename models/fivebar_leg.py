@@ -1,4 +1,4 @@
-"""Seed 001's analytic model of the planar five-bar leg: eqs. (1)–(6), corrected.
+"""The five-bar paper's analytic model of the planar five-bar leg: eqs. (1)–(6), corrected.
 
 The leg plane carries five revolute joints: the two motors ``a`` (point 1) and
 ``e`` (point 4) on the ground bar, the passive joints ``b`` (crank 1 / coupler 2)
@@ -67,12 +67,12 @@ class FiveBarGeometry:
     """Link lengths of the five-bar leg [m] and the foot chord angle [rad].
 
     Attributes:
-        l1: Crank 1, motor ``a`` → ``b`` (seed 001: 100 mm).
-        l2: Coupler 2, ``b`` → ``c`` (seed 001: 100 mm).
-        l3: Crank 3, motor ``e`` → ``d`` (seed 001: 88 mm).
-        l4: Coupler 4, ``d`` → ``c`` (not given by seed 001; see models/fivebar12.py).
-        l5: Ground bar, ``a`` → ``e`` along ``+x`` (seed 001: 28 mm).
-        foot: Chord of the curved foot extension, ``c`` → ``f`` (seed 001: 92.24 mm).
+        l1: Crank 1, motor ``a`` → ``b`` (the five-bar paper: 100 mm).
+        l2: Coupler 2, ``b`` → ``c`` (the five-bar paper: 100 mm).
+        l3: Crank 3, motor ``e`` → ``d`` (the five-bar paper: 88 mm).
+        l4: Coupler 4, ``d`` → ``c`` (not given by the five-bar paper; see models/fivebar12.py).
+        l5: Ground bar, ``a`` → ``e`` along ``+x`` (the five-bar paper: 28 mm).
+        foot: Chord of the curved foot extension, ``c`` → ``f`` (the five-bar paper: 92.24 mm).
         foot_angle: ``δ``, angle of the foot chord from coupler 2's direction [rad].
     """
 

@@ -7,7 +7,7 @@ base fixed), each iteration takes
 
 with ``e = p_target − p_foot`` the foot error in the world frame and ``λ²`` a
 damping that shrinks with the error (Levenberg–Marquardt style), then clips
-``q_l`` to the joint limits. The second term is seed 000's null-space posture
+``q_l`` to the joint limits. The second term is the bionic-robot paper's null-space posture
 objective: for the redundant 4-DoF bionic16 leg it pulls the free direction
 towards the preferred posture without disturbing the foot. A target that cannot
 be reached within the limits comes back with ``success = False`` and its

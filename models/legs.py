@@ -1,6 +1,6 @@
 """Leg order and a small per-leg container.
 
-The leg order is always LF, RF, LH, RH (seed 000). Per-foot arrays are shaped
+The leg order is always LF, RF, LH, RH (the bionic-robot paper). Per-foot arrays are shaped
 ``(4, ...)`` in that order.
 """
 

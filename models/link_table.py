@@ -1,9 +1,9 @@
-"""Link parameter tables in seed 000's terms, their validation and URDF generation.
+"""Link parameter tables in the bionic-robot paper's terms, their validation and URDF generation.
 
 Each link is described by the joint that connects it to its parent: axis ``a``
 (unit vector in the parent link frame), offset ``b`` (parent frame origin → joint
 frame, in the parent frame), mass ``m``, CoM ``c`` and inertia ``I`` about the CoM,
-both in the link frame (seed 000's table gives them in the world frame at the
+both in the link frame (the bionic-robot paper's table gives them in the world frame at the
 reference pose; the link frame is the same thing for a frame aligned with the
 world at q = 0, which is how we build every table).
 """

@@ -44,7 +44,7 @@ class LimitSources:
 class Robot:
     """A floating-base quadruped with everything the other packages need.
 
-    Conventions (DESIGN.md): ``q = [p_base_world (3), quat_base_to_world xyzw (4),
+    Conventions (ARCHITECTURE.md): ``q = [p_base_world (3), quat_base_to_world xyzw (4),
     joints]``, ``v = [linear, angular in the base frame, joints]``.
 
     Attributes:

@@ -1,6 +1,6 @@
 """``State``, ``Command`` and ``SensorReadings``: what flows around the control loop.
 
-They live in ``models`` because every package speaks them (DESIGN.md: ``models``
+They live in ``models`` because every package speaks them (ARCHITECTURE.md, Layers: ``models``
 imports no sibling, so the simulator and the controller can both use them).
 """
 

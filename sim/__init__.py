@@ -1,7 +1,7 @@
 """quadwbc sim: penalty-contact floating-base simulator, terrains, sensors, run loop, logs.
 
-Kept light: no viewer or plotting imports here (``sim.viz*`` / ``sim.plots*`` import
-meshcat / matplotlib themselves).
+Kept light: the sub-packages above the physics — ``sim.viz`` (meshcat), ``sim.analysis``
+(matplotlib) and ``sim.app`` (the command line) — are not imported here; import them by name.
 """
 
 from quadwbc.sim.actuators import Actuator, MotorModel, MotorParameters

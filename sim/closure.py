@@ -1,4 +1,4 @@
-"""Constrained forward dynamics for robots with loop closures (seed 001's five-bar legs).
+"""Constrained forward dynamics for robots with loop closures (the five-bar paper's five-bar legs).
 
 The tree obtained by cutting each loop obeys ``M a + h = tau − Jᵀ λ`` with the
 closure forces ``λ``; the closure ``φ(q) = 0`` (``models.closure``) is enforced at

@@ -207,8 +207,7 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     }
     bar = Progress(duration, enabled=progress)
     e0 = simulator.energy()
-    e_scale = robot.mass * float(np.linalg.norm(robot.gravity)) * max(robot.base_height_nominal,
-                                                                        0.1)
+    e_scale = robot.weight * max(robot.base_height_nominal, 0.1)
     v_joint_max = limits.joint_speed_factor * np.asarray(robot.v_max, dtype=float)
     energy_every = max(1, int(round(limits.energy_check_period / control_dt)))
     controller.reset()

@@ -1,4 +1,4 @@
-"""Virtual sensors (seed 000's Virtual Sensor Model): encoders, IMU, foot force, contact.
+"""Virtual sensors (the bionic-robot paper's Virtual Sensor Model): encoders, IMU, feet.
 
 ``SensorSuite.read(simulator)`` returns ``models.SensorReadings`` with ``ground_truth``
 filled. A sensor left as None reads exactly (``SensorSuite(robot)`` is the ideal suite);
@@ -167,7 +167,7 @@ class ImuModel:
 
 @dataclass(frozen=True)
 class FootForceSensor:
-    """Foot force sensor after seed 001's FSR 406 (range 0.1-20 N, +-5-10 % error).
+    """Foot force sensor after the five-bar paper's FSR 406 (range 0.1-20 N, +-5-10 % error).
 
     It measures the normal contact force ``F_n``: ``y = clip(g_i F_n + n, 0, range_max)``,
     and 0 below ``range_min``; ``g_i`` is a per-sensor gain drawn at reset uniformly in
@@ -175,7 +175,7 @@ class FootForceSensor:
 
     Attributes:
         range_min: Smallest force that registers [N].
-        range_max: Saturation [N] (seed 001's FSR 406: 20 N; see :meth:`for_robot`).
+        range_max: Saturation [N] (the five-bar paper's FSR 406: 20 N; see :meth:`for_robot`).
         gain_error: Half-width of the relative gain error (0.075: the middle of +-5-10 %).
         noise_rel: Relative white noise.
         rate_hz: Sample rate [Hz] (None: every read; the seed's ADS1115 tops at 860 Hz).
@@ -201,10 +201,10 @@ class FootForceSensor:
     def for_robot(cls, robot: Robot, headroom: float = 3.0, **kw) -> FootForceSensor:
         """A sensor whose range covers the robot: ``range_max = headroom * m g / 2``.
 
-        (Two feet carry the weight in a trot; the FSR 406's 20 N suits seed 001's ~2.7 kg
+        (Two feet carry the weight in a trot; the FSR 406's 20 N suits the five-bar paper's ~2.7 kg
         robot but saturates under a 13 kg Go1.)
         """
-        return cls(range_max=headroom * robot.mass * 9.81 / 2.0, **kw)
+        return cls(range_max=headroom * robot.weight / 2.0, **kw)
 
 
 @dataclass(frozen=True)

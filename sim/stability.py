@@ -16,7 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc.models import Robot
-from quadwbc.sim.surface import GRAVITY, Surface
+from quadwbc.sim.surface import Surface
 
 #: Fraction of the stability bound above which a SimWarning is issued.
 STABILITY_SAFETY = 0.5
@@ -66,7 +66,7 @@ def contact_stability(robot: Robot, surfaces: Sequence[Surface], m_eff: np.ndarr
     m_t = float(m_eff[:, :2].min())
     best, detail = math.inf, ""
     for s in surfaces:
-        load = robot.mass * GRAVITY / 4.0
+        load = robot.weight / 4.0
         B_n = s.B * (load / s.K) ** s.m if s.m else s.B
         for K, B, m_e, which in ((s.K, B_n, m_n, "normal"), (s.K_t, s.B_t, m_t, "tangential")):
             h = stability_bound(K, B, m_e)

@@ -7,19 +7,19 @@ Tangential force (eq. 7): a spring-damper to the touchdown anchor,
 
 Named surfaces (``Surface.named``):
 
-=========  ==================================================================
-seed001    K = 5000 N/m, B = 10 N·s/m as published in seed 001; m = 0 (the
-           published unit N·s/m is that of a linear damper, m = 0); the
-           tangential law reuses K and B; mu = 0.8 (not published: our choice).
-hard       Robot-scaled: K = M g / (4 * 1.5 mm), i.e. 1.5 mm static sinkage per
-           foot under a quarter of the robot weight M g; B = 2 * 0.5 * sqrt(K M / 4)
-           (damping ratio 0.5 for a quarter of the mass on one foot); m = 0;
-           K_t = K, B_t = B; mu = 0.8 (rubber foot on concrete/wood).
-           Solo12 (2.5 kg): K = 4.1 kN/m; Go1 (13.1 kg): K = 21.4 kN/m.
-soft       Robot-scaled: 6 mm static sinkage, damping ratio 1.0 (lossy ground,
-           e.g. a foam mat or turf); m = 0; K_t = K, B_t = B; mu = 0.6.
-ice        As ``hard`` but mu = 0.05 (wet ice against rubber).
-=========  ==================================================================
+=============  ==================================================================
+fivebar-paper  K = 5000 N/m, B = 10 N·s/m as published in the five-bar paper; m = 0 (the
+               published unit N·s/m is that of a linear damper, m = 0); the
+               tangential law reuses K and B; mu = 0.8 (not published: our choice).
+hard           Robot-scaled: K = M g / (4 * 1.5 mm), i.e. 1.5 mm static sinkage per
+               foot under a quarter of the robot weight M g; B = 2 * 0.5 * sqrt(K M / 4)
+               (damping ratio 0.5 for a quarter of the mass on one foot); m = 0;
+               K_t = K, B_t = B; mu = 0.8 (rubber foot on concrete/wood).
+               Solo12 (2.5 kg): K = 4.1 kN/m; Go1 (13.1 kg): K = 21.4 kN/m.
+soft           Robot-scaled: 6 mm static sinkage, damping ratio 1.0 (lossy ground,
+               e.g. a foam mat or turf); m = 0; K_t = K, B_t = B; mu = 0.6.
+ice            As ``hard`` but mu = 0.05 (wet ice against rubber).
+=============  ==================================================================
 """
 
 from __future__ import annotations
@@ -58,7 +58,7 @@ class ScaledSurface:
 
 @dataclass(frozen=True)
 class Surface:
-    """Contact-law parameters of one ground material (seed 001, eqs. 7-8).
+    """Contact-law parameters of one ground material (the five-bar paper, eqs. 7-8).
 
     Attributes:
         name: A label (shown in logs).
@@ -153,7 +153,7 @@ class Surface:
 #: The named surfaces (the registry; see the module docstring for the values): a fixed
 #: ``Surface`` or a ``ScaledSurface`` resolved with the robot mass.
 SURFACES: dict[str, Surface | ScaledSurface] = {
-    "seed001": Surface("seed001", K=5000.0, B=10.0, m=0.0, mu=0.8),
+    "fivebar-paper": Surface("fivebar-paper", K=5000.0, B=10.0, m=0.0, mu=0.8),
     "hard": ScaledSurface(sinkage=1.5e-3, zeta=0.5, mu=0.8),
     "soft": ScaledSurface(sinkage=6.0e-3, zeta=1.0, mu=0.6),
     "ice": ScaledSurface(sinkage=1.5e-3, zeta=0.5, mu=0.05),

@@ -1,9 +1,9 @@
-"""Foot forces as Pinocchio external forces (seed 000's ``F^e_i`` for RNEA).
+"""Foot forces as Pinocchio external forces (the bionic-robot paper's ``F^e_i`` for RNEA).
 
 A force ``f`` (world frame) acting at the foot-centre point ``p`` is the spatial force
 ``(f, p × f)`` about the world origin; in the frame of the foot's parent joint ``i``
 it is ``oMi⁻¹ · (f, p × f)``, which is what ``pin.rnea(model, data, q, v, a, fext)``
-expects per joint. Then ``rnea(q, v, a, fext) = M a + h − Σ J_iᵀ f_i``, seed 000's
+expects per joint. Then ``rnea(q, v, a, fext) = M a + h − Σ J_iᵀ f_i``, the bionic-robot paper's
 ``u = ... − Jᵀ F_grf``.
 """
 

@@ -61,7 +61,7 @@ __all__ = ["MODES", "TrajectoryOptimizer", "check_request", "solve", "stride_of"
 
 log = logging.getLogger(__name__)
 
-#: Constraint violation above which a solve counts as failed (issue 5).
+#: Constraint violation above which a solve counts as failed.
 VIOLATION_TOLERANCE = 1e-6
 
 #: IPOPT options of a warm re-solve from the previous primal-dual solution. The
@@ -255,7 +255,7 @@ class TrajectoryOptimizer:
         return ref, report
 
     def _default_guess(self, schedule, dt, speed, gait) -> dict:
-        """Heuristic reference (seed 000's generator) when available, else standing."""
+        """The bionic-robot paper's heuristic reference when available, else standing."""
         if self.mode == "kinodynamic":
             try:
                 ref = heuristic.generate(self.robot, gait, speed=speed,

@@ -3,7 +3,7 @@
 File format: a header row with the columns ``time, LF, RF, LH, RH`` (any order, any
 extra columns ignored, names case-insensitive), then one row per sample: time [s],
 strictly increasing, and the normal force of each foot [N]. This is the comparison
-behind seed 001's "simulated forces 3.89 % (hard) / 6.61 % (soft) above measured".
+behind the five-bar paper's "simulated forces 3.89 % (hard) / 6.61 % (soft) above measured".
 
 For each leg, on the time span both series cover:
 
@@ -232,5 +232,6 @@ def comparison_table(rows: tuple[LegComparison, ...], title: str = "") -> str:
                      f"{r.peak_difference_pct:>+10.2f}{r.rms_error:>10.3f}"
                      f"{1e3 * r.phase_lag:>10.1f}")
     mean = float(np.mean([r.peak_difference_pct for r in rows]))
-    lines.append(f"mean peak difference {mean:+.2f} % (seed 001: +3.89 % hard, +6.61 % soft)")
+    lines.append(f"mean peak difference {mean:+.2f} % "
+                 "(the five-bar paper: +3.89 % hard, +6.61 % soft)")
     return "\n".join(lines)

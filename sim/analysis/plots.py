@@ -1,13 +1,13 @@
 """The seeds' figures from run logs (PNG + PDF, units on every axis).
 
 - ``joint_angles`` / ``joint_torques``: one leg's joints over the last few gait
-  cycles (seed 000's two plots), stance phases shaded.
+  cycles (the bionic-robot paper's two plots), stance phases shaded.
 - ``actuator_torques``: each actuated joint of a leg in its own panel, in N·m or
-  N·cm (seed 001 Fig. 6).
+  N·cm (the five-bar paper, Fig. 6).
 - ``contact_forces``: the ground contact force of each leg in four panels
-  (seed 001 Fig. 7): normal force and tangential magnitude [N].
+  (the five-bar paper, Fig. 7): normal force and tangential magnitude [N].
 - ``surface_comparison``: the normal force of each leg for two logs overlaid,
-  e.g. hard vs soft ground (seed 001 Fig. 8).
+  e.g. hard vs soft ground (the five-bar paper, Fig. 8).
 
 Every function takes ``sim.Log`` objects and the robot and returns a
 ``matplotlib.figure.Figure``; ``save_figure`` writes it as PNG and PDF.
@@ -136,12 +136,12 @@ def _title(log, what: str) -> str:
 
 
 def joint_angles(log, robot, leg: str = "LF", cycles: int = DEFAULT_CYCLES):
-    """Joint angles [rad] of one leg over the last gait cycles (seed 000)."""
+    """Joint angles [rad] of one leg over the last gait cycles (the bionic-robot paper)."""
     return _leg_series(log, robot, leg, cycles, "angle")
 
 
 def joint_torques(log, robot, leg: str = "LF", cycles: int = DEFAULT_CYCLES):
-    """Applied joint torques [N·m] of one leg over the last gait cycles (seed 000)."""
+    """Applied joint torques [N·m] of one leg over the last gait cycles (the bionic-robot paper)."""
     return _leg_series(log, robot, leg, cycles, "torque")
 
 
@@ -169,7 +169,7 @@ def _leg_series(log, robot, leg, cycles, kind):
 
 def actuator_torques(log, robot, leg: str = "LF", ncm: bool = False,
                      cycles: int = DEFAULT_CYCLES):
-    """Each actuated joint of a leg in its own panel (seed 001 Fig. 6), N·m or N·cm."""
+    """Each actuated joint of a leg in its own panel (the five-bar paper, Fig. 6), N·m or N·cm."""
     _check_robot(log, robot)
     joints = [j for j in _leg_joints(robot, leg) if bool(robot.actuated[j[2]])]
     win = gait_window(log, leg, cycles)
@@ -194,7 +194,7 @@ def actuator_torques(log, robot, leg: str = "LF", ncm: bool = False,
 
 
 def contact_forces(log, robot):
-    """Ground contact force of each leg in four panels (seed 001 Fig. 7) [N]."""
+    """Ground contact force of each leg in four panels (the five-bar paper, Fig. 7) [N]."""
     _check_robot(log, robot)
     t = np.asarray(log.t)
     f = np.asarray(log.f_contact)
@@ -222,7 +222,7 @@ def contact_forces(log, robot):
 
 
 def surface_comparison(log_a, log_b, robot, labels: tuple[str, str] | None = None):
-    """Normal contact force of each leg for two runs overlaid (seed 001 Fig. 8) [N]."""
+    """Normal contact force of each leg for two runs overlaid (the five-bar paper, Fig. 8) [N]."""
     _check_robot(log_a, robot)
     _check_robot(log_b, robot)
     if labels is None:

@@ -1,4 +1,4 @@
-"""Seed 001's experiment: ground contact forces of a trot on hard and on soft ground.
+"""The five-bar paper's experiment: ground contact forces of a trot on hard and on soft ground.
 
 One :class:`StudyCase` is one run (robot, surface, gait, frequency, speed, seed,
 controller). :func:`run_case` simulates it and reduces the log to a
@@ -9,18 +9,18 @@ controller). :func:`run_case` simulates it and reduces the log to a
   (the ``Log``'s mean over each control tick, 2 ms by default, which smooths
   single-physics-step touchdown spikes) and for the foot force sensor reading
   (sampled instantaneously at each tick, so it keeps them) (``SensorReadings.foot_force_normal`` of
-  ``sim.sensors.FootForceSensor()``: seed 001's FSR 406, 0.1–20 N, ±7.5 % gain
+  ``sim.sensors.FootForceSensor()``: the five-bar paper's FSR 406, 0.1–20 N, ±7.5 % gain
   error, 2 % noise; the other sensors are exact);
-* the peak |torque| of every actuated joint in N·cm (seed 001 Fig. 6 reports 8 and
+* the peak |torque| of every actuated joint in N·cm (the five-bar paper's Fig. 6 reports 8 and
   12 N·cm for its two leg actuators);
 * the largest loop-closure gap over the run, the distance walked, whether it fell.
 
 :func:`run_surfaces` runs one case per surface, writes the logs, the per-leg GCF
-CSVs, seed-001-style figures (Figs. 5–8 through :mod:`sim.analysis.plots`) and a summary
+CSVs, five-bar-paper-style figures (Figs. 5–8 through :mod:`sim.analysis.plots`) and a summary
 table that puts the hard-ground peaks next to the paper's 12–14 N.
 
 Controllers: ``servo`` (:class:`wbc.controllers.ServoTrotController`, the five-bar
-robot's position servos with the eq.-6 feed-forward — what seed 001's robot runs)
+robot's position servos with the eq.-6 feed-forward — what the five-bar paper's robot runs)
 and ``wbc`` / ``rnea-pd`` (``sim.app.scenario``'s controllers on the heuristic
 reference; the WBC rejects robots with passive joints).
 """
@@ -87,7 +87,7 @@ def run_case(case: StudyCase, out_dir: str | Path | None = None,
             rejects the robot). A run that diverges is not raised: its result says so.
     """
     robot = models.load(case.robot)
-    # seed 001's FSR 406 (0.1-20 N, ±7.5 % gain, 2 % noise); the other sensors exact
+    # the five-bar paper's FSR 406 (0.1-20 N, ±7.5 % gain, 2 % noise); the other sensors exact
     sensors = SensorSuite(robot, foot_force=FootForceSensor(), seed=case.seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a physics_dt close to the bound is the user's call

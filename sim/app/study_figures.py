@@ -15,7 +15,7 @@ from quadwbc.sim.app.study_metrics import CaseResult
 
 def write_figures(results: list[CaseResult], logs: list, out_dir: str | Path,
                   leg: str = "LF") -> list[Path]:
-    """Seed 001's Figs. 5–8 (via :mod:`sim.analysis.plots`) and a true-vs-sensor GCF figure."""
+    """The five-bar paper's Figs. 5–8 (:mod:`sim.analysis.plots`) and a true-vs-sensor GCF plot."""
     out = Path(out_dir)
     files: list[Path] = []
     robot = models.load(results[0].case.robot)

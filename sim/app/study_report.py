@@ -18,7 +18,7 @@ def summary_table(results: list[CaseResult]) -> str:
     if not results:
         return "no results"
     r0 = results[0]
-    weight = r0.mass * 9.81
+    weight = r0.weight
     lines.append(f"robot {r0.case.robot}: mass {r0.mass:.3f} kg (estimated from the design, "
                  f"not tuned), weight {weight:.2f} N; two feet in stance carry "
                  f"m g / 2 = {weight / 2:.2f} N each")
@@ -29,7 +29,7 @@ def summary_table(results: list[CaseResult]) -> str:
             lines.append(f"{r.case.surface:<9}{leg:<5}"
                          f"{pt.mean:>9.2f} [{pt.min:6.2f}, {pt.max:6.2f}]"
                          f"{ps.mean:>9.2f} [{ps.min:6.2f}, {ps.max:6.2f}]{pt.n_cycles:>8d}")
-    lines.append(f"seed 001 (hard ground, measured and simulated): peaks "
+    lines.append(f"the five-bar paper (hard ground, measured and simulated): peaks "
                  f"{PAPER_HARD_PEAK[0]:g}-{PAPER_HARD_PEAK[1]:g} N")
     by = {r.case.surface: r for r in results}
     lines.append(f"impact transient ({1e3 * IMPACT_WINDOW:.0f} ms after touchdown), mean over "
@@ -54,5 +54,6 @@ def summary_table(results: list[CaseResult]) -> str:
         lines.append(f"{r.case.surface}: {r.stop_reason}, fell: {'yes' if r.fell else 'no'}, "
                      f"walked {r.distance:.3f} m, closure error max "
                      f"{r.closure_error_max:.2e} m, wall {r.wall_time:.1f} s")
-    lines.append("seed 001 Fig. 6: actuator peaks 8 N·cm (joint a) and 12 N·cm (joint e)")
+    lines.append("the five-bar paper, Fig. 6: actuator peaks 8 N·cm (joint a) "
+                 "and 12 N·cm (joint e)")
     return "\n".join(lines)

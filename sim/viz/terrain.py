@@ -32,7 +32,7 @@ KIND_COLORS = {
     "hard": 0x8C8C8C,
     "soft": 0x9C7A4B,
     "ice": 0xBFE3F5,
-    "seed001": 0xA9A58F,
+    "fivebar-paper": 0xA9A58F,
     "unknown": 0x9A9A9A,
 }
 
@@ -56,7 +56,7 @@ def _surface_name(surface) -> str | None:
 
 
 def surface_kind(surface) -> str:
-    """The type of a surface: ``hard``, ``soft``, ``ice``, ``seed001`` or ``unknown``.
+    """The type of a surface: ``hard``, ``soft``, ``ice``, ``fivebar-paper`` or ``unknown``.
 
     A named surface keeps its name when it is one of the types; otherwise the
     type follows its parameters: friction ``mu < 0.2`` is ice, a normal

@@ -1,4 +1,4 @@
-"""Seed 001's analytic five-bar leg vs the Pinocchio constrained model of fivebar12."""
+"""The five-bar paper's analytic five-bar leg vs the Pinocchio constrained model of fivebar12."""
 
 import math
 

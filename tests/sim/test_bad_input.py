@@ -106,7 +106,7 @@ def test_bad_surface_parameters(field, value, allowed):
 
 
 def test_unknown_names_list_the_options(solo):
-    with pytest.raises(UnknownSurface, match="unknown surface 'mud'; available: seed001, "
+    with pytest.raises(UnknownSurface, match="unknown surface 'mud'; available: fivebar-paper, "
                                              "hard, soft, ice"):
         sim.Simulator(solo, surface="mud")
     with pytest.raises(UnknownTerrain, match="unknown terrain 'moon'; available: flat, slope, "

@@ -117,7 +117,7 @@ def test_landing_settles_to_the_same_posture(solo):
         d.qfrc_applied[scene.vadr] = kp * (q_des - d.qpos[scene.qadr]) - kd * d.qvel[scene.vadr]
         mujoco.mj_step(scene.model, d)
     q_mj, _ = _mj_state_to_pin(scene, solo)
-    # contact laws differ (seed-001 spring-damper vs MuJoCo's soft constraint, friction
+    # contact laws differ (five-bar-paper spring-damper vs MuJoCo's soft constraint, friction
     # during the impact), so the settled stance agrees loosely: sinkage 1.5 mm here and
     # about 1.6 mm in MuJoCo, base height within 3 mm, joints within 0.03 rad
     sink_mj = solo.foot_radius - min(d.geom_xpos[g][2] for g in range(1, scene.model.ngeom))

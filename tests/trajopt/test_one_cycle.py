@@ -28,7 +28,7 @@ def _same_sample(a, b, atol):
 
 
 def _straight_reference():
-    """Seed 000's heuristic trot over one cycle: a translation stride (dyaw = 0)."""
+    """The bionic-robot paper's heuristic trot over one cycle: a translation stride (dyaw = 0)."""
     from quadwbc import models
     from quadwbc.trajopt import heuristic
     from quadwbc.trajopt.gait import GaitSchedule

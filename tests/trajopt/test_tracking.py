@@ -1,4 +1,4 @@
-"""Issue 5's must-show: the optimized solo12 trot, tracked by the WBC for 10 s on hard ground."""
+"""Must-show: the optimized solo12 trot, tracked by the WBC for 10 s on hard ground."""
 
 from __future__ import annotations
 

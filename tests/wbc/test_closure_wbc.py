@@ -1,4 +1,4 @@
-"""The WBC on a closed-chain robot (seed 001's fivebar12): closure rows, closure forces λ,
+"""The WBC on a closed-chain robot (the five-bar paper's fivebar12): closure rows, closure forces λ,
 zero torque on the passive joints; it stands and trots on hard and soft ground.
 
 The rows are checked against quantities computed independently of the QP code:

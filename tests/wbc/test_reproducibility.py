@@ -1,4 +1,4 @@
-"""Same seed, same run: the WBC closed loop reproduces bit for bit (DESIGN.md).
+"""Same seed, same run: the WBC closed loop reproduces bit for bit.
 
 The source of the drift that this guards against was ProxSuite's vectorized (AVX2 /
 AVX-512) builds, whose answers depend on heap alignment; wbc loads the SSE2 build.

@@ -1,4 +1,4 @@
-"""Seed 000's reference generator: gait + swing ellipses + Raibert footholds + IK + RNEA.
+"""The bionic-robot paper's reference generator: gait, swing ellipses, footholds, IK, RNEA.
 
 For a commanded body twist ``(vx, vy, yaw_rate)`` and a :class:`GaitSchedule`:
 
@@ -32,7 +32,7 @@ For a commanded body twist ``(vx, vy, yaw_rate)`` and a :class:`GaitSchedule`:
    near an equal share ``R b_lin / n_stance``. Swing feet carry no force; with no
    foot down (flight phases) the forces are zero.
 5. **Torques** — ``tau = rnea(q, v, a, F^e)`` with the foot forces as external
-   forces (seed 000's ``u = s_iᵀ[I q̈ + C q̇ + g − Jᵀ F_grf]``), joint rows.
+   forces (the bionic-robot paper's ``u = s_iᵀ[I q̈ + C q̇ + g − Jᵀ F_grf]``), joint rows.
 
 A robot with loop closures (fivebar12) gets IK, joint rates and torques that keep
 the loops closed, with zero torque at the passive joints
@@ -76,7 +76,7 @@ def generate(
     dt: float = 0.01,
     options: HeuristicOptions | None = None,
 ) -> Reference:
-    """Build a seed-000 reference (see the module docstring for the method).
+    """Build a reference the bionic-robot paper's way (see the module docstring for the method).
 
     Args:
         robot: Any registry robot.

@@ -28,7 +28,7 @@ def base_wrench_cop(robot, data, Q, V, A, paths, z_contact):
         b = pin.rnea(robot.model, data, q, V[k], A[k])[:6]
         R = pin.Quaternion(q[3:7]).matrix()
         f, tau = R @ b[:3], R @ b[3:]
-        if f[2] < 0.2 * robot.mass * float(np.linalg.norm(robot.gravity)):
+        if f[2] < 0.2 * robot.weight:
             out[k] = np.nan  # the swinging legs carry the body: no meaningful CoP
             continue
         rz = z_contact - q[2]

@@ -19,7 +19,7 @@ def guess_from_reference(robot: Robot, reference: Reference, schedule: KnotSched
     problem's gauge).
     """
     m, d = robot.model, robot.new_data()
-    weight = float(np.linalg.norm(robot.gravity)) * robot.mass
+    weight = robot.weight
     N = schedule.n_intervals
     s0 = reference.sample(0.0)
     x0, _ = from_pinocchio(s0.q, s0.v)

@@ -37,7 +37,7 @@ def build_reference(robot: Robot, schedule: KnotSchedule, x: np.ndarray, u: np.n
     """
     m = robot.model
     d = robot.new_data() if data is None else data
-    weight = float(np.linalg.norm(robot.gravity)) * robot.mass
+    weight = robot.weight
     X, U, F = knot_states(x, u, f_scaled * weight, stride)
     K = X.shape[0]  # N + 1
     q, v = to_pinocchio_knots(X, U)

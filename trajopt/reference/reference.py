@@ -1,6 +1,6 @@
 """The ``Reference``: time-sampled targets that a controller tracks.
 
-Produced by the heuristic generator (:mod:`trajopt.heuristic`, seed 000's method)
+Produced by the heuristic generator (:mod:`trajopt.heuristic`, the bionic-robot paper's method)
 and by the optimizer; consumed by the whole-body controller and the RNEA-PD
 baseline. Knots are at times ``t`` (N,); between knots :meth:`Reference.sample`
 interpolates:

@@ -29,7 +29,7 @@ class SRBDContext(RigidBodyContext):
         self.schedule = schedule
         self.mass = robot.mass
         self.g = float(np.linalg.norm(robot.gravity))
-        self.weight = self.mass * self.g
+        self.weight = robot.weight
         N = schedule.n_intervals
         self.segments, n_seg, self.wrap = stance_segments(schedule.contact)
         self.n_segments = n_seg

@@ -127,7 +127,7 @@ class RneaPdController:
             raise WBCConfigError("reference", f"has nq = {nq}, {robot.name} has {robot.nq}")
         self.reference = reference
         nj = robot.nj
-        scale = robot.mass * float(np.linalg.norm(robot.gravity)) * leg_length(robot)
+        scale = robot.weight * leg_length(robot)
         kp = config.kp if config.kp is not None else config.kp_scale * scale
         self.kp = self._per_joint("kp", kp, nj)
         kd = config.kd if config.kd is not None else config.kd_ratio * self.kp

@@ -25,7 +25,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", required=True, metavar="DIR", help="output directory (created)")
     p.add_argument("--leg", default="LF", help="leg of the per-leg figures: "
                    f"{one_of(LEG_NAMES)} (default LF)")
-    p.add_argument("--ncm", action="store_true", help="actuator torques in N·cm (seed 001)")
+    p.add_argument("--ncm", action="store_true",
+                   help="actuator torques in N·cm (the five-bar paper's unit)")
     p.add_argument("--robot", help="expected robot name (error if a log is of another robot): "
                    f"{one_of(models.available())}")
     p.set_defaults(func=run)

@@ -55,9 +55,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``sim`` sub-command."""
     p = sub.add_parser(
         "sim", help="simulate a robot tracking a gait (or a saved reference) and summarize",
-        description="Simulate a robot with the whole-body QP controller (or the seed-000 "
-                    "RNEA-PD baseline) tracking a heuristic gait reference or a saved "
-                    "trajopt reference; print a summary and save the log.")
+        description="Simulate a robot with the whole-body QP controller (or the "
+                    "bionic-robot paper's RNEA-PD baseline) tracking a heuristic gait "
+                    "reference or a saved trajopt reference; print a summary and save the log.")
     p.add_argument("--robot", default="solo12",
                    help=f"registry name: {one_of(models.available())} (default solo12)")
     p.add_argument("--gait", default="trot", help=f"{one_of(GAIT_NAMES)} (default trot)")

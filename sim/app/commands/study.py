@@ -1,4 +1,4 @@
-"""``quad study surfaces``: seed 001's hard-vs-soft ground-contact-force study."""
+"""``quad study surfaces``: the five-bar paper's hard-vs-soft ground-contact-force study."""
 
 from __future__ import annotations
 
@@ -34,14 +34,15 @@ def add_case_arguments(p: argparse.ArgumentParser, duration: float, settle: floa
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``study`` sub-command."""
-    p = sub.add_parser("study", help="seed 001's studies (surfaces: GCF on hard vs soft ground)")
+    p = sub.add_parser(
+        "study", help="the five-bar paper's studies (surfaces: GCF on hard vs soft ground)")
     kinds = p.add_subparsers(dest="study", metavar="STUDY")
     kinds.required = True
     s = kinds.add_parser(
         "surfaces", help="trot on each surface; GCF peaks per leg, torques, figures, table",
         description="Run the gait on each surface and write per-leg ground-contact-force "
                     "traces (true and sensor), per-cycle peak statistics, actuator torque "
-                    "peaks in N·cm, seed-001 figures (Figs. 5-8) and summary.txt/json.")
+                    "peaks in N·cm, five-bar-paper figures (Figs. 5-8) and summary.txt/json.")
     s.add_argument("--robot", default="fivebar12",
                    help=f"registry name: {one_of(models.available())} (default fivebar12)")
     s.add_argument("--surfaces", default="hard,soft",

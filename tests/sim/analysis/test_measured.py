@@ -1,4 +1,4 @@
-"""Measured-force CSV loading and the simulated-vs-measured comparison (seed 001's 3.89 %)."""
+"""Measured-force CSVs and the simulated-vs-measured comparison (the five-bar paper's 3.89 %)."""
 
 import numpy as np
 import pytest

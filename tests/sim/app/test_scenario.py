@@ -25,7 +25,7 @@ from quadwbc.trajopt.heuristic import generate
         ({"speed": (0.3, float("nan"), 0.0)}, r"speed must be vx or vx,vy,yaw_rate"),
         ({"duration": -1.0}, r"duration must be > 0 s"),
         ({"stand_time": -0.1}, r"stand_time must be >= 0 s"),
-        ({"surface": "mud"}, r"unknown surface 'mud'; available: seed001, hard, soft, ice"),
+        ({"surface": "mud"}, r"unknown surface 'mud'; available: fivebar-paper, hard, soft, ice"),
         ({"controller": "mpc"}, r"unknown controller 'mpc'; available: wbc, rnea-pd"),
         ({"integrator": "leapfrog"}, r"unknown integrator 'leapfrog'"),
         ({"gait": "stand"}, r"gait 'stand' cannot move"),

@@ -1,4 +1,4 @@
-"""Seed 001's surfaces study on fivebar12: the 10-s trot on hard and soft ground, the
+"""The five-bar paper's surfaces study on fivebar12: the 10-s trot on hard and soft ground, the
 summary, figures and the --measured comparison; the servo gait; bad input."""
 
 import json
@@ -127,7 +127,7 @@ def test_servo_targets_continuous_and_ik_matches_pinocchio(robot):
 
 
 @pytest.mark.parametrize("kw, message", [
-    ({"surface": "mud"}, "unknown surface 'mud'; available: seed001, hard, soft, ice"),
+    ({"surface": "mud"}, "unknown surface 'mud'; available: fivebar-paper, hard, soft, ice"),
     ({"robot": "nope"}, "unknown robot 'nope'"),
     ({"controller": "pid"}, "unknown controller 'pid'; available: servo, wbc, rnea-pd"),
     ({"gait": "stand"}, "unknown gait 'stand'"),
@@ -174,7 +174,7 @@ def test_cli_bad_input_one_line_each(tmp_path, capsys):
 
 
 def test_rnea_pd_controller_also_trots_fivebar12(tmp_path):
-    """The seed-000 baseline (closed-chain aware heuristic reference) through the study."""
+    """The bionic-robot paper's baseline (closed-chain heuristic reference) through the study."""
     r, _ = run_case(StudyCase(controller="rnea-pd", duration=3.0, settle_time=1.5), tmp_path)
     assert r.stop_reason == "completed" and not r.fell
     assert r.closure_error_max < 1e-6

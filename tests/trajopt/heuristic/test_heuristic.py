@@ -108,7 +108,7 @@ def test_forces_balance_weight_and_base_acceleration(solo, trot):
                   @ trot.f_feet[k, i] for i, f in enumerate(solo.foot_frame_ids))
         gen = M @ a + nle - JtF
         np.testing.assert_allclose(gen[:3], 0.0, atol=1e-9)
-        # and tau is the joint part of the same expression (seed 000's u)
+        # and tau is the joint part of the same expression (the bionic-robot paper's u)
         np.testing.assert_allclose(trot.tau[k], gen[6:], atol=1e-9)
 
 

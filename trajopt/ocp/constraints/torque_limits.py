@@ -12,7 +12,7 @@ class TorqueLimits(Constraint):
     """``|τ_j| ≤ τ_max`` with ``τ = RNEA(q_k, v_k, a_k, F_k)[6:]`` at knots ``k < N``.
 
     ``a_k = (v_{k+1} − v_k) / dt`` and ``F_k`` the stance forces as external forces at
-    the foot frames (``τ = M a + C v + g − Σ J_iᵀ F_i``, seed 000's equation for u_i).
+    the foot frames (``τ = M a + C v + g − Σ J_iᵀ F_i``, the bionic-robot paper's equation for u_i).
 
     Args:
         margin: Fraction of ``tau_max`` allowed (1 = the full documented limit).
