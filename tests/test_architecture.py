@@ -109,8 +109,8 @@ def test_sim_physics_does_not_import_viewer_analysis_or_app():
 
 
 def test_no_import_cycles():
-    """Tarjan's strongly connected components over module-level imports."""
-    edges = {n: sorted({t for t, _, f in e if t in MODULES and t != n and not f})
+    """Tarjan's strongly connected components over every import (also inside functions)."""
+    edges = {n: sorted({t for t, _, _ in e if t in MODULES and t != n})
              for n, e in GRAPH.items()}
     index, low, stack, on_stack, cycles = {}, {}, [], set(), []
     counter = [0]
