@@ -43,6 +43,7 @@ class CaseResult:
         stop_reason: ``completed`` or why the run stopped.
         fell: The base dropped below half its standing height or tilted past 45°.
         mass: Robot mass [kg].
+        weight: Robot weight ``m |g|`` [N].
         peak_true: Per leg (LF, RF, LH, RH) the true normal-force peaks.
         peak_sensor: Per leg the foot force sensor's peaks.
         torque_joints: Names of the actuated joints.
@@ -61,6 +62,7 @@ class CaseResult:
     stop_reason: str
     fell: bool
     mass: float
+    weight: float
     peak_true: tuple[PeakStats, ...]
     peak_sensor: tuple[PeakStats, ...]
     torque_joints: tuple[str, ...]
@@ -161,6 +163,7 @@ def reduce_log(case: StudyCase, robot, log, wall_time: float = 0.0) -> CaseResul
         stop_reason=str(log.metadata.get("stop_reason", "")),
         fell=fell,
         mass=float(robot.mass),
+        weight=robot.weight,
         peak_true=peak_true,
         peak_sensor=peak_sensor,
         torque_joints=tuple(robot.joint_names[j] for j in act),
