@@ -10,14 +10,25 @@ from __future__ import annotations
 import math
 
 from quadwbc.models.bionic16 import bionic16_spec
+from quadwbc.models.errors import ModelError
 from quadwbc.models.fivebar12 import fivebar12_spec
 from quadwbc.models.spec import LimitOverride, RobotSpec
 
 _URDF = "URDF of example-robot-data"
 
-SPECS: dict[str, RobotSpec] = {
-    spec.name: spec
-    for spec in (
+
+def _by_name(specs: tuple[RobotSpec, ...]) -> dict[str, RobotSpec]:
+    """Name -> spec; a name given twice is an error (the second would replace the first)."""
+    table: dict[str, RobotSpec] = {}
+    for spec in specs:
+        if spec.name in table:
+            raise ModelError(f"robot registry: {spec.name!r} is registered twice")
+        table[spec.name] = spec
+    return table
+
+
+SPECS: dict[str, RobotSpec] = _by_name(
+    (
         RobotSpec(
             name="solo12",
             urdf="solo_description/robots/solo12.urdf",
@@ -113,4 +124,4 @@ SPECS: dict[str, RobotSpec] = {
         bionic16_spec(),
         fivebar12_spec(),
     )
-}
+)

@@ -54,10 +54,12 @@ KERNELS: tuple[str, ...] = ("auto", "numba", "numpy")
 
 
 def readonly_view(x: np.ndarray) -> np.ndarray:
-    """A view of ``x`` that cannot be written through (no copy)."""
-    view = x.view()
-    view.flags.writeable = False
-    return view
+    """A view of ``x`` that cannot be written through (no copy).
+
+    ``as_strided(..., writeable=False)`` makes a view whose flag cannot be set back to
+    writeable (``x.view()`` with ``flags.writeable = False`` can be).
+    """
+    return np.lib.stride_tricks.as_strided(x, writeable=False)
 
 
 class Simulator:
@@ -143,7 +145,8 @@ class Simulator:
         self._gen = np.zeros(nv)
         self._a_last = np.zeros(nv)
         self._views = tuple(readonly_view(x) for x in (self._q, self._v, self.contact.force,
-                                                     self.contact.active_committed))
+                                                     self.contact.active_committed,
+                                                     self._a_last))
         #: Extra generalized force ``(nv,)`` added at every evaluation (pushes), or None.
         self.external_force: np.ndarray | None = None
         self.tick_force = np.zeros((k, 3))
@@ -164,7 +167,7 @@ class Simulator:
         fused = kernel == "numba" or (kernel == "auto" and tree_feet)
         self.kernel = "numba" if fused else "numpy"
         self._tree = type(dyn) is TreeDynamics
-        self._flat = isinstance(self.terrain, Flat)
+        self._flat = type(self.terrain) is Flat  # a subclass may vary: query it every step
         self._ideal_drive = type(self.actuator) is Actuator
         self._drive_in_kernel = fused and self._ideal_drive
         self._post_step = not (self._tree and self._ideal_drive)
@@ -224,7 +227,7 @@ class Simulator:
         con.force.fill(0.0)
         con.active_committed[:] = con.active
         self._tau_applied.fill(0.0)
-        self._a_last = np.zeros(r.nv)
+        self._a_last.fill(0.0)
         self.actuator.reset()
         self.n_steps = 0
 
@@ -303,8 +306,8 @@ class Simulator:
 
     @property
     def acceleration_view(self) -> np.ndarray:
-        """:attr:`last_acceleration` as a read-only view (valid until the next step)."""
-        return readonly_view(self._a_last)
+        """:attr:`last_acceleration` as a read-only view of its buffer."""
+        return self._views[4]
 
     # -- stepping ----------------------------------------------------------------------
     def _kernel_args(self, q: np.ndarray, v: np.ndarray, mode: int) -> tuple:
@@ -347,7 +350,7 @@ class Simulator:
         a = pin.aba(self.model, self.dynamics.data, q, v, gen) if self._tree else \
             self.dynamics.acceleration(q, v, gen)
         if mode != STAGE:
-            self._a_last = a
+            self._a_last[:] = a
         return a
 
     def step(self, cmd=None) -> None:

@@ -70,7 +70,7 @@ def make_reference(opt: ScenarioOptions, robot):
     # start-up (stand, a sway-in period for swaying gaits, ramp), then two steady periods
     horizon = stand + ramp + 3 * gait.period
     terrain = parse_terrain(opt.terrain)
-    flat = isinstance(terrain, Flat) and terrain.height(0.0, 0.0) == 0.0
+    flat = type(terrain) is Flat and terrain.height(0.0, 0.0) == 0.0
     if not flat:  # footholds and base height follow the terrain: no periodic tail
         horizon = max(horizon, opt.duration + opt.control_dt)
     return generate(robot, gait, opt.speed, duration=horizon, dt=opt.reference_dt,

@@ -19,7 +19,6 @@ class Flat(Terrain):
         height: Ground height [m].
     """
 
-    kind = "flat"
 
     def __init__(self, height: float = 0.0):
         if not np.isfinite(height):

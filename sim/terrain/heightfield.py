@@ -34,7 +34,6 @@ class Heightfield(Terrain):
         heights: Optional explicit grid ``(nx, ny)`` (overrides the random one).
     """
 
-    kind = "heightfield"
 
     def __init__(self, amplitude: float = 0.02, resolution: float = 0.1, size_x: float = 6.0,
                  size_y: float = 6.0, seed: int = 0, flat_radius: float = 0.5,
@@ -52,6 +51,7 @@ class Heightfield(Terrain):
         self.resolution = float(resolution)
         self.seed = int(seed)
         self.flat_radius = float(flat_radius)
+        heights_given = heights is not None
         if heights is None:
             nx = int(round(size_x / resolution)) + 1
             ny = int(round(size_y / resolution)) + 1
@@ -70,6 +70,7 @@ class Heightfield(Terrain):
                                        "a finite (nx >= 2, ny >= 2) grid")
             self.x0 = -0.5 * (heights.shape[0] - 1) * resolution
             self.y0 = -0.5 * (heights.shape[1] - 1) * resolution
+        self.explicit = heights_given
         self.heights = heights
         self.heights.setflags(write=False)
         self.nx, self.ny = heights.shape
@@ -110,7 +111,14 @@ class Heightfield(Terrain):
         return n / np.linalg.norm(n, axis=-1, keepdims=True)
 
     def describe(self) -> dict[str, Any]:
-        """Kind and parameters."""
-        return {"kind": self.kind, "amplitude": self.amplitude, "resolution": self.resolution,
-                "nx": self.nx, "ny": self.ny, "seed": self.seed,
-                "flat_radius": self.flat_radius}
+        """The constructor's arguments (``Heightfield(**params)`` rebuilds this field).
+
+        An explicit grid is recorded as nested lists; a random one by its seed.
+        """
+        out = {"kind": self.kind, "amplitude": self.amplitude, "resolution": self.resolution,
+               "size_x": (self.nx - 1) * self.resolution,
+               "size_y": (self.ny - 1) * self.resolution, "seed": self.seed,
+               "flat_radius": self.flat_radius}
+        if self.explicit:
+            out["heights"] = self.heights.tolist()
+        return out

@@ -22,11 +22,21 @@ _FACTORIES: dict[str, Callable[..., Terrain]] = {}
 def register_terrain(*names: str) -> Callable[[F], F]:
     """Class or function decorator: ``make_terrain(name, **params)`` calls it for each name.
 
+    A decorated ``Terrain`` class gets ``kind = names[0]`` (what ``describe()`` records
+    and the viewer rebuilds from), so the name is written once.
+
     Raises:
-        InvalidParameter: A name is already registered by another factory.
+        InvalidParameter: A name is already registered by another factory, or a class
+            sets its own ``kind`` to something else than its first name.
     """
 
     def decorate(factory: F) -> F:
+        if isinstance(factory, type) and issubclass(factory, Terrain):
+            own = factory.__dict__.get("kind", names[0])
+            if own != names[0]:
+                raise InvalidParameter(f"{factory.__name__}.kind", own,
+                                       f"its first registered name {names[0]!r} (or unset)")
+            factory.kind = names[0]
         for name in names:
             if _FACTORIES.get(name, factory) is not factory:
                 raise InvalidParameter("terrain name", name, "a name not registered yet")

@@ -26,7 +26,6 @@ class Slope(Terrain):
         height: Height at the origin [m].
     """
 
-    kind = "slope"
 
     def __init__(self, slope_deg: float = 10.0, direction_deg: float = 0.0, height: float = 0.0):
         if not (math.isfinite(slope_deg) and -90.0 < slope_deg < 90.0):

@@ -28,7 +28,6 @@ class Steps(Terrain):
         n_steps: Number of steps (>= 1); the top stays flat beyond.
     """
 
-    kind = "steps"
 
     def __init__(self, step_height: float = 0.05, step_length: float = 0.3,
                  x_start: float = 0.5, n_steps: int = 5):

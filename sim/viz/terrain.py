@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from quadwbc.sim.errors import InvalidParameter
 from quadwbc.sim.surface import Surface
 from quadwbc.sim.terrain import Patch, Patches, make_terrain
 from quadwbc.sim.viz._meshcat import mg
@@ -339,7 +340,8 @@ def terrain_from_metadata(meta: dict):
     """Rebuild the terrain a log's metadata describes (``Terrain.describe()``), or None if flat.
 
     Raises:
-        ValueError: If the description names a terrain this version cannot rebuild.
+        InvalidParameter: The description names a terrain or parameters this version
+            cannot rebuild (a ValueError and a SimError: the CLI prints one line).
     """
     spec = meta.get("terrain")
     if isinstance(spec, str):
@@ -370,7 +372,7 @@ def surface_from_metadata(meta: dict):
 def terrain_from_description(spec: dict):
     """A ``sim`` terrain from its ``describe()`` dictionary."""
     if not isinstance(spec, dict) or "kind" not in spec:
-        raise ValueError(f"terrain description {spec!r} has no 'kind'")
+        raise InvalidParameter("terrain description", spec, "a dict with a 'kind'")
     params = {k: v for k, v in spec.items() if k != "kind"}
     if spec["kind"] == "patches":
         base = terrain_from_description(params.get("base", {"kind": "flat"}))
@@ -379,4 +381,5 @@ def terrain_from_description(spec: dict):
     try:
         return make_terrain(spec["kind"], **params)
     except TypeError as exc:
-        raise ValueError(f"cannot rebuild terrain {spec!r}: {exc}") from exc
+        raise InvalidParameter("terrain description", spec,
+                               f"the parameters of terrain {spec['kind']!r} ({exc})") from exc

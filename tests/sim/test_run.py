@@ -199,12 +199,16 @@ def test_state_views_are_read_only_and_follow_the_state(solo):
         assert not x.flags.writeable
         with pytest.raises(ValueError):
             x[0] = 1.0
-    q_view = s.q_view
+        with pytest.raises(ValueError):  # and the flag cannot be turned back on
+            x.flags.writeable = True
     s.advance(20)
-    np.testing.assert_array_equal(q_view, s.q)  # no copy: it follows the state
-    np.testing.assert_array_equal(s.v_view, s.v)
-    np.testing.assert_array_equal(s.acceleration_view, s.last_acceleration)
-    np.testing.assert_array_equal(s.contact_forces_view, s.contact_forces)
-    np.testing.assert_array_equal(s.contact_flags_view, s.contact_flags)
+    # no copies: the views taken before the steps follow the state
+    q_view, v_view, a_view, f_view, c_view = views
+    np.testing.assert_array_equal(q_view, s.q)
+    np.testing.assert_array_equal(v_view, s.v)
+    np.testing.assert_array_equal(a_view, s.last_acceleration)
+    assert np.any(a_view != 0.0)
+    np.testing.assert_array_equal(f_view, s.contact_forces)
+    np.testing.assert_array_equal(c_view, s.contact_flags)
     s.reset()
     np.testing.assert_array_equal(q_view, s.q)

@@ -128,12 +128,20 @@ def test_a_terrain_registers_itself():
 
     @registry.register_terrain("test_wedge")
     class Wedge(Flat):
-        kind = "wedge"
+        pass
 
     try:
         assert isinstance(make_terrain("test_wedge", height=0.1), Wedge)
         assert "test_wedge" in registry.terrain_names()
+        # the registered name is its kind: the log records it and the viewer rebuilds it
+        assert Wedge.kind == "test_wedge" and Flat.kind == "flat"
+        assert make_terrain("test_wedge", height=0.1).describe()["kind"] == "test_wedge"
         with pytest.raises(sim.InvalidParameter, match="test_wedge"):
             registry.register_terrain("test_wedge")(Slope)
+        with pytest.raises(sim.InvalidParameter, match="its first registered name 'test_cone'"):
+
+            @registry.register_terrain("test_cone")
+            class Cone(Flat):
+                kind = "cone"
     finally:
         registry._FACTORIES.pop("test_wedge")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import socket
 
 import numpy as np
@@ -137,14 +138,23 @@ def test_surface_kinds_follow_their_parameters(solo):
 
 
 def test_terrain_round_trips_through_log_metadata():
-    for terrain in (sim.Steps(0.04, 0.25, 0.6, 2), sim.Slope(8.0), sim.ice_patch()):
-        back = viz_terrain.terrain_from_metadata({"terrain": terrain.describe()})
-        x = np.linspace(-1, 3, 41)
-        np.testing.assert_allclose(back.height(x, 0 * x), terrain.height(x, 0 * x))
+    grid = np.random.default_rng(3).uniform(-0.02, 0.02, size=(7, 5))
+    terrains = [sim.make_terrain(name) for name in sim.TERRAIN_NAMES]
+    terrains += [sim.Steps(0.04, 0.25, 0.6, 2), sim.Slope(8.0), sim.ice_patch(),
+                 sim.Heightfield(amplitude=0.03, resolution=0.2, size_x=4.0, size_y=2.0, seed=7),
+                 sim.Heightfield(resolution=0.25, heights=grid)]
+    x, y = np.meshgrid(np.linspace(-3, 3, 41), np.linspace(-2, 2, 17))
+    for terrain in terrains:
+        spec = json.loads(json.dumps(terrain.describe()))  # as stored in a log
+        back = viz_terrain.terrain_from_description(spec)
+        assert type(back) is type(terrain) and back.describe() == spec
+        np.testing.assert_array_equal(back.height(x, y), terrain.height(x, y))
     assert viz_terrain.terrain_from_metadata({"terrain": {"kind": "flat", "height": 0.0}}) \
         is None
-    with pytest.raises(ValueError, match="has no 'kind'"):
+    with pytest.raises(sim.InvalidParameter, match="a dict with a 'kind'"):
         viz_terrain.terrain_from_description({"height": 1})
+    with pytest.raises(sim.InvalidParameter, match="the parameters of terrain 'slope'"):
+        viz_terrain.terrain_from_description({"kind": "slope", "nx": 3})
 
 
 def test_replay_validates_its_arrays(solo):
