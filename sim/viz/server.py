@@ -6,7 +6,8 @@ ZMQWebSocketBridge``) with the host fixed to the loopback address and the port
 chosen by the caller: an exact port (in use -> a clear error) or the first
 free port from a start value.
 
-Run as ``python -m quadwbc.sim.viz.server --port 7000 [--exact]``. The child prints
+The child runs :func:`main` (``python -c`` with :data:`_CHILD` and ``--port 7000
+[--exact]``; not ``-m``, which would import this module twice). It prints
 ``zmq_url=...`` and ``web_url=...`` lines once it listens, or one
 ``error=...`` line and exits 1.
 """
@@ -90,7 +91,8 @@ def start_server(port: int | None = None, *, exact: bool = False,
     if port is not None and not (1 <= int(port) <= 65535):
         raise VizServerError(f"port {port} is out of range; allowed: 1..65535")
     start = DEFAULT_WEB_PORT if port is None else int(port)
-    cmd = [sys.executable, "-u", "-m", "quadwbc.sim.viz.server", "--port", str(start)]
+    # -c, not -m: the package imports this module, so runpy would run it a second time
+    cmd = [sys.executable, "-u", "-c", _CHILD, "--port", str(start)]
     if exact:
         cmd.append("--exact")
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
@@ -202,5 +204,5 @@ def main(argv: list[str] | None = None) -> int:
     return _serve(args.port, args.exact)
 
 
-if __name__ == "__main__":
-    sys.exit(main())
+#: The child's program (``python -c _CHILD --port ...``).
+_CHILD = "import sys; from quadwbc.sim.viz.server import main; sys.exit(main(sys.argv[1:]))"

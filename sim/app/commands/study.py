@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import argparse
-import os
 from dataclasses import replace
-from pathlib import Path
 
 from quadwbc import models
 from quadwbc.sim.analysis.measured import load_measured
 from quadwbc.sim.app.errors import CLIError
+from quadwbc.sim.app.files import writable_dir
 from quadwbc.sim.app.names import one_of
 from quadwbc.sim.app.study import run_surfaces
 from quadwbc.sim.app.study_case import STUDY_CONTROLLERS, STUDY_GAITS, StudyCase
@@ -97,12 +96,7 @@ def run(args: argparse.Namespace) -> int:
             raise CLIError(f"--measured for surface {s!r}, which is not in --surfaces "
                            f"({', '.join(surfaces)})")
         load_measured(path)  # malformed files fail before the simulation
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise CLIError(f"--out {out} exists and is not a directory")
-    out.mkdir(parents=True, exist_ok=True)
-    if not os.access(out, os.W_OK):
-        raise CLIError(f"--out {out} is not writable")
+    out = writable_dir(args.out, "--out")
     study = run_surfaces(base, surfaces, out, measured=measured, progress=None,
                          figures=not args.no_figures)
     print(study.table)

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from quadwbc import models
 from quadwbc.sim.app.commands.study import add_case_arguments
 from quadwbc.sim.app.errors import CLIError, SweepError
+from quadwbc.sim.app.files import writable_dir
 from quadwbc.sim.app.study_case import StudyCase
 from quadwbc.sim.app.sweep import SweepSpec, run_sweep
 from quadwbc.sim.surface import SURFACE_NAMES
@@ -74,9 +74,7 @@ def run(args: argparse.Namespace) -> int:
                      frequencies=_floats(args.frequencies, "frequencies"),
                      speeds=_floats(args.speeds, "speeds"), seeds=seeds, base=base)
     cases = spec.cases()  # validates every combination before any work
-    out = Path(args.out)
-    if out.exists() and not out.is_dir():
-        raise CLIError(f"--out {out} exists and is not a directory")
+    out = writable_dir(args.out, "--out")
     print(f"sweep: {len(cases)} cases -> {out}/")
     outcomes, table = run_sweep(spec, out, scheduler=args.scheduler, n_workers=args.workers,
                                 serial=args.serial)

@@ -171,6 +171,12 @@ def test_cli_bad_input_one_line_each(tmp_path, capsys):
         assert main(argv + ["--out", str(tmp_path / "o")]) == 2
         err = capsys.readouterr().err.strip()
         assert message in err and len(err.splitlines()) == 1, err
+    (tmp_path / "file").write_text("x")
+    for out, message in ((tmp_path / "file", "exists and is not a directory"),
+                         ("/proc/nope/x", "--out /proc/nope/x is not writable")):
+        assert main(["study", "surfaces", "--out", str(out)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert message in err and len(err.splitlines()) == 1, err
 
 
 def test_rnea_pd_controller_also_trots_fivebar12(tmp_path):

@@ -75,6 +75,9 @@ def test_cli_bad_input(tmp_path, capsys):
         assert main(["sweep", *argv, "--out", str(tmp_path / "o")]) == 2
         err = capsys.readouterr().err.strip()
         assert message in err and len(err.splitlines()) == 1, err
+    assert main(["sweep", "--out", "/proc/nope/x"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "--out /proc/nope/x is not writable" in err and len(err.splitlines()) == 1, err
 
 
 def test_run_sweep_files(cases, tmp_path):
