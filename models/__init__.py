@@ -1,4 +1,4 @@
-"""Robot descriptions: registry, example-robot-data loader, seed robots, kinematics, IK."""
+"""Robot descriptions: registry, example-robot-data loader, the papers' robots, kinematics, IK."""
 
 from quadwbc.models.controller import Controller, DiagnosedController, RowDiagnosedController
 from quadwbc.models.errors import (

@@ -14,7 +14,7 @@ hip AA axes        (±0.30, ±0.10, 0) m from the torso centre  ANYmal-like span
 hip link           0.08 m lateral offset, 0.60 kg             AA motor housing
 thigh              0.25 m, 1.20 kg (FE motor + knee motor)    Go1/A1 ≈ 0.21 m
 shank              0.25 m, 0.45 kg                            equal segments
-foot (ankle link)  0.08 m to the contact sphere, 0.15 kg      seed's ankle foot
+foot (ankle link)  0.08 m to the contact sphere, 0.15 kg      the paper's ankle foot
 foot sphere        r = 0.02 m                                 rubber foot
 total mass         21.6 kg
 standing height    0.47 m base height (thigh 0.7, knee ∓1.4, ankle 0.7 rad)

@@ -1,4 +1,4 @@
-"""``run``: the seed's System Supervisor loop.
+"""``run``: the bionic-robot paper's System Supervisor loop.
 
 Per control tick: sensors -> controller -> actuators (held command, PD at physics rate)
 -> ``control_dt / physics_dt`` physics substeps (pushes applied at physics rate) -> log ->
@@ -13,10 +13,12 @@ import platform
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 
 import numba
 import numpy as np
+import pinocchio as pin
 
 from quadwbc.models import Command, Controller, DiagnosedController, RowDiagnosedController
 from quadwbc.sim.errors import InvalidParameter, SimulationDiverged
@@ -50,16 +52,11 @@ class DivergenceLimits:
 
 
 def _versions() -> dict[str, str]:
-    import numpy
-    import pinocchio
-
-    out = {"python": platform.python_version(), "numpy": numpy.__version__,
-           "pinocchio": pinocchio.__version__}
+    out = {"python": platform.python_version(), "numpy": np.__version__,
+           "pinocchio": pin.__version__}
     try:
-        from importlib.metadata import version
-
         out["quadwbc"] = version("quadwbc")
-    except Exception:  # noqa: BLE001 - metadata missing in a source checkout
+    except PackageNotFoundError:  # a source checkout that is not installed
         out["quadwbc"] = "unknown"
     return out
 

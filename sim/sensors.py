@@ -12,7 +12,7 @@ noise of the others); ``reset()`` restarts them, so the same seed reproduces a r
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass
 
 import numba
 import numpy as np
@@ -178,7 +178,7 @@ class FootForceSensor:
         range_max: Saturation [N] (the five-bar paper's FSR 406: 20 N; see :meth:`for_robot`).
         gain_error: Half-width of the relative gain error (0.075: the middle of +-5-10 %).
         noise_rel: Relative white noise.
-        rate_hz: Sample rate [Hz] (None: every read; the seed's ADS1115 tops at 860 Hz).
+        rate_hz: Sample rate [Hz] (None: every read; the five-bar paper's ADS1115 tops at 860 Hz).
     """
 
     range_min: float = 0.1
@@ -402,7 +402,6 @@ class SensorSuite:
 
     def describe(self) -> dict:
         """JSON-able description."""
-        from dataclasses import asdict
 
         def d(x):
             return None if x is None else asdict(x)

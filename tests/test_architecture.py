@@ -207,7 +207,8 @@ def test_no_file_over_the_size_limit():
 
 def test_no_reference_to_files_outside_the_repository():
     """The project documents itself: no citation of steering notes it does not contain."""
-    pattern = re.compile(r"DESIGN\.md|MEASURED\.md|STYLE\.md|\bseed[- ]?0{0,2}[01]\b|\bissue \d+",
+    pattern = re.compile(r"DESIGN\.md|MEASURED\.md|STYLE\.md|\bseed[- ]?0{0,2}[01]\b|\bissue \d+"
+                         r"|\bthe seeds?'|\bseed robots\b",
                          re.IGNORECASE)
     files = [p for top in (*PACKAGES, "tests", "benchmarks", "notebooks")
              for p in (ROOT / top).rglob("*") if p.suffix in (".py", ".md", ".ipynb")]

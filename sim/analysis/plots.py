@@ -1,4 +1,4 @@
-"""The seeds' figures from run logs (PNG + PDF, units on every axis).
+"""The two papers' figures from run logs (PNG + PDF, units on every axis).
 
 - ``joint_angles`` / ``joint_torques``: one leg's joints over the last few gait
   cycles (the bionic-robot paper's two plots), stance phases shaded.

@@ -106,5 +106,5 @@ class Patches(Terrain):
 @register_terrain("ice_patch")
 def ice_patch(x_min: float = 0.5, x_max: float = 1.5, y_min: float = -1.0,
               y_max: float = 1.0, base: Terrain | None = None) -> Patches:
-    """An ``ice`` patch on flat ground (the seed's "ice patch on hard ground" scene)."""
+    """An ``ice`` patch on flat ground (an "ice patch on hard ground" scene)."""
     return Patches(base, (Patch(x_min, x_max, y_min, y_max, "ice"),))

@@ -3,7 +3,7 @@
 1. optimize a solo12 trot with CasADi/IPOPT (``trajopt.solve``: 2 cycles at
    1.5 Hz, 0.3 m/s) and save it (``trot.npz``);
 2. simulate the whole-body controller tracking it on hard ground (``run.npz``);
-3. write the seeds' figures (``figs/*.png`` and ``.pdf``);
+3. write the two papers' figures (``figs/*.png`` and ``.pdf``);
 4. write the standalone meshcat replay (``run.html``, opens offline);
 
 then print where everything is and how to open the live view.

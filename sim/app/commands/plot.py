@@ -1,4 +1,4 @@
-"""``quad plot run.npz [other.npz] --out figs/``: the seeds' figures as PNG and PDF.
+"""``quad plot run.npz [other.npz] --out figs/``: the two papers' figures as PNG and PDF.
 
 One log: joint angles and torques of one leg over the last gait cycles, the
 actuator torques (``--ncm`` for N·cm) and the contact force per leg. A second
@@ -18,7 +18,7 @@ from quadwbc.sim.app.names import one_of
 
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``plot`` sub-command."""
-    p = sub.add_parser("plot", help="write the seeds' figures of a run log (PNG + PDF)",
+    p = sub.add_parser("plot", help="write the two papers' figures of a run log (PNG + PDF)",
                        description=__doc__.splitlines()[0].replace("``", ""))
     p.add_argument("log", help="run log (.npz)")
     p.add_argument("other", nargs="?", help="second run log to overlay (e.g. soft ground)")

@@ -1,4 +1,4 @@
-"""The seeds' figures: data, units, gait windows, files, and the ``quad plot`` command."""
+"""The two papers' figures: data, units, gait windows, files, and the ``quad plot`` command."""
 
 from __future__ import annotations
 
