@@ -1,7 +1,7 @@
 """Install the four top-level folders under one import namespace, ``quadwbc``.
 
 ``models/``, ``trajopt/``, ``wbc/`` and ``sim/`` become ``quadwbc.models``, ``quadwbc.trajopt``,
-``quadwbc.wbc`` and ``quadwbc.sim`` (why: docs/architecture.md, "Import names"). Everything
+``quadwbc.wbc`` and ``quadwbc.sim`` (why: ARCHITECTURE.md, "Import names"). Everything
 else about the package is in ``pyproject.toml``; this file only maps folders to names, so a
 new sub-package needs no edit here.
 """

@@ -78,7 +78,7 @@ class ScenarioOptions:
         ramp_time: Speed ramp after standing (generated reference) [s].
         reference_dt: Knot spacing of the generated reference [s].
         physics_dt: Physics step [s]; None: the largest ``control_dt / n`` that is at
-            most 0.5 ms and at most ``sim.simulator.STABILITY_SAFETY`` times the
+            most 0.5 ms and at most ``sim.stability.STABILITY_SAFETY`` times the
             contact stability bound of the robot on the chosen surface.
         control_dt: Control period [s].
         integrator: ``"euler"`` or ``"rk4"``.
