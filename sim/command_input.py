@@ -3,7 +3,8 @@
 A command is joint torques ``(nj,)`` or a ``models.Command`` (feed-forward torque plus a
 joint PD ``tau = tau_ff + kp (q_des - q) + kd (v_des - v)``, evaluated at physics rate by
 the actuator). :func:`normalise_command` checks shapes and finiteness once and returns the
-tuple ``(tau_ff, q_des, v_des, kp, kd)`` the actuator and the fused evaluation read.
+tuple ``(tau_ff, q_des, v_des, kp, kd)`` the actuator and the fused evaluation read, as
+copies (a caller changing its arrays afterwards changes nothing the simulator holds).
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ def normalise_command(cmd, nj: int, robot_name: str) -> tuple:
             if x is None:
                 parts.append(None)
                 continue
-            x = np.asarray(x, dtype=float)
+            x = np.array(x, dtype=float)  # a copy: later changes by the caller do not leak in
             if x.shape != (nj,):
                 if x.ndim != 0:
                     raise InvalidCommand(f"Command.{name} has shape {x.shape}; {robot_name} "
@@ -43,7 +44,7 @@ def normalise_command(cmd, nj: int, robot_name: str) -> tuple:
         if parts[3] is not None and parts[1] is None:
             raise InvalidCommand("Command.kp given without q_des")
         return tuple(parts)
-    tau = np.asarray(cmd, dtype=float)
+    tau = np.array(cmd, dtype=float)
     if tau.shape != (nj,):
         raise InvalidCommand(f"tau has shape {tau.shape}; {robot_name} needs ({nj},), "
                              f"one torque per joint (or a models.Command)")

@@ -88,6 +88,20 @@ def test_bad_commands(solo):
         s.step(Command(tau=z, kd=np.full(solo.nj, np.inf)))
 
 
+def test_the_held_command_is_a_copy(solo):
+    """Changing the caller's arrays after ``set_command`` (even to NaN) changes nothing."""
+    a, b = sim.Simulator(solo), sim.Simulator(solo)
+    q_des = solo.q_nominal[7:].copy()
+    cmd = Command(tau=np.zeros(solo.nj), q_des=q_des, kp=np.full(solo.nj, 5.0))
+    a.set_command(cmd)
+    b.set_command(Command(tau=np.zeros(solo.nj), q_des=q_des.copy(), kp=np.full(solo.nj, 5.0)))
+    q_des[:] = np.nan
+    a.advance(20)
+    b.advance(20)
+    assert np.all(np.isfinite(a.q))
+    np.testing.assert_array_equal(a.q, b.q)
+
+
 @pytest.mark.parametrize("field, value, allowed", [
     ("K", -1.0, "a finite stiffness >= 0 N/m"),
     ("B", -0.5, "a finite damping >= 0"),
