@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from quadwbc.models import DiagnosedController, RowDiagnosedController
 from quadwbc.sim.viz.viewer import Viewer, VizStyle
 
 
@@ -39,6 +40,13 @@ class LiveViewController:
         self._viewer = viewer
         self._reference = reference
         self.frames_drawn = 0
+        # The run loop's protocols are checked on the instance (Python >= 3.12 looks them
+        # up statically, past __getattr__): forward the wrapped controller's explicitly.
+        if isinstance(controller, DiagnosedController):
+            self.diagnostic_names = controller.diagnostic_names
+            self.diagnostics = controller.diagnostics
+        if isinstance(controller, RowDiagnosedController):
+            self.diagnostics_into = controller.diagnostics_into
 
     def reset(self) -> None:
         """Reset the wrapped controller."""
@@ -59,8 +67,7 @@ class LiveViewController:
         return self._controller(t, readings)
 
     def __getattr__(self, name):
-        # ``diagnostics`` (and anything else) come from the wrapped controller, so
-        # ``getattr(wrapper, "diagnostics", None)`` is None exactly when it has none.
+        # other public attributes (e.g. ``config``) come from the wrapped controller
         if name.startswith("_"):
             raise AttributeError(name)
         return getattr(self._controller, name)

@@ -1,9 +1,10 @@
+import inspect
 import math
 
 import numpy as np
 import pytest
 
-from quadwbc import sim
+from quadwbc import models, sim
 from quadwbc.sim.app import (
     ScenarioError,
     ScenarioOptions,
@@ -163,6 +164,10 @@ def test_live_view_wrapper_draws_the_true_state_and_delegates():
     np.testing.assert_array_equal(q, log.q[10])
     assert set(overlays) == {"f_contact", "contact", "p_feet_target", "q_base_ref"}
     assert log.diagnostic_names == tuple(sc.controller.diagnostics())
+    # the run loop's protocols hold on the wrapper itself (Python >= 3.12 checks them
+    # statically, past __getattr__)
+    assert inspect.getattr_static(wrapped, "diagnostic_names") == sc.controller.diagnostic_names
+    assert isinstance(wrapped, models.DiagnosedController)
 
 
 def test_bad_viz_port():
