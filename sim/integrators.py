@@ -34,9 +34,12 @@ class EulerStepper:
         model: The Pinocchio model (``integrate``).
         dt: Physics step [s].
         evaluate: ``f(q, v, mode) -> a``.
+        adopt: Unused (Euler's one evaluation commits the contact state itself); the
+            signature is RK4Stepper's, so a stepper is built from its name alone.
     """
 
-    def __init__(self, model: pin.Model, dt: float, evaluate: Evaluation):
+    def __init__(self, model: pin.Model, dt: float, evaluate: Evaluation,
+                 adopt: Callable[[], None] | None = None):
         self.model = model
         self.dt = float(dt)
         self.evaluate = evaluate
@@ -85,5 +88,10 @@ class RK4Stepper:
         self.adopt()
 
 
-#: Integrator names (``Simulator(integrator=...)``): EulerStepper, RK4Stepper.
-INTEGRATORS: tuple[str, ...] = ("euler", "rk4")
+#: Integrator name (``Simulator(integrator=...)``) -> stepper class.
+STEPPERS: dict[str, type[EulerStepper] | type[RK4Stepper]] = {
+    "euler": EulerStepper,
+    "rk4": RK4Stepper,
+}
+#: The integrator names, from :data:`STEPPERS`.
+INTEGRATORS: tuple[str, ...] = tuple(STEPPERS)

@@ -39,7 +39,7 @@ from quadwbc.sim.errors import (
     UnknownName,
 )
 from quadwbc.sim.fused import evaluate as fused_evaluate
-from quadwbc.sim.integrators import INTEGRATORS, EulerStepper, RK4Stepper
+from quadwbc.sim.integrators import INTEGRATORS, STEPPERS
 from quadwbc.sim.stability import (  # noqa: F401 - STABILITY_SAFETY, stability_bound re-exported
     STABILITY_SAFETY,
     SimWarning,
@@ -174,9 +174,8 @@ class Simulator:
         self._sc = np.array([self.contact.radius, self.physics_dt,
                              float(self._drive_in_kernel), float(self.actuator.saturate)])
         evaluate = self._evaluate_fused if fused else self._evaluate_methods
-        self._stepper = (EulerStepper(self.model, self.physics_dt, evaluate)
-                         if self.integrator == "euler" else
-                         RK4Stepper(self.model, self.physics_dt, evaluate, self.contact.advance))
+        self._stepper = STEPPERS[self.integrator](self.model, self.physics_dt, evaluate,
+                                                  self.contact.advance)
         self._kargs = self._kernel_args(self._q, self._v, COMMIT_IN_PLACE) if fused else None
         if self._flat:  # height and normal are the same everywhere: queried once
             self.terrain.query(np.zeros((len(self.tick_contact), 2)), self.contact.h,

@@ -21,9 +21,18 @@ from quadwbc.sim.surface import SURFACE_NAMES
 from quadwbc.sim.terrain import Terrain, make_terrain
 from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
 from quadwbc.trajopt.reference import Reference
+from quadwbc.wbc import WBCConfig, WholeBodyController
+from quadwbc.wbc.controllers import RneaPdController
 
-#: Controllers ``quad sim --controller`` knows.
-CONTROLLERS: tuple[str, ...] = ("wbc", "rnea-pd")
+
+def _whole_body(robot, reference) -> WholeBodyController:
+    return WholeBodyController(robot, WBCConfig(), reference)
+
+
+#: ``quad sim --controller`` name -> factory ``(robot, reference) -> controller``.
+CONTROLLER_FACTORIES = {"wbc": _whole_body, "rnea-pd": RneaPdController}
+#: The controller names, from :data:`CONTROLLER_FACTORIES`.
+CONTROLLERS: tuple[str, ...] = tuple(CONTROLLER_FACTORIES)
 
 
 def finite_number(x) -> bool:

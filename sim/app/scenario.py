@@ -28,7 +28,7 @@ import numpy as np
 
 from quadwbc import models
 from quadwbc.sim.app.errors import ScenarioError
-from quadwbc.sim.app.options import ScenarioOptions, parse_terrain
+from quadwbc.sim.app.options import CONTROLLER_FACTORIES, ScenarioOptions, parse_terrain
 from quadwbc.sim.app.summary import Summary, summarize
 from quadwbc.sim.errors import SimulationDiverged
 from quadwbc.sim.run import run
@@ -38,7 +38,6 @@ from quadwbc.trajopt.gait import GaitSchedule
 from quadwbc.trajopt.heuristic import HeuristicOptions, generate
 from quadwbc.trajopt.reference import Reference
 from quadwbc.wbc import WBCConfig, WholeBodyController
-from quadwbc.wbc.controllers import RneaPdController
 
 logger = logging.getLogger(__name__)
 
@@ -79,10 +78,8 @@ def make_reference(opt: ScenarioOptions, robot):
 
 
 def make_controller(opt: ScenarioOptions, robot, reference):
-    """The controller named by ``opt.controller``: the WBC or the RNEA-PD baseline."""
-    if opt.controller == "rnea-pd":
-        return RneaPdController(robot, reference)
-    return WholeBodyController(robot, WBCConfig(), reference)
+    """The controller named by ``opt.controller`` (:data:`CONTROLLER_FACTORIES`)."""
+    return CONTROLLER_FACTORIES[opt.controller](robot, reference)
 
 
 def auto_physics_dt(robot, terrain, surface: str, control_dt: float,
@@ -182,10 +179,9 @@ def run_scenario(opt: ScenarioOptions, progress: bool | None = None,
     if opt.reference_path is None:  # after stand, sway-in (<= one period) and ramp
         gait_period = 1.0 / opt.frequency
         t_steady += opt.stand_time + gait_period + (opt.ramp_time if any(opt.speed) else 0.0)
-    mu_wbc = 0.54
-    cfg = getattr(sc.controller, "config", None)
-    if cfg is not None and hasattr(cfg, "mu") and hasattr(cfg, "friction_margin"):
-        mu_wbc = float(cfg.mu) * (1.0 - float(cfg.friction_margin))
+    # the pyramid the WBC plans in (the default WBC's for a controller without one)
+    cfg = sc.controller.config if isinstance(sc.controller, WholeBodyController) else WBCConfig()
+    mu_wbc = cfg.mu_effective
     speed = tuple(sc.reference.speed) if opt.reference_path is not None else opt.speed
     weight = sc.robot.weight
     summary = summarize(log, opt, mu, t_steady, mu_wbc, float(sc.robot.base_height_nominal),

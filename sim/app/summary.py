@@ -10,6 +10,7 @@ import pinocchio as pin
 
 from quadwbc.sim.analysis.force_tracking import ForceTracking, force_tracking
 from quadwbc.sim.app.options import ScenarioOptions
+from quadwbc.wbc import WBCConfig
 
 
 @dataclass(frozen=True)
@@ -107,7 +108,7 @@ class Summary:
 
 
 def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
-              mu_wbc: float = 0.54, base_height_nominal: float = math.nan,
+              mu_wbc: float = WBCConfig().mu_effective, base_height_nominal: float = math.nan,
               commanded_speed: tuple[float, float, float] | None = None,
               reference=None, weight: float = math.nan) -> Summary:
     """Compute the :class:`Summary` of a run's ``sim.Log``.
