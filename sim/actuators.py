@@ -68,7 +68,6 @@ class Actuator:
         self.saturate = bool(saturate)
         self._tau = np.zeros(self.nj)
         self._zero = np.zeros(self.nj)
-        self._no_limit = np.full(self.nj, np.inf)
         self.applied = np.zeros(self.nj)
 
     def reset(self) -> None:
@@ -80,10 +79,6 @@ class Actuator:
         tau_ff, q_des, v_des, kp, kd = (z if x is None else x for x in cmd)
         drive_torques(tau_ff, q_des, v_des, kp, kd, q_j, v_j, tau_max, saturate, self._tau)
         return self._tau
-
-    def demanded(self, cmd, q_j: np.ndarray, v_j: np.ndarray) -> np.ndarray:
-        """``tau_ff + kp (q_des - q) + kd (v_des - v)`` (unsaturated; a None part is 0)."""
-        return self._drive(cmd, q_j, v_j, self._no_limit, True)
 
     def torque(self, cmd, q_j: np.ndarray, v_j: np.ndarray, commit: bool = True) -> np.ndarray:
         """Applied joint torque ``(nj,)`` for a command tuple ``(tau_ff, q_des, v_des, kp, kd)``.

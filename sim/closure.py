@@ -168,10 +168,6 @@ class ClosedChainDynamics(ForwardDynamics):
         """Whether ``foot_views`` alias ``data.oMf`` (cut tree)."""
         return self.tree.foot_views_ok
 
-    def update_kinematics(self, q: np.ndarray):
-        """``computeJointJacobians`` + ``updateFramePlacements`` of the cut tree."""
-        return self.tree.update_kinematics(q)
-
     def update(self, q: np.ndarray) -> np.ndarray:
         """Foot sphere centres ``(4, 3)`` (the cut tree's kinematics)."""
         return self.tree.update(q)

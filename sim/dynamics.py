@@ -139,7 +139,7 @@ class TreeDynamics(ForwardDynamics):
         self._fids = [int(f) for f in robot.foot_frame_ids]
         #: World joint Jacobian ``data.J`` (a view, valid after :meth:`update`).
         self.J = self.data.J
-        #: Views of ``data.oMf[foot].translation`` (valid after :meth:`update_kinematics`).
+        #: Views of ``data.oMf[foot].translation`` (valid after ``updateFramePlacements``).
         self.foot_views = tuple(self.data.oMf[f].translation for f in self._fids)
         pin.framesForwardKinematics(self.model, self.data, robot.q_nominal)
         #: Whether ``foot_views`` alias ``data.oMf`` (the fused evaluation needs it).
@@ -163,14 +163,6 @@ class TreeDynamics(ForwardDynamics):
         P[2] = upd(m, d, f2).translation
         P[3] = upd(m, d, f3).translation
         return P
-
-    def update_kinematics(self, q: np.ndarray) -> tuple:
-        """``computeJointJacobians`` + ``updateFramePlacements``; returns ``foot_views``."""
-        pin.computeJointJacobians(self.model, self.data, q)
-        pin.updateFramePlacements(self.model, self.data)
-        if self.foot_views_ok:
-            return self.foot_views
-        return tuple(self.data.oMf[f].translation.copy() for f in self._fids)
 
     def point_velocities(self, v: np.ndarray, points: np.ndarray) -> np.ndarray:
         """``v_c = J_lin v_i + (J_ang v_i) x c`` (:func:`point_velocity` per foot)."""

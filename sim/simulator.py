@@ -26,7 +26,7 @@ import pinocchio as pin
 
 from quadwbc.models import Command, Robot, State
 from quadwbc.sim.actuators import Actuator
-from quadwbc.sim.closure import ClosedChainDynamics
+from quadwbc.sim.closure import ClosedChainDynamics, dynamics_for
 from quadwbc.sim.command_input import normalise_command
 from quadwbc.sim.contact import ContactModel
 from quadwbc.sim.contact_law import COMMIT_IN_PLACE, STAGE
@@ -40,12 +40,11 @@ from quadwbc.sim.errors import (
 )
 from quadwbc.sim.fused import evaluate as fused_evaluate
 from quadwbc.sim.integrators import INTEGRATORS, STEPPERS
-from quadwbc.sim.stability import (  # noqa: F401 - STABILITY_SAFETY, stability_bound re-exported
+from quadwbc.sim.stability import (
     STABILITY_SAFETY,
     SimWarning,
     contact_stability,
     foot_effective_masses,
-    stability_bound,
 )
 from quadwbc.sim.surface import Surface, resolve_surface
 from quadwbc.sim.terrain import Flat, Terrain, resolve_terrain
@@ -115,9 +114,8 @@ class Simulator:
         self.seed = int(seed)
         self.rng = np.random.default_rng(self.seed)
         self.actuator = Actuator(robot) if actuator is None else actuator
-        if dynamics is None:  # closed chains (robot.loop_closures) need the constrained solve
-            dynamics = ClosedChainDynamics(robot) if robot.loop_closures else TreeDynamics(robot)
-        self.dynamics = dynamics
+        # closed chains (robot.loop_closures) need the constrained solve
+        self.dynamics = dynamics_for(robot) if dynamics is None else dynamics
         self.contact = ContactModel(len(robot.foot_frame_ids), robot.foot_radius,
                                     self.surfaces, self.physics_dt)
         self._energy_data = robot.new_data()

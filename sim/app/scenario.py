@@ -32,7 +32,8 @@ from quadwbc.sim.app.options import CONTROLLER_FACTORIES, ScenarioOptions, parse
 from quadwbc.sim.app.summary import Summary, summarize
 from quadwbc.sim.errors import SimulationDiverged
 from quadwbc.sim.run import run
-from quadwbc.sim.simulator import STABILITY_SAFETY, Simulator
+from quadwbc.sim.simulator import Simulator
+from quadwbc.sim.stability import STABILITY_SAFETY
 from quadwbc.sim.terrain import Flat
 from quadwbc.trajopt.gait import GaitSchedule
 from quadwbc.trajopt.heuristic import HeuristicOptions, generate
