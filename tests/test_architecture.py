@@ -191,8 +191,10 @@ def test_package_imports_are_at_module_top():
 
 
 def test_importing_the_packages_stays_light():
-    """``import quadwbc.sim`` (and the others) loads no viewer, plotting or cluster library."""
+    """The packages and the command line (what ``quad --help`` imports) load no viewer,
+    plotting or cluster library."""
     code = ("import sys; from quadwbc import models, sim, trajopt, wbc; "
+            "import quadwbc.sim.app.cli; "
             f"print(sorted(m for m in {HEAVY!r} if m in sys.modules))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()
