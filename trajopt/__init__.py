@@ -9,6 +9,7 @@ generator), :mod:`.reference` (the Reference type); the gait registry is
 from quadwbc.trajopt.errors import (
     InvalidGaitParameter,
     InvalidHeuristicParameter,
+    InvalidProblemTerm,
     InvalidReference,
     InvalidSolveParameter,
     ReferenceFileError,
@@ -33,6 +34,7 @@ __all__ = [
     "GaitSchedule",
     "InvalidGaitParameter",
     "InvalidHeuristicParameter",
+    "InvalidProblemTerm",
     "InvalidReference",
     "Reference",
     "ReferenceFileError",

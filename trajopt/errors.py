@@ -85,6 +85,12 @@ class UnsupportedJoint(TrajoptError):
     """A joint type that :mod:`trajopt.symbolic` cannot generate (message lists those it can)."""
 
 
+class InvalidProblemTerm(_FieldError):
+    """A cost or constraint registered twice under one name, or a bad cost weight."""
+
+    template = "problem term {field!r}: "
+
+
 class InvalidSolveParameter(_FieldError):
     """A bad argument of :func:`trajopt.solve` (message says what is allowed)."""
 

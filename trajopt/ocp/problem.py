@@ -2,7 +2,8 @@
 
 The problem builder composes the terms (:func:`trajopt.ocp.kinodynamic.build_kinodynamic`,
 :func:`trajopt.srbd.problem.build_srbd`): constraint families in a list, cost terms with
-their weights in a :class:`trajopt.ocp.costs.cost_sum.CostSum`.
+their weights in a :class:`trajopt.ocp.costs.cost_sum.CostSum`. Each constraint
+family's ``name`` is unique in its problem (a family registered twice is an error).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import casadi as ca
 import numpy as np
 
 from quadwbc.trajopt import codegen as native  # (the ``codegen`` argument shadows the name)
+from quadwbc.trajopt.errors import InvalidProblemTerm
 from quadwbc.trajopt.ocp.constraints.base import Constraint
 from quadwbc.trajopt.ocp.costs.cost_sum import CostSum
 from quadwbc.trajopt.ocp.derivatives import ComposedNLP
@@ -74,7 +76,8 @@ class OCPProblem:
 
     Args:
         ctx: Variables, parameters and kinematic expressions.
-        constraints: Constraint families (rows stacked in this order).
+        constraints: Constraint families (rows stacked in this order), with distinct
+            ``name`` s.
         costs: The cost terms with their weights (``J = Σ w_c J_c``).
         ipopt_options: Extra IPOPT options (merged over the defaults).
         codegen: Compile the derivatives to native code (:mod:`trajopt.codegen`,
@@ -90,6 +93,9 @@ class OCPProblem:
         composed: The :class:`trajopt.ocp.derivatives.ComposedNLP` (per-knot contexts
             only, else None).
         build_time, build_cpu_time: Wall and CPU time of the constructor [s].
+
+    Raises:
+        InvalidProblemTerm: Two constraint families share a name.
     """
 
     def __init__(self, ctx: TermContext, constraints: Sequence[Constraint],
@@ -98,6 +104,11 @@ class OCPProblem:
         t0, c0 = time.perf_counter(), time.process_time()
         self.ctx = ctx
         self.constraints = tuple(constraints)
+        seen = set()
+        for c in self.constraints:
+            if c.name in seen:
+                raise InvalidProblemTerm(c.name, "constraint registered twice")
+            seen.add(c.name)
         self.costs = costs
         n = ctx.var.size
         self.lbw = np.full(n, -np.inf)
@@ -173,6 +184,11 @@ class OCPProblem:
         self._nlp = nlp
         self.build_time = time.perf_counter() - t0
         self.build_cpu_time = time.process_time() - c0
+
+    @property
+    def constraint_names(self) -> tuple[str, ...]:
+        """The constraint families' names, in registration (row) order."""
+        return tuple(c.name for c in self.constraints)
 
     @property
     def n_variables(self) -> int:

@@ -7,9 +7,10 @@ import numpy as np
 import pytest
 
 from quadwbc import models
-from quadwbc.trajopt import GaitSchedule, TrajoptError
-from quadwbc.trajopt.ocp.constraints import momentum_rate, trapezoidal_defect
+from quadwbc.trajopt import GaitSchedule, InvalidProblemTerm, TrajoptError
+from quadwbc.trajopt.ocp.constraints import Integration, momentum_rate, trapezoidal_defect
 from quadwbc.trajopt.ocp.costs import CostSum, Smoothness
+from quadwbc.trajopt.ocp.problem import OCPProblem
 from quadwbc.trajopt.ocp.settings import KinodynamicSettings
 from quadwbc.trajopt.srbd import build_srbd
 
@@ -53,30 +54,80 @@ def test_a_cost_name_is_registered_once():
     costs = CostSum().add("smoothness", Smoothness(), 1.0)
     with pytest.raises(TrajoptError, match="registered twice"):
         costs.add("smoothness", Smoothness(), 2.0)
+    with pytest.raises(InvalidProblemTerm, match=r"^problem term 'smoothness': cost registered "
+                                                 r"twice$"):
+        costs.add("smoothness", Smoothness(), 2.0)
     assert costs.names == ("smoothness",) and len(costs) == 1
 
 
-def test_the_objective_is_the_weighted_sum_of_the_registered_costs(solo):
+def test_the_objective_matches_costs_evaluated_by_hand(solo):
+    """Each cost at a point where its value is known in closed form, and the objective.
+
+    Body at rest at the CoM height plus ``ε h``, level, yaw 0; rates ``u = (vx + a, 0,
+    ±b, 0, 0, 0)`` alternating in sign from knot to knot (N even, so knot N = knot 0);
+    every stance force the even share plus ``(0.1, 0, 0)``; every foothold its nominal
+    place plus ``δ``; zero stride. Then, with ``n_k`` feet with force variables at knot
+    k and ``m_k`` feet on a foothold (stance phases include their lift-off knot),
+    velocity = a², smoothness = (2b/dt)², force = 0.01 mean(n_k),
+    body posture = ε² + 0.1 ‖δ‖²/L² mean(m_k).
+    """
     pattern = GaitSchedule.named("trot", 1.0)
     s = KinodynamicSettings()
     problem = build_srbd(solo, pattern, 1, s)
     assert problem.costs.names == ("velocity", "smoothness", "force", "body_posture")
     ctx = problem.ctx
-    rng = np.random.default_rng(0)
-    w = rng.normal(size=ctx.var.size) * 0.1
-    p = problem.parameters(dt=0.05, vx=0.3, vy=0.0, yaw_rate=0.0, dx=0.3, dy=0.0, dyaw=0.0,
-                           clearance=0.05, mu=0.4, height=0.24)
+    N = ctx.n_intervals
+    assert N % 2 == 0
+    dt, vx, height = 0.05, 0.3, 0.24
+    a, b, eps, delta = 0.07, 0.02, 0.03, np.array([0.01, -0.02])
+    h_com = height + (ctx.com_height - solo.q_nominal[2])
+    x = np.zeros((N, 6))
+    x[:, 2] = h_com * (1 + eps)
+    u = np.zeros((N, 6))
+    u[:, 0] = vx + a
+    u[:, 2] = b * (-1.0) ** np.arange(N)
+    contact = ctx.schedule.contact[:N]
+    n_down = contact.sum(axis=1)
+    f = np.zeros((N, 4, 3))
+    f[:, :, 0] = 0.1
+    f[:, :, 2] = 1.0 / np.maximum(n_down, 1)[:, None]
+    fh = np.zeros(2 * ctx.n_segments)
+    for j in range(ctx.n_segments):
+        legs = np.nonzero(ctx.segments == j)[1]
+        fh[2 * j:2 * j + 2] = ctx.feet_nominal[legs[0]][:2] + delta
+    w = ctx.var.pack(x, u, np.zeros((N, 6)), f, footholds=fh)
+    p = problem.parameters(dt=dt, vx=vx, vy=0.0, yaw_rate=0.0, dx=0.0, dy=0.0, dyaw=0.0,
+                           clearance=0.05, mu=0.4, height=height)
+    L = ctx.leg_length
+    on_foothold = (ctx.segments[:N] >= 0).sum(axis=1)
+    by_hand = np.array([a ** 2, (2 * b / dt) ** 2, 0.01 * n_down.mean(),
+                        eps ** 2 + 0.1 * (delta @ delta) / L ** 2 * on_foothold.mean()])
+    np.testing.assert_allclose(problem.cost_terms(w, p).full().ravel(), by_hand, rtol=1e-12)
     objective = ca.Function("f", [ctx.var.w, ctx.p], [problem.objective])
-    terms = problem.cost_terms(w, p).full().ravel()
-    weights = np.array([t.weight for t in problem.costs])
-    np.testing.assert_allclose(weights, [s.w_velocity, s.w_smoothness, s.w_force,
-                                         10 * s.w_posture])
-    assert float(objective(w, p)) == pytest.approx(float(weights @ terms), rel=1e-12)
+    weights = np.array([s.w_velocity, s.w_smoothness, s.w_force, 10 * s.w_posture])
+    assert float(objective(w, p)) == pytest.approx(float(weights @ by_hand), rel=1e-12)
     # a weight lives in the registration: doubling it doubles that share only
     doubled = build_srbd(solo, pattern, 1, replace(s, w_velocity=2 * s.w_velocity))
     f2 = ca.Function("f", [doubled.ctx.var.w, doubled.ctx.p], [doubled.objective])
-    assert float(f2(w, p)) == pytest.approx(float(weights @ terms) + s.w_velocity * terms[0],
+    assert float(f2(w, p)) == pytest.approx(float(weights @ by_hand) + s.w_velocity * a ** 2,
                                             rel=1e-12)
+
+
+def test_a_cost_weight_is_finite_and_not_negative():
+    for bad in (-1.0, float("nan"), float("inf"), "1"):
+        with pytest.raises(InvalidProblemTerm) as info:
+            CostSum().add("smoothness", Smoothness(), bad)
+        assert str(info.value) == ("problem term 'smoothness': cost weight must be a finite "
+                                   f"number >= 0, got {bad!r}")
+    assert len(CostSum().add("smoothness", Smoothness(), 0.0)) == 1
+
+
+def test_a_constraint_name_is_registered_once(solo):
+    problem = build_srbd(solo, GaitSchedule.named("trot", 1.0), 1, KinodynamicSettings())
+    assert len(set(problem.constraint_names)) == len(problem.constraint_names)
+    with pytest.raises(InvalidProblemTerm) as info:
+        OCPProblem(problem.ctx, [*problem.constraints, Integration()], problem.costs)
+    assert str(info.value) == "problem term 'integration': constraint registered twice"
 
 
 def test_srbd_bounds_come_from_the_shared_tilt_and_periodicity_terms(solo):

@@ -5,10 +5,12 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Iterator
 from dataclasses import dataclass
+from numbers import Real
 
-from quadwbc.trajopt.errors import TrajoptError
+from quadwbc.trajopt.errors import InvalidProblemTerm
 from quadwbc.trajopt.ocp.costs.base import Cost
 
 
@@ -37,10 +39,15 @@ class CostSum:
         """Register ``weight * cost`` under ``name`` (returns the sum, for chaining).
 
         Raises:
-            TrajoptError: ``name`` is already registered.
+            InvalidProblemTerm: ``name`` is already registered, or ``weight`` is not a
+                finite number >= 0.
         """
         if any(t.name == name for t in self._terms):
-            raise TrajoptError(f"cost {name!r} is registered twice")
+            raise InvalidProblemTerm(name, "cost registered twice")
+        if isinstance(weight, bool) or not (isinstance(weight, Real) and math.isfinite(weight)
+                                            and weight >= 0):
+            raise InvalidProblemTerm(name, f"cost weight must be a finite number >= 0, "
+                                           f"got {weight!r}")
         self._terms.append(WeightedCost(name, cost, float(weight)))
         return self
 
