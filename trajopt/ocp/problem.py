@@ -110,9 +110,8 @@ class OCPProblem:
                 raise InvalidProblemTerm(c.name, "constraint registered twice")
             seen.add(c.name)
         self.costs = costs
-        n = ctx.var.size
-        self.lbw = np.full(n, -np.inf)
-        self.ubw = np.full(n, np.inf)
+        # The context's own bounds first, then each family's (in registration order).
+        self.lbw, self.ubw = ctx.variable_bounds()
         rows = []
         for c in self.constraints:
             rows += c.rows(ctx)

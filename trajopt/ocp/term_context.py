@@ -13,6 +13,7 @@ from __future__ import annotations
 from typing import Protocol
 
 import casadi as ca
+import numpy as np
 
 from quadwbc.models.robot import Robot
 from quadwbc.trajopt.ocp.parameters import PARAMETER_NAMES
@@ -23,7 +24,7 @@ from quadwbc.trajopt.ocp.variables import OCPVariables
 class TermContext(Protocol):
     """Variables, parameters and knot expressions shared by the problems.
 
-    Both contexts subclass it explicitly, which gives them the three accessors below
+    Both contexts subclass it explicitly, which gives them the accessors below
     (they need ``schedule``, ``p`` and the scaled forces ``_f`` at knots ``0..N``).
 
     Attributes:
@@ -60,3 +61,11 @@ class TermContext(Protocol):
     def scaled_forces(self, k: int) -> ca.SX:
         """``F / (m g)`` at knot ``k = 0..N``, (3, 4), zero columns in swing."""
         return self._f[k]
+
+    def variable_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(lbw, ubw)`` the variables carry themselves, before any term tightens them.
+
+        Default: free (``∓inf``). A context with variables that enter no expression
+        fixes them here (:meth:`trajopt.srbd.context.SRBDContext.variable_bounds`).
+        """
+        return np.full(self.var.size, -np.inf), np.full(self.var.size, np.inf)

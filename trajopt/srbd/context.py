@@ -92,6 +92,21 @@ class SRBDContext(RigidBodyContext):
                     n += 1
                 self.swing_runs.append((i, int(a), n))
 
+    def variable_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """Free, except the footholds of the wrapped stance phases: fixed at 0.
+
+        A stance phase that wraps around the horizon is an earlier one moved by the
+        stride (:meth:`foothold`): its own foothold entries enter no expression. Fixed,
+        IPOPT drops them; free, they made the KKT matrix singular (Hessian
+        regularization every iteration, an extra factorization per iteration).
+        """
+        lbw, ubw = super().variable_bounds()
+        fh = self.var.index("footholds", 0)
+        for j in self.wrap:
+            lbw[fh.start + 2 * j:fh.start + 2 * j + 2] = 0.0
+            ubw[fh.start + 2 * j:fh.start + 2 * j + 2] = 0.0
+        return lbw, ubw
+
     def foothold(self, k: int, i: int) -> ca.SX | None:
         """World position of leg ``i``'s foot centre at stance knot ``k`` (None in swing)."""
         j = self.segments[k, i]

@@ -141,3 +141,21 @@ def test_srbd_bounds_come_from_the_shared_tilt_and_periodicity_terms(solo):
     s0 = var.index("x", 0)
     for j in (0, 1, 5):  # the planar gauge: x = y = yaw = 0 at knot 0
         assert problem.lbw[s0.start + j] == problem.ubw[s0.start + j] == 0.0
+
+
+def test_wrapped_footholds_are_fixed_by_the_srbd_variables_not_by_the_reach_box(solo):
+    problem = build_srbd(solo, GaitSchedule.named("trot", 1.0), 1, KinodynamicSettings())
+    ctx = problem.ctx
+    assert ctx.wrap, "the trot's horizon has a stance phase that wraps around"
+    without_reach = OCPProblem(ctx, [c for c in problem.constraints if c.name != "reach"],
+                               problem.costs)
+    fh = ctx.var.index("footholds", 0)
+    for p in (problem, without_reach):
+        lbw, ubw = p.lbw[fh], p.ubw[fh]
+        for j in range(ctx.n_segments):
+            if j in ctx.wrap:
+                np.testing.assert_array_equal(lbw[2 * j:2 * j + 2], 0.0)
+                np.testing.assert_array_equal(ubw[2 * j:2 * j + 2], 0.0)
+            else:  # the footholds IPOPT places stay free
+                assert np.all(np.isneginf(lbw[2 * j:2 * j + 2]))
+                assert np.all(np.isposinf(ubw[2 * j:2 * j + 2]))

@@ -38,14 +38,3 @@ class Reach(Constraint):
                 rel = R.T @ (p - ctx.x[k][:3]) - ca.DM(ctx.feet_nominal[i])
                 out.append(ConstraintRows(f"reach[{k},{i}]", rel, -box, box))
         return out
-
-    def bounds(self, ctx: RigidBodyContext, lbw: np.ndarray, ubw: np.ndarray) -> None:
-        """Fix the footholds of the wrapped stance phases (they enter no expression)."""
-        # A stance phase that wraps around the horizon is an earlier one moved by the
-        # stride: its own foothold entries enter no expression. Fixed, IPOPT drops them;
-        # free, they made the KKT matrix singular (Hessian regularization every
-        # iteration, an extra factorization per iteration).
-        fh = ctx.var.index("footholds", 0)
-        for j in ctx.wrap:
-            lbw[fh.start + 2 * j:fh.start + 2 * j + 2] = 0.0
-            ubw[fh.start + 2 * j:fh.start + 2 * j + 2] = 0.0
