@@ -4,7 +4,7 @@ This table is the one source of truth for gait names: :data:`GAIT_NAMES`,
 :meth:`trajopt.GaitSchedule.named` and the command-line help read it, so adding a
 gait is one entry here.
 
-Default duty factors (chosen here; the issue leaves them open):
+Default duty factors (a design choice of this table):
 
 - ``trot`` 0.6 — diagonal pairs (LF+RH, RF+LH) half a period apart; 0.6 gives two
   short four-foot support phases per cycle (10 % of the period each), so touchdown

@@ -34,7 +34,7 @@ def case(request):
         ref, report = optimizer().solve(FREQUENCY, SPEED, mu=MU, warm=False)
     elif name == "solo12":  # its knot functions are compiled once for every solo12 case
         ref, report = trajopt.solve(robot, gait, FREQUENCY, cycles, SPEED, mu=MU)
-    else:  # the VM: compiling for one solve costs more than it saves (test_ocp_knots.py)
+    else:  # the VM: compiling for one solve costs more than it saves (ocp/test_ocp_knots.py)
         ref, report = trajopt.solve(robot, gait, FREQUENCY, cycles, SPEED, mu=MU,
                                     settings=KinodynamicSettings(codegen=False))
     return robot, ref, report

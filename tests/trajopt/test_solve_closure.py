@@ -21,7 +21,7 @@ FREQUENCY, SPEED = 1.5, (0.1, 0.0, 0.0)
 def solved():
     robot = models.load("fivebar12")
     # The knot functions in CasADi's VM: compiling them for this one robot would cost more
-    # than it saves here (tests/trajopt/test_ocp_knots.py checks VM = compiled = inlined).
+    # than it saves here (tests/trajopt/ocp/test_ocp_knots.py checks VM = compiled = inlined).
     ref, report = trajopt.solve("fivebar12", gait="trot", frequency=FREQUENCY, cycles=1,
                                 speed=SPEED, settings=KinodynamicSettings(codegen=False))
     return robot, ref, report

@@ -27,7 +27,7 @@ The heavy per-knot expressions (feet, CoM, momentum, RNEA) are one function per 
 type (:mod:`trajopt.ocp.knots`), differentiated once and composed by the chain rule
 (:mod:`trajopt.ocp.derivatives`), compiled with gcc and cached on disk
 (:mod:`trajopt.codegen`); ``per_knot=False`` inlines them into one SX graph instead
-(the same NLP, checked in tests/trajopt/test_ocp_knots.py; 15–20 s to build).
+(the same NLP, checked in tests/trajopt/ocp/test_ocp_knots.py; 15–20 s to build).
 """
 
 from __future__ import annotations

@@ -11,8 +11,13 @@ the step clipped to ``max_step`` and ``q_l`` to the joint limits, until
 all knots and legs is one batched numpy call per iteration and Pinocchio runs one
 ``computeJointJacobians`` + ``updateFramePlacements`` per unconverged knot (all four
 feet), instead of ``41 × 4`` separate leg solves with their Python overhead
-(≈ 55 ms → a few ms for a solo12 trot). Every knot starts from the nominal posture,
-so the answer does not depend on the order of the knots.
+(≈ 55 ms → a few ms for a solo12 trot). In :func:`trajectory_ik` every knot starts
+from the nominal posture, so its answer does not depend on the order of the knots.
+
+:func:`knot_joints` picks the solver: :func:`trajectory_ik` for open-chain legs; for a
+robot with loop closures (e.g. five-bar legs) the whole-body IK knot by knot,
+each knot seeded with the previous knot's solution — that answer does depend on the
+knot order.
 """
 
 from __future__ import annotations
@@ -124,7 +129,12 @@ def solved(residuals: np.ndarray) -> np.ndarray:
 
 def knot_joints(robot: Robot, bases: np.ndarray, feet: np.ndarray,
             data: pin.Data) -> tuple[np.ndarray, np.ndarray]:
-    """Joint angles of every knot: batched leg IK, closed-chain IK knot by knot."""
+    """Joint angles of every knot: batched leg IK, closed-chain IK knot by knot.
+
+    Open chains: :func:`trajectory_ik` (each knot from the nominal posture). Closed
+    chains: :func:`models.ik.whole_body_ik` at knots ``0, 1, …`` in order, knot ``k``
+    seeded with the solution at knot ``k − 1`` (knot 0 with the nominal posture).
+    """
     if not robot.loop_closures:
         return trajectory_ik(robot, bases, feet, data=data)
     q = np.zeros((len(bases), robot.nq))

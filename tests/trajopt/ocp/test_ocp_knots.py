@@ -1,4 +1,4 @@
-"""Per-knot functions + chain rule (trajopt.ocp.knots/ocp_derivatives) = the inlined NLP.
+"""Per-knot functions + chain rule (trajopt.ocp.knots/derivatives) = the inlined NLP.
 
 The kinodynamic NLP built from one function per knot type, with its gradient, Jacobian
 and Hessian composed by the chain rule (in CasADi's virtual machine and compiled), must
