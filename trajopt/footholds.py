@@ -130,15 +130,6 @@ class BasePath:
                          self.yaw0 + dyaw])
 
 
-@dataclass(frozen=True)
-class StanceInterval:
-    """One stance of one foot: ``[t_touchdown, t_liftoff]`` at ``foothold``."""
-
-    t_touchdown: float
-    t_liftoff: float
-    foothold: np.ndarray
-
-
 def stance_intervals(
     gait: GaitSchedule, leg: int, t0: float, t1: float, t_start: float | None
 ) -> list[tuple[float, float]]:

@@ -51,7 +51,7 @@ class SampleBuffer:
     """A preallocated, mutable :class:`ReferenceSample` for :meth:`Reference.sample_into`.
 
     Same attributes, as views into one array that every ``sample_into`` overwrites
-    (copy what you keep; :meth:`freeze` returns an independent sample).
+    (copy what you keep).
 
     Args:
         nq: Configuration size.
@@ -65,10 +65,6 @@ class SampleBuffer:
         (self.q, self.v, self.a, self.p_feet, self.v_feet, self.a_feet, self.f_feet,
          self.tau) = sample_views(self.flat, nq, nv)
         self.contact = np.zeros(4, bool)
-
-    def freeze(self) -> ReferenceSample:
-        """An independent :class:`ReferenceSample` with the current values."""
-        return frozen_sample(self.t, self.flat.copy(), self.contact.copy(), self.nq, self.nv)
 
 
 def frozen_sample(t: float, flat: np.ndarray, contact: np.ndarray, nq: int, nv: int
