@@ -6,9 +6,10 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc.models.robot import Robot
-from quadwbc.trajopt.ocp.numeric_coordinates import from_pinocchio, np_rot_z
+from quadwbc.trajopt.ocp.numeric_coordinates import from_pinocchio
 from quadwbc.trajopt.ocp.schedule import KnotSchedule
 from quadwbc.trajopt.reference import Reference
+from quadwbc.trajopt.rotation import np_rot_z
 
 
 def guess_from_reference(robot: Robot, reference: Reference, schedule: KnotSchedule,

@@ -9,11 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-
-def np_rot_z(a: float) -> np.ndarray:
-    """Numeric rotation about the world z axis by ``a`` [rad]."""
-    c, s = np.cos(a), np.sin(a)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+from quadwbc.trajopt.rotation import np_rot_z
 
 
 def _rpy_rate_matrix(rpy: np.ndarray) -> np.ndarray:

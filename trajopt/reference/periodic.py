@@ -14,12 +14,7 @@ import numpy as np
 
 from quadwbc.trajopt.errors import InvalidReference
 from quadwbc.trajopt.reference.validation import ARRAYS
-
-
-def rot_z(angle: float) -> np.ndarray:
-    """Rotation about z by ``angle`` [rad] (``math`` trigonometry)."""
-    c, s = math.cos(angle), math.sin(angle)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+from quadwbc.trajopt.rotation import np_rot_z
 
 
 def stride_motion(p0: np.ndarray, stride) -> tuple[float, np.ndarray, np.ndarray]:
@@ -32,7 +27,7 @@ def stride_motion(p0: np.ndarray, stride) -> tuple[float, np.ndarray, np.ndarray
     d = np.array([dx, dy])
     if abs(dyaw) < 1e-12:
         return 0.0, d, p0
-    R2 = rot_z(dyaw)[:2, :2]
+    R2 = np_rot_z(dyaw)[:2, :2]
     c = np.linalg.solve(np.eye(2) - R2, p0 + d - R2 @ p0)
     return dyaw, c, p0
 
@@ -72,7 +67,7 @@ def repeat(ref, periods: int) -> tuple[dict, float, tuple[float, float, float]]:
             q[:, :2] += k * c
             p_feet[..., :2] += k * c
         else:
-            R = rot_z(k * dyaw)
+            R = np_rot_z(k * dyaw)
             q[:, :2] = (q[:, :2] - c) @ R[:2, :2].T + c
             p_feet[..., :2] = (p_feet[..., :2] - c) @ R[:2, :2].T + c
             for arr in vectors.values():
@@ -88,6 +83,6 @@ def repeat(ref, periods: int) -> tuple[dict, float, tuple[float, float, float]]:
     if dyaw == 0.0:
         d = periods * c
     else:  # G^periods moves the first base position by R_n (p0 − c) + c − p0
-        d = rot_z(periods * dyaw)[:2, :2] @ (p0 - c) + c - p0
+        d = np_rot_z(periods * dyaw)[:2, :2] @ (p0 - c) + c - p0
     stride = (float(d[0]), float(d[1]), periods * float(ref.stride[2]))
     return arrays, periods * ref.period, stride

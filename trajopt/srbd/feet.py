@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from quadwbc.trajopt.ocp.numeric_coordinates import np_rot_z
+from quadwbc.trajopt.rotation import np_rot_z
 from quadwbc.trajopt.srbd.context import SRBDContext
 
 

@@ -36,12 +36,12 @@ from quadwbc.trajopt.ocp.costs.cost_sum import CostSum
 from quadwbc.trajopt.ocp.costs.force_regularization import ForceRegularization
 from quadwbc.trajopt.ocp.costs.smoothness import Smoothness
 from quadwbc.trajopt.ocp.costs.velocity_tracking import VelocityTracking
-from quadwbc.trajopt.ocp.numeric_coordinates import np_rot_z
 from quadwbc.trajopt.ocp.output import build_reference
 from quadwbc.trajopt.ocp.parameters import PARAMETER_NAMES
 from quadwbc.trajopt.ocp.problem import OCPProblem
 from quadwbc.trajopt.ocp.schedule import KnotSchedule
 from quadwbc.trajopt.ocp.settings import KinodynamicSettings
+from quadwbc.trajopt.rotation import np_rot_z
 from quadwbc.trajopt.srbd.context import SRBDContext
 from quadwbc.trajopt.srbd.feet import foot_trajectory
 from quadwbc.trajopt.srbd.ik import knot_joints, solved
