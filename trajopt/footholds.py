@@ -43,14 +43,25 @@ class SpeedProfile:
     t_start: float = -math.inf
     ramp_time: float = 0.0
 
-    def scale(self, t: float) -> tuple[float, float]:
-        """Ramp value ``r(t)`` and its derivative."""
+    def scale_derivatives(self, t: float) -> tuple[float, float, float]:
+        """Ramp value ``r(t) = σ((t − t_start) / T)`` and its first two derivatives.
+
+        ``r = 0`` before ``t_start``, ``1`` from ``t_start + T`` on (or at once for
+        ``T = ramp_time ≤ 0``), ``σ`` the quintic smoothstep in between:
+        ``ṙ = σ'/T``, ``r̈ = σ''/T²``.
+        """
         if t < self.t_start:
-            return 0.0, 0.0
-        if self.ramp_time <= 0.0 or t >= self.t_start + self.ramp_time:
-            return 1.0, 0.0
-        s, ds, _ = smoothstep5((t - self.t_start) / self.ramp_time)
-        return s, ds / self.ramp_time
+            return 0.0, 0.0, 0.0
+        T = self.ramp_time
+        if T <= 0.0 or t >= self.t_start + T:
+            return 1.0, 0.0, 0.0
+        s, ds, dds = smoothstep5((t - self.t_start) / T)
+        return s, ds / T, dds / (T * T)
+
+    def scale(self, t: float) -> tuple[float, float]:
+        """Ramp value ``r(t)`` and its derivative (:meth:`scale_derivatives`)."""
+        s, ds, _ = self.scale_derivatives(t)
+        return s, ds
 
     def twist(self, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Body twist ``(vx, vy, ω)`` at ``t`` and its time derivative."""

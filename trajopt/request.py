@@ -18,6 +18,7 @@ from quadwbc.trajopt.footholds import SPEED_EXPECTED, speed_triple, twist_displa
 from quadwbc.trajopt.gait import GaitSchedule
 from quadwbc.trajopt.ocp.closure import supported
 from quadwbc.trajopt.request_limits import RequestLimits
+from quadwbc.trajopt.swing import default_clearance
 
 #: The problem modes of :func:`trajopt.solve`.
 MODES = ("kinodynamic", "srbd")
@@ -82,7 +83,8 @@ def check_request(robot: Robot | str, gait: str = "trot", frequency: float = 1.5
     schedule = GaitSchedule.named(gait, float(frequency), duty_factor)
     limits = RequestLimits(robot)
     limits.check_reach(schedule, speed)
-    limits.check_swing(schedule, 0.15 * limits.leg_length if clearance is None else clearance)
+    limits.check_swing(schedule,
+                       default_clearance(limits.leg_length) if clearance is None else clearance)
 
 
 def check_problem(robot: Robot | str, mode: str, cycles: int) -> Robot:

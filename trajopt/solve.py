@@ -56,6 +56,7 @@ from quadwbc.trajopt.request import (
 )
 from quadwbc.trajopt.request_limits import RequestLimits
 from quadwbc.trajopt.srbd.problem import build_srbd
+from quadwbc.trajopt.swing import default_clearance
 
 __all__ = ["MODES", "TrajectoryOptimizer", "check_request", "solve", "stride_of"]
 
@@ -135,7 +136,7 @@ class TrajectoryOptimizer:
 
     def default_clearance(self) -> float:
         """Swing apex above the ground when none is given: 15 % of the leg length [m]."""
-        return 0.15 * self._limits.leg_length
+        return default_clearance(self._limits.leg_length)
 
     def solve(self, frequency: float = 1.5, speed: Sequence[float] = (0.3, 0.0, 0.0), *,
               clearance: float | None = None, mu: float = 0.6,

@@ -17,6 +17,15 @@ import math
 
 import numpy as np
 
+#: Default swing apex above the ground as a fraction of the leg length (the
+#: optimizer's, the request check's and the heuristic generator's default clearance).
+DEFAULT_CLEARANCE_RATIO = 0.15
+
+
+def default_clearance(leg_length: float) -> float:
+    """``DEFAULT_CLEARANCE_RATIO × leg_length`` [m]: the swing apex when none is given."""
+    return DEFAULT_CLEARANCE_RATIO * leg_length
+
 
 def smoothstep5(s: float) -> tuple[float, float, float]:
     """Quintic smoothstep σ(s) and its first two derivatives (s clipped to [0, 1])."""

@@ -6,8 +6,7 @@ import math
 
 import numpy as np
 
-from quadwbc.trajopt.footholds import SpeedProfile
-from quadwbc.trajopt.swing import elliptical_swing, smoothstep5
+from quadwbc.trajopt.swing import elliptical_swing
 
 
 def base_and_feet(robot, t, path, profile, sway, sway_ramp, legs, clearance, h, z_ground,
@@ -31,7 +30,7 @@ def base_and_feet(robot, t, path, profile, sway, sway_ramp, legs, clearance, h, 
         if sway is not None:
             d, dd, ddd = sway(tk)
             if sway_ramp is not None:
-                s0, s1, s2 = ramp(sway_ramp, tk)
+                s0, s1, s2 = sway_ramp.scale_derivatives(tk)
                 d, dd, ddd = s0 * d, s0 * dd + s1 * d, s0 * ddd + 2 * s1 * dd + s2 * d
             if bounce is not None:
                 b0, b1, b2 = (x[0] for x in bounce(tk))
@@ -53,17 +52,6 @@ def base_and_feet(robot, t, path, profile, sway, sway_ramp, legs, clearance, h, 
             PF[k, leg], VF[k, leg], AF[k, leg], C[k, leg] = foot_at(
                 ints, holds, clearance, tk)
     return Q, V, A, PF, VF, AF, C
-
-
-def ramp(profile: SpeedProfile, t: float) -> tuple[float, float, float]:
-    """A start-up ramp ``s(t)`` and its first two derivatives."""
-    if t < profile.t_start:
-        return 0.0, 0.0, 0.0
-    T = profile.ramp_time
-    if t >= profile.t_start + T:
-        return 1.0, 0.0, 0.0
-    s, ds, dds = smoothstep5((t - profile.t_start) / T)
-    return s, ds / T, dds / (T * T)
 
 
 def foot_at(ints, holds, clearance, t):

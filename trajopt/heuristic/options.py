@@ -8,6 +8,7 @@ from dataclasses import dataclass
 from quadwbc.trajopt.errors import InvalidHeuristicParameter
 from quadwbc.trajopt.footholds import SPEED_EXPECTED, speed_triple
 from quadwbc.trajopt.gait import GaitSchedule
+from quadwbc.trajopt.swing import DEFAULT_CLEARANCE_RATIO
 
 
 @dataclass(frozen=True)
@@ -64,7 +65,7 @@ class HeuristicOptions:
 
     base_height: float | None = None
     clearance: float | None = None
-    clearance_ratio: float = 0.15
+    clearance_ratio: float = DEFAULT_CLEARANCE_RATIO
     stand_time: float = 0.0
     ramp_time: float = 0.0
     moment_weight: float = 1e3
