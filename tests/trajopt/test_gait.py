@@ -94,12 +94,27 @@ def test_stand_duty_factor_must_be_one_and_bad_offsets():
         GaitSchedule("x", 1.0, 0.5, (0.0, 0.5))
 
 
+#: The registry's documented gaits, written out (legs LF, RF, LH, RH).
+EXPECTED_GAITS = {
+    "trot": ((0.0, 0.5, 0.5, 0.0), 0.6),
+    "pace": ((0.0, 0.5, 0.0, 0.5), 0.6),
+    "bound": ((0.0, 0.0, 0.5, 0.5), 0.6),
+    "walk": ((0.75, 0.25, 0.0, 0.5), 0.75),
+    "stand": ((0.0, 0.0, 0.0, 0.0), 1.0),
+}
+
+
 def test_the_registry_is_the_one_source_of_gait_names():
     from quadwbc.trajopt import GAITS
 
-    assert GAIT_NAMES == tuple(GAITS)
-    for name, pattern in GAITS.items():
+    assert GAIT_NAMES == tuple(GAITS) == tuple(EXPECTED_GAITS)
+    for name, (offsets, duty) in EXPECTED_GAITS.items():
         g = GaitSchedule.named(name)
-        assert g.phase_offsets == pattern.phase_offsets
-        assert g.duty_factor == pattern.duty_factor
-        assert pattern.description
+        assert g.phase_offsets == offsets, name
+        assert g.duty_factor == duty, name
+        assert GAITS[name].description
+    # the walk's touchdowns come LH, LF, RH, RF, a quarter period apart
+    walk = GaitSchedule.named("walk", 1.0)
+    firsts = [walk.touchdown_times(leg, 0.0, 1.0)[0] for leg in range(4)]
+    assert np.argsort(firsts).tolist() == [2, 0, 3, 1]
+    np.testing.assert_allclose(np.diff(np.sort(firsts)), 0.25, atol=1e-12)
