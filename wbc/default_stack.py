@@ -29,6 +29,7 @@ from quadwbc.wbc.constraints import (
     TorqueLimits,
 )
 from quadwbc.wbc.contact_schedule import has_line_support
+from quadwbc.wbc.errors import WBCConfigError
 from quadwbc.wbc.layout import VariableLayout
 from quadwbc.wbc.stack import Stack
 from quadwbc.wbc.tasks import (
@@ -52,10 +53,24 @@ def robot_layout(robot: Robot) -> VariableLayout:
 
 
 def joint_torque_limits(robot: Robot, config: WBCConfig) -> np.ndarray:
-    """Torque limit of every joint [N·m]: the config's or the robot's, 0 on passive joints."""
+    """Torque limit of every joint [N·m]: the config's or the robot's, 0 on passive joints.
+
+    Raises:
+        WBCConfigError: The config gives a number of limits other than ``robot.nj``, or
+            an actuated joint's limit is not > 0.
+    """
     c = config.torque_limits.tau_max
+    if c is not None and len(c) != robot.nj:
+        raise WBCConfigError("tau_max", f"needs {robot.nj} limits for {robot.name}, got {len(c)}")
     tau = np.asarray(c if c is not None else robot.tau_max, float)
-    return np.where(robot.actuated, tau, 0.0)
+    actuated = np.asarray(robot.actuated, bool)
+    bad = np.nonzero(~(tau > 0) & actuated)[0]
+    if len(bad):
+        j = int(bad[0])
+        raise WBCConfigError(
+            "tau_max", f"joint {robot.joint_names[j]!r} of {robot.name} has torque limit "
+            f"{float(tau[j])!r} N·m; every limit must be > 0")
+    return np.where(actuated, tau, 0.0)
 
 
 def default_stack(robot: Robot, config: WBCConfig | None = None,
@@ -70,21 +85,27 @@ def default_stack(robot: Robot, config: WBCConfig | None = None,
             None: no line supports.
 
     Returns:
-        A new :class:`Stack` the caller may change before handing it to the controller.
+        A new :class:`Stack` the caller may change before handing it to the controller;
+        ``stack.config`` records the config it was built from (``WBCConfig()`` for
+        None), which the controller then uses for its own settings.
+
+    Raises:
+        WBCConfigError: Bad torque limits (:func:`joint_torque_limits`).
     """
     c = WBCConfig() if config is None else config
     g = float(np.linalg.norm(robot.gravity))
     weight = robot.weight
     L = leg_length(robot)
     layout = robot_layout(robot)
-    stack = Stack()
+    stack = Stack(config=c)
 
     bp = c.base_pose
     a_max = g * (c.friction.mu_effective * math.cos(math.pi / c.friction.facets)
                  if bp.max_horizontal_acceleration_per_g is None
                  else bp.max_horizontal_acceleration_per_g)
     stack.add_task("base", BasePoseTask(
-        bp.kp_lin, bp.kd_lin, bp.kp_ang, bp.kd_ang, bp.w_orientation / bp.w_position,
+        bp.kp_lin, bp.kd_lin, bp.kp_ang, bp.kd_ang,
+        orientation_weight=bp.w_orientation / bp.w_position,
         max_position_error=bp.max_position_error_per_leg_length * L,
         max_horizontal_acceleration=a_max), bp.w_position)
 

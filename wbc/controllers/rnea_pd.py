@@ -35,6 +35,7 @@ from quadwbc.models.closed_chain import ClosedChainKinematics
 from quadwbc.models.kinematics import leg_length
 from quadwbc.trajopt.external_forces import external_forces
 from quadwbc.trajopt.reference_source import ReferenceSource
+from quadwbc.wbc.controllers.reference_check import check_reference
 from quadwbc.wbc.errors import WBCConfigError
 
 #: Keys of :meth:`RneaPdController.diagnostics`, in order.
@@ -114,18 +115,7 @@ class RneaPdController:
                  config: RneaPdConfig | None = None):
         self.robot = robot
         self.config = config = config or RneaPdConfig()
-        if not isinstance(reference, ReferenceSource):
-            raise WBCConfigError("reference", "a trajopt.Reference is required (a "
-                                 "trajopt.ReferenceSource: robot_name, t, contact, period, "
-                                 "sample(t))")
-        if reference.robot_name != robot.name:
-            raise WBCConfigError(
-                "reference", f"made for robot {reference.robot_name!r}, not {robot.name!r}"
-            )
-        nq = len(reference.sample(float(np.asarray(reference.t)[0])).q)
-        if nq != robot.nq:
-            raise WBCConfigError("reference", f"has nq = {nq}, {robot.name} has {robot.nq}")
-        self.reference = reference
+        self.reference = check_reference(robot, reference)
         nj = robot.nj
         scale = robot.weight * leg_length(robot)
         kp = config.kp if config.kp is not None else config.kp_scale * scale

@@ -9,7 +9,7 @@ activations). :data:`DIAGNOSTIC_KEYS` is that tuple for :func:`wbc.default_stack
 from __future__ import annotations
 
 from quadwbc.models import LEG_NAMES
-from quadwbc.wbc.stack import Stack
+from quadwbc.wbc.stack import Stack, task_error_names
 
 #: Outcome of the tick and of the QP, and the fallback counters.
 SOLVER_KEYS: tuple[str, ...] = (
@@ -23,11 +23,6 @@ OUTPUT_KEYS: tuple[str, ...] = (
     *(f"f_{leg}_{c}" for leg in LEG_NAMES for c in "xyz"),
     *(f"activation_{leg}" for leg in LEG_NAMES),
 )
-
-
-def task_error_names(name: str, error_names: tuple[str, ...]) -> tuple[str, ...]:
-    """Diagnostic names of a task registered as ``name`` (``err_<name>[_<error>]``)."""
-    return tuple(f"err_{name}_{e}" if e else f"err_{name}" for e in error_names)
 
 
 def diagnostic_names(stack: Stack) -> tuple[str, ...]:

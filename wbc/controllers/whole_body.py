@@ -14,6 +14,7 @@ from quadwbc.wbc.builder import ProblemBuilder
 from quadwbc.wbc.config import WBCConfig
 from quadwbc.wbc.contact_schedule import ContactBlender
 from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.controllers.reference_check import check_reference
 from quadwbc.wbc.controllers.wbc_diagnostics import (
     SOLVER_KEYS,
     diagnostic_names,
@@ -55,13 +56,24 @@ class WholeBodyController:
     any). Each case is counted (``fallback_count``, ``relaxed_count``,
     ``held_count``); torques are always finite and clipped to the limits.
 
+    Config and stack: the controller's own settings (torque clip, contact blending,
+    solver, fallback) come from one ``WBCConfig``, the one the stack was built from.
+    Without ``stack`` it builds ``default_stack(robot, config, reference)``. With a
+    stack from :func:`wbc.default_stack` (``stack.config`` recorded), ``config`` must
+    be None or equal to ``stack.config`` — a different config would silently not reach
+    the stack's tasks and constraints (mu, weights, contact mode, torque limits), so it
+    raises. A stack composed from scratch (``stack.config`` None) runs with ``config``
+    (defaults when None); its ``TorqueLimits``, if any, are the caller's to match.
+
     Args:
         robot: The robot.
-        config: Settings of the default stack, torque limits, contacts and solver.
+        config: Settings of the default stack, torque limits, contacts and solver (None:
+            ``stack.config`` or the defaults).
         reference: A :class:`trajopt.ReferenceSource` made for ``robot`` (e.g. a
             ``trajopt.Reference``).
         stack: The tasks and constraints to solve (default:
             ``default_stack(robot, config, reference)``). It belongs to this controller:
+            the controller locks it (a later change raises, build a new controller) and
             each task's ``errors`` becomes a view of the diagnostics row.
 
     Attributes:
@@ -71,11 +83,20 @@ class WholeBodyController:
     Raises:
         WBCConfigError: Passive joints without loop closures, non-positive torque
             limits of actuated joints, a reference that is not a ``ReferenceSource``, is
-            for another robot or has a flight phase when ``allow_flight_phase`` is off.
+            for another robot or has a flight phase when ``allow_flight_phase`` is off; a
+            ``config`` different from ``stack.config``; a stack already in use by a
+            controller (or holding a task object that is).
     """
 
     def __init__(self, robot: Robot, config: WBCConfig | None = None,
                  reference: ReferenceSource | None = None, stack: Stack | None = None):
+        if stack is not None and stack.config is not None:
+            if config is not None and config != stack.config:
+                raise WBCConfigError(
+                    "config", "differs from the config the stack was built from "
+                    "(stack.config); pass config=None or the same config, or build the "
+                    "stack with default_stack(robot, config, reference)")
+            config = stack.config
         config = WBCConfig() if config is None else config
         self.robot, self.config, self.reference = robot, config, reference
         self._validate()
@@ -85,6 +106,7 @@ class WholeBodyController:
         self.state = RobotState(robot)
         self.ctx = TickContext(state=self.state, layout=self.layout, weight=self.weight)
         self.stack = default_stack(robot, config, reference) if stack is None else stack
+        self.stack.lock()
         self.builder = ProblemBuilder(self.layout, self.stack)
         qp = config.qp
         self.backend = make_backend(qp.name, eps_abs=qp.eps_abs, max_iter=qp.max_iter)
@@ -126,31 +148,13 @@ class WholeBodyController:
 
     # -- validation -------------------------------------------------------------------
     def _validate(self) -> None:
-        robot, ref, c = self.robot, self.reference, self.config
-        if ref is None:
-            raise WBCConfigError("reference", "a trajopt.Reference is required (got None)")
-        if not isinstance(ref, ReferenceSource):
-            raise WBCConfigError(
-                "reference", f"a {type(ref).__name__} is not a trajopt.ReferenceSource "
-                "(robot_name, t, contact, period, sample(t)); pass a trajopt.Reference")
+        robot, c = self.robot, self.config
+        ref = check_reference(robot, self.reference)
         if not np.all(robot.actuated) and not robot.loop_closures:
             raise WBCConfigError(
                 "robot", f"{robot.name} has passive joints but no loop closures; the WBC "
                 "supports fully actuated trees or closed chains (Robot.loop_closures)")
-        if ref.robot_name != robot.name:
-            raise WBCConfigError("reference",
-                                 f"made for robot {ref.robot_name!r}, not {robot.name!r}")
-        tau_max = c.torque_limits.tau_max
-        if tau_max is not None and len(tau_max) != robot.nj:
-            raise WBCConfigError(
-                "tau_max", f"needs {robot.nj} limits for {robot.name}, got {len(tau_max)}")
-        tau = np.asarray(tau_max if tau_max is not None else robot.tau_max, float)
-        bad = np.nonzero(~(tau > 0) & np.asarray(robot.actuated, bool))[0]
-        if len(bad):
-            j = int(bad[0])
-            raise WBCConfigError(
-                "tau_max", f"joint {robot.joint_names[j]!r} of {robot.name} has torque limit "
-                f"{float(tau[j])!r} N·m; every limit must be > 0")
+        joint_torque_limits(robot, c)  # raises on bad limits
         contact = np.asarray(ref.contact, bool)
         flight = ~np.any(contact, axis=1)
         if np.any(flight) and not c.contact.allow_flight_phase:
