@@ -82,14 +82,14 @@ def base_pose_targets(R: np.ndarray, v: np.ndarray, p: np.ndarray, q_ref: np.nda
 
 
 @numba.njit(**NJIT)
-def line_weights(R: np.ndarray, P: np.ndarray, Pr: np.ndarray, a: np.ndarray, w_lin: float,
+def line_weights(R: np.ndarray, P: np.ndarray, Pr: np.ndarray, a: np.ndarray,
                  line_weight: float, w: np.ndarray) -> None:
     """Horizontal base-position row weights across a line of stance feet, in place.
 
     With the feet in the heading frame (yaw of ``R``), ``σ²`` the activation-weighted
     variance of the stance feet's x (y) and ``σ²_ref`` the plain variance of the four
-    reference feet's: ``w[0] (w[1]) = w_lin · clip(σ² / (0.25 σ²_ref), line_weight, 1)``
-    (``w_lin`` on both when no foot is active). The scalar arithmetic of
+    reference feet's: ``w[0] (w[1]) = clip(σ² / (0.25 σ²_ref), line_weight, 1)``
+    (1 on both when no foot is active). The scalar arithmetic of
     ``BasePoseTask``'s line weights, in one call.
     """
     c, sn = R[0, 0], R[1, 0]
@@ -110,12 +110,12 @@ def line_weights(R: np.ndarray, P: np.ndarray, Pr: np.ndarray, a: np.ndarray, w_
         rxx += xr * xr
         ryy += yr * yr
     if sa <= 1e-9:
-        w[0] = w_lin
-        w[1] = w_lin
+        w[0] = 1.0
+        w[1] = 1.0
         return
     var_x = sxx / sa - (sx / sa) ** 2
     var_y = syy / sa - (sy / sa) ** 2
     ref_x = max(rxx / 4 - (rx / 4) ** 2, 1e-12)
     ref_y = max(ryy / 4 - (ry / 4) ** 2, 1e-12)
-    w[0] = w_lin * min(1.0, max(line_weight, var_x / (0.25 * ref_x)))
-    w[1] = w_lin * min(1.0, max(line_weight, var_y / (0.25 * ref_y)))
+    w[0] = min(1.0, max(line_weight, var_x / (0.25 * ref_x)))
+    w[1] = min(1.0, max(line_weight, var_y / (0.25 * ref_y)))

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numba
 import numpy as np
 
-from quadwbc.wbc.kernels.options import NJIT
+from quadwbc.wbc.kernels.options import INF, NJIT
 
 
 @numba.njit(**NJIT)
@@ -37,13 +37,13 @@ def normal_bounds(activation: np.ndarray, stance: np.ndarray, f_min: float, f_ma
                   free_in_swing: bool, l: np.ndarray, u: np.ndarray) -> None:
     """Normal-force bounds ``l_i = s_i f_min``, ``u_i = s_i f_max``.
 
-    With ``free_in_swing`` a swing foot gets ``∓1e20`` (no bound): its force is then
+    With ``free_in_swing`` a swing foot gets ``∓INF`` (no bound): its force is then
     fixed to zero by ``contact_rows``.
     """
     for i in range(4):
         if free_in_swing and not stance[i]:
-            l[i] = -1e20
-            u[i] = 1e20
+            l[i] = -INF
+            u[i] = INF
         else:
             l[i] = activation[i] * f_min
             u[i] = activation[i] * f_max
@@ -53,9 +53,9 @@ def normal_bounds(activation: np.ndarray, stance: np.ndarray, f_min: float, f_ma
 def facet_bounds(stance: np.ndarray, facets: int, free_in_swing: bool, u: np.ndarray) -> None:
     """Upper bounds of the friction facets.
 
-    0, or ``1e20`` (no bound) for a swing foot when ``free_in_swing``.
+    0, or ``INF`` (no bound) for a swing foot when ``free_in_swing``.
     """
     for i in range(4):
-        ui = 1e20 if free_in_swing and not stance[i] else 0.0
+        ui = INF if free_in_swing and not stance[i] else 0.0
         for k in range(facets):
             u[facets * i + k] = ui

@@ -12,11 +12,11 @@ from quadwbc.wbc.kernels.rotation import quat_to_rot
 
 
 @numba.njit(**NJIT)
-def swing_weights(stance: np.ndarray, weight: float, w: np.ndarray) -> bool:
-    """``w`` = ``weight`` on swing feet's rows, 0 on stance feet's; any foot in swing."""
+def swing_weights(stance: np.ndarray, w: np.ndarray) -> bool:
+    """``w`` = 1 on swing feet's rows, 0 on stance feet's; any foot in swing."""
     any_swing = False
     for i in range(4):
-        wi = 0.0 if stance[i] else weight
+        wi = 0.0 if stance[i] else 1.0
         any_swing = any_swing or not stance[i]
         for k in range(3):
             w[3 * i + k] = wi

@@ -43,38 +43,64 @@ class BasePoseTask(Task):
         max_position_error: Clip of the horizontal position error [m].
         max_horizontal_acceleration: Clip of the horizontal ``p̈_des`` [m/s²].
         line_weight: Floor of the horizontal position rows' weight on a line support.
+
+    The arguments after ``kd_ang`` are keyword-only. The gains, clips and
+    ``orientation_weight`` are read-only properties over what the kernel reads (build a
+    new task to change them); ``line_weight`` is read every tick.
     """
 
     diagonal = True
     error_names = ("position", "orientation")
 
-    def __init__(self, kp_lin: float, kd_lin: float, kp_ang: float, kd_ang: float,
+    def __init__(self, kp_lin: float, kd_lin: float, kp_ang: float, kd_ang: float, *,
                  orientation_weight: float = 1.0, max_position_error: float = math.inf,
                  max_horizontal_acceleration: float = math.inf, line_weight: float = 0.3):
         super().__init__(6)
-        self.max_position_error = max_position_error
-        self.max_horizontal_acceleration = max_horizontal_acceleration
-        self.kp_lin, self.kd_lin, self.kp_ang, self.kd_ang = kp_lin, kd_lin, kp_ang, kd_ang
-        self.orientation_weight = orientation_weight
         self._gains = np.array([kp_lin, kd_lin, kp_ang, kd_ang, max_position_error,
                                 max_horizontal_acceleration], float)
+        self._orientation_weight = float(orientation_weight)
         self.line_weight = line_weight
 
     @property
-    def position_error(self) -> float:
-        """``|p_ref − p|`` at the last update [m]."""
-        return float(self.errors[0])
+    def kp_lin(self) -> float:
+        """Position P gain [1/s²]."""
+        return float(self._gains[0])
 
     @property
-    def orientation_error(self) -> float:
-        """``|log3(R_ref Rᵀ)|`` at the last update [rad]."""
-        return float(self.errors[1])
+    def kd_lin(self) -> float:
+        """Position D gain [1/s]."""
+        return float(self._gains[1])
+
+    @property
+    def kp_ang(self) -> float:
+        """Orientation P gain [1/s²]."""
+        return float(self._gains[2])
+
+    @property
+    def kd_ang(self) -> float:
+        """Orientation D gain [1/s]."""
+        return float(self._gains[3])
+
+    @property
+    def max_position_error(self) -> float:
+        """Clip of the horizontal position error [m]."""
+        return float(self._gains[4])
+
+    @property
+    def max_horizontal_acceleration(self) -> float:
+        """Clip of the horizontal ``p̈_des`` [m/s²]."""
+        return float(self._gains[5])
+
+    @property
+    def orientation_weight(self) -> float:
+        """Weight of the orientation rows (written once, in ``setup``)."""
+        return self._orientation_weight
 
     def setup(self, layout: VariableLayout, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Identity on the six base accelerations."""
         A[:, :6] = np.eye(6)
         w[:3] = 1.0
-        w[3:] = self.orientation_weight
+        w[3:] = self._orientation_weight
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Desired base accelerations of this tick (see class docstring)."""
@@ -102,4 +128,4 @@ class BasePoseTask(Task):
         6.2° roll at 7 s; 1.0: 9.7 cm / 6.0°; 0.2 and 0.5 as good as 0.3).
         """
         line_weights(ctx.state.R_base, ctx.state.p_feet, ctx.ref.p_feet, ctx.activation,
-                     1.0, self.line_weight, w)
+                     self.line_weight, w)

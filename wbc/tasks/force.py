@@ -30,4 +30,4 @@ class ForceTask(Task):
 
     def update(self, ctx: TickContext, A: np.ndarray, b: np.ndarray, w: np.ndarray) -> None:
         """Write targets and the blended weights."""
-        force_rows(ctx.ref.f_feet, ctx.activation, self.weight_scale, 1.0, b, w)
+        force_rows(ctx.ref.f_feet, ctx.activation, self.weight_scale, b, w)

@@ -43,15 +43,17 @@ class SwingFootTask(Task):
         max_offset: Clip of the velocity term [m].
         deadband_position: Dead zone of the position error [m].
         deadband_velocity: Dead zone of the velocity error [m/s].
+
+    The arguments after ``kd`` are keyword-only. The foothold settings are read-only
+    properties over the array the kernel reads (build a new task to change them);
+    ``kp``, ``kd`` are read every tick.
     """
 
-    def __init__(self, kp: float, kd: float, foothold_kp: float = 0.0,
+    def __init__(self, kp: float, kd: float, *, foothold_kp: float = 0.0,
                  foothold_kv: float = 0.0, max_offset: float = math.inf,
                  deadband_position: float = 0.0, deadband_velocity: float = 0.0):
         super().__init__(12)
-        self.deadband_position, self.deadband_velocity = deadband_position, deadband_velocity
         self.kp, self.kd = kp, kd
-        self.foothold_kp, self.foothold_kv, self.max_offset = foothold_kp, foothold_kv, max_offset
         self.offset = np.zeros(3)
         self._d_lo = np.zeros((4, 3))
         self._was_stance = np.ones(4, bool)
@@ -59,6 +61,31 @@ class SwingFootTask(Task):
                                  deadband_velocity], float)
         self._p_des = np.zeros((4, 3))
         self._v_des = np.zeros((4, 3))
+
+    @property
+    def foothold_kp(self) -> float:
+        """Foothold shift per metre of base position error."""
+        return float(self._params[0])
+
+    @property
+    def foothold_kv(self) -> float:
+        """Foothold shift per m/s of base velocity error [s]."""
+        return float(self._params[1])
+
+    @property
+    def max_offset(self) -> float:
+        """Clip of the velocity term [m]."""
+        return float(self._params[2])
+
+    @property
+    def deadband_position(self) -> float:
+        """Dead zone of the position error [m]."""
+        return float(self._params[3])
+
+    @property
+    def deadband_velocity(self) -> float:
+        """Dead zone of the velocity error [m/s]."""
+        return float(self._params[4])
 
     def reset(self) -> None:
         """Forget lift-off offsets."""
@@ -69,12 +96,12 @@ class SwingFootTask(Task):
         """Write all four feet's rows at once; stance feet get weight 0."""
         s, ref = ctx.state, ctx.ref
         stance = ctx.stance
-        if not swing_weights(stance, 1.0, w):
+        if not swing_weights(stance, w):
             self._was_stance[:] = True
             self.errors[0] = 0.0
             return
         p_des, v_des = ref.p_feet, ref.v_feet
-        if self.foothold_kp or self.foothold_kv:
+        if self._params[0] or self._params[1]:
             p_des, v_des = self._p_des, self._v_des
             foothold_targets(s.R_base, s.v, s.p_base, ref.q, ref.v, ref.p_feet, ref.v_feet,
                              stance, self._was_stance, s.p_feet, self._d_lo,

@@ -44,11 +44,6 @@ class Task(ABC):
         self.dim = dim
         self.errors = np.zeros(len(self.error_names))
 
-    @property
-    def error(self) -> float:
-        """Sum of the error norms of the last update."""
-        return float(self.errors.sum())
-
     def reset(self) -> None:  # noqa: B027
         """Forget any state of a previous run (default: nothing)."""
 

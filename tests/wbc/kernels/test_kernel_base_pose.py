@@ -59,14 +59,14 @@ def test_line_weights_kernel_matches_weighted_variances():
         Pr = P + rng.normal(0.0, 0.02, (4, 3))
         a = rng.uniform(0.0, 1.0, 4) * (rng.uniform(size=4) < 0.7)
         w = np.zeros(6)
-        line_weights(R, P, Pr, a, 2.0, 0.3, w)
+        line_weights(R, P, Pr, a, 0.3, w)
         if a.sum() <= 1e-9:
-            np.testing.assert_array_equal(w[:2], 2.0)
+            np.testing.assert_array_equal(w[:2], 1.0)
             continue
         xy = P[:, :2] @ R[:2, :2]  # heading-frame coordinates
         xyr = Pr[:, :2] @ R[:2, :2]
         mean = a @ xy / a.sum()
         var = a @ (xy - mean) ** 2 / a.sum()
         var_ref = xyr.var(axis=0)
-        expect = 2.0 * np.clip(var / (0.25 * var_ref), 0.3, 1.0)
+        expect = np.clip(var / (0.25 * var_ref), 0.3, 1.0)
         np.testing.assert_allclose(w[:2], expect, rtol=1e-9, atol=1e-12)

@@ -14,8 +14,8 @@ def test_swing_weights_match_numpy():
     for _ in range(30):
         st = stance(rng)
         w = np.full(12, np.nan)
-        any_swing = swing_weights(st, 7.0, w)
-        np.testing.assert_array_equal(w, np.repeat(np.where(st, 0.0, 7.0), 3))
+        any_swing = swing_weights(st, w)
+        np.testing.assert_array_equal(w, np.repeat(np.where(st, 0.0, 1.0), 3))
         assert any_swing == bool(np.any(~st))
 
 

@@ -25,6 +25,6 @@ def test_force_rows_match_numpy():
         f_ref = rng.normal(0.0, 20.0, (4, 3))
         activation = rng.uniform(size=4)
         b, w = np.zeros(12), np.zeros(12)
-        force_rows(f_ref, activation, 24.5, 0.3, b, w)
+        force_rows(f_ref, activation, 24.5, b, w)
         np.testing.assert_allclose(b, f_ref.ravel() / 24.5, rtol=1e-15)
-        np.testing.assert_allclose(w, np.repeat(0.3 * activation, 3), rtol=1e-15)
+        np.testing.assert_allclose(w, np.repeat(activation, 3), rtol=1e-15)
