@@ -114,17 +114,25 @@ def closed_loop(robot, ref, controller, duration):
 
 
 def tick_parts(c, ticks):
-    """Time the phases of ``WholeBodyController.__call__``, in its order, per tick [µs]."""
+    """Time the phases of ``WholeBodyController.__call__``, in its order, per tick [µs].
+
+    Returns ``(parts, held)``: the phase times of the ticks that produced torques, and
+    the number of ticks skipped because ``__call__`` would hold the last command
+    (readings not finite, no QP answer or non-finite torques).
+    """
     parts = {k: [] for k in ("update_state (finite check, Pinocchio terms, foot Jacobians, "
                              "J̇v)", "sample_reference", "update_contacts (contact blend)",
                              "build (tasks, constraints, Hessian)",
                              "solve (QP update + solve, fallback)", "torques (RNEA + clip)")}
     keys = list(parts)
     pc = time.perf_counter
+    held = 0
     c.reset()
     for t, r in ticks:
         t0 = pc()
-        c.update_state(r)
+        if not c.update_state(r):
+            held += 1
+            continue
         t1 = pc()
         c.sample_reference(t)
         t2 = pc()
@@ -134,11 +142,13 @@ def tick_parts(c, ticks):
         t4 = pc()
         sol, _, _ = c.solve(p)
         t5 = pc()
-        c.torques(sol)
+        if sol is None or c.torques(sol) is None:  # HELD: no phase times for this tick
+            held += 1
+            continue
         t6 = pc()
         for k, a, b in zip(keys, (t0, t1, t2, t3, t4, t5), (t1, t2, t3, t4, t5, t6)):
             parts[k].append((b - a) * 1e6)
-    return {k: np.array(v) for k, v in parts.items()}
+    return {k: np.array(v) for k, v in parts.items()}, held
 
 
 def main() -> int:
@@ -164,7 +174,7 @@ def main() -> int:
     i_solve = wbc.DIAGNOSTIC_KEYS.index("qp_solve_time_us")
     row = np.zeros(len(wbc.DIAGNOSTIC_KEYS))
     parts = None
-    resets = rebuilds = 0
+    resets = rebuilds = held = 0
     for r in range(args.rounds):
         c = wbc.WholeBodyController(robot, cfg, reference=ref)
         c.reset()
@@ -179,7 +189,8 @@ def main() -> int:
         resets += c.backend.mu_resets
         rebuilds += c.backend.rebuilds
         d = c.diagnostics()
-        p = tick_parts(wbc.WholeBodyController(robot, cfg, reference=ref), ticks)
+        p, h = tick_parts(wbc.WholeBodyController(robot, cfg, reference=ref), ticks)
+        held += h
         parts = p if parts is None else {k: np.concatenate([parts[k], p[k]]) for k in p}
     times = np.array(times) * 1e6
     solve = np.array(solve)
@@ -200,7 +211,8 @@ def main() -> int:
           f"{np.median(times - solve):.1f} | {(times - solve).mean():.1f} | "
           f"{np.percentile(times - solve, 99):.1f} |")
     print()
-    print("the phases, timed separately on the same ticks (medians do not add up exactly):")
+    print("the phases, timed separately on the same ticks (medians do not add up exactly; "
+          f"{held} held ticks skipped):")
     print()
     print("| phase | median µs | mean µs |")
     print("|---|---|---|")

@@ -17,11 +17,12 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc.models import Robot
+from quadwbc.wbc.kernels.options import NJIT
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
 
-@numba.njit(cache=True, nogil=True, fastmath=False)
+@numba.njit(**NJIT)
 def closure_rows(A: np.ndarray, R_a: np.ndarray, p_a: np.ndarray, p_b: np.ndarray,
                  J_a: np.ndarray, J_b: np.ndarray, acc_a: np.ndarray, acc_b: np.ndarray,
                  v: np.ndarray, phi: np.ndarray, J: np.ndarray, dJv: np.ndarray) -> None:

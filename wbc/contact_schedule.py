@@ -98,7 +98,3 @@ class ContactBlender:
         """Set :attr:`stance`, :attr:`activation` and :attr:`swing_progress` at ``t`` [s]."""
         blend(self._local_time(t), self._td, self._lo, self._counts, self.blend_time,
               self.stance, self.activation, self.swing_progress, self.swing_duration)
-
-    def all_swing_times(self, t: np.ndarray, contact: np.ndarray) -> np.ndarray:
-        """Sample times at which all four feet are in swing (a flight phase)."""
-        return np.asarray(t)[~np.any(np.asarray(contact, bool), axis=1)]

@@ -117,13 +117,3 @@ class RobotState:
                         self.J_feet, self.v_feet)
         if self.closure is not None:
             self.closure.update(d, self.v)
-
-    @property
-    def v_base_world(self) -> np.ndarray:
-        """Linear velocity of the base origin in the world [m/s]."""
-        return self.R_base @ self.v[:3]
-
-    @property
-    def omega_base_world(self) -> np.ndarray:
-        """Angular velocity of the base in the world [rad/s]."""
-        return self.R_base @ self.v[3:6]

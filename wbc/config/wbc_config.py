@@ -143,16 +143,6 @@ class WBCConfig:
         return getattr(object.__getattribute__(self, part), key)
 
     @property
-    def mu(self) -> float:
-        """Friction coefficient assumed for the ground (``friction.mu``)."""
-        return self.friction.mu
-
-    @property
-    def friction_margin(self) -> float:
-        """Fraction removed from ``mu`` for the pyramid (``friction.margin``)."""
-        return self.friction.margin
-
-    @property
     def mu_effective(self) -> float:
         """Friction coefficient used by the pyramid, ``mu (1 - friction_margin)``."""
         return self.friction.mu_effective

@@ -7,10 +7,10 @@ from abc import ABC, abstractmethod
 import numpy as np
 
 from quadwbc.wbc.context import TickContext
+from quadwbc.wbc.kernels.options import INF
 from quadwbc.wbc.layout import VariableLayout
 
-#: Stand-in for an infinite bound (ProxQP and the qpsolvers conversion treat it as none).
-INF = 1e20
+__all__ = ["INF", "Constraint", "EqualityConstraint", "InequalityConstraint"]
 
 
 class Constraint(ABC):  # noqa: B024 (abstract through its two kinds)

@@ -119,8 +119,9 @@ class ServoTrotController:
         self._diag: dict[str, float] = {}
 
     def reset(self) -> None:
-        """Nothing to forget (the gait is a function of time)."""
+        """Forget the last set-points and diagnostics (the gait is a function of time)."""
         self._q_des = np.array(self.robot.q_nominal[7:])
+        self._diag = {}
 
     def foot_targets(self, t: float, roll: float = 0.0, pitch: float = 0.0) -> np.ndarray:
         """Foot targets ``(4, 2)`` in each leg plane (x forward, y down) [m]."""
