@@ -81,10 +81,11 @@ def test_foothold_feedback_defaults_follow_the_support_pattern():
     for name, kv, dz in (("trot", 0.35, (0.03, 0.3)), ("pace", t_capture, (0.0, 0.0))):
         ref = generate(robot, GaitSchedule.named(name, 1.5), speed=(0.3, 0, 0), duration=1.0)
         task = wbc.WholeBodyController(robot, wbc.WBCConfig(), reference=ref).stack["swing"]
-        assert task.foothold_kv == kv
-        assert (task.deadband_position, task.deadband_velocity) == dz
+        # what foothold_targets reads: (kp, kv, max_offset, deadband_p, deadband_v)
+        assert task._params[1] == task.foothold_kv == kv
+        assert (task._params[3], task._params[4]) == dz
     # an explicit value wins over the pattern's default
     ref = generate(robot, GaitSchedule.named("pace", 1.5), speed=(0.3, 0, 0), duration=1.0)
     cfg = wbc.WBCConfig(foothold_kv=0.2, foothold_deadband_velocity=0.1)
     task = wbc.WholeBodyController(robot, cfg, reference=ref).stack["swing"]
-    assert (task.foothold_kv, task.deadband_position, task.deadband_velocity) == (0.2, 0.0, 0.1)
+    assert (task._params[1], task._params[3], task._params[4]) == (0.2, 0.0, 0.1)

@@ -2,8 +2,11 @@
 
 ``VerticalForceCap`` (defined here, against the public ``InequalityConstraint`` contract
 only) bounds ``f_{i,z} <= cap`` for each foot. Registered on the default stack with a cap
-below the default trot's peak, the QP's planned forces never exceed it while solo12 keeps
-trotting: the load moves to the other stance foot and the base still tracks.
+below the default trot's peak, every tick's QP is solved as composed and its planned forces
+never exceed the cap while solo12 keeps trotting: the load moves to the other stance foot
+and the base still tracks. (The cap is a soft row, ``soft_in_fallback`` True: the relaxed
+fallback QP keeps the hard rows and puts slacks on the soft ones, this cap included, so
+the bound is asserted on ticks solved without the fallback - here all of them.)
 """
 
 import numpy as np
@@ -59,7 +62,7 @@ def test_a_force_cap_composed_from_outside_holds_while_the_trot_goes_on():
         assert lg.stop_reason == "completed"
     # the cap is active: the default stack plans more than it allows
     assert _planned_fz(log_default).max() > cap + 1.0
-    # every tick solved the composed QP (no relaxed fallback, which would drop hard rows)
+    # every tick solved the composed QP (no relaxed fallback, which would slacken the cap)
     assert np.all(log.diagnostic("qp_status") == 0)
     assert _planned_fz(log).max() <= cap + 1e-5  # ProxQP's eps_abs is 1e-7
     # the robot still trots: it stays up and covers the default run's distance

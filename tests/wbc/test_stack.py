@@ -1,4 +1,4 @@
-"""The stack: callers register, replace and remove tasks and constraints by name."""
+"""The stack: callers register and remove tasks and constraints and set weights by name."""
 
 import numpy as np
 import pytest

@@ -4,8 +4,11 @@ Gains are acceleration-level (mass-independent): a task's desired acceleration i
 ``a_des = a_ref + kp e + kd ė``, so ``kp`` is in 1/s² and ``kd`` in 1/s. A weight
 multiplies the task's squared residual ``w ‖A x - b‖²`` (accelerations in m/s² or
 rad/s²; force residuals are divided by the robot weight ``m g`` first so that force
-weights are unitless); :func:`wbc.default_stack` turns it into the weight of the task's
-registration in the :class:`wbc.Stack`.
+weights are unitless). :func:`wbc.default_stack` makes ``w_position`` and each task's
+``weight`` the weight of its registration in the :class:`wbc.Stack`; the others act
+inside their task: ``w_orientation`` as the orientation rows' weight relative to the
+position rows (``w_orientation / w_position``), and the regularization weights as the
+task's row weights (its registration weight is 1).
 """
 
 from __future__ import annotations

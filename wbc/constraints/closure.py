@@ -15,7 +15,7 @@ with ``S`` selecting the actuated joints. The objects here contribute
 The six base rows with ``−J_{c,b}ᵀ λ`` are :class:`FloatingBaseDynamics`, the limits
 on the actuated joints :class:`TorqueLimits` with ``joints_v`` (both write the rows of
 the equations of motion through :func:`wbc.kernels.eom_rows`).
-``φ``, ``J_c`` and ``J̇_c v`` come from ``models.closure.ClosureKinematics`` through
+``φ``, ``J_c`` and ``J̇_c v`` come from :class:`wbc.closure_terms.ClosureTerms` through
 :class:`wbc.robot_state.RobotState` (``phi_c``, ``J_c``, ``dJv_c``).
 """
 
@@ -39,7 +39,7 @@ class LoopClosureConstraint(EqualityConstraint):
     always solvable for ``f = 0``).
 
     Args:
-        dim: Number of closure rows (``ClosureKinematics.size``).
+        dim: Number of closure rows (``wbc.closure_terms.ClosureTerms.size``).
         omega: Baumgarte rate ω [rad/s], finite and >= 0.
     """
 

@@ -3,8 +3,15 @@
 From Python each numpy call on these 3- to 30-element arrays costs 1-2 µs; a kernel call
 costs about as much as one of them, whatever it computes. The tasks and constraints keep
 their Python interface (they own their rows); these functions only do their arithmetic.
-Each has a vectorised numpy oracle in ``tests/wbc/kernels`` (or is checked against
-Pinocchio there), compared at seeded random inputs.
+Where each is checked (seeded random inputs unless said otherwise): numpy twins in
+``tests/wbc/kernels`` for ``base_pose_targets``, ``line_weights``, ``contact_rows``,
+``facet_bounds``, ``normal_bounds``, ``eom_rows``, ``torque_rows``, ``force_rows``,
+``posture_rows``, ``hessian``, ``blend``, ``all_finite``, ``clip_torques``,
+``complementarity``, ``minus_jt_f``, ``foot_rows`` and ``swing_weights``; a numpy twin
+of ``foothold_targets`` in ``tests/wbc/test_foothold_feedback.py``; ``log3``,
+``quat_to_rot`` and, through ``RobotState``, ``state_terms``, ``state_terms_drift`` and
+``foot_drift`` against Pinocchio (and finite differences) in
+``tests/wbc/test_robot_state.py``.
 """
 
 from quadwbc.wbc.kernels.base_pose import base_pose_targets, line_weights
