@@ -9,7 +9,7 @@ import numpy as np
 from quadwbc.wbc.context import TickContext
 from quadwbc.wbc.kernels.base_pose import base_pose_targets, line_weights
 from quadwbc.wbc.layout import VariableLayout
-from quadwbc.wbc.tasks.task import Task
+from quadwbc.wbc.tasks.task import Task, array_entry
 
 
 class BasePoseTask(Task):
@@ -61,35 +61,13 @@ class BasePoseTask(Task):
         self._orientation_weight = float(orientation_weight)
         self.line_weight = line_weight
 
-    @property
-    def kp_lin(self) -> float:
-        """Position P gain [1/s²]."""
-        return float(self._gains[0])
-
-    @property
-    def kd_lin(self) -> float:
-        """Position D gain [1/s]."""
-        return float(self._gains[1])
-
-    @property
-    def kp_ang(self) -> float:
-        """Orientation P gain [1/s²]."""
-        return float(self._gains[2])
-
-    @property
-    def kd_ang(self) -> float:
-        """Orientation D gain [1/s]."""
-        return float(self._gains[3])
-
-    @property
-    def max_position_error(self) -> float:
-        """Clip of the horizontal position error [m]."""
-        return float(self._gains[4])
-
-    @property
-    def max_horizontal_acceleration(self) -> float:
-        """Clip of the horizontal ``p̈_des`` [m/s²]."""
-        return float(self._gains[5])
+    kp_lin = array_entry("_gains", 0, "Position P gain [1/s²].")
+    kd_lin = array_entry("_gains", 1, "Position D gain [1/s].")
+    kp_ang = array_entry("_gains", 2, "Orientation P gain [1/s²].")
+    kd_ang = array_entry("_gains", 3, "Orientation D gain [1/s].")
+    max_position_error = array_entry("_gains", 4, "Clip of the horizontal position error [m].")
+    max_horizontal_acceleration = array_entry("_gains", 5,
+                                              "Clip of the horizontal ``p̈_des`` [m/s²].")
 
     @property
     def orientation_weight(self) -> float:

@@ -8,7 +8,7 @@ import numpy as np
 
 from quadwbc.wbc.context import TickContext
 from quadwbc.wbc.kernels.swing_foot import foot_rows, foothold_targets, swing_weights
-from quadwbc.wbc.tasks.task import Task
+from quadwbc.wbc.tasks.task import Task, array_entry
 
 
 class SwingFootTask(Task):
@@ -62,30 +62,11 @@ class SwingFootTask(Task):
         self._p_des = np.zeros((4, 3))
         self._v_des = np.zeros((4, 3))
 
-    @property
-    def foothold_kp(self) -> float:
-        """Foothold shift per metre of base position error."""
-        return float(self._params[0])
-
-    @property
-    def foothold_kv(self) -> float:
-        """Foothold shift per m/s of base velocity error [s]."""
-        return float(self._params[1])
-
-    @property
-    def max_offset(self) -> float:
-        """Clip of the velocity term [m]."""
-        return float(self._params[2])
-
-    @property
-    def deadband_position(self) -> float:
-        """Dead zone of the position error [m]."""
-        return float(self._params[3])
-
-    @property
-    def deadband_velocity(self) -> float:
-        """Dead zone of the velocity error [m/s]."""
-        return float(self._params[4])
+    foothold_kp = array_entry("_params", 0, "Foothold shift per metre of base position error.")
+    foothold_kv = array_entry("_params", 1, "Foothold shift per m/s of base velocity error [s].")
+    max_offset = array_entry("_params", 2, "Clip of the velocity term [m].")
+    deadband_position = array_entry("_params", 3, "Dead zone of the position error [m].")
+    deadband_velocity = array_entry("_params", 4, "Dead zone of the velocity error [m/s].")
 
     def reset(self) -> None:
         """Forget lift-off offsets."""

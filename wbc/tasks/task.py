@@ -10,6 +10,15 @@ from quadwbc.wbc.context import TickContext
 from quadwbc.wbc.layout import VariableLayout
 
 
+def array_entry(array: str, i: int, doc: str) -> property:
+    """A read-only float property: entry ``i`` of the task's array attribute ``array``.
+
+    For settings a task copies into the array its kernel reads: reading them shows what
+    the kernel uses, and assigning raises ``AttributeError`` (build a new task instead).
+    """
+    return property(lambda self: float(getattr(self, array)[i]), doc=doc)
+
+
 class Task(ABC):
     """A cost ``s Σ_k w_k (A_k x - b_k)²`` over ``dim`` rows.
 
