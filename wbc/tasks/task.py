@@ -10,6 +10,15 @@ from quadwbc.wbc.context import TickContext
 from quadwbc.wbc.layout import VariableLayout
 
 
+def array_entry(array: str, i: int, doc: str) -> property:
+    """A read-only float property: entry ``i`` of the task's array attribute ``array``.
+
+    For settings a task copies into the array its kernel reads: reading them shows what
+    the kernel uses, and assigning raises ``AttributeError`` (build a new task instead).
+    """
+    return property(lambda self: float(getattr(self, array)[i]), doc=doc)
+
+
 class Task(ABC):
     """A cost ``s Σ_k w_k (A_k x - b_k)²`` over ``dim`` rows.
 
@@ -43,11 +52,6 @@ class Task(ABC):
     def __init__(self, dim: int):
         self.dim = dim
         self.errors = np.zeros(len(self.error_names))
-
-    @property
-    def error(self) -> float:
-        """Sum of the error norms of the last update."""
-        return float(self.errors.sum())
 
     def reset(self) -> None:  # noqa: B027
         """Forget any state of a previous run (default: nothing)."""
