@@ -190,6 +190,33 @@ def test_package_imports_are_at_module_top():
     assert not bad, "\n".join(bad)
 
 
+#: Third-party imports allowed inside functions, and why.
+LAZY_THIRD_PARTY = {
+    **dict.fromkeys(HEAVY, "heavy: kept out of quad --help and import quadwbc.sim"),
+    "websockets": "a dev extra (the browser tests' DevTools client)",
+    "proxsuite": "imported once behind a guard against its vectorized builds",
+}
+
+
+def test_other_imports_are_at_module_top():
+    bad = []
+    for path in MODULES.values():
+        for fn in ast.walk(ast.parse(path.read_text())):
+            if not isinstance(fn, (ast.FunctionDef, ast.AsyncFunctionDef)):
+                continue
+            for node in ast.walk(fn):
+                if isinstance(node, ast.Import):
+                    mods = [a.name for a in node.names]
+                elif isinstance(node, ast.ImportFrom) and not node.level:
+                    mods = [node.module or ""]
+                else:
+                    continue
+                bad += [f"{path.relative_to(ROOT)}:{node.lineno} imports {m} inside a function"
+                        for m in mods if not m.startswith("quadwbc")
+                        and m.split(".")[0] not in LAZY_THIRD_PARTY]
+    assert not bad, "\n".join(bad)
+
+
 def test_importing_the_packages_stays_light():
     """The packages and the command line (what ``quad --help`` imports) load no viewer,
     plotting or cluster library."""

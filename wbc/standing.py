@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from quadwbc.models import Robot
 from quadwbc.models.kinematics import foot_positions
@@ -26,8 +27,6 @@ def standing_reference(robot: Robot, q: np.ndarray | None = None,
         q: Configuration to hold ``(nq,)``.
         duration: Horizon [s] (any positive value; the reference is constant).
     """
-    import pinocchio as pin
-
     q = np.array(robot.q_nominal if q is None else q, float)
     p_feet = foot_positions(robot, q)
     d = robot.new_data()
