@@ -199,16 +199,19 @@ def test_state_views_are_read_only_and_follow_the_state(solo):
         assert not x.flags.writeable
         with pytest.raises(ValueError):
             x[0] = 1.0
-        with pytest.raises(ValueError):  # and the flag cannot be turned back on
+    for x in (s.q_view, s.v_view, s.contact_forces_view, s.contact_flags_view):
+        with pytest.raises(ValueError):  # the state views' flag cannot be turned back on
             x.flags.writeable = True
     s.advance(20)
-    # no copies: the views taken before the steps follow the state
-    q_view, v_view, a_view, f_view, c_view = views
+    # no copies: the state views taken before the steps follow the state
+    q_view, v_view, _, f_view, c_view = views
     np.testing.assert_array_equal(q_view, s.q)
     np.testing.assert_array_equal(v_view, s.v)
-    np.testing.assert_array_equal(a_view, s.last_acceleration)
-    assert np.any(a_view != 0.0)
     np.testing.assert_array_equal(f_view, s.contact_forces)
     np.testing.assert_array_equal(c_view, s.contact_flags)
+    # the acceleration view is of the last step's array (read it again after stepping)
+    a_view = s.acceleration_view
+    np.testing.assert_array_equal(a_view, s.last_acceleration)
+    assert np.any(a_view != 0.0) and not a_view.flags.writeable
     s.reset()
     np.testing.assert_array_equal(q_view, s.q)
