@@ -71,3 +71,14 @@ def test_ipopt_failure_keeps_the_old_file(tmp_path, capfd):
     assert "quad trajopt: error: IPOPT failed: status Infeasible_Problem_Detected" in err
     assert out.read_bytes() == b"previous contents"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["old.npz"]
+
+
+def test_bad_out_one_line_each(tmp_path, capsys):
+    """quad trajopt checks --out before any work, with quad sim's messages."""
+    for out, message in ((tmp_path / "none" / "t.npz", f"directory '{tmp_path / 'none'}' does "
+                                                       "not exist"),
+                         (tmp_path, "is a directory; give a file name like run.npz")):
+        assert main(["trajopt", "--robot", "solo12", "--out", str(out)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert message in err and len(err.splitlines()) == 1, err
+

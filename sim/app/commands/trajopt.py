@@ -11,6 +11,7 @@ import tempfile
 from quadwbc import models, trajopt
 from quadwbc.sim.app.errors import CLIError
 from quadwbc.sim.app.names import one_of, require_name
+from quadwbc.sim.app.options import check_writable
 from quadwbc.trajopt import GAIT_NAMES
 from quadwbc.trajopt.solve import MODES, check_request
 
@@ -52,13 +53,7 @@ def _validate(args: argparse.Namespace) -> tuple[float, float, float]:
     if not 1 <= len(args.speed) <= 3 or not all(math.isfinite(s) for s in args.speed):
         raise CLIError("--speed takes 1 to 3 finite numbers: vx [m/s] [vy [m/s] [yaw rate "
                        "[rad/s]]]")
-    out_dir = os.path.dirname(os.path.abspath(args.out))
-    if not os.path.isdir(out_dir):
-        raise CLIError(f"--out: directory {out_dir!r} does not exist")
-    if not os.access(out_dir, os.W_OK):
-        raise CLIError(f"--out: directory {out_dir!r} is not writable")
-    if os.path.isdir(args.out):
-        raise CLIError(f"--out: {args.out!r} is a directory; give a file name")
+    check_writable(args.out)  # the same output-file check as quad sim --out
     speed = list(args.speed) + [0.0] * (3 - len(args.speed))
     check_request(args.robot, args.gait, args.frequency, args.cycles, speed, args.duty_factor,
                   args.clearance, args.mu, args.mode)
