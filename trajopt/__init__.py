@@ -22,7 +22,11 @@ from quadwbc.trajopt.errors import (
 from quadwbc.trajopt.gait import GaitSchedule
 from quadwbc.trajopt.gaits import GAIT_NAMES, GAITS, GaitPattern
 from quadwbc.trajopt.reference import Reference, ReferenceSample
-from quadwbc.trajopt.reference_source import BufferedReferenceSource, ReferenceSource
+from quadwbc.trajopt.reference_source import (
+    BufferedReferenceSource,
+    ContactSource,
+    ReferenceSource,
+)
 from quadwbc.trajopt.report import SolverReport
 from quadwbc.trajopt.solve import TrajectoryOptimizer, solve  # the function shadows the module
 from quadwbc.trajopt.symbolic import SymbolicModel
@@ -41,6 +45,7 @@ __all__ = [
     "ReferenceSample",
     "ReferenceSource",
     "BufferedReferenceSource",
+    "ContactSource",
     "InvalidSolveParameter",
     "SolverReport",
     "SymbolicModel",

@@ -48,3 +48,29 @@ class BufferedReferenceSource(ReferenceSource, Protocol):
 
     def sample_into(self, t: float, out: Any) -> Any:
         """Write the sample at ``t`` [s] into ``out`` and return it."""
+
+
+@runtime_checkable
+class ContactSource(Protocol):
+    """Per-foot stance flags and blended activations, updated once per control tick.
+
+    The whole-body controller builds one from its reference's contact table
+    (``wbc.ContactBlender``) unless it is given one, e.g. an online gait scheduler that
+    changes gait during a run (``trajopt.mpc.PhaseScheduler``).
+
+    Attributes (``(4,)`` arrays in leg order, valid after :meth:`update`):
+        stance: Feet in stance (bool).
+        activation: Stance activation in [0, 1]: 0 in swing, ramping to 1 after touchdown
+            and back to 0 before lift-off.
+        swing_progress: Per foot in swing, the elapsed fraction of its swing in [0, 1)
+            (0 in stance).
+        swing_duration: Per foot in swing, the duration of its current swing [s].
+    """
+
+    stance: np.ndarray
+    activation: np.ndarray
+    swing_progress: np.ndarray
+    swing_duration: np.ndarray
+
+    def update(self, t: float) -> None:
+        """Set the attributes for time ``t`` [s]."""

@@ -33,6 +33,7 @@ from quadwbc.wbc.controllers import (
 )
 from quadwbc.wbc.default_stack import default_stack
 from quadwbc.wbc.errors import (
+    EstimatorDiverged,
     MissingGroundTruth,
     QPInfeasible,
     UnknownSolver,
@@ -61,6 +62,7 @@ __all__ = [
     "FrictionConfig",
     "InequalityConstraint",
     "InverseDynamics",
+    "EstimatorDiverged",
     "MissingGroundTruth",
     "PostureConfig",
     "Problem",

@@ -28,6 +28,8 @@ class TickContext:
         layout: The decision-vector layout.
         weight: Robot weight ``m g`` [N], the scale of force residuals.
         t: Time of the tick [s].
+        normals: Per-foot unit contact normals in the world, ``(4, 3)``, or None (world
+            z): the friction cones are built about them.
     """
 
     state: RobotState
@@ -39,3 +41,4 @@ class TickContext:
     swing_progress: np.ndarray | None = None
     swing_duration: np.ndarray | None = None
     t: float = 0.0
+    normals: np.ndarray | None = None

@@ -43,9 +43,12 @@ def pyramid_rows(mu: float, facets: int, normal: np.ndarray | None = None) -> np
 class FrictionPyramid(InequalityConstraint):
     """``G f_i <= 0`` for every foot (``facets`` rows per foot, constant).
 
-    Flat ground (normal world z). A swing foot's force is bounded to zero by
-    :class:`NormalForceBounds`, which makes its facet rows force the tangential part
-    to zero too. Kept hard in the fallback QP (``f = 0`` always satisfies it).
+    About world z by default; when the tick context carries per-foot contact normals
+    (``ctx.normals``, ``(4, 3)`` world, e.g. the ground a blind robot has felt), each
+    foot's rows are rebuilt about its normal whenever that normal changes. A swing
+    foot's force is bounded to zero by :class:`NormalForceBounds`, which makes its facet
+    rows force the tangential part to zero too. Kept hard in the fallback QP (``f = 0``
+    always satisfies it).
 
     Args:
         mu: Friction coefficient used (with any margin).
@@ -63,19 +66,35 @@ class FrictionPyramid(InequalityConstraint):
         self.mu, self.facets = mu, facets
         self.swing_rows_free = bool(swing_rows_free)
         self.G = pyramid_rows(mu, facets)
+        self._layout: VariableLayout | None = None
+        self._normals = np.tile([0.0, 0.0, 1.0], (4, 1))
 
     def setup(self, layout: VariableLayout, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
         """Constant rows and bounds."""
         k = self.facets
         for i in range(4):
             C[k * i:k * (i + 1), layout.force(i)] = self.G
+        self._layout = layout
+        self._normals[:] = (0.0, 0.0, 1.0)
         l[:] = -INF
         u[:] = 0.0
 
     def update(self, ctx: TickContext, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
-        """Nothing changes (with ``swing_rows_free``: the swing feet's bounds)."""
+        """The rows of feet whose normal changed; with ``swing_rows_free``: swing bounds."""
+        normals = ctx.normals
+        if normals is not None and not np.array_equal(normals, self._normals):
+            self.set_normals(normals, C)
         if self.swing_rows_free:
             facet_bounds(ctx.stance, self.facets, True, u)
+
+    def set_normals(self, normals: np.ndarray, C: np.ndarray) -> None:
+        """Rebuild each foot's facet rows about its unit normal (``(4, 3)``, world)."""
+        k = self.facets
+        for i in range(4):
+            if not np.array_equal(normals[i], self._normals[i]):
+                C[k * i:k * (i + 1), self._layout.force(i)] = pyramid_rows(
+                    self.mu, k, normals[i])
+        self._normals[:] = normals
 
     def fallback_bounds(self, l: np.ndarray, u: np.ndarray) -> None:
         """Every foot inside its pyramid (a swing foot's force is zero only through it)."""

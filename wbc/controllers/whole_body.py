@@ -9,7 +9,11 @@ from collections.abc import Mapping
 import numpy as np
 
 from quadwbc.models import Command, Robot, SensorReadings, State
-from quadwbc.trajopt.reference_source import BufferedReferenceSource, ReferenceSource
+from quadwbc.trajopt.reference_source import (
+    BufferedReferenceSource,
+    ContactSource,
+    ReferenceSource,
+)
 from quadwbc.wbc.builder import ProblemBuilder
 from quadwbc.wbc.config import WBCConfig
 from quadwbc.wbc.contact_schedule import ContactBlender
@@ -21,7 +25,7 @@ from quadwbc.wbc.controllers.wbc_diagnostics import (
     task_error_names,
 )
 from quadwbc.wbc.default_stack import default_stack, joint_torque_limits, robot_layout
-from quadwbc.wbc.errors import MissingGroundTruth, WBCConfigError
+from quadwbc.wbc.errors import EstimatorDiverged, MissingGroundTruth, WBCConfigError
 from quadwbc.wbc.fallback import relaxed_problem
 from quadwbc.wbc.kernels.solution import all_finite, clip_torques
 from quadwbc.wbc.problem import Problem
@@ -75,6 +79,12 @@ class WholeBodyController:
             ``default_stack(robot, config, reference)``). It belongs to this controller:
             the controller locks it (a later change raises, build a new controller) and
             each task's ``errors`` becomes a view of the diagnostics row.
+        contacts: Where stance flags and activations come from (a
+            :class:`trajopt.ContactSource`, e.g. an online gait scheduler); default: a
+            :class:`ContactBlender` over the reference's contact table.
+        estimator: The state the controller acts on: an object with ``update(readings,
+            planned_stance, tau_joints) -> models.State`` (``wbc.estimation``); None:
+            ``readings.ground_truth``.
 
     Attributes:
         diagnostic_names: Names of :meth:`diagnostics`, from the stack
@@ -89,7 +99,8 @@ class WholeBodyController:
     """
 
     def __init__(self, robot: Robot, config: WBCConfig | None = None,
-                 reference: ReferenceSource | None = None, stack: Stack | None = None):
+                 reference: ReferenceSource | None = None, stack: Stack | None = None,
+                 contacts: ContactSource | None = None, estimator=None):
         if stack is not None and stack.config is not None:
             if config is not None and config != stack.config:
                 raise WBCConfigError(
@@ -111,12 +122,15 @@ class WholeBodyController:
         qp = config.qp
         self.backend = make_backend(qp.name, eps_abs=qp.eps_abs, max_iter=qp.max_iter)
         self._fallback_backend = ProxSuiteBackend(eps_abs=1e-6, max_iter=2000, warm_start=False)
-        self.blender = ContactBlender(reference.t, reference.contact, float(reference.period),
-                                      config.contact.blend_time)
-        self.ctx.stance = self.blender.stance
-        self.ctx.activation = self.blender.activation
-        self.ctx.swing_progress = self.blender.swing_progress
-        self.ctx.swing_duration = self.blender.swing_duration
+        if contacts is not None and not isinstance(contacts, ContactSource):
+            raise WBCConfigError(
+                "contacts", f"a {type(contacts).__name__} is not a trajopt.ContactSource "
+                "(update(t), stance, activation, swing_progress, swing_duration)")
+        self.blender = (ContactBlender(reference.t, reference.contact, float(reference.period),
+                                       config.contact.blend_time)
+                        if contacts is None else contacts)
+        self.estimator = estimator
+        self._bind_contacts()
         self.inverse_dynamics = InverseDynamics(robot)
         # a BufferedReferenceSource is sampled into one preallocated buffer
         self._ref_buffer = (reference.new_sample_buffer()
@@ -183,6 +197,8 @@ class WholeBodyController:
         """Forget warm starts, the last command, the tasks' state and the counters."""
         self.backend.reset()
         self.stack.reset()
+        if self.estimator is not None:
+            self.estimator.reset()
         self._last_tau = np.zeros(self.robot.nj)
         self._has_last = False
         self._fallbacks = self._relaxed = self._held = self._cold_retries = 0
@@ -194,6 +210,23 @@ class WholeBodyController:
         t0 = time.perf_counter()
         if not self.update_state(readings):
             return self._hold(t0)
+        return self._tick(t, t0)
+
+    def control(self, t: float, q: np.ndarray, v: np.ndarray) -> Command:
+        """One control tick on a state the caller already has (e.g. a composing MPC).
+
+        Args:
+            t: Time [s].
+            q: Configuration ``(nq,)``.
+            v: Velocity ``(nv,)`` (base twist in the base frame).
+        """
+        t0 = time.perf_counter()
+        if not all_finite(q, v):
+            return self._hold(t0)
+        self.state.update(q, v)
+        return self._tick(t, t0)
+
+    def _tick(self, t: float, t0: float) -> Command:
         self.sample_reference(t)
         self.update_contacts(t)
         problem = self.build()
@@ -223,12 +256,22 @@ class WholeBodyController:
     def update_state(self, readings: SensorReadings) -> bool:
         """Update the robot state from the readings; False if they are not finite.
 
+        The state is the estimator's (``estimator.update(readings, planned_stance,
+        tau_joints)``, given the last tick's planned stance and torques) or, without
+        one, ``readings.ground_truth``.
+
         Raises:
-            MissingGroundTruth: ``readings.ground_truth`` is None (no estimator yet).
+            MissingGroundTruth: No estimator and ``readings.ground_truth`` is None.
+            EstimatorDiverged: The estimator returned a non-finite state.
         """
-        gt = readings.ground_truth
-        if gt is None:
-            raise MissingGroundTruth()
+        if self.estimator is not None:
+            gt = self.estimator.update(readings, self.blender.stance, self._last_tau)
+            if not all_finite(gt.q, gt.v):
+                raise EstimatorDiverged(readings.t, type(self.estimator).__name__)
+        else:
+            gt = readings.ground_truth
+            if gt is None:
+                raise MissingGroundTruth()
         q, v = gt.q, gt.v
         if not all_finite(q, v):
             return False
@@ -246,6 +289,13 @@ class WholeBodyController:
     def update_contacts(self, t: float) -> None:
         """Stance flags, activations and swing progress at ``t`` [s]."""
         self.blender.update(t)
+        self._bind_contacts()
+
+    def _bind_contacts(self) -> None:
+        # a ContactSource may replace its arrays instead of writing into them
+        b, ctx = self.blender, self.ctx
+        ctx.stance, ctx.activation = b.stance, b.activation
+        ctx.swing_progress, ctx.swing_duration = b.swing_progress, b.swing_duration
 
     def build(self) -> Problem:
         """Let every registered task and constraint write its rows; form ``H`` and ``g``."""
