@@ -96,6 +96,9 @@ class ScenarioOptions:
         viz: Show the run live in meshcat (browser), paced to real time.
         viz_port: Web port of the live view (None: the first free one from 7000).
         realtime: Pace the run to wall-clock time (implied by ``viz``).
+        terrain_known: Let the planner of a generated reference read the terrain
+            (footholds and base height on it). Default False: every controller is blind,
+            planning for flat ground at the start height whatever the simulator's terrain.
     """
 
     robot: str = "solo12"
@@ -120,6 +123,7 @@ class ScenarioOptions:
     viz: bool = False
     viz_port: int | None = None
     realtime: bool = False
+    terrain_known: bool = False
 
     def __post_init__(self):
         require_name("robot", self.robot, models.available(), ScenarioError)

@@ -12,9 +12,11 @@ speed ramps to the command over ``ramp_time``; its last gait period is steady an
 repeats for the rest of the run. "After start-up" in the summary means after
 ``stand_time + one period + ramp_time``. The simulation starts at the
 reference's first configuration (at rest for a generated reference; with the
-reference's velocity for a loaded one). On a terrain other than flat ground at
-z = 0 the generated reference covers the whole run (footholds on the terrain, base
-height following it) instead of repeating a period.
+reference's velocity for a loaded one). The controllers are blind by default: the
+reference is planned for flat ground whatever the simulator's terrain. With
+``terrain_known`` and a terrain other than flat ground at z = 0 the generated reference
+covers the whole run (footholds on the terrain, base height following it) instead of
+repeating a period.
 """
 
 from __future__ import annotations
@@ -70,7 +72,7 @@ def make_reference(opt: ScenarioOptions, robot):
     # start-up (stand, a sway-in period for swaying gaits, ramp), then two steady periods
     horizon = stand + ramp + 3 * gait.period
     terrain = parse_terrain(opt.terrain)
-    flat = type(terrain) is Flat and terrain.height(0.0, 0.0) == 0.0
+    flat = not opt.terrain_known or (type(terrain) is Flat and terrain.height(0.0, 0.0) == 0.0)
     if not flat:  # footholds and base height follow the terrain: no periodic tail
         horizon = max(horizon, opt.duration + opt.control_dt)
     return generate(robot, gait, opt.speed, duration=horizon, dt=opt.reference_dt,

@@ -6,7 +6,8 @@ kernel (:mod:`.kernel`), the checks (:mod:`.validation`), periodic repetition
 """
 
 from quadwbc.trajopt.reference.file import FILE_FORMAT_VERSION
+from quadwbc.trajopt.reference.online import OnlineReference
 from quadwbc.trajopt.reference.reference import Reference
 from quadwbc.trajopt.reference.sample import ReferenceSample, SampleBuffer
 
-__all__ = ["FILE_FORMAT_VERSION", "Reference", "ReferenceSample", "SampleBuffer"]
+__all__ = ["FILE_FORMAT_VERSION", "OnlineReference", "Reference", "ReferenceSample", "SampleBuffer"]

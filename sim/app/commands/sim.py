@@ -71,6 +71,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--terrain", default="flat",
                    help="NAME or NAME:key=value,... (e.g. slope:slope_deg=5) with NAME "
                         f"{one_of(TERRAIN_NAMES)} (default flat)")
+    p.add_argument("--terrain-known", action="store_true",
+                   help="let the generated reference's planner read the terrain (default: "
+                        "every controller is blind and plans for flat ground)")
     p.add_argument("--controller", default="wbc",
                    help=f"{one_of(CONTROLLERS)} (default wbc: the QP; rnea-pd: the baseline)")
     p.add_argument("--push", type=_push, action="append", default=[],
@@ -108,7 +111,7 @@ def run(args: argparse.Namespace) -> int:
         pushes=tuple(args.push), reference_path=args.reference, stand_time=args.stand_time,
         ramp_time=args.ramp_time, physics_dt=args.physics_dt, control_dt=args.control_dt,
         integrator=args.integrator, seed=args.seed, out=args.out, viz=args.viz,
-        viz_port=args.viz_port, realtime=args.realtime,
+        viz_port=args.viz_port, realtime=args.realtime, terrain_known=args.terrain_known,
     )
     what = f"reference {opt.reference_path}" if opt.reference_path else (
         f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")

@@ -129,8 +129,16 @@ def test_divergence_is_returned_with_the_partial_log(tmp_path):
     assert res.summary.duration < 1.0
 
 
+def test_the_default_reference_is_blind_to_the_terrain():
+    sc = build_scenario(ScenarioOptions(controller="rnea-pd", duration=3.0,
+                                        terrain="steps:x_start=0.3"))
+    flat = build_scenario(ScenarioOptions(controller="rnea-pd", duration=3.0))
+    assert sc.reference.equals(flat.reference)
+
+
 def test_terrain_run_gets_a_full_length_terrain_aware_reference():
-    opt = ScenarioOptions(controller="rnea-pd", duration=3.0, terrain="steps:x_start=0.3")
+    opt = ScenarioOptions(controller="rnea-pd", duration=3.0, terrain="steps:x_start=0.3",
+                          terrain_known=True)
     sc = build_scenario(opt)
     ref = sc.reference
     assert not ref.periodic and ref.t[-1] >= opt.duration
