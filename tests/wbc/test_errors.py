@@ -91,3 +91,27 @@ def test_readings_without_ground_truth(standing_controller, solo12):
     with pytest.raises(MissingGroundTruth, match=r"ground_truth is None; the controller needs "
                        r"the true state"):
         standing_controller(0.0, r)
+
+
+def test_contacts_must_be_a_contact_source(solo12):
+    with pytest.raises(WBCConfigError, match=r"contacts: a dict is not a trajopt.ContactSource"):
+        wbc.WholeBodyController(solo12, reference=wbc.standing_reference(solo12), contacts={})
+
+
+class _DivergingEstimator:
+    """A user's estimator that loses track: a non-finite base position."""
+
+    def reset(self):
+        pass
+
+    def update(self, readings, planned_stance, tau_joints):
+        q = readings.ground_truth.q.copy()
+        q[0] = np.nan
+        return dataclasses.replace(readings.ground_truth, q=q)
+
+
+def test_a_non_finite_estimate_stops_with_the_estimator_named(solo12):
+    ref = wbc.standing_reference(solo12)
+    with pytest.raises(wbc.EstimatorDiverged, match=r"the state estimator _DivergingEstimator "
+                       r"returned a non-finite state at t = 0.0000 s"):
+        wbc.WholeBodyController(solo12, reference=ref, estimator=_DivergingEstimator())

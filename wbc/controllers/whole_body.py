@@ -209,11 +209,11 @@ class WholeBodyController:
         """One control tick: torques for the state in ``readings`` at time ``t`` [s]."""
         t0 = time.perf_counter()
         if not self.update_state(readings):
-            return self._hold(t0)
-        return self._tick(t, t0)
+            return self.hold(t0)
+        return self.tick(t, t0)
 
     def control(self, t: float, q: np.ndarray, v: np.ndarray) -> Command:
-        """One control tick on a state the caller already has (e.g. a composing MPC).
+        """One control tick on a state the caller already has: :meth:`set_state`, :meth:`tick`.
 
         Args:
             t: Time [s].
@@ -221,21 +221,39 @@ class WholeBodyController:
             v: Velocity ``(nv,)`` (base twist in the base frame).
         """
         t0 = time.perf_counter()
-        if not all_finite(q, v):
-            return self._hold(t0)
-        self.state.update(q, v)
-        return self._tick(t, t0)
+        if not self.set_state(q, v):
+            return self.hold(t0)
+        return self.tick(t, t0)
 
-    def _tick(self, t: float, t0: float) -> Command:
+    def set_state(self, q: np.ndarray, v: np.ndarray) -> bool:
+        """Update the Pinocchio terms at ``(q, v)``; False (nothing updated) if not finite.
+
+        A composing controller (e.g. an MPC writing this controller's reference) reads
+        :attr:`state` (foot positions, base pose) between this and :meth:`tick`.
+        """
+        if not all_finite(q, v):
+            return False
+        self.state.update(q, v)
+        return True
+
+    def tick(self, t: float, t0: float | None = None) -> Command:
+        """The phases after the state: reference, contacts, build, solve, torques.
+
+        Args:
+            t: Time [s].
+            t0: ``time.perf_counter()`` at the start of the caller's tick (for the
+                ``tick_time_us`` diagnostic; default now).
+        """
+        t0 = time.perf_counter() if t0 is None else t0
         self.sample_reference(t)
         self.update_contacts(t)
         problem = self.build()
         sol, status, viol = self.solve(problem)
         if sol is None:
-            return self._hold(t0)
+            return self.hold(t0)
         tau = self.torques(sol)
         if tau is None:
-            return self._hold(t0)
+            return self.hold(t0)
         self._last_tau[:] = tau
         self._has_last = True
         self.last_solution = sol
@@ -272,11 +290,7 @@ class WholeBodyController:
             gt = readings.ground_truth
             if gt is None:
                 raise MissingGroundTruth()
-        q, v = gt.q, gt.v
-        if not all_finite(q, v):
-            return False
-        self.state.update(q, v)
-        return True
+        return self.set_state(gt.q, gt.v)
 
     def sample_reference(self, t: float) -> None:
         """Sample the reference at ``t`` [s] into the tick context."""
@@ -351,7 +365,9 @@ class WholeBodyController:
         self._relaxed += 1
         return sol, relaxed.violation(sol.x)
 
-    def _hold(self, t0: float) -> Command:
+    def hold(self, t0: float | None = None) -> Command:
+        """Repeat the last good command (zero torques before any), counted as held."""
+        t0 = time.perf_counter() if t0 is None else t0
         self._held += 1
         tau = self._last_tau.copy()
         self._finish(t0, HELD)

@@ -1,0 +1,59 @@
+"""Settings of the MPC locomotion controller (the composition, not the QPs themselves)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from quadwbc.wbc.errors import WBCConfigError
+
+
+def _positive(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) and x > 0
+
+
+@dataclass(frozen=True)
+class LocomotionConfig:
+    """How :class:`wbc.controllers.MPCLocomotionController` composes its pieces.
+
+    Attributes:
+        mpc_rate_hz: Replans per second [Hz] (the MPC runs every ``1/mpc_rate_hz``,
+            rounded to whole control ticks), in [10, 1000].
+        mu: Friction coefficient the controller assumes (MPC and WBC cones), in (0, 2].
+        height: Centre-of-mass height above the felt ground (foot-centre plane) [m];
+            None: the robot's nominal standing height.
+        blend_time: Stance activation ramp after touchdown and before lift-off [s].
+        max_acceleration: Rate limit of the commanded velocity [m/s²].
+        max_yaw_acceleration: Rate limit of the commanded yaw rate [rad/s²].
+        late_touchdown: Keep a foot whose planned stance has begun in swing (searching
+            downward) until its contact switch closes, for at most this fraction of the
+            swing duration; 0: trust the schedule.
+
+    Raises:
+        WBCConfigError: A value out of range (one line naming it).
+    """
+
+    mpc_rate_hz: float = 50.0
+    mu: float = 0.6
+    height: float | None = None
+    blend_time: float = 0.02
+    max_acceleration: float = 1.5
+    max_yaw_acceleration: float = 3.0
+    late_touchdown: float = 0.5
+
+    def __post_init__(self):
+        if not (_positive(self.mpc_rate_hz) and 10.0 <= self.mpc_rate_hz <= 1000.0):
+            raise WBCConfigError("mpc_rate_hz", f"{self.mpc_rate_hz!r}; allowed: 10 to 1000 Hz")
+        if not (_positive(self.mu) and self.mu <= 2.0):
+            raise WBCConfigError("mu", f"{self.mu!r}; allowed: a friction coefficient in (0, 2]")
+        if self.height is not None and not _positive(self.height):
+            raise WBCConfigError("height", f"{self.height!r}; allowed: a height > 0 m or None")
+        if not (isinstance(self.blend_time, (int, float)) and 0 <= self.blend_time < 0.2):
+            raise WBCConfigError("blend_time", f"{self.blend_time!r}; allowed: 0 to 0.2 s")
+        for name in ("max_acceleration", "max_yaw_acceleration"):
+            if not _positive(getattr(self, name)):
+                raise WBCConfigError(name, f"{getattr(self, name)!r}; allowed: a rate > 0")
+        if not (isinstance(self.late_touchdown, (int, float))
+                and 0.0 <= self.late_touchdown <= 1.0):
+            raise WBCConfigError("late_touchdown",
+                                 f"{self.late_touchdown!r}; allowed: a fraction in [0, 1]")

@@ -1,0 +1,105 @@
+"""``SensedContacts``: the planned contact schedule corrected by the feet's contact switches.
+
+A blind robot stepping down a step (or onto lower ground than it felt last) reaches the
+planned touchdown time with its foot still in the air. Treating that foot as a stance
+foot makes the controller push on nothing. Here a foot whose planned stance has begun
+stays in swing until its contact switch closes, at most ``max_delay`` seconds (then the
+schedule wins, so a broken switch cannot lift a leg for ever); its stance activation then
+ramps from the moment of contact::
+
+    stance_i = planned_i and (switch_i or t − t_td,i ≥ max_delay)
+    s_i(t) = min(s_planned,i, smoothstep((t − t_contact,i) / T))
+
+While a foot waits, its ``swing_progress`` keeps counting from its lift-off (it exceeds
+1), so a swing planner following this source continues the same swing past its planned
+end (its downward search). An early contact (switch closed during the planned swing) is
+left to the schedule: the swing trajectory's end is already at the ground.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from quadwbc.trajopt.reference_source import ContactSource
+
+
+def _smoothstep(x: float) -> float:
+    x = min(max(x, 0.0), 1.0)
+    return x * x * (3.0 - 2.0 * x)
+
+
+class SensedContacts:
+    """A :class:`trajopt.ContactSource` over a planned one and the contact switches.
+
+    Call :meth:`sense` with the switches before :meth:`update` each tick.
+
+    Args:
+        planned: The planned schedule (e.g. ``trajopt.mpc.PhaseScheduler``).
+        blend_time: Activation ramp ``T`` after a sensed touchdown [s].
+        max_delay: Longest wait for the switch after a planned touchdown [s] (0: the
+            schedule only).
+    """
+
+    def __init__(self, planned: ContactSource, blend_time: float, max_delay: float):
+        self.planned = planned
+        self.blend_time = float(blend_time)
+        self.max_delay = float(max_delay)
+        self.stance = np.ones(4, bool)
+        self.activation = np.ones(4)
+        self.swing_progress = np.zeros(4)
+        self.swing_duration = np.full(4, math.inf)
+        self._switch = np.ones(4, bool)
+        self._t_planned_td = np.full(4, -math.inf)
+        self._t_contact = np.full(4, -math.inf)
+        self._t_liftoff = np.full(4, -math.inf)
+        self._was_planned = np.ones(4, bool)
+        #: Planned touchdowns that waited for the switch (count per foot).
+        self.late_touchdowns = np.zeros(4, int)
+
+    def reset(self) -> None:
+        """Every foot in stance, no waiting."""
+        self.stance[:] = True
+        self._was_planned[:] = True
+        self._t_planned_td[:] = -math.inf
+        self._t_contact[:] = -math.inf
+        self.late_touchdowns[:] = 0
+
+    def sense(self, switches: np.ndarray) -> None:
+        """The contact switches of this tick, ``(4,)`` bool."""
+        self._switch[:] = switches
+
+    def update(self, t: float) -> None:
+        """Planned schedule at ``t`` [s], then each foot's wait for its switch."""
+        p = self.planned
+        p.update(t)
+        for i in range(4):
+            planned = bool(p.stance[i])
+            if planned and not self._was_planned[i]:  # a planned touchdown now
+                self._t_planned_td[i] = t
+                self._t_contact[i] = -math.inf
+            self._was_planned[i] = planned
+            if not planned:
+                self.stance[i] = False
+                self.activation[i] = 0.0
+                self.swing_progress[i] = p.swing_progress[i]
+                self.swing_duration[i] = p.swing_duration[i]
+                self._t_liftoff[i] = t - p.swing_progress[i] * p.swing_duration[i]
+                continue
+            if self._t_contact[i] == -math.inf:
+                waited = t - self._t_planned_td[i]
+                if self._switch[i] or waited >= self.max_delay:
+                    self._t_contact[i] = t
+                    if 0.0 < waited < math.inf:
+                        self.late_touchdowns[i] += 1
+            down = self._t_contact[i] > -math.inf
+            self.stance[i] = down
+            if not down:  # still swinging past the planned touchdown (may exceed 1)
+                self.activation[i] = 0.0
+                self.swing_progress[i] = (t - self._t_liftoff[i]) / self.swing_duration[i]
+                continue
+            ramp = (1.0 if self.blend_time <= 0.0 or self._t_planned_td[i] == -math.inf
+                    else _smoothstep((t - self._t_contact[i]) / self.blend_time))
+            self.activation[i] = min(float(p.activation[i]), ramp)
+            self.swing_progress[i] = 0.0
