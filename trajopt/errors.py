@@ -114,3 +114,15 @@ class TrajoptFailed(TrajoptError):
 
 class UnknownFrame(TrajoptError, ValueError):
     """A frame name or id that the model does not have (message lists the frames)."""
+
+
+class InvalidMPCSettings(_FieldError):
+    """A bad field of :class:`trajopt.mpc.MPCSettings` (message says what is allowed)."""
+
+    template = "MPC settings: {field}: "
+
+
+class InvalidMPCInput(_FieldError):
+    """Arrays of a :class:`trajopt.mpc.MPCInput` of the wrong shape or value."""
+
+    template = "MPC input: {field}: "

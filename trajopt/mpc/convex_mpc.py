@@ -1,0 +1,170 @@
+"""The convex model-predictive controller of Di Carlo et al. 2018 (single rigid body)."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from quadwbc.trajopt.errors import InvalidMPCInput, InvalidMPCSettings
+from quadwbc.trajopt.mpc.backends import QPResult, make_backend
+from quadwbc.trajopt.mpc.condensed import condensed_cost, force_columns, prediction
+from quadwbc.trajopt.mpc.friction import ROWS_PER_FOOT, foot_rows, force_constraints
+from quadwbc.trajopt.mpc.mpc_input import MPCInput
+from quadwbc.trajopt.mpc.plan import MPCPlan
+from quadwbc.trajopt.mpc.rigid_body import RigidBodyModel
+from quadwbc.trajopt.mpc.settings import MPCSettings
+from quadwbc.trajopt.mpc.sparse import sparse_qp
+from quadwbc.trajopt.mpc.srbd_dynamics import continuous_model, discretize
+
+
+class ConvexMPC:
+    """Replans the stance feet's forces over a horizon by one convex QP (Di Carlo et al. 2018).
+
+    Each :meth:`solve` linearizes the single-rigid-body dynamics about the reference yaw
+    of each interval (:mod:`.srbd_dynamics`), discretizes them (``settings.discretization``),
+    and minimizes ``Σ_k ‖x_k − x_ref,k‖²_Q + α ‖u_k‖²`` under the friction pyramid and
+    normal-force bounds (:mod:`.friction`), condensed (:mod:`.condensed`) or sparse
+    (:mod:`.sparse`) depending on ``settings.solver``. Forces are scaled by the weight
+    ``W = m‖g‖`` inside the QP (unknowns of order 1 whatever the robot's size).
+
+    Warm start (``settings.warm_start``): from the last plan moved one knot earlier, its
+    primal forces and, row by row for the feet in stance in both, its multipliers.
+    A failed solve (not solved, non-finite, or the iteration cap) returns the last plan
+    shifted by one knot with ``fallback=True`` and counts it in :attr:`fallback_count`.
+
+    Args:
+        model: The rigid body (:func:`trajopt.mpc.rigid_body_model`).
+        settings: The settings (``MPCSettings()`` by default).
+        gravity_world: ``g`` [m/s²].
+
+    Raises:
+        InvalidMPCSettings: ``f_normal_min`` is not below the upper bound
+            ``f_normal_max × m‖g‖``.
+    """
+
+    def __init__(self, model: RigidBodyModel, settings: MPCSettings | None = None,
+                 gravity_world=(0.0, 0.0, -9.81)):
+        self.model = model
+        self.settings = settings = MPCSettings() if settings is None else settings
+        self.gravity_world = np.array(gravity_world, dtype=float).reshape(3)
+        self.weight_n = model.mass_kg * float(np.linalg.norm(self.gravity_world))
+        self.f_max_n = settings.f_normal_max * self.weight_n
+        if settings.f_normal_min >= self.f_max_n:
+            raise InvalidMPCSettings("f_normal_min", f"{settings.f_normal_min!r} N is not below "
+                                     f"f_normal_max × weight = {self.f_max_n:.4g} N; "
+                                     "a lower bound below the upper one is allowed")
+        self._weights = np.array(settings.weights_state)
+        self.backend = make_backend(settings.solver, settings.eps_abs, settings.max_iter)
+        self._sparse = settings.solver == "proxsuite-sparse"
+        self.fallback_count = 0
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget the last plan (no warm start, no fallback plan) and the solver."""
+        self.last_plan: MPCPlan | None = None
+        self._last_z = None
+        self._last_pairs = None
+        self.backend.reset()
+
+    def solve(self, inp: MPCInput) -> MPCPlan:
+        """One replan.
+
+        Raises:
+            InvalidMPCInput: ``inp``'s horizon is not ``settings.horizon``.
+        """
+        t0 = time.perf_counter()
+        s, N, W = self.settings, self.settings.horizon, self.weight_n
+        if inp.horizon != N:
+            raise InvalidMPCInput("x_ref", f"{inp.horizon} knots; settings.horizon = {N} "
+                                  "is allowed")
+        contact = inp.contact
+        variables = contact if s.drop_swing else np.ones_like(contact)
+        A_c, B_c, g_c = continuous_model(self.model, inp.yaw_ref, inp.r_feet_world,
+                                         self.gravity_world)
+        A_d, B_d, g_d = discretize(A_c, B_c, g_c, s.dt, s.discretization)
+        B_d = B_d * W  # unknowns: forces in weights
+        rows = foot_rows(inp.normals_world, inp.mu, s.friction_pyramid == "inscribed")
+        C, lo, up = force_constraints(variables, contact, rows, s.f_normal_min / W,
+                                      self.f_max_n / W)
+        cols = force_columns(variables)
+        x_guess, z_guess = self._guess(inp, variables, cols)
+        if self._sparse:
+            H, h, A, b, Cs, lo, up = sparse_qp(A_d, B_d, g_d, variables, inp.x0, inp.x_ref,
+                                               self._weights, s.weight_force * W * W, C, lo, up)
+            res = self.backend.solve(H, h, Cs, lo, up, A=A, b=b, x0=x_guess, z0=z_guess)
+            n_u = len(cols)
+        else:
+            Phi, Gamma, c = prediction(A_d, B_d, g_d, variables)
+            H, h = condensed_cost(Phi, Gamma, c, inp.x0, inp.x_ref, self._weights,
+                                  s.weight_force * W * W)
+            if x_guess is not None:
+                x_guess = x_guess[:len(cols)]
+            res = self.backend.solve(H, h, C, lo, up, x0=x_guess, z0=z_guess)
+            n_u = len(cols)
+        if not res.found:
+            return self._fallback(inp, A_d, B_d, g_d, res, t0)
+        forces = np.zeros(12 * N)
+        forces[cols] = res.x[:n_u] * W
+        forces = forces.reshape(N, 4, 3)
+        forces[~contact] = 0.0  # exact zeros (fixed-size QP: zero only to tolerance)
+        if self._sparse:
+            states = np.vstack([inp.x0, res.x[n_u:].reshape(N, 12)])
+        else:
+            states = np.vstack([inp.x0, (Phi @ inp.x0 + Gamma @ res.x + c).reshape(N, 12)])
+        self._last_z = res.z
+        self._last_pairs = variables.copy()
+        plan = MPCPlan(forces_world=forces, states=states, solved=True, fallback=False,
+                       iterations=res.iterations, solve_time_s=time.perf_counter() - t0,
+                       status=res.status, qp_time_s=res.time_s)
+        self.last_plan = plan
+        return plan
+
+    def _guess(self, inp: MPCInput, variables: np.ndarray, cols: np.ndarray):
+        """Primal (and, for ProxSuite, dual) guess from the last plan shifted one knot."""
+        if not self.settings.warm_start or self.last_plan is None:
+            return None, None
+        W, N = self.weight_n, self.settings.horizon
+        forces, states = self.last_plan.shifted()
+        forces = forces / W
+        # feet entering stance: an equal share of the weight along their normal
+        n_st = np.maximum(inp.contact.sum(axis=1), 1)
+        new = inp.contact & ~np.any(forces != 0.0, axis=2)
+        share = (1.0 / n_st)[:, None, None] * inp.normals_world[None]
+        forces = np.where(new[..., None], share, forces)
+        x = forces.reshape(-1)[cols]
+        if self._sparse:
+            x = np.concatenate([x, states[1:].reshape(-1)])
+        z = None
+        if self._last_z is not None and self._last_pairs is not None:
+            prev_index = np.full(4 * N, -1)
+            prev_index[np.flatnonzero(self._last_pairs.reshape(-1))] = \
+                np.arange(int(self._last_pairs.sum()))
+            src = np.minimum(np.arange(N) + 1, N - 1)[:, None] * 4 + np.arange(4)[None]
+            src_pair = prev_index[src.reshape(-1)][variables.reshape(-1)]
+            zp = self._last_z.reshape(-1, ROWS_PER_FOOT)
+            z = np.where((src_pair >= 0)[:, None], zp[np.maximum(src_pair, 0)], 0.0)
+            z = z.reshape(-1)
+        return x, z
+
+    def _fallback(self, inp, A_d, B_d, g_d, res: QPResult, t0: float) -> MPCPlan:
+        """The last plan shifted one knot (swing feet zeroed), or the weight shared."""
+        self.fallback_count += 1
+        N, W = self.settings.horizon, self.weight_n
+        if self.last_plan is not None:
+            forces, _ = self.last_plan.shifted()
+        else:
+            n_st = np.maximum(inp.contact.sum(axis=1), 1)
+            forces = np.broadcast_to(-self.gravity_world / np.linalg.norm(self.gravity_world)
+                                     * W, (N, 4, 3)) / n_st[:, None, None]
+        forces = np.where(inp.contact[..., None], forces, 0.0)
+        states = [inp.x0]
+        for k in range(N):
+            states.append(A_d[k] @ states[-1] + B_d[k] @ (forces[k].reshape(-1) / W) + g_d[k])
+        self._last_z = None
+        plan = MPCPlan(forces_world=forces, states=np.array(states), solved=False,
+                       fallback=True, iterations=res.iterations,
+                       solve_time_s=time.perf_counter() - t0, status=res.status,
+                       qp_time_s=res.time_s)
+        self.last_plan = plan
+        return plan
