@@ -5,6 +5,7 @@ and base planning that feed it.
 """
 
 # --- convex MPC (rigid body, dynamics, QP forms, backends) ---
+from quadwbc.trajopt.errors import InvalidMPCInput, InvalidMPCSettings
 from quadwbc.trajopt.mpc.convex_mpc import ConvexMPC
 from quadwbc.trajopt.mpc.mpc_input import MPCInput
 from quadwbc.trajopt.mpc.plan import MPCPlan
@@ -16,6 +17,8 @@ from quadwbc.trajopt.mpc.settings import MPCSettings, solver_names
 __all__ = [
     # --- convex MPC ---
     "ConvexMPC",
+    "InvalidMPCInput",
+    "InvalidMPCSettings",
     "MPCInput",
     "MPCPlan",
     "MPCSettings",

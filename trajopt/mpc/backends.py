@@ -64,8 +64,14 @@ class ProxSuiteBackend:
 
     def _make(self, H, g, A, b, C, l, u):
         n, n_eq, n_in = H.shape[0], (0 if A is None else A.shape[0]), C.shape[0]
-        mod = proxsuite.proxqp.dense if self.dense else proxsuite.proxqp.sparse
-        qp = mod.QP(n, n_eq, n_in)
+        if self.dense:
+            # PrimalDualLDLT: ProxQP's automatic choice for n_in > n is PrimalLDLT, which
+            # took 2.5x longer here (29 vs 21 iterations and slower ones; solo12 trot).
+            dense = proxsuite.proxqp.dense
+            qp = dense.QP(n, n_eq, n_in, False, dense.HessianType.Dense,
+                          dense.DenseBackend.PrimalDualLDLT)
+        else:
+            qp = proxsuite.proxqp.sparse.QP(n, n_eq, n_in)
         st = qp.settings
         st.eps_abs, st.eps_rel, st.max_iter, st.verbose = self.eps_abs, 0.0, self.max_iter, False
         st.eps_primal_inf = st.eps_dual_inf = 0.0

@@ -8,7 +8,7 @@ import numpy as np
 
 from quadwbc.trajopt.errors import InvalidMPCInput, InvalidMPCSettings
 from quadwbc.trajopt.mpc.backends import QPResult, make_backend
-from quadwbc.trajopt.mpc.condensed import condensed_cost, force_columns, prediction
+from quadwbc.trajopt.mpc.condensed import condensed_cost, force_columns, rollout
 from quadwbc.trajopt.mpc.friction import ROWS_PER_FOOT, foot_rows, force_constraints
 from quadwbc.trajopt.mpc.mpc_input import MPCInput
 from quadwbc.trajopt.mpc.plan import MPCPlan
@@ -95,11 +95,8 @@ class ConvexMPC:
             res = self.backend.solve(H, h, Cs, lo, up, A=A, b=b, x0=x_guess, z0=z_guess)
             n_u = len(cols)
         else:
-            Phi, Gamma, c = prediction(A_d, B_d, g_d, variables)
-            H, h = condensed_cost(Phi, Gamma, c, inp.x0, inp.x_ref, self._weights,
-                                  s.weight_force * W * W)
-            if x_guess is not None:
-                x_guess = x_guess[:len(cols)]
+            H, h = condensed_cost(A_d, B_d, g_d, variables, inp.x0, inp.x_ref,
+                                  self._weights, s.weight_force * W * W)
             res = self.backend.solve(H, h, C, lo, up, x0=x_guess, z0=z_guess)
             n_u = len(cols)
         if not res.found:
@@ -111,7 +108,7 @@ class ConvexMPC:
         if self._sparse:
             states = np.vstack([inp.x0, res.x[n_u:].reshape(N, 12)])
         else:
-            states = np.vstack([inp.x0, (Phi @ inp.x0 + Gamma @ res.x + c).reshape(N, 12)])
+            states = rollout(A_d, B_d, g_d, inp.x0, forces / W)
         self._last_z = res.z
         self._last_pairs = variables.copy()
         plan = MPCPlan(forces_world=forces, states=states, solved=True, fallback=False,
@@ -158,11 +155,9 @@ class ConvexMPC:
             forces = np.broadcast_to(-self.gravity_world / np.linalg.norm(self.gravity_world)
                                      * W, (N, 4, 3)) / n_st[:, None, None]
         forces = np.where(inp.contact[..., None], forces, 0.0)
-        states = [inp.x0]
-        for k in range(N):
-            states.append(A_d[k] @ states[-1] + B_d[k] @ (forces[k].reshape(-1) / W) + g_d[k])
+        states = rollout(A_d, B_d, g_d, inp.x0, forces / W)
         self._last_z = None
-        plan = MPCPlan(forces_world=forces, states=np.array(states), solved=False,
+        plan = MPCPlan(forces_world=forces, states=states, solved=False,
                        fallback=True, iterations=res.iterations,
                        solve_time_s=time.perf_counter() - t0, status=res.status,
                        qp_time_s=res.time_s)

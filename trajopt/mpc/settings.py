@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass
 
 from quadwbc.trajopt.errors import InvalidMPCSettings
@@ -68,8 +69,7 @@ class MPCSettings:
         def bad(field: str, reason: str):
             raise InvalidMPCSettings(field, f"{getattr(self, field)!r} is invalid; {reason}")
 
-        if not isinstance(self.horizon, int) or isinstance(self.horizon, bool) \
-                or self.horizon < 1:
+        if not _integer(self.horizon) or self.horizon < 1:
             bad("horizon", "an integer >= 1 is allowed")
         if not _positive(self.dt):
             bad("dt", "a finite time step > 0 s is allowed")
@@ -89,8 +89,7 @@ class MPCSettings:
             bad("solver", f"allowed: {', '.join(solver_names())}")
         if not _positive(self.eps_abs):
             bad("eps_abs", "a finite tolerance > 0 is allowed")
-        if not isinstance(self.max_iter, int) or isinstance(self.max_iter, bool) \
-                or self.max_iter < 1:
+        if not _integer(self.max_iter) or self.max_iter < 1:
             bad("max_iter", "an integer >= 1 is allowed")
         if not isinstance(self.warm_start, bool):
             bad("warm_start", "True or False is allowed")
@@ -102,8 +101,12 @@ class MPCSettings:
             bad("drop_swing", "True or False is allowed")
 
 
+def _integer(x) -> bool:
+    return isinstance(x, numbers.Integral) and not isinstance(x, bool)
+
+
 def _real(x) -> bool:
-    return isinstance(x, (int, float)) and not isinstance(x, bool)
+    return isinstance(x, numbers.Real) and not isinstance(x, bool)
 
 
 def _positive(x) -> bool:

@@ -9,34 +9,75 @@ yaw ``ψ`` (roll and pitch small):
 
 with ``I_w = R_z(ψ) I_body R_z(ψ)ᵀ`` and ``r_i`` the foot position minus the COM.
 Gravity is an affine term ``g_c`` (not a 13th state): ``ẋ = A_c x + B_c u + g_c``.
+The kernels are numba-compiled (the MPC builds them at every replan).
 """
 
 from __future__ import annotations
 
+import numba
 import numpy as np
 
 from quadwbc.trajopt.mpc.rigid_body import RigidBodyModel
 
+#: ``numba.njit`` options: on-disk cache, no GIL, strict IEEE arithmetic.
+NJIT = {"cache": True, "nogil": True, "fastmath": False}
 #: Slices of the state.
 THETA, POS, OMEGA, VEL = slice(0, 3), slice(3, 6), slice(6, 9), slice(9, 12)
 
 
-def rot_z(yaw: np.ndarray) -> np.ndarray:
-    """``R_z(ψ)`` for each yaw of ``yaw`` ``(N,)`` [rad]: shape ``(N, 3, 3)``."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    R = np.zeros((len(yaw), 3, 3))
-    R[:, 0, 0], R[:, 0, 1], R[:, 1, 0], R[:, 1, 1] = c, -s, s, c
-    R[:, 2, 2] = 1.0
-    return R
+@numba.njit(**NJIT)
+def continuous_kernel(yaw, r_feet_world, inertia_inv_body, inv_mass, gravity_world):
+    """``A_c (N, 12, 12)``, ``B_c (N, 12, 12)``, ``g_c (12,)``; see :func:`continuous_model`."""
+    N = yaw.shape[0]
+    A = np.zeros((N, 12, 12))
+    B = np.zeros((N, 12, 12))
+    Rz = np.zeros((3, 3))
+    S = np.zeros((3, 3))
+    for k in range(N):
+        c, s = np.cos(yaw[k]), np.sin(yaw[k])
+        Rz[0, 0], Rz[0, 1], Rz[1, 0], Rz[1, 1], Rz[2, 2] = c, -s, s, c, 1.0
+        for a in range(3):
+            for b in range(3):
+                A[k, a, 6 + b] = Rz[b, a]  # Θ̇ = R_zᵀ ω
+            A[k, 3 + a, 9 + a] = 1.0  # ṗ = v
+        inv_world = Rz @ inertia_inv_body @ Rz.T
+        for i in range(4):
+            rx, ry, rz = r_feet_world[k, i, 0], r_feet_world[k, i, 1], r_feet_world[k, i, 2]
+            S[0, 1], S[0, 2], S[1, 0] = -rz, ry, rz
+            S[1, 2], S[2, 0], S[2, 1] = -rx, -ry, rx
+            M = inv_world @ S  # ω̇ = I_w⁻¹ (r_i × f_i)
+            for a in range(3):
+                for b in range(3):
+                    B[k, 6 + a, 3 * i + b] = M[a, b]
+                B[k, 9 + a, 3 * i + a] = inv_mass  # v̇ = f_i / m
+    g = np.zeros(12)
+    g[9:12] = gravity_world
+    return A, B, g
 
 
-def skew(r: np.ndarray) -> np.ndarray:
-    """``[r]×`` with ``[r]× f = r × f`` for each vector of ``r`` ``(..., 3)``."""
-    S = np.zeros(r.shape + (3,))
-    S[..., 0, 1], S[..., 0, 2] = -r[..., 2], r[..., 1]
-    S[..., 1, 0], S[..., 1, 2] = r[..., 2], -r[..., 0]
-    S[..., 2, 0], S[..., 2, 1] = -r[..., 1], r[..., 0]
-    return S
+@numba.njit(**NJIT)
+def discretize_kernel(A_c, B_c, g_c, dt, exact):
+    """``A_d, B_d, g_d`` (``(N, 12, 12)``, ``(N, 12, 12)``, ``(N, 12)``); see :func:`discretize`."""
+    N = A_c.shape[0]
+    A_d = np.empty_like(A_c)
+    B_d = np.empty_like(B_c)
+    g_d = np.empty((N, 12))
+    half = 0.5 * dt * dt if exact else 0.0
+    for k in range(N):
+        for a in range(12):
+            for b in range(12):
+                A_d[k, a, b] = (1.0 if a == b else 0.0) + dt * A_c[k, a, b]
+            for b in range(B_c.shape[2]):
+                acc = dt * B_c[k, a, b]
+                for j in range(12):
+                    if A_c[k, a, j] != 0.0:
+                        acc += half * A_c[k, a, j] * B_c[k, j, b]
+                B_d[k, a, b] = acc
+            acc = dt * g_c[a]
+            for j in range(12):
+                acc += half * A_c[k, a, j] * g_c[j]
+            g_d[k, a] = acc
+    return A_d, B_d, g_d
 
 
 def continuous_model(body: RigidBodyModel, yaw: np.ndarray, r_feet_world: np.ndarray,
@@ -53,20 +94,10 @@ def continuous_model(body: RigidBodyModel, yaw: np.ndarray, r_feet_world: np.nda
         ``A_c (N, 12, 12)`` [1/s], ``B_c (N, 12, 12)`` (rows ``ω̇``: ``I_w⁻¹ [r_i]×``
         [1/(kg·m)], rows ``v̇``: ``1/m`` [1/kg]) and ``g_c (12,)`` [m/s²].
     """
-    N = len(yaw)
-    Rz = rot_z(np.asarray(yaw, dtype=float))
-    A = np.zeros((N, 12, 12))
-    A[:, THETA, OMEGA] = np.transpose(Rz, (0, 2, 1))
-    A[:, POS, VEL] = np.eye(3)
-    inv_inertia_world = Rz @ np.linalg.inv(body.inertia_com_in_base) @ np.transpose(Rz, (0, 2, 1))
-    B = np.zeros((N, 12, 12))
-    # ω̇ rows: I_w⁻¹ [r_i]× per foot, laid side by side (N, 3, 4·3)
-    ang = inv_inertia_world[:, None] @ skew(np.asarray(r_feet_world, dtype=float))
-    B[:, OMEGA, :] = np.transpose(ang, (0, 2, 1, 3)).reshape(N, 3, 12)
-    B[:, VEL, :] = np.tile(np.eye(3), 4) / body.mass_kg
-    g = np.zeros(12)
-    g[VEL] = gravity_world
-    return A, B, g
+    return continuous_kernel(np.ascontiguousarray(yaw, dtype=float),
+                             np.ascontiguousarray(r_feet_world, dtype=float),
+                             np.linalg.inv(body.inertia_com_in_base), 1.0 / body.mass_kg,
+                             np.ascontiguousarray(gravity_world, dtype=float))
 
 
 def discretize(A_c: np.ndarray, B_c: np.ndarray, g_c: np.ndarray, dt: float,
@@ -90,9 +121,4 @@ def discretize(A_c: np.ndarray, B_c: np.ndarray, g_c: np.ndarray, dt: float,
     Returns:
         ``A_d (N, 12, 12)``, ``B_d (N, 12, 12)``, ``g_d (N, 12)``.
     """
-    eye = np.eye(12)
-    A_d = eye + A_c * dt
-    if method == "euler":
-        return A_d, B_c * dt, np.broadcast_to(g_c * dt, (len(A_c), 12)).copy()
-    half = eye * dt + A_c * (0.5 * dt * dt)
-    return A_d, half @ B_c, half @ g_c
+    return discretize_kernel(A_c, B_c, g_c, float(dt), method == "exact")
