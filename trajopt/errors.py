@@ -114,3 +114,29 @@ class TrajoptFailed(TrajoptError):
 
 class UnknownFrame(TrajoptError, ValueError):
     """A frame name or id that the model does not have (message lists the frames)."""
+
+
+class InvalidCommand(_FieldError):
+    """A velocity command or command-schedule step that is malformed or out of range."""
+
+    template = "command {field}: "
+
+
+class CommandFileError(TrajoptError):
+    """A command-schedule file (TOML) that cannot be read.
+
+    Attributes:
+        path: The file concerned.
+        reason: What was wrong with it.
+    """
+
+    def __init__(self, path: str, reason: str):
+        self.path = str(path)
+        self.reason = reason
+        super().__init__(f"{self.path}: {reason}")
+
+
+class InvalidPlannerParameter(_FieldError):
+    """A bad setting or argument of the online planners in :mod:`trajopt.mpc`."""
+
+    template = "online planner: {field}: "
