@@ -3,6 +3,11 @@
 # online planning (gait, commands, footholds, swing, base plan)
 from quadwbc.trajopt.errors import CommandFileError, InvalidCommand, InvalidPlannerParameter
 from quadwbc.trajopt.mpc.base_plan import desired_base_states
+from quadwbc.trajopt.mpc.command_file import (
+    load_command_file,
+    parse_command_toml,
+    schedule_from_argument,
+)
 from quadwbc.trajopt.mpc.commands import (
     STAND,
     CallbackCommandSource,
@@ -16,6 +21,7 @@ from quadwbc.trajopt.mpc.felt_ground import FeltGround
 from quadwbc.trajopt.mpc.footholds_online import FootholdPlanner
 from quadwbc.trajopt.mpc.gait_frequency import (
     SpeedLimit,
+    gait_for_command,
     gait_frequency_for,
     max_frequency,
     max_speed,
@@ -40,6 +46,10 @@ __all__ = [
     "SwingPlanner",
     "VelocityCommand",
     "desired_base_states",
+    "gait_for_command",
+    "load_command_file",
+    "parse_command_toml",
+    "schedule_from_argument",
     "gait_frequency_for",
     "max_frequency",
     "max_speed",

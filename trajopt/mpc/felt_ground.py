@@ -67,7 +67,20 @@ class FeltGround:
         self.n_touchdowns = 0
         for leg in range(4):
             self._hist[leg].appendleft(p[leg].copy())
+        self._in_contact = np.ones(4, bool)
         self._fit()
+
+    def observe(self, contact: np.ndarray, p_feet_world: np.ndarray) -> None:
+        """Record a touchdown for every leg whose ``contact`` flag rose since the last call.
+
+        Args:
+            contact: ``(4,)`` contact flags (sensed contact, or the schedule's stance).
+            p_feet_world: Measured foot positions [m], ``(4, 3)``.
+        """
+        c = np.asarray(contact, bool)
+        for leg in np.nonzero(c & ~self._in_contact)[0]:
+            self.update_touchdown(int(leg), p_feet_world[leg])
+        self._in_contact[:] = c
 
     def update_touchdown(self, leg: int, p_foot_world: np.ndarray) -> None:
         """Add a touchdown of ``leg`` at ``p_foot_world`` [m] and refit the plane."""

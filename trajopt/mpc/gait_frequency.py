@@ -139,3 +139,17 @@ class SpeedLimit:
         """The speed limit [m/s] for ``command``."""
         return max_speed(self.robot, command.gait, command.frequency, command.yaw_rate,
                          self.margin)
+
+
+def gait_for_command(command, robot: Robot, f_nominal: float = 1.5,
+                     margin: float = STRIDE_MARGIN) -> GaitSchedule:
+    """The :class:`GaitSchedule` that walks ``command``.
+
+    Its gait name, its frequency if given, else :func:`gait_frequency_for` its speed and
+    yaw rate from ``f_nominal``; the gait's default duty factor.
+    """
+    f = command.frequency
+    if f is None:
+        f = gait_frequency_for(command.speed, command.gait, f_nominal, robot,
+                               command.yaw_rate, margin)
+    return GaitSchedule.named(command.gait, f)

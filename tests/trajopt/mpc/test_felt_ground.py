@@ -75,3 +75,15 @@ def test_bad_inputs_are_refused():
         FeltGround(FLAT, local_radius=math.nan)
     with pytest.raises(InvalidPlannerParameter, match="not finite"):
         FeltGround(FLAT).update_touchdown(0, [0.0, math.inf, 0.0])
+
+
+def test_observe_records_rising_contact_edges_only():
+    g = FeltGround(FLAT, ridge=0.0)
+    lifted = np.array([False, True, True, False])
+    g.observe(lifted, FLAT)
+    assert g.n_touchdowns == 0
+    raised = FLAT + [0.0, 0.0, 0.02]
+    g.observe(np.ones(4, bool), raised)
+    g.observe(np.ones(4, bool), raised + 1.0)  # still down: nothing new
+    assert g.n_touchdowns == 2
+    assert g.height(0.2, 0.0) > 0.0

@@ -1,0 +1,117 @@
+"""The online pieces composed as the controller will: a kinematic walk through gait changes.
+
+The base follows the desired states exactly and the swing feet their planned paths; the
+stance feet stay where they landed. This checks the composition (commands → gait →
+phase → footholds → swings → felt ground), not dynamics.
+"""
+
+import numpy as np
+import pytest
+
+from quadwbc import models
+from quadwbc.models.kinematics import foot_positions
+from quadwbc.trajopt import GaitSchedule
+from quadwbc.trajopt.mpc import (
+    CommandFilter,
+    CommandSchedule,
+    FeltGround,
+    FootholdPlanner,
+    PhaseScheduler,
+    SpeedLimit,
+    SwingPlanner,
+    desired_base_states,
+    gait_for_command,
+)
+from quadwbc.trajopt.mpc.gait_frequency import leg_limits
+
+TICK = 1e-3
+MPC_EVERY = 10  # ticks
+
+
+def yaw_rotate(yaw, xy):
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([c * xy[0] - s * xy[1], s * xy[0] + c * xy[1]])
+
+
+@pytest.fixture(scope="module")
+def walk():
+    robot = models.load("solo12")
+    text = ("0:0,0,0:stand;0.5:0.3,0,0:trot;2.5:0.3,0.05,0.6:trot;4:0.15,0,0:walk;"
+            "6.5:0,0,0:stand")
+    cmd_src = CommandFilter(CommandSchedule.parse(text, max_speed=SpeedLimit(robot)), 1.0, 2.0)
+    fp = FootholdPlanner(robot)
+    sw = SwingPlanner.for_robot(robot)
+    qn = robot.q_nominal
+    p_feet = foot_positions(robot, qn)
+    ground = FeltGround(p_feet)
+    ps = PhaseScheduler(GaitSchedule.named("stand"), 0.0, blend_time=0.02)
+    h = qn[2] - p_feet[:, 2].mean()
+    x = np.zeros(12)
+    x[3:6] = [qn[0], qn[1], qn[2]]
+    log = {"t": [], "stance": [], "feet": [], "x": [], "targets": [], "gait": []}
+    targets = p_feet.copy()
+    cmd = cmd_src(0.0)
+    for k in range(int(8.0 / TICK)):
+        t = k * TICK
+        if k % MPC_EVERY == 0:
+            cmd = cmd_src(t)
+            ps.request_gait(gait_for_command(cmd, robot), t)
+            ps.update(t)
+            targets = fp.plan(t, ps, x[3:6], x[2], x[9:12], cmd, ground, p_feet)
+        ps.update(t)
+        sw.update(t, ps, targets, p_feet)
+        for leg in range(4):
+            if not ps.stance[leg]:
+                p_feet[leg] = sw.sample(leg, t)[0]
+        ground.observe(ps.stance, p_feet)
+        log["t"].append(t)
+        log["stance"].append(ps.stance.copy())
+        log["feet"].append(p_feet.copy())
+        log["x"].append(x.copy())
+        log["targets"].append(targets.copy())
+        log["gait"].append(ps.gait.name)
+        x = desired_base_states(x, cmd, t, TICK, 1, h, ground)[0]
+    out = {k: np.array(v) for k, v in log.items()}
+    out.update(robot=robot, fp=fp, ground=ground, ps=ps)
+    return out
+
+
+def test_walk_uses_every_gait_and_ends_standing(walk):
+    assert {"stand", "trot", "walk"} <= set(walk["gait"])
+    st = walk["stance"]
+    assert (~st).any(axis=0).all()  # every foot stepped
+    assert st[walk["t"] > 7.5].all()  # stopped with four feet down
+    np.testing.assert_allclose(walk["x"][-1, 9:12], 0.0, atol=1e-12)
+    assert walk["x"][-1, 3] > 1.0  # it went somewhere
+
+
+def test_feet_never_jump_and_stance_feet_stay_put(walk):
+    feet, st = walk["feet"], walk["stance"]
+    step = np.linalg.norm(np.diff(feet, axis=0), axis=2)
+    assert step.max() < 3.0 * TICK  # under 3 m/s everywhere
+    still = st[1:] & st[:-1]
+    assert step[still].max() == 0.0
+
+
+def test_stance_feet_stay_within_the_legs_reach(walk):
+    fp = walk["fp"]
+    r_max = 0.5 * leg_limits(walk["robot"]).sweep_max
+    x, feet, st = walk["x"], walk["feet"], walk["stance"]
+    worst = 0.0
+    for k in range(0, len(x), 5):
+        for leg in np.nonzero(st[k])[0]:
+            hip = x[k, 3:5] + yaw_rotate(x[k, 2], fp.neutral_in_base[leg, :2])
+            worst = max(worst, np.linalg.norm(feet[k, leg, :2] - hip))
+    assert worst < r_max
+
+
+def test_feet_land_on_their_targets_and_the_ground_stays_level(walk):
+    st, feet, targets = walk["stance"], walk["feet"], walk["targets"]
+    lands = np.argwhere(st[1:] & ~st[:-1]) + [1, 0]
+    assert len(lands) > 20
+    err = [np.linalg.norm(feet[k, leg, :2] - targets[k - 1, leg, :2]) for k, leg in lands]
+    # in a steady gait the feet land on the newest target; while the command ramps or the
+    # gait changes the target moves in the frozen end of a swing (not followed) by < 15 mm
+    assert np.median(err) < 1e-4 and max(err) < 0.015
+    # the feet stop at their last swing sample, up to touchdown_speed · TICK = 0.05 mm high
+    np.testing.assert_allclose(walk["ground"].coefficients[1:], 0.0, atol=1e-3)
