@@ -60,19 +60,20 @@ def desired_base_states(x_now: np.ndarray, command: VelocityCommand, t: float, d
     del t
     yaw0 = x_now[2]
     c0, s0 = math.cos(yaw0), math.sin(yaw0)
-    slope = np.zeros(2) if ground is None else ground.coefficients[1:]
+    twist = command.twist
+    d = np.array([twist_displacement(twist, (j + first_knot) * dt) for j in range(int(n))])
     out = np.zeros((int(n), 12))
-    for j in range(int(n)):
-        tau = (j + first_knot) * dt
-        dx, dy, dyaw = twist_displacement(command.twist, tau)
-        x = x_now[3] + c0 * dx - s0 * dy
-        y = x_now[4] + s0 * dx + c0 * dy
-        yaw = yaw0 + dyaw
-        z = height + (0.0 if ground is None else ground.height(x, y))
-        pitch, roll = (0.0, 0.0) if ground is None else ground.pitch_roll_for_yaw(yaw)
-        c, s = math.cos(yaw), math.sin(yaw)
-        vx = c * command.vx - s * command.vy
-        vy = s * command.vx + c * command.vy
-        out[j] = [roll, pitch, yaw, x, y, z, 0.0, 0.0, command.yaw_rate,
-                  vx, vy, slope[0] * vx + slope[1] * vy]
+    x = x_now[3] + c0 * d[:, 0] - s0 * d[:, 1]
+    y = x_now[4] + s0 * d[:, 0] + c0 * d[:, 1]
+    yaw = yaw0 + d[:, 2]
+    c, s = np.cos(yaw), np.sin(yaw)
+    vx, vy = c * command.vx - s * command.vy, s * command.vx + c * command.vy
+    out[:, 2], out[:, 3], out[:, 4] = yaw, x, y
+    out[:, 5] = height
+    out[:, 8], out[:, 9], out[:, 10] = command.yaw_rate, vx, vy
+    if ground is not None:
+        a, b, cy = ground.coefficients
+        out[:, 5] += a + b * x + cy * y  # FeltGround.height, for all knots at once
+        out[:, 1], out[:, 0] = ground.pitch_roll_for_yaw(yaw)
+        out[:, 11] = b * vx + cy * vy
     return out

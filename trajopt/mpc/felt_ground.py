@@ -143,7 +143,7 @@ class FeltGround:
         n = np.array([-b, -c, 1.0])
         return n / np.linalg.norm(n)
 
-    def pitch_roll_for_yaw(self, yaw: float) -> tuple[float, float]:
+    def pitch_roll_for_yaw(self, yaw):
         """ZYX ``(pitch, roll)`` [rad] that put the base z axis on the normal at ``yaw``.
 
         With ``R = Rz(ψ) Ry(θ) Rx(φ)``, ``R e_z = n`` gives ``m = Rz(ψ)ᵀ n = (cos φ sin θ,
@@ -151,9 +151,12 @@ class FeltGround:
         the heading gives a negative, nose-up pitch).
         """
         n = self.normal()
-        c, s = math.cos(yaw), math.sin(yaw)
+        c, s = np.cos(yaw), np.sin(yaw)  # yaw may be an array: then so are the angles
         mx, my, mz = c * n[0] + s * n[1], -s * n[0] + c * n[1], n[2]
-        return math.atan2(mx, mz), -math.asin(max(-1.0, min(1.0, my)))
+        pitch, roll = np.arctan2(mx, mz), -np.arcsin(np.clip(my, -1.0, 1.0))
+        if np.ndim(yaw) == 0:
+            return float(pitch), float(roll)
+        return pitch, roll
 
     def project(self, p_world: np.ndarray) -> np.ndarray:
         """``p_world`` with its z replaced by :meth:`foothold_height` [m]."""

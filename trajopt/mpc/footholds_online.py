@@ -40,11 +40,6 @@ from quadwbc.trajopt.mpc.gait_frequency import leg_limits
 from quadwbc.trajopt.mpc.phase_scheduler import PhaseScheduler
 
 
-def _rz(yaw: float) -> np.ndarray:
-    c, s = math.cos(yaw), math.sin(yaw)
-    return np.array([[c, -s], [s, c]])
-
-
 class FootholdPlanner:
     """Where each foot lands next (module docstring).
 
@@ -103,27 +98,29 @@ class FootholdPlanner:
             command: The commanded twist (heading frame).
             ground: The felt ground (None: the nominal foot height).
         """
+        # plain floats: this runs 4+ times per MPC cycle, and 2-vectors in numpy cost more
         tau = max(float(t_td) - float(t), 0.0)
         dx, dy, dyaw = twist_displacement(command.twist, tau)
-        R0 = _rz(yaw)
-        yaw_td = yaw + dyaw
-        R_td = _rz(yaw_td)
-        p_neutral = (np.asarray(p_base_world, float)[:2] + R0 @ (dx, dy)
-                     + R_td @ self.neutral_in_base[leg, :2])
-        v_cmd_td = R_td @ (command.vx, command.vy)
-        v_cmd_now = R0 @ (command.vx, command.vy)
-        v = np.asarray(v_base_world, float)[:2]
-        T_st = float(stance_time) if math.isfinite(stance_time) else 0.0
-        off = 0.5 * T_st * v_cmd_td + self.feedback_gain * (v - v_cmd_now)
+        c0, s0 = math.cos(yaw), math.sin(yaw)
+        c1, s1 = math.cos(yaw + dyaw), math.sin(yaw + dyaw)
+        nx, ny = float(self.neutral_in_base[leg, 0]), float(self.neutral_in_base[leg, 1])
+        px = float(p_base_world[0]) + c0 * dx - s0 * dy + c1 * nx - s1 * ny
+        py = float(p_base_world[1]) + s0 * dx + c0 * dy + s1 * nx + c1 * ny
+        cvx, cvy = command.vx, command.vy
+        half = 0.5 * float(stance_time) if math.isfinite(stance_time) else 0.0
+        vx, vy = float(v_base_world[0]), float(v_base_world[1])
+        k = self.feedback_gain
+        ox = half * (c1 * cvx - s1 * cvy) + k * (vx - (c0 * cvx - s0 * cvy))
+        oy = half * (s1 * cvx + c1 * cvy) + k * (vy - (s0 * cvx + c0 * cvy))
         if self.centripetal:
-            w = command.yaw_rate
-            off += 0.5 * self.height / self.gravity * np.array([v[1] * w, -v[0] * w])
-        r = float(np.linalg.norm(off))
+            kc = 0.5 * self.height / self.gravity * command.yaw_rate
+            ox, oy = ox + kc * vy, oy - kc * vx
+        r = math.hypot(ox, oy)
         if r > self.reach_radius:
-            off *= self.reach_radius / r
-        xy = p_neutral + off
-        z = self.z_nominal[leg] if ground is None else ground.foothold_height(xy[0], xy[1])
-        return np.array([xy[0], xy[1], z])
+            ox, oy = ox * self.reach_radius / r, oy * self.reach_radius / r
+        x, y = px + ox, py + oy
+        z = self.z_nominal[leg] if ground is None else ground.foothold_height(x, y)
+        return np.array([x, y, z])
 
     def plan(self, t: float, scheduler: PhaseScheduler, p_base_world: np.ndarray, yaw: float,
              v_base_world: np.ndarray, command: VelocityCommand,

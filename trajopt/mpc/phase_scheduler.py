@@ -10,9 +10,10 @@ wraps to 0) and are extended lazily, so :meth:`PhaseScheduler.update` at 1 kHz a
 Gait changes (:meth:`PhaseScheduler.request_gait` at time ``t_req``):
 
 - **Same pattern, new frequency** (equal offsets and duty factor): the cycle phase
-  ``φ = f (t − t_anchor)`` stays continuous, ``t_anchor' = t_req − φ(t_req) / f'``; every
-  leg keeps its phase, a stance ends and a swing (already started) ends where the new
-  rate takes its phase, so nothing jumps and nothing waits.
+  ``φ = f (t − t_anchor)`` stays continuous, ``t_anchor' = t_req − φ(t_req) / f'``. A swing
+  in progress lands as planned (its duration and progress do not jump, so a swing
+  planner needs no new timing); stances end at the new schedule's lift-offs, so nothing
+  jumps and nothing waits a cycle.
 - **New pattern** (stand ↔ trot ↔ pace ↔ walk ↔ bound): started swings complete and no new
   swing starts. A stance foot whose activation is already ramping down
   (``t_lo − t_req < blend_time``) is committed: it lifts off and lands as planned. The new
@@ -277,14 +278,21 @@ class PhaseScheduler:
 
         Args:
             gait: The new gait.
-            t: Request time [s] (not before the kept history).
+            t: Request time [s], not before the last :meth:`update` (the past is kept).
 
         Returns:
             The switch time ``t_s`` [s]: from then on the new gait sets the lift-offs.
+
+        Raises:
+            InvalidPlannerParameter: Not a GaitSchedule, or ``t`` before the last update.
         """
         if not isinstance(gait, GaitSchedule):
             raise InvalidPlannerParameter("gait", f"expected a GaitSchedule, got {gait!r}")
         t = float(t)
+        if t < self.t:
+            raise InvalidPlannerParameter("t", f"request at {t:g} s is before the last "
+                                          f"update at {self.t:g} s; requests cannot change "
+                                          "the past")
         if gait == self.gait:
             return self.t_switch
         self._extend(t + self.gait.period)
@@ -295,23 +303,30 @@ class PhaseScheduler:
         return self.t_switch
 
     def _retime(self, gait: GaitSchedule, t: float) -> None:
-        """Same offsets and duty, new frequency: cycle phase continuous at ``t``."""
+        """Same offsets and duty, new frequency: cycle phase continuous at ``t``.
+
+        A swing in progress keeps its touchdown; a stance whose activation is ramping
+        down keeps its lift-off; every other stance ends at the new schedule's lift-off,
+        but not before ``t + blend_time`` nor within ``min_stance_ratio · T_stance'`` of
+        its touchdown (late by at most that: later intervals follow the schedule again).
+        """
         cycle = self.gait.frequency * (t - self.t_anchor)
         self.gait = gait
         self.t_anchor = t - cycle / gait.frequency
         self.t_switch = t
+        T = self.blend_time
+        ms = self.min_stance_ratio * gait.stance_duration
         for i in range(4):
             k, inside = self._locate(i, t)
             td, lo = self._td[i], self._lo[i]
-            if inside:
-                del td[k + 1:], lo[k:]
-                lo.append(self._first_liftoff(i, t))
-            else:
+            if inside and lo[k] - t < T:  # committed: lifts off as planned
                 del td[k + 1:], lo[k + 1:]
-                td.append(self._first_liftoff(i, t) - gait.stance_duration)
-                lo.append(td[-1] + gait.stance_duration)
-                if td[-1] <= t:  # the new rate has the leg past its touchdown: land now
-                    td[-1] = t
+            elif inside:
+                del td[k + 1:], lo[k:]
+                lo.append(max(self._first_liftoff(i, max(t, td[k] + ms)), t + T))
+            else:  # the swing lands as planned, its stance ends on the new schedule
+                del td[k + 2:], lo[k + 1:]
+                lo.append(max(self._first_liftoff(i, td[k + 1]), td[k + 1] + ms))
         self._extend(t)
 
     def _change_pattern(self, gait: GaitSchedule, t: float) -> None:

@@ -52,13 +52,14 @@ def quintic_coefficients(p0, v0, a0, p1, v1, a1, T: float) -> np.ndarray:
 
 
 def quintic_eval(c: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``p, v, a`` of the quintic ``c`` at ``τ``."""
+    """``p, v, a`` of the quintic ``c`` at ``τ``: ``[τ^j; j τ^(j−1); j (j−1) τ^(j−2)] c``."""
     t2 = tau * tau
     t3, t4 = t2 * tau, t2 * t2
-    p = c[0] + c[1] * tau + c[2] * t2 + c[3] * t3 + c[4] * t4 + c[5] * t4 * tau
-    v = c[1] + 2 * c[2] * tau + 3 * c[3] * t2 + 4 * c[4] * t3 + 5 * c[5] * t4
-    a = 2 * c[2] + 6 * c[3] * tau + 12 * c[4] * t2 + 20 * c[5] * t3
-    return p, v, a
+    basis = np.array([[1.0, tau, t2, t3, t4, t4 * tau],
+                      [0.0, 1.0, 2 * tau, 3 * t2, 4 * t3, 5 * t4],
+                      [0.0, 0.0, 2.0, 6 * tau, 12 * t2, 20 * t3]])
+    pva = basis @ c
+    return pva[0], pva[1], pva[2]
 
 
 class _Swing:

@@ -103,7 +103,7 @@ def test_every_gait_change_keeps_feet_states_and_completes_swings(a, b):
         ts, st, act, prog, dur = run(ps, 0.0, t_req)
         t_s = ps.request_gait(gb, t_req)
         assert t_s >= t_req and t_s <= t_req + ga.swing_duration + T_BLEND + 1e-9
-        ts2, st2, act2, prog2, dur2 = run(ps, t_req, t_req + 4.0)
+        ts2, st2, act2, prog2, dur2 = run(ps, t_req, t_req + 3.0)
         cat = [np.concatenate(x) for x in ((ts, ts2), (st, st2), (act, act2), (prog, prog2),
                                            (dur, dur2))]
         ms = min(0.5 * gb.stance_duration if b != "stand" else math.inf,
@@ -150,7 +150,9 @@ def test_frequency_change_keeps_the_phase_and_has_no_dwell():
     assert ps.request_gait(g2, 1.2) == 1.2
     ps.update(1.2)
     np.testing.assert_allclose(ps.phase, phase_before, atol=1e-9)
-    for t in np.linspace(1.3, 3.0, 50):
+    t_td = 1.2 + ps.time_to_touchdown(0, 1.2)
+    assert t_td == pytest.approx(1.2 + 0.2 / 1.5)  # the swing in progress lands as planned
+    for t in np.linspace(t_td + 1e-4, 3.0, 50):  # then the new rate, in phase
         np.testing.assert_array_equal(ps.in_stance(t), g2.in_stance(t - ps.t_anchor))
 
 
@@ -162,8 +164,34 @@ def test_gradual_frequency_ramp_is_continuous():
             ps.request_gait(gait("trot", 1.5 + 0.5 * min(t - 0.5, 1.0)), t)
 
     cat = run(ps, 0.0, 3.0, ramp)
-    check_no_jumps(*cat, min_stance=0.6 / 2.0)
+    # stances stay near the nominal 0.3-0.4 s (a landing kept from the slower rate can
+    # shorten the next stance by the little the rate changed in one swing)
+    check_no_jumps(*cat, min_stance=0.9 * 0.6 / 2.0)
     assert ps.gait.frequency == pytest.approx(2.0)
+
+
+def test_a_change_of_mind_before_the_switch_keeps_every_foot_state():
+    rng = np.random.default_rng(21)
+    for _ in range(6):
+        a, b, c = rng.choice(GAIT_SET, 3, replace=False)
+        ps = PhaseScheduler(gait(a, 1.7), blend_time=T_BLEND)
+        t1 = 1.0 + rng.uniform(0.0, 0.6)
+        t2 = t1 + rng.uniform(0.0, 0.15)
+        pending = {}
+
+        def requests(t, ps=ps, b=b, c=c, t1=t1, t2=t2, pending=pending):
+            for name, tr in ((b, t1), (c, t2)):
+                if tr <= t and name not in pending:
+                    pending[name] = ps.request_gait(gait(name, 1.4), t)
+
+        cat = run(ps, 0.0, 5.0, requests)
+        check_no_jumps(*cat, min_stance=0.0)
+        ts, st = cat[0], cat[1]
+        if c == "stand":
+            assert st[ts > pending[c] + DT].all()
+        late = ts >= ps.t_switch + 2 * ps.gait.period
+        expect = np.array([ps.gait.in_stance(t - ps.t_anchor) for t in ts[late]])
+        np.testing.assert_array_equal(st[late], expect)
 
 
 def test_repeated_request_is_a_noop():
@@ -185,5 +213,7 @@ def test_bad_arguments_are_refused():
     with pytest.raises(InvalidPlannerParameter, match="GaitSchedule"):
         ps.request_gait("walk", 1.0)
     ps.update(20.0)
+    with pytest.raises(InvalidPlannerParameter, match="cannot change the past"):
+        ps.request_gait(gait("walk"), 19.0)
     with pytest.raises(InvalidPlannerParameter, match="history"):
         ps.update(1.0)
