@@ -61,8 +61,8 @@ class InvalidReference(_FieldError):
     template = "reference field {field!r}: "
 
 
-class ReferenceFileError(TrajoptError):
-    """A reference ``.npz`` file that cannot be read or written.
+class _FileError(TrajoptError):
+    """A file that cannot be read or written.
 
     Attributes:
         path: The file concerned.
@@ -73,6 +73,10 @@ class ReferenceFileError(TrajoptError):
         self.path = str(path)
         self.reason = reason
         super().__init__(f"{self.path}: {reason}")
+
+
+class ReferenceFileError(_FileError):
+    """A reference ``.npz`` file that cannot be read or written (``path``, ``reason``)."""
 
 
 class InvalidHeuristicParameter(_FieldError):
@@ -122,18 +126,8 @@ class InvalidCommand(_FieldError):
     template = "command {field}: "
 
 
-class CommandFileError(TrajoptError):
-    """A command-schedule file (TOML) that cannot be read.
-
-    Attributes:
-        path: The file concerned.
-        reason: What was wrong with it.
-    """
-
-    def __init__(self, path: str, reason: str):
-        self.path = str(path)
-        self.reason = reason
-        super().__init__(f"{self.path}: {reason}")
+class CommandFileError(_FileError):
+    """A command-schedule file (TOML) that cannot be read (``path``, ``reason``)."""
 
 
 class InvalidPlannerParameter(_FieldError):

@@ -26,6 +26,7 @@ from quadwbc.trajopt.mpc.gait_frequency import (
     max_frequency,
     max_speed,
 )
+from quadwbc.trajopt.mpc.online_plan import HorizonPlan, OnlinePlanner
 from quadwbc.trajopt.mpc.phase_scheduler import PhaseScheduler
 from quadwbc.trajopt.mpc.swing_planner import SwingPlanner
 
@@ -39,8 +40,10 @@ __all__ = [
     "CommandStep",
     "FeltGround",
     "FootholdPlanner",
+    "HorizonPlan",
     "InvalidCommand",
     "InvalidPlannerParameter",
+    "OnlinePlanner",
     "PhaseScheduler",
     "SpeedLimit",
     "SwingPlanner",

@@ -113,6 +113,8 @@ class FeltGround:
             b, c = np.linalg.solve(A, rhs)
         zm = (w @ P[:, 2]) / W
         self.coefficients = np.array([zm - b * xm - c * ym, b, c])
+        n = np.array([-b, -c, 1.0])
+        self._normal = n / math.sqrt(n @ n)
 
     def plane_height(self, x: float, y: float) -> float:
         """``a + b x + c y`` [m]."""
@@ -139,9 +141,7 @@ class FeltGround:
 
     def normal(self) -> np.ndarray:
         """Unit normal of the plane, world frame, pointing up: ``(−b, −c, 1)/‖·‖``."""
-        _, b, c = self.coefficients
-        n = np.array([-b, -c, 1.0])
-        return n / np.linalg.norm(n)
+        return self._normal.copy()
 
     def pitch_roll_for_yaw(self, yaw):
         """ZYX ``(pitch, roll)`` [rad] that put the base z axis on the normal at ``yaw``.
@@ -150,7 +150,7 @@ class FeltGround:
         −sin φ, cos φ cos θ)``: ``φ = −asin(m_y)``, ``θ = atan2(m_x, m_z)`` (uphill along
         the heading gives a negative, nose-up pitch).
         """
-        n = self.normal()
+        n = self._normal
         c, s = np.cos(yaw), np.sin(yaw)  # yaw may be an array: then so are the angles
         mx, my, mz = c * n[0] + s * n[1], -s * n[0] + c * n[1], n[2]
         pitch, roll = np.arctan2(mx, mz), -np.arcsin(np.clip(my, -1.0, 1.0))

@@ -182,7 +182,7 @@ class SwingPlanner:
         if s is None or t >= s.t_td:
             return False
         t_td = s.t_td if t_td is None else float(t_td)
-        moved = np.linalg.norm(np.asarray(p_target_world, float) - s.target) > self.tolerance
+        moved = math.dist(p_target_world, s.target) > self.tolerance
         if not moved and abs(t_td - s.t_td) < 1e-6:
             return False
         frozen = s.t_td - (s.t_td - s.t_lo) * self.freeze_fraction

@@ -9,18 +9,11 @@ import numpy as np
 import pytest
 
 from quadwbc import models
-from quadwbc.models.kinematics import foot_positions
-from quadwbc.trajopt import GaitSchedule
 from quadwbc.trajopt.mpc import (
-    CommandFilter,
     CommandSchedule,
-    FeltGround,
-    FootholdPlanner,
-    PhaseScheduler,
+    OnlinePlanner,
     SpeedLimit,
-    SwingPlanner,
     desired_base_states,
-    gait_for_command,
 )
 from quadwbc.trajopt.mpc.gait_frequency import leg_limits
 
@@ -38,41 +31,34 @@ def walk():
     robot = models.load("solo12")
     text = ("0:0,0,0:stand;0.5:0.3,0,0:trot;2.5:0.3,0.05,0.6:trot;4:0.15,0,0:walk;"
             "6.5:0,0,0:stand")
-    cmd_src = CommandFilter(CommandSchedule.parse(text, max_speed=SpeedLimit(robot)), 1.0, 2.0)
-    fp = FootholdPlanner(robot)
-    sw = SwingPlanner.for_robot(robot)
-    qn = robot.q_nominal
-    p_feet = foot_positions(robot, qn)
-    ground = FeltGround(p_feet)
-    ps = PhaseScheduler(GaitSchedule.named("stand"), 0.0, blend_time=0.02)
-    h = qn[2] - p_feet[:, 2].mean()
+    planner = OnlinePlanner(robot, CommandSchedule.parse(text, max_speed=SpeedLimit(robot)))
+    p_feet = planner.targets_world.copy()
     x = np.zeros(12)
-    x[3:6] = [qn[0], qn[1], qn[2]]
-    log = {"t": [], "stance": [], "feet": [], "x": [], "targets": [], "gait": []}
-    targets = p_feet.copy()
-    cmd = cmd_src(0.0)
+    x[3:6] = robot.q_nominal[:3]
+    x[3:6] += planner.com_in_base
+    x[5] = planner.height + planner.ground.height(x[3], x[4])
+    log = {"t": [], "stance": [], "feet": [], "x": [], "targets": [], "gait": [],
+           "plans": []}
     for k in range(int(8.0 / TICK)):
         t = k * TICK
         if k % MPC_EVERY == 0:
-            cmd = cmd_src(t)
-            ps.request_gait(gait_for_command(cmd, robot), t)
-            ps.update(t)
-            targets = fp.plan(t, ps, x[3:6], x[2], x[9:12], cmd, ground, p_feet)
-        ps.update(t)
-        sw.update(t, ps, targets, p_feet)
-        for leg in range(4):
-            if not ps.stance[leg]:
-                p_feet[leg] = sw.sample(leg, t)[0]
-        ground.observe(ps.stance, p_feet)
+            plan = planner.mpc_cycle(t, x, p_feet, 0.02, 16)
+            if k % 100 == 0:
+                log["plans"].append(plan)
+        p_des, v_des, a_des = planner.tick(t, p_feet)
+        p_feet = p_des  # the feet follow exactly; stance feet stay
+        ps = planner.scheduler
         log["t"].append(t)
         log["stance"].append(ps.stance.copy())
         log["feet"].append(p_feet.copy())
         log["x"].append(x.copy())
-        log["targets"].append(targets.copy())
+        log["targets"].append(planner.targets_world.copy())
         log["gait"].append(ps.gait.name)
-        x = desired_base_states(x, cmd, t, TICK, 1, h, ground)[0]
-    out = {k: np.array(v) for k, v in log.items()}
-    out.update(robot=robot, fp=fp, ground=ground, ps=ps)
+        x = desired_base_states(x, planner.command, t, TICK, 1, planner.height,
+                                planner.ground)[0]
+    out = {k: np.array(v) for k, v in log.items() if k != "plans"}
+    out.update(robot=robot, fp=planner.footholds, ground=planner.ground, plans=log["plans"],
+               planner=planner)
     return out
 
 
@@ -94,13 +80,14 @@ def test_feet_never_jump_and_stance_feet_stay_put(walk):
 
 
 def test_stance_feet_stay_within_the_legs_reach(walk):
-    fp = walk["fp"]
+    fp, planner = walk["fp"], walk["planner"]
     r_max = 0.5 * leg_limits(walk["robot"]).sweep_max
     x, feet, st = walk["x"], walk["feet"], walk["stance"]
     worst = 0.0
     for k in range(0, len(x), 5):
         for leg in np.nonzero(st[k])[0]:
-            hip = x[k, 3:5] + yaw_rotate(x[k, 2], fp.neutral_in_base[leg, :2])
+            p_base = planner.base_position(x[k])
+            hip = p_base[:2] + yaw_rotate(x[k, 2], fp.neutral_in_base[leg, :2])
             worst = max(worst, np.linalg.norm(feet[k, leg, :2] - hip))
     assert worst < r_max
 
@@ -115,3 +102,16 @@ def test_feet_land_on_their_targets_and_the_ground_stays_level(walk):
     assert np.median(err) < 1e-4 and max(err) < 0.015
     # the feet stop at their last swing sample, up to touchdown_speed · TICK = 0.05 mm high
     np.testing.assert_allclose(walk["ground"].coefficients[1:], 0.0, atol=1e-3)
+
+
+def test_horizon_plans_are_consistent(walk):
+    for plan in walk["plans"]:
+        n = plan.contact.shape[0]
+        assert plan.p_feet_world.shape == (n, 4, 3) and plan.x_ref.shape == (n, 12)
+        # a foot in stance at knot 0 and still at knot k has not moved
+        still = plan.contact & plan.contact[0] & np.cumprod(plan.contact, axis=0).astype(bool)
+        for k, leg in np.argwhere(still):
+            np.testing.assert_array_equal(plan.p_feet_world[k, leg], plan.p_feet_world[0, leg])
+        if plan.command.yaw_rate == 0.0:  # a straight command: one velocity all along
+            np.testing.assert_allclose(plan.x_ref[:, 9:11] - plan.x_ref[0, 9:11], 0.0,
+                                       atol=1e-12)
