@@ -61,8 +61,8 @@ class InvalidReference(_FieldError):
     template = "reference field {field!r}: "
 
 
-class ReferenceFileError(TrajoptError):
-    """A reference ``.npz`` file that cannot be read or written.
+class _FileError(TrajoptError):
+    """A file that cannot be read or written.
 
     Attributes:
         path: The file concerned.
@@ -73,6 +73,10 @@ class ReferenceFileError(TrajoptError):
         self.path = str(path)
         self.reason = reason
         super().__init__(f"{self.path}: {reason}")
+
+
+class ReferenceFileError(_FileError):
+    """A reference ``.npz`` file that cannot be read or written (``path``, ``reason``)."""
 
 
 class InvalidHeuristicParameter(_FieldError):
@@ -126,3 +130,19 @@ class InvalidMPCInput(_FieldError):
     """Arrays of a :class:`trajopt.mpc.MPCInput` of the wrong shape or value."""
 
     template = "MPC input: {field}: "
+
+
+class InvalidCommand(_FieldError):
+    """A velocity command or command-schedule step that is malformed or out of range."""
+
+    template = "command {field}: "
+
+
+class CommandFileError(_FileError):
+    """A command-schedule file (TOML) that cannot be read (``path``, ``reason``)."""
+
+
+class InvalidPlannerParameter(_FieldError):
+    """A bad setting or argument of the online planners in :mod:`trajopt.mpc`."""
+
+    template = "online planner: {field}: "
