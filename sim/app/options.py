@@ -14,6 +14,7 @@ from pathlib import Path
 
 from quadwbc import models
 from quadwbc.sim.app.errors import ScenarioError
+from quadwbc.sim.app.locomotion import command_schedule, mpc_controller
 from quadwbc.sim.app.names import require_name
 from quadwbc.sim.integrators import INTEGRATORS
 from quadwbc.sim.push import Push
@@ -25,12 +26,17 @@ from quadwbc.wbc import WBCConfig, WholeBodyController
 from quadwbc.wbc.controllers import RneaPdController
 
 
-def _whole_body(robot, reference) -> WholeBodyController:
+def _whole_body(robot, reference, opt, q0) -> WholeBodyController:
     return WholeBodyController(robot, WBCConfig(), reference)
 
 
-#: ``quad sim --controller`` name -> factory ``(robot, reference) -> controller``.
-CONTROLLER_FACTORIES = {"wbc": _whole_body, "rnea-pd": RneaPdController}
+def _rnea_pd(robot, reference, opt, q0) -> RneaPdController:
+    return RneaPdController(robot, reference)
+
+
+#: ``quad sim --controller`` name -> factory ``(robot, reference, options, q0) ->
+#: controller`` (``q0``: the configuration the run starts from).
+CONTROLLER_FACTORIES = {"wbc": _whole_body, "rnea-pd": _rnea_pd, "mpc": mpc_controller}
 #: The controller names, from :data:`CONTROLLER_FACTORIES`.
 CONTROLLERS: tuple[str, ...] = tuple(CONTROLLER_FACTORIES)
 
@@ -80,7 +86,8 @@ class ScenarioOptions:
         duration: Simulated time [s].
         surface: Surface name (``sim.SURFACE_NAMES``).
         terrain: Terrain spec (``NAME[:key=value,...]``, ``sim.TERRAIN_NAMES``).
-        controller: ``"wbc"`` (QP whole-body controller) or ``"rnea-pd"`` (baseline).
+        controller: ``"wbc"`` (QP whole-body controller on the reference), ``"mpc"``
+            (convex MPC replanning online above the WBC) or ``"rnea-pd"`` (baseline).
         pushes: ``sim.Push`` disturbances.
         reference_path: A saved ``trajopt.Reference`` to track instead of generating one.
         stand_time: Standing time before the gait (generated reference) [s].
@@ -96,6 +103,9 @@ class ScenarioOptions:
         viz: Show the run live in meshcat (browser), paced to real time.
         viz_port: Web port of the live view (None: the first free one from 7000).
         realtime: Pace the run to wall-clock time (implied by ``viz``).
+        commands: ``--controller mpc`` only: a command schedule
+            (``t:vx,vy,yaw_rate:gait[@Hz];…``) or a TOML file of ``[[step]]`` tables; None:
+            stand for ``stand_time``, then ``gait`` at ``speed``.
         terrain_known: Let the planner of a generated reference read the terrain
             (footholds and base height on it). Default False: every controller is blind,
             planning for flat ground at the start height whatever the simulator's terrain.
@@ -124,6 +134,7 @@ class ScenarioOptions:
     viz_port: int | None = None
     realtime: bool = False
     terrain_known: bool = False
+    commands: str | None = None
 
     def __post_init__(self):
         require_name("robot", self.robot, models.available(), ScenarioError)
@@ -178,6 +189,14 @@ class ScenarioOptions:
                     f"{self.robot!r}; pass --robot {name}"
                 )
         parse_terrain(self.terrain)
+        if self.controller == "mpc":
+            if self.reference_path is not None:
+                raise ScenarioError("--reference cannot be used with --controller mpc (it "
+                                    "plans online from velocity commands: use --commands)")
+            command_schedule(self)  # raises on a malformed schedule
+        elif self.commands is not None:
+            raise ScenarioError(f"--commands needs --controller mpc (the {self.controller} "
+                                "controller tracks a fixed reference: use --gait/--speed)")
         if self.out is not None:
             check_writable(self.out)
         if self.viz_port is not None and not (isinstance(self.viz_port, int)

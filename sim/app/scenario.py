@@ -80,9 +80,14 @@ def make_reference(opt: ScenarioOptions, robot):
                                              terrain=None if flat else terrain))
 
 
-def make_controller(opt: ScenarioOptions, robot, reference):
-    """The controller named by ``opt.controller`` (:data:`CONTROLLER_FACTORIES`)."""
-    return CONTROLLER_FACTORIES[opt.controller](robot, reference)
+def make_controller(opt: ScenarioOptions, robot, reference, q0=None):
+    """The controller named by ``opt.controller`` (:data:`CONTROLLER_FACTORIES`).
+
+    ``q0``: the configuration the run starts from (default: the reference's first).
+    """
+    if q0 is None:
+        q0 = np.array(reference.sample(float(reference.t[0])).q)
+    return CONTROLLER_FACTORIES[opt.controller](robot, reference, opt, q0)
 
 
 def auto_physics_dt(robot, terrain, surface: str, control_dt: float,
@@ -122,7 +127,7 @@ def build_scenario(opt: ScenarioOptions) -> Scenario:
     h = np.array([terrain.height(p[0], p[1]) for p in s0.p_feet])
     q0[2] += float(np.max(h - (s0.p_feet[:, 2] - robot.foot_radius)))
     simulator.reset(q0, v0, t=float(ref.t[0]))
-    controller = make_controller(opt, robot, ref)
+    controller = make_controller(opt, robot, ref, q0)
     return Scenario(opt, robot, ref, simulator, controller, q0, v0,
                     time.perf_counter() - t0)
 

@@ -90,6 +90,9 @@ class OnlinePlanner:
         self.height = float(com[2] - foot_positions(robot, qn)[:, 2].mean())
         self.command = self.commands(t0)
         self.targets_world = feet.copy()
+        #: The stance flags the swing feet and the felt ground follow: the schedule, or a
+        #: :class:`SensedContacts` over it (late touchdowns wait for the switch).
+        self.contacts = self.scheduler
 
     def base_position(self, x_now: np.ndarray) -> np.ndarray:
         """Base origin from the MPC state's CoM: ``p_com − Rz(yaw) com_in_base`` [m]."""
@@ -130,21 +133,22 @@ class OnlinePlanner:
         """Advance the phase to ``t`` and return the desired feet ``(p, v, a)``, ``(4, 3)`` each.
 
         Swing feet follow their planned paths; stance feet get ``p_feet_world`` with zero
-        velocity and acceleration. The scheduler's :attr:`PhaseScheduler.stance`,
-        ``activation``, ``swing_progress`` and ``swing_duration`` are then those of ``t``.
+        velocity and acceleration. :attr:`contacts` (the scheduler or a sensed-contact
+        source over it) is updated: its ``stance``, ``activation``, ``swing_progress`` and
+        ``swing_duration`` are then those of ``t``.
 
         Args:
             t: Now [s].
             p_feet_world: Measured foot positions [m], ``(4, 3)``.
             contact: Sensed contact flags for the felt ground (default: the schedule's).
         """
-        ps = self.scheduler
-        ps.update(t)
-        self.swing.update(t, ps, self.targets_world, p_feet_world)
-        self.ground.observe(ps.stance if contact is None else contact, p_feet_world)
+        cs = self.contacts
+        cs.update(t)
+        self.swing.update(t, cs, self.targets_world, p_feet_world)
+        self.ground.observe(cs.stance if contact is None else contact, p_feet_world)
         p = np.array(p_feet_world, float)
         v, a = np.zeros((4, 3)), np.zeros((4, 3))
         for leg in range(4):
-            if not ps.stance[leg]:
+            if not cs.stance[leg]:
                 p[leg], v[leg], a[leg] = self.swing.sample(leg, t)
         return p, v, a

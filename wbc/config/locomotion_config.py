@@ -25,6 +25,10 @@ class LocomotionConfig:
         blend_time: Stance activation ramp after touchdown and before lift-off [s].
         max_acceleration: Rate limit of the commanded velocity [m/s²].
         max_yaw_acceleration: Rate limit of the commanded yaw rate [rad/s²].
+        max_heading_error: Largest difference of the desired from the measured yaw [rad]
+            (the desired heading is integrated from the commanded yaw rate).
+        max_position_error: Largest planar distance of the desired from the measured
+            base position [m] (integrated from the commanded velocity).
         late_touchdown: Keep a foot whose planned stance has begun in swing (searching
             downward) until its contact switch closes, for at most this fraction of the
             swing duration; 0: trust the schedule.
@@ -39,6 +43,8 @@ class LocomotionConfig:
     blend_time: float = 0.02
     max_acceleration: float = 1.5
     max_yaw_acceleration: float = 3.0
+    max_heading_error: float = 0.2
+    max_position_error: float = 0.05
     late_touchdown: float = 0.5
 
     def __post_init__(self):
@@ -50,7 +56,8 @@ class LocomotionConfig:
             raise WBCConfigError("height", f"{self.height!r}; allowed: a height > 0 m or None")
         if not (isinstance(self.blend_time, (int, float)) and 0 <= self.blend_time < 0.2):
             raise WBCConfigError("blend_time", f"{self.blend_time!r}; allowed: 0 to 0.2 s")
-        for name in ("max_acceleration", "max_yaw_acceleration"):
+        for name in ("max_acceleration", "max_yaw_acceleration", "max_heading_error",
+                     "max_position_error"):
             if not _positive(getattr(self, name)):
                 raise WBCConfigError(name, f"{getattr(self, name)!r}; allowed: a rate > 0")
         if not (isinstance(self.late_touchdown, (int, float))

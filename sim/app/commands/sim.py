@@ -75,7 +75,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="let the generated reference's planner read the terrain (default: "
                         "every controller is blind and plans for flat ground)")
     p.add_argument("--controller", default="wbc",
-                   help=f"{one_of(CONTROLLERS)} (default wbc: the QP; rnea-pd: the baseline)")
+                   help=f"{one_of(CONTROLLERS)} (default wbc: the QP on a fixed reference; "
+                        "mpc: convex MPC replanning online above the QP; rnea-pd: the "
+                        "bionic-robot paper's baseline)")
+    p.add_argument("--commands", default=None, metavar="SCHEDULE|FILE.toml",
+                   help="--controller mpc: velocity commands over time, "
+                        "'t:vx,vy,yaw_rate:gait[@Hz];...' (e.g. '0:0,0,0:stand;1:0.3,0,0:trot;"
+                        "5:0.3,0,0.5:trot') or a TOML file of [[step]] tables (default: "
+                        "stand, then --gait at --speed)")
     p.add_argument("--push", type=_push, action="append", default=[],
                    metavar="T:FX,FY,FZ:DURATION", help="push the base (repeatable)")
     p.add_argument("--reference", default=None, metavar="FILE.npz",
@@ -112,6 +119,7 @@ def run(args: argparse.Namespace) -> int:
         ramp_time=args.ramp_time, physics_dt=args.physics_dt, control_dt=args.control_dt,
         integrator=args.integrator, seed=args.seed, out=args.out, viz=args.viz,
         viz_port=args.viz_port, realtime=args.realtime, terrain_known=args.terrain_known,
+        commands=args.commands,
     )
     what = f"reference {opt.reference_path}" if opt.reference_path else (
         f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")

@@ -3,11 +3,11 @@
 A blind robot stepping down a step (or onto lower ground than it felt last) reaches the
 planned touchdown time with its foot still in the air. Treating that foot as a stance
 foot makes the controller push on nothing. Here a foot whose planned stance has begun
-stays in swing until its contact switch closes, at most ``max_delay`` seconds (then the
-schedule wins, so a broken switch cannot lift a leg for ever); its stance activation then
-ramps from the moment of contact::
+stays in swing until its contact switch closes, at most ``max_delay`` — a fraction of
+that foot's swing duration — (then the schedule wins, so a broken switch cannot lift a
+leg for ever); its stance activation then ramps from the moment of contact::
 
-    stance_i = planned_i and (switch_i or t − t_td,i ≥ max_delay)
+    stance_i = planned_i and (switch_i or t − t_td,i ≥ max_delay · T_swing,i)
     s_i(t) = min(s_planned,i, smoothstep((t − t_contact,i) / T))
 
 While a foot waits, its ``swing_progress`` keeps counting from its lift-off (it exceeds
@@ -38,8 +38,8 @@ class SensedContacts:
     Args:
         planned: The planned schedule (e.g. ``trajopt.mpc.PhaseScheduler``).
         blend_time: Activation ramp ``T`` after a sensed touchdown [s].
-        max_delay: Longest wait for the switch after a planned touchdown [s] (0: the
-            schedule only).
+        max_delay: Longest wait for the switch after a planned touchdown, as a fraction
+            of the foot's swing duration (0: the schedule only).
     """
 
     def __init__(self, planned: ContactSource, blend_time: float, max_delay: float):
@@ -89,7 +89,9 @@ class SensedContacts:
                 continue
             if self._t_contact[i] == -math.inf:
                 waited = t - self._t_planned_td[i]
-                if self._switch[i] or waited >= self.max_delay:
+                limit = self.max_delay * (self.swing_duration[i]
+                                          if math.isfinite(self.swing_duration[i]) else 0.0)
+                if self._switch[i] or waited >= limit:
                     self._t_contact[i] = t
                     if 0.0 < waited < math.inf:
                         self.late_touchdowns[i] += 1

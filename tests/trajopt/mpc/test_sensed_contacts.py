@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from quadwbc.wbc.contact_schedule import ContactBlender
-from quadwbc.wbc.sensed_contacts import SensedContacts
+from quadwbc.wbc.contact_schedule import ContactBlender  # a planned schedule
+from quadwbc.trajopt.mpc.sensed_contacts import SensedContacts
 
 # foot 0 swings over [0.1, 0.3) s; the others stand throughout
 T = np.arange(0.0, 1.0, 0.01)
@@ -29,13 +29,13 @@ def _first_stance_after(out, t_min):
 
 
 def test_on_time_contact_follows_the_schedule():
-    sc, out = _run(switch_at=0.3, max_delay=0.1)
+    sc, out = _run(switch_at=0.3, max_delay=0.5)
     assert abs(_first_stance_after(out, 0.2) - 0.3) < 1.5e-3
     assert sc.late_touchdowns[0] == 0
 
 
 def test_late_contact_waits_for_the_switch_and_ramps_from_it():
-    sc, out = _run(switch_at=0.35, max_delay=0.1, blend=0.02)
+    sc, out = _run(switch_at=0.35, max_delay=0.5, blend=0.02)
     t_down = _first_stance_after(out, 0.2)
     assert abs(t_down - 0.35) < 1.5e-3
     assert sc.late_touchdowns[0] == 1
@@ -48,7 +48,7 @@ def test_late_contact_waits_for_the_switch_and_ramps_from_it():
 
 
 def test_a_switch_that_never_closes_waits_at_most_max_delay():
-    sc, out = _run(switch_at=10.0, max_delay=0.05)
+    sc, out = _run(switch_at=10.0, max_delay=0.25)
     assert abs(_first_stance_after(out, 0.2) - 0.35) < 1.5e-3
 
 

@@ -1,0 +1,55 @@
+"""The MPC controller of a run: its command schedule from the options, and the factory.
+
+``quad sim --controller mpc`` walks on velocity commands instead of a fixed reference:
+``--commands`` gives a schedule (``t:vx,vy,yaw_rate:gait[@Hz];…`` or a TOML file of
+``[[step]]`` tables); without it the run stands for ``stand_time`` and then follows
+``--gait``/``--speed`` (at ``--frequency``), the command's steps ramped at the
+controller's acceleration limits.
+"""
+
+from __future__ import annotations
+
+from quadwbc.sim.app.errors import ScenarioError
+from quadwbc.trajopt.errors import TrajoptError
+from quadwbc.trajopt.mpc import CommandSchedule, SpeedLimit, schedule_from_argument
+from quadwbc.wbc.config.locomotion_config import LocomotionConfig
+from quadwbc.wbc.controllers.mpc_locomotion import MPCLocomotionController
+
+
+def default_schedule_text(gait: str, speed: tuple[float, float, float], frequency: float,
+                          stand_time: float) -> str:
+    """The schedule of a run without ``--commands``: stand, then the gait at the speed."""
+    vx, vy, wz = speed
+    if gait == "stand":
+        return "0:0,0,0:stand"
+    walk = f"{vx:g},{vy:g},{wz:g}:{gait}@{frequency:g}"
+    return f"0:0,0,0:stand;{stand_time:g}:{walk}" if stand_time > 0 else f"0:{walk}"
+
+
+def command_schedule(opt, robot=None) -> CommandSchedule:
+    """The command schedule of ``opt`` (``--commands`` text or file, or the default).
+
+    With ``robot``, every step is checked against the legs' reach at its gait
+    (:class:`trajopt.mpc.SpeedLimit`).
+
+    Raises:
+        ScenarioError: A malformed schedule or file, an unknown gait, times out of order,
+            or a speed beyond the reach (one line naming the step and the allowed range).
+    """
+    limit = None if robot is None else SpeedLimit(robot)
+    text = opt.commands
+    try:
+        if text is None:
+            return CommandSchedule.parse(default_schedule_text(
+                opt.gait, opt.speed, opt.frequency, opt.stand_time), limit)
+        return schedule_from_argument(text, limit)
+    except TrajoptError as exc:
+        raise ScenarioError(f"commands: {exc}") from None
+
+
+def mpc_controller(robot, reference, opt, q0) -> MPCLocomotionController:
+    """The MPC locomotion controller for a run (blind; μ as the options assume)."""
+    del reference  # the MPC plans online; the reference only sets the start pose
+    return MPCLocomotionController(robot, command_schedule(opt, robot),
+                                   LocomotionConfig(), q0=q0,
+                                   t0=0.0)

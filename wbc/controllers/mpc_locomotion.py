@@ -1,0 +1,280 @@
+"""``MPCLocomotionController``: convex MPC replanning forces and footholds above the WBC.
+
+The composition of Di Carlo et al. 2018 (MIT Cheetah 3: convex MPC) under a whole-body
+controller, as in Kim et al. 2019 (MPC + WBIC), built from quadwbc's pieces:
+
+- a command source (a schedule, a callback) through a rate limiter
+  (``trajopt.mpc.CommandFilter``) gives ``(vx, vy, yaw rate, gait)`` at every tick;
+- a ``trajopt.mpc.PhaseScheduler`` keeps the gait phase continuous through gait changes;
+  the contact switches confirm late touchdowns (:class:`wbc.sensed_contacts.SensedContacts`);
+- the ground is what the feet felt (``trajopt.mpc.FeltGround``: a plane through the
+  touchdowns): the controller never reads the simulator's terrain;
+- every ``1 / mpc_rate_hz`` the MPC (``trajopt.mpc.ConvexMPC``) replans the stance forces
+  over its horizon from the current state, toward the commanded twist integrated from
+  the current pose (``trajopt.mpc.desired_base_states``), with the footholds of
+  ``trajopt.mpc.FootholdPlanner`` (Raibert + capture point) and friction cones about the
+  felt ground's normal;
+- every tick the swing feet follow ``trajopt.mpc.SwingPlanner`` (re-planned when the
+  footholds move) and the WBC (:class:`WholeBodyController`, on an
+  ``trajopt.OnlineReference``) tracks the base plan, the swing feet and the MPC's forces
+  with full-body dynamics and torque limits.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Mapping
+
+import numpy as np
+import pinocchio as pin
+
+from quadwbc.models import Command, Robot, SensorReadings
+from quadwbc.models.kinematics import foot_positions
+from quadwbc.trajopt.mpc import (
+    CommandSource,
+    ConvexMPC,
+    MPCInput,
+    MPCSettings,
+    OnlinePlanner,
+    rigid_body_model,
+)
+from quadwbc.trajopt.mpc.sensed_contacts import SensedContacts
+from quadwbc.trajopt.reference import OnlineReference
+from quadwbc.wbc.config import WBCConfig
+from quadwbc.wbc.config.locomotion_config import LocomotionConfig
+from quadwbc.wbc.controllers.whole_body import WholeBodyController
+from quadwbc.wbc.errors import EstimatorDiverged, MissingGroundTruth, WBCConfigError
+from quadwbc.wbc.kernels.solution import all_finite
+
+#: Diagnostics this controller adds to the WBC's.
+MPC_DIAGNOSTICS = ("mpc_solve_us", "mpc_iterations", "mpc_fallbacks", "mpc_replans",
+                   "command_vx", "command_vy", "command_yaw_rate", "gait_frequency",
+                   "late_touchdowns")
+
+
+def _mpc_wbc_config(mu: float) -> WBCConfig:
+    """The WBC settings under an MPC: the planner chooses footholds, the MPC the forces."""
+    return WBCConfig(mu=mu, foothold_kp=0.0, foothold_kv=0.0, w_force=10.0, w_posture=1e-4,
+                     base_kp_lin=100.0, base_kd_lin=20.0)
+
+
+class MPCLocomotionController:
+    """Online locomotion: convex MPC at ``mpc_rate_hz`` feeding the 1 kHz WBC.
+
+    A ``models.RowDiagnosedController``: the WBC's diagnostics plus
+    :data:`MPC_DIAGNOSTICS`.
+
+    Args:
+        robot: The robot (its Pinocchio model gives the MPC's rigid body: composite
+            inertia at the nominal pose).
+        commands: A ``trajopt.mpc.CommandSource`` (``t -> VelocityCommand``): a
+            ``CommandSchedule``, a ``CallbackCommandSource`` or any callable object.
+        config: The composition's settings (MPC rate, assumed μ, ramps, late touchdowns).
+        mpc_settings: The MPC QP's settings (horizon, weights, solver).
+        wbc_config: The WBC's settings (default: footholds and forces left to the planner
+            and the MPC, μ from ``config``).
+        estimator: State estimator (``update(readings, planned_stance, tau_joints) ->
+            State``); None: ``readings.ground_truth``.
+        q0: The configuration the run starts from (default ``robot.q_nominal``); the felt
+            ground starts as the plane through its feet.
+        t0: Start time [s].
+
+    Raises:
+        WBCConfigError: A command source that is not callable, bad settings.
+    """
+
+    def __init__(self, robot: Robot, commands: CommandSource,
+                 config: LocomotionConfig | None = None,
+                 mpc_settings: MPCSettings | None = None, wbc_config: WBCConfig | None = None,
+                 estimator=None, q0: np.ndarray | None = None, t0: float = 0.0):
+        if not callable(commands):
+            raise WBCConfigError("commands", f"a {type(commands).__name__} is not a command "
+                                 "source (t -> trajopt.mpc.VelocityCommand)")
+        self.robot = robot
+        self.config = c = LocomotionConfig() if config is None else config
+        self.mpc_settings = MPCSettings() if mpc_settings is None else mpc_settings
+        self.body = rigid_body_model(robot)
+        self.mpc = ConvexMPC(self.body, self.mpc_settings, tuple(robot.gravity))
+        self.source = commands
+        self.estimator = estimator
+        self.t0 = float(t0)
+        self.q0 = np.array(robot.q_nominal if q0 is None else q0, float)
+        self._p_feet0 = foot_positions(robot, self.q0)
+        self.reference = OnlineReference(robot.name, self.q0, self._p_feet0, self.t0)
+        self._make_planner()
+        self.wbc = WholeBodyController(
+            robot, _mpc_wbc_config(c.mu) if wbc_config is None else wbc_config,
+            self.reference, contacts=self.contacts)
+        self.diagnostic_names = (*self.wbc.diagnostic_names, *MPC_DIAGNOSTICS)
+        self._n_wbc = len(self.wbc.diagnostic_names)
+        self._row = np.zeros(len(self.diagnostic_names))
+        self._mvals = np.zeros(len(MPC_DIAGNOSTICS))
+        self.reset()
+
+    def _make_planner(self) -> None:
+        c = self.config
+        self.planner = OnlinePlanner(self.robot, self.source, c.blend_time,
+                                     max_acceleration=c.max_acceleration,
+                                     max_yaw_acceleration=c.max_yaw_acceleration,
+                                     p_feet_world=self._p_feet0, t0=self.t0)
+        self.contacts = SensedContacts(self.planner.scheduler, c.blend_time, c.late_touchdown)
+        self.planner.contacts = self.contacts
+
+    def reset(self) -> None:
+        """Back to the start: standing on the initial feet, no plan, no warm start."""
+        self._make_planner()
+        self.wbc.blender = self.contacts
+        self.wbc.reset()
+        if self.estimator is not None:
+            self.estimator.reset()
+        self.mpc.reset()
+        w = self.body.mass_kg * float(np.linalg.norm(self.robot.gravity))
+        self._forces = np.tile([0.0, 0.0, w / 4], (4, 1))
+        self._plan_states = self._plan_forces = None
+        self._yaw_des: float | None = None
+        self._t_plan = -math.inf
+        self._next_plan = -math.inf
+        self._normals = np.tile([0.0, 0.0, 1.0], (4, 1))
+        self._mvals[:] = 0.0
+        self._replans = 0
+
+    # -- one tick -------------------------------------------------------------------
+    def __call__(self, t: float, readings: SensorReadings) -> Command:
+        """Estimate, (re)plan, write the WBC's reference, run the WBC."""
+        t0 = time.perf_counter()
+        wbc = self.wbc
+        if self.estimator is not None:
+            st = self.estimator.update(readings, self.contacts.stance, wbc._last_tau)
+            if not all_finite(st.q, st.v):
+                raise EstimatorDiverged(readings.t, type(self.estimator).__name__)
+        else:
+            st = readings.ground_truth
+            if st is None:
+                raise MissingGroundTruth()
+        if not wbc.set_state(st.q, st.v):
+            return wbc.hold(t0)
+        self.contacts.sense(readings.contact)
+        if t >= self._next_plan - 1e-9:
+            self._replan(t)
+            period = 1.0 / self.config.mpc_rate_hz
+            self._next_plan = (t + period if self._next_plan == -math.inf
+                               else max(self._next_plan + period, t))
+        self._write_reference(t)
+        wbc.ctx.normals = self._normals
+        return wbc.tick(t, t0)
+
+    def _state_vector(self) -> np.ndarray:
+        """The MPC state ``[rpy, p_com_world, ω_world, v_com_world]`` of the robot now."""
+        s = self.wbc.state
+        R = s.R_base
+        c_world = R @ self.body.com_in_base
+        omega = R @ s.v[3:6]
+        v_com = R @ s.v[:3] + np.cross(omega, c_world)
+        return np.concatenate([pin.rpy.matrixToRpy(R), s.p_base + c_world, omega, v_com])
+
+    def _replan(self, t: float) -> None:
+        s, ms, pl = self.wbc.state, self.mpc_settings, self.planner
+        n, dt = ms.horizon, ms.dt
+        x0 = self._state_vector()
+        x_plan = self._desired_origin(t, x0)
+        hp = pl.mpc_cycle(t, x_plan, s.p_feet, dt, n, s.p_base)
+        self._normals[:] = pl.ground.normal()
+        p_com = np.vstack([x0[3:6], hp.x_ref[:-1, 3:6]])
+        plan = self.mpc.solve(MPCInput(
+            x0=x0, x_ref=hp.x_ref, contact=hp.contact,
+            r_feet_world=hp.p_feet_world - p_com[:, None, :],
+            normals_world=self._normals.copy(), mu=self.config.mu))
+        self._forces = np.array(plan.forces_world[0])
+        self._plan_states = np.array(plan.states)
+        self._plan_forces = np.array(plan.forces_world)
+        self._t_plan = t
+        self._replans += 1
+        m = self._mvals
+        m[0] = plan.solve_time_s * 1e6
+        m[1] = plan.iterations
+        m[2] = self.mpc.fallback_count
+
+    def _desired_origin(self, t: float, x0: np.ndarray) -> np.ndarray:
+        """The state the desired base motion starts from at a replan.
+
+        The measured state, except heading and planar position: those are integrated
+        from the commanded twist since the last replan (so a slow yaw or sideways drift
+        is corrected, not adopted) and kept within ``max_heading_error`` [rad] and
+        ``max_position_error`` [m] of the measured ones (so after a push the robot walks
+        on from where it is instead of running back).
+        """
+        c = self.config
+        x = x0.copy()
+        if self._yaw_des is None:
+            self._yaw_des, self._xy_des, self._t_des = float(x0[2]), x0[3:5].copy(), t
+        tau = t - self._t_des
+        cmd = self.planner.command
+        yaw = self._yaw_des
+        cy, sy = math.cos(yaw), math.sin(yaw)
+        self._xy_des += tau * np.array([cy * cmd.vx - sy * cmd.vy, sy * cmd.vx + cy * cmd.vy])
+        yaw += tau * cmd.yaw_rate
+        # unwrap the measured yaw next to the desired one, then clamp the errors
+        meas = float(x0[2]) + 2 * math.pi * round((yaw - float(x0[2])) / (2 * math.pi))
+        yaw = meas + min(max(yaw - meas, -c.max_heading_error), c.max_heading_error)
+        err = self._xy_des - x0[3:5]
+        r = float(np.linalg.norm(err))
+        if r > c.max_position_error:
+            self._xy_des = x0[3:5] + err * (c.max_position_error / r)
+        self._yaw_des, self._t_des = yaw, t
+        x[2] = yaw
+        x[3:5] = self._xy_des
+        return x
+
+    def _write_reference(self, t: float) -> None:
+        """The WBC's targets of this tick: base plan, swing feet, MPC forces."""
+        s, ref = self.wbc.state, self.reference.current
+        dt = self.mpc_settings.dt
+        k_f = min(int(max(t - self._t_plan, 0.0) / dt), len(self._plan_forces) - 1)
+        u = min(max((t - self._t_plan) / dt - k_f, 0.0), 1.0)
+        xs = self._plan_states
+        x = xs[k_f] + u * (xs[k_f + 1] - xs[k_f])
+        R = pin.rpy.rpyToMatrix(float(x[0]), float(x[1]), float(x[2]))
+        c_world = R @ self.body.com_in_base
+        omega = x[6:9]
+        v_base_world = x[9:12] - np.cross(omega, c_world)
+        ref.q[:3] = x[3:6] - c_world
+        ref.q[3:7] = pin.Quaternion(R).coeffs()
+        ref.q[7:] = self.q0[7:]
+        ref.v[:3] = R.T @ v_base_world
+        ref.v[3:6] = R.T @ omega
+        ref.v[6:] = 0.0
+        # feed-forward: the plan's CoM acceleration, m p̈ = Σ f + m g (Pinocchio's base
+        # acceleration in the base frame: v̇_b = Rᵀ p̈ − ω_b × v_b)
+        f_sum = self._plan_forces[k_f].sum(axis=0)
+        a_world = f_sum / self.body.mass_kg + self.robot.gravity
+        ref.a[:3] = R.T @ a_world - np.cross(ref.v[3:6], ref.v[:3])
+        ref.a[3:] = 0.0
+        ref.p_feet[:], ref.v_feet[:], ref.a_feet[:] = self.planner.tick(t, s.p_feet)
+        stance = self.contacts.stance
+        ref.f_feet[:] = self._forces
+        ref.f_feet[~stance] = 0.0
+        ref.contact[:] = stance
+        ref.t = t
+
+    # -- diagnostics ----------------------------------------------------------------
+    def _fill(self) -> np.ndarray:
+        row = self._row
+        self.wbc.diagnostics_into(row[:self._n_wbc])
+        m = self._mvals
+        m[3] = self._replans
+        c = self.planner.command
+        m[4], m[5], m[6] = c.vx, c.vy, c.yaw_rate
+        g = self.planner.scheduler.gait
+        m[7] = 0.0 if g.duty_factor >= 1 else g.frequency
+        m[8] = int(self.contacts.late_touchdowns.sum())
+        row[self._n_wbc:] = m
+        return row
+
+    def diagnostics(self) -> Mapping[str, float]:
+        """The WBC's diagnostics and :data:`MPC_DIAGNOSTICS` of the last tick."""
+        return dict(zip(self.diagnostic_names, self._fill().tolist()))
+
+    def diagnostics_into(self, row: np.ndarray) -> None:
+        """:meth:`diagnostics` in ``diagnostic_names`` order, written into ``row``."""
+        row[:] = self._fill()
