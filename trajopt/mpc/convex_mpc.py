@@ -14,8 +14,8 @@ from quadwbc.trajopt.mpc.mpc_input import MPCInput
 from quadwbc.trajopt.mpc.plan import MPCPlan
 from quadwbc.trajopt.mpc.rigid_body import RigidBodyModel
 from quadwbc.trajopt.mpc.settings import MPCSettings
-from quadwbc.trajopt.mpc.sparse import sparse_qp
-from quadwbc.trajopt.mpc.srbd_dynamics import continuous_model, discretize
+from quadwbc.trajopt.mpc.sparse import SparseQPBuilder
+from quadwbc.trajopt.mpc.srbd_dynamics import continuous_kernel, discretize_kernel
 
 
 class ConvexMPC:
@@ -55,8 +55,12 @@ class ConvexMPC:
                                      f"f_normal_max × weight = {self.f_max_n:.4g} N; "
                                      "a lower bound below the upper one is allowed")
         self._weights = np.array(settings.weights_state)
+        # B_c with forces in weights: I⁻¹ and 1/m times W
+        self._inertia_inv_w = np.linalg.inv(model.inertia_com_in_base) * self.weight_n
+        self._rows_key, self._rows = None, None
         self.backend = make_backend(settings.solver, settings.eps_abs, settings.max_iter)
         self._sparse = settings.solver == "proxsuite-sparse"
+        self._sparse_builder = SparseQPBuilder()
         self.fallback_count = 0
         self.reset()
 
@@ -80,18 +84,19 @@ class ConvexMPC:
                                   "is allowed")
         contact = inp.contact
         variables = contact if s.drop_swing else np.ones_like(contact)
-        A_c, B_c, g_c = continuous_model(self.model, inp.yaw_ref, inp.r_feet_world,
-                                         self.gravity_world)
-        A_d, B_d, g_d = discretize(A_c, B_c, g_c, s.dt, s.discretization)
-        B_d = B_d * W  # unknowns: forces in weights
-        rows = foot_rows(inp.normals_world, inp.mu, s.friction_pyramid == "inscribed")
+        A_c, B_c, g_c = continuous_kernel(inp.yaw_ref, np.ascontiguousarray(inp.r_feet_world),
+                                          self._inertia_inv_w, W / self.model.mass_kg,
+                                          self.gravity_world)
+        A_d, B_d, g_d = discretize_kernel(A_c, B_c, g_c, s.dt, s.discretization == "exact")
+        rows = self._foot_rows(inp)
         C, lo, up = force_constraints(variables, contact, rows, s.f_normal_min / W,
                                       self.f_max_n / W)
         cols = force_columns(variables)
         x_guess, z_guess = self._guess(inp, variables, cols)
         if self._sparse:
-            H, h, A, b, Cs, lo, up = sparse_qp(A_d, B_d, g_d, variables, inp.x0, inp.x_ref,
-                                               self._weights, s.weight_force * W * W, C, lo, up)
+            H, h, A, b, Cs, lo, up = self._sparse_builder.build(
+                A_d, B_d, g_d, variables, inp.x0, inp.x_ref, self._weights,
+                s.weight_force * W * W, C, lo, up)
             res = self.backend.solve(H, h, Cs, lo, up, A=A, b=b, x0=x_guess, z0=z_guess)
             n_u = len(cols)
         else:
@@ -116,6 +121,15 @@ class ConvexMPC:
                        status=res.status, qp_time_s=res.time_s)
         self.last_plan = plan
         return plan
+
+    def _foot_rows(self, inp: MPCInput) -> np.ndarray:
+        """The feet's constraint rows, rebuilt only when the normals or μ change."""
+        key = (inp.normals_world.tobytes(), float(inp.mu))
+        if key != self._rows_key:
+            self._rows = foot_rows(inp.normals_world, inp.mu,
+                                   self.settings.friction_pyramid == "inscribed")
+            self._rows_key = key
+        return self._rows
 
     def _guess(self, inp: MPCInput, variables: np.ndarray, cols: np.ndarray):
         """Primal (and, for ProxSuite, dual) guess from the last plan shifted one knot."""

@@ -5,11 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from _mpc_fixtures import N, solo12, trot_contact
+from _mpc_fixtures import Z_UP, N, solo12, trot_contact
 from _oracles import condensed_cost as oracle_cost
 from _oracles import continuous_model as oracle_continuous
 from _oracles import prediction as oracle_prediction
 
+from quadwbc.trajopt.mpc import ConvexMPC, MPCInput, MPCSettings
 from quadwbc.trajopt.mpc.condensed import condensed_cost, rollout
 from quadwbc.trajopt.mpc.srbd_dynamics import continuous_model, discretize
 
@@ -100,3 +101,26 @@ def test_condensed_prediction_equals_stepping_the_model():
     np.testing.assert_allclose(batch, stepped, rtol=0, atol=1e-12)
     np.testing.assert_allclose(rollout(Ad, Bd, gd, x0, forces)[1:], stepped, rtol=0,
                                atol=1e-12)
+
+
+@pytest.mark.parametrize("solver", ["proxsuite-dense", "proxsuite-sparse"])
+@pytest.mark.parametrize("method", ["exact", "euler"])
+def test_planned_states_follow_the_model_under_the_planned_forces(solver, method):
+    """The plan's states are the linear model (numpy twin, forces in N) stepped with
+    the plan's forces: the MPC's internal scaling and assembly change nothing."""
+    robot, body, x0, rng, yaw, r_feet = _random_model(5)
+    x_ref = x0 + np.array([0.0, 0.0, 0.1, 0.02, 0.01, 0.0, 0, 0, 0.3, 0.3, 0.1, 0.0])
+    inp = MPCInput(x0=x0, x_ref=np.tile(x_ref, (N, 1)), contact=trot_contact(2),
+                   r_feet_world=r_feet, normals_world=Z_UP, mu=0.8, yaw_ref=yaw)
+    settings = MPCSettings(solver=solver, discretization=method, eps_abs=1e-9)
+    plan = ConvexMPC(body, settings, robot.gravity).solve(inp)
+    assert plan.solved
+    A, B, g = oracle_continuous(body, yaw, r_feet, robot.gravity)
+    half = 0.5 * 0.03 ** 2 if method == "exact" else 0.0
+    x = x0
+    for k in range(N):
+        u = plan.forces_world[k].reshape(-1)
+        Bd = B[k] * 0.03 + half * A[k] @ B[k]
+        gd = g * 0.03 + half * A[k] @ g
+        x = (np.eye(12) + 0.03 * A[k]) @ x + Bd @ u + gd
+        np.testing.assert_allclose(plan.states[k + 1], x, rtol=0, atol=1e-7)
