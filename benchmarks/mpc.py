@@ -1,9 +1,10 @@
 """Convex MPC replan time: ProxSuite dense (condensed), ProxSuite sparse, qpsolvers backends.
 
 Usage: OMP_NUM_THREADS=1 .venv/bin/python benchmarks/mpc.py [--replans 300] [--rate 50]
+       [--speed 1.0] [--mu 0.8] [--disturbance 1.0]
 
-A synthetic solo12 trot (period 0.36 s, duty 0.5, diagonal pairs) at 0.4 m/s forward,
-0.1 m/s sideways and 0.3 rad/s yaw rate is replanned at ``--rate`` Hz over a horizon of
+A synthetic solo12 trot (period 0.36 s, duty 0.5, diagonal pairs) at ``--speed`` × (0.4 m/s
+forward, 0.1 m/s sideways, 0.3 rad/s yaw rate) is replanned at ``--rate`` Hz over a horizon of
 16 knots (dt 0.03 s): feet fixed in the world during stance, the next state taken from
 the plan (interpolated at the replan period) plus a seeded disturbance. Every
 configuration replans the same sequence of inputs. Printed per configuration: median and
@@ -60,9 +61,10 @@ def _state_ref(t, com0):
     return x
 
 
-def make_inputs(robot, replans: int, rate: float, seed: int = 0) -> list[MPCInput]:
-    """The replan inputs along the synthetic trot (closed on the dense plan's prediction
-    would couple configurations; open loop with a seeded disturbance keeps them equal)."""
+def make_inputs(robot, replans: int, rate: float, mu: float = 0.8, disturbance: float = 1.0,
+                seed: int = 0) -> list[MPCInput]:
+    """The replan inputs along the synthetic trot: the reference state plus a seeded
+    disturbance (open loop, so that every configuration gets the same inputs)."""
     data = robot.new_data()
     q = robot.q_nominal
     pin.framesForwardKinematics(robot.model, data, q)
@@ -73,7 +75,7 @@ def make_inputs(robot, replans: int, rate: float, seed: int = 0) -> list[MPCInpu
     inputs = []
     for j in range(replans):
         t = j / rate
-        x0 = _state_ref(t, com0) + rng.normal(0, 1, 12) * np.array(
+        x0 = _state_ref(t, com0) + disturbance * rng.normal(0, 1, 12) * np.array(
             [0.02, 0.02, 0.02, 0.005, 0.005, 0.003, 0.1, 0.1, 0.1, 0.05, 0.05, 0.03])
         ts = t + DT * np.arange(N)
         contact = np.array([_contact(s) for s in ts])
@@ -90,7 +92,7 @@ def make_inputs(robot, replans: int, rate: float, seed: int = 0) -> list[MPCInpu
                 foot[2] = r_nom[i, 2] + com0[2]
                 r[k, i] = foot - p_com
         inputs.append(MPCInput(x0=x0, x_ref=x_ref, contact=contact, r_feet_world=r,
-                               normals_world=normals, mu=0.8))
+                               normals_world=normals, mu=mu))
     return inputs
 
 
@@ -113,19 +115,27 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--replans", type=int, default=300)
     parser.add_argument("--rate", type=float, default=50.0)
+    parser.add_argument("--speed", type=float, default=1.0, help="scales the command")
+    parser.add_argument("--mu", type=float, default=0.8)
+    parser.add_argument("--disturbance", type=float, default=1.0, help="scales the noise")
     args = parser.parse_args()
+    global V_CMD, YAW_RATE
+    V_CMD, YAW_RATE = V_CMD * args.speed, YAW_RATE * args.speed
     robot = models.load("solo12")
     body = rigid_body_model(robot)
-    inputs = make_inputs(robot, args.replans, args.rate)
+    inputs = make_inputs(robot, args.replans, args.rate, args.mu, args.disturbance)
     configs = [("proxsuite-dense", MPCSettings()),
                ("proxsuite-dense, cold", MPCSettings(warm_start=False)),
                ("proxsuite-dense, fixed size", MPCSettings(drop_swing=False)),
                ("proxsuite-sparse", MPCSettings(solver="proxsuite-sparse")),
                ("proxsuite-sparse, cold", MPCSettings(solver="proxsuite-sparse",
-                                                      warm_start=False))]
+                                                      warm_start=False)),
+               ("daqp", MPCSettings(solver="daqp")),
+               ("daqp, cold", MPCSettings(solver="daqp", warm_start=False))]
     configs += [(s, MPCSettings(solver=s)) for s in solver_names() if s.startswith("qpsolvers")]
     print(f"uptime: {subprocess.run(['uptime'], capture_output=True, text=True).stdout.strip()}")
-    print(f"solo12 trot, horizon {N}, dt {DT} s, {args.replans} replans at {args.rate:g} Hz\n")
+    print(f"solo12 trot, horizon {N}, dt {DT} s, {args.replans} replans at {args.rate:g} Hz, "
+          f"speed x{args.speed:g}, mu {args.mu:g}, disturbance x{args.disturbance:g}\n")
     print(f"{'configuration':30s} {'median':>8s} {'p99':>8s} {'QP med':>8s} {'QP p99':>8s} "
           f"{'iter':>5s} {'fallb':>5s} {'max|Δf|':>8s} {'ratio':>6s}")
     print(f"{'':30s} {'[ms]':>8s} {'[ms]':>8s} {'[ms]':>8s} {'[ms]':>8s} {'med':>5s} {'':>5s} "

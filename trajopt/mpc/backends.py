@@ -1,4 +1,4 @@
-"""QP backends of the MPC: ProxSuite dense and sparse (persistent), any qpsolvers one.
+"""QP backends of the MPC: ProxSuite dense and sparse (persistent), DAQP, any qpsolvers one.
 
 Every backend solves ``min ½ zᵀ H z + gᵀ z`` s.t. ``A z = b`` (the sparse form only) and
 ``l <= C z <= u``, optionally from a primal/dual guess, and says whether it found a
@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
+import daqp
 import numpy as np
 from scipy import sparse as sp
 
@@ -152,8 +153,43 @@ class QpsolversBackend:
                         iterations=0, time_s=time.perf_counter() - t0)
 
 
+class DaqpBackend:
+    """DAQP's dual active-set solver (Arnström, Bemporad, Axehill 2022), called directly.
+
+    Double-sided rows ``l <= C z <= u`` go in as they are (through qpsolvers they become
+    twice as many one-sided rows, and DAQP's setup, ``C`` times the inverse Cholesky factor
+    of ``H``, dominates its time). A guess ``z0`` (multipliers, shifted from the last
+    plan) marks the rows it has nonzero as the initial working set; ``x0`` is not used.
+    """
+
+    #: DAQP's exit flags that mean an optimum (1: optimal, 2: optimal with soft constraints).
+    SOLVED = (1, 2)
+
+    def __init__(self, max_iter: int):
+        self.max_iter = max_iter
+        self.inits = 0
+
+    def reset(self) -> None:
+        """Nothing is kept between solves."""
+
+    def solve(self, H, g, C, l, u, A=None, b=None, x0=None, z0=None) -> QPResult:
+        """Solve from scratch, or from the working set of ``z0``."""
+        t0 = time.perf_counter()
+        sense = np.zeros(len(l), dtype=np.int32)
+        if z0 is not None and len(z0) == len(l):
+            sense[z0 != 0.0] = 1
+        x, _, flag, info = daqp.solve(H, g, C, u, l, sense, iter_limit=self.max_iter)
+        x = np.asarray(x, dtype=float)
+        found = flag in self.SOLVED and bool(np.all(np.isfinite(x)))
+        return QPResult(x=x, z=np.asarray(info["lam"], dtype=float), found=found,
+                        status=f"DAQP exit flag {flag}", iterations=int(info["iterations"]),
+                        time_s=time.perf_counter() - t0)
+
+
 def make_backend(solver: str, eps_abs: float, max_iter: int):
     """The backend of a :class:`trajopt.mpc.MPCSettings` ``solver`` name."""
+    if solver == "daqp":
+        return DaqpBackend(max_iter)
     if solver == "proxsuite-dense":
         return ProxSuiteBackend(True, eps_abs, max_iter)
     if solver == "proxsuite-sparse":

@@ -13,15 +13,15 @@ from quadwbc.trajopt.mpc.proxsuite_loader import qpsolvers
 #: in the state order ``[roll, pitch, yaw, x, y, z, ω_x, ω_y, ω_z, v_x, v_y, v_z]``.
 DEFAULT_STATE_WEIGHTS = (0.25, 0.25, 10.0, 2.0, 2.0, 50.0, 0.0, 0.0, 0.3, 0.2, 0.2, 0.1)
 
-#: Solvers of the ProxSuite backends; any ``"qpsolvers:<name>"`` installed is allowed too.
-PROXSUITE_SOLVERS = ("proxsuite-dense", "proxsuite-sparse")
+#: Solvers with their own backend; any ``"qpsolvers:<name>"`` installed is allowed too.
+NATIVE_SOLVERS = ("proxsuite-dense", "proxsuite-sparse", "daqp")
 DISCRETIZATIONS = ("exact", "euler")
 PYRAMIDS = ("inscribed", "outer")
 
 
 def solver_names() -> tuple[str, ...]:
     """Every ``solver`` value accepted on this machine."""
-    return PROXSUITE_SOLVERS + tuple(f"qpsolvers:{n}" for n in qpsolvers.available_solvers)
+    return NATIVE_SOLVERS + tuple(f"qpsolvers:{n}" for n in qpsolvers.available_solvers)
 
 
 @dataclass(frozen=True)
@@ -39,9 +39,14 @@ class MPCSettings:
             robot's weight ``m‖g‖`` (> 0, and its force above ``f_normal_min``).
         solver: ``"proxsuite-dense"`` (condensed QP), ``"proxsuite-sparse"`` (states
             and forces as variables, dynamics as equalities), or ``"qpsolvers:<name>"``
-            (the condensed QP through qpsolvers, one-shot).
-        eps_abs: Absolute tolerance of the QP solver.
-        max_iter: Iteration cap of the ProxSuite backends.
+            (the condensed QP through qpsolvers, one-shot), or ``"daqp"`` (the condensed
+            QP with DAQP called directly, double-sided rows, warm-started by the working
+            set).
+        eps_abs: Absolute tolerance of the QP solver (on the QP scaled to forces in
+            weights). At 1e-6 ProxQP returned "solved" answers up to one weight off the
+            exact optimum on a disturbed solo12 trot (100 replans, vs quadprog); at 1e-8
+            within 2e-4 N, for ~20 % more iterations.
+        max_iter: Iteration cap of the ProxSuite and DAQP backends.
         warm_start: Start each solve from the last plan shifted by one knot.
         discretization: ``"exact"`` zero-order hold (exact for this model, whose
             ``A_c`` is nilpotent) or ``"euler"`` (Di Carlo et al. 2018's first order).
@@ -58,7 +63,7 @@ class MPCSettings:
     f_normal_min: float = 0.0
     f_normal_max: float = 1.0
     solver: str = "proxsuite-dense"
-    eps_abs: float = 1e-6
+    eps_abs: float = 1e-8
     max_iter: int = 200
     warm_start: bool = True
     discretization: str = "exact"

@@ -19,7 +19,7 @@ def _walking_pair(v):
     return first, x_ref
 
 
-@pytest.mark.parametrize("solver", ["proxsuite-dense", "proxsuite-sparse"])
+@pytest.mark.parametrize("solver", ["proxsuite-dense", "proxsuite-sparse", "daqp"])
 def test_warm_start_from_the_shifted_plan_cuts_iterations(solver):
     robot, body, _, _ = solo12()
     first, x_ref = _walking_pair((1.0, 0.5))
