@@ -9,13 +9,14 @@ import numpy as np
 from quadwbc.trajopt.errors import InvalidMPCInput, InvalidMPCSettings
 from quadwbc.trajopt.mpc.backends import QPResult, make_backend
 from quadwbc.trajopt.mpc.condensed import condensed_cost, force_columns, rollout
-from quadwbc.trajopt.mpc.friction import ROWS_PER_FOOT, foot_rows, force_constraints
+from quadwbc.trajopt.mpc.friction import foot_rows, force_constraints
 from quadwbc.trajopt.mpc.mpc_input import MPCInput
 from quadwbc.trajopt.mpc.plan import MPCPlan
 from quadwbc.trajopt.mpc.rigid_body import RigidBodyModel
 from quadwbc.trajopt.mpc.settings import MPCSettings
 from quadwbc.trajopt.mpc.sparse import SparseQPBuilder
 from quadwbc.trajopt.mpc.srbd_dynamics import continuous_kernel, discretize_kernel
+from quadwbc.trajopt.mpc.warm_start import shifted_guess
 
 
 class ConvexMPC:
@@ -92,7 +93,7 @@ class ConvexMPC:
         C, lo, up = force_constraints(variables, contact, rows, s.f_normal_min / W,
                                       self.f_max_n / W)
         cols = force_columns(variables)
-        x_guess, z_guess = self._guess(inp, variables, cols)
+        x_guess, z_guess = self._guess(inp, variables)
         if self._sparse:
             H, h, A, b, Cs, lo, up = self._sparse_builder.build(
                 A_d, B_d, g_d, variables, inp.x0, inp.x_ref, self._weights,
@@ -131,32 +132,18 @@ class ConvexMPC:
             self._rows_key = key
         return self._rows
 
-    def _guess(self, inp: MPCInput, variables: np.ndarray, cols: np.ndarray):
-        """Primal (and, for ProxSuite, dual) guess from the last plan shifted one knot."""
+    def _guess(self, inp: MPCInput, variables: np.ndarray):
+        """Primal and dual guesses from the last plan shifted one knot (:mod:`.warm_start`)."""
         if not self.settings.warm_start or self.last_plan is None:
             return None, None
-        W, N = self.weight_n, self.settings.horizon
-        forces, states = self.last_plan.shifted()
-        forces = forces / W
-        # feet entering stance: an equal share of the weight along their normal
-        n_st = np.maximum(inp.contact.sum(axis=1), 1)
-        new = inp.contact & ~np.any(forces != 0.0, axis=2)
-        share = (1.0 / n_st)[:, None, None] * inp.normals_world[None]
-        forces = np.where(new[..., None], share, forces)
-        x = forces.reshape(-1)[cols]
+        plan = self.last_plan
+        last_z = self._last_z if self._last_z is not None else np.zeros(0)
+        last_variables = self._last_pairs if self._last_pairs is not None else variables
+        x, z = shifted_guess(plan.forces_world / self.weight_n, variables, inp.contact,
+                             inp.normals_world, last_variables, last_z)
         if self._sparse:
-            x = np.concatenate([x, states[1:].reshape(-1)])
-        z = None
-        if self._last_z is not None and self._last_pairs is not None:
-            prev_index = np.full(4 * N, -1)
-            prev_index[np.flatnonzero(self._last_pairs.reshape(-1))] = \
-                np.arange(int(self._last_pairs.sum()))
-            src = np.minimum(np.arange(N) + 1, N - 1)[:, None] * 4 + np.arange(4)[None]
-            src_pair = prev_index[src.reshape(-1)][variables.reshape(-1)]
-            zp = self._last_z.reshape(-1, ROWS_PER_FOOT)
-            z = np.where((src_pair >= 0)[:, None], zp[np.maximum(src_pair, 0)], 0.0)
-            z = z.reshape(-1)
-        return x, z
+            x = np.concatenate([x, plan.states[2:].reshape(-1), plan.states[-1]])
+        return x, (z if self._last_z is not None else None)
 
     def _fallback(self, inp, A_d, B_d, g_d, res: QPResult, t0: float) -> MPCPlan:
         """The last plan shifted one knot (swing feet zeroed), or the weight shared."""
