@@ -11,6 +11,7 @@ from quadwbc.trajopt.mpc.mpc_input import MPCInput
 from quadwbc.trajopt.mpc.plan import MPCPlan
 from quadwbc.trajopt.mpc.rigid_body import RigidBodyModel, rigid_body_model
 from quadwbc.trajopt.mpc.settings import MPCSettings, solver_names
+from quadwbc.trajopt.mpc.state import srbd_state
 
 # --- gait scheduler, commands, footholds, swing, base plan: imports here ---
 
@@ -25,5 +26,6 @@ __all__ = [
     "RigidBodyModel",
     "rigid_body_model",
     "solver_names",
+    "srbd_state",
     # --- gait scheduler, commands, footholds, swing, base plan: names here ---
 ]

@@ -1,0 +1,47 @@
+"""The MPC state from a floating-base state, against finite differences of the pose."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from _mpc_fixtures import solo12
+
+from quadwbc.trajopt.errors import InvalidMPCInput
+from quadwbc.trajopt.mpc.state import srbd_state
+
+
+def test_state_velocities_are_the_derivatives_of_the_pose():
+    robot, body, _, _ = solo12()
+    rng = np.random.default_rng(11)
+    q = robot.q_nominal.copy()
+    q[:3] += [0.2, -0.1, 0.05]
+    q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.1, -0.2, 2.5)).coeffs()
+    v = np.zeros(robot.nv)
+    v[:6] = rng.standard_normal(6)
+    x = srbd_state(q, v, body)
+    h = 1e-6
+    xp = srbd_state(pin.integrate(robot.model, q, v * h), v, body)
+    xm = srbd_state(pin.integrate(robot.model, q, -v * h), v, body)
+    np.testing.assert_allclose((xp[3:6] - xm[3:6]) / (2 * h), x[9:12], atol=1e-6)  # ṗ = v
+    # ω_world: the rotation's derivative, R(t+h) R(t-h)ᵀ ≈ exp(2h [ω]×)
+    Rp = pin.Quaternion(pin.integrate(robot.model, q, v * h)[3:7]).toRotationMatrix()
+    Rm = pin.Quaternion(pin.integrate(robot.model, q, -v * h)[3:7]).toRotationMatrix()
+    np.testing.assert_allclose(pin.log3(Rp @ Rm.T) / (2 * h), x[6:9], atol=1e-6)
+    np.testing.assert_allclose(x[:3], [0.1, -0.2, 2.5], atol=1e-12)
+
+
+def test_yaw_is_unwrapped_near_the_given_yaw():
+    robot, body, _, _ = solo12()
+    q = robot.q_nominal.copy()
+    q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.0, 0.0, 3.0)).coeffs()
+    v = np.zeros(robot.nv)
+    assert srbd_state(q, v, body)[2] == pytest.approx(3.0)
+    assert srbd_state(q, v, body, yaw_near=-3.0)[2] == pytest.approx(3.0 - 2 * np.pi)
+    assert srbd_state(q, v, body, yaw_near=9.0)[2] == pytest.approx(3.0 + 2 * np.pi)
+
+
+def test_bad_state_raises():
+    _, body, _, _ = solo12()
+    with pytest.raises(InvalidMPCInput, match=r"^MPC input: q, v: shapes \(5,\), \(6,\)"):
+        srbd_state(np.zeros(5), np.zeros(6), body)
