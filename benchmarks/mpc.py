@@ -10,7 +10,9 @@ the plan (interpolated at the replan period) plus a seeded disturbance. Every
 configuration replans the same sequence of inputs. Printed per configuration: median and
 p99 of the whole replan (``ConvexMPC.solve``: build + QP) and of the QP call alone, the
 median iterations, fallbacks, the largest force difference to proxsuite-dense [N], and
-the ratio of the median replan to proxsuite-dense's.
+the ratio of the median replan to proxsuite-dense's. Variants: "cold" (no warm start),
+"re-init" (a new ProxQP solver every replan instead of ``update``), "fixed size" (the
+swing feet's forces kept as variables bounded to zero, so the QP's size never changes).
 """
 
 from __future__ import annotations
@@ -96,12 +98,14 @@ def make_inputs(robot, replans: int, rate: float, mu: float = 0.8, disturbance: 
     return inputs
 
 
-def run(body, gravity, settings, inputs):
+def run(body, gravity, settings, inputs, reinit=False):
     mpc = ConvexMPC(body, settings, gravity)
     mpc.solve(inputs[0])  # compile the kernels, build the solver
     mpc.reset()
     total, qp, iters, forces = [], [], [], []
     for inp in inputs:
+        if reinit:
+            mpc.backend.reset()  # a new ProxQP object (init, preconditioner) every replan
         t0 = time.perf_counter()
         plan = mpc.solve(inp)
         total.append(time.perf_counter() - t0)
@@ -126,6 +130,7 @@ def main() -> None:
     inputs = make_inputs(robot, args.replans, args.rate, args.mu, args.disturbance)
     configs = [("proxsuite-dense", MPCSettings()),
                ("proxsuite-dense, cold", MPCSettings(warm_start=False)),
+               ("proxsuite-dense, re-init", MPCSettings()),
                ("proxsuite-dense, fixed size", MPCSettings(drop_swing=False)),
                ("proxsuite-sparse", MPCSettings(solver="proxsuite-sparse")),
                ("proxsuite-sparse, cold", MPCSettings(solver="proxsuite-sparse",
@@ -142,7 +147,8 @@ def main() -> None:
           f"{'[N]':>8s} {'':>6s}")
     ref_median, ref_forces = None, None
     for name, settings in configs:
-        total, qp, iters, forces, fallbacks = run(body, robot.gravity, settings, inputs)
+        total, qp, iters, forces, fallbacks = run(body, robot.gravity, settings, inputs,
+                                                  reinit=name.endswith("re-init"))
         med = np.median(total)
         if ref_median is None:
             ref_median, ref_forces = med, forces

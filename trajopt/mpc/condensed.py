@@ -1,14 +1,14 @@
 """The condensed form of the MPC: states eliminated, only the stance forces remain.
 
 With ``x_{k+1} = A_k x_k + B_k u_k + g_k`` the stacked states ``X = [x_1 … x_N]`` are
-``X = Φ x_0 + Γ U + c`` (Borrelli, Bemporad, Morari 2017, ch. 8, the batch approach),
+``X = Φ x_0 + Γ U + c`` (the batch approach of Borrelli, Bemporad, Morari 2017),
 ``Γ_{k,j} = A_k ⋯ A_{j+1} B_j`` (block row ``k`` = state ``x_{k+1}``); ``U`` holds only
 the stance feet's forces, in the order (interval, foot). The cost
 ``Σ ‖x_k − x_ref,k‖²_Q + α ‖u_k‖²`` becomes ``½ Uᵀ H U + hᵀ U`` with
 ``H = 2 (Γᵀ Q Γ + α I)`` and ``h = 2 Γᵀ Q (Φ x_0 + c − X_ref)``.
 
-``H`` is formed without the ``(12N × n_u)`` product (Frison 2015's backward condensing):
-with ``P_{N-1} = Q``, ``P_l = Q + A_{l+1}ᵀ P_{l+1} A_{l+1}``, the block
+``H`` is formed without the ``(12N × n_u)`` product (the backward condensing of Frison
+and Jørgensen 2013): with ``P_{N-1} = Q``, ``P_l = Q + A_{l+1}ᵀ P_{l+1} A_{l+1}``, the block
 ``H_{jl} = 2 Γ_{l,j}ᵀ P_l B_l`` (``j <= l``); likewise ``h_j = 2 B_jᵀ λ_j`` with
 ``λ_{N-1} = Q e_{N-1}``, ``λ_j = Q e_j + A_{j+1}ᵀ λ_{j+1}`` and ``e`` the free response
 minus the reference. Products skip the structural zeros of ``A_k`` (24 of 144 nonzero).
