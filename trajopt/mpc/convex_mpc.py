@@ -94,24 +94,26 @@ class ConvexMPC:
                                       self.f_max_n / W)
         cols = force_columns(variables)
         x_guess, z_guess = self._guess(inp, variables)
-        if self._sparse:
+        n_u = len(cols)
+        if n_u == 0:  # no foot in stance over the horizon: nothing to choose, ballistic
+            res = QPResult(x=np.zeros(0), z=np.zeros(0), found=True,
+                           status="no stance foot in the horizon", iterations=0, time_s=0.0)
+        elif self._sparse:
             H, h, A, b, Cs, lo, up = self._sparse_builder.build(
                 A_d, B_d, g_d, variables, inp.x0, inp.x_ref, self._weights,
                 s.weight_force * W * W, C, lo, up)
             res = self.backend.solve(H, h, Cs, lo, up, A=A, b=b, x0=x_guess, z0=z_guess)
-            n_u = len(cols)
         else:
             H, h = condensed_cost(A_d, B_d, g_d, variables, inp.x0, inp.x_ref,
                                   self._weights, s.weight_force * W * W)
             res = self.backend.solve(H, h, C, lo, up, x0=x_guess, z0=z_guess)
-            n_u = len(cols)
         if not res.found:
             return self._fallback(inp, A_d, B_d, g_d, res, t0)
         forces = np.zeros(12 * N)
         forces[cols] = res.x[:n_u] * W
         forces = forces.reshape(N, 4, 3)
         forces[~contact] = 0.0  # exact zeros (fixed-size QP: zero only to tolerance)
-        if self._sparse:
+        if self._sparse and n_u:
             states = np.vstack([inp.x0, res.x[n_u:].reshape(N, 12)])
         else:
             states = rollout(A_d, B_d, g_d, inp.x0, forces / W)

@@ -112,3 +112,14 @@ def test_a_lateral_velocity_error_gives_an_opposing_lateral_force(v_y):
     assert abs(lateral) > 0.05 * robot.weight
     # and the predicted lateral velocity decays towards the reference (0)
     assert abs(plan.states[-1, 10]) < 0.2 * abs(v_y)
+
+
+@pytest.mark.parametrize("solver", ["proxsuite-dense", "proxsuite-sparse", "daqp"])
+def test_a_horizon_without_stance_is_ballistic(solver):
+    robot, body, x0, _ = solo12()
+    inp = standing_input(contact=np.zeros((N, 4), bool))
+    plan = ConvexMPC(body, MPCSettings(solver=solver), robot.gravity).solve(inp)
+    assert plan.solved and np.all(plan.forces_world == 0.0)
+    t = 0.03 * np.arange(N + 1)
+    np.testing.assert_allclose(plan.states[:, 5], x0[5] - 0.5 * 9.81 * t ** 2, atol=1e-12)
+    np.testing.assert_allclose(plan.states[:, 11], -9.81 * t, atol=1e-12)
