@@ -34,6 +34,14 @@ class ConvexMPC:
     A failed solve (not solved, non-finite, or the iteration cap) returns the last plan
     shifted by one knot with ``fallback=True`` and counts it in :attr:`fallback_count`.
 
+    Example (one replan; ``contact``, ``r_feet`` from the gait and the footholds)::
+
+        body = rigid_body_model(robot)
+        mpc = ConvexMPC(body, MPCSettings(solver="daqp"), robot.gravity)
+        x0 = srbd_state(q, v, body, yaw_near=x_ref[0, 2])
+        plan = mpc.solve(MPCInput(x0, x_ref, contact, r_feet, normals, mu=0.6))
+        f_feet_world = plan.forces_world[0]  # the forces to track now [N]
+
     Args:
         model: The rigid body (:func:`trajopt.mpc.rigid_body_model`).
         settings: The settings (``MPCSettings()`` by default).

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,8 +56,10 @@ class MPCInput:
         if np.any(norm < 1e-9):
             raise InvalidMPCInput("normals_world", "a zero normal; nonzero vectors are allowed")
         self.normals_world = n / norm
-        if not (isinstance(self.mu, (int, float)) and np.isfinite(self.mu) and self.mu > 0):
+        if not (isinstance(self.mu, numbers.Real) and not isinstance(self.mu, bool)
+                and np.isfinite(self.mu) and self.mu > 0):
             raise InvalidMPCInput("mu", f"{self.mu!r}; a finite coefficient > 0 is allowed")
+        self.mu = float(self.mu)
         if self.yaw_ref is None:
             self.yaw_ref = np.concatenate([self.x0[2:3], self.x_ref[:-1, 2]])
         else:

@@ -6,6 +6,8 @@ import math
 import numbers
 from dataclasses import dataclass
 
+import numpy as np
+
 from quadwbc.trajopt.errors import InvalidMPCSettings
 from quadwbc.trajopt.mpc.proxsuite_loader import qpsolvers
 
@@ -79,7 +81,7 @@ class MPCSettings:
         if not _positive(self.dt):
             bad("dt", "a finite time step > 0 s is allowed")
         w = self.weights_state
-        if (not isinstance(w, (tuple, list)) or len(w) != 12
+        if (not isinstance(w, (tuple, list, np.ndarray)) or np.ndim(w) != 1 or len(w) != 12
                 or not all(_real(x) and math.isfinite(x) and x >= 0 for x in w)):
             bad("weights_state", "12 finite weights >= 0 are allowed")
         object.__setattr__(self, "weights_state", tuple(float(x) for x in w))
