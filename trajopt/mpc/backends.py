@@ -66,8 +66,9 @@ class ProxSuiteBackend:
     def _make(self, H, g, A, b, C, l, u):
         n, n_eq, n_in = H.shape[0], (0 if A is None else A.shape[0]), C.shape[0]
         if self.dense:
-            # PrimalDualLDLT: ProxQP's automatic choice for n_in > n is PrimalLDLT, which
-            # took 2.5x longer here (29 vs 21 iterations and slower ones; solo12 trot).
+            # PrimalDualLDLT, stated (it is what Automatic picks for these sizes):
+            # PrimalLDLT took 32 instead of 22 iterations and 1.5x the time on a solo12
+            # trot QP (96 variables, 160 rows).
             dense = proxsuite.proxqp.dense
             qp = dense.QP(n, n_eq, n_in, False, dense.HessianType.Dense,
                           dense.DenseBackend.PrimalDualLDLT)
