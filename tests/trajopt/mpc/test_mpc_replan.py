@@ -37,15 +37,21 @@ def test_warm_start_from_the_shifted_plan_cuts_iterations(solver):
                                atol=1e-3 * robot.weight)
 
 
-def test_a_failed_solve_returns_the_shifted_last_plan():
+@pytest.mark.parametrize(("solver", "status"), [
+    ("proxsuite-dense", "PROXQP_MAX_ITER_REACHED"),
+    ("proxsuite-sparse", "PROXQP_MAX_ITER_REACHED"),
+    ("daqp", "DAQP exit flag -4"),  # iteration limit
+])
+def test_a_failed_solve_returns_the_shifted_last_plan(solver, status):
     robot, body, _, _ = solo12()
-    mpc = ConvexMPC(body, MPCSettings(max_iter=1, warm_start=False), robot.gravity)
+    settings = MPCSettings(solver=solver, max_iter=1, warm_start=False)
+    mpc = ConvexMPC(body, settings, robot.gravity)
     standing = mpc.solve(standing_input())  # unconstrained optimum: one iteration
     assert standing.solved and mpc.fallback_count == 0
     first, _ = _walking_pair((1.0, 0.5))
     plan = mpc.solve(first)  # friction binds: one iteration is not enough
     assert not plan.solved and plan.fallback and mpc.fallback_count == 1
-    assert plan.status == "PROXQP_MAX_ITER_REACHED"
+    assert plan.status == status
     shifted = np.concatenate([standing.forces_world[1:], standing.forces_world[-1:]])
     expected = np.where(first.contact[..., None], shifted, 0.0)
     np.testing.assert_array_equal(plan.forces_world, expected)
