@@ -46,10 +46,7 @@ def foot_rows(normals_world: np.ndarray, mu: float, inscribed: bool = True) -> n
 @numba.njit(**NJIT)
 def _constraints_kernel(variables, contact, rows, f_min, f_max):
     N = variables.shape[0]
-    n_v = 0
-    for k in range(N):
-        for i in range(4):
-            n_v += variables[k, i]
+    n_v = variables.sum()
     C = np.zeros((ROWS_PER_FOOT * n_v, 3 * n_v))
     lo = np.empty(ROWS_PER_FOOT * n_v)
     up = np.empty(ROWS_PER_FOOT * n_v)

@@ -29,10 +29,7 @@ _A_ROWS, _A_COLS = (np.ascontiguousarray(i) for i in np.nonzero(_A_PATTERN))
 def _equality_coo(A_d, B_d, variables, a_rows, a_cols):
     """``(values, rows, cols)`` of ``[−B_k (stance columns) | I − A_k (sub-diagonal)]``."""
     N = A_d.shape[0]
-    n_pairs = 0
-    for k in range(N):
-        for i in range(4):
-            n_pairs += variables[k, i]
+    n_pairs = variables.sum()
     n_u = 3 * n_pairs
     nnz = 12 * n_u + 12 * N + (N - 1) * a_rows.shape[0]
     val = np.empty(nnz)

@@ -37,10 +37,7 @@ def shifted_guess(forces, variables, contact, normals, last_variables, last_z):
             if last_variables[k, i]:
                 last_index[k, i] = p
                 p += 1
-    n_v = 0
-    for k in range(N):
-        for i in range(4):
-            n_v += variables[k, i]
+    n_v = variables.sum()
     x = np.zeros(3 * n_v)
     z = np.zeros(ROWS_PER_FOOT * n_v)
     p = 0
