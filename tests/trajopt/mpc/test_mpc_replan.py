@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from _mpc_fixtures import N, solo12, standing_input, trot_contact
+from _oracles import continuous_model as oracle_continuous
 
 from quadwbc.trajopt.mpc import ConvexMPC, MPCSettings
 
@@ -69,3 +70,26 @@ def test_a_failed_first_solve_shares_the_weight_among_the_stance_feet():
     assert np.all(plan.forces_world[~first.contact] == 0.0)
     mpc.reset()
     assert mpc.last_plan is None and mpc.fallback_count == 1  # reset keeps the count
+
+
+def test_closed_loop_on_its_own_model_tracks_a_velocity_command():
+    """Replanning every knot and applying the first force to the linear model (numpy
+    twin) brings a standing robot to the commanded trot velocity and holds its height."""
+    robot, body, x0, r = solo12()
+    mpc = ConvexMPC(body, MPCSettings(solver="daqp"), robot.gravity)
+    v_cmd = np.array([0.5, -0.2])
+    x = x0.copy()
+    for j in range(40):
+        x_ref = np.tile(x0, (N, 1))
+        x_ref[:, 3:5] = x[3:5] + np.outer(0.03 * np.arange(1, N + 1), v_cmd)
+        x_ref[:, 9:11] = v_cmd
+        inp = standing_input(contact=trot_contact(j), x0=x, x_ref=x_ref)
+        plan = mpc.solve(inp)
+        assert plan.solved
+        A, B, g = oracle_continuous(body, inp.yaw_ref[:1], inp.r_feet_world[:1], robot.gravity)
+        half = 0.5 * 0.03 ** 2
+        u = plan.forces_world[0].reshape(-1)
+        x = (np.eye(12) + 0.03 * A[0]) @ x + (0.03 * B[0] + half * A[0] @ B[0]) @ u \
+            + 0.03 * g + half * A[0] @ g
+    np.testing.assert_allclose(x[9:11], v_cmd, atol=0.01)
+    assert abs(x[5] - x0[5]) < 0.01 and np.abs(x[0:3]).max() < 0.05
