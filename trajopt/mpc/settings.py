@@ -43,13 +43,15 @@ class MPCSettings:
             and forces as variables, dynamics as equalities), or ``"qpsolvers:<name>"``
             (the condensed QP through qpsolvers, one-shot), or ``"daqp"`` (the condensed
             QP with DAQP called directly, double-sided rows, warm-started by the working
-            set).
+            set; the fastest in ``benchmarks/mpc.py``, 0.2-0.3x proxsuite-dense's time).
         eps_abs: Absolute tolerance of the QP solver (on the QP scaled to forces in
             weights). At 1e-6 ProxQP returned "solved" answers up to one weight off the
             exact optimum on a disturbed solo12 trot (100 replans, vs quadprog); at 1e-8
             within 2e-4 N, for ~20 % more iterations.
         max_iter: Iteration cap of the ProxSuite and DAQP backends.
-        warm_start: Start each solve from the last plan shifted by one knot.
+        warm_start: Start each solve from the last plan shifted by one knot (cuts the
+            iterations of a consistent shift tenfold; with a disturbed start state the
+            cold start was as good at the median, ``benchmarks/README.md``).
         discretization: ``"exact"`` zero-order hold (exact for this model, whose
             ``A_c`` is nilpotent) or ``"euler"`` (Di Carlo et al. 2018's first order).
         friction_pyramid: ``"inscribed"``: facets at ``μ/√2`` so that the pyramid lies
