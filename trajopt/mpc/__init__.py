@@ -46,6 +46,7 @@ from quadwbc.trajopt.mpc.plan import MPCPlan
 from quadwbc.trajopt.mpc.rigid_body import RigidBodyModel, rigid_body_model
 from quadwbc.trajopt.mpc.settings import MPCSettings, solver_names
 from quadwbc.trajopt.mpc.swing_planner import SwingPlanner
+from quadwbc.trajopt.mpc.state import srbd_state
 
 __all__ = [
     "STAND",
@@ -82,4 +83,6 @@ __all__ = [
     "rigid_body_model",
     "schedule_from_argument",
     "solver_names",
+    "srbd_state",
+from quadwbc.trajopt.mpc.state import srbd_state
 ]

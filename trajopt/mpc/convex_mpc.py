@@ -9,13 +9,14 @@ import numpy as np
 from quadwbc.trajopt.errors import InvalidMPCInput, InvalidMPCSettings
 from quadwbc.trajopt.mpc.backends import QPResult, make_backend
 from quadwbc.trajopt.mpc.condensed import condensed_cost, force_columns, rollout
-from quadwbc.trajopt.mpc.friction import ROWS_PER_FOOT, foot_rows, force_constraints
+from quadwbc.trajopt.mpc.friction import foot_rows, force_constraints
 from quadwbc.trajopt.mpc.mpc_input import MPCInput
 from quadwbc.trajopt.mpc.plan import MPCPlan
 from quadwbc.trajopt.mpc.rigid_body import RigidBodyModel
 from quadwbc.trajopt.mpc.settings import MPCSettings
-from quadwbc.trajopt.mpc.sparse import sparse_qp
-from quadwbc.trajopt.mpc.srbd_dynamics import continuous_model, discretize
+from quadwbc.trajopt.mpc.sparse import SparseQPBuilder
+from quadwbc.trajopt.mpc.srbd_dynamics import continuous_kernel, discretize_kernel
+from quadwbc.trajopt.mpc.warm_start import shifted_guess
 
 
 class ConvexMPC:
@@ -32,6 +33,14 @@ class ConvexMPC:
     primal forces and, row by row for the feet in stance in both, its multipliers.
     A failed solve (not solved, non-finite, or the iteration cap) returns the last plan
     shifted by one knot with ``fallback=True`` and counts it in :attr:`fallback_count`.
+
+    Example (one replan; ``contact``, ``r_feet`` from the gait and the footholds)::
+
+        body = rigid_body_model(robot)
+        mpc = ConvexMPC(body, MPCSettings(solver="daqp"), robot.gravity)
+        x0 = srbd_state(q, v, body, yaw_near=x_ref[0, 2])
+        plan = mpc.solve(MPCInput(x0, x_ref, contact, r_feet, normals, mu=0.6))
+        f_feet_world = plan.forces_world[0]  # the forces to track now [N]
 
     Args:
         model: The rigid body (:func:`trajopt.mpc.rigid_body_model`).
@@ -55,8 +64,12 @@ class ConvexMPC:
                                      f"f_normal_max × weight = {self.f_max_n:.4g} N; "
                                      "a lower bound below the upper one is allowed")
         self._weights = np.array(settings.weights_state)
+        # B_c with forces in weights: I⁻¹ and 1/m times W
+        self._inertia_inv_w = np.linalg.inv(model.inertia_com_in_base) * self.weight_n
+        self._rows_key, self._rows = None, None
         self.backend = make_backend(settings.solver, settings.eps_abs, settings.max_iter)
         self._sparse = settings.solver == "proxsuite-sparse"
+        self._sparse_builder = SparseQPBuilder()
         self.fallback_count = 0
         self.reset()
 
@@ -80,32 +93,35 @@ class ConvexMPC:
                                   "is allowed")
         contact = inp.contact
         variables = contact if s.drop_swing else np.ones_like(contact)
-        A_c, B_c, g_c = continuous_model(self.model, inp.yaw_ref, inp.r_feet_world,
-                                         self.gravity_world)
-        A_d, B_d, g_d = discretize(A_c, B_c, g_c, s.dt, s.discretization)
-        B_d = B_d * W  # unknowns: forces in weights
-        rows = foot_rows(inp.normals_world, inp.mu, s.friction_pyramid == "inscribed")
+        A_c, B_c, g_c = continuous_kernel(inp.yaw_ref, np.ascontiguousarray(inp.r_feet_world),
+                                          self._inertia_inv_w, W / self.model.mass_kg,
+                                          self.gravity_world)
+        A_d, B_d, g_d = discretize_kernel(A_c, B_c, g_c, s.dt, s.discretization == "exact")
+        rows = self._foot_rows(inp)
         C, lo, up = force_constraints(variables, contact, rows, s.f_normal_min / W,
                                       self.f_max_n / W)
         cols = force_columns(variables)
-        x_guess, z_guess = self._guess(inp, variables, cols)
-        if self._sparse:
-            H, h, A, b, Cs, lo, up = sparse_qp(A_d, B_d, g_d, variables, inp.x0, inp.x_ref,
-                                               self._weights, s.weight_force * W * W, C, lo, up)
+        x_guess, z_guess = self._guess(inp, variables)
+        n_u = len(cols)
+        if n_u == 0:  # no foot in stance over the horizon: nothing to choose, ballistic
+            res = QPResult(x=np.zeros(0), z=np.zeros(0), found=True,
+                           status="no stance foot in the horizon", iterations=0, time_s=0.0)
+        elif self._sparse:
+            H, h, A, b, Cs, lo, up = self._sparse_builder.build(
+                A_d, B_d, g_d, variables, inp.x0, inp.x_ref, self._weights,
+                s.weight_force * W * W, C, lo, up)
             res = self.backend.solve(H, h, Cs, lo, up, A=A, b=b, x0=x_guess, z0=z_guess)
-            n_u = len(cols)
         else:
             H, h = condensed_cost(A_d, B_d, g_d, variables, inp.x0, inp.x_ref,
                                   self._weights, s.weight_force * W * W)
             res = self.backend.solve(H, h, C, lo, up, x0=x_guess, z0=z_guess)
-            n_u = len(cols)
         if not res.found:
             return self._fallback(inp, A_d, B_d, g_d, res, t0)
         forces = np.zeros(12 * N)
         forces[cols] = res.x[:n_u] * W
         forces = forces.reshape(N, 4, 3)
         forces[~contact] = 0.0  # exact zeros (fixed-size QP: zero only to tolerance)
-        if self._sparse:
+        if self._sparse and n_u:
             states = np.vstack([inp.x0, res.x[n_u:].reshape(N, 12)])
         else:
             states = rollout(A_d, B_d, g_d, inp.x0, forces / W)
@@ -117,32 +133,27 @@ class ConvexMPC:
         self.last_plan = plan
         return plan
 
-    def _guess(self, inp: MPCInput, variables: np.ndarray, cols: np.ndarray):
-        """Primal (and, for ProxSuite, dual) guess from the last plan shifted one knot."""
+    def _foot_rows(self, inp: MPCInput) -> np.ndarray:
+        """The feet's constraint rows, rebuilt only when the normals or μ change."""
+        key = (inp.normals_world.tobytes(), float(inp.mu))
+        if key != self._rows_key:
+            self._rows = foot_rows(inp.normals_world, inp.mu,
+                                   self.settings.friction_pyramid == "inscribed")
+            self._rows_key = key
+        return self._rows
+
+    def _guess(self, inp: MPCInput, variables: np.ndarray):
+        """Primal and dual guesses from the last plan shifted one knot (:mod:`.warm_start`)."""
         if not self.settings.warm_start or self.last_plan is None:
             return None, None
-        W, N = self.weight_n, self.settings.horizon
-        forces, states = self.last_plan.shifted()
-        forces = forces / W
-        # feet entering stance: an equal share of the weight along their normal
-        n_st = np.maximum(inp.contact.sum(axis=1), 1)
-        new = inp.contact & ~np.any(forces != 0.0, axis=2)
-        share = (1.0 / n_st)[:, None, None] * inp.normals_world[None]
-        forces = np.where(new[..., None], share, forces)
-        x = forces.reshape(-1)[cols]
+        plan = self.last_plan
+        last_z = self._last_z if self._last_z is not None else np.zeros(0)
+        last_variables = self._last_pairs if self._last_pairs is not None else variables
+        x, z = shifted_guess(plan.forces_world / self.weight_n, variables, inp.contact,
+                             inp.normals_world, last_variables, last_z)
         if self._sparse:
-            x = np.concatenate([x, states[1:].reshape(-1)])
-        z = None
-        if self._last_z is not None and self._last_pairs is not None:
-            prev_index = np.full(4 * N, -1)
-            prev_index[np.flatnonzero(self._last_pairs.reshape(-1))] = \
-                np.arange(int(self._last_pairs.sum()))
-            src = np.minimum(np.arange(N) + 1, N - 1)[:, None] * 4 + np.arange(4)[None]
-            src_pair = prev_index[src.reshape(-1)][variables.reshape(-1)]
-            zp = self._last_z.reshape(-1, ROWS_PER_FOOT)
-            z = np.where((src_pair >= 0)[:, None], zp[np.maximum(src_pair, 0)], 0.0)
-            z = z.reshape(-1)
-        return x, z
+            x = np.concatenate([x, plan.states[2:].reshape(-1), plan.states[-1]])
+        return x, (z if self._last_z is not None else None)
 
     def _fallback(self, inp, A_d, B_d, g_d, res: QPResult, t0: float) -> MPCPlan:
         """The last plan shifted one knot (swing feet zeroed), or the weight shared."""
