@@ -45,8 +45,8 @@ from quadwbc.trajopt.mpc.phase_scheduler import PhaseScheduler
 from quadwbc.trajopt.mpc.plan import MPCPlan
 from quadwbc.trajopt.mpc.rigid_body import RigidBodyModel, rigid_body_model
 from quadwbc.trajopt.mpc.settings import MPCSettings, solver_names
-from quadwbc.trajopt.mpc.swing_planner import SwingPlanner
 from quadwbc.trajopt.mpc.state import srbd_state
+from quadwbc.trajopt.mpc.swing_planner import SwingPlanner
 
 __all__ = [
     "STAND",
@@ -84,5 +84,4 @@ __all__ = [
     "schedule_from_argument",
     "solver_names",
     "srbd_state",
-from quadwbc.trajopt.mpc.state import srbd_state
 ]

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from quadwbc.wbc.contact_schedule import ContactBlender  # a planned schedule
 from quadwbc.trajopt.mpc.sensed_contacts import SensedContacts
+from quadwbc.wbc.contact_schedule import ContactBlender  # a planned schedule
 
 # foot 0 swings over [0.1, 0.3) s; the others stand throughout
 T = np.arange(0.0, 1.0, 0.01)
