@@ -16,13 +16,17 @@ from quadwbc.wbc.config.locomotion_config import LocomotionConfig
 from quadwbc.wbc.controllers.mpc_locomotion import MPCLocomotionController
 
 
-def default_schedule_text(gait: str, speed: tuple[float, float, float], frequency: float,
+def default_schedule_text(gait: str, speed: tuple[float, float, float],
                           stand_time: float) -> str:
-    """The schedule of a run without ``--commands``: stand, then the gait at the speed."""
+    """The schedule of a run without ``--commands``: stand, then the gait at the speed.
+
+    The gait frequency is left to the controller (``--frequency`` at low speed, higher
+    where the strides would not fit the legs).
+    """
     vx, vy, wz = speed
     if gait == "stand":
         return "0:0,0,0:stand"
-    walk = f"{vx:g},{vy:g},{wz:g}:{gait}@{frequency:g}"
+    walk = f"{vx:g},{vy:g},{wz:g}:{gait}"
     return f"0:0,0,0:stand;{stand_time:g}:{walk}" if stand_time > 0 else f"0:{walk}"
 
 
@@ -41,7 +45,7 @@ def command_schedule(opt, robot=None) -> CommandSchedule:
     try:
         if text is None:
             return CommandSchedule.parse(default_schedule_text(
-                opt.gait, opt.speed, opt.frequency, opt.stand_time), limit)
+                opt.gait, opt.speed, opt.stand_time), limit)
         return schedule_from_argument(text, limit)
     except TrajoptError as exc:
         raise ScenarioError(f"commands: {exc}") from None
@@ -51,5 +55,5 @@ def mpc_controller(robot, reference, opt, q0) -> MPCLocomotionController:
     """The MPC locomotion controller for a run (blind; μ as the options assume)."""
     del reference  # the MPC plans online; the reference only sets the start pose
     return MPCLocomotionController(robot, command_schedule(opt, robot),
-                                   LocomotionConfig(), q0=q0,
+                                   LocomotionConfig(f_nominal=opt.frequency), q0=q0,
                                    t0=0.0)

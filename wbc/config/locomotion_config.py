@@ -22,6 +22,9 @@ class LocomotionConfig:
         mu: Friction coefficient the controller assumes (MPC and WBC cones), in (0, 2].
         height: Centre-of-mass height above the felt ground (foot-centre plane) [m];
             None: the robot's nominal standing height.
+        f_nominal: Gait frequency at low speed [Hz] for commands that leave it free (it
+            grows with the commanded or measured speed where the strides would exceed
+            the legs' reach), in (0, 5].
         blend_time: Stance activation ramp after touchdown and before lift-off [s].
         max_acceleration: Rate limit of the commanded velocity [m/s²].
         max_yaw_acceleration: Rate limit of the commanded yaw rate [rad/s²].
@@ -40,6 +43,7 @@ class LocomotionConfig:
     mpc_rate_hz: float = 50.0
     mu: float = 0.6
     height: float | None = None
+    f_nominal: float = 1.5
     blend_time: float = 0.02
     max_acceleration: float = 1.5
     max_yaw_acceleration: float = 3.0
@@ -52,6 +56,8 @@ class LocomotionConfig:
             raise WBCConfigError("mpc_rate_hz", f"{self.mpc_rate_hz!r}; allowed: 10 to 1000 Hz")
         if not (_positive(self.mu) and self.mu <= 2.0):
             raise WBCConfigError("mu", f"{self.mu!r}; allowed: a friction coefficient in (0, 2]")
+        if not (_positive(self.f_nominal) and self.f_nominal <= 5.0):
+            raise WBCConfigError("f_nominal", f"{self.f_nominal!r}; allowed: (0, 5] Hz")
         if self.height is not None and not _positive(self.height):
             raise WBCConfigError("height", f"{self.height!r}; allowed: a height > 0 m or None")
         if not (isinstance(self.blend_time, (int, float)) and 0 <= self.blend_time < 0.2):

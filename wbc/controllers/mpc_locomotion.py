@@ -38,6 +38,7 @@ from quadwbc.trajopt.mpc import (
     MPCSettings,
     OnlinePlanner,
     rigid_body_model,
+    srbd_state,
 )
 from quadwbc.trajopt.mpc.sensed_contacts import SensedContacts
 from quadwbc.trajopt.reference import OnlineReference
@@ -51,6 +52,12 @@ from quadwbc.wbc.kernels.solution import all_finite
 MPC_DIAGNOSTICS = ("mpc_solve_us", "mpc_iterations", "mpc_fallbacks", "mpc_replans",
                    "command_vx", "command_vy", "command_yaw_rate", "gait_frequency",
                    "late_touchdowns")
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a × b`` for 3-vectors (numpy's ``cross`` costs ~10 µs a call; this ~1 µs)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
+                     a[0] * b[1] - a[1] * b[0]])
 
 
 def _mpc_wbc_config(mu: float) -> WBCConfig:
@@ -114,7 +121,7 @@ class MPCLocomotionController:
 
     def _make_planner(self) -> None:
         c = self.config
-        self.planner = OnlinePlanner(self.robot, self.source, c.blend_time,
+        self.planner = OnlinePlanner(self.robot, self.source, c.blend_time, c.f_nominal,
                                      max_acceleration=c.max_acceleration,
                                      max_yaw_acceleration=c.max_yaw_acceleration,
                                      p_feet_world=self._p_feet0, t0=self.t0)
@@ -164,19 +171,10 @@ class MPCLocomotionController:
         wbc.ctx.normals = self._normals
         return wbc.tick(t, t0)
 
-    def _state_vector(self) -> np.ndarray:
-        """The MPC state ``[rpy, p_com_world, ω_world, v_com_world]`` of the robot now."""
-        s = self.wbc.state
-        R = s.R_base
-        c_world = R @ self.body.com_in_base
-        omega = R @ s.v[3:6]
-        v_com = R @ s.v[:3] + np.cross(omega, c_world)
-        return np.concatenate([pin.rpy.matrixToRpy(R), s.p_base + c_world, omega, v_com])
-
     def _replan(self, t: float) -> None:
         s, ms, pl = self.wbc.state, self.mpc_settings, self.planner
         n, dt = ms.horizon, ms.dt
-        x0 = self._state_vector()
+        x0 = srbd_state(s.q, s.v, self.body, self._yaw_des)
         x_plan = self._desired_origin(t, x0)
         hp = pl.mpc_cycle(t, x_plan, s.p_feet, dt, n, s.p_base)
         self._normals[:] = pl.ground.normal()
@@ -214,8 +212,7 @@ class MPCLocomotionController:
         cy, sy = math.cos(yaw), math.sin(yaw)
         self._xy_des += tau * np.array([cy * cmd.vx - sy * cmd.vy, sy * cmd.vx + cy * cmd.vy])
         yaw += tau * cmd.yaw_rate
-        # unwrap the measured yaw next to the desired one, then clamp the errors
-        meas = float(x0[2]) + 2 * math.pi * round((yaw - float(x0[2])) / (2 * math.pi))
+        meas = float(x0[2])  # unwrapped next to the desired yaw (srbd_state)
         yaw = meas + min(max(yaw - meas, -c.max_heading_error), c.max_heading_error)
         err = self._xy_des - x0[3:5]
         r = float(np.linalg.norm(err))
@@ -237,7 +234,7 @@ class MPCLocomotionController:
         R = pin.rpy.rpyToMatrix(float(x[0]), float(x[1]), float(x[2]))
         c_world = R @ self.body.com_in_base
         omega = x[6:9]
-        v_base_world = x[9:12] - np.cross(omega, c_world)
+        v_base_world = x[9:12] - _cross(omega, c_world)
         ref.q[:3] = x[3:6] - c_world
         ref.q[3:7] = pin.Quaternion(R).coeffs()
         ref.q[7:] = self.q0[7:]
@@ -248,7 +245,7 @@ class MPCLocomotionController:
         # acceleration in the base frame: v̇_b = Rᵀ p̈ − ω_b × v_b)
         f_sum = self._plan_forces[k_f].sum(axis=0)
         a_world = f_sum / self.body.mass_kg + self.robot.gravity
-        ref.a[:3] = R.T @ a_world - np.cross(ref.v[3:6], ref.v[:3])
+        ref.a[:3] = R.T @ a_world - _cross(ref.v[3:6], ref.v[:3])
         ref.a[3:] = 0.0
         ref.p_feet[:], ref.v_feet[:], ref.a_feet[:] = self.planner.tick(t, s.p_feet)
         stance = self.contacts.stance
