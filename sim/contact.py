@@ -112,10 +112,15 @@ class ContactModel:
         self.active_committed.fill(False)
 
     def geometry(self, p_centres: np.ndarray, terrain) -> None:
-        """Penetration, normal and contact point of each sphere centred at ``p_centres``."""
+        """Penetration, normal and contact point of each sphere centred at ``p_centres``.
+
+        On a height-function terrain from its height and normal under each centre; on a
+        solid one (``terrain.contact_geometry``, e.g. the steps) from the signed distance
+        of each centre to the solid (``sim.contact_law.sphere_geometry``).
+        """
         self._xy[:] = p_centres[:, :2]
         self._query(terrain)
-        geometry_all(self.fa, self.ba, p_centres, self.radius)
+        geometry_all(self.fa, self.ba, p_centres, self.radius, terrain.contact_geometry)
 
     def query_terrain(self, terrain, p0, p1, p2, p3) -> None:
         """Terrain height, normal and surface under the four foot centres ``p0..p3``."""

@@ -4,7 +4,10 @@ For foot ``i`` with sphere centre ``p``, radius ``r``, terrain height ``h`` and 
 ``n`` at ``(p_x, p_y)``:
 
 * penetration ``delta = r - (p_z - h) n_z``, contact point ``c = p - r n``
-  (:func:`foot_geometry`);
+  (:func:`foot_geometry`); on a solid terrain (a staircase, ``sim.terrain.solid``)
+  ``delta = r - phi(p)`` and ``n = grad phi`` from the signed distance ``phi`` of the
+  centre to the solid, faces and edges included (:func:`solid_geometry`);
+  :func:`sphere_geometry` chooses by the terrain's ``contact_geometry`` code;
 * normal force (eq. 8), only while ``delta > 0`` and never pulling,
   ``F_n = max(0, K delta + B delta^m delta_dot)`` with ``delta_dot = -v_c . n``
   (:func:`normal_force`);
@@ -24,6 +27,8 @@ fused evaluation of ``sim.fused`` both call them. The state lives in two per-foo
 from __future__ import annotations
 
 from numba import njit
+
+from quadwbc.sim.terrain.solid import GEOMETRY_STAIRCASE, staircase_distance
 
 # column layout of ContactModel.fa / .ba
 FA_N, FA_H, FA_PAR, FA_E, FA_EN, FA_F, FA_FS, FA_C, FA_D = 0, 3, 4, 10, 13, 16, 19, 22, 25
@@ -50,6 +55,15 @@ def foot_geometry(fa, i, px, py, pz, radius):  # pragma: no cover - compiled
     ny = fa[i, FA_N + 1]
     nz = fa[i, FA_N + 2]
     d = radius - (pz - fa[i, FA_H]) * nz
+    return contact_point(fa, i, d, px, py, pz, nx, ny, nz, radius)
+
+
+@njit(cache=True, nogil=True)
+def contact_point(fa, i, d, px, py, pz, nx, ny, nz, radius):  # pragma: no cover - compiled
+    """Write the penetration ``d`` and the contact point ``c = p - r n`` of foot ``i``.
+
+    Returns ``(delta, c_x, c_y, c_z)``.
+    """
     fa[i, FA_D] = d
     cx = px - radius * nx
     cy = py - radius * ny
@@ -58,6 +72,28 @@ def foot_geometry(fa, i, px, py, pz, radius):  # pragma: no cover - compiled
     fa[i, FA_C + 1] = cy
     fa[i, FA_C + 2] = cz
     return d, cx, cy, cz
+
+
+@njit(cache=True, nogil=True)
+def solid_geometry(fa, i, px, py, pz, radius, tg):  # pragma: no cover - compiled
+    """Penetration ``delta = r - phi(p)``, normal ``n = grad phi``, contact point ``p - r n``.
+
+    ``phi`` is the signed distance of the centre to the staircase solid described by
+    ``tg`` (``sim.terrain.solid.staircase_distance``); the normal is written to ``fa``.
+    """
+    phi, nx, nz = staircase_distance(px, pz, tg[1], tg[2], tg[3], tg[4])
+    fa[i, FA_N] = nx
+    fa[i, FA_N + 1] = 0.0
+    fa[i, FA_N + 2] = nz
+    return contact_point(fa, i, radius - phi, px, py, pz, nx, 0.0, nz, radius)
+
+
+@njit(cache=True, nogil=True)
+def sphere_geometry(fa, i, px, py, pz, radius, tg):  # pragma: no cover - compiled
+    """:func:`solid_geometry` for a staircase ``tg``, else :func:`foot_geometry`."""
+    if tg[0] == GEOMETRY_STAIRCASE:
+        return solid_geometry(fa, i, px, py, pz, radius, tg)
+    return foot_geometry(fa, i, px, py, pz, radius)
 
 
 @njit(cache=True, nogil=True)
@@ -165,10 +201,11 @@ def contact_force_at(fa, ba, i, vx, vy, vz, mode, dt):  # pragma: no cover - com
 
 
 @njit(cache=True, nogil=True)
-def geometry_all(fa, ba, P, radius):  # pragma: no cover - compiled
-    """:func:`foot_geometry` for every foot centre ``P`` ``(n, 3)``; sets the ``BA_GEO`` flag."""
+def geometry_all(fa, ba, P, radius, tg):  # pragma: no cover - compiled
+    """:func:`sphere_geometry` for every foot centre ``P`` ``(n, 3)`` on the terrain geometry
+    ``tg`` (its ``contact_geometry``); sets the ``BA_GEO`` flag."""
     for i in range(P.shape[0]):
-        d, _, _, _ = foot_geometry(fa, i, P[i, 0], P[i, 1], P[i, 2], radius)
+        d, _, _, _ = sphere_geometry(fa, i, P[i, 0], P[i, 1], P[i, 2], radius, tg)
         ba[i, BA_GEO] = d > 0.0
 
 

@@ -1,10 +1,11 @@
 """The fused evaluation: contact law, Jacobian mapping and ideal drive in one compiled call.
 
-``evaluate(p0, p1, p2, p3, J, q, v, sup, fa, ba, sc, ta, gen, tau_ff, q_des, v_des, kp, kd,
-mode)`` computes, for the foot centres ``p0..p3`` (views of ``data.oMf[foot]``), the world
+``evaluate(p0, p1, p2, p3, J, q, v, sup, fa, ba, sc, tg, ta, gen, tau_ff, q_des, v_des, kp,
+kd, mode)`` computes, for the foot centres ``p0..p3`` (views of ``data.oMf[foot]``), the world
 joint Jacobian ``J = data.J`` and the support indices ``sup`` (see ``sim.dynamics``):
 
-* each foot's geometry and contact force (``sim.contact_law``: :func:`foot_geometry`,
+* each foot's geometry and contact force (``sim.contact_law``: :func:`sphere_geometry` on
+  the terrain geometry ``tg`` (the terrain's ``contact_geometry``),
   :func:`contact_force_at`, with the material-point velocity from
   ``sim.dynamics.point_velocity``), written into the arenas ``fa`` / ``ba`` of
   ``ContactModel``;
@@ -25,13 +26,13 @@ from __future__ import annotations
 from numba import njit
 
 from quadwbc.sim.actuators import drive_torque
-from quadwbc.sim.contact_law import STAGE, contact_force_at, foot_geometry
+from quadwbc.sim.contact_law import STAGE, contact_force_at, sphere_geometry
 from quadwbc.sim.dynamics import add_point_force, point_velocity
 
 
 @njit(cache=True, nogil=True)
-def evaluate(p0, p1, p2, p3, J, q, v, sup, fa, ba, sc, ta, gen, tau_ff, q_des, v_des, kp, kd,
-             mode):  # pragma: no cover - compiled
+def evaluate(p0, p1, p2, p3, J, q, v, sup, fa, ba, sc, tg, ta, gen, tau_ff, q_des, v_des, kp,
+             kd, mode):  # pragma: no cover - compiled
     """See the module docstring."""
     radius = sc[0]
     dt = sc[1]
@@ -46,7 +47,7 @@ def evaluate(p0, p1, p2, p3, J, q, v, sup, fa, ba, sc, ta, gen, tau_ff, q_des, v
             p = p2
         else:
             p = p3
-        d, cx, cy, cz = foot_geometry(fa, i, p[0], p[1], p[2], radius)
+        d, cx, cy, cz = sphere_geometry(fa, i, p[0], p[1], p[2], radius, tg)
         if d > 0.0:
             vx, vy, vz = point_velocity(J, sup, i, v, cx, cy, cz)
         else:

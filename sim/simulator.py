@@ -164,7 +164,8 @@ class Simulator:
         fused = kernel == "numba" or (kernel == "auto" and tree_feet)
         self.kernel = "numba" if fused else "numpy"
         self._tree = type(dyn) is TreeDynamics
-        self._flat = type(self.terrain) is Flat  # a subclass may vary: query it every step
+        self._tg = self.terrain.contact_geometry  # flat (a subclass may vary) or one-surface
+        self._flat = type(self.terrain) is Flat or (self._tg[0] != 0 and self.contact.uniform)
         self._ideal_drive = type(self.actuator) is Actuator
         self._drive_in_kernel = fused and self._ideal_drive
         self._post_step = not (self._tree and self._ideal_drive)
@@ -174,7 +175,7 @@ class Simulator:
         self._stepper = STEPPERS[self.integrator](self.model, self.physics_dt, evaluate,
                                                   self.contact.advance)
         self._kargs = self._kernel_args(self._q, self._v, COMMIT_IN_PLACE) if fused else None
-        if self._flat:  # height and normal are the same everywhere: queried once
+        if self._flat:  # queried once: the same everywhere, or unused by a solid
             self.terrain.query(np.zeros((len(self.tick_contact), 2)), self.contact.h,
                                self.contact.normal)
 
@@ -316,8 +317,8 @@ class Simulator:
     # -- stepping ----------------------------------------------------------------------
     def _kernel_args(self, q: np.ndarray, v: np.ndarray, mode: int) -> tuple:
         dyn, con = self.dynamics, self.contact
-        return (*dyn.foot_views, dyn.J, q, v, dyn.support, con.fa, con.ba, self._sc, self._ta,
-                self._gen, *self._cmd, mode)
+        return (*dyn.foot_views, dyn.J, q, v, dyn.support, con.fa, con.ba, self._sc, self._tg,
+                self._ta, self._gen, *self._cmd, mode)
 
     def _evaluate_fused(self, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray:
         """``dv/dt`` at ``(q, v)`` by the fused evaluation (``COMMIT_IN_PLACE``: the buffers)."""

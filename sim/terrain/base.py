@@ -3,7 +3,9 @@
 A foot sphere of radius ``r`` centred at ``p`` penetrates by
 ``delta = r - (p_z - h(p_x, p_y)) n_z`` along the normal ``n`` at ``(p_x, p_y)``: the exact
 sphere-plane distance for planar pieces (flat, slope, step treads, and each bilinear
-heightfield cell to first order).
+heightfield cell to first order). A solid terrain (the steps) overrides
+``contact_geometry``: the contact then uses the signed distance to its solid, faces and
+edges included (``sim.terrain.solid``).
 """
 
 from __future__ import annotations
@@ -11,6 +13,19 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
+
+from quadwbc.sim.terrain.solid import GEOMETRY_COLS, GEOMETRY_HEIGHT
+
+
+def geometry_array(*values: float) -> np.ndarray:
+    """A read-only ``contact_geometry`` array: ``values`` then zeros (``GEOMETRY_COLS``)."""
+    out = np.zeros(GEOMETRY_COLS)
+    out[:len(values)] = values
+    out.flags.writeable = False
+    return out
+
+
+_HEIGHT_FUNCTION = geometry_array(GEOMETRY_HEIGHT)
 
 
 class Terrain:
@@ -40,6 +55,12 @@ class Terrain:
     def surface_index(self, x: np.ndarray, y: np.ndarray) -> np.ndarray:
         """Per point: 0 for the default surface, ``i`` for ``patch_surfaces[i - 1]``."""
         return np.zeros(np.shape(x), dtype=np.intp)
+
+    @property
+    def contact_geometry(self) -> np.ndarray:
+        """How the compiled contact meets this terrain (``sim.terrain.solid``), read-only:
+        a height function here, ``[GEOMETRY_HEIGHT, 0, 0, 0, 0]``."""
+        return _HEIGHT_FUNCTION
 
     def query(self, xy: np.ndarray, h_out: np.ndarray, n_out: np.ndarray) -> None:
         """Heights and normals at the rows of ``xy`` ``(k, 2)``, written into the outputs."""

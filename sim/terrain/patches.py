@@ -67,6 +67,11 @@ class Patches(Terrain):
         """The base terrain's normal."""
         return self.base.normal(x, y)
 
+    @property
+    def contact_geometry(self) -> np.ndarray:
+        """The base terrain's (a patch changes the surface, not the solid)."""
+        return self.base.contact_geometry
+
     def query(self, xy, h_out, n_out) -> None:
         """The base terrain's query."""
         self.base.query(xy, h_out, n_out)

@@ -9,7 +9,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from quadwbc.sim import Surface
+from quadwbc.sim import Flat, Surface
 from quadwbc.sim.actuators import Actuator, drive_torques
 from quadwbc.sim.contact import ContactModel
 from quadwbc.sim.contact_law import COMMIT, COMMIT_IN_PLACE, STAGE, forces_all, geometry_all
@@ -70,7 +70,7 @@ def _model(feet, radius, dt):
 def test_geometry_matches_numpy(seed):
     feet = _random_feet(np.random.default_rng(seed))
     c = _model(feet, 0.02, 1e-3)
-    geometry_all(c.fa, c.ba, feet["P"], 0.02)
+    geometry_all(c.fa, c.ba, feet["P"], 0.02, Flat().contact_geometry)
     delta = 0.02 - (feet["P"][:, 2] - feet["h"]) * feet["n"][:, 2]
     np.testing.assert_allclose(c.delta, delta, rtol=0, atol=1e-15)
     np.testing.assert_allclose(c.points, feet["P"] - 0.02 * feet["n"], rtol=0, atol=1e-15)
@@ -84,7 +84,7 @@ def test_contact_force_matches_numpy_law(seed, mode):
     feet = _random_feet(rng)
     dt = 1e-3
     c = _model(feet, 0.02, dt)
-    geometry_all(c.fa, c.ba, feet["P"], 0.02)
+    geometry_all(c.fa, c.ba, feet["P"], 0.02, Flat().contact_geometry)
     F_ref, e_ref, slip_ref = numpy_contact_law(c.delta.copy(), feet["n"], feet["V"],
                                                feet["e"], feet["in_contact"], feet["par"], dt)
     assert slip_ref.any() and (~slip_ref & c.active).any()  # both regimes sampled
