@@ -202,8 +202,10 @@ def contact_force_at(fa, ba, i, vx, vy, vz, mode, dt):  # pragma: no cover - com
 
 @njit(cache=True, nogil=True)
 def geometry_all(fa, ba, P, radius, tg):  # pragma: no cover - compiled
-    """:func:`sphere_geometry` for every foot centre ``P`` ``(n, 3)`` on the terrain geometry
-    ``tg`` (its ``contact_geometry``); sets the ``BA_GEO`` flag."""
+    """:func:`sphere_geometry` for every foot centre ``P`` ``(n, 3)``; sets ``BA_GEO``.
+
+    ``tg`` is the terrain's ``contact_geometry``.
+    """
     for i in range(P.shape[0]):
         d, _, _, _ = sphere_geometry(fa, i, P[i, 0], P[i, 1], P[i, 2], radius, tg)
         ba[i, BA_GEO] = d > 0.0

@@ -58,8 +58,10 @@ class Terrain:
 
     @property
     def contact_geometry(self) -> np.ndarray:
-        """How the compiled contact meets this terrain (``sim.terrain.solid``), read-only:
-        a height function here, ``[GEOMETRY_HEIGHT, 0, 0, 0, 0]``."""
+        """How the compiled contact meets this terrain (``sim.terrain.solid``), read-only.
+
+        A height function here: ``[GEOMETRY_HEIGHT, 0, 0, 0, 0]``.
+        """
         return _HEIGHT_FUNCTION
 
     def query(self, xy: np.ndarray, h_out: np.ndarray, n_out: np.ndarray) -> None:

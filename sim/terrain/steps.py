@@ -68,8 +68,10 @@ class Steps(Terrain):
 
     @property
     def contact_geometry(self) -> np.ndarray:
-        """The staircase solid ``[GEOMETRY_STAIRCASE, x_start, step_length, step_height,
-        n_steps]`` (``solid``), else the height function's (read-only)."""
+        """The read-only contact geometry: the staircase solid, or the height function.
+
+        ``[GEOMETRY_STAIRCASE, x_start, step_length, step_height, n_steps]`` if ``solid``.
+        """
         return self._geometry
 
     def signed_distance(self, p) -> tuple[float, np.ndarray]:

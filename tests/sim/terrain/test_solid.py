@@ -7,6 +7,7 @@ of ``sim.terrain.solid``'s scan.
 
 import numpy as np
 import pytest
+from sim_helpers import pd_hold
 
 from quadwbc import sim
 from quadwbc.sim.contact import ContactModel
@@ -14,7 +15,6 @@ from quadwbc.sim.contact_law import COMMIT, forces_all, geometry_all
 from quadwbc.sim.errors import InvalidParameter
 from quadwbc.sim.surface import Surface
 from quadwbc.sim.terrain.solid import staircase_distance
-from sim_helpers import pd_hold
 
 R = 0.02
 SURF = Surface("test", K=4000.0, B=0.0, K_t=4000.0, B_t=0.0, mu=0.8)
