@@ -161,10 +161,56 @@ SURFACES: dict[str, Surface | ScaledSurface] = {
 SURFACE_NAMES: tuple[str, ...] = tuple(SURFACES)
 
 
-def resolve_surface(surface: str | Surface, robot: Robot | None) -> Surface:
-    """A ``Surface`` from a name or a ``Surface`` (names scaled with ``robot``)."""
+@dataclass(frozen=True)
+class SurfaceWithFriction:
+    """A named surface with another friction coefficient (e.g. a low-friction patch).
+
+    Resolved like the name (robot-scaled stiffness and damping), then ``mu`` replaced;
+    the resolved surface is named ``"<base> mu=<mu>"``.
+
+    Attributes:
+        base: One of ``SURFACE_NAMES``.
+        mu: Coulomb friction coefficient (finite, > 0).
+    """
+
+    base: str
+    mu: float
+
+    def __post_init__(self):
+        if self.base not in SURFACES:
+            raise UnknownSurface(self.base, SURFACE_NAMES)
+        mu = self.mu
+        if isinstance(mu, bool) or not isinstance(mu, (int, float)) or not math.isfinite(mu) \
+                or mu <= 0:
+            raise InvalidParameter("SurfaceWithFriction.mu", mu, "a finite friction "
+                                   "coefficient > 0")
+        object.__setattr__(self, "mu", float(mu))
+
+    @property
+    def name(self) -> str:
+        """``"<base> mu=<mu>"``."""
+        return f"{self.base} mu={self.mu:g}"
+
+    def resolve(self, robot: Robot | None = None, mass: float | None = None) -> Surface:
+        """The named ``base`` surface (scaled with ``robot`` / ``mass``) with this ``mu``."""
+        return Surface.named(self.base, robot=robot, mass=mass).with_(name=self.name,
+                                                                      mu=self.mu)
+
+    def describe(self) -> dict:
+        """JSON-able description (``SurfaceWithFriction(**d)`` rebuilds it)."""
+        return {"base": self.base, "mu": self.mu}
+
+
+def resolve_surface(surface: str | Surface | SurfaceWithFriction,
+                    robot: Robot | None) -> Surface:
+    """A ``Surface`` from a name, a ``SurfaceWithFriction`` or a ``Surface``.
+
+    Names are scaled with ``robot``.
+    """
     if isinstance(surface, Surface):
         return surface
+    if isinstance(surface, SurfaceWithFriction):
+        return surface.resolve(robot)
     if isinstance(surface, str):
         return Surface.named(surface, robot=robot)
     raise InvalidParameter("surface", surface,

@@ -15,9 +15,11 @@ from pathlib import Path
 from quadwbc import models
 from quadwbc.sim.app.errors import ScenarioError
 from quadwbc.sim.app.names import require_name
+from quadwbc.sim.errors import InvalidParameter
 from quadwbc.sim.integrators import INTEGRATORS
+from quadwbc.sim.payload import Payload, with_payload
 from quadwbc.sim.push import Push
-from quadwbc.sim.surface import SURFACE_NAMES
+from quadwbc.sim.surface import SURFACE_NAMES, resolve_surface
 from quadwbc.sim.terrain import Terrain, make_terrain
 from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
 from quadwbc.trajopt.reference import Reference
@@ -96,6 +98,10 @@ class ScenarioOptions:
         viz: Show the run live in meshcat (browser), paced to real time.
         viz_port: Web port of the live view (None: the first free one from 7000).
         realtime: Pace the run to wall-clock time (implied by ``viz``).
+        payload: A ``sim.payload.Payload`` carried by the simulated robot only (the
+            controller keeps the robot without it); None: no payload.
+        assumed_mu: The friction coefficient the controller is told (its friction
+            pyramid); None: the chosen surface's true ``mu`` (:func:`assumed_mu`).
     """
 
     robot: str = "solo12"
@@ -120,6 +126,8 @@ class ScenarioOptions:
     viz: bool = False
     viz_port: int | None = None
     realtime: bool = False
+    payload: Payload | None = None
+    assumed_mu: float | None = None
 
     def __post_init__(self):
         require_name("robot", self.robot, models.available(), ScenarioError)
@@ -179,6 +187,44 @@ class ScenarioOptions:
         if self.viz_port is not None and not (isinstance(self.viz_port, int)
                                                and 1 <= self.viz_port <= 65535):
             raise ScenarioError(f"viz port must be in 1..65535, got {self.viz_port!r}")
+        check_model_error(self)
+
+
+#: Range of ``--assumed-mu``.
+ASSUMED_MU_MAX = 2.0
+#: The controllers told a friction coefficient: name -> factory ``(robot, reference, mu)``.
+MU_CONTROLLER_FACTORIES = {"wbc": lambda robot, reference, mu: WholeBodyController(
+    robot, WBCConfig(mu=mu), reference)}
+
+
+def check_model_error(opt: ScenarioOptions) -> None:
+    """Validate the payload and the assumed friction coefficient of ``opt``.
+
+    Raises:
+        ScenarioError: ``payload`` not a ``Payload`` or heavier than 3 robot masses;
+            ``assumed_mu`` outside (0, 2] or given to a controller without friction model.
+    """
+    if opt.payload is not None:
+        if not isinstance(opt.payload, Payload):
+            raise ScenarioError(f"payload must be a sim Payload, got {opt.payload!r}")
+        try:
+            with_payload(models.load(opt.robot), opt.payload)
+        except InvalidParameter as exc:
+            raise ScenarioError(f"--payload: {exc}") from None
+    mu = opt.assumed_mu
+    if mu is not None:
+        if not (finite_number(mu) and 0 < mu <= ASSUMED_MU_MAX):
+            raise ScenarioError(f"assumed mu must be in (0, {ASSUMED_MU_MAX:g}], got {mu!r}")
+        if opt.controller not in MU_CONTROLLER_FACTORIES:
+            raise ScenarioError(f"--assumed-mu: controller {opt.controller!r} has no friction "
+                                f"model (use {' or '.join(MU_CONTROLLER_FACTORIES)})")
+
+
+def assumed_mu(opt: ScenarioOptions, robot) -> float:
+    """The controller's friction coefficient: ``opt.assumed_mu``, else the surface's true mu."""
+    if opt.assumed_mu is not None:
+        return float(opt.assumed_mu)
+    return resolve_surface(opt.surface, robot).mu
 
 
 def check_writable(path: str) -> None:

@@ -19,6 +19,7 @@ height following it) instead of repeating a period.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import time
@@ -28,13 +29,21 @@ import numpy as np
 
 from quadwbc import models
 from quadwbc.sim.app.errors import ScenarioError
-from quadwbc.sim.app.options import CONTROLLER_FACTORIES, ScenarioOptions, parse_terrain
+from quadwbc.sim.app.options import (
+    CONTROLLER_FACTORIES,
+    MU_CONTROLLER_FACTORIES,
+    ScenarioOptions,
+    assumed_mu,
+    parse_terrain,
+)
 from quadwbc.sim.app.summary import Summary, summarize
 from quadwbc.sim.errors import SimulationDiverged
+from quadwbc.sim.payload import with_payload
 from quadwbc.sim.run import run
 from quadwbc.sim.simulator import Simulator
 from quadwbc.sim.stability import STABILITY_SAFETY
-from quadwbc.sim.terrain import Flat
+from quadwbc.sim.surface import resolve_surface
+from quadwbc.sim.terrain import Flat, Patches
 from quadwbc.trajopt.gait import GaitSchedule
 from quadwbc.trajopt.heuristic import HeuristicOptions, generate
 from quadwbc.trajopt.reference import Reference
@@ -79,8 +88,30 @@ def make_reference(opt: ScenarioOptions, robot):
 
 
 def make_controller(opt: ScenarioOptions, robot, reference):
-    """The controller named by ``opt.controller`` (:data:`CONTROLLER_FACTORIES`)."""
+    """The controller named by ``opt.controller`` (:data:`CONTROLLER_FACTORIES`).
+
+    A controller with a friction model (:data:`MU_CONTROLLER_FACTORIES`) is told
+    :func:`~sim.app.options.assumed_mu` (the surface's true mu unless ``--assumed-mu``).
+    """
+    if opt.controller in MU_CONTROLLER_FACTORIES:
+        return MU_CONTROLLER_FACTORIES[opt.controller](robot, reference, assumed_mu(opt, robot))
     return CONTROLLER_FACTORIES[opt.controller](robot, reference)
+
+
+def simulated_ground(opt: ScenarioOptions, robot, terrain):
+    """The simulated robot (with ``opt.payload``), the terrain and the default surface.
+
+    With a payload the surfaces are resolved with the robot without it (the ground's
+    stiffness does not change with the load): the default surface and the patches'.
+    Without one: ``robot``, ``terrain`` and the surface name, unchanged.
+    """
+    if opt.payload is None:
+        return robot, terrain, opt.surface
+    if isinstance(terrain, Patches):
+        terrain = Patches(terrain.base, tuple(
+            dataclasses.replace(p, surface=resolve_surface(p.surface, robot))
+            for p in terrain.patches))
+    return with_payload(robot, opt.payload), terrain, resolve_surface(opt.surface, robot)
 
 
 def auto_physics_dt(robot, terrain, surface: str, control_dt: float,
@@ -107,11 +138,11 @@ def build_scenario(opt: ScenarioOptions) -> Scenario:
                 f", repeats every {ref.period:.3f} s" if ref.periodic else "",
                 time.perf_counter() - t_ref,
                 "load" if opt.reference_path is not None else "generate")
-    terrain = parse_terrain(opt.terrain)
+    sim_robot, terrain, surface = simulated_ground(opt, robot, parse_terrain(opt.terrain))
     physics_dt = opt.physics_dt
     if physics_dt is None:
-        physics_dt = auto_physics_dt(robot, terrain, opt.surface, opt.control_dt)
-    simulator = Simulator(robot, terrain=terrain, surface=opt.surface,
+        physics_dt = auto_physics_dt(sim_robot, terrain, surface, opt.control_dt)
+    simulator = Simulator(sim_robot, terrain=terrain, surface=surface,
                           physics_dt=physics_dt, integrator=opt.integrator, seed=opt.seed)
     s0 = ref.sample(float(ref.t[0]))
     q0 = np.array(s0.q)
@@ -186,5 +217,8 @@ def run_scenario(opt: ScenarioOptions, progress: bool | None = None,
     speed = tuple(sc.reference.speed) if opt.reference_path is not None else opt.speed
     weight = sc.robot.weight
     summary = summarize(log, opt, mu, t_steady, mu_wbc, float(sc.robot.base_height_nominal),
-                        speed, reference=sc.reference, weight=weight)
+                        speed, reference=sc.reference, weight=weight,
+                        mu_assumed=assumed_mu(opt, sc.robot)
+                        if opt.controller in MU_CONTROLLER_FACTORIES else math.nan,
+                        payload_kg=0.0 if opt.payload is None else opt.payload.mass_kg)
     return ScenarioResult(log, summary, diverged, sc)

@@ -41,6 +41,9 @@ class Summary:
         qp_failures: QP fallbacks counted by the controller (0 without a QP).
         real_time_factor: Simulated time / wall time.
         log_path: Where the log was saved.
+        mu_surface: Friction coefficient of the (default) surface, the true one.
+        mu_assumed: Friction coefficient the controller was told (NaN: no friction model).
+        payload_kg: Payload carried by the simulated robot, unknown to the controller [kg].
         force_tracking: The run's ground forces against the reference's force plan
             after the start-up (:class:`sim.analysis.force_tracking.ForceTracking`; None
             without a reference or a steady part).
@@ -69,6 +72,9 @@ class Summary:
     log_path: str | None = None
     extra: dict = field(default_factory=dict)
     force_tracking: ForceTracking | None = None
+    mu_surface: float = math.nan
+    mu_assumed: float = math.nan
+    payload_kg: float = 0.0
 
     def format(self) -> str:
         """The summary as aligned lines."""
@@ -93,6 +99,11 @@ class Summary:
              + " N"),
             ("friction", f"sliding {100 * self.slip_fraction:.2f} % of stance ticks, outside "
                          f"the WBC pyramid {100 * self.cone_exit_fraction:.2f} %"),
+            ("friction mu", f"surface {self.mu_surface:.3g}, controller told " + (
+                "n/a (no friction model)" if math.isnan(self.mu_assumed) else
+                f"{self.mu_assumed:.3g}")),
+            *([("payload", f"{self.payload_kg:.3g} kg on the base, unknown to the controller")]
+              if self.payload_kg > 0 else []),
             *([("force vs reference", self.force_tracking.format())]
               if self.force_tracking is not None else []),
             ("QP time", "n/a (no QP)" if math.isnan(self.qp_time_median_us) else
@@ -110,7 +121,8 @@ class Summary:
 def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
               mu_wbc: float = WBCConfig().mu_effective, base_height_nominal: float = math.nan,
               commanded_speed: tuple[float, float, float] | None = None,
-              reference=None, weight: float = math.nan) -> Summary:
+              reference=None, weight: float = math.nan, mu_assumed: float = math.nan,
+              payload_kg: float = 0.0) -> Summary:
     """Compute the :class:`Summary` of a run's ``sim.Log``.
 
     Args:
@@ -125,6 +137,8 @@ def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
         reference: The run's reference: its ground forces are compared with the
             logged ones from ``t_steady`` on (whole gait cycles).
         weight: ``m g`` [N] (for that comparison).
+        mu_assumed: Friction coefficient the controller was told (NaN: none).
+        payload_kg: Payload of the simulated robot, unknown to the controller [kg].
     """
     speed = tuple(opt.speed if commanded_speed is None else commanded_speed)
     q, t = log.q, log.t
@@ -183,7 +197,8 @@ def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
         tick_time_median_us=float(np.median(tick)) if tick is not None else math.nan,
         qp_failures=int(fb.max()) if fb is not None and len(fb) else 0,
         real_time_factor=dur / wall if wall and wall > 0 else math.nan,
-        log_path=log.path,
+        log_path=log.path, mu_surface=float(mu), mu_assumed=float(mu_assumed),
+        payload_kg=float(payload_kg),
         force_tracking=None if reference is None or not weight > 0 else force_tracking(
             t, log.f_contact, float(md.get("control_dt", opt.control_dt)), reference,
             weight, t_steady),

@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from quadwbc.sim.errors import InvalidParameter
+from quadwbc.sim.surface import SurfaceWithFriction
 from quadwbc.sim.terrain.base import Terrain
 from quadwbc.sim.terrain.flat import Flat
 from quadwbc.sim.terrain.registry import register_terrain
@@ -23,7 +24,9 @@ class Patch:
         x_max: Upper x bound [m].
         y_min: Lower y bound [m].
         y_max: Upper y bound [m].
-        surface: A ``sim.Surface`` or a surface name (resolved with the simulator's robot).
+        surface: A ``sim.Surface``, a surface name or a ``sim.surface.SurfaceWithFriction``
+            (a name with another ``mu``; also given as its ``describe()`` dict), resolved
+            with the simulator's robot.
     """
 
     x_min: float
@@ -37,6 +40,8 @@ class Patch:
         if not all(math.isfinite(v) for v in vals) or self.x_min >= self.x_max \
                 or self.y_min >= self.y_max:
             raise InvalidParameter("Patch bounds", vals, "finite with x_min < x_max, y_min < y_max")
+        if isinstance(self.surface, dict):  # a described SurfaceWithFriction
+            object.__setattr__(self, "surface", SurfaceWithFriction(**self.surface))
 
 
 class Patches(Terrain):
@@ -102,7 +107,9 @@ class Patches(Terrain):
             "base": self.base.describe(),
             "patches": [
                 {"x_min": p.x_min, "x_max": p.x_max, "y_min": p.y_min, "y_max": p.y_max,
-                 "surface": p.surface if isinstance(p.surface, str) else p.surface.name}
+                 "surface": p.surface if isinstance(p.surface, str) else
+                 p.surface.describe() if isinstance(p.surface, SurfaceWithFriction) else
+                 p.surface.name}
                 for p in self.patches
             ],
         }
@@ -113,3 +120,21 @@ def ice_patch(x_min: float = 0.5, x_max: float = 1.5, y_min: float = -1.0,
               y_max: float = 1.0, base: Terrain | None = None) -> Patches:
     """An ``ice`` patch on flat ground (an "ice patch on hard ground" scene)."""
     return Patches(base, (Patch(x_min, x_max, y_min, y_max, "ice"),))
+
+
+@register_terrain("friction_patch")
+def friction_patch(x_start: float = 1.0, length: float = 1.0, mu: float = 0.1,
+                   width: float = 2.0, base: Terrain | None = None,
+                   surface: str = "hard") -> Patches:
+    """A strip of the named ``surface`` with friction ``mu`` across the path along +x.
+
+    The strip is ``[x_start, x_start + length] x [-width / 2, width / 2]`` [m] (e.g. an
+    ice patch of ``mu = 0.1``), on ``base`` (flat by default):
+    ``quad sim --terrain friction_patch:x_start=1,length=1,mu=0.1``.
+    """
+    if not (math.isfinite(length) and length > 0):
+        raise InvalidParameter("friction_patch.length", length, "> 0 m")
+    if not (math.isfinite(width) and width > 0):
+        raise InvalidParameter("friction_patch.width", width, "> 0 m")
+    return Patches(base, (Patch(x_start, x_start + length, -0.5 * width, 0.5 * width,
+                                SurfaceWithFriction(surface, mu)),))

@@ -10,7 +10,9 @@ from quadwbc import models
 from quadwbc.sim.app.names import one_of
 from quadwbc.sim.app.options import CONTROLLERS, ScenarioOptions
 from quadwbc.sim.app.scenario import run_scenario
+from quadwbc.sim.errors import InvalidParameter
 from quadwbc.sim.integrators import INTEGRATORS
+from quadwbc.sim.payload import Payload
 from quadwbc.sim.push import Push
 from quadwbc.sim.surface import SURFACE_NAMES
 from quadwbc.sim.terrain import TERRAIN_NAMES
@@ -51,6 +53,20 @@ def _push(text: str):
     return Push(t, dur, force)
 
 
+def _payload(text: str) -> Payload:
+    usage = "use KG or KG:X,Y,Z, e.g. 1.0:0.05,0,0 (kg; offset in the base frame, m)"
+    mass, _, rest = text.partition(":")
+    try:
+        offset = tuple(float(x) for x in rest.split(",")) if rest else (0.0, 0.0, 0.0)
+        m = float(mass)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r}: not numbers; {usage}") from None
+    try:
+        return Payload(m, offset)
+    except InvalidParameter as exc:
+        raise argparse.ArgumentTypeError(f"{text!r}: {exc}; {usage}") from None
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``sim`` sub-command."""
     p = sub.add_parser(
@@ -73,6 +89,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                         f"{one_of(TERRAIN_NAMES)} (default flat)")
     p.add_argument("--controller", default="wbc",
                    help=f"{one_of(CONTROLLERS)} (default wbc: the QP; rnea-pd: the baseline)")
+    p.add_argument("--payload", type=_payload, default=None, metavar="KG[:X,Y,Z]",
+                   help="a point mass on the simulated robot's base, unknown to the "
+                        "controller (offset in the base frame [m]; at most 3 robot masses)")
+    p.add_argument("--assumed-mu", type=float, default=None, metavar="MU",
+                   help="friction coefficient the controller is told, in (0, 2] (default: "
+                        "the surface's true mu)")
     p.add_argument("--push", type=_push, action="append", default=[],
                    metavar="T:FX,FY,FZ:DURATION", help="push the base (repeatable)")
     p.add_argument("--reference", default=None, metavar="FILE.npz",
@@ -108,7 +130,8 @@ def run(args: argparse.Namespace) -> int:
         pushes=tuple(args.push), reference_path=args.reference, stand_time=args.stand_time,
         ramp_time=args.ramp_time, physics_dt=args.physics_dt, control_dt=args.control_dt,
         integrator=args.integrator, seed=args.seed, out=args.out, viz=args.viz,
-        viz_port=args.viz_port, realtime=args.realtime,
+        viz_port=args.viz_port, realtime=args.realtime, payload=args.payload,
+        assumed_mu=args.assumed_mu,
     )
     what = f"reference {opt.reference_path}" if opt.reference_path else (
         f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")
