@@ -124,7 +124,8 @@ def test_unknown_names_list_the_options(solo):
                                              "hard, soft, ice"):
         sim.Simulator(solo, surface="mud")
     with pytest.raises(UnknownTerrain, match="unknown terrain 'moon'; available: flat, slope, "
-                                             "steps, stairs, heightfield, rough, ice_patch"):
+                                             "steps, stairs, heightfield, rough, ice_patch, "
+                                             "friction_patch"):
         sim.Simulator(solo, terrain="moon")
     with pytest.raises(sim.UnknownName, match="unknown integrator 'rk45'; available: euler, "
                                               "rk4"):

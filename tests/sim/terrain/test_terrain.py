@@ -120,7 +120,7 @@ def test_terrain_names_come_from_the_registry():
 
     assert sim.TERRAIN_NAMES == registry.terrain_names()
     assert sim.TERRAIN_NAMES == ("flat", "slope", "steps", "stairs", "heightfield", "rough",
-                                 "ice_patch")
+                                 "ice_patch", "friction_patch")
 
 
 def test_a_terrain_registers_itself():
