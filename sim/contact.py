@@ -41,6 +41,7 @@ from quadwbc.sim.contact_law import (
     geometry_all,
 )
 from quadwbc.sim.surface import Surface
+from quadwbc.sim.terrain.solid import GEOMETRY_HEIGHT
 
 
 class ContactModel:
@@ -121,6 +122,34 @@ class ContactModel:
         self._xy[:] = p_centres[:, :2]
         self._query(terrain)
         geometry_all(self.fa, self.ba, p_centres, self.radius, terrain.contact_geometry)
+
+    def clearing_lift(self, p_centres: np.ndarray, terrain) -> float:
+        """The upward shift [m] (>= 0) of the centres after which no sphere penetrates.
+
+        On a height function ``max_i delta_i / n_z,i`` (exact on planar pieces); on a
+        solid, whose penetration never grows as a centre rises, the smallest such shift
+        by doubling then bisection (to 1 nm; a riser's horizontal normal gives no
+        ``delta / n_z``). Leaves the geometry of the last trial in the arenas.
+        """
+        self.geometry(p_centres, terrain)
+        if terrain.contact_geometry[0] == GEOMETRY_HEIGHT:
+            return max(float(np.max(self.delta / np.maximum(self.normal[:, 2], 1e-6))), 0.0)
+
+        def clear(lift: float) -> bool:
+            self.geometry(p_centres + np.array([0.0, 0.0, lift]), terrain)
+            return bool(np.all(self.delta <= 0.0))
+
+        lo, hi = 0.0, max(float(np.max(self.delta)), 0.0)
+        if hi == 0.0:
+            return 0.0
+        for _ in range(64):  # doubling (a non-finite geometry never clears: give up)
+            if clear(hi):
+                break
+            lo, hi = hi, 2.0 * hi
+        while hi - lo > 1e-9:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (lo, mid) if clear(mid) else (mid, hi)
+        return hi
 
     def query_terrain(self, terrain, p0, p1, p2, p3) -> None:
         """Terrain height, normal and surface under the four foot centres ``p0..p3``."""

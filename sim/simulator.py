@@ -231,10 +231,7 @@ class Simulator:
     def default_configuration(self) -> np.ndarray:
         """``robot.q_nominal`` raised so that no foot sphere penetrates the terrain."""
         q = np.array(self.robot.q_nominal, dtype=float)
-        P = self.dynamics.update(q)
-        self.contact.geometry(P, self.terrain)
-        lift = float(np.max(self.contact.delta / np.maximum(self.contact.normal[:, 2], 1e-6)))
-        q[2] += max(lift, 0.0)
+        q[2] += self.contact.clearing_lift(self.dynamics.update(q), self.terrain)
         return q
 
     @property

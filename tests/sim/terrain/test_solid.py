@@ -203,3 +203,15 @@ def test_the_fused_and_the_per_method_evaluations_agree_on_the_solid_steps(solo)
     assert runs[0][1][:, :2, 0].min() < -1.0  # the riser was hit
     np.testing.assert_allclose(runs[0][0], runs[1][0], rtol=0, atol=1e-9)
     np.testing.assert_allclose(runs[0][1], runs[1][1], rtol=0, atol=1e-6)
+
+
+def test_the_default_configuration_clears_a_riser_under_the_front_feet(solo):
+    """Front feet 1 mm past a 4 cm riser: lifted onto the tread, not by delta / n_z = inf."""
+    probe = sim.Simulator(solo)
+    x_front = probe.dynamics.update(probe.q)[:2, 0].min()
+    s = sim.Simulator(solo, terrain=sim.Steps(0.04, 0.3, x_front - 1e-3, 1))
+    assert s.q[2] - probe.q[2] == pytest.approx(0.04, abs=2e-9)
+    s.contact.geometry(s.dynamics.update(s.q), s.terrain)
+    assert np.all(s.contact.delta <= 0) and s.contact.delta.max() > -2e-9
+    flat = sim.Simulator(solo, terrain=sim.Flat(height=0.01))  # the height-function formula
+    assert flat.q[2] - probe.q[2] == pytest.approx(0.01, abs=1e-12)
