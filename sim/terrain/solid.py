@@ -64,6 +64,14 @@ def _column(j, x0, L, n):  # pragma: no cover - compiled
 
 
 @njit(cache=True, nogil=True)
+def _piece(h, air):  # pragma: no cover - compiled
+    """The z range of a column of tread height ``h``: its air ``[h, inf)`` or solid."""
+    if air:
+        return h, math.inf
+    return -math.inf, h
+
+
+@njit(cache=True, nogil=True)
 def staircase_distance(x, z, x0, L, H, n_steps):  # pragma: no cover - compiled
     """Signed distance ``phi`` [m] of ``(x, z)`` to the staircase solid and its gradient.
 
@@ -78,11 +86,8 @@ def staircase_distance(x, z, x0, L, H, n_steps):  # pragma: no cover - compiled
     sign = -1.0 if inside else 1.0
     # own column first: the solid below z (outside) or the air above its tread (inside)
     a, b = _column(k, x0, L, n)
-    h = H * float(k)
-    if inside:
-        best, qx, qz = box_distance(x, z, a, b, h, math.inf)
-    else:
-        best, qx, qz = box_distance(x, z, a, b, -math.inf, h)
+    lo, hi = _piece(H * float(k), inside)
+    best, qx, qz = box_distance(x, z, a, b, lo, hi)
     for side in (-1, 1):
         j = k + side
         while 0 <= j <= n:
@@ -90,11 +95,8 @@ def staircase_distance(x, z, x0, L, H, n_steps):  # pragma: no cover - compiled
             gap = x - b if side < 0 else a - x
             if gap >= best:
                 break
-            h = H * float(j)
-            if inside:
-                d, px, pz = box_distance(x, z, a, b, h, math.inf)
-            else:
-                d, px, pz = box_distance(x, z, a, b, -math.inf, h)
+            lo, hi = _piece(H * float(j), inside)
+            d, px, pz = box_distance(x, z, a, b, lo, hi)
             if d < best:
                 best, qx, qz = d, px, pz
             j += side
