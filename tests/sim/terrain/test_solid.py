@@ -8,6 +8,7 @@ of ``sim.terrain.solid``'s scan.
 import numpy as np
 import pytest
 from sim_helpers import pd_hold
+from test_contact_law import numpy_contact_law
 
 from quadwbc import sim
 from quadwbc.sim.contact import ContactModel
@@ -85,6 +86,35 @@ def test_depth_is_continuous_and_its_finite_differences_give_the_normal(stairs):
     assert ok.mean() > 0.9
     depth_grad = -np.column_stack([gx, gz])
     np.testing.assert_allclose(depth_grad[ok], -nrm[ok], atol=1e-6)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_the_law_along_the_solid_normal_matches_the_numpy_oracle(seed):
+    """Eqs. 7-8 along the oracle's depth and normal, spheres around a riser and its edge."""
+    rng = np.random.default_rng(50 + seed)
+    steps, k = sim.Steps(0.04, 0.3, 0.5, 3), 64
+    P = np.column_stack([rng.uniform(0.46, 0.54, k), rng.uniform(-1, 1, k),
+                         rng.uniform(0.0, 0.065, k)])
+    par = np.column_stack([rng.uniform(1e3, 3e4, k), rng.uniform(0, 200, k),
+                           rng.choice([0.0, 1.0], k), rng.uniform(0, 3e4, k),
+                           rng.uniform(0, 200, k), rng.uniform(0.05, 1.0, k)])
+    V, e = rng.normal(scale=0.3, size=(k, 3)), rng.normal(scale=2e-3, size=(k, 3))
+    in_contact = rng.random(k) < 0.7
+    c = ContactModel(k, R, (SURF,), 1e-3)
+    c.geometry(P, steps)
+    c.par[:] = par
+    c.e[:] = e
+    c.in_contact[:] = in_contact
+    forces_all(c.fa, c.ba, V, COMMIT, 1e-3)
+    phi, n2, _ = oracle(P[:, 0], P[:, 2], 0.5, 0.3, 0.04, 3)
+    n = np.column_stack([n2[:, 0], np.zeros(k), n2[:, 1]])
+    F_ref, e_ref, slip_ref = numpy_contact_law(R - phi, n, V, e, in_contact, par, 1e-3)
+    horizontal = (R - phi > 0) & (np.abs(n[:, 0]) > 0.1)
+    assert horizontal.sum() >= 5  # risers and edges are sampled
+    np.testing.assert_allclose(c.delta, R - phi, rtol=0, atol=1e-14)
+    np.testing.assert_allclose(c.force, F_ref, rtol=1e-10, atol=1e-8)
+    np.testing.assert_array_equal(c.slipping, slip_ref)
+    np.testing.assert_allclose(c._e_next, e_ref, rtol=1e-10, atol=1e-12)
 
 
 def _contact(terrain, p, v=(0.0, 0.0, 0.0)):
