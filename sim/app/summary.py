@@ -34,7 +34,8 @@ class Summary:
         slip_fraction: Fraction of in-contact ticks whose force is on the Coulomb cone
             of the surface (|f_t| ≥ 0.99 μ f_n: the foot slides).
         cone_exit_fraction: Fraction of in-contact ticks outside the controller's
-            friction pyramid with margin (μ_eff = 0.9 · 0.6 per axis, the WBC default).
+            friction pyramid with margin (μ_eff = 0.9 μ per axis with the μ it was told;
+            the WBC default 0.6 for a controller without one).
         qp_time_median_us: Median QP solve time [µs] (NaN without a QP).
         qp_time_p99_us: 99th percentile [µs].
         tick_time_median_us: Median controller time per tick [µs].
