@@ -192,9 +192,15 @@ class ScenarioOptions:
 
 #: Range of ``--assumed-mu``.
 ASSUMED_MU_MAX = 2.0
-#: The controllers told a friction coefficient: name -> factory ``(robot, reference, mu)``.
-MU_CONTROLLER_FACTORIES = {"wbc": lambda robot, reference, mu: WholeBodyController(
-    robot, WBCConfig(mu=mu), reference)}
+
+
+def _whole_body_told(robot, reference, mu: float) -> WholeBodyController:
+    return WholeBodyController(robot, WBCConfig(mu=mu), reference)
+
+
+#: The controllers told a friction coefficient: name -> factory ``(robot, reference, mu)``
+#: (used instead of :data:`CONTROLLER_FACTORIES` for these names).
+MU_CONTROLLER_FACTORIES = {"wbc": _whole_body_told}
 
 
 def check_model_error(opt: ScenarioOptions) -> None:
