@@ -164,7 +164,8 @@ class Simulator:
         fused = kernel == "numba" or (kernel == "auto" and tree_feet)
         self.kernel = "numba" if fused else "numpy"
         self._tree = type(dyn) is TreeDynamics
-        self._flat = type(self.terrain) is Flat  # a subclass may vary: query it every step
+        self._tg = self.terrain.contact_geometry  # flat (a subclass may vary) or one-surface
+        self._flat = type(self.terrain) is Flat or (self._tg[0] != 0 and self.contact.uniform)
         self._ideal_drive = type(self.actuator) is Actuator
         self._drive_in_kernel = fused and self._ideal_drive
         self._post_step = not (self._tree and self._ideal_drive)
@@ -174,7 +175,7 @@ class Simulator:
         self._stepper = STEPPERS[self.integrator](self.model, self.physics_dt, evaluate,
                                                   self.contact.advance)
         self._kargs = self._kernel_args(self._q, self._v, COMMIT_IN_PLACE) if fused else None
-        if self._flat:  # height and normal are the same everywhere: queried once
+        if self._flat:  # queried once: the same everywhere, or unused by a solid
             self.terrain.query(np.zeros((len(self.tick_contact), 2)), self.contact.h,
                                self.contact.normal)
 
@@ -230,10 +231,7 @@ class Simulator:
     def default_configuration(self) -> np.ndarray:
         """``robot.q_nominal`` raised so that no foot sphere penetrates the terrain."""
         q = np.array(self.robot.q_nominal, dtype=float)
-        P = self.dynamics.update(q)
-        self.contact.geometry(P, self.terrain)
-        lift = float(np.max(self.contact.delta / np.maximum(self.contact.normal[:, 2], 1e-6)))
-        q[2] += max(lift, 0.0)
+        q[2] += self.contact.clearing_lift(self.dynamics.update(q), self.terrain)
         return q
 
     @property
@@ -316,8 +314,8 @@ class Simulator:
     # -- stepping ----------------------------------------------------------------------
     def _kernel_args(self, q: np.ndarray, v: np.ndarray, mode: int) -> tuple:
         dyn, con = self.dynamics, self.contact
-        return (*dyn.foot_views, dyn.J, q, v, dyn.support, con.fa, con.ba, self._sc, self._ta,
-                self._gen, *self._cmd, mode)
+        return (*dyn.foot_views, dyn.J, q, v, dyn.support, con.fa, con.ba, self._sc, self._tg,
+                self._ta, self._gen, *self._cmd, mode)
 
     def _evaluate_fused(self, q: np.ndarray, v: np.ndarray, mode: int) -> np.ndarray:
         """``dv/dt`` at ``(q, v)`` by the fused evaluation (``COMMIT_IN_PLACE``: the buffers)."""

@@ -51,9 +51,8 @@ def command_schedule(opt, robot=None) -> CommandSchedule:
         raise ScenarioError(f"commands: {exc}") from None
 
 
-def mpc_controller(robot, reference, opt, q0) -> MPCLocomotionController:
-    """The MPC locomotion controller for a run (blind; μ as the options assume)."""
-    del reference  # the MPC plans online; the reference only sets the start pose
+def mpc_controller(robot, opt, q0, mu: float) -> MPCLocomotionController:
+    """The MPC locomotion controller of a run: blind, told ``mu``, starting at ``q0``."""
     return MPCLocomotionController(robot, command_schedule(opt, robot),
-                                   LocomotionConfig(f_nominal=opt.frequency), q0=q0,
+                                   LocomotionConfig(mu=mu, f_nominal=opt.frequency), q0=q0,
                                    t0=0.0)

@@ -16,9 +16,11 @@ from quadwbc import models
 from quadwbc.sim.app.errors import ScenarioError
 from quadwbc.sim.app.locomotion import command_schedule, mpc_controller
 from quadwbc.sim.app.names import require_name
+from quadwbc.sim.errors import InvalidParameter
 from quadwbc.sim.integrators import INTEGRATORS
+from quadwbc.sim.payload import Payload, with_payload
 from quadwbc.sim.push import Push
-from quadwbc.sim.surface import SURFACE_NAMES
+from quadwbc.sim.surface import SURFACE_NAMES, resolve_surface
 from quadwbc.sim.terrain import Terrain, make_terrain
 from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
 from quadwbc.trajopt.reference import Reference
@@ -27,7 +29,11 @@ from quadwbc.wbc.controllers import RneaPdController
 
 
 def _whole_body(robot, reference, opt, q0) -> WholeBodyController:
-    return WholeBodyController(robot, WBCConfig(), reference)
+    return WholeBodyController(robot, WBCConfig(mu=assumed_mu(opt, robot)), reference)
+
+
+def _mpc(robot, reference, opt, q0):
+    return mpc_controller(robot, opt, q0, assumed_mu(opt, robot))
 
 
 def _rnea_pd(robot, reference, opt, q0) -> RneaPdController:
@@ -36,7 +42,9 @@ def _rnea_pd(robot, reference, opt, q0) -> RneaPdController:
 
 #: ``quad sim --controller`` name -> factory ``(robot, reference, options, q0) ->
 #: controller`` (``q0``: the configuration the run starts from).
-CONTROLLER_FACTORIES = {"wbc": _whole_body, "rnea-pd": _rnea_pd, "mpc": mpc_controller}
+CONTROLLER_FACTORIES = {"wbc": _whole_body, "mpc": _mpc, "rnea-pd": _rnea_pd}
+#: The controllers with a friction model (told :func:`assumed_mu`).
+FRICTION_MODEL_CONTROLLERS = ("wbc", "mpc")
 #: The controller names, from :data:`CONTROLLER_FACTORIES`.
 CONTROLLERS: tuple[str, ...] = tuple(CONTROLLER_FACTORIES)
 
@@ -109,6 +117,10 @@ class ScenarioOptions:
         terrain_known: Let the planner of a generated reference read the terrain
             (footholds and base height on it). Default False: every controller is blind,
             planning for flat ground at the start height whatever the simulator's terrain.
+        payload: A ``sim.payload.Payload`` carried by the simulated robot only (the
+            controller keeps the robot without it); None: no payload.
+        assumed_mu: The friction coefficient the controller is told (its friction
+            pyramid); None: the chosen surface's true ``mu`` (:func:`assumed_mu`).
     """
 
     robot: str = "solo12"
@@ -135,6 +147,8 @@ class ScenarioOptions:
     realtime: bool = False
     terrain_known: bool = False
     commands: str | None = None
+    payload: Payload | None = None
+    assumed_mu: float | None = None
 
     def __post_init__(self):
         require_name("robot", self.robot, models.available(), ScenarioError)
@@ -202,6 +216,41 @@ class ScenarioOptions:
         if self.viz_port is not None and not (isinstance(self.viz_port, int)
                                                and 1 <= self.viz_port <= 65535):
             raise ScenarioError(f"viz port must be in 1..65535, got {self.viz_port!r}")
+        check_model_error(self)
+
+
+#: Range of ``--assumed-mu``.
+ASSUMED_MU_MAX = 2.0
+
+
+def check_model_error(opt: ScenarioOptions) -> None:
+    """Validate the payload and the assumed friction coefficient of ``opt``.
+
+    Raises:
+        ScenarioError: ``payload`` not a ``Payload`` or heavier than 3 robot masses;
+            ``assumed_mu`` outside (0, 2] or given to a controller without friction model.
+    """
+    if opt.payload is not None:
+        if not isinstance(opt.payload, Payload):
+            raise ScenarioError(f"payload must be a sim Payload, got {opt.payload!r}")
+        try:
+            with_payload(models.load(opt.robot), opt.payload)
+        except InvalidParameter as exc:
+            raise ScenarioError(f"--payload: {exc}") from None
+    mu = opt.assumed_mu
+    if mu is not None:
+        if not (finite_number(mu) and 0 < mu <= ASSUMED_MU_MAX):
+            raise ScenarioError(f"assumed mu must be in (0, {ASSUMED_MU_MAX:g}], got {mu!r}")
+        if opt.controller not in FRICTION_MODEL_CONTROLLERS:
+            raise ScenarioError(f"--assumed-mu: controller {opt.controller!r} has no friction "
+                                f"model (use {' or '.join(FRICTION_MODEL_CONTROLLERS)})")
+
+
+def assumed_mu(opt: ScenarioOptions, robot) -> float:
+    """The controller's friction coefficient: ``opt.assumed_mu``, else the surface's true mu."""
+    if opt.assumed_mu is not None:
+        return float(opt.assumed_mu)
+    return resolve_surface(opt.surface, robot).mu
 
 
 def check_writable(path: str) -> None:

@@ -19,7 +19,7 @@ def run_cli(capsys, *argv):
         (["--frequency", "-1"], "frequency must be > 0 Hz"),
         (["--duration", "0"], "duration must be > 0 s"),
         (["--surface", "mud"], "unknown surface 'mud'"),
-        (["--controller", "mpc"], "unknown controller 'mpc'; available: wbc, rnea-pd"),
+        (["--controller", "lqr"], "unknown controller 'lqr'; available: wbc, mpc, rnea-pd"),
         (["--duty-factor", "1.0"], r"duty factor must lie in (0, 1)"),
         (["--out", "/nonexistent_dir/run.npz"], "directory '/nonexistent_dir' does not exist"),
         (["--reference", "/nonexistent/trot.npz"], "does not exist"),

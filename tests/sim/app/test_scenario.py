@@ -27,7 +27,7 @@ from quadwbc.trajopt.heuristic import generate
         ({"duration": -1.0}, r"duration must be > 0 s"),
         ({"stand_time": -0.1}, r"stand_time must be >= 0 s"),
         ({"surface": "mud"}, r"unknown surface 'mud'; available: fivebar-paper, hard, soft, ice"),
-        ({"controller": "mpc"}, r"unknown controller 'mpc'; available: wbc, rnea-pd"),
+        ({"controller": "lqr"}, r"unknown controller 'lqr'; available: wbc, mpc, rnea-pd"),
         ({"integrator": "leapfrog"}, r"unknown integrator 'leapfrog'"),
         ({"gait": "stand"}, r"gait 'stand' cannot move"),
         ({"reference_path": "/nonexistent/ref.npz"}, r"reference file .* does not exist"),
