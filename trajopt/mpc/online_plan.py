@@ -43,6 +43,10 @@ class HorizonPlan:
         p_feet_world: ``(n, 4, 3)`` foot positions at those knots [m].
         x_ref: ``(n, 12)`` desired states at ``t + (k+1)·dt`` (after input ``k``).
         targets_world: ``(4, 3)`` every leg's next touchdown point [m].
+        r_feet_world: ``(n, 4, 3)`` foot minus CoM during interval ``k`` [m]: the feet
+            minus the CoM at the interval's start (``x0`` for ``k = 0``, ``x_ref[k−1]``
+            after), the MPC's lever arms.
+        normals_world: ``(4, 3)`` the felt ground's normal under each foot.
     """
 
     t: float
@@ -52,6 +56,8 @@ class HorizonPlan:
     p_feet_world: np.ndarray
     x_ref: np.ndarray
     targets_world: np.ndarray
+    r_feet_world: np.ndarray
+    normals_world: np.ndarray
 
 
 class OnlinePlanner:
@@ -118,12 +124,14 @@ class OnlinePlanner:
         yaw, v = float(x_now[2]), np.asarray(x_now[9:12], float)
         fp = self.footholds
         self.targets_world = fp.plan(t, ps, p_base, yaw, v, cmd, self.ground, p_feet_world)
+        feet = fp.horizon_feet(t, dt, n, ps, p_feet_world, p_base, yaw, v, cmd, self.ground)
+        x_ref = desired_base_states(x_now, cmd, t, dt, n, self.height, self.ground)
+        com_start = np.vstack([np.asarray(x_now, float)[None, 3:6], x_ref[:-1, 3:6]])
         return HorizonPlan(
             t=float(t), dt=float(dt), command=cmd, contact=ps.contact_plan(t, dt, n),
-            p_feet_world=fp.horizon_feet(t, dt, n, ps, p_feet_world, p_base, yaw, v, cmd,
-                                         self.ground),
-            x_ref=desired_base_states(x_now, cmd, t, dt, n, self.height, self.ground),
-            targets_world=self.targets_world.copy())
+            p_feet_world=feet, x_ref=x_ref, targets_world=self.targets_world.copy(),
+            r_feet_world=feet - com_start[:, None, :],
+            normals_world=np.tile(self.ground.normal(), (4, 1)))
 
     def tick(self, t: float, p_feet_world: np.ndarray, contact: np.ndarray | None = None
              ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -23,8 +23,8 @@ Gait changes (:meth:`PhaseScheduler.request_gait` at time ``t_req``):
 
       e_i = max(t_s + blend_time, t_td,i + min_stance_ratio · T_stance'),
 
-  (the feet that landed at ``t_s`` ramp up before another foot ramps down, and it has
-  stood at least that long since its last touchdown ``t_td,i``). The new schedule is
+  (no foot starts ramping down before the last swing has landed, and each has stood at
+  least that long since its last touchdown ``t_td,i``). The new schedule is
   anchored so that the leg with the earliest ``e_i`` (ties: the one standing longest,
   then leg order) lifts off at its ``e_i``: stand → trot lifts LF+RH together, trot →
   stand ends with four feet down.

@@ -108,6 +108,9 @@ def test_horizon_plans_are_consistent(walk):
     for plan in walk["plans"]:
         n = plan.contact.shape[0]
         assert plan.p_feet_world.shape == (n, 4, 3) and plan.x_ref.shape == (n, 12)
+        np.testing.assert_allclose(plan.r_feet_world[1:] + plan.x_ref[:-1, None, 3:6],
+                                   plan.p_feet_world[1:], atol=1e-12)
+        np.testing.assert_allclose(plan.normals_world, [[0.0, 0.0, 1.0]] * 4, atol=1e-3)
         # a foot in stance at knot 0 and still at knot k has not moved
         still = plan.contact & plan.contact[0] & np.cumprod(plan.contact, axis=0).astype(bool)
         for k, leg in np.argwhere(still):
