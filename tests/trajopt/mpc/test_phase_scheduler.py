@@ -9,6 +9,7 @@ import pytest
 from quadwbc.trajopt import GaitSchedule
 from quadwbc.trajopt.errors import InvalidPlannerParameter
 from quadwbc.trajopt.mpc import PhaseScheduler
+from quadwbc.wbc.contact_schedule import ContactBlender  # the WBC's reader, as a reference
 
 DT = 1e-3
 T_BLEND = 0.02
@@ -217,3 +218,23 @@ def test_bad_arguments_are_refused():
         ps.request_gait(gait("walk"), 19.0)
     with pytest.raises(InvalidPlannerParameter, match="history"):
         ps.update(1.0)
+
+
+@pytest.mark.parametrize("name", ["trot", "walk", "pace"])
+def test_steady_gait_agrees_with_the_wbc_contact_blender(name):
+    g = gait(name, 1.5)
+    ps = PhaseScheduler(g, blend_time=T_BLEND)
+    h = 1e-5  # the blender reads a sampled contact table; events then land on samples
+    t_grid = np.arange(0.0, 2 * g.period + h / 2, h)
+    blender = ContactBlender(t_grid, np.array([g.in_stance(t) for t in t_grid]), g.period,
+                             T_BLEND)
+    rng = np.random.default_rng(4)
+    for t in rng.uniform(3.0, 6.0, 200):
+        ps.update(t)
+        blender.update(t)
+        np.testing.assert_array_equal(ps.stance, blender.stance)
+        np.testing.assert_allclose(ps.activation, blender.activation, atol=2e-3)
+        np.testing.assert_allclose(ps.swing_progress, blender.swing_progress, atol=1e-3)
+        swing = ~ps.stance
+        np.testing.assert_allclose(ps.swing_duration[swing], blender.swing_duration[swing],
+                                   atol=2 * h)
