@@ -8,6 +8,7 @@ import pytest
 from quadwbc import models
 from quadwbc.trajopt import GaitSchedule
 from quadwbc.trajopt.errors import InvalidPlannerParameter
+from quadwbc.trajopt.footholds import BasePath, SpeedProfile, raibert_foothold
 from quadwbc.trajopt.mpc import (
     CommandSchedule,
     FeltGround,
@@ -149,3 +150,20 @@ def test_max_speed_and_the_schedule_check(robot):
         CommandSchedule.parse(f"0:{1.1 * v},0,0:trot@1.5", max_speed=limit)
     with pytest.raises(InvalidCommand, match="allowed 0 … 0 m/s"):
         CommandSchedule.parse("0:0.1,0,0:stand", max_speed=limit)
+
+
+def test_agrees_with_the_offline_generators_foothold_law(planner):
+    """Straight steady motion: the online foothold is trajopt.footholds.raibert_foothold's."""
+    speed = (0.25, -0.1, 0.0)
+    path = BasePath(SpeedProfile(speed), np.array([0.3, -0.2]), 0.7)
+    cmd = VelocityCommand(*speed, gait="trot")
+    t, t_td, T = 0.0, 0.15, 0.4
+    pose = path.pose(t)
+    c, s = math.cos(pose[2]), math.sin(pose[2])
+    v_world = np.array([c * speed[0] - s * speed[1], s * speed[0] + c * speed[1], 0.0])
+    for leg in range(4):
+        online = planner.foothold(leg, t, t_td, T, np.array([*pose[:2], 0.0]), pose[2],
+                                  v_world, cmd)
+        offline = raibert_foothold(path, planner.neutral_in_base[leg], t_td + T / 2,
+                                   planner.height, 9.81, planner.z_nominal[leg])
+        np.testing.assert_allclose(online, offline, atol=1e-12)
