@@ -24,10 +24,13 @@ Gait changes (:meth:`PhaseScheduler.request_gait` at time ``t_req``):
       e_i = max(t_s + blend_time, t_td,i + min_stance_ratio · T_stance'),
 
   (no foot starts ramping down before the last swing has landed, and each has stood at
-  least that long since its last touchdown ``t_td,i``). The new schedule is
-  anchored so that the leg with the earliest ``e_i`` (ties: the one standing longest,
-  then leg order) lifts off at its ``e_i``: stand → trot lifts LF+RH together, trot →
-  stand ends with four feet down.
+  least that long since its last touchdown ``t_td,i``). The new schedule's phase is
+  chosen so that the last leg's first lift-off ``max_i t_lo,i`` comes as early as
+  possible (then the least summed wait ``Σ (t_lo,i − e_i)``, then leg order): the new
+  pattern is fully running soonest. Each ``t_lo,i`` grows with the anchor and drops by a
+  period where a slot passes ``e_i``, so the minimum has some leg lifting exactly at its
+  ``e_i``: the four anchors that make leg ``i`` lift at ``e_i`` are the candidates.
+  Stand → trot lifts LF+RH together; trot → stand ends with four feet down.
 
 The stance activation is the :class:`wbc.ContactBlender`'s: with blend time ``T``,
 ``s = smoothstep((min(t − t_td, t_lo − t)) / T)`` in stance (``smoothstep(x) = 3x² − 2x³``
@@ -130,10 +133,10 @@ class PhaseScheduler:
         g = self.gait
         return ((g.duty_factor - g.phase_offsets[leg]) % 1.0) / g.frequency
 
-    def _first_liftoff(self, leg: int, e: float) -> float:
-        """First lift-off of the active schedule at or after ``e`` [s]."""
+    def _first_liftoff(self, leg: int, e: float, anchor: float | None = None) -> float:
+        """First lift-off of the active schedule (or of ``anchor``) at or after ``e`` [s]."""
         g = self.gait
-        t_first = self.t_anchor + self._liftoff_phase_time(leg)
+        t_first = (self.t_anchor if anchor is None else anchor) + self._liftoff_phase_time(leg)
         m = math.ceil((e - t_first) * g.frequency - 1e-9)
         return t_first + m * g.period
 
@@ -350,8 +353,15 @@ class PhaseScheduler:
             return
         ms = self.min_stance_ratio * gait.stance_duration
         e = [max(t_s + T, last_td[i] + ms) for i in range(4)]
-        lead = min(range(4), key=lambda i: (e[i], last_td[i], i))
-        self.t_anchor = e[lead] - self._liftoff_phase_time(lead)
+        best = None
+        for lead in range(4):  # the optimum has some leg lifting exactly at its e_i
+            anchor = e[lead] - self._liftoff_phase_time(lead)
+            los = [self._first_liftoff(i, e[i], anchor) for i in range(4)]
+            waits = [lo - ei for lo, ei in zip(los, e)]
+            key = (round(max(los), 9), round(sum(waits), 9), lead)
+            if best is None or key < best[0]:
+                best = (key, anchor, los)
+        _, self.t_anchor, los = best
         for i in range(4):
-            self._lo[i][-1] = self._first_liftoff(i, e[i])
+            self._lo[i][-1] = los[i]
         self._extend(t_s)

@@ -104,6 +104,8 @@ def test_every_gait_change_keeps_feet_states_and_completes_swings(a, b):
         ts, st, act, prog, dur = run(ps, 0.0, t_req)
         t_s = ps.request_gait(gb, t_req)
         assert t_s >= t_req and t_s <= t_req + ga.swing_duration + T_BLEND + 1e-9
+        if b != "stand":  # every leg has lifted on the new schedule within a new period
+            assert max(ps.time_to_liftoff(i, t_s) for i in range(4)) < gb.period
         ts2, st2, act2, prog2, dur2 = run(ps, t_req, t_req + 3.0)
         cat = [np.concatenate(x) for x in ((ts, ts2), (st, st2), (act, act2), (prog, prog2),
                                            (dur, dur2))]
