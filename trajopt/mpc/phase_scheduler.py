@@ -120,6 +120,7 @@ class PhaseScheduler:
         self.gait = gait
         self.t_switch = float(t0)
         self.t_anchor = float(t0)
+        self._covered = -math.inf
         if gait.duty_factor < 1.0:
             e = t0 + self.blend_time
             for i in range(4):
@@ -142,8 +143,11 @@ class PhaseScheduler:
 
     def _extend(self, t_end: float) -> None:
         """Append periodic intervals until every leg's list covers ``t_end``."""
+        if t_end < self._covered:
+            return
         g = self.gait
         if g.duty_factor >= 1.0:
+            self._covered = math.inf if all(math.isinf(lo[-1]) for lo in self._lo) else t_end
             return
         st, P = g.stance_duration, g.period
         for i in range(4):
@@ -151,6 +155,7 @@ class PhaseScheduler:
             while lo[-1] < t_end + P:  # from the anchor: no drift from repeated sums
                 lo.append(self._first_liftoff(i, lo[-1] + 0.5 * P))
                 td.append(lo[-1] - st)
+        self._covered = min(lo[-1] for lo in self._lo) - P  #: lists cover up to here
 
     def _prune(self, t: float) -> None:
         for i in range(4):
@@ -314,6 +319,7 @@ class PhaseScheduler:
         its touchdown (late by at most that: later intervals follow the schedule again).
         """
         cycle = self.gait.frequency * (t - self.t_anchor)
+        self._covered = -math.inf
         self.gait = gait
         self.t_anchor = t - cycle / gait.frequency
         self.t_switch = t
@@ -333,6 +339,7 @@ class PhaseScheduler:
         self._extend(t)
 
     def _change_pattern(self, gait: GaitSchedule, t: float) -> None:
+        self._covered = -math.inf
         T = self.blend_time
         last_td = []
         for i in range(4):
