@@ -43,10 +43,11 @@ class VelocityCommand:
     frequency: float | None = None
 
     def __post_init__(self):
-        for name in ("vx", "vy", "yaw_rate"):
+        for name, unit in (("vx", "m/s"), ("vy", "m/s"), ("yaw_rate", "rad/s")):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-                raise InvalidCommand(name, f"{v!r} is not a finite number")
+                raise InvalidCommand(name, f"{v!r} is not a finite number; expected a finite "
+                                     f"{name} [{unit}]")
             object.__setattr__(self, name, float(v))
         if self.gait not in GAIT_NAMES:
             raise InvalidCommand("gait", f"unknown gait {self.gait!r}; allowed: "
@@ -137,10 +138,12 @@ class CommandSchedule:
                 lim = (self.max_speed(s.command) if callable(self.max_speed)
                        else float(self.max_speed))
                 if s.command.speed > lim + 1e-12:
+                    why = ("'stand' takes no steps" if s.command.gait == "stand" else
+                           "it exceeds the legs' reach")
                     raise InvalidCommand(
                         f"step {n} (t = {t:g} s)",
-                        f"speed {s.command.speed:.3g} m/s with gait {s.command.gait!r} exceeds "
-                        f"the legs' reach; allowed 0 … {max(lim, 0.0):.3g} m/s")
+                        f"speed {s.command.speed:.3g} m/s with gait {s.command.gait!r}: {why}; "
+                        f"allowed 0 … {max(lim, 0.0):.3g} m/s")
         object.__setattr__(self, "_times", tuple(float(s.t) for s in steps))
 
     def __call__(self, t: float) -> VelocityCommand:
@@ -199,7 +202,7 @@ def _parse_step(n: int, part: str) -> CommandStep:
     try:
         cmd = VelocityCommand(twist[0], twist[1], twist[2], gait.strip(), freq)
     except InvalidCommand as e:
-        raise InvalidCommand(where, str(e)) from None
+        raise InvalidCommand(where, f"{e.field}: {e.reason}") from None
     return CommandStep(t, cmd)
 
 

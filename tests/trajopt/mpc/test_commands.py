@@ -45,8 +45,8 @@ def test_before_the_first_step_the_robot_stands():
     ("0:0,0,0:trot@fast", "frequency 'fast'"),
     ("0:0,0,0:trot@-1", "expected a finite number > 0"),
     ("0:0,0,0:gallop", "allowed: " + ", ".join(GAIT_NAMES)),
-    ("0:nan,0,0:trot", "not a finite number"),
-    ("0:inf,0,0:trot", "not a finite number"),
+    ("0:nan,0,0:trot", "vx: nan is not a finite number; expected a finite vx [m/s]"),
+    ("0:0,0,inf:trot", "yaw_rate: inf is not a finite number; expected a finite yaw_rate"),
     ("1:0,0,0:trot;1:0,0,0:stand", "must strictly increase"),
     ("2:0,0,0:trot;1:0,0,0:stand", "must strictly increase"),
     ("-1:0,0,0:trot", "negative"),
@@ -65,6 +65,7 @@ def test_a_step_beyond_the_speed_limit_names_the_step_and_range():
         CommandSchedule.parse("0:0,0,0:stand;1:0.3,0.4,0:trot", max_speed=0.4)
     msg = one_line(err)
     assert "step 2 (t = 1 s)" in msg and "0.5 m/s" in msg and "allowed 0 … 0.4 m/s" in msg
+    assert "exceeds the legs' reach" in msg
     limit = CommandSchedule.parse("1:0.3,0,0:trot", max_speed=lambda c: 0.35)
     assert limit(1.0).vx == 0.3
 

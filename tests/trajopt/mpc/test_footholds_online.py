@@ -148,7 +148,7 @@ def test_max_speed_and_the_schedule_check(robot):
     CommandSchedule.parse(f"0:{0.9 * v},0,0:trot@1.5", max_speed=limit)
     with pytest.raises(InvalidCommand, match=r"step 1 \(t = 0 s\).*allowed 0 … "):
         CommandSchedule.parse(f"0:{1.1 * v},0,0:trot@1.5", max_speed=limit)
-    with pytest.raises(InvalidCommand, match="allowed 0 … 0 m/s"):
+    with pytest.raises(InvalidCommand, match="'stand' takes no steps; allowed 0 … 0 m/s"):
         CommandSchedule.parse("0:0.1,0,0:stand", max_speed=limit)
 
 
