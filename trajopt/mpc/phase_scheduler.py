@@ -180,9 +180,9 @@ class PhaseScheduler:
     def update(self, t: float) -> None:
         """Set the stance flags, activations, swing progress and phase at ``t`` [s].
 
-        ``swing_progress = (t − t_lo) / (t_td − t_lo)`` of the leg's actual lift-off and
-        its planned touchdown (a frequency change mid-swing moves ``t_td``, so the
-        progress steps by the ratio of the durations: by little for gradual changes).
+        ``swing_progress = (t − t_lo) / (t_td − t_lo)`` of the leg's lift-off and
+        touchdown; no request moves either once the swing has started, so it is
+        continuous.
         """
         self.t = float(t)
         self._extend(t)

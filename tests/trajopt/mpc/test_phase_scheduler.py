@@ -48,7 +48,11 @@ def check_no_jumps(ts, st, act, prog, dur, min_stance):
         for k in land:  # the last swing tick is within one tick of its end
             assert prog[k - 1, i] >= 1.0 - DT / dur[k - 1, i] - 1e-9, (i, ts[k])
         sw = ~st[:, i]
-        assert np.all(np.diff(prog[:, i])[sw[1:] & sw[:-1]] > 0)  # progress only grows
+        both = sw[1:] & sw[:-1]  # progress grows by one tick of the swing's duration
+        np.testing.assert_allclose(np.diff(prog[:, i])[both], (DT / dur[1:, i])[both],
+                                   rtol=1e-6)
+        d = np.where(np.isfinite(dur[:, i]), dur[:, i], 0.0)  # inf before the first swing
+        assert np.all(np.diff(d)[both] == 0.0)  # no request re-times a swing
         ivs = [(ts[a], ts[b]) for a, b in zip(land, lift[lift > land[0]])] if len(land) else []
         for a, b in ivs:
             assert b - a >= min_stance - 2 * DT, (i, a, b)
