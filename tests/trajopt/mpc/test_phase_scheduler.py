@@ -9,6 +9,7 @@ import pytest
 from quadwbc.trajopt import GaitSchedule
 from quadwbc.trajopt.errors import InvalidPlannerParameter
 from quadwbc.trajopt.mpc import PhaseScheduler
+from quadwbc.wbc.contact_schedule import ContactBlender  # the WBC's reader, as a reference
 
 DT = 1e-3
 T_BLEND = 0.02
@@ -47,7 +48,11 @@ def check_no_jumps(ts, st, act, prog, dur, min_stance):
         for k in land:  # the last swing tick is within one tick of its end
             assert prog[k - 1, i] >= 1.0 - DT / dur[k - 1, i] - 1e-9, (i, ts[k])
         sw = ~st[:, i]
-        assert np.all(np.diff(prog[:, i])[sw[1:] & sw[:-1]] > 0)  # progress only grows
+        both = sw[1:] & sw[:-1]  # progress grows by one tick of the swing's duration
+        np.testing.assert_allclose(np.diff(prog[:, i])[both], (DT / dur[1:, i])[both],
+                                   rtol=1e-6)
+        d = np.where(np.isfinite(dur[:, i]), dur[:, i], 0.0)  # inf before the first swing
+        assert np.all(np.diff(d)[both] == 0.0)  # no request re-times a swing
         ivs = [(ts[a], ts[b]) for a, b in zip(land, lift[lift > land[0]])] if len(land) else []
         for a, b in ivs:
             assert b - a >= min_stance - 2 * DT, (i, a, b)
@@ -103,6 +108,8 @@ def test_every_gait_change_keeps_feet_states_and_completes_swings(a, b):
         ts, st, act, prog, dur = run(ps, 0.0, t_req)
         t_s = ps.request_gait(gb, t_req)
         assert t_s >= t_req and t_s <= t_req + ga.swing_duration + T_BLEND + 1e-9
+        if b != "stand":  # every leg has lifted on the new schedule within a new period
+            assert max(ps.time_to_liftoff(i, t_s) for i in range(4)) < gb.period
         ts2, st2, act2, prog2, dur2 = run(ps, t_req, t_req + 3.0)
         cat = [np.concatenate(x) for x in ((ts, ts2), (st, st2), (act, act2), (prog, prog2),
                                            (dur, dur2))]
@@ -217,3 +224,23 @@ def test_bad_arguments_are_refused():
         ps.request_gait(gait("walk"), 19.0)
     with pytest.raises(InvalidPlannerParameter, match="history"):
         ps.update(1.0)
+
+
+@pytest.mark.parametrize("name", ["trot", "walk", "pace"])
+def test_steady_gait_agrees_with_the_wbc_contact_blender(name):
+    g = gait(name, 1.5)
+    ps = PhaseScheduler(g, blend_time=T_BLEND)
+    h = 1e-5  # the blender reads a sampled contact table; events then land on samples
+    t_grid = np.arange(0.0, 2 * g.period + h / 2, h)
+    blender = ContactBlender(t_grid, np.array([g.in_stance(t) for t in t_grid]), g.period,
+                             T_BLEND)
+    rng = np.random.default_rng(4)
+    for t in rng.uniform(3.0, 6.0, 200):
+        ps.update(t)
+        blender.update(t)
+        np.testing.assert_array_equal(ps.stance, blender.stance)
+        np.testing.assert_allclose(ps.activation, blender.activation, atol=2e-3)
+        np.testing.assert_allclose(ps.swing_progress, blender.swing_progress, atol=1e-3)
+        swing = ~ps.stance
+        np.testing.assert_allclose(ps.swing_duration[swing], blender.swing_duration[swing],
+                                   atol=2 * h)
