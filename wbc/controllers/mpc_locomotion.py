@@ -177,12 +177,12 @@ class MPCLocomotionController:
         x0 = srbd_state(s.q, s.v, self.body, self._yaw_des)
         x_plan = self._desired_origin(t, x0)
         hp = pl.mpc_cycle(t, x_plan, s.p_feet, dt, n, s.p_base)
-        self._normals[:] = pl.ground.normal()
-        p_com = np.vstack([x0[3:6], hp.x_ref[:-1, 3:6]])
-        plan = self.mpc.solve(MPCInput(
-            x0=x0, x_ref=hp.x_ref, contact=hp.contact,
-            r_feet_world=hp.p_feet_world - p_com[:, None, :],
-            normals_world=self._normals.copy(), mu=self.config.mu))
+        self._normals[:] = hp.normals_world
+        r = hp.r_feet_world.copy()
+        r[0] = hp.p_feet_world[0] - x0[3:6]  # the measured CoM now (the plan starts at x_plan)
+        plan = self.mpc.solve(MPCInput(x0=x0, x_ref=hp.x_ref, contact=hp.contact,
+                                       r_feet_world=r, normals_world=self._normals.copy(),
+                                       mu=self.config.mu))
         self._forces = np.array(plan.forces_world[0])
         self._plan_states = np.array(plan.states)
         self._plan_forces = np.array(plan.forces_world)
