@@ -20,7 +20,7 @@ import pinocchio as pin
 
 from quadwbc.models import Robot, SensorReadings, State
 from quadwbc.sim.errors import InvalidParameter
-from quadwbc.sim.simulator import readonly_view
+from quadwbc.sim.views import readonly_view
 
 
 @numba.njit(cache=True, nogil=True)

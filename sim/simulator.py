@@ -4,7 +4,8 @@ One physics step (semi-implicit Euler by default, RK4 on request; ``sim.integrat
 evaluates ``a = ABA(q, v, S^T tau_joints + sum_i J_c,i^T F_i)``, with ``F_i`` the contact
 force of the five-bar paper (eqs. 7-8, ``sim.contact_law``) at foot ``i``'s contact point
 and ``tau_joints`` from the actuator (the joint PD of the bionic-robot paper's actuator
-layer, evaluated at physics rate, saturation at ``robot.tau_max``).
+layer, evaluated at physics rate, saturation at ``robot.tau_max``) minus the URDF's joint
+damping and friction (``sim.joint_friction``, on by default as in MuJoCo).
 
 The contact's tangential state (touchdown anchors, slip) is updated once per step from the
 evaluation at the state at the start of the step; RK4's intermediate stages see it frozen.
@@ -40,6 +41,7 @@ from quadwbc.sim.errors import (
 )
 from quadwbc.sim.fused import evaluate as fused_evaluate
 from quadwbc.sim.integrators import INTEGRATORS, STEPPERS
+from quadwbc.sim.joint_friction import JointFriction
 from quadwbc.sim.stability import (
     STABILITY_SAFETY,
     SimWarning,
@@ -48,17 +50,9 @@ from quadwbc.sim.stability import (
 )
 from quadwbc.sim.surface import Surface, resolve_surface
 from quadwbc.sim.terrain import Flat, Terrain, resolve_terrain
+from quadwbc.sim.views import readonly_view
 
 KERNELS: tuple[str, ...] = ("auto", "numba", "numpy")
-
-
-def readonly_view(x: np.ndarray) -> np.ndarray:
-    """A view of ``x`` that cannot be written through (no copy).
-
-    ``as_strided(..., writeable=False)`` makes a view whose flag cannot be set back to
-    writeable (``x.view()`` with ``flags.writeable = False`` can be).
-    """
-    return np.lib.stride_tricks.as_strided(x, writeable=False)
 
 
 class Simulator:
@@ -81,6 +75,8 @@ class Simulator:
             when the dynamics has tree foot kinematics, else ``"numpy"``), ``"numba"``
             (the fused evaluation) or ``"numpy"`` (the per-method composition). Both call
             the same compiled equations and agree to rounding.
+        joint_friction: Apply the URDF's joint ``damping`` and ``friction``
+            (``sim.joint_friction``; default True; robots without them are unaffected).
 
     Raises:
         InvalidParameter: A bad physics_dt, integrator, kernel or argument type.
@@ -92,7 +88,7 @@ class Simulator:
                  surface: Surface | str = "hard", physics_dt: float = 5e-4,
                  integrator: str = "euler", actuator: Actuator | None = None, seed: int = 0,
                  dynamics: ForwardDynamics | None = None, check_timestep: bool = True,
-                 kernel: str = "auto"):
+                 kernel: str = "auto", joint_friction: bool = True):
         if not isinstance(robot, Robot):
             raise InvalidParameter("robot", type(robot).__name__, "a models.Robot")
         if not isinstance(physics_dt, (int, float)) or not math.isfinite(physics_dt) \
@@ -114,6 +110,8 @@ class Simulator:
         self.seed = int(seed)
         self.rng = np.random.default_rng(self.seed)
         self.actuator = Actuator(robot) if actuator is None else actuator
+        self.joint_friction = JointFriction(robot, self.physics_dt)
+        self._friction = bool(joint_friction) and self.joint_friction.active
         # closed chains (robot.loop_closures) need the constrained solve
         self.dynamics = dynamics_for(robot) if dynamics is None else dynamics
         self.contact = ContactModel(len(robot.foot_frame_ids), robot.foot_radius,
@@ -225,6 +223,7 @@ class Simulator:
         self._tau_applied.fill(0.0)
         self._a_last = np.zeros(r.nv)
         self.actuator.reset()
+        self.joint_friction.reset(q[7:])
         self.n_steps = 0
 
     def default_configuration(self) -> np.ndarray:
@@ -304,10 +303,8 @@ class Simulator:
     def acceleration_view(self) -> np.ndarray:
         """:attr:`last_acceleration` as a read-only view, without a copy.
 
-        Unlike the state views it does not follow later steps: ABA returns a new array
-        every step and the simulator keeps it rather than copying it into a buffer (a copy
-        per step costs ~0.35 µs, 2.5 % of a solo12 step). Read it again after stepping.
-        It is made per call with ``view()`` (~0.5 µs; ``as_strided`` would be ~4 µs a tick).
+        Unlike the state views it does not follow later steps (ABA returns a new array each
+        step, kept rather than copied: ~0.35 µs a step); read it again after stepping.
         """
         view = self._a_last.view()
         view.flags.writeable = False
@@ -351,6 +348,8 @@ class Simulator:
             gen[6:] += tau_j
         if self.external_force is not None:
             gen += self.external_force
+        if self._friction:
+            self.joint_friction.add_to(q, v, mode, gen)
         a = pin.aba(self.model, self.dynamics.data, q, v, gen) if self._tree else \
             self.dynamics.acceleration(q, v, gen)
         if mode != STAGE:
@@ -443,6 +442,7 @@ class Simulator:
             "physics_dt": self.physics_dt,
             "integrator": self.integrator,
             "actuator": self.actuator.describe(),
+            "joint_friction": self.joint_friction.describe() if self._friction else None,
             "seed": self.seed,
             "stability_dt": self.stability_dt,
         }

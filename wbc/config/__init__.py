@@ -9,6 +9,7 @@ from quadwbc.wbc.config.constraint_configs import (
     SolverConfig,
     TorqueLimitsConfig,
 )
+from quadwbc.wbc.config.joint_friction_config import JointFrictionConfig
 from quadwbc.wbc.config.task_configs import (
     BasePoseConfig,
     ForceConfig,
@@ -27,6 +28,7 @@ __all__ = [
     "ContactConfig",
     "ForceConfig",
     "FrictionConfig",
+    "JointFrictionConfig",
     "PostureConfig",
     "RegularizationConfig",
     "SolverConfig",

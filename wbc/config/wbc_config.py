@@ -4,10 +4,11 @@
 (:class:`BasePoseConfig`, :class:`SwingFootConfig`, :class:`PostureConfig`,
 :class:`ForceConfig`, :class:`RegularizationConfig`, :class:`ContactConfig`,
 :class:`FrictionConfig`, :class:`TorqueLimitsConfig`, :class:`ClosureConfig`,
-:class:`SolverConfig`). The flat keywords of :data:`SHORTCUTS` (``mu``,
-``friction_margin``, ``swing_kp``, ``solver``, ...) set one field of one of them and
-read it back as an attribute, so ``WBCConfig(mu=0.5).mu`` and ``config.friction_margin``
-work as they always did; a bad value is reported under the name the caller wrote.
+:class:`SolverConfig`, :class:`JointFrictionConfig`). The flat keywords of
+:data:`SHORTCUTS` (``mu``, ``friction_margin``, ``swing_kp``, ``solver``, ...) set one
+field of one of them and read it back as an attribute, so ``WBCConfig(mu=0.5).mu`` and
+``config.friction_margin`` work as they always did; a bad value is reported under the
+name the caller wrote.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from quadwbc.wbc.config.constraint_configs import (
     SolverConfig,
     TorqueLimitsConfig,
 )
+from quadwbc.wbc.config.joint_friction_config import JointFrictionConfig
 from quadwbc.wbc.config.task_configs import (
     BasePoseConfig,
     ForceConfig,
@@ -73,6 +75,7 @@ SHORTCUTS: dict[str, tuple[str, str]] = {
     "eps_abs": ("qp", "eps_abs"),
     "max_iter": ("qp", "max_iter"),
     "fallback_slack_weight": ("qp", "fallback_slack_weight"),
+    "friction_compensation": ("joint_friction", "enabled"),
 }
 
 
@@ -85,6 +88,7 @@ class WBCConfig:
             when omitted).
         contact, friction, torque_limits, closure: Constraint settings.
         qp: Solver settings.
+        joint_friction: Joint friction compensation of the torques.
         **shortcuts: Flat keywords of :data:`SHORTCUTS` (e.g. ``mu=0.5``,
             ``swing_kp=600.0``, ``solver="daqp"``), applied on top of the parts.
 
@@ -102,6 +106,7 @@ class WBCConfig:
     torque_limits: TorqueLimitsConfig = field(default_factory=TorqueLimitsConfig)
     closure: ClosureConfig = field(default_factory=ClosureConfig)
     qp: SolverConfig = field(default_factory=SolverConfig)
+    joint_friction: JointFrictionConfig = field(default_factory=JointFrictionConfig)
 
     def __init__(self, *, base_pose: BasePoseConfig | None = None,
                  swing_foot: SwingFootConfig | None = None,
@@ -110,11 +115,11 @@ class WBCConfig:
                  contact: ContactConfig | None = None, friction: FrictionConfig | None = None,
                  torque_limits: TorqueLimitsConfig | None = None,
                  closure: ClosureConfig | None = None, qp: SolverConfig | None = None,
-                 **shortcuts: Any):
+                 joint_friction: JointFrictionConfig | None = None, **shortcuts: Any):
         parts = {"base_pose": base_pose, "swing_foot": swing_foot, "posture": posture,
                  "force": force, "regularization": regularization, "contact": contact,
                  "friction": friction, "torque_limits": torque_limits, "closure": closure,
-                 "qp": qp}
+                 "qp": qp, "joint_friction": joint_friction}
         by_part: dict[str, dict[str, Any]] = {}
         for key, value in shortcuts.items():
             if key not in SHORTCUTS:

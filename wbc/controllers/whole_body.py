@@ -23,6 +23,7 @@ from quadwbc.wbc.controllers.wbc_diagnostics import (
 from quadwbc.wbc.default_stack import default_stack, joint_torque_limits, robot_layout
 from quadwbc.wbc.errors import MissingGroundTruth, WBCConfigError
 from quadwbc.wbc.fallback import relaxed_problem
+from quadwbc.wbc.friction_compensation import FrictionCompensation
 from quadwbc.wbc.kernels.solution import all_finite, clip_torques
 from quadwbc.wbc.problem import Problem
 from quadwbc.wbc.robot_state import RobotState
@@ -118,6 +119,7 @@ class WholeBodyController:
         self.ctx.swing_progress = self.blender.swing_progress
         self.ctx.swing_duration = self.blender.swing_duration
         self.inverse_dynamics = InverseDynamics(robot)
+        self.friction_compensation = FrictionCompensation.for_robot(robot, config.joint_friction)
         # a BufferedReferenceSource is sampled into one preallocated buffer
         self._ref_buffer = (reference.new_sample_buffer()
                             if isinstance(reference, BufferedReferenceSource) else None)
@@ -261,7 +263,7 @@ class WholeBodyController:
         return sol, (RELAXED if sol is not None else HELD), viol
 
     def torques(self, sol: QPSolution) -> np.ndarray | None:
-        """Joint torques of a solution by RNEA, clipped to the limits; None if not finite.
+        """Joint torques by RNEA (+ friction compensation), clipped; None if not finite.
 
         Also keeps the solved foot forces and the base wrench residual ``|τ_base|``.
         """
@@ -270,6 +272,8 @@ class WholeBodyController:
         tau_full = self.inverse_dynamics.compute(
             self.state, x[self._x_dv], forces,
             None if self._x_closure is None else x[self._x_closure])
+        if self.friction_compensation is not None:  # + d v + f_c tanh(...), before the clip
+            tau_full[6:] += self.friction_compensation.torque(self.state.v[6:], x[self._x_dv][6:])
         tau = np.empty(self.robot.nj)
         wrench = clip_torques(tau_full, self.tau_max, tau)
         if not wrench >= 0.0:  # NaN: a non-finite torque
