@@ -2,7 +2,10 @@
 
 Per control tick: sensors -> controller -> actuators (held command, PD at physics rate)
 -> ``control_dt / physics_dt`` physics substeps (pushes applied at physics rate) -> log ->
-divergence check. As fast as possible, or paced to wall-clock time with ``realtime=True``.
+divergence check. With ``latency_ticks = L`` the command computed from the readings of tick
+``k`` reaches the actuators at tick ``k + L`` (a ring of ``L`` commands; the first ``L``
+ticks get zero torque, what a drive applies before its first command). As fast as possible,
+or paced to wall-clock time with ``realtime=True``.
 """
 
 from __future__ import annotations
@@ -11,6 +14,7 @@ import logging
 import math
 import platform
 import time
+from collections import deque
 from collections.abc import Sequence
 from dataclasses import dataclass
 from importlib.metadata import PackageNotFoundError, version
@@ -136,7 +140,7 @@ def _diagnostics_of(controller) -> tuple:
 def run(simulator, controller, duration: float, control_dt: float, realtime: bool = False,
         pushes: Sequence[Push] = (), progress: bool | None = None,
         sensors: SensorSuite | None = None, log_path: str | Path | None = None,
-        limits: DivergenceLimits | None = None) -> Log:
+        limits: DivergenceLimits | None = None, latency_ticks: int = 0) -> Log:
     """Run ``controller`` on ``simulator`` for ``duration`` seconds.
 
     The simulator continues from its current state (call ``simulator.reset`` first).
@@ -157,6 +161,8 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
         log_path: Where to save the log (also when the run diverges, is interrupted or
             the controller raises).
         limits: Divergence thresholds.
+        latency_ticks: Sensor-to-actuator delay in whole control ticks (>= 0; module
+            docstring). The log's torques are the ones applied.
 
     Returns:
         The ``Log``; ``log.metadata["stop_reason"]`` is ``"completed"`` or ``"interrupted"``
@@ -170,6 +176,7 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     dt = simulator.physics_dt
     if not (isinstance(duration, (int, float)) and math.isfinite(duration) and duration > 0):
         raise InvalidParameter("duration", duration, "a finite time > 0 s")
+    check_latency_ticks(latency_ticks)
     if not (isinstance(control_dt, (int, float)) and math.isfinite(control_dt)
             and control_dt > 0):
         raise InvalidParameter("control_dt", control_dt, "a finite period > 0 s")
@@ -200,6 +207,7 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
         "sensors": sensors.describe(),
         "pushes": [p.describe() for p in pushes],
         "realtime": bool(realtime),
+        "latency_ticks": int(latency_ticks),
         "versions": _versions(),
     }
     bar = Progress(duration, enabled=progress)
@@ -217,6 +225,7 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     stop = "completed"
     diverged: tuple[float, str] | None = None
     error: BaseException | None = None
+    in_flight = deque([None] * latency_ticks)  # commands on their way to the drives
     try:
         for k in range(n_ticks):
             t = simulator.t
@@ -225,6 +234,9 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
             cmd = controller(t, readings)
             if not isinstance(cmd, Command):
                 cmd = np.asarray(cmd, dtype=float)
+            if latency_ticks:  # a copy: the controller may reuse its arrays
+                in_flight.append(_frozen_copy(cmd))
+                cmd = in_flight.popleft()
             simulator.set_command(cmd)
             diag = None
             if diag_fn is not None:
@@ -277,6 +289,22 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     if diverged is not None:
         raise SimulationDiverged(diverged[0], diverged[1], log)
     return log
+
+
+def check_latency_ticks(latency_ticks) -> None:
+    """Raise ``InvalidParameter`` unless ``latency_ticks`` is a whole number >= 0."""
+    if isinstance(latency_ticks, bool) or not isinstance(latency_ticks, (int, np.integer)) \
+            or latency_ticks < 0:
+        raise InvalidParameter("latency_ticks", latency_ticks,
+                               "a whole number of control ticks >= 0")
+
+
+def _frozen_copy(cmd):
+    """``cmd`` with its arrays copied (a ``Command`` or a torque array)."""
+    if isinstance(cmd, Command):
+        return Command(*(None if x is None else np.array(x, dtype=float) for x in
+                         (cmd.tau, cmd.q_des, cmd.v_des, cmd.kp, cmd.kd)))
+    return cmd.copy()
 
 
 def _advance_with_pushes(sim, pushes, n_sub: int) -> None:

@@ -15,8 +15,11 @@ from pathlib import Path
 from quadwbc import models
 from quadwbc.sim.app.errors import ScenarioError
 from quadwbc.sim.app.names import require_name
+from quadwbc.sim.errors import SimError
 from quadwbc.sim.integrators import INTEGRATORS
 from quadwbc.sim.push import Push
+from quadwbc.sim.run import check_latency_ticks
+from quadwbc.sim.sensors.file import check_sensor_spec
 from quadwbc.sim.surface import SURFACE_NAMES
 from quadwbc.sim.terrain import Terrain, make_terrain
 from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
@@ -96,6 +99,10 @@ class ScenarioOptions:
         viz: Show the run live in meshcat (browser), paced to real time.
         viz_port: Web port of the live view (None: the first free one from 7000).
         realtime: Pace the run to wall-clock time (implied by ``viz``).
+        sensors: ``"ideal"``, ``"realistic"`` or a TOML sensor file
+            (``sim.sensors.sensor_suite``), seeded with ``seed``.
+        latency_ticks: Sensor-to-actuator delay in control ticks (``sim.run``).
+        joint_friction: Simulate the URDF's joint damping and friction.
     """
 
     robot: str = "solo12"
@@ -120,6 +127,9 @@ class ScenarioOptions:
     viz: bool = False
     viz_port: int | None = None
     realtime: bool = False
+    sensors: str = "ideal"
+    latency_ticks: int = 0
+    joint_friction: bool = True
 
     def __post_init__(self):
         require_name("robot", self.robot, models.available(), ScenarioError)
@@ -179,6 +189,11 @@ class ScenarioOptions:
         if self.viz_port is not None and not (isinstance(self.viz_port, int)
                                                and 1 <= self.viz_port <= 65535):
             raise ScenarioError(f"viz port must be in 1..65535, got {self.viz_port!r}")
+        try:
+            check_sensor_spec(self.sensors)
+            check_latency_ticks(self.latency_ticks)
+        except SimError as exc:
+            raise ScenarioError(str(exc)) from None
 
 
 def check_writable(path: str) -> None:

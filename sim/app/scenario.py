@@ -32,6 +32,7 @@ from quadwbc.sim.app.options import CONTROLLER_FACTORIES, ScenarioOptions, parse
 from quadwbc.sim.app.summary import Summary, summarize
 from quadwbc.sim.errors import SimulationDiverged
 from quadwbc.sim.run import run
+from quadwbc.sim.sensors import sensor_suite
 from quadwbc.sim.simulator import Simulator
 from quadwbc.sim.stability import STABILITY_SAFETY
 from quadwbc.sim.terrain import Flat
@@ -112,7 +113,8 @@ def build_scenario(opt: ScenarioOptions) -> Scenario:
     if physics_dt is None:
         physics_dt = auto_physics_dt(robot, terrain, opt.surface, opt.control_dt)
     simulator = Simulator(robot, terrain=terrain, surface=opt.surface,
-                          physics_dt=physics_dt, integrator=opt.integrator, seed=opt.seed)
+                          physics_dt=physics_dt, integrator=opt.integrator, seed=opt.seed,
+                          joint_friction=opt.joint_friction)
     s0 = ref.sample(float(ref.t[0]))
     q0 = np.array(s0.q)
     v0 = np.array(s0.v)
@@ -163,7 +165,9 @@ def run_scenario(opt: ScenarioOptions, progress: bool | None = None,
     try:
         log = run(sc.simulator, controller, opt.duration, opt.control_dt,
                       realtime=opt.realtime or opt.viz, pushes=opt.pushes,
-                      progress=progress, log_path=opt.out)
+                      progress=progress, log_path=opt.out,
+                      sensors=sensor_suite(opt.sensors, sc.robot, opt.seed),
+                      latency_ticks=opt.latency_ticks)
     except SimulationDiverged as exc:
         diverged = exc
         log = exc.log

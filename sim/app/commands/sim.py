@@ -51,6 +51,16 @@ def _push(text: str):
     return Push(t, dur, force)
 
 
+def _latency(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = -1
+    if n < 0 or str(n) != text.strip():
+        raise argparse.ArgumentTypeError(f"{text!r}: give a whole number of control ticks >= 0")
+    return n
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``sim`` sub-command."""
     p = sub.add_parser(
@@ -87,7 +97,14 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--control-dt", type=float, default=1e-3, help="control period [s]")
     p.add_argument("--integrator", default="euler",
                    help=f"{one_of(INTEGRATORS)} (default euler)")
-    p.add_argument("--seed", type=int, default=0, help="simulator seed")
+    p.add_argument("--seed", type=int, default=0, help="simulator and sensor noise seed")
+    p.add_argument("--sensors", default="ideal", metavar="ideal|realistic|FILE",
+                   help="sensor models: exact readings, the datasheet models "
+                        "(sim.sensors), or a TOML sensor file (default ideal)")
+    p.add_argument("--latency-ticks", type=_latency, default=0, metavar="N",
+                   help="sensor-to-actuator delay in control ticks (default 0)")
+    p.add_argument("--no-joint-friction", dest="joint_friction", action="store_false",
+                   help="ignore the URDF's joint damping and friction")
     p.add_argument("--out", default=None, help="save the log here (.npz)")
     p.add_argument("--viz", action="store_true",
                    help="watch the run live in the browser (meshcat, paced to real time)")
@@ -108,7 +125,8 @@ def run(args: argparse.Namespace) -> int:
         pushes=tuple(args.push), reference_path=args.reference, stand_time=args.stand_time,
         ramp_time=args.ramp_time, physics_dt=args.physics_dt, control_dt=args.control_dt,
         integrator=args.integrator, seed=args.seed, out=args.out, viz=args.viz,
-        viz_port=args.viz_port, realtime=args.realtime,
+        viz_port=args.viz_port, realtime=args.realtime, sensors=args.sensors,
+        latency_ticks=args.latency_ticks, joint_friction=args.joint_friction,
     )
     what = f"reference {opt.reference_path}" if opt.reference_path else (
         f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")

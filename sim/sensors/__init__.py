@@ -1,0 +1,23 @@
+"""Virtual sensors: the exact readings, the sensor models in datasheet units, the suite.
+
+``SensorSuite`` (``suite``) reads the simulator; ``EncoderModel`` (``encoder``), ``ImuModel``
+(``imu``), ``FootForceSensor`` and ``ContactSwitch`` (``foot``) are the models;
+``load_sensor_file`` (``file``) reads a TOML file of them.
+"""
+
+from quadwbc.sim.sensors.encoder import EncoderModel
+from quadwbc.sim.sensors.file import SENSOR_MODES, load_sensor_file, sensor_suite
+from quadwbc.sim.sensors.foot import ContactSwitch, FootForceSensor
+from quadwbc.sim.sensors.imu import ImuModel
+from quadwbc.sim.sensors.suite import SensorSuite
+
+__all__ = [
+    "SENSOR_MODES",
+    "ContactSwitch",
+    "EncoderModel",
+    "FootForceSensor",
+    "ImuModel",
+    "SensorSuite",
+    "load_sensor_file",
+    "sensor_suite",
+]
