@@ -10,10 +10,15 @@ hold at physics_dt = 0.5 ms, single thread:
 * ``mujoco (native PD)``: the PD as MuJoCo position actuators, bare ``mj_step`` loop.
 
 The MuJoCo model is converted from the robot's own URDF (MuJoCo's URDF importer): visual
-and collision geometry stripped, joint friction/damping removed (``sim`` has none),
+and collision geometry stripped, joint friction/damping removed (and ``sim``'s off:
+``joint_friction=False``),
 non-positive-definite dummy inertias replaced by 1e-6 diagonals, joint limits off (``sim``
 has no joint-limit forces), a free joint on the root link, a sphere of
 ``robot.foot_radius`` at each foot frame, a plane, joints mapped by name.
+
+A second table times what the simulator side adds per control tick: ``SensorSuite.read``
+with the ideal and the realistic suite (median and p99 µs per read, ratio), and
+``Simulator.advance`` per step with the URDF joint friction on vs off (go1 has it).
 
 Usage: ``.venv/bin/python benchmarks/sim_step.py [--steps 20000] [--robots solo12 go1]``
 """
@@ -144,8 +149,8 @@ class MujocoScene:
         return total
 
 
-def _sim(robot, kp, kd):
-    s = sim.Simulator(robot, surface="hard", physics_dt=5e-4)
+def _sim(robot, kp, kd, joint_friction=False):
+    s = sim.Simulator(robot, surface="hard", physics_dt=5e-4, joint_friction=joint_friction)
     cmd = Command(tau=np.zeros(robot.nj), q_des=robot.q_nominal[7:].copy(),
                   v_des=np.zeros(robot.nj), kp=np.full(robot.nj, kp), kd=np.full(robot.nj, kd))
     for _ in range(2000):  # settle onto four feet
@@ -220,6 +225,37 @@ def measure(robot, steps, rounds, kp, kd):
     return t, ratio_py, ratio_nat, fz, scene.total_contact_force_z(), scene.data.ncon
 
 
+def _read_times(suite, s, n):
+    out = np.empty(n)
+    for k in range(n):
+        t0 = time.perf_counter()
+        suite.read(s)
+        out[k] = time.perf_counter() - t0
+        s.advance(2)  # 1 ms on (untimed): every read takes a new sample at 1 kHz
+    return out
+
+
+def sensor_and_friction_rows(robot, steps, rounds, kp, kd):
+    """Interleaved rounds: read µs (ideal, realistic), advance µs (friction off, on)."""
+    s, _, advance = _sim(robot, kp, kd)
+    advance(1)  # holds the PD command
+    ideal, real = sim.SensorSuite.ideal(robot), sim.SensorSuite.realistic(robot, seed=0)
+    n = max(steps // rounds, 1)
+    reads = {"ideal": [], "realistic": []}
+    adv = {False: [], True: []}
+    cases = {f: _sim(robot, kp, kd, joint_friction=f)[2] for f in adv}
+    for _ in range(rounds):
+        reads["ideal"].append(_read_times(ideal, s, n))
+        reads["realistic"].append(_read_times(real, s, n))
+        for f, fn in cases.items():
+            adv[f].append(_time(fn, n))
+    r = {k: np.concatenate(v) * 1e6 for k, v in reads.items()}
+    ratio_read = float(np.median(r["realistic"]) / np.median(r["ideal"]))
+    a = {f: float(np.median(v)) * 1e6 for f, v in adv.items()}
+    ratio_adv = float(np.median(np.array(adv[True]) / np.array(adv[False])))
+    return r, ratio_read, a, ratio_adv
+
+
 def main(argv=None):
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=20000)
@@ -246,6 +282,16 @@ def main(argv=None):
               f"{fz:.2f} / {fzm:.2f} ({ncon} contacts) / {w:.2f} |")
     print("\nratio = MuJoCo time per step / sim.step time per step (sim steps/s over MuJoCo's),"
           " median over rounds")
+    print("\n| robot | SensorSuite.read ideal µs (median / p99) | realistic µs (median / p99) "
+          "| ratio | advance µs/step friction off | on | ratio |")
+    print("|---|---|---|---|---|---|---|")
+    for name in args.robots:
+        robot = models.load(name)
+        kp, kd = GAINS.get(name, (40.0, 2.0))
+        r, rr, a, ra = sensor_and_friction_rows(robot, args.steps, args.rounds, kp, kd)
+        print(f"| {name} | {np.median(r['ideal']):.1f} / {np.percentile(r['ideal'], 99):.1f} | "
+              f"{np.median(r['realistic']):.1f} / {np.percentile(r['realistic'], 99):.1f} | "
+              f"{rr:.2f}× | {a[False]:.1f} | {a[True]:.1f} | {ra:.2f}× |")
 
 
 if __name__ == "__main__":

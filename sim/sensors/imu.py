@@ -30,7 +30,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import pinocchio as pin
+from numba import njit
 
 from quadwbc.sim.sensors.sampling import check_nonneg, check_positive, check_rate
 
@@ -80,6 +80,45 @@ class ImuModel:
         check_rate("ImuModel", self.rate_hz, optional=False)
 
 
+@njit(cache=True, nogil=True)
+def imu_sample(state, x, w, c, out):  # pragma: no cover - compiled
+    """One IMU sample (module docstring) into ``out = [gyro, specific force, quat xyzw]``.
+
+    ``state = [b_g, b_a, e]`` (9,) is advanced in place first (when ``c[0]``, the elapsed
+    time, is > 0): ``b += K sqrt(elapsed) w``, ``e <- phi e + sigma_e sqrt(1 - phi^2) w``;
+    ``x = [omega, f, quat xyzw]`` (10,) the true values, ``w`` (15,) standard normal draws,
+    ``c = [elapsed, K_g, K_a, phi, sigma_e, N_g / sqrt(dt), N_a / sqrt(dt), range_g,
+    range_a]``. The attitude is ``quat ⊗ exp(e)`` (the error in the IMU frame).
+    """
+    elapsed = c[0]
+    if elapsed > 0.0:
+        r = math.sqrt(elapsed)
+        phi = c[3]
+        s_e = c[4] * math.sqrt(1.0 - phi * phi)
+        for i in range(3):
+            state[i] += c[1] * r * w[i]
+            state[3 + i] += c[2] * r * w[3 + i]
+            state[6 + i] = phi * state[6 + i] + s_e * w[6 + i]
+    for i in range(3):
+        g = x[i] + state[i] + c[5] * w[9 + i]
+        a = x[3 + i] + state[3 + i] + c[6] * w[12 + i]
+        out[i] = min(max(g, -c[7]), c[7])
+        out[3 + i] = min(max(a, -c[8]), c[8])
+    ex, ey, ez = state[6], state[7], state[8]
+    angle = math.sqrt(ex * ex + ey * ey + ez * ez)
+    if angle > 0.0:
+        k = math.sin(0.5 * angle) / angle
+        bx, by, bz, bw = k * ex, k * ey, k * ez, math.cos(0.5 * angle)
+    else:
+        bx = by = bz = 0.0
+        bw = 1.0
+    ax, ay, az, aw = x[6], x[7], x[8], x[9]
+    out[6] = aw * bx + ax * bw + ay * bz - az * by
+    out[7] = aw * by - ax * bz + ay * bw + az * bx
+    out[8] = aw * bz + ax * by - ay * bx + az * bw
+    out[9] = aw * bw - ax * bx - ay * by - az * bz
+
+
 class ImuState:
     """The biases and the attitude error of one IMU, driven by one generator.
 
@@ -91,33 +130,41 @@ class ImuState:
     def __init__(self, model: ImuModel, rng: np.random.Generator):
         m = self.model = model
         self.rng = rng
-        self.gyro_bias = rng.normal(0.0, m.gyro_bias_initial, 3)
-        self.accel_bias = rng.normal(0.0, m.accel_bias_initial, 3)
-        self.attitude_error = rng.normal(0.0, m.orientation_noise_std, 3)
+        #: ``[b_g, b_a, e]``: gyro bias, accelerometer bias, attitude error.
+        self.state = np.concatenate([rng.normal(0.0, m.gyro_bias_initial, 3),
+                                     rng.normal(0.0, m.accel_bias_initial, 3),
+                                     rng.normal(0.0, m.orientation_noise_std, 3)])
+        sq = math.sqrt(m.rate_hz)
+        self._c = np.array([0.0, m.gyro_bias_random_walk, m.accel_bias_random_walk, 1.0,
+                            m.orientation_noise_std, m.gyro_noise_density * sq,
+                            m.accel_noise_density * sq, m.gyro_range, m.accel_range])
+        self._x = np.empty(10)
         self.t_last = -math.inf
+
+    @property
+    def gyro_bias(self) -> np.ndarray:
+        """Current gyro bias [rad/s] (a view)."""
+        return self.state[:3]
+
+    @property
+    def accel_bias(self) -> np.ndarray:
+        """Current accelerometer bias [m/s²] (a view)."""
+        return self.state[3:6]
+
+    @property
+    def attitude_error(self) -> np.ndarray:
+        """Current attitude error [rad] (a view)."""
+        return self.state[6:]
 
     def measure(self, t: float, gyro: np.ndarray, acc: np.ndarray, quat: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(gyro, specific force, quat xyzw)`` readings at ``t`` [s] from the true values."""
-        m, rng = self.model, self.rng
-        dt = 1.0 / m.rate_hz
+        c, x = self._c, self._x
         elapsed = t - self.t_last
-        if math.isfinite(elapsed) and elapsed > 0:  # the biases and the error move on
-            self.gyro_bias += m.gyro_bias_random_walk * math.sqrt(elapsed) * rng.normal(size=3)
-            self.accel_bias += m.accel_bias_random_walk * math.sqrt(elapsed) * rng.normal(size=3)
-            phi = math.exp(-elapsed / m.orientation_correlation_time)
-            self.attitude_error *= phi
-            self.attitude_error += (m.orientation_noise_std * math.sqrt(1.0 - phi * phi)
-                                    * rng.normal(size=3))
+        c[0] = elapsed if math.isfinite(elapsed) and elapsed > 0 else 0.0
+        c[3] = math.exp(-c[0] / self.model.orientation_correlation_time)
         self.t_last = t
-        sq = 1.0 / math.sqrt(dt)
-        g = np.clip(gyro + self.gyro_bias + m.gyro_noise_density * sq * rng.normal(size=3),
-                    -m.gyro_range, m.gyro_range)
-        a = np.clip(acc + self.accel_bias + m.accel_noise_density * sq * rng.normal(size=3),
-                    -m.accel_range, m.accel_range)
-        if m.orientation_noise_std:
-            R = pin.Quaternion(np.asarray(quat)).toRotationMatrix() @ pin.exp3(self.attitude_error)
-            quat = pin.Quaternion(R).coeffs().copy()
-        else:
-            quat = np.array(quat)
-        return g, a, quat
+        x[:3], x[3:6], x[6:] = gyro, acc, quat
+        out = np.empty(10)
+        imu_sample(self.state, x, self.rng.standard_normal(15), c, out)
+        return out[:3], out[3:6], out[6:]
