@@ -6,6 +6,7 @@
 """
 
 from quadwbc.sim.sensors.encoder import EncoderModel
+from quadwbc.sim.sensors.exact import normal_force_reading, specific_force
 from quadwbc.sim.sensors.file import SENSOR_MODES, load_sensor_file, sensor_suite
 from quadwbc.sim.sensors.foot import ContactSwitch, FootForceSensor
 from quadwbc.sim.sensors.imu import ImuModel
@@ -19,5 +20,7 @@ __all__ = [
     "ImuModel",
     "SensorSuite",
     "load_sensor_file",
+    "normal_force_reading",
     "sensor_suite",
+    "specific_force",
 ]
