@@ -107,11 +107,14 @@ class MotorParameters:
     friction ``tau_f = -b v - tau_c tanh(v / v_eps)`` (viscous + smoothed Coulomb) is added.
 
     Attributes:
-        v_no_load: No-load joint speed [rad/s] (inf: no envelope). None: 2 x ``robot.v_max``.
+        v_no_load: No-load joint speed [rad/s] (inf: no envelope). None:
+            ``no_load_factor * robot.v_max`` per joint.
         bandwidth_hz: Torque bandwidth ``f_c`` [Hz] (inf: instantaneous).
         viscous: Viscous friction ``b`` [N·m·s/rad].
         coulomb: Coulomb friction ``tau_c`` [N·m].
         coulomb_velocity: Smoothing velocity ``v_eps`` of the Coulomb term [rad/s].
+        no_load_factor: ``v_no_load / robot.v_max`` when ``v_no_load`` is None (> 0).
+        source: Where the numbers come from (a datasheet, a paper; "" for none).
     """
 
     v_no_load: float | None = None
@@ -119,6 +122,8 @@ class MotorParameters:
     viscous: float = 0.0
     coulomb: float = 0.0
     coulomb_velocity: float = 0.01
+    no_load_factor: float = 2.0
+    source: str = ""
 
     def __post_init__(self):
         if self.v_no_load is not None and not self.v_no_load > 0:
@@ -132,6 +137,8 @@ class MotorParameters:
         if not self.coulomb_velocity > 0:
             raise InvalidParameter("MotorParameters.coulomb_velocity", self.coulomb_velocity,
                                    "> 0 rad/s")
+        if not self.no_load_factor > 0:
+            raise InvalidParameter("MotorParameters.no_load_factor", self.no_load_factor, "> 0")
 
 
 class MotorModel(Actuator):
@@ -152,7 +159,8 @@ class MotorModel(Actuator):
         super().__init__(robot, saturate=True)
         self.params = MotorParameters() if params is None else params
         p = self.params
-        v_nl = 2.0 * np.asarray(robot.v_max, dtype=float) if p.v_no_load is None else p.v_no_load
+        v_nl = (p.no_load_factor * np.asarray(robot.v_max, dtype=float) if p.v_no_load is None
+                else p.v_no_load)
         self.v_no_load = np.broadcast_to(np.asarray(v_nl, dtype=float), (self.nj,)).copy()
         self.state = np.zeros(self.nj)  # delivered (lagged) torque
         self._out = np.zeros(self.nj)
@@ -201,5 +209,6 @@ class MotorModel(Actuator):
     def describe(self) -> dict:
         """JSON-able description."""
         p = self.params
-        return {"kind": self.name, "v_no_load": p.v_no_load, "bandwidth_hz": p.bandwidth_hz,
-                "viscous": p.viscous, "coulomb": p.coulomb}
+        return {"kind": self.name, "v_no_load": self.v_no_load.tolist(),
+                "bandwidth_hz": p.bandwidth_hz, "viscous": p.viscous, "coulomb": p.coulomb,
+                "source": p.source}

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from quadwbc import models
+from quadwbc.sim.actuator_data import ACTUATOR_DATA, ACTUATOR_KINDS
 from quadwbc.sim.app.errors import ScenarioError
 from quadwbc.sim.app.names import require_name
 from quadwbc.sim.errors import SimError
@@ -103,6 +104,8 @@ class ScenarioOptions:
             (``sim.sensors.sensor_suite``), seeded with ``seed``.
         latency_ticks: Sensor-to-actuator delay in control ticks (``sim.run``).
         joint_friction: Simulate the URDF's joint damping and friction.
+        actuator: ``"ideal"`` (saturation only) or ``"datasheet"`` (the robot's published
+            torque-speed envelope, ``sim.actuator_data``).
     """
 
     robot: str = "solo12"
@@ -130,6 +133,7 @@ class ScenarioOptions:
     sensors: str = "ideal"
     latency_ticks: int = 0
     joint_friction: bool = True
+    actuator: str = "ideal"
 
     def __post_init__(self):
         require_name("robot", self.robot, models.available(), ScenarioError)
@@ -189,6 +193,10 @@ class ScenarioOptions:
         if self.viz_port is not None and not (isinstance(self.viz_port, int)
                                                and 1 <= self.viz_port <= 65535):
             raise ScenarioError(f"viz port must be in 1..65535, got {self.viz_port!r}")
+        require_name("actuator", self.actuator, ACTUATOR_KINDS, ScenarioError)
+        if self.actuator == "datasheet" and self.robot not in ACTUATOR_DATA:
+            raise ScenarioError(f"no published actuator data for {self.robot!r}; "
+                                f"--actuator datasheet needs one of {', '.join(ACTUATOR_DATA)}")
         try:
             check_sensor_spec(self.sensors)
             check_latency_ticks(self.latency_ticks)

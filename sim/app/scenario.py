@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from quadwbc import models
+from quadwbc.sim.actuator_data import datasheet_actuator
 from quadwbc.sim.app.errors import ScenarioError
 from quadwbc.sim.app.options import CONTROLLER_FACTORIES, ScenarioOptions, parse_terrain
 from quadwbc.sim.app.summary import Summary, summarize
@@ -114,7 +115,9 @@ def build_scenario(opt: ScenarioOptions) -> Scenario:
         physics_dt = auto_physics_dt(robot, terrain, opt.surface, opt.control_dt)
     simulator = Simulator(robot, terrain=terrain, surface=opt.surface,
                           physics_dt=physics_dt, integrator=opt.integrator, seed=opt.seed,
-                          joint_friction=opt.joint_friction)
+                          joint_friction=opt.joint_friction,
+                          actuator=datasheet_actuator(robot) if opt.actuator == "datasheet"
+                          else None)
     s0 = ref.sample(float(ref.t[0]))
     q0 = np.array(s0.q)
     v0 = np.array(s0.v)

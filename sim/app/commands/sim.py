@@ -103,6 +103,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "(sim.sensors), or a TOML sensor file (default ideal)")
     p.add_argument("--latency-ticks", type=_latency, default=0, metavar="N",
                    help="sensor-to-actuator delay in control ticks (default 0)")
+    p.add_argument("--actuator", default="ideal", metavar="ideal|datasheet",
+                   help="drive model: saturation only, or the robot's published torque-speed "
+                        "envelope (solo12, go1, go2; default ideal)")
     p.add_argument("--no-joint-friction", dest="joint_friction", action="store_false",
                    help="ignore the URDF's joint damping and friction")
     p.add_argument("--out", default=None, help="save the log here (.npz)")
@@ -127,6 +130,7 @@ def run(args: argparse.Namespace) -> int:
         integrator=args.integrator, seed=args.seed, out=args.out, viz=args.viz,
         viz_port=args.viz_port, realtime=args.realtime, sensors=args.sensors,
         latency_ticks=args.latency_ticks, joint_friction=args.joint_friction,
+        actuator=args.actuator,
     )
     what = f"reference {opt.reference_path}" if opt.reference_path else (
         f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")
