@@ -1,5 +1,6 @@
 """``quad sim --sensors / --latency-ticks / --no-joint-friction``: wiring and bad values."""
 
+import numpy as np
 import pytest
 
 from quadwbc.sim.app.cli import main
@@ -50,3 +51,24 @@ def test_the_options_reach_the_simulator_and_the_log(tmp_path):
                                        duration=0.05, controller="rnea-pd"), progress=False)
     assert res.log.metadata["joint_friction"]["friction"][0] == pytest.approx(0.2)
     assert res.log.metadata["sensors"]["imu"] is None and res.log.metadata["latency_ticks"] == 0
+
+
+def test_realistic_runs_repeat_per_seed_and_differ_between_seeds():
+    """The same seed gives the same bytes, another seed other readings. (The shipped
+    controllers close their loops on ``ground_truth`` or on the drive's PD at physics rate,
+    so the state itself only changes with the seed once an estimator reads the sensors.)"""
+
+    def log(seed):
+        opt = ScenarioOptions(robot="solo12", gait="stand", speed=(0, 0, 0), duration=0.1,
+                              controller="rnea-pd", sensors="realistic", latency_ticks=1,
+                              seed=seed)
+        return run_scenario(opt, progress=False).log
+
+    a, b, c = log(0), log(0), log(1)
+    names = ("q", "v", "tau", "sensor_q_joints", "sensor_v_joints", "imu_angular_velocity",
+             "imu_specific_force", "imu_orientation_xyzw", "foot_force_normal")
+    for name in names:
+        assert getattr(a, name).tobytes() == getattr(b, name).tobytes(), name
+    for name in names[5:]:  # the encoders quantise without noise: the same for any seed
+        assert not np.array_equal(getattr(a, name), getattr(c, name)), name
+    np.testing.assert_array_equal(a.q, c.q)
