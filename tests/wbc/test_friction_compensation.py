@@ -35,7 +35,8 @@ def test_on_by_default_only_for_robots_with_joint_friction(solo12):
     assert FrictionCompensation.for_robot(solo, JointFrictionConfig()) is None
     assert FrictionCompensation.for_robot(go1, JointFrictionConfig(enabled=False)) is None
     assert FrictionCompensation.for_robot(solo, JointFrictionConfig(enabled=True)) is not None
-    assert wbc.WBCConfig(friction_compensation=False).joint_friction.enabled is False
+    off = wbc.WBCConfig(joint_friction=JointFrictionConfig(enabled=False))
+    assert off.joint_friction.enabled is False and wbc.WBCConfig() != off
 
 
 @pytest.mark.parametrize("kw, match", [
@@ -56,7 +57,8 @@ def test_go1_trot_with_urdf_joint_friction_rolls_little_when_compensated():
                    duration=3.5, options=HeuristicOptions(stand_time=0.5, ramp_time=1.0))
     rolls = {}
     for on in (True, False):
-        log, _, s = run_closed_loop(go1, ref, 3.5, wbc.WBCConfig(friction_compensation=on))
+        cfg = wbc.WBCConfig(joint_friction=JointFrictionConfig(enabled=on))
+        log, _, s = run_closed_loop(go1, ref, 3.5, cfg)
         assert log.stop_reason == "completed" and s.describe()["joint_friction"] is not None
         rolls[on] = np.degrees(np.abs(roll_pitch(log)[:, 0]).max())
     assert rolls[True] <= 1.5

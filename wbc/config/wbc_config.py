@@ -75,7 +75,6 @@ SHORTCUTS: dict[str, tuple[str, str]] = {
     "eps_abs": ("qp", "eps_abs"),
     "max_iter": ("qp", "max_iter"),
     "fallback_slack_weight": ("qp", "fallback_slack_weight"),
-    "friction_compensation": ("joint_friction", "enabled"),
 }
 
 
