@@ -13,13 +13,16 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from quadwbc import models
+from quadwbc.sim.actuator_data import ACTUATOR_DATA, ACTUATOR_KINDS
 from quadwbc.sim.app.errors import ScenarioError
 from quadwbc.sim.app.locomotion import command_schedule, mpc_controller
 from quadwbc.sim.app.names import require_name
-from quadwbc.sim.errors import InvalidParameter
+from quadwbc.sim.errors import InvalidParameter, SimError
 from quadwbc.sim.integrators import INTEGRATORS
 from quadwbc.sim.payload import Payload, with_payload
 from quadwbc.sim.push import Push
+from quadwbc.sim.run import check_latency_ticks
+from quadwbc.sim.sensors.file import check_sensor_spec
 from quadwbc.sim.surface import SURFACE_NAMES, resolve_surface
 from quadwbc.sim.terrain import Terrain, make_terrain
 from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
@@ -121,6 +124,12 @@ class ScenarioOptions:
             controller keeps the robot without it); None: no payload.
         assumed_mu: The friction coefficient the controller is told (its friction
             pyramid); None: the chosen surface's true ``mu`` (:func:`assumed_mu`).
+        sensors: ``"ideal"``, ``"realistic"`` or a TOML sensor file
+            (``sim.sensors.sensor_suite``), seeded with ``seed``.
+        latency_ticks: Sensor-to-actuator delay in control ticks (``sim.run``).
+        joint_friction: Simulate the URDF's joint damping and friction.
+        actuator: ``"ideal"`` (saturation only) or ``"datasheet"`` (the robot's published
+            torque-speed envelope, ``sim.actuator_data``).
     """
 
     robot: str = "solo12"
@@ -149,6 +158,10 @@ class ScenarioOptions:
     commands: str | None = None
     payload: Payload | None = None
     assumed_mu: float | None = None
+    sensors: str = "ideal"
+    latency_ticks: int = 0
+    joint_friction: bool = True
+    actuator: str = "ideal"
 
     def __post_init__(self):
         require_name("robot", self.robot, models.available(), ScenarioError)
@@ -216,6 +229,15 @@ class ScenarioOptions:
         if self.viz_port is not None and not (isinstance(self.viz_port, int)
                                                and 1 <= self.viz_port <= 65535):
             raise ScenarioError(f"viz port must be in 1..65535, got {self.viz_port!r}")
+        require_name("actuator", self.actuator, ACTUATOR_KINDS, ScenarioError)
+        if self.actuator == "datasheet" and self.robot not in ACTUATOR_DATA:
+            raise ScenarioError(f"no published actuator data for {self.robot!r}; "
+                                f"--actuator datasheet needs one of {', '.join(ACTUATOR_DATA)}")
+        try:
+            check_sensor_spec(self.sensors)
+            check_latency_ticks(self.latency_ticks)
+        except SimError as exc:
+            raise ScenarioError(str(exc)) from None
         check_model_error(self)
 
 

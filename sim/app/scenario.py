@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from quadwbc import models
+from quadwbc.sim.actuator_data import datasheet_actuator
 from quadwbc.sim.app.errors import ScenarioError
 from quadwbc.sim.app.options import (
     CONTROLLER_FACTORIES,
@@ -42,6 +43,7 @@ from quadwbc.sim.app.summary import Summary, summarize
 from quadwbc.sim.errors import SimulationDiverged
 from quadwbc.sim.payload import with_payload
 from quadwbc.sim.run import run
+from quadwbc.sim.sensors import sensor_suite
 from quadwbc.sim.simulator import Simulator
 from quadwbc.sim.stability import STABILITY_SAFETY
 from quadwbc.sim.surface import resolve_surface
@@ -146,7 +148,10 @@ def build_scenario(opt: ScenarioOptions) -> Scenario:
     if physics_dt is None:
         physics_dt = auto_physics_dt(sim_robot, terrain, surface, opt.control_dt)
     simulator = Simulator(sim_robot, terrain=terrain, surface=surface,
-                          physics_dt=physics_dt, integrator=opt.integrator, seed=opt.seed)
+                          physics_dt=physics_dt, integrator=opt.integrator, seed=opt.seed,
+                          joint_friction=opt.joint_friction,
+                          actuator=datasheet_actuator(robot) if opt.actuator == "datasheet"
+                          else None)
     s0 = ref.sample(float(ref.t[0]))
     q0 = np.array(s0.q)
     v0 = np.array(s0.v)
@@ -197,7 +202,9 @@ def run_scenario(opt: ScenarioOptions, progress: bool | None = None,
     try:
         log = run(sc.simulator, controller, opt.duration, opt.control_dt,
                       realtime=opt.realtime or opt.viz, pushes=opt.pushes,
-                      progress=progress, log_path=opt.out)
+                      progress=progress, log_path=opt.out,
+                      sensors=sensor_suite(opt.sensors, sc.robot, opt.seed),
+                      latency_ticks=opt.latency_ticks)
     except SimulationDiverged as exc:
         diverged = exc
         log = exc.log

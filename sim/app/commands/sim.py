@@ -65,6 +65,14 @@ def _payload(text: str) -> Payload:
         return Payload(m, offset)
     except InvalidParameter as exc:
         raise argparse.ArgumentTypeError(f"{text!r}: {exc}; {usage}") from None
+def _latency(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = -1
+    if n < 0 or str(n) != text.strip():
+        raise argparse.ArgumentTypeError(f"{text!r}: give a whole number of control ticks >= 0")
+    return n
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -119,7 +127,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--control-dt", type=float, default=1e-3, help="control period [s]")
     p.add_argument("--integrator", default="euler",
                    help=f"{one_of(INTEGRATORS)} (default euler)")
-    p.add_argument("--seed", type=int, default=0, help="simulator seed")
+    p.add_argument("--seed", type=int, default=0, help="simulator and sensor noise seed")
+    p.add_argument("--sensors", default="ideal", metavar="ideal|realistic|FILE",
+                   help="sensor models: exact readings, the datasheet models "
+                        "(sim.sensors), or a TOML sensor file (default ideal)")
+    p.add_argument("--latency-ticks", type=_latency, default=0, metavar="N",
+                   help="sensor-to-actuator delay in control ticks (default 0)")
+    p.add_argument("--actuator", default="ideal", metavar="ideal|datasheet",
+                   help="drive model: saturation only, or the robot's published torque-speed "
+                        "envelope (solo12, go1, go2; default ideal)")
+    p.add_argument("--no-joint-friction", dest="joint_friction", action="store_false",
+                   help="ignore the URDF's joint damping and friction")
     p.add_argument("--out", default=None, help="save the log here (.npz)")
     p.add_argument("--viz", action="store_true",
                    help="watch the run live in the browser (meshcat, paced to real time)")
@@ -142,6 +160,9 @@ def run(args: argparse.Namespace) -> int:
         integrator=args.integrator, seed=args.seed, out=args.out, viz=args.viz,
         viz_port=args.viz_port, realtime=args.realtime, terrain_known=args.terrain_known,
         commands=args.commands, payload=args.payload, assumed_mu=args.assumed_mu,
+        sensors=args.sensors,
+        latency_ticks=args.latency_ticks, joint_friction=args.joint_friction,
+        actuator=args.actuator,
     )
     what = f"reference {opt.reference_path}" if opt.reference_path else (
         f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")
