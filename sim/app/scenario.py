@@ -39,6 +39,7 @@ from quadwbc.sim.app.options import (
     assumed_mu,
     parse_terrain,
 )
+from quadwbc.sim.app.placement import place_on_terrain
 from quadwbc.sim.app.summary import Summary, summarize
 from quadwbc.sim.errors import SimulationDiverged
 from quadwbc.sim.payload import with_payload
@@ -155,9 +156,7 @@ def build_scenario(opt: ScenarioOptions) -> Scenario:
     s0 = ref.sample(float(ref.t[0]))
     q0 = np.array(s0.q)
     v0 = np.array(s0.v)
-    # Put the lowest foot sphere on the terrain under it (references assume z = 0).
-    h = np.array([terrain.height(p[0], p[1]) for p in s0.p_feet])
-    q0[2] += float(np.max(h - (s0.p_feet[:, 2] - robot.foot_radius)))
+    q0 = place_on_terrain(robot, q0, terrain)  # references assume level ground at z = 0
     simulator.reset(q0, v0, t=float(ref.t[0]))
     controller = make_controller(opt, robot, ref, q0)
     return Scenario(opt, robot, ref, simulator, controller, q0, v0,
