@@ -1,0 +1,30 @@
+"""State estimation, robot-side: the :class:`StateEstimator` seam and its estimators.
+
+``GroundTruthEstimator`` passes the simulator's truth through; ``KinematicKalmanEstimator``
+fuses the IMU with the stance legs' kinematics (Bledt et al. 2018), with the contact state
+fused from the gait schedule, the foot force sensors and the joint torques.
+"""
+
+from quadwbc.wbc.estimation.errors import NonFiniteEstimate
+from quadwbc.wbc.estimation.estimator import (
+    GroundTruthEstimator,
+    StateEstimator,
+    require_finite,
+)
+from quadwbc.wbc.estimation.kinematic_kf import KinematicKalmanEstimator
+from quadwbc.wbc.estimation.settings import (
+    ATTITUDE_SOURCES,
+    ContactFusionSettings,
+    EstimatorSettings,
+)
+
+__all__ = [
+    "ATTITUDE_SOURCES",
+    "ContactFusionSettings",
+    "EstimatorSettings",
+    "GroundTruthEstimator",
+    "KinematicKalmanEstimator",
+    "NonFiniteEstimate",
+    "StateEstimator",
+    "require_finite",
+]
