@@ -62,12 +62,13 @@ def _clip(x: float, m: float) -> float:
 @numba.njit(**NJIT)
 def fuse_contacts(planned: np.ndarray, has_plan: bool, fn: np.ndarray, use_force: bool,
                   fz: np.ndarray, use_torque: bool, confidence: float, f0: float, fw: float,
-                  t0: float, tw: float, max_lo: float, p_on: float, p_off: float,
+                  t0: float, tw: float, max_lo: float, max_lo_t: float, p_on: float, p_off: float,
                   contact: np.ndarray, p: np.ndarray, trust: np.ndarray) -> None:
     """Contact probability per foot and the hysteresis state, in place.
 
     Log-odds ``L = logit(0.5 + (c - 0.5)(2 s - 1)) + (F_n - f0) / fw + (f_z - t0) / tw``
-    over the sources present, each clipped to ``±max_lo``; ``p = 1 / (1 + e^{-L})``. A foot
+    over the sources present, each clipped to ``±max_lo`` (the torque term to
+    ``±max_lo_t``); ``p = 1 / (1 + e^{-L})``. A foot
     in contact stays so while ``p >= p_off``, one out of contact closes at ``p > p_on``.
     ``trust = p`` in contact, else 0.
     """
@@ -80,7 +81,7 @@ def fuse_contacts(planned: np.ndarray, has_plan: bool, fn: np.ndarray, use_force
         if use_force:
             L += _clip((fn[i] - f0) / fw, max_lo)
         if use_torque:
-            L += _clip((fz[i] - t0) / tw, max_lo)
+            L += _clip((fz[i] - t0) / tw, max_lo_t)
         pi = 1.0 / (1.0 + math.exp(-L))
         p[i] = pi
         if contact[i]:

@@ -50,7 +50,8 @@ def kf_update(x: np.ndarray, P: np.ndarray, y: np.ndarray, r: np.ndarray,
     ``b_j < 0`` means the row is ``x[a_j]`` alone; ``r_j <= 0`` skips the row. The rows
     are independent, so the batch update ``K = P Hᵀ (H P Hᵀ + R)⁻¹``, ``x += K (y - H x)``,
     ``P = (I - K H) P`` equals these scalar updates in sequence: per row ``u = P hᵀ``,
-    ``s = h u + r``, ``x += u (y - h x) / s``, ``P -= u uᵀ / s`` (symmetric by construction).
+    ``s = h u + r``, ``x += u (y - h x) / s``, ``P -= u uᵀ / s`` (the upper triangle,
+    mirrored: ``P`` stays exactly symmetric).
     """
     n = x.shape[0]
     for j in range(y.shape[0]):
@@ -72,8 +73,10 @@ def kf_update(x: np.ndarray, P: np.ndarray, y: np.ndarray, r: np.ndarray,
             x[i] += work[i] * g
         for i in range(n):
             ui = work[i] / s
-            for k in range(n):
-                P[i, k] -= ui * work[k]
+            for k in range(i, n):
+                pik = P[i, k] - ui * work[k]
+                P[i, k] = pik
+                P[k, i] = pik
 
 
 def measurement_indices() -> tuple[np.ndarray, np.ndarray]:
@@ -88,15 +91,18 @@ def measurement_indices() -> tuple[np.ndarray, np.ndarray]:
 
 @numba.njit(**NJIT)
 def kf_measurements(R: np.ndarray, r_feet_base: np.ndarray, rdot_feet_base: np.ndarray,
-                    omega_base: np.ndarray, trust: np.ndarray, foot_height: float,
-                    var_pos: float, var_vel: float, var_height: float, distrust_gain: float,
+                    w_feet_base: np.ndarray, omega_base: np.ndarray, trust: np.ndarray,
+                    foot_height: float, foot_radius: float, var_pos: float, var_vel: float,
+                    var_height: float, distrust_gain: float,
                     y: np.ndarray, r: np.ndarray) -> None:
     """Leg-kinematics measurements and their variances (Bledt et al. 2018), 7 rows per foot.
 
-    For foot ``i`` at ``r_i`` relative to the base (base frame, from the encoders) moving
-    at ``ṙ_i``: ``p_foot_i - p_base = R r_i`` (3 rows); in stance the foot is still, so
-    ``v_base_world = -R (ω × r_i + ṙ_i)`` (3 rows); and ``p_foot_i,z = foot_height`` (1
-    row; the flat-ground assumption). Variances are scaled by
+    For foot ``i`` (the centre of its sphere of radius ``ρ``) at ``r_i`` relative to the
+    base (base frame, from the encoders) moving at ``ṙ_i``, the foot body turning at
+    ``w_i`` relative to the base: ``p_foot_i - p_base = R r_i`` (3 rows); in stance the
+    sphere rolls without slipping, its lowest point still, so with ``n = Rᵀ e_z``
+    ``v_base_world = -R (ω × r_i + ṙ_i - ρ (ω + w_i) × n)`` (3 rows); and
+    ``p_foot_i,z = foot_height`` (1 row; the flat-ground assumption). Variances are scaled by
     ``1 + (1 - trust_i) distrust_gain``; a foot with ``trust_i = 0`` keeps only its
     position rows, and ``var_height <= 0`` drops the height rows (``r = -1``: skipped).
     """
@@ -104,9 +110,13 @@ def kf_measurements(R: np.ndarray, r_feet_base: np.ndarray, rdot_feet_base: np.n
         o = 7 * i
         rx, ry, rz = r_feet_base[i, 0], r_feet_base[i, 1], r_feet_base[i, 2]
         wx, wy, wz = omega_base[0], omega_base[1], omega_base[2]
-        ux = wy * rz - wz * ry + rdot_feet_base[i, 0]
-        uy = wz * rx - wx * rz + rdot_feet_base[i, 1]
-        uz = wx * ry - wy * rx + rdot_feet_base[i, 2]
+        ax = foot_radius * (wx + w_feet_base[i, 0])
+        ay = foot_radius * (wy + w_feet_base[i, 1])
+        az = foot_radius * (wz + w_feet_base[i, 2])
+        nx, ny, nz = R[2, 0], R[2, 1], R[2, 2]
+        ux = wy * rz - wz * ry + rdot_feet_base[i, 0] - (ay * nz - az * ny)
+        uy = wz * rx - wx * rz + rdot_feet_base[i, 1] - (az * nx - ax * nz)
+        uz = wx * ry - wy * rx + rdot_feet_base[i, 2] - (ax * ny - ay * nx)
         scale = 1.0 + (1.0 - trust[i]) * distrust_gain
         stance = trust[i] > 0.0
         for k in range(3):

@@ -5,7 +5,8 @@ give each foot relative to the base (``r_i``, ``ṙ_i``, ``J_i``, base frame); t
 comes from the IMU (:data:`~wbc.estimation.settings.ATTITUDE_SOURCES`); the contact of
 each foot is fused from the gait schedule, the foot force sensor and the joint-torque
 force estimate; the 18-state linear Kalman filter predicts with the accelerometer and
-corrects with the stance legs (:mod:`~wbc.estimation.kalman_kernels`).
+corrects with the stance legs (:mod:`~wbc.estimation.kalman_kernels`). The arithmetic
+after Pinocchio is one compiled call (:func:`~wbc.estimation.step_kernel.estimator_tick`).
 """
 
 from __future__ import annotations
@@ -19,10 +20,32 @@ from quadwbc import models
 from quadwbc.wbc.errors import WBCConfigError
 from quadwbc.wbc.estimation.attitude_kernels import quat_from_gravity
 from quadwbc.wbc.estimation.errors import NonFiniteEstimate
-from quadwbc.wbc.estimation.kalman_kernels import N_STATE, ROWS_PER_FOOT, measurement_indices
+from quadwbc.wbc.estimation.kalman_kernels import measurement_indices
 from quadwbc.wbc.estimation.settings import EstimatorSettings
-from quadwbc.wbc.estimation.step_kernel import estimator_step, leg_kinematics
+from quadwbc.wbc.estimation.step_kernel import PARAMS, TickBuffers, estimator_tick
 from quadwbc.wbc.kernels.rotation import quat_to_rot
+
+_F64 = np.dtype(np.float64)
+
+
+def _params(robot: models.Robot, s: EstimatorSettings) -> np.ndarray:
+    """The parameter vector of :func:`estimator_tick` (order :data:`PARAMS`)."""
+    c = s.contact
+    load = robot.weight / 2.0  # one trotting foot's share [N]
+    g = np.asarray(robot.gravity, float)
+    p = {"g": float(np.linalg.norm(g)), "kp": s.mahony_kp, "ki": s.mahony_ki,
+         "gate": s.accel_gate, "confidence": c.schedule_confidence,
+         "f0": c.force_threshold * load, "fw": c.force_width * load,
+         "t0": c.torque_threshold * load, "tw": c.torque_width * load,
+         "max_lo": c.max_log_odds, "max_lo_t": c.torque_max_log_odds, "p_on": c.p_on,
+         "p_off": c.p_off, "var_p": s.position_process_std ** 2,
+         "var_v": s.accel_process_std ** 2, "var_foot": s.foot_process_std ** 2,
+         "var_swing": s.swing_process_std ** 2, "var_pos": s.kinematic_position_std ** 2,
+         "var_vel": s.kinematic_velocity_std ** 2,
+         "var_height": -1.0 if s.foot_height_std is None else s.foot_height_std ** 2,
+         "distrust_gain": s.distrust_gain, "foot_height": s.ground_height + robot.foot_radius,
+         "foot_radius": robot.foot_radius, "gx": g[0], "gy": g[1], "gz": g[2]}
+    return np.array([float(p[k]) for k in PARAMS])
 
 
 class KinematicKalmanEstimator:
@@ -30,7 +53,7 @@ class KinematicKalmanEstimator:
 
     Args:
         robot: The robot (its legs, foot frames and foot radius).
-        settings: Noise model and options.
+        settings: Noise model and options (None: the defaults).
 
     Attributes:
         contact: Fused contact state per foot, ``(4,)`` bool.
@@ -47,64 +70,40 @@ class KinematicKalmanEstimator:
             raise WBCConfigError("settings", "must be an EstimatorSettings, got "
                                  f"{type(settings).__name__}")
         self.robot = robot
-        self.settings = s = settings
+        self.settings = settings
         self.model = m = robot.model
         self.data = robot.new_data()
         self.data_g = robot.new_data()
-        nq, nv = robot.nq, robot.nv
-        self._q_kin = np.zeros(nq)
+        self._nq, self._nv = nv = robot.nq, robot.nv
+        nv = robot.nv
+        self._q_kin = np.zeros(robot.nq)
         self._q_kin[6] = 1.0
-        self._v_kin = np.zeros(nv)
         self._q_g = self._q_kin.copy()
         self._chains = np.zeros((4, nv), bool)
         for i, fid in enumerate(robot.foot_frame_ids):
             for j in m.supports[m.frames[fid].parentJoint]:
-                if j > 0:
+                if j > 1:  # joints of the leg (not the free flyer): the base is at rest
                     jm = m.joints[j]
                     self._chains[i, jm.idx_v: jm.idx_v + jm.nv] = True
-        self._chains[:, :6] = False  # the base is at rest in the kinematics
         cols = [np.flatnonzero(self._chains[i]) for i in range(4)]
-        self._leg_n = np.array([len(c) for c in cols], np.int64)
-        self._leg_cols = np.zeros((4, max(self._leg_n)), np.int64)
+        leg_n = np.array([len(c) for c in cols], np.int64)
+        leg_cols = np.zeros((4, max(leg_n)), np.int64)
         for i, c in enumerate(cols):
-            self._leg_cols[i, :len(c)] = c
+            leg_cols[i, :len(c)] = c
+        idx_a, idx_b = measurement_indices()
+        self._ints = np.concatenate([idx_a, idx_b, leg_n, leg_cols.ravel()])
         self._p_views = [self.data.oMf[f].translation for f in robot.foot_frame_ids]
-        self._dummy_nn = np.zeros((nv, nv))
-        self._dummy_n = np.zeros(nv)
         self._g_gen = np.zeros(nv)
-        self._gravity = np.ascontiguousarray(robot.gravity, dtype=float)
-        g = float(np.linalg.norm(self._gravity))
-        c = s.contact
-        load = robot.weight / 2.0  # one trotting foot's share [N]
-        self._att = np.array([g, s.mahony_kp, s.mahony_ki, s.accel_gate])
-        self._fuse = np.array([c.schedule_confidence, c.force_threshold * load,
-                               c.force_width * load, c.torque_threshold * load,
-                               c.torque_width * load, c.max_log_odds, c.p_on, c.p_off])
-        var_h = -1.0 if s.foot_height_std is None else s.foot_height_std ** 2
-        self._kf = np.array([s.position_process_std ** 2, s.accel_process_std ** 2,
-                             s.foot_process_std ** 2, s.swing_process_std ** 2,
-                             s.kinematic_position_std ** 2, s.kinematic_velocity_std ** 2,
-                             var_h, s.distrust_gain, s.ground_height + robot.foot_radius])
-        self._idx_a, self._idx_b = measurement_indices()
-        self._use_ahrs = s.attitude == "ahrs"
-        m_rows = 4 * ROWS_PER_FOOT
-        self.x = np.zeros(N_STATE)
-        self.P = np.zeros((N_STATE, N_STATE))
-        self.r_feet = np.zeros((4, 3))
-        self.rdot_feet = np.zeros((4, 3))
-        self.J_feet = np.zeros((4, 3, nv))
-        self._quat = np.array([0.0, 0.0, 0.0, 1.0])
-        self.gyro_bias = np.zeros(3)
+        self._par = _params(robot, settings)
+        self._buffers = b = TickBuffers(nv)
+        self.x, self.P, self.gyro_bias = b.x, b.P, b.bias
+        self.contact_probability, self.foot_force_estimate = b.p_contact, b.fz
+        self.r_feet, self.rdot_feet, self.J_feet = b.r_feet, b.rdot_feet, b.J_feet
+        self._quat, self._R = b.quat, b.R
         self.contact = np.zeros(4, bool)
-        self.contact_probability = np.full(4, 0.5)
-        self._trust = np.zeros(4)
-        self.foot_force_estimate = np.zeros(4)
-        self._omega = np.zeros(3)
-        self._R = np.eye(3)
-        self._work = np.zeros(N_STATE)
-        self._y = np.zeros(m_rows)
-        self._r = np.zeros(m_rows)
-        self._q_diag = np.zeros(N_STATE)
+        self._flags = np.zeros(5, np.int64)
+        self._flags[1] = settings.attitude == "ahrs"
+        self._flags[3] = settings.contact.use_force_sensor
         self._no_plan = np.zeros(4)
         self._no_tau = np.zeros(robot.nj)
         self.reset()
@@ -112,28 +111,31 @@ class KinematicKalmanEstimator:
     def reset(self) -> None:
         """Forget the state: the next update initialises from its readings."""
         self._t_prev = None
+        self._buffers.buf[:] = 0.0
+        self._quat[3] = 1.0
         self.contact[:] = False
-        self.gyro_bias[:] = 0.0
 
     def _initialize(self, readings: models.SensorReadings) -> None:
-        """Attitude from the IMU, base height from the feet on the ground, at rest."""
-        if self._use_ahrs:
+        """Attitude from the IMU, the lowest foot on the ground, at rest, feet at ``R r_i``."""
+        s = self.settings
+        if s.attitude == "ahrs":
             self._quat[:] = readings.imu_orientation_xyzw
         else:
             quat_from_gravity(np.asarray(readings.imu_specific_force_in_imu, float), self._quat)
         self._quat /= np.linalg.norm(self._quat)
         quat_to_rot(self._quat, self._R)
-        d_feet = self.r_feet @ self._R.T  # R r_i, (4, 3)
+        # the feet relative to the base at these encoder angles
+        pin.framesForwardKinematics(self.model, self.data, self._q_kin)
+        r_feet = np.array([p.copy() for p in self._p_views])
+        d_feet = r_feet @ self._R.T  # R r_i, (4, 3)
         x = self.x
         x[:] = 0.0
-        x[2] = self._kf[8] - float(np.min(d_feet[:, 2]))
+        x[2] = s.ground_height + self.robot.foot_radius - float(np.min(d_feet[:, 2]))
         x[6:] = (x[:3] + d_feet).ravel()
-        s = self.settings
-        var = np.r_[np.full(3, s.kinematic_position_std ** 2),
-                    np.full(3, s.initial_velocity_std ** 2),
-                    np.full(12, 2.0 * s.kinematic_position_std ** 2)]
-        self.P[:] = np.diag(var)
-        self.P[:3, 6:] = np.tile(np.eye(3) * s.kinematic_position_std ** 2, 4)
+        var_k = s.kinematic_position_std ** 2
+        self.P[:] = np.diag(np.r_[np.full(3, var_k), np.full(3, s.initial_velocity_std ** 2),
+                                  np.full(12, 2.0 * var_k)])
+        self.P[:3, 6:] = np.tile(np.eye(3) * var_k, 4)
         self.P[6:, :3] = self.P[:3, 6:].T
 
     def update(self, readings: models.SensorReadings, planned_stance: np.ndarray | None = None,
@@ -144,50 +146,47 @@ class KinematicKalmanEstimator:
             NonFiniteEstimate: The estimate is not finite (names the non-finite reading).
         """
         m, d = self.model, self.data
-        qk, vk = self._q_kin, self._v_kin
-        qk[7:] = readings.q_joints
-        vk[6:] = readings.v_joints
-        pin.computeJointJacobians(m, d, qk)
-        pin.updateFramePlacements(m, d)
-        pv = self._p_views
-        leg_kinematics(d.J, pv[0], pv[1], pv[2], pv[3], self._chains, vk, self._dummy_nn,
-                       self._dummy_n, self.r_feet, self.J_feet, self.rdot_feet)
+        qj, vj = readings.q_joints, readings.v_joints
+        qk = self._q_kin
+        qk[7:] = qj
         t = float(readings.t)
         first = self._t_prev is None
         if first:
             self._initialize(readings)
+        pin.computeJointJacobians(m, d, qk)
+        pin.updateFramePlacements(m, d)
         dt = 0.0 if first else t - self._t_prev
+        flags = self._flags
+        flags[0] = dt > 0.0
         use_torque = tau_joints is not None and self.settings.contact.use_torque_estimate
+        flags[4] = use_torque
         if use_torque:
-            self._q_g[3:7] = self._quat
-            self._q_g[7:] = readings.q_joints
-            self._g_gen[:] = pin.computeGeneralizedGravity(m, self.data_g, self._q_g)
-            tau = np.asarray(tau_joints, float)
+            qg = self._q_g
+            qg[3:7] = self._quat
+            qg[7:] = qj
+            self._g_gen[:] = pin.computeGeneralizedGravity(m, self.data_g, qg)
+            tau = tau_joints if type(tau_joints) is np.ndarray and tau_joints.dtype == _F64 \
+                else np.asarray(tau_joints, float)
         else:
             tau = self._no_tau
-        has_plan = planned_stance is not None
-        plan = np.asarray(planned_stance, float) if has_plan else self._no_plan
-        ok = estimator_step(
-            dt, readings.imu_angular_velocity_in_imu, readings.imu_specific_force_in_imu,
-            readings.imu_orientation_xyzw, self._use_ahrs, self._att, plan, has_plan,
-            readings.foot_force_normal, self.settings.contact.use_force_sensor, tau, use_torque,
-            self._g_gen, self._fuse, self._kf, self._gravity, self.r_feet, self.rdot_feet,
-            self.J_feet, self._leg_cols, self._leg_n, self._idx_a, self._idx_b, self._quat,
-            self.gyro_bias, self.x, self.P, self.contact, self.contact_probability, self._trust,
-            self.foot_force_estimate, self._omega, self._R, self._work, self._y, self._r,
-            self._q_diag, dt > 0.0)
+        flags[2] = planned_stance is not None
+        if planned_stance is None:
+            plan = self._no_plan
+        elif type(planned_stance) is np.ndarray and planned_stance.dtype == _F64:
+            plan = planned_stance
+        else:
+            plan = np.asarray(planned_stance, float)
+        q = np.empty(self._nq)
+        v = np.empty(self._nv)
+        pv = self._p_views
+        ok = estimator_tick(dt, flags, readings.imu_angular_velocity_in_imu,
+                            readings.imu_specific_force_in_imu, readings.imu_orientation_xyzw,
+                            readings.foot_force_normal, plan, tau, qj, vj, d.J, pv[0], pv[1],
+                            pv[2], pv[3], self._g_gen, self._par, self._ints, self._chains,
+                            self.contact, self._buffers.buf, self._buffers.offsets, q, v)
         if not ok:
             raise NonFiniteEstimate(t, type(self).__name__, _bad_input(readings, tau))
         self._t_prev = t
-        nq = self.robot.nq
-        q = np.empty(nq)
-        q[:3] = self.x[:3]
-        q[3:7] = self._quat
-        q[7:] = readings.q_joints
-        v = np.empty(self.robot.nv)
-        v[:3] = self.x[3:6] @ self._R
-        v[3:6] = self._omega
-        v[6:] = readings.v_joints
         return models.State(t, q, v)
 
 

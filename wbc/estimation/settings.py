@@ -31,7 +31,9 @@ def _open_unit(owner: str, name: str, value: float, lo: float = 0.0) -> None:
 class ContactFusionSettings:
     """How the contact probability of each foot is formed (after Bledt et al. 2018).
 
-    Each source gives log-odds, clipped to ``±max_log_odds``, and they add (independent
+    Each source gives log-odds, clipped (the torque estimate, one tick late and blind to
+    the leg's inertia, to ``±torque_max_log_odds``; the others to ``±max_log_odds``), and
+    they add (independent
     evidence): the schedule ``logit(0.5 + (c - 0.5)(2s - 1))`` for a planned stance
     ``s ∈ [0, 1]`` with confidence ``c``; the foot force sensor ``(F_n - F_0) / w`` and
     the joint-torque force estimate ``(f_z - F_0') / w'``, thresholds and widths given as
@@ -47,19 +49,21 @@ class ContactFusionSettings:
         use_force_sensor: Whether the foot force sensor is a source.
         use_torque_estimate: Whether the joint-torque force estimate is a source (when
             the torques are given).
-        max_log_odds: Clip of each source's log-odds.
+        max_log_odds: Clip of the schedule's and the force sensor's log-odds.
+        torque_max_log_odds: Clip of the torque estimate's log-odds.
         p_on: Probability that closes the contact.
         p_off: Probability that opens it (``0 < p_off < p_on < 1``).
     """
 
     schedule_confidence: float = 0.8
-    force_threshold: float = 0.05
-    force_width: float = 0.02
+    force_threshold: float = 0.01
+    force_width: float = 0.005
     torque_threshold: float = 0.25
     torque_width: float = 0.1
     use_force_sensor: bool = True
     use_torque_estimate: bool = True
     max_log_odds: float = 4.0
+    torque_max_log_odds: float = 2.0
     p_on: float = 0.6
     p_off: float = 0.4
 
@@ -67,7 +71,7 @@ class ContactFusionSettings:
         o = "ContactFusionSettings"
         _open_unit(o, "schedule_confidence", self.schedule_confidence, 0.5)
         for name in ("force_threshold", "force_width", "torque_threshold", "torque_width",
-                     "max_log_odds"):
+                     "max_log_odds", "torque_max_log_odds"):
             _positive(o, name, getattr(self, name))
         _open_unit(o, "p_on", self.p_on)
         _open_unit(o, "p_off", self.p_off)
@@ -106,8 +110,8 @@ class EstimatorSettings:
     """
 
     attitude: str = "complementary"
-    mahony_kp: float = 1.0
-    mahony_ki: float = 0.05
+    mahony_kp: float = 0.2
+    mahony_ki: float = 0.01
     accel_gate: float = 0.5
     position_process_std: float = 0.002
     accel_process_std: float = 0.2

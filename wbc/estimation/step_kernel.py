@@ -4,7 +4,9 @@ It calls the pieces each law lives in once: the foot Jacobians and velocities
 (:func:`wbc.kernels.robot_state.state_terms`), the attitude
 (:func:`~wbc.estimation.attitude_kernels.mahony_step`), the torque force estimate and the
 contact fusion (:mod:`~wbc.estimation.contact_kernels`), the filter
-(:mod:`~wbc.estimation.kalman_kernels`).
+(:mod:`~wbc.estimation.kalman_kernels`). Its working arrays live in one float buffer
+laid out by :class:`TickBuffers` (few arguments: numba's per-argument call cost is the
+largest part of a tick otherwise).
 """
 
 from __future__ import annotations
@@ -16,86 +18,158 @@ import numpy as np
 
 from quadwbc.wbc.estimation.attitude_kernels import mahony_step
 from quadwbc.wbc.estimation.contact_kernels import fuse_contacts, leg_force_estimate
-from quadwbc.wbc.estimation.kalman_kernels import kf_measurements, kf_predict, kf_update
+from quadwbc.wbc.estimation.kalman_kernels import (
+    N_STATE,
+    ROWS_PER_FOOT,
+    kf_measurements,
+    kf_predict,
+    kf_update,
+)
 from quadwbc.wbc.kernels.options import NJIT
 from quadwbc.wbc.kernels.robot_state import state_terms
 from quadwbc.wbc.kernels.rotation import quat_to_rot
 
+#: Names and sizes (``nv`` = velocity dimension) of the blocks of the float buffer.
+_BLOCKS = (("x", lambda nv: N_STATE), ("P", lambda nv: N_STATE * N_STATE),
+           ("quat", lambda nv: 4), ("bias", lambda nv: 3), ("omega", lambda nv: 3),
+           ("R", lambda nv: 9), ("r_feet", lambda nv: 12), ("rdot_feet", lambda nv: 12),
+           ("w_feet", lambda nv: 12), ("J_feet", lambda nv: 12 * nv),
+           ("p_contact", lambda nv: 4), ("trust", lambda nv: 4), ("fz", lambda nv: 4),
+           ("work", lambda nv: N_STATE), ("y", lambda nv: 4 * ROWS_PER_FOOT),
+           ("r", lambda nv: 4 * ROWS_PER_FOOT), ("q_diag", lambda nv: N_STATE),
+           ("v_kin", lambda nv: nv), ("dummy_nn", lambda nv: nv * nv),
+           ("dummy_n", lambda nv: nv), ("a", lambda nv: 3))
+#: Parameter vector: attitude, contact fusion, filter (see :func:`estimator_tick`).
+PARAMS = ("g", "kp", "ki", "gate", "confidence", "f0", "fw", "t0", "tw", "max_lo", "max_lo_t",
+          "p_on", "p_off", "var_p", "var_v", "var_foot", "var_swing", "var_pos", "var_vel",
+          "var_height", "distrust_gain", "foot_height", "foot_radius", "gx", "gy", "gz")
+
+
+class TickBuffers:
+    """The float buffer of one estimator and named views into it.
+
+    Args:
+        nv: Velocity dimension of the robot.
+    """
+
+    def __init__(self, nv: int):
+        self.offsets = np.zeros(len(_BLOCKS) + 1, np.int64)
+        for k, (_, size) in enumerate(_BLOCKS):
+            self.offsets[k + 1] = self.offsets[k] + size(nv)
+        self.buf = np.zeros(int(self.offsets[-1]))
+        self.nv = nv
+        shapes = {"P": (N_STATE, N_STATE), "R": (3, 3), "r_feet": (4, 3),
+                  "rdot_feet": (4, 3), "w_feet": (4, 3), "J_feet": (4, 3, nv),
+                  "dummy_nn": (nv, nv)}
+        for k, (name, _) in enumerate(_BLOCKS):
+            v = self.buf[self.offsets[k]:self.offsets[k + 1]]
+            setattr(self, name, v.reshape(shapes[name]) if name in shapes else v)
+
 
 @numba.njit(**NJIT)
-def leg_kinematics(J_world: np.ndarray, p0: np.ndarray, p1: np.ndarray, p2: np.ndarray,
-                   p3: np.ndarray, chains: np.ndarray, v_kin: np.ndarray, dummy_nn: np.ndarray,
-                   dummy_n: np.ndarray, r_feet: np.ndarray, J_feet: np.ndarray,
-                   rdot_feet: np.ndarray) -> None:
-    """Feet relative to the base (base frame), from joint Jacobians at the base origin.
+def _block(buf: np.ndarray, off: np.ndarray, k: int) -> np.ndarray:
+    return buf[off[k]:off[k + 1]]
 
-    ``r_i`` from the frame placements ``p0..p3``, ``J_i`` and ``ṙ_i = J_i v_kin``
-    (``v_kin`` has a zero base velocity) by :func:`state_terms`.
+
+@numba.njit(**NJIT)
+def estimator_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
+                   quat_meas: np.ndarray, fn: np.ndarray, plan: np.ndarray, tau: np.ndarray,
+                   q_joints: np.ndarray, v_joints: np.ndarray, J_world: np.ndarray,
+                   p0: np.ndarray, p1: np.ndarray, p2: np.ndarray, p3: np.ndarray,
+                   g_gen: np.ndarray, par: np.ndarray, ints: np.ndarray, chains: np.ndarray,
+                   contact: np.ndarray, buf: np.ndarray, off: np.ndarray, q_out: np.ndarray,
+                   v_out: np.ndarray) -> bool:
+    """Kinematics, attitude, contact fusion, predict, update, output; False if not finite.
+
+    ``flags = (predict, use_ahrs, has_plan, use_force, use_torque)``; ``par`` follows
+    :data:`PARAMS` (process variances per second, measurement variances, forces [N]);
+    ``ints = [idx_a (28), idx_b (28), leg_n (4), leg_cols (4 × n_max)]``. The feet
+    relative to the base come from joint Jacobians ``J_world`` taken with the base at
+    the origin (``r_i`` = ``p0..p3``; ``J_i``, ``ṙ_i`` by :func:`state_terms` at a zero
+    base velocity; ``w_i = Σ_c J_ang[:, c] v_c`` over the foot's chain). Writes
+    ``q_out = [p_base_world, quat, q_joints]``, ``v_out = [Rᵀ v_base_world, ω, v_joints]``.
     """
+    nv = v_out.shape[0]
+    x = _block(buf, off, 0)
+    P = _block(buf, off, 1).reshape((N_STATE, N_STATE))
+    quat, bias, omega = _block(buf, off, 2), _block(buf, off, 3), _block(buf, off, 4)
+    R = _block(buf, off, 5).reshape((3, 3))
+    r_feet = _block(buf, off, 6).reshape((4, 3))
+    rdot = _block(buf, off, 7).reshape((4, 3))
+    w_feet = _block(buf, off, 8).reshape((4, 3))
+    J_feet = _block(buf, off, 9).reshape((4, 3, nv))
+    p_contact, trust, fz = _block(buf, off, 10), _block(buf, off, 11), _block(buf, off, 12)
+    work, y, r = _block(buf, off, 13), _block(buf, off, 14), _block(buf, off, 15)
+    q_diag, v_kin = _block(buf, off, 16), _block(buf, off, 17)
+    dummy_nn = _block(buf, off, 18).reshape((nv, nv))
+    dummy_n, a = _block(buf, off, 19), _block(buf, off, 20)
+    m_rows = 4 * ROWS_PER_FOOT
+    idx_a, idx_b = ints[:m_rows], ints[m_rows:2 * m_rows]
+    leg_n = ints[2 * m_rows:2 * m_rows + 4]
+    n_max = (ints.shape[0] - 2 * m_rows - 4) // 4
+    leg_cols = ints[2 * m_rows + 4:].reshape((4, n_max))
+    predict, use_ahrs, has_plan = flags[0] != 0, flags[1] != 0, flags[2] != 0
+    use_force, use_torque = flags[3] != 0, flags[4] != 0
+    # leg kinematics relative to the base
     for k in range(3):
-        r_feet[0, k] = p0[k]
-        r_feet[1, k] = p1[k]
-        r_feet[2, k] = p2[k]
-        r_feet[3, k] = p3[k]
+        r_feet[0, k], r_feet[1, k], r_feet[2, k], r_feet[3, k] = p0[k], p1[k], p2[k], p3[k]
+    for j in range(nv - 6):
+        v_kin[6 + j] = v_joints[j]
     state_terms(dummy_nn, dummy_n, J_world, r_feet, chains, v_kin, dummy_nn, dummy_n, J_feet,
-                rdot_feet)
-
-
-@numba.njit(**NJIT)
-def estimator_step(dt: float, gyro: np.ndarray, f_imu: np.ndarray, quat_meas: np.ndarray,
-                   use_ahrs: bool, att: np.ndarray, planned: np.ndarray, has_plan: bool,
-                   fn: np.ndarray, use_force: bool, tau: np.ndarray, use_torque: bool,
-                   g_gen: np.ndarray, fuse: np.ndarray, kf: np.ndarray, gravity: np.ndarray,
-                   r_feet: np.ndarray, rdot_feet: np.ndarray, J_feet: np.ndarray,
-                   leg_cols: np.ndarray, leg_n: np.ndarray, idx_a: np.ndarray,
-                   idx_b: np.ndarray, quat: np.ndarray, bias: np.ndarray, x: np.ndarray,
-                   P: np.ndarray, contact: np.ndarray, p_contact: np.ndarray,
-                   trust: np.ndarray, fz: np.ndarray, omega: np.ndarray, R: np.ndarray,
-                   work: np.ndarray, y: np.ndarray, r: np.ndarray, q_diag: np.ndarray,
-                   predict: bool) -> bool:
-    """Attitude, contact fusion, predict and update; False if the result is not finite.
-
-    ``att = (g, kp, ki, gate)``; ``fuse = (confidence, f0, fw, t0, tw, max_lo, p_on,
-    p_off)`` [N]; ``kf = (var_p, var_v, var_foot, var_swing, var_pos, var_vel, var_height,
-    distrust_gain, foot_height)`` (process variances per second, measurement variances).
-    """
+                rdot)
+    for i in range(4):
+        for k in range(3):
+            s = 0.0
+            for c in range(nv):
+                if chains[i, c]:
+                    s += J_world[3 + k, c] * v_kin[c]
+            w_feet[i, k] = s
+    # attitude
     if use_ahrs:
         for k in range(4):
             quat[k] = quat_meas[k]
         for k in range(3):
             omega[k] = gyro[k]
     elif predict:
-        mahony_step(quat, bias, gyro, f_imu, dt, att[0], att[1], att[2], att[3], omega)
+        mahony_step(quat, bias, gyro, f_imu, dt, par[0], par[1], par[2], par[3], omega)
     else:
         for k in range(3):
             omega[k] = gyro[k] - bias[k]
     quat_to_rot(quat, R)
+    # contacts
     if use_torque:
         leg_force_estimate(J_feet, leg_cols, leg_n, tau, g_gen, R, 1e-9, fz)
-    fuse_contacts(planned, has_plan, fn, use_force, fz, use_torque, fuse[0], fuse[1], fuse[2],
-                  fuse[3], fuse[4], fuse[5], fuse[6], fuse[7], contact, p_contact, trust)
+    fuse_contacts(plan, has_plan, fn, use_force, fz, use_torque, par[4], par[5], par[6],
+                  par[7], par[8], par[9], par[10], par[11], par[12], contact, p_contact, trust)
+    # filter
     if predict:
-        a0 = R[0, 0] * f_imu[0] + R[0, 1] * f_imu[1] + R[0, 2] * f_imu[2] + gravity[0]
-        a1 = R[1, 0] * f_imu[0] + R[1, 1] * f_imu[1] + R[1, 2] * f_imu[2] + gravity[1]
-        a2 = R[2, 0] * f_imu[0] + R[2, 1] * f_imu[1] + R[2, 2] * f_imu[2] + gravity[2]
-        a = np.empty(3)
-        a[0], a[1], a[2] = a0, a1, a2
         for k in range(3):
-            q_diag[k] = kf[0] * dt
-            q_diag[3 + k] = kf[1] * dt
+            a[k] = R[k, 0] * f_imu[0] + R[k, 1] * f_imu[1] + R[k, 2] * f_imu[2] + par[23 + k]
+            q_diag[k] = par[13] * dt
+            q_diag[3 + k] = par[14] * dt
         for i in range(4):
-            v_f = (kf[2] + (1.0 - trust[i]) * kf[3]) * dt
+            v_f = (par[15] + (1.0 - trust[i]) * par[16]) * dt
             for k in range(3):
                 q_diag[6 + 3 * i + k] = v_f
         kf_predict(x, P, a, dt, q_diag)
-    kf_measurements(R, r_feet, rdot_feet, omega, trust, kf[8], kf[4], kf[5], kf[6], kf[7],
-                    y, r)
+    kf_measurements(R, r_feet, rdot, w_feet, omega, trust, par[21], par[22], par[17], par[18],
+                    par[19], par[20], y, r)
     kf_update(x, P, y, r, idx_a, idx_b, work)
+    # output
     ok = True
-    for k in range(x.shape[0]):
-        ok = ok and math.isfinite(x[k])
-    for k in range(4):
-        ok = ok and math.isfinite(quat[k])
     for k in range(3):
-        ok = ok and math.isfinite(omega[k])
+        q_out[k] = x[k]
+        v_out[k] = R[0, k] * x[3] + R[1, k] * x[4] + R[2, k] * x[5]
+        v_out[3 + k] = omega[k]
+    for k in range(4):
+        q_out[3 + k] = quat[k]
+    for j in range(nv - 6):
+        q_out[7 + j] = q_joints[j]
+        v_out[6 + j] = v_joints[j]
+    for k in range(q_out.shape[0]):
+        ok = ok and math.isfinite(q_out[k])
+    for k in range(nv):
+        ok = ok and math.isfinite(v_out[k])
+    for k in range(N_STATE):
+        ok = ok and math.isfinite(x[k])
     return ok
