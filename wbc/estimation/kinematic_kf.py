@@ -44,7 +44,10 @@ def _params(robot: models.Robot, s: EstimatorSettings) -> np.ndarray:
          "var_vel": s.kinematic_velocity_std ** 2,
          "var_height": -1.0 if s.foot_height_std is None else s.foot_height_std ** 2,
          "distrust_gain": s.distrust_gain, "foot_height": s.ground_height + robot.foot_radius,
-         "foot_radius": robot.foot_radius, "gx": g[0], "gy": g[1], "gz": g[2]}
+         "foot_radius": robot.foot_radius, "gx": g[0], "gy": g[1], "gz": g[2],
+         "accel_lp_time": -1.0 if s.accel_compensation_time is None
+         else s.accel_compensation_time, "cal_time": s.gyro_calibration_time,
+         "still_rate": s.still_rate, "still_accel": s.still_accel}
     return np.array([float(p[k]) for k in PARAMS])
 
 

@@ -95,6 +95,14 @@ class EstimatorSettings:
         mahony_ki: Integral (gyro bias) gain [rad/s²].
         accel_gate: The accelerometer corrects the attitude only while
             ``| |f| - g | < accel_gate g``.
+        accel_compensation_time: The complementary filter compares ``f - Rᵀ a`` with
+            gravity, ``a`` the filter's base acceleration (its velocity's derivative,
+            low-passed with this time constant [s]); None: ``f`` as measured.
+        gyro_calibration_time: For this long after a reset [s] the gyro bias is the
+            mean gyro over the still samples (``|ω| < still_rate``, ``| |f| - g | <
+            still_accel g``): a robot that starts standing calibrates its gyro (0: off).
+        still_rate: [rad/s].
+        still_accel: [fraction of g].
         position_process_std: Base position [m/√s].
         accel_process_std: Base velocity (accelerometer noise) [m/s/√s].
         foot_process_std: Stance foot position [m/√s].
@@ -113,6 +121,10 @@ class EstimatorSettings:
     mahony_kp: float = 0.2
     mahony_ki: float = 0.01
     accel_gate: float = 0.5
+    accel_compensation_time: float | None = 0.05
+    gyro_calibration_time: float = 0.5
+    still_rate: float = 0.05
+    still_accel: float = 0.05
     position_process_std: float = 0.002
     accel_process_std: float = 0.2
     foot_process_std: float = 0.002
@@ -130,14 +142,16 @@ class EstimatorSettings:
         if self.attitude not in ATTITUDE_SOURCES:
             raise WBCConfigError(f"{o}.attitude", f"must be one of {', '.join(ATTITUDE_SOURCES)}"
                                  f", got {self.attitude!r}")
-        for name in ("mahony_kp", "accel_gate", "position_process_std", "accel_process_std",
-                     "foot_process_std", "kinematic_position_std", "kinematic_velocity_std",
-                     "swing_process_std", "initial_velocity_std"):
+        for name in ("mahony_kp", "accel_gate", "still_rate", "still_accel",
+                     "position_process_std", "accel_process_std", "foot_process_std",
+                     "kinematic_position_std", "kinematic_velocity_std", "swing_process_std",
+                     "initial_velocity_std"):
             _positive(o, name, getattr(self, name))
-        for name in ("mahony_ki", "distrust_gain"):
+        for name in ("mahony_ki", "distrust_gain", "gyro_calibration_time"):
             _nonneg(o, name, getattr(self, name))
-        if self.foot_height_std is not None:
-            _positive(o, "foot_height_std", self.foot_height_std)
+        for name in ("foot_height_std", "accel_compensation_time"):
+            if getattr(self, name) is not None:
+                _positive(o, name, getattr(self, name))
         if not (isinstance(self.ground_height, (int, float)) and math.isfinite(self.ground_height)):
             raise WBCConfigError(f"{o}.ground_height",
                                  f"must be a finite height [m], got {self.ground_height!r}")

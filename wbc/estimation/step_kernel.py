@@ -38,11 +38,13 @@ _BLOCKS = (("x", lambda nv: N_STATE), ("P", lambda nv: N_STATE * N_STATE),
            ("work", lambda nv: N_STATE), ("y", lambda nv: 4 * ROWS_PER_FOOT),
            ("r", lambda nv: 4 * ROWS_PER_FOOT), ("q_diag", lambda nv: N_STATE),
            ("v_kin", lambda nv: nv), ("dummy_nn", lambda nv: nv * nv),
-           ("dummy_n", lambda nv: nv), ("a", lambda nv: 3))
+           ("dummy_n", lambda nv: nv), ("a", lambda nv: 3), ("a_lp", lambda nv: 3),
+           ("v_prev", lambda nv: 3), ("f_comp", lambda nv: 3), ("cal", lambda nv: 5))
 #: Parameter vector: attitude, contact fusion, filter (see :func:`estimator_tick`).
 PARAMS = ("g", "kp", "ki", "gate", "confidence", "f0", "fw", "t0", "tw", "max_lo", "max_lo_t",
           "p_on", "p_off", "var_p", "var_v", "var_foot", "var_swing", "var_pos", "var_vel",
-          "var_height", "distrust_gain", "foot_height", "foot_radius", "gx", "gy", "gz")
+          "var_height", "distrust_gain", "foot_height", "foot_radius", "gx", "gy", "gz",
+          "accel_lp_time", "cal_time", "still_rate", "still_accel")
 
 
 class TickBuffers:
@@ -69,6 +71,23 @@ class TickBuffers:
 @numba.njit(**NJIT)
 def _block(buf: np.ndarray, off: np.ndarray, k: int) -> np.ndarray:
     return buf[off[k]:off[k + 1]]
+
+
+@numba.njit(**NJIT)
+def gyro_still_bias(cal: np.ndarray, gyro: np.ndarray, f: np.ndarray, g: float,
+                    still_rate: float, still_accel: float, bias: np.ndarray) -> None:
+    """Start-up gyro calibration: ``b̂`` = the mean gyro over the still samples so far.
+
+    A sample is still when ``|ω| < still_rate`` [rad/s] and ``| |f| - g | < still_accel g``;
+    ``cal[1:4]`` sums them, ``cal[4]`` counts them.
+    """
+    w2 = gyro[0] * gyro[0] + gyro[1] * gyro[1] + gyro[2] * gyro[2]
+    fn = math.sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2])
+    if w2 < still_rate * still_rate and abs(fn - g) < still_accel * g:
+        cal[4] += 1.0
+        for k in range(3):
+            cal[1 + k] += gyro[k]
+            bias[k] = cal[1 + k] / cal[4]
 
 
 @numba.njit(**NJIT)
@@ -103,6 +122,8 @@ def estimator_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.nda
     q_diag, v_kin = _block(buf, off, 16), _block(buf, off, 17)
     dummy_nn = _block(buf, off, 18).reshape((nv, nv))
     dummy_n, a = _block(buf, off, 19), _block(buf, off, 20)
+    a_lp, v_prev, f_comp = _block(buf, off, 21), _block(buf, off, 22), _block(buf, off, 23)
+    cal = _block(buf, off, 24)  # elapsed time [s], gyro sum (3), samples
     m_rows = 4 * ROWS_PER_FOOT
     idx_a, idx_b = ints[:m_rows], ints[m_rows:2 * m_rows]
     leg_n = ints[2 * m_rows:2 * m_rows + 4]
@@ -131,7 +152,16 @@ def estimator_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.nda
         for k in range(3):
             omega[k] = gyro[k]
     elif predict:
-        mahony_step(quat, bias, gyro, f_imu, dt, par[0], par[1], par[2], par[3], omega)
+        cal[0] += dt
+        if cal[0] <= par[27]:
+            gyro_still_bias(cal, gyro, f_imu, par[0], par[28], par[29], bias)
+        # the gravity the accelerometer sees: f - Rᵀ a, with a the low-passed derivative
+        # of the filter's velocity (par[26] > 0; else f as measured)
+        for k in range(3):
+            f_comp[k] = f_imu[k]
+            if par[26] > 0.0:
+                f_comp[k] -= R[0, k] * a_lp[0] + R[1, k] * a_lp[1] + R[2, k] * a_lp[2]
+        mahony_step(quat, bias, gyro, f_comp, dt, par[0], par[1], par[2], par[3], omega)
     else:
         for k in range(3):
             omega[k] = gyro[k] - bias[k]
@@ -151,10 +181,16 @@ def estimator_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.nda
             v_f = (par[15] + (1.0 - trust[i]) * par[16]) * dt
             for k in range(3):
                 q_diag[6 + 3 * i + k] = v_f
+        for k in range(3):
+            v_prev[k] = x[3 + k]
         kf_predict(x, P, a, dt, q_diag)
     kf_measurements(R, r_feet, rdot, w_feet, omega, trust, par[21], par[22], par[17], par[18],
                     par[19], par[20], y, r)
     kf_update(x, P, y, r, idx_a, idx_b, work)
+    if predict and par[26] > 0.0:
+        alpha = dt / (par[26] + dt)
+        for k in range(3):
+            a_lp[k] += alpha * ((x[3 + k] - v_prev[k]) / dt - a_lp[k])
     # output
     ok = True
     for k in range(3):
