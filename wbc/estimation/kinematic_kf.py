@@ -188,12 +188,12 @@ class KinematicKalmanEstimator:
                             pv[2], pv[3], self._g_gen, self._par, self._ints, self._chains,
                             self.contact, self._buffers.buf, self._buffers.offsets, q, v)
         if not ok:
-            raise NonFiniteEstimate(t, type(self).__name__, _bad_input(readings, tau))
+            raise NonFiniteEstimate(t, type(self).__name__, _bad_input(readings, plan, tau))
         self._t_prev = t
         return models.State(t, q, v)
 
 
-def _bad_input(readings: models.SensorReadings, tau: np.ndarray) -> str:
+def _bad_input(readings: models.SensorReadings, plan: np.ndarray, tau: np.ndarray) -> str:
     """Which input was not finite (for the error message)."""
     for name in ("q_joints", "v_joints", "imu_angular_velocity_in_imu",
                  "imu_specific_force_in_imu", "imu_orientation_xyzw", "foot_force_normal"):
@@ -202,6 +202,8 @@ def _bad_input(readings: models.SensorReadings, tau: np.ndarray) -> str:
             return f"readings.{name} has NaN/Inf"
     if not math.isfinite(readings.t):
         return "readings.t is not finite"
+    if not np.all(np.isfinite(plan)):
+        return "planned_stance has NaN/Inf"
     if not np.all(np.isfinite(tau)):
         return "tau_joints has NaN/Inf"
     return "the filter diverged"

@@ -74,6 +74,14 @@ def _block(buf: np.ndarray, off: np.ndarray, k: int) -> np.ndarray:
 
 
 @numba.njit(**NJIT)
+def _finite(a: np.ndarray) -> bool:
+    for x in a:
+        if not math.isfinite(x):
+            return False
+    return True
+
+
+@numba.njit(**NJIT)
 def gyro_still_bias(cal: np.ndarray, gyro: np.ndarray, f: np.ndarray, g: float,
                     still_rate: float, still_accel: float, bias: np.ndarray) -> None:
     """Start-up gyro calibration: ``b̂`` = the mean gyro over the still samples so far.
@@ -107,6 +115,7 @@ def estimator_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.nda
     the origin (``r_i`` = ``p0..p3``; ``J_i``, ``ṙ_i`` by :func:`state_terms` at a zero
     base velocity; ``w_i = Σ_c J_ang[:, c] v_c`` over the foot's chain). Writes
     ``q_out = [p_base_world, quat, q_joints]``, ``v_out = [Rᵀ v_base_world, ω, v_joints]``.
+    A non-finite input returns False at once, leaving the state as it was.
     """
     nv = v_out.shape[0]
     x = _block(buf, off, 0)
@@ -131,6 +140,11 @@ def estimator_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.nda
     leg_cols = ints[2 * m_rows + 4:].reshape((4, n_max))
     predict, use_ahrs, has_plan = flags[0] != 0, flags[1] != 0, flags[2] != 0
     use_force, use_torque = flags[3] != 0, flags[4] != 0
+    if not (_finite(gyro) and _finite(f_imu) and _finite(fn) and _finite(q_joints)
+            and _finite(v_joints) and (not use_ahrs or _finite(quat_meas))
+            and (not has_plan or _finite(plan)) and (not use_torque or _finite(tau))
+            and math.isfinite(dt)):
+        return False  # the state is left as it was
     # leg kinematics relative to the base
     for k in range(3):
         r_feet[0, k], r_feet[1, k], r_feet[2, k], r_feet[3, k] = p0[k], p1[k], p2[k], p3[k]
