@@ -1,8 +1,9 @@
 """Open-loop evaluation of an estimator: run it beside a controller, compare with the truth.
 
 ``EstimatorObserver`` wraps a controller (which keeps using whatever state it uses, e.g.
-the ground truth) and feeds every tick's readings to an estimator; :func:`compare` turns
-the records into the errors the estimator is judged by.
+the ground truth) and feeds every tick's readings to an estimator; :func:`replay` feeds
+the same ticks to other estimators; :func:`compare` turns the records into the errors
+the estimator is judged by.
 """
 
 from __future__ import annotations
@@ -17,7 +18,32 @@ from quadwbc import models
 from quadwbc.wbc.estimation.estimator import StateEstimator
 
 
-class EstimatorObserver:
+class EstimatorRecord:
+    """Per tick: time, estimate, truth, estimated and true contact, update time."""
+
+    def __init__(self):
+        self.t, self.truth, self.estimate, self.contact_est, self.contact_true = [], [], [], [], []
+        self.update_time_s: list[float] = []
+
+    def feed(self, estimator: StateEstimator, readings: models.SensorReadings,
+             plan: np.ndarray | None, tau: np.ndarray | None,
+             true_contact: np.ndarray | None) -> models.State:
+        """Update ``estimator`` (timed) and record the result."""
+        t0 = time.perf_counter()
+        est = estimator.update(readings, plan, tau)
+        self.update_time_s.append(time.perf_counter() - t0)
+        self.t.append(readings.t)
+        self.estimate.append(est)
+        self.truth.append(readings.ground_truth)
+        c = getattr(estimator, "contact", None)
+        if c is not None:
+            self.contact_est.append(np.array(c, bool))
+        if true_contact is not None:
+            self.contact_true.append(np.array(true_contact, bool))
+        return est
+
+
+class EstimatorObserver(EstimatorRecord):
     """A ``models.Controller`` that calls ``controller`` and records ``estimator`` beside it.
 
     Args:
@@ -26,44 +52,53 @@ class EstimatorObserver:
         planned_stance: ``t -> (4,)`` stance in [0, 1] of the gait schedule, or None.
         true_contact: ``() -> (4,)`` bool true contact at the reading (e.g. the
             simulator's ``contact_flags``), or None (not recorded).
+        keep_inputs: Keep every tick's ``(readings, plan, tau, true_contact)`` in
+            ``inputs``, to :func:`replay` other estimators on the same run.
 
     The estimator gets the previous command's feed-forward torques as ``tau_joints``.
     """
 
     def __init__(self, controller: models.Controller, estimator: StateEstimator,
                  planned_stance: Callable[[float], np.ndarray] | None = None,
-                 true_contact: Callable[[], np.ndarray] | None = None):
+                 true_contact: Callable[[], np.ndarray] | None = None,
+                 keep_inputs: bool = False):
         self.controller = controller
         self.estimator = estimator
         self.planned_stance = planned_stance
         self.true_contact = true_contact
+        self.keep_inputs = keep_inputs
         self.reset()
 
     def reset(self) -> None:
         """Reset both and clear the records."""
+        EstimatorRecord.__init__(self)
         self.controller.reset()
         self.estimator.reset()
         self._tau = None
-        self.t, self.truth, self.estimate, self.contact_est, self.contact_true = [], [], [], [], []
-        self.update_time_s: list[float] = []
+        self.inputs: list[tuple] = []
 
     def __call__(self, t: float, readings: models.SensorReadings) -> models.Command:
         """Estimate (timed), record, then the controller's command."""
         plan = None if self.planned_stance is None else self.planned_stance(t)
-        t0 = time.perf_counter()
-        est = self.estimator.update(readings, plan, self._tau)
-        self.update_time_s.append(time.perf_counter() - t0)
-        self.t.append(t)
-        self.estimate.append(est)
-        self.truth.append(readings.ground_truth)
-        c = getattr(self.estimator, "contact", None)
-        if c is not None:
-            self.contact_est.append(np.array(c, bool))
-        if self.true_contact is not None:
-            self.contact_true.append(np.array(self.true_contact(), bool))
+        contact = None if self.true_contact is None else np.array(self.true_contact(), bool)
+        if self.keep_inputs:
+            self.inputs.append((readings, plan, self._tau, contact))
+        self.feed(self.estimator, readings, plan, self._tau, contact)
         cmd = self.controller(t, readings)
-        self._tau = np.asarray(cmd.tau if isinstance(cmd, models.Command) else cmd, float)
+        self._tau = np.array(cmd.tau if isinstance(cmd, models.Command) else cmd, float)
         return cmd
+
+
+def replay(inputs: list[tuple], estimator: StateEstimator) -> EstimatorRecord:
+    """Feed recorded ``(readings, plan, tau, true_contact)`` ticks to ``estimator``.
+
+    Open loop, so this equals running ``estimator`` in the observer of the same run.
+    """
+    estimator.reset()
+    rec = EstimatorRecord()
+    for readings, plan, tau, contact in inputs:
+        rec.feed(estimator, readings, plan, tau, contact)
+    return rec
 
 
 def _roll_pitch(quat: np.ndarray) -> np.ndarray:
@@ -101,7 +136,7 @@ class EstimatorErrors:
     update_median_us: float
 
 
-def compare(observer: EstimatorObserver, skip_s: float = 0.0) -> EstimatorErrors:
+def compare(observer: EstimatorRecord, skip_s: float = 0.0) -> EstimatorErrors:
     """The errors of ``observer``'s records, leaving out the first ``skip_s`` seconds."""
     t = np.asarray(observer.t)
     keep = t >= t[0] + skip_s
