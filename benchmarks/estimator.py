@@ -30,13 +30,12 @@ from quadwbc.models.kinematics import leg_length
 from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.sim.app.scenario import build_scenario
 from quadwbc.sim.run import run
-from quadwbc.wbc.contact_schedule import ContactBlender
 from quadwbc.wbc.estimation import (
     EstimatorSettings,
     GroundTruthEstimator,
     KinematicKalmanEstimator,
 )
-from quadwbc.wbc.estimation.evaluation import EstimatorObserver
+from quadwbc.wbc.estimation.evaluation import EstimatorObserver, planned_stance_of
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
 
@@ -105,13 +104,8 @@ def record(name: str, duration: float):
     opt = ScenarioOptions(robot=name, speed=(speed, 0.0, 0.0), duration=duration)
     sc = build_scenario(opt)
     ref = sc.reference
-    blender = ContactBlender(ref.t, ref.contact, float(ref.period), 0.0)
-
-    def planned(t):
-        blender.update(t)
-        return blender.stance.astype(float)
-
-    obs = EstimatorObserver(sc.controller, GroundTruthEstimator(), planned, keep_inputs=True)
+    obs = EstimatorObserver(sc.controller, GroundTruthEstimator(), planned_stance_of(ref),
+                            keep_inputs=True)
     run(sc.simulator, obs, duration, opt.control_dt, progress=False)
     return robot, obs.inputs
 

@@ -27,13 +27,17 @@ from quadwbc import models, sim
 from quadwbc.models.kinematics import leg_length
 from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.sim.app.scenario import build_scenario
-from quadwbc.wbc.contact_schedule import ContactBlender
 from quadwbc.wbc.estimation import (
     ContactFusionSettings,
     EstimatorSettings,
     KinematicKalmanEstimator,
 )
-from quadwbc.wbc.estimation.evaluation import EstimatorObserver, compare, replay
+from quadwbc.wbc.estimation.evaluation import (
+    EstimatorObserver,
+    compare,
+    planned_stance_of,
+    replay,
+)
 
 VARIANTS = {
     "KF + Mahony (default)": EstimatorSettings(),
@@ -67,17 +71,12 @@ def run_case(name: str, sensors: str, duration: float, seed: int):
     opt = ScenarioOptions(robot=name, speed=(speed, 0.0, 0.0), duration=duration, seed=seed)
     sc = build_scenario(opt)
     ref, s = sc.reference, sc.simulator
-    blender = ContactBlender(ref.t, ref.contact, float(ref.period), 0.0)
-
-    def planned(t):
-        blender.update(t)
-        return blender.stance.astype(float)
-
     def true_contact():
         return s.contact_flags & (sim.SensorSuite.true_normal_forces(s) > 0)
 
     est = KinematicKalmanEstimator(robot, VARIANTS["KF + Mahony (default)"])
-    obs = EstimatorObserver(sc.controller, est, planned, true_contact, keep_inputs=True)
+    obs = EstimatorObserver(sc.controller, est, planned_stance_of(ref), true_contact,
+                            keep_inputs=True)
     suite = sim.SensorSuite.realistic(robot, seed=seed) if sensors == "realistic" else None
     t0 = time.perf_counter()
     log = sim.run(s, obs, duration, opt.control_dt, progress=False, sensors=suite)

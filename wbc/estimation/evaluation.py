@@ -15,7 +15,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from quadwbc import models
+from quadwbc.wbc.contact_schedule import ContactBlender
 from quadwbc.wbc.estimation.estimator import StateEstimator
+
+
+def planned_stance_of(reference) -> Callable[[float], np.ndarray]:
+    """``t -> (4,)`` the stance flags (0/1) of a ``trajopt.Reference``'s contact schedule."""
+    blender = ContactBlender(reference.t, reference.contact, float(reference.period), 0.0)
+
+    def planned(t: float) -> np.ndarray:
+        blender.update(t)
+        return blender.stance.astype(float)
+
+    return planned
 
 
 class EstimatorRecord:

@@ -5,8 +5,7 @@ import warnings
 from quadwbc import sim, wbc
 from quadwbc.sim.app.scenario import auto_physics_dt
 from quadwbc.sim.terrain import Flat
-from quadwbc.wbc.contact_schedule import ContactBlender
-from quadwbc.wbc.estimation.evaluation import EstimatorObserver
+from quadwbc.wbc.estimation.evaluation import EstimatorObserver, planned_stance_of
 
 
 def observe(robot, reference, duration, estimator, sensors=None, log_path=None):
@@ -21,15 +20,9 @@ def observe(robot, reference, duration, estimator, sensors=None, log_path=None):
         s = sim.Simulator(robot, surface="hard",
                           physics_dt=auto_physics_dt(robot, Flat(), "hard", 1e-3))
     s.reset(reference.q[0], reference.v[0], t=float(reference.t[0]))
-    blender = ContactBlender(reference.t, reference.contact, float(reference.period), 0.0)
-
-    def planned(t):
-        blender.update(t)
-        return blender.stance.astype(float)
-
     def true_contact():
         return s.contact_flags & (sim.SensorSuite.true_normal_forces(s) > 0)
 
-    obs = EstimatorObserver(controller, estimator, planned, true_contact)
+    obs = EstimatorObserver(controller, estimator, planned_stance_of(reference), true_contact)
     log = sim.run(s, obs, duration, 1e-3, progress=False, sensors=sensors, log_path=log_path)
     return obs, log

@@ -4,11 +4,13 @@ import dataclasses
 import math
 
 import numpy as np
+import pinocchio as pin
 import pytest
 from estimation_runs import observe
 
 from quadwbc import models, wbc
 from quadwbc.models import SensorReadings, State
+from quadwbc.sim import Log
 from quadwbc.wbc import MissingGroundTruth, WBCConfigError
 from quadwbc.wbc.estimation import (
     ContactFusionSettings,
@@ -68,8 +70,6 @@ def test_kalman_estimator_returns_the_project_state_layout(robot):
 
 
 def _lowest_foot(robot):
-    import pinocchio as pin
-
     d = robot.new_data()
     pin.framesForwardKinematics(robot.model, d, robot.q_nominal)
     return min(d.oMf[f].translation[2] for f in robot.foot_frame_ids)
@@ -133,8 +133,6 @@ def test_non_finite_estimate_stops_the_run_and_keeps_the_log(robot, tmp_path):
     path = tmp_path / "run"
     with pytest.raises(NonFiniteEstimate):
         observe(robot, wbc.standing_reference(robot), 1.0, _NanAfter(), log_path=path)
-    from quadwbc.sim import Log
-
     log = Log.load(next(tmp_path.iterdir()))
     assert log.metadata["stop_reason"].startswith("error: NonFiniteEstimate: wbc: NanAfter "
                                                   "estimate at t = 0.05")
