@@ -95,8 +95,10 @@ class KinematicKalmanEstimator:
             leg_cols[i, :len(c)] = c
         idx_a, idx_b = measurement_indices()
         self._ints = np.concatenate([idx_a, idx_b, leg_n, leg_cols.ravel()])
+        # views into Pinocchio's data (fixed storage: they follow every update)
         self._p_views = [self.data.oMf[f].translation for f in robot.foot_frame_ids]
-        self._g_gen = np.zeros(nv)
+        self._J_view = self.data.J
+        self._g_view = self.data_g.g
         self._par = _params(robot, settings)
         self._buffers = b = TickBuffers(nv)
         self.x, self.P, self.gyro_bias = b.x, b.P, b.bias
@@ -167,7 +169,7 @@ class KinematicKalmanEstimator:
             qg = self._q_g
             qg[3:7] = self._quat
             qg[7:] = qj
-            self._g_gen[:] = pin.computeGeneralizedGravity(m, self.data_g, qg)
+            pin.computeGeneralizedGravity(m, self.data_g, qg)  # into data_g.g
             tau = tau_joints if type(tau_joints) is np.ndarray and tau_joints.dtype == _F64 \
                 else np.asarray(tau_joints, float)
         else:
@@ -184,8 +186,8 @@ class KinematicKalmanEstimator:
         pv = self._p_views
         ok = estimator_tick(dt, flags, readings.imu_angular_velocity_in_imu,
                             readings.imu_specific_force_in_imu, readings.imu_orientation_xyzw,
-                            readings.foot_force_normal, plan, tau, qj, vj, d.J, pv[0], pv[1],
-                            pv[2], pv[3], self._g_gen, self._par, self._ints, self._chains,
+                            readings.foot_force_normal, plan, tau, qj, vj, self._J_view, pv[0],
+                            pv[1], pv[2], pv[3], self._g_view, self._par, self._ints, self._chains,
                             self.contact, self._buffers.buf, self._buffers.offsets, q, v)
         if not ok:
             raise NonFiniteEstimate(t, type(self).__name__, _bad_input(readings, plan, tau))
