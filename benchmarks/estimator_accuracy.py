@@ -97,7 +97,7 @@ def main() -> None:
     print(f"{args.duration:g} s trot per robot; criteria: v RMS <= 0.05 m/s, roll/pitch <= 1 deg, "
           "|z error| <= 1 cm, contact >= 98 %")
     head = (f"{'robot':<9}{'sensors':<10}{'estimator':<31}{'v RMS':>7}{'v max':>7}{'rp max':>7}"
-            f"{'rp RMS':>7}{'|dz|max':>8}{'drift':>7}{'contact':>8}  pass")
+            f"{'rp RMS':>7}{'|dz| max':>10}{'drift':>9}{'contact':>8}  pass")
     for name in args.robots:
         for sensors in args.sensors:
             robot, speed, log, wall, rows, slip = run_case(name, sensors, args.duration,
@@ -112,8 +112,8 @@ def main() -> None:
                     ("z" if ok[2] else "-") + ("c" if ok[3] else "-")
                 print(f"{name:<9}{sensors:<10}{label:<31}{e.velocity_rms:7.3f}"
                       f"{e.velocity_max:7.3f}{e.roll_pitch_max_deg:7.2f}"
-                      f"{e.roll_pitch_rms_deg:7.2f}{1e3 * e.height_error_max:6.1f}mm"
-                      f"{1e3 * e.height_drift:5.1f}mm{100 * e.contact_agreement:7.2f}%  {flags}")
+                      f"{e.roll_pitch_rms_deg:7.2f}{1e3 * e.height_error_max:8.1f}mm"
+                      f"{1e3 * e.height_drift:7.1f}mm{100 * e.contact_agreement:7.2f}%  {flags}")
             d = dataclasses.asdict(rows[0][1])
             print(f"  (default estimator update in the run: median {d['update_median_us']:.1f} us)")
 

@@ -8,7 +8,8 @@ from quadwbc.sim.terrain import Flat
 from quadwbc.wbc.estimation.evaluation import EstimatorObserver, planned_stance_of
 
 
-def observe(robot, reference, duration, estimator, sensors=None, log_path=None):
+def observe(robot, reference, duration, estimator, sensors=None, log_path=None,
+            keep_inputs=False):
     """``(observer, log)`` of a run of the WBC on hard flat ground at 1 kHz.
 
     The estimator gets the reference's stance flags and the last command's torques; the
@@ -23,6 +24,7 @@ def observe(robot, reference, duration, estimator, sensors=None, log_path=None):
     def true_contact():
         return s.contact_flags & (sim.SensorSuite.true_normal_forces(s) > 0)
 
-    obs = EstimatorObserver(controller, estimator, planned_stance_of(reference), true_contact)
+    obs = EstimatorObserver(controller, estimator, planned_stance_of(reference), true_contact,
+                            keep_inputs)
     log = sim.run(s, obs, duration, 1e-3, progress=False, sensors=sensors, log_path=log_path)
     return obs, log

@@ -12,7 +12,7 @@ from quadwbc import models, sim, wbc
 from quadwbc.trajopt.gait import GaitSchedule
 from quadwbc.trajopt.heuristic import HeuristicOptions, generate
 from quadwbc.wbc.estimation import EstimatorSettings, KinematicKalmanEstimator
-from quadwbc.wbc.estimation.evaluation import compare
+from quadwbc.wbc.estimation.evaluation import compare, replay
 
 
 @pytest.fixture(scope="module")
@@ -22,7 +22,7 @@ def robot():
 
 def test_standing_robot_reads_zero_velocity_and_constant_height(robot):
     est = KinematicKalmanEstimator(robot)
-    obs, _ = observe(robot, wbc.standing_reference(robot), 2.0, est)
+    obs, _ = observe(robot, wbc.standing_reference(robot), 2.0, est, keep_inputs=True)
     v = np.array([s.v[:3] for s in obs.estimate])
     z = np.array([s.q[2] for s in obs.estimate])
     z_true = np.array([s.q[2] for s in obs.truth])
@@ -30,6 +30,11 @@ def test_standing_robot_reads_zero_velocity_and_constant_height(robot):
     assert np.ptp(z[100:]) < 1e-3  # m
     assert np.max(np.abs(z - z_true)) < 5e-3
     assert all(c.all() for c in obs.contact_est[10:])
+    # replaying the recorded ticks into a fresh estimator gives the same estimates
+    again = replay(obs.inputs, KinematicKalmanEstimator(robot))
+    for a, b in zip(again.estimate, obs.estimate):
+        np.testing.assert_array_equal(a.q, b.q)
+        np.testing.assert_array_equal(a.v, b.v)
 
 
 @pytest.mark.parametrize("sensors", ["ideal", "realistic"])
