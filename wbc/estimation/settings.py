@@ -129,7 +129,7 @@ class EstimatorSettings:
     accel_process_std: float = 0.2
     foot_process_std: float = 0.002
     kinematic_position_std: float = 0.002
-    kinematic_velocity_std: float = 0.05
+    kinematic_velocity_std: float = 0.3
     foot_height_std: float | None = 0.005
     ground_height: float = 0.0
     distrust_gain: float = 1e3
