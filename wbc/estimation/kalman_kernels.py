@@ -50,8 +50,8 @@ def kf_update(x: np.ndarray, P: np.ndarray, y: np.ndarray, r: np.ndarray,
     ``b_j < 0`` means the row is ``x[a_j]`` alone; ``r_j <= 0`` skips the row. The rows
     are independent, so the batch update ``K = P Hᵀ (H P Hᵀ + R)⁻¹``, ``x += K (y - H x)``,
     ``P = (I - K H) P`` equals these scalar updates in sequence: per row ``u = P hᵀ``,
-    ``s = h u + r``, ``x += u (y - h x) / s``, ``P -= u uᵀ / s`` (the upper triangle,
-    mirrored: ``P`` stays exactly symmetric).
+    ``s = h u + r``, ``x += u (y - h x) / s``, ``P -= u uᵀ / s`` (each entry as
+    ``(u_i u_k) / s``, so ``P`` stays exactly symmetric).
     """
     n = x.shape[0]
     for j in range(y.shape[0]):
@@ -59,24 +59,23 @@ def kf_update(x: np.ndarray, P: np.ndarray, y: np.ndarray, r: np.ndarray,
             continue
         a, b = idx_a[j], idx_b[j]
         if b >= 0:
-            for i in range(n):
-                work[i] = P[i, a] - P[i, b]
+            for i in range(n):  # P symmetric: rows a, b (contiguous) are its columns
+                work[i] = P[a, i] - P[b, i]
             s = work[a] - work[b] + r[j]
             innov = y[j] - (x[a] - x[b])
         else:
             for i in range(n):
-                work[i] = P[i, a]
+                work[i] = P[a, i]
             s = work[a] + r[j]
             innov = y[j] - x[a]
         g = innov / s
+        inv_s = 1.0 / s
         for i in range(n):
             x[i] += work[i] * g
         for i in range(n):
-            ui = work[i] / s
-            for k in range(i, n):
-                pik = P[i, k] - ui * work[k]
-                P[i, k] = pik
-                P[k, i] = pik
+            ui = work[i]
+            for k in range(n):  # (u_i u_k) / s: the same number for (i, k) and (k, i)
+                P[i, k] -= (ui * work[k]) * inv_s
 
 
 def measurement_indices() -> tuple[np.ndarray, np.ndarray]:
