@@ -2,8 +2,9 @@
 
 A 2 s trot per robot (``quad sim``'s wiring, WBC on the truth) is recorded with
 ``wbc.estimation.evaluation.EstimatorObserver(keep_inputs=True)``; then every estimator
-is fed the same ticks, interleaved tick by tick (so machine load hits all alike),
-``--passes`` times. Contenders:
+is fed the same ticks, one estimator over all ticks after the other (as a controller
+calls one estimator per tick), ``--passes`` times with the order rotated (so machine load
+hits all alike). Contenders:
 
 * ``KF (default)``: ``KinematicKalmanEstimator`` with the planned stance and the joint
   torques (Pinocchio joint Jacobians + frame placements + generalized gravity, then one
@@ -129,16 +130,15 @@ def main() -> None:
         }
         times = {k: [] for k in contenders}
         order = list(contenders)
-        for _ in range(args.passes):
-            for est, _ in contenders.values():
+        for p in range(args.passes):  # each pass: every contender over all ticks, rotated
+            for label in order[p % len(order):] + order[:p % len(order)]:
+                est, with_tau = contenders[label]
                 est.reset()
-            for k, (readings, plan, tau, _) in enumerate(inputs):
-                for label in order[k % len(order):] + order[:k % len(order)]:
-                    est, with_tau = contenders[label]
+                for readings, plan, tau, _ in inputs:
                     t0 = time.perf_counter_ns()
                     est.update(readings, plan, tau if with_tau else None)
                     times[label].append(time.perf_counter_ns() - t0)
-        us = {k: np.asarray(ts[len(inputs) // 10:]) / 1e3 for k, ts in times.items()}  # warm
+        us = {k: np.asarray(ts) / 1e3 for k, ts in times.items()}
         base = np.median(us["KF (default)"])
         for label, ts in us.items():
             print(f"{name:<10}{label:<18}{np.median(ts):10.1f}{np.percentile(ts, 99):9.1f}"
