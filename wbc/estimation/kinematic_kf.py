@@ -120,8 +120,22 @@ class KinematicKalmanEstimator:
         self._quat[3] = 1.0
         self.contact[:] = False
 
+    def _check_readings(self, readings: models.SensorReadings) -> None:
+        """Each array the compiled tick reads is float64 of its shape (checked once)."""
+        nj = self.robot.nj
+        for name, n in (("q_joints", nj), ("v_joints", nj), ("imu_angular_velocity_in_imu", 3),
+                        ("imu_specific_force_in_imu", 3), ("imu_orientation_xyzw", 4),
+                        ("foot_force_normal", 4)):
+            x = getattr(readings, name)
+            if not (isinstance(x, np.ndarray) and x.dtype == _F64 and x.shape == (n,)):
+                got = (f"{x.dtype} array of shape {x.shape}" if isinstance(x, np.ndarray)
+                       else type(x).__name__)
+                raise WBCConfigError(f"readings.{name}",
+                                     f"must be a float64 array of shape ({n},), got {got}")
+
     def _initialize(self, readings: models.SensorReadings) -> None:
         """Attitude from the IMU, the lowest foot on the ground, at rest, feet at ``R r_i``."""
+        self._check_readings(readings)
         s = self.settings
         if s.attitude == "ahrs":
             self._quat[:] = readings.imu_orientation_xyzw
@@ -149,6 +163,8 @@ class KinematicKalmanEstimator:
 
         Raises:
             NonFiniteEstimate: The estimate is not finite (names the non-finite reading).
+            WBCConfigError: At the first update after a reset, a reading that is not a
+                float64 array of its shape.
         """
         m, d = self.model, self.data
         qj, vj = readings.q_joints, readings.v_joints

@@ -97,6 +97,16 @@ def test_non_finite_reading_raises_naming_it(robot, field):
         est.update(_readings(robot, t=1e-3, **{field: bad}))
 
 
+def test_wrongly_shaped_reading_one_line(robot):
+    est = KinematicKalmanEstimator(robot)
+    with pytest.raises(WBCConfigError, match=r"readings\.foot_force_normal: must be a float64 "
+                                             r"array of shape \(4,\), got float64 array of "
+                                             r"shape \(3,\)"):
+        est.update(_readings(robot, foot_force_normal=np.zeros(3)))
+    with pytest.raises(WBCConfigError, match=r"readings\.q_joints: .* got list"):
+        est.update(_readings(robot, q_joints=list(robot.q_nominal[7:])))
+
+
 def test_non_finite_torque_raises(robot):
     est = KinematicKalmanEstimator(robot)
     est.update(_readings(robot))
