@@ -110,6 +110,7 @@ class KinematicKalmanEstimator:
         self._flags[1] = settings.attitude == "ahrs"
         self._flags[3] = settings.contact.use_force_sensor
         self._no_plan = np.zeros(4)
+        self._no_quat = np.array([0.0, 0.0, 0.0, 1.0])
         self._no_tau = np.zeros(robot.nj)
         self.reset()
 
@@ -123,9 +124,11 @@ class KinematicKalmanEstimator:
     def _check_readings(self, readings: models.SensorReadings) -> None:
         """Each array the compiled tick reads is float64 of its shape (checked once)."""
         nj = self.robot.nj
-        for name, n in (("q_joints", nj), ("v_joints", nj), ("imu_angular_velocity_in_imu", 3),
-                        ("imu_specific_force_in_imu", 3), ("imu_orientation_xyzw", 4),
-                        ("foot_force_normal", 4)):
+        names = [("q_joints", nj), ("v_joints", nj), ("imu_angular_velocity_in_imu", 3),
+                 ("imu_specific_force_in_imu", 3), ("foot_force_normal", 4)]
+        if self.settings.attitude == "ahrs":  # else the orientation is not read (may be None)
+            names.append(("imu_orientation_xyzw", 4))
+        for name, n in names:
             x = getattr(readings, name)
             if not (isinstance(x, np.ndarray) and x.dtype == _F64 and x.shape == (n,)):
                 got = (f"{x.dtype} array of shape {x.shape}" if isinstance(x, np.ndarray)
@@ -200,24 +203,29 @@ class KinematicKalmanEstimator:
         q = np.empty(self._nq)
         v = np.empty(self._nv)
         pv = self._p_views
+        quat_meas = readings.imu_orientation_xyzw if flags[1] else self._no_quat
         ok = estimator_tick(dt, flags, readings.imu_angular_velocity_in_imu,
-                            readings.imu_specific_force_in_imu, readings.imu_orientation_xyzw,
+                            readings.imu_specific_force_in_imu, quat_meas,
                             readings.foot_force_normal, plan, tau, qj, vj, self._J_view, pv[0],
                             pv[1], pv[2], pv[3], self._g_view, self._par, self._ints, self._chains,
                             self.contact, self._buffers.buf, self._buffers.offsets, q, v)
         if not ok:
-            raise NonFiniteEstimate(t, type(self).__name__, _bad_input(readings, plan, tau))
+            raise NonFiniteEstimate(t, type(self).__name__,
+                                    _bad_input(readings, plan, tau, quat_meas))
         self._t_prev = t
         return models.State(t, q, v)
 
 
-def _bad_input(readings: models.SensorReadings, plan: np.ndarray, tau: np.ndarray) -> str:
+def _bad_input(readings: models.SensorReadings, plan: np.ndarray, tau: np.ndarray,
+               quat: np.ndarray) -> str:
     """Which input was not finite (for the error message)."""
     for name in ("q_joints", "v_joints", "imu_angular_velocity_in_imu",
-                 "imu_specific_force_in_imu", "imu_orientation_xyzw", "foot_force_normal"):
+                 "imu_specific_force_in_imu", "foot_force_normal"):
         x = np.asarray(getattr(readings, name), float)
         if not np.all(np.isfinite(x)):
             return f"readings.{name} has NaN/Inf"
+    if not np.all(np.isfinite(quat)):
+        return "readings.imu_orientation_xyzw has NaN/Inf"
     if not math.isfinite(readings.t):
         return "readings.t is not finite"
     if not np.all(np.isfinite(plan)):

@@ -97,6 +97,20 @@ def test_non_finite_reading_raises_naming_it(robot, field):
         est.update(_readings(robot, t=1e-3, **{field: bad}))
 
 
+def test_complementary_attitude_does_not_read_the_orientation(robot):
+    """An IMU with gyro + accelerometer only (orientation None or NaN) is enough."""
+    est = KinematicKalmanEstimator(robot)
+    a = est.update(_readings(robot, imu_orientation_xyzw=None))
+    b = est.update(_readings(robot, t=1e-3, imu_orientation_xyzw=np.full(4, math.nan)))
+    assert np.all(np.isfinite(a.q)) and np.all(np.isfinite(b.q))
+    ahrs = KinematicKalmanEstimator(robot, EstimatorSettings(attitude="ahrs"))
+    with pytest.raises(WBCConfigError, match=r"readings\.imu_orientation_xyzw: must be"):
+        ahrs.update(_readings(robot, imu_orientation_xyzw=None))
+    ahrs.update(_readings(robot))
+    with pytest.raises(NonFiniteEstimate, match=r"readings\.imu_orientation_xyzw has NaN"):
+        ahrs.update(_readings(robot, t=1e-3, imu_orientation_xyzw=np.full(4, math.nan)))
+
+
 def test_wrongly_shaped_reading_one_line(robot):
     est = KinematicKalmanEstimator(robot)
     with pytest.raises(WBCConfigError, match=r"readings\.foot_force_normal: must be a float64 "
