@@ -113,6 +113,9 @@ class MPCLocomotionController:
         self.wbc = WholeBodyController(
             robot, _mpc_wbc_config(c.mu) if wbc_config is None else wbc_config,
             self.reference, contacts=self.contacts)
+        #: The μ the MPC plans with: the WBC's, with its safety margin (a plan at the full
+        #: assumed μ would slide wherever the true μ is a little lower).
+        self._mu_plan = float(self.wbc.config.mu_effective)
         self.diagnostic_names = (*self.wbc.diagnostic_names, *MPC_DIAGNOSTICS)
         self._n_wbc = len(self.wbc.diagnostic_names)
         self._row = np.zeros(len(self.diagnostic_names))
@@ -182,7 +185,7 @@ class MPCLocomotionController:
         r[0] = hp.p_feet_world[0] - x0[3:6]  # the measured CoM now (the plan starts at x_plan)
         plan = self.mpc.solve(MPCInput(x0=x0, x_ref=hp.x_ref, contact=hp.contact,
                                        r_feet_world=r, normals_world=self._normals.copy(),
-                                       mu=self.config.mu))
+                                       mu=self._mu_plan))
         self._forces = np.array(plan.forces_world[0])
         self._plan_states = np.array(plan.states)
         self._plan_forces = np.array(plan.forces_world)

@@ -1,0 +1,137 @@
+"""The MPC controller closed loop, blind, over the whole time each claim needs.
+
+Each run is a ``quad sim`` scenario (``ScenarioOptions``) of solo12 at the 1.5 Hz trot;
+"recovered" means every gait-period mean of the planar velocity within 0.1 m/s of the
+command from 2 s after the push to the end of the run (no drift after).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+from quadwbc import sim
+from quadwbc.sim.app.errors import ScenarioError
+from quadwbc.sim.app.options import ScenarioOptions
+from quadwbc.sim.app.scenario import run_scenario
+from quadwbc.sim.payload import Payload
+
+
+def _heading_velocity(log) -> np.ndarray:
+    out = np.empty((len(log.t), 3))
+    for k, (q, v) in enumerate(zip(log.q, log.v)):
+        R = pin.Quaternion(q[3:7]).matrix()
+        yaw = math.atan2(R[1, 0], R[0, 0])
+        vw = R @ v[:3]
+        c, s = math.cos(yaw), math.sin(yaw)
+        out[k] = (c * vw[0] + s * vw[1], -s * vw[0] + c * vw[1], (R @ v[3:6])[2])
+    return out
+
+
+def _run(**kw):
+    opt = ScenarioOptions(controller="mpc", **kw)
+    res = run_scenario(opt, progress=False)
+    assert res.diverged is None, res.summary.stop_reason
+    log = res.log
+    assert log.t[-1] >= opt.duration - 2e-3
+    terrain = res.scenario.simulator.terrain
+    h_nom = res.scenario.robot.base_height_nominal
+    for q in log.q[::20]:  # no fall: upright and above half the standing height
+        rpy = pin.rpy.matrixToRpy(pin.Quaternion(q[3:7]).matrix())
+        assert abs(rpy[0]) < math.radians(45) and abs(rpy[1]) < math.radians(45)
+        assert q[2] - terrain.height(q[0], q[1]) > 0.5 * h_nom
+    return res, _heading_velocity(log)
+
+
+def _mean_last(res, v, seconds=3.0):
+    t = res.log.t
+    return v[t > t[-1] - seconds].mean(axis=0)
+
+
+def test_trot_tracks_the_speed_and_replans_at_50_hz():
+    res, v = _run(duration=8.0)
+    mean = _mean_last(res, v)
+    assert abs(mean[0] - 0.3) <= 0.03 and abs(mean[1]) <= 0.03
+    log = res.log
+    names = log.diagnostic_names
+    replans = log.diagnostics[-1, names.index("mpc_replans")]
+    assert abs(replans - 50 * 8.0) <= 2
+    assert log.diagnostics[-1, names.index("mpc_fallbacks")] == 0
+
+
+@pytest.mark.parametrize("direction, dv", [((0.0, 1.0), 0.5), ((1.0, 0.0), 1.0)],
+                         ids=["lateral 0.5", "forward 1.0"])
+def test_push_is_recovered_without_drift(direction, dv):
+    """The README's lateral push (Δv 0.5 m/s, which the fixed-reference WBC does not
+    survive) and a forward Δv of 1 m/s; the margins measured by benchmarks/robustness.py:
+    lateral 0.4–0.7 and forward 0.9–1.1 m/s recover."""
+    f = dv * 2.5 / 0.1  # impulse = Δv · m over 0.1 s (solo12: 2.5 kg)
+    res, v = _run(duration=10.0, pushes=(sim.Push(3.0, 0.1, (direction[0] * f,
+                                                             direction[1] * f, 0.0)),))
+    t = res.log.t
+    period = 1.0 / 1.5
+    ts = 5.1
+    while ts + period <= t[-1] + 1e-9:
+        m = (t >= ts) & (t < ts + period)
+        err = np.linalg.norm(v[m, :2].mean(axis=0) - (0.3, 0.0))
+        assert err < 0.1, f"{err:.3f} m/s off the command at t = {ts:.2f} s"
+        ts += period
+
+
+def test_unknown_payload_of_half_the_mass_keeps_the_height():
+    res, _ = _run(duration=8.0, payload=Payload(0.5 * 2.4955))
+    z = res.log.q[res.log.t > 3.0, 2]
+    assert abs(z.mean() - res.scenario.robot.base_height_nominal) <= 0.02
+
+
+def test_blind_20_degree_slope_up_with_the_base_pitched_like_the_ground():
+    res, v = _run(duration=8.0, terrain="slope:slope_deg=20")
+    pitch = [pin.rpy.matrixToRpy(pin.Quaternion(q[3:7]).matrix())[1]
+             for q in res.log.q[res.log.t > 3.0]]
+    assert abs(np.degrees(np.mean(pitch)) + 20.0) < 5.0  # nose up: negative pitch
+    assert _mean_last(res, v)[0] > 0.2
+
+
+def test_yaw_command_is_tracked():
+    res, v = _run(duration=8.0, speed=(0.3, 0.0, 0.5))
+    mean = _mean_last(res, v)
+    assert abs(mean[0] - 0.3) <= 0.03 and abs(mean[2] - 0.5) <= 0.05
+
+
+def test_a_gait_schedule_stand_trot_walk_trot_stand_runs_without_a_fall():
+    """Gait changes with continuous phase and speed changes (a pace, a line support on
+    one side, still falls: see the robustness table)."""
+    res, v = _run(duration=12.0, commands="0:0,0,0:stand;1:0.2,0,0:trot;4:0.2,0,0:walk;"
+                  "7:0.3,0,0:trot;10:0,0,0:stand")
+    log = res.log
+    names = log.diagnostic_names
+    f = log.diagnostics[:, names.index("gait_frequency")]
+    assert f[log.t < 0.9].max() == 0.0 and f[(log.t > 2) & (log.t < 9)].min() > 0
+    # standing at the end: every foot down, at rest
+    assert np.all(log.contact[-50:])
+    assert np.abs(v[-100:, :2]).max() < 0.05
+
+
+@pytest.mark.parametrize("commands, message", [
+    ("0:0,0,0:stand;1:0.3,0,0:gallop", r"unknown gait 'gallop'"),
+    ("0:0,0,0:stand;2:0.3,0,0:trot;1:0,0,0:stand", r"not after the previous step's 2 s"),
+    ("0:0,0,0:stand;1:9,0,0:trot", r"exceeds the legs' reach; allowed 0"),
+])
+def test_bad_schedules_are_refused_before_the_run(commands, message):
+    with pytest.raises(ScenarioError, match=message):
+        run_scenario(ScenarioOptions(controller="mpc", commands=commands, duration=1.0),
+                     progress=False)
+
+
+def test_contradictions_are_refused(tmp_path):
+    with pytest.raises(ScenarioError, match=r"--commands needs --controller mpc"):
+        ScenarioOptions(controller="wbc", commands="0:0,0,0:stand")
+    ref = tmp_path / "ref.npz"
+    from quadwbc import models
+    from quadwbc.wbc import standing_reference
+    standing_reference(models.load("solo12")).save(ref)
+    with pytest.raises(ScenarioError, match=r"--reference cannot be used with --controller mpc"):
+        ScenarioOptions(controller="mpc", reference_path=str(ref))
