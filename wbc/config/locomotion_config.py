@@ -32,6 +32,12 @@ class LocomotionConfig:
             (the desired heading is integrated from the commanded yaw rate).
         max_position_error: Largest planar distance of the desired from the measured
             base position [m] (integrated from the commanded velocity).
+        clearance_per_leg_length: Swing apex above the higher of lift-off and target, per
+            leg length (blind: a riser the feet have not felt must be cleared).
+        touchdown_speed: Downward foot speed at a planned touchdown and at the start of the
+            search below it [m/s] (``trajopt.mpc.SwingPlanner``), > 0.
+        search_depth_per_leg_length: Deepest search below the felt ground past a planned
+            touchdown, per leg length (a blind step down).
         late_touchdown: Keep a foot whose planned stance has begun in swing (searching
             downward) until its contact switch closes, for at most this fraction of the
             swing duration; 0: trust the schedule.
@@ -49,7 +55,10 @@ class LocomotionConfig:
     max_yaw_acceleration: float = 3.0
     max_heading_error: float = 0.2
     max_position_error: float = 0.05
-    late_touchdown: float = 0.5
+    clearance_per_leg_length: float = 0.25
+    touchdown_speed: float = 0.4
+    search_depth_per_leg_length: float = 0.3
+    late_touchdown: float = 0.8
 
     def __post_init__(self):
         if not (_positive(self.mpc_rate_hz) and 10.0 <= self.mpc_rate_hz <= 1000.0):
@@ -63,7 +72,8 @@ class LocomotionConfig:
         if not (isinstance(self.blend_time, (int, float)) and 0 <= self.blend_time < 0.2):
             raise WBCConfigError("blend_time", f"{self.blend_time!r}; allowed: 0 to 0.2 s")
         for name in ("max_acceleration", "max_yaw_acceleration", "max_heading_error",
-                     "max_position_error"):
+                     "max_position_error", "clearance_per_leg_length", "touchdown_speed",
+                     "search_depth_per_leg_length"):
             if not _positive(getattr(self, name)):
                 raise WBCConfigError(name, f"{getattr(self, name)!r}; allowed: a rate > 0")
         if not (isinstance(self.late_touchdown, (int, float))

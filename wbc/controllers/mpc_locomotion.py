@@ -30,13 +30,14 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc.models import Command, Robot, SensorReadings
-from quadwbc.models.kinematics import foot_positions
+from quadwbc.models.kinematics import foot_positions, leg_length
 from quadwbc.trajopt.mpc import (
     CommandSource,
     ConvexMPC,
     MPCInput,
     MPCSettings,
     OnlinePlanner,
+    SwingPlanner,
     rigid_body_model,
     srbd_state,
 )
@@ -60,6 +61,13 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      a[0] * b[1] - a[1] * b[0]])
 
 
+#: The MPC's state weights under the WBC, ``[Θ, p, ω, v]``: Di Carlo et al. 2018's, with
+#: roll and pitch 100× (25) and roll/pitch rates 0.5. With the original 0.25 (their
+#: Cheetah 3 scaling; here forces are scaled by the weight inside the QP) the solo12 trot
+#: rolled ±9.9° and pitched −16°; with these ±0.8° and −0.4° at the same speed.
+LOCOMOTION_STATE_WEIGHTS = (25.0, 25.0, 10.0, 2.0, 2.0, 50.0, 0.5, 0.5, 0.3, 0.2, 0.2, 0.1)
+
+
 def _mpc_wbc_config(mu: float) -> WBCConfig:
     """The WBC settings under an MPC: the planner chooses footholds, the MPC the forces."""
     return WBCConfig(mu=mu, foothold_kp=0.0, foothold_kv=0.0, w_force=10.0, w_posture=1e-4,
@@ -78,7 +86,8 @@ class MPCLocomotionController:
         commands: A ``trajopt.mpc.CommandSource`` (``t -> VelocityCommand``): a
             ``CommandSchedule``, a ``CallbackCommandSource`` or any callable object.
         config: The composition's settings (MPC rate, assumed μ, ramps, late touchdowns).
-        mpc_settings: The MPC QP's settings (horizon, weights, solver).
+        mpc_settings: The MPC QP's settings (horizon, weights, solver; default: the
+            defaults with :data:`LOCOMOTION_STATE_WEIGHTS`).
         wbc_config: The WBC's settings (default: footholds and forces left to the planner
             and the MPC, μ from ``config``).
         estimator: State estimator (``update(readings, planned_stance, tau_joints) ->
@@ -100,7 +109,8 @@ class MPCLocomotionController:
                                  "source (t -> trajopt.mpc.VelocityCommand)")
         self.robot = robot
         self.config = c = LocomotionConfig() if config is None else config
-        self.mpc_settings = MPCSettings() if mpc_settings is None else mpc_settings
+        self.mpc_settings = (MPCSettings(weights_state=LOCOMOTION_STATE_WEIGHTS)
+                             if mpc_settings is None else mpc_settings)
         self.body = rigid_body_model(robot)
         self.mpc = ConvexMPC(self.body, self.mpc_settings, tuple(robot.gravity))
         self.source = commands
@@ -128,6 +138,10 @@ class MPCLocomotionController:
                                      max_acceleration=c.max_acceleration,
                                      max_yaw_acceleration=c.max_yaw_acceleration,
                                      p_feet_world=self._p_feet0, t0=self.t0)
+        L = leg_length(self.robot)
+        self.planner.swing = SwingPlanner(
+            c.clearance_per_leg_length * L, touchdown_speed=c.touchdown_speed,
+            search_depth=c.search_depth_per_leg_length * L)
         self.contacts = SensedContacts(self.planner.scheduler, c.blend_time, c.late_touchdown)
         self.planner.contacts = self.contacts
 
