@@ -135,7 +135,11 @@ def evaluate(case: Case, robot_name: str, controller: str) -> dict:
             kw.pop("assumed_mu", None)
     opt = ScenarioOptions(**kw)
     t0 = time.perf_counter()
-    res = run_scenario(opt, progress=False)
+    try:
+        res = run_scenario(opt, progress=False)
+    except Exception as exc:  # e.g. no heuristic reference at that speed: the case fails
+        return {"ok": False, "detail": f"{type(exc).__name__}: {str(exc)[:60]}",
+                "wall_s": time.perf_counter() - t0}
     wall = time.perf_counter() - t0
     log = res.log
     terrain = res.scenario.simulator.terrain

@@ -72,9 +72,18 @@ class Scenario:
 
 
 def make_reference(opt: ScenarioOptions, robot):
-    """The reference for a scenario: loaded and checked, or generated."""
+    """The reference for a scenario: loaded and checked, or generated.
+
+    The MPC controller plans online: its "reference" is the standing pose it starts from
+    (a stand of ``stand_time`` or 0.5 s), whatever the commanded speed.
+    """
     if opt.reference_path is not None:
         return Reference.load(opt.reference_path)  # robot checked by ScenarioOptions
+    if opt.controller == "mpc":
+        return generate(robot, GaitSchedule.named("stand", opt.frequency), (0.0, 0.0, 0.0),
+                        duration=max(opt.stand_time, 0.5), dt=opt.reference_dt,
+                        options=HeuristicOptions(stand_time=max(opt.stand_time, 0.5),
+                                                 ramp_time=0.0))
     gait = GaitSchedule.named(opt.gait, opt.frequency, opt.duty_factor)
     moving = any(opt.speed)
     stand = opt.stand_time
