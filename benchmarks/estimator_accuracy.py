@@ -10,8 +10,14 @@ penetration flag with a positive normal force. ``slip`` is the RMS velocity of t
 stance feet's contact points in the truth (foot loaded above 30 % of m g / 4): what leg
 odometry assumes is 0.
 
+``--closed-loop``: the controller acts on the estimate instead (``quad sim --state
+estimated``, the estimator of ``sim.app.options.state_estimator``), with realistic sensors
+and ``--latency-ticks`` (default 1) of delay; the table gives the walk (fall, base height
+about the nominal, roll and pitch, mean speed after the ramp against the command) and the
+estimator against the truth over the same run.
+
 Usage: ``.venv/bin/python benchmarks/estimator_accuracy.py [--duration 30] [--robots ...]
-[--sensors ideal realistic]``
+[--sensors ideal realistic] [--closed-loop [--latency-ticks 1]]``
 """
 
 from __future__ import annotations
@@ -27,6 +33,7 @@ from quadwbc import models, sim
 from quadwbc.models.kinematics import leg_length
 from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.sim.app.scenario import build_scenario
+from quadwbc.sim.sensors import sensor_suite
 from quadwbc.wbc.estimation import (
     ContactFusionSettings,
     EstimatorSettings,
@@ -34,6 +41,7 @@ from quadwbc.wbc.estimation import (
 )
 from quadwbc.wbc.estimation.evaluation import (
     EstimatorObserver,
+    EstimatorRecord,
     compare,
     planned_stance_of,
     replay,
@@ -87,13 +95,95 @@ def run_case(name: str, sensors: str, duration: float, seed: int):
     return robot, speed, log, wall, rows, stance_slip(robot, obs.inputs)
 
 
+class RecordingEstimator(EstimatorRecord):
+    """The estimator a controller acts on, recording every update against the truth."""
+
+    def __init__(self, estimator, true_contact):
+        super().__init__()
+        self.estimator, self.true_contact = estimator, true_contact
+
+    @property
+    def contact(self):
+        return self.estimator.contact
+
+    def reset(self) -> None:
+        EstimatorRecord.__init__(self)
+        self.estimator.reset()
+
+    def update(self, readings, planned_stance=None, tau_joints=None):
+        return self.feed(self.estimator, readings, planned_stance, tau_joints,
+                         self.true_contact())
+
+
+def run_closed_loop(name: str, duration: float, seed: int, latency_ticks: int,
+                    sensors: str = "realistic"):
+    """One trot with the controller on the estimate: ``(speed, log, wall, walk, errors)``.
+
+    ``walk``: ``(completed, max |z - z_nominal| [m], max |roll|, |pitch| [deg], mean speed
+    after the ramp [m/s])``.
+    """
+    robot = models.load(name)
+    speed = 0.3 * leg_length(robot) / leg_length(models.load("solo12"))
+    opt = ScenarioOptions(robot=name, speed=(speed, 0.0, 0.0), duration=duration, seed=seed,
+                          sensors=sensors, latency_ticks=latency_ticks, state="estimated")
+    sc = build_scenario(opt)
+    s = sc.simulator
+    rec = RecordingEstimator(sc.controller.estimator,
+                             lambda: s.contact_flags & (sim.SensorSuite.true_normal_forces(s) > 0))
+    sc.controller.estimator = rec
+    t0 = time.perf_counter()
+    try:
+        log = sim.run(s, sc.controller, duration, opt.control_dt, progress=False,
+                      sensors=sensor_suite(sensors, robot, seed),
+                      latency_ticks=latency_ticks)
+    except sim.SimulationDiverged as exc:
+        log = exc.log
+    wall = time.perf_counter() - t0
+    q, t = log.q, log.t
+    rpy = np.degrees([pin.rpy.matrixToRpy(pin.Quaternion(x[3:7]).matrix()) for x in q])
+    t_steady = opt.stand_time + opt.ramp_time + 1.0 / opt.frequency
+    k0 = int(np.searchsorted(t, min(t_steady, t[-1])))
+    v_mean = (q[-1, 0] - q[k0, 0]) / max(t[-1] - t[k0], 1e-9)
+    walk = (log.metadata["stop_reason"] == "completed",
+            float(np.max(np.abs(q[:, 2] - robot.base_height_nominal))),
+            float(np.max(np.abs(rpy[:, 0]))), float(np.max(np.abs(rpy[:, 1]))), float(v_mean))
+    return speed, log, wall, walk, compare(rec)
+
+
+def closed_loop_table(robots, duration: float, seed: int, latency_ticks: int) -> None:
+    """Print the closed-loop matrix (module docstring)."""
+    print(f"{duration:g} s trot per robot on the estimate, realistic sensors, {latency_ticks} "
+          "tick(s) latency; walk: no fall, |dz| <= 2 cm, roll/pitch <= 5 deg, speed within "
+          "10 %; estimator: v RMS <= 0.05 m/s, roll/pitch <= 1 deg, drift <= 1 cm, "
+          "contact >= 98 %")
+    print(f"{'robot':<9}{'v cmd':>6}{'t end':>6}{'|dz|':>7}{'roll':>6}{'pitch':>6}{'v mean':>7}"
+          f"{'v RMS':>7}{'rp max':>7}{'drift':>8}{'contact':>8}{'wall':>6}  pass")
+    for name in robots:
+        speed, log, wall, (done, dz, roll, pitch, vm), e = run_closed_loop(
+            name, duration, seed, latency_ticks)
+        ok = (done and dz <= 0.02 and roll <= 5 and pitch <= 5
+              and abs(vm - speed) <= 0.1 * speed, e.velocity_rms <= 0.05,
+              e.roll_pitch_max_deg <= 1.0, e.height_drift <= 0.01, e.contact_agreement >= 0.98)
+        flags = "".join(c if k else "-" for c, k in zip("wvazc", ok))
+        print(f"{name:<9}{speed:6.3f}{log.t[-1]:6.1f}{100 * dz:5.1f}cm{roll:6.2f}{pitch:6.2f}"
+              f"{vm:7.3f}{e.velocity_rms:7.3f}{e.roll_pitch_max_deg:7.2f}"
+              f"{1e3 * e.height_drift:6.1f}mm{100 * e.contact_agreement:7.2f}%{wall:6.0f}  {flags}",
+              flush=True)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--duration", type=float, default=30.0)
     ap.add_argument("--robots", nargs="+", default=["solo12", "go1", "anymal_c", "bionic16"])
     ap.add_argument("--sensors", nargs="+", default=["ideal", "realistic"])
     ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--closed-loop", action="store_true",
+                    help="the controller on the estimate, realistic sensors (module docstring)")
+    ap.add_argument("--latency-ticks", type=int, default=1)
     args = ap.parse_args()
+    if args.closed_loop:
+        closed_loop_table(args.robots, args.duration, args.seed, args.latency_ticks)
+        return
     print(f"{args.duration:g} s trot per robot; criteria: v RMS <= 0.05 m/s, roll/pitch <= 1 deg, "
           "|z error| <= 1 cm, contact >= 98 %")
     head = (f"{'robot':<9}{'sensors':<10}{'estimator':<31}{'v RMS':>7}{'v max':>7}{'rp max':>7}"

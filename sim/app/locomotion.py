@@ -51,8 +51,11 @@ def command_schedule(opt, robot=None) -> CommandSchedule:
         raise ScenarioError(f"commands: {exc}") from None
 
 
-def mpc_controller(robot, opt, q0, mu: float) -> MPCLocomotionController:
-    """The MPC locomotion controller of a run: blind, told ``mu``, starting at ``q0``."""
+def mpc_controller(robot, opt, q0, mu: float, estimator=None) -> MPCLocomotionController:
+    """The MPC locomotion controller of a run: blind, told ``mu``, starting at ``q0``.
+
+    ``estimator``: the state it acts on (None: the readings' ground truth).
+    """
     return MPCLocomotionController(robot, command_schedule(opt, robot),
                                    LocomotionConfig(mu=mu, f_nominal=opt.frequency), q0=q0,
-                                   t0=0.0)
+                                   t0=0.0, estimator=estimator)

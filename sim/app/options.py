@@ -29,18 +29,42 @@ from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
 from quadwbc.trajopt.reference import Reference
 from quadwbc.wbc import WBCConfig, WholeBodyController
 from quadwbc.wbc.controllers import RneaPdController
+from quadwbc.wbc.estimation import EstimatorSettings, KinematicKalmanEstimator
+
+#: ``quad sim --state``: what the controller acts on. ``"truth"``: the simulator's state
+#: (``readings.ground_truth``); ``"estimated"``: :func:`state_estimator` on the readings.
+#: The RNEA-PD baseline acts on its encoders in either case (it needs no base state).
+STATE_SOURCES = ("truth", "estimated")
+
+#: The estimator of a closed-loop run: the kinematic Kalman filter of Bledt et al. 2018
+#: with the IMU unit's attitude output, as they use the VectorNav's. The simulated IMU
+#: models that output (``sim.sensors.imu``: the VN-100 of solo12, 0.5° static accuracy);
+#: the gyro-and-accelerometer Mahony attitude calibrates its gyro at start-up while the
+#: controller already levels the base on that estimate, takes the motion for bias and
+#: drifts (solo12 falls at 3-4 s with realistic sensors; benchmarks/estimator_accuracy.py
+#: --closed-loop).
+CLOSED_LOOP_ESTIMATOR = EstimatorSettings(attitude="ahrs")
+
+
+def state_estimator(opt, robot) -> KinematicKalmanEstimator | None:
+    """The estimator of a run (``opt.state == "estimated"``), else None (the truth)."""
+    if opt.state != "estimated":
+        return None
+    return KinematicKalmanEstimator(robot, CLOSED_LOOP_ESTIMATOR)
 
 
 def _whole_body(robot, reference, opt, q0) -> WholeBodyController:
-    return WholeBodyController(robot, WBCConfig(mu=assumed_mu(opt, robot)), reference)
+    return WholeBodyController(robot, WBCConfig(mu=assumed_mu(opt, robot)), reference,
+                               estimator=state_estimator(opt, robot))
 
 
 def _mpc(robot, reference, opt, q0):
-    return mpc_controller(robot, opt, q0, assumed_mu(opt, robot))
+    return mpc_controller(robot, opt, q0, assumed_mu(opt, robot),
+                          estimator=state_estimator(opt, robot))
 
 
 def _rnea_pd(robot, reference, opt, q0) -> RneaPdController:
-    return RneaPdController(robot, reference)
+    return RneaPdController(robot, reference)  # encoders only: no base state to estimate
 
 
 #: ``quad sim --controller`` name -> factory ``(robot, reference, options, q0) ->
@@ -130,6 +154,8 @@ class ScenarioOptions:
         joint_friction: Simulate the URDF's joint damping and friction.
         actuator: ``"ideal"`` (saturation only) or ``"datasheet"`` (the robot's published
             torque-speed envelope, ``sim.actuator_data``).
+        state: What the controller acts on (:data:`STATE_SOURCES`): ``"truth"`` or
+            ``"estimated"`` (:func:`state_estimator`; ignored by ``"rnea-pd"``).
     """
 
     robot: str = "solo12"
@@ -162,6 +188,7 @@ class ScenarioOptions:
     latency_ticks: int = 0
     joint_friction: bool = True
     actuator: str = "ideal"
+    state: str = "truth"
 
     def __post_init__(self):
         require_name("robot", self.robot, models.available(), ScenarioError)
@@ -230,6 +257,7 @@ class ScenarioOptions:
                                                and 1 <= self.viz_port <= 65535):
             raise ScenarioError(f"viz port must be in 1..65535, got {self.viz_port!r}")
         require_name("actuator", self.actuator, ACTUATOR_KINDS, ScenarioError)
+        require_name("state", self.state, STATE_SOURCES, ScenarioError)
         if self.actuator == "datasheet" and self.robot not in ACTUATOR_DATA:
             raise ScenarioError(f"no published actuator data for {self.robot!r}; "
                                 f"--actuator datasheet needs one of {', '.join(ACTUATOR_DATA)}")

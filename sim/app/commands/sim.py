@@ -8,7 +8,7 @@ import sys
 
 from quadwbc import models
 from quadwbc.sim.app.names import one_of
-from quadwbc.sim.app.options import CONTROLLERS, ScenarioOptions
+from quadwbc.sim.app.options import CONTROLLERS, STATE_SOURCES, ScenarioOptions
 from quadwbc.sim.app.scenario import run_scenario
 from quadwbc.sim.errors import InvalidParameter
 from quadwbc.sim.integrators import INTEGRATORS
@@ -128,11 +128,16 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--integrator", default="euler",
                    help=f"{one_of(INTEGRATORS)} (default euler)")
     p.add_argument("--seed", type=int, default=0, help="simulator and sensor noise seed")
-    p.add_argument("--sensors", default="ideal", metavar="ideal|realistic|FILE",
+    p.add_argument("--sensors", default=ScenarioOptions.sensors, metavar="ideal|realistic|FILE",
                    help="sensor models: exact readings, the datasheet models "
-                        "(sim.sensors), or a TOML sensor file (default ideal)")
-    p.add_argument("--latency-ticks", type=_latency, default=0, metavar="N",
-                   help="sensor-to-actuator delay in control ticks (default 0)")
+                        f"(sim.sensors), or a TOML sensor file (default {ScenarioOptions.sensors})")
+    p.add_argument("--latency-ticks", type=_latency, default=ScenarioOptions.latency_ticks,
+                   metavar="N", help="sensor-to-actuator delay in control ticks (default "
+                                     f"{ScenarioOptions.latency_ticks})")
+    p.add_argument("--state", default=ScenarioOptions.state, choices=STATE_SOURCES,
+                   help="what wbc and mpc act on: the simulator's true state, or the "
+                        "kinematic Kalman estimator's from the sensor readings (rnea-pd acts "
+                        f"on its encoders either way; default {ScenarioOptions.state})")
     p.add_argument("--actuator", default="ideal", metavar="ideal|datasheet",
                    help="drive model: saturation only, or the robot's published torque-speed "
                         "envelope (solo12, go1, go2; default ideal)")
@@ -162,11 +167,12 @@ def run(args: argparse.Namespace) -> int:
         commands=args.commands, payload=args.payload, assumed_mu=args.assumed_mu,
         sensors=args.sensors,
         latency_ticks=args.latency_ticks, joint_friction=args.joint_friction,
-        actuator=args.actuator,
+        actuator=args.actuator, state=args.state,
     )
     what = f"reference {opt.reference_path}" if opt.reference_path else (
         f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")
-    print(f"quad sim: {opt.robot}, {what}, {opt.controller}, {opt.duration:g} s on "
+    print(f"quad sim: {opt.robot}, {what}, {opt.controller} on the {opt.state} state, "
+          f"{opt.sensors} sensors, {opt.latency_ticks} tick(s) latency, {opt.duration:g} s on "
           f"{opt.surface}/{opt.terrain}", file=sys.stderr)
     res = run_scenario(opt, progress=args.progress, hold_viewer=opt.viz and sys.stdin.isatty())
     print(res.summary.format())
