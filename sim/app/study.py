@@ -10,7 +10,7 @@ controller). :func:`run_case` simulates it and reduces the log to a
   single-physics-step touchdown spikes) and for the foot force sensor reading
   (sampled instantaneously at each tick, so it keeps them) (``SensorReadings.foot_force_normal`` of
   ``sim.sensors.FootForceSensor()``: the five-bar paper's FSR 406, 0.1–20 N, ±7.5 % gain
-  error, 2 % noise; the other sensors are exact);
+  error, 2 % noise; the other sensors are exact — or the case's ``sensors`` suite);
 * the peak |torque| of every actuated joint in N·cm (the five-bar paper's Fig. 6 reports 8 and
   12 N·cm for its two leg actuators);
 * the largest loop-closure gap over the run, the distance walked, whether it fell.
@@ -42,12 +42,12 @@ from quadwbc.sim.analysis.measured import compare, comparison_table, load_measur
 from quadwbc.sim.app.errors import StudyError
 from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.sim.app.scenario import make_controller, make_reference
-from quadwbc.sim.app.study_case import StudyCase
+from quadwbc.sim.app.study_case import FSR406, StudyCase
 from quadwbc.sim.app.study_metrics import CaseResult, reduce_log
 from quadwbc.sim.app.study_report import summary_table
 from quadwbc.sim.errors import SimulationDiverged
 from quadwbc.sim.run import run
-from quadwbc.sim.sensors import FootForceSensor, SensorSuite
+from quadwbc.sim.sensors import FootForceSensor, SensorSuite, sensor_suite
 from quadwbc.sim.simulator import Simulator
 from quadwbc.trajopt.gait import GaitSchedule
 from quadwbc.wbc.controllers.servo_trot import ServoGaitConfig, ServoTrotController
@@ -63,7 +63,7 @@ def _controller(case: StudyCase, robot, sim):
                           speed=(case.speed, 0.0, 0.0), duration=case.duration,
                           surface=case.surface, controller=case.controller,
                           physics_dt=case.physics_dt, control_dt=case.control_dt,
-                          seed=case.seed)
+                          seed=case.seed, state=case.state)
     ref = make_reference(opt, robot)
     s0 = ref.sample(float(ref.t[0]))
     sim.reset(np.array(s0.q), np.array(s0.v))
@@ -87,8 +87,11 @@ def run_case(case: StudyCase, out_dir: str | Path | None = None,
             rejects the robot). A run that diverges is not raised: its result says so.
     """
     robot = models.load(case.robot)
-    # the five-bar paper's FSR 406 (0.1-20 N, ±7.5 % gain, 2 % noise); the other sensors exact
-    sensors = SensorSuite(robot, foot_force=FootForceSensor(), seed=case.seed)
+    if case.sensors == FSR406:
+        # the five-bar paper's FSR 406 (0.1-20 N, ±7.5 % gain, 2 % noise); the others exact
+        sensors = SensorSuite(robot, foot_force=FootForceSensor(), seed=case.seed)
+    else:
+        sensors = sensor_suite(case.sensors, robot, case.seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # a physics_dt close to the bound is the user's call
         sim = Simulator(robot, surface=case.surface, physics_dt=case.physics_dt,
@@ -101,7 +104,7 @@ def run_case(case: StudyCase, out_dir: str | Path | None = None,
     t0 = time.perf_counter()
     try:
         log = run(sim, controller, case.duration, case.control_dt, progress=progress,
-                  sensors=sensors, log_path=path)
+                  sensors=sensors, log_path=path, latency_ticks=case.latency_ticks)
     except SimulationDiverged as exc:
         log = exc.log
     wall = time.perf_counter() - t0

@@ -12,7 +12,10 @@ from dataclasses import dataclass
 from quadwbc import models
 from quadwbc.sim.app.errors import StudyError
 from quadwbc.sim.app.names import require_name
-from quadwbc.sim.app.options import finite_number
+from quadwbc.sim.app.options import STATE_SOURCES, finite_number
+from quadwbc.sim.errors import SimError
+from quadwbc.sim.run import check_latency_ticks
+from quadwbc.sim.sensors.file import check_sensor_spec
 from quadwbc.sim.surface import SURFACE_NAMES
 from quadwbc.trajopt.gait import GAIT_NAMES
 
@@ -20,6 +23,9 @@ from quadwbc.trajopt.gait import GAIT_NAMES
 STUDY_CONTROLLERS: tuple[str, ...] = ("servo", "wbc", "rnea-pd")
 #: Gaits a study case can use (the stepping gaits: not ``stand``).
 STUDY_GAITS: tuple[str, ...] = tuple(g for g in GAIT_NAMES if g != "stand")
+#: ``StudyCase.sensors`` of the five-bar paper's set-up: its FSR 406 foot force sensors
+#: (``sim.sensors.FootForceSensor()``), the other sensors exact.
+FSR406 = "fsr406"
 
 
 @dataclass(frozen=True)
@@ -38,6 +44,11 @@ class StudyCase:
         physics_dt: Physics step [s].
         control_dt: Control period [s] (an integer multiple of ``physics_dt``).
         settle_time: Cycles starting before this time are not analysed [s].
+        sensors: :data:`FSR406` or a ``sim.sensors.sensor_suite`` spec (``"ideal"``,
+            ``"realistic"``, a TOML file), seeded with ``seed``.
+        latency_ticks: Sensor-to-actuator delay in control ticks (``sim.run``).
+        state: What ``wbc`` acts on (``sim.app.options.STATE_SOURCES``; the servo and
+            RNEA-PD controllers act on their encoders either way).
     """
 
     robot: str = "fivebar12"
@@ -51,6 +62,9 @@ class StudyCase:
     physics_dt: float = 5e-4
     control_dt: float = 2e-3
     settle_time: float = 2.0
+    sensors: str = FSR406
+    latency_ticks: int = 0
+    state: str = "truth"
 
     def __post_init__(self):
         require_name("robot", self.robot, models.available(), StudyError)
@@ -71,6 +85,13 @@ class StudyCase:
                 f"{self.settle_time:g} s at {self.frequency:g} Hz; use a longer duration")
         if not isinstance(self.seed, int) or isinstance(self.seed, bool):
             raise StudyError(f"seed must be an integer, got {self.seed!r}")
+        require_name("state", self.state, STATE_SOURCES, StudyError)
+        try:
+            if self.sensors != FSR406:
+                check_sensor_spec(self.sensors)
+            check_latency_ticks(self.latency_ticks)
+        except SimError as exc:
+            raise StudyError(str(exc)) from None
 
     @property
     def name(self) -> str:

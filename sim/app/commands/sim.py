@@ -65,7 +65,10 @@ def _payload(text: str) -> Payload:
         return Payload(m, offset)
     except InvalidParameter as exc:
         raise argparse.ArgumentTypeError(f"{text!r}: {exc}; {usage}") from None
-def _latency(text: str) -> int:
+
+
+def latency_arg(text: str) -> int:
+    """``--latency-ticks``: a whole number of control ticks >= 0."""
     try:
         n = int(text)
     except ValueError:
@@ -131,7 +134,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--sensors", default=ScenarioOptions.sensors, metavar="ideal|realistic|FILE",
                    help="sensor models: exact readings, the datasheet models "
                         f"(sim.sensors), or a TOML sensor file (default {ScenarioOptions.sensors})")
-    p.add_argument("--latency-ticks", type=_latency, default=ScenarioOptions.latency_ticks,
+    p.add_argument("--latency-ticks", type=latency_arg, default=ScenarioOptions.latency_ticks,
                    metavar="N", help="sensor-to-actuator delay in control ticks (default "
                                      f"{ScenarioOptions.latency_ticks})")
     p.add_argument("--state", default=ScenarioOptions.state, choices=STATE_SOURCES,

@@ -7,11 +7,13 @@ from dataclasses import replace
 
 from quadwbc import models
 from quadwbc.sim.analysis.measured import load_measured
+from quadwbc.sim.app.commands.sim import latency_arg
 from quadwbc.sim.app.errors import CLIError
 from quadwbc.sim.app.files import writable_dir
 from quadwbc.sim.app.names import one_of
+from quadwbc.sim.app.options import STATE_SOURCES
 from quadwbc.sim.app.study import run_surfaces
-from quadwbc.sim.app.study_case import STUDY_CONTROLLERS, STUDY_GAITS, StudyCase
+from quadwbc.sim.app.study_case import FSR406, STUDY_CONTROLLERS, STUDY_GAITS, StudyCase
 from quadwbc.sim.surface import SURFACE_NAMES
 
 
@@ -29,6 +31,25 @@ def add_case_arguments(p: argparse.ArgumentParser, duration: float, settle: floa
                         "servos)")
     p.add_argument("--physics-dt", type=float, default=5e-4, help="physics step [s]")
     p.add_argument("--control-dt", type=float, default=2e-3, help="control period [s]")
+    p.add_argument("--sensors", default=StudyCase.sensors,
+                   metavar=f"{FSR406}|ideal|realistic|FILE",
+                   help="sensor models, seeded with the seed: the five-bar paper's FSR 406 "
+                        "feet with the other sensors exact, exact readings, the datasheet "
+                        f"models, or a TOML sensor file (default {StudyCase.sensors})")
+    p.add_argument("--latency-ticks", type=latency_arg, default=StudyCase.latency_ticks,
+                   metavar="N", help="sensor-to-actuator delay in control ticks (default "
+                                     f"{StudyCase.latency_ticks})")
+    p.add_argument("--state", default=StudyCase.state, choices=STATE_SOURCES,
+                   help="what wbc acts on: the true state or the kinematic Kalman estimate "
+                        f"(servo and rnea-pd act on their encoders; default {StudyCase.state})")
+
+
+def case_settings(args: argparse.Namespace) -> dict:
+    """The :func:`add_case_arguments` settings as ``StudyCase`` fields."""
+    return dict(gait=args.gait, duration=args.duration, controller=args.controller,
+                physics_dt=args.physics_dt, control_dt=args.control_dt,
+                settle_time=args.settle, sensors=args.sensors,
+                latency_ticks=args.latency_ticks, state=args.state)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -49,7 +70,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "(default hard,soft)")
     s.add_argument("--frequency", type=float, default=1.5, help="gait frequency [Hz]")
     s.add_argument("--speed", type=float, default=0.1, help="forward speed [m/s]")
-    s.add_argument("--seed", type=int, default=0, help="simulator seed")
+    s.add_argument("--seed", type=int, default=0, help="simulator and sensor noise seed")
     add_case_arguments(s, duration=10.0, settle=2.0, per="surface")
     s.add_argument("--measured", action="append", default=[], metavar="[SURFACE=]FILE.csv",
                    help="measured forces (columns time, LF, RF, LH, RH [N]) to compare with; "
@@ -84,10 +105,8 @@ def run(args: argparse.Namespace) -> int:
         raise CLIError("--surfaces is empty; e.g. --surfaces hard,soft")
     if len(set(surfaces)) != len(surfaces):
         raise CLIError(f"--surfaces lists a surface twice: {args.surfaces}")
-    base = StudyCase(robot=args.robot, surface=surfaces[0], gait=args.gait,
-                     frequency=args.frequency, speed=args.speed, duration=args.duration,
-                     seed=args.seed, controller=args.controller, physics_dt=args.physics_dt,
-                     control_dt=args.control_dt, settle_time=args.settle)
+    base = StudyCase(robot=args.robot, surface=surfaces[0], frequency=args.frequency,
+                     speed=args.speed, seed=args.seed, **case_settings(args))
     for s in surfaces[1:]:
         replace(base, surface=s)  # validates the name before any work
     measured = parse_measured(args.measured, surfaces)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 
 from quadwbc import models
-from quadwbc.sim.app.commands.study import add_case_arguments
+from quadwbc.sim.app.commands.study import add_case_arguments, case_settings
 from quadwbc.sim.app.errors import CLIError, SweepError
 from quadwbc.sim.app.files import writable_dir
 from quadwbc.sim.app.study_case import StudyCase
@@ -43,7 +43,8 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help=f"surface names of {', '.join(SURFACE_NAMES)} (default hard,soft)")
     p.add_argument("--frequencies", default="1.5", help="gait frequencies [Hz] (default 1.5)")
     p.add_argument("--speeds", default="0.1", help="forward speeds [m/s] (default 0.1)")
-    p.add_argument("--seeds", default="0", help="simulator seeds (default 0)")
+    p.add_argument("--seeds", default="0",
+                   help="simulator and sensor noise seeds (default 0)")
     add_case_arguments(p, duration=4.0, settle=1.0, per="case")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
                    help="an existing dask scheduler (default: an embedded LocalCluster)")
@@ -67,9 +68,7 @@ def run(args: argparse.Namespace) -> int:
         raise SweepError(f"scheduler address {args.scheduler!r} has no protocol; use "
                          "tcp://HOST:PORT")
     robots = _names(args.robots, "robots")
-    base = StudyCase(robot=robots[0], gait=args.gait, duration=args.duration,
-                     controller=args.controller, physics_dt=args.physics_dt,
-                     control_dt=args.control_dt, settle_time=args.settle)
+    base = StudyCase(robot=robots[0], **case_settings(args))
     spec = SweepSpec(robots=robots, surfaces=_names(args.surfaces, "surfaces"),
                      frequencies=_floats(args.frequencies, "frequencies"),
                      speeds=_floats(args.speeds, "speeds"), seeds=seeds, base=base)
