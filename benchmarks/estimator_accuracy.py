@@ -11,7 +11,8 @@ stance feet's contact points in the truth (foot loaded above 30 % of m g / 4): w
 odometry assumes is 0.
 
 ``--closed-loop``: the controller acts on the estimate instead (``quad sim --state
-estimated``, the estimator of ``sim.app.options.state_estimator``), with realistic sensors
+estimated``, the estimator of ``sim.app.options.state_estimator``, predicted over the
+latency), with realistic sensors
 and ``--latency-ticks`` (default 1) of delay; the table gives the walk (fall, base height
 about the nominal, roll and pitch, mean speed after the ramp against the command) and the
 estimator against the truth over the same run.
@@ -46,6 +47,7 @@ from quadwbc.wbc.estimation.evaluation import (
     planned_stance_of,
     replay,
 )
+from quadwbc.wbc.latency_compensation import LatencyCompensated
 
 VARIANTS = {
     "KF + Mahony (default)": EstimatorSettings(),
@@ -128,9 +130,12 @@ def run_closed_loop(name: str, duration: float, seed: int, latency_ticks: int,
                           sensors=sensors, latency_ticks=latency_ticks, state="estimated")
     sc = build_scenario(opt)
     s = sc.simulator
-    rec = RecordingEstimator(sc.controller.estimator,
+    # the estimate at the readings' time, against their truth (inside any latency predictor)
+    holder = sc.controller.estimator if isinstance(sc.controller.estimator, LatencyCompensated) \
+        else sc.controller
+    rec = RecordingEstimator(holder.estimator,
                              lambda: s.contact_flags & (sim.SensorSuite.true_normal_forces(s) > 0))
-    sc.controller.estimator = rec
+    holder.estimator = rec
     t0 = time.perf_counter()
     try:
         log = sim.run(s, sc.controller, duration, opt.control_dt, progress=False,
@@ -157,7 +162,7 @@ def closed_loop_table(robots, duration: float, seed: int, latency_ticks: int) ->
           "10 %; estimator: v RMS <= 0.05 m/s, roll/pitch <= 1 deg, drift <= 1 cm, "
           "contact >= 98 %")
     print(f"{'robot':<9}{'v cmd':>6}{'t end':>6}{'|dz|':>7}{'roll':>6}{'pitch':>6}{'v mean':>7}"
-          f"{'v RMS':>7}{'rp max':>7}{'drift':>8}{'contact':>8}{'wall':>6}  pass")
+          f"{'v RMS':>7}{'rp max':>7}{'rp RMS':>7}{'drift':>8}{'contact':>8}{'wall':>6}  pass")
     for name in robots:
         speed, log, wall, (done, dz, roll, pitch, vm), e = run_closed_loop(
             name, duration, seed, latency_ticks)
@@ -166,7 +171,7 @@ def closed_loop_table(robots, duration: float, seed: int, latency_ticks: int) ->
               e.roll_pitch_max_deg <= 1.0, e.height_drift <= 0.01, e.contact_agreement >= 0.98)
         flags = "".join(c if k else "-" for c, k in zip("wvazc", ok))
         print(f"{name:<9}{speed:6.3f}{log.t[-1]:6.1f}{100 * dz:5.1f}cm{roll:6.2f}{pitch:6.2f}"
-              f"{vm:7.3f}{e.velocity_rms:7.3f}{e.roll_pitch_max_deg:7.2f}"
+              f"{vm:7.3f}{e.velocity_rms:7.3f}{e.roll_pitch_max_deg:7.2f}{e.roll_pitch_rms_deg:7.2f}"
               f"{1e3 * e.height_drift:6.1f}mm{100 * e.contact_agreement:7.2f}%{wall:6.0f}  {flags}",
               flush=True)
 

@@ -29,7 +29,12 @@ from quadwbc.trajopt.gait import GAIT_NAMES, GaitSchedule
 from quadwbc.trajopt.reference import Reference
 from quadwbc.wbc import WBCConfig, WholeBodyController
 from quadwbc.wbc.controllers import RneaPdController
-from quadwbc.wbc.estimation import EstimatorSettings, KinematicKalmanEstimator
+from quadwbc.wbc.estimation import (
+    ContactFusionSettings,
+    EstimatorSettings,
+    KinematicKalmanEstimator,
+)
+from quadwbc.wbc.latency_compensation import LatencyCompensated
 
 #: ``quad sim --state``: what the controller acts on. ``"truth"``: the simulator's state
 #: (``readings.ground_truth``); ``"estimated"``: :func:`state_estimator` on the readings.
@@ -42,15 +47,27 @@ STATE_SOURCES = ("truth", "estimated")
 #: the gyro-and-accelerometer Mahony attitude calibrates its gyro at start-up while the
 #: controller already levels the base on that estimate, takes the motion for bias and
 #: drifts (solo12 falls at 3-4 s with realistic sensors; benchmarks/estimator_accuracy.py
-#: --closed-loop).
-CLOSED_LOOP_ESTIMATOR = EstimatorSettings(attitude="ahrs")
+#: --closed-loop). The contact comes from the gait schedule and the foot force sensors:
+#: the joint-torque force estimate is circular when the torques are the controller's own
+#: for its planned stance (it kept a swinging bionic16 foot "in contact" through a
+#: stumble, and the leg odometry of that foot put the base velocity 0.25 m/s off).
+CLOSED_LOOP_ESTIMATOR = EstimatorSettings(
+    attitude="ahrs", contact=ContactFusionSettings(use_torque_estimate=False))
 
 
-def state_estimator(opt, robot) -> KinematicKalmanEstimator | None:
-    """The estimator of a run (``opt.state == "estimated"``), else None (the truth)."""
+def state_estimator(opt, robot) -> KinematicKalmanEstimator | LatencyCompensated | None:
+    """The estimator of a run (``opt.state == "estimated"``), else None (the truth).
+
+    With ``opt.latency_ticks`` > 0 its state is predicted over the delay
+    (:class:`~wbc.latency_compensation.LatencyCompensated`, ``latency_ticks *
+    control_dt``): without it bionic16 bounces by 3 cm for 10 s of a 30 s trot at one tick.
+    """
     if opt.state != "estimated":
         return None
-    return KinematicKalmanEstimator(robot, CLOSED_LOOP_ESTIMATOR)
+    est = KinematicKalmanEstimator(robot, CLOSED_LOOP_ESTIMATOR)
+    if opt.latency_ticks:
+        return LatencyCompensated(est, robot, opt.latency_ticks * opt.control_dt)
+    return est
 
 
 def _whole_body(robot, reference, opt, q0) -> WholeBodyController:

@@ -12,6 +12,7 @@ from quadwbc.sim.app import ScenarioError
 from quadwbc.sim.app.options import CLOSED_LOOP_ESTIMATOR, ScenarioOptions, state_estimator
 from quadwbc.sim.app.scenario import build_scenario, run_scenario
 from quadwbc.wbc.estimation import KinematicKalmanEstimator
+from quadwbc.wbc.latency_compensation import LatencyCompensated
 
 
 def test_unknown_state_is_one_clear_line():
@@ -27,6 +28,13 @@ def test_estimated_state_gives_the_controller_the_estimator(controller):
     assert truth.estimator is None
     assert isinstance(est.estimator, KinematicKalmanEstimator)
     assert est.estimator.settings == CLOSED_LOOP_ESTIMATOR
+
+
+def test_with_latency_the_estimate_is_predicted_over_it():
+    opt = ScenarioOptions(state="estimated", latency_ticks=2, control_dt=2e-3)
+    est = build_scenario(opt).controller.estimator
+    assert isinstance(est, LatencyCompensated) and est.latency_s == pytest.approx(4e-3)
+    assert isinstance(est.estimator, KinematicKalmanEstimator)
 
 
 def test_rnea_pd_needs_no_estimator():
