@@ -78,6 +78,24 @@ def latency_arg(text: str) -> int:
     return n
 
 
+def add_sensing_arguments(p: argparse.ArgumentParser, defaults, sensor_names: str,
+                          sensor_help: str, acting: str, blind: str) -> None:
+    """``--sensors``, ``--latency-ticks``, ``--state`` with the defaults of ``defaults``.
+
+    (A dataclass with those fields: ``ScenarioOptions`` or ``StudyCase``.)
+    """
+    p.add_argument("--sensors", default=defaults.sensors, metavar=sensor_names,
+                   help=f"sensor models, seeded with the seed: {sensor_help} (default "
+                        f"{defaults.sensors})")
+    p.add_argument("--latency-ticks", type=latency_arg, default=defaults.latency_ticks,
+                   metavar="N", help="sensor-to-actuator delay in control ticks (default "
+                                     f"{defaults.latency_ticks})")
+    p.add_argument("--state", default=defaults.state, choices=STATE_SOURCES,
+                   help=f"what {acting}: the simulator's true state, or the kinematic "
+                        f"Kalman estimator's from the sensor readings, predicted over the "
+                        f"latency ({blind} either way; default {defaults.state})")
+
+
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``sim`` sub-command."""
     p = sub.add_parser(
@@ -131,16 +149,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--integrator", default="euler",
                    help=f"{one_of(INTEGRATORS)} (default euler)")
     p.add_argument("--seed", type=int, default=0, help="simulator and sensor noise seed")
-    p.add_argument("--sensors", default=ScenarioOptions.sensors, metavar="ideal|realistic|FILE",
-                   help="sensor models: exact readings, the datasheet models "
-                        f"(sim.sensors), or a TOML sensor file (default {ScenarioOptions.sensors})")
-    p.add_argument("--latency-ticks", type=latency_arg, default=ScenarioOptions.latency_ticks,
-                   metavar="N", help="sensor-to-actuator delay in control ticks (default "
-                                     f"{ScenarioOptions.latency_ticks})")
-    p.add_argument("--state", default=ScenarioOptions.state, choices=STATE_SOURCES,
-                   help="what wbc and mpc act on: the simulator's true state, or the "
-                        "kinematic Kalman estimator's from the sensor readings (rnea-pd acts "
-                        f"on its encoders either way; default {ScenarioOptions.state})")
+    add_sensing_arguments(p, ScenarioOptions, "ideal|realistic|FILE",
+                          "exact readings, the datasheet models (sim.sensors), or a TOML "
+                          "sensor file", "wbc and mpc act on", "rnea-pd acts on its encoders")
     p.add_argument("--actuator", default="ideal", metavar="ideal|datasheet",
                    help="drive model: saturation only, or the robot's published torque-speed "
                         "envelope (solo12, go1, go2; default ideal)")

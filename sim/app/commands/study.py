@@ -7,11 +7,10 @@ from dataclasses import replace
 
 from quadwbc import models
 from quadwbc.sim.analysis.measured import load_measured
-from quadwbc.sim.app.commands.sim import latency_arg
+from quadwbc.sim.app.commands.sim import add_sensing_arguments
 from quadwbc.sim.app.errors import CLIError
 from quadwbc.sim.app.files import writable_dir
 from quadwbc.sim.app.names import one_of
-from quadwbc.sim.app.options import STATE_SOURCES
 from quadwbc.sim.app.study import run_surfaces
 from quadwbc.sim.app.study_case import FSR406, STUDY_CONTROLLERS, STUDY_GAITS, StudyCase
 from quadwbc.sim.surface import SURFACE_NAMES
@@ -31,17 +30,10 @@ def add_case_arguments(p: argparse.ArgumentParser, duration: float, settle: floa
                         "servos)")
     p.add_argument("--physics-dt", type=float, default=5e-4, help="physics step [s]")
     p.add_argument("--control-dt", type=float, default=2e-3, help="control period [s]")
-    p.add_argument("--sensors", default=StudyCase.sensors,
-                   metavar=f"{FSR406}|ideal|realistic|FILE",
-                   help="sensor models, seeded with the seed: the five-bar paper's FSR 406 "
-                        "feet with the other sensors exact, exact readings, the datasheet "
-                        f"models, or a TOML sensor file (default {StudyCase.sensors})")
-    p.add_argument("--latency-ticks", type=latency_arg, default=StudyCase.latency_ticks,
-                   metavar="N", help="sensor-to-actuator delay in control ticks (default "
-                                     f"{StudyCase.latency_ticks})")
-    p.add_argument("--state", default=StudyCase.state, choices=STATE_SOURCES,
-                   help="what wbc acts on: the true state or the kinematic Kalman estimate "
-                        f"(servo and rnea-pd act on their encoders; default {StudyCase.state})")
+    add_sensing_arguments(p, StudyCase, f"{FSR406}|ideal|realistic|FILE",
+                          "the five-bar paper's FSR 406 feet with the other sensors exact, "
+                          "exact readings, the datasheet models, or a TOML sensor file",
+                          "wbc acts on", "servo and rnea-pd act on their encoders")
 
 
 def case_settings(args: argparse.Namespace) -> dict:
