@@ -8,7 +8,7 @@ import sys
 
 from quadwbc import models
 from quadwbc.sim.app.names import one_of
-from quadwbc.sim.app.options import CONTROLLERS, ScenarioOptions
+from quadwbc.sim.app.options import CONTROLLERS, STATE_SOURCES, ScenarioOptions
 from quadwbc.sim.app.scenario import run_scenario
 from quadwbc.sim.errors import InvalidParameter
 from quadwbc.sim.integrators import INTEGRATORS
@@ -65,7 +65,10 @@ def _payload(text: str) -> Payload:
         return Payload(m, offset)
     except InvalidParameter as exc:
         raise argparse.ArgumentTypeError(f"{text!r}: {exc}; {usage}") from None
-def _latency(text: str) -> int:
+
+
+def latency_arg(text: str) -> int:
+    """``--latency-ticks``: a whole number of control ticks >= 0."""
     try:
         n = int(text)
     except ValueError:
@@ -73,6 +76,24 @@ def _latency(text: str) -> int:
     if n < 0 or str(n) != text.strip():
         raise argparse.ArgumentTypeError(f"{text!r}: give a whole number of control ticks >= 0")
     return n
+
+
+def add_sensing_arguments(p: argparse.ArgumentParser, defaults, sensor_names: str,
+                          sensor_help: str, acting: str, blind: str) -> None:
+    """``--sensors``, ``--latency-ticks``, ``--state`` with the defaults of ``defaults``.
+
+    (A dataclass with those fields: ``ScenarioOptions`` or ``StudyCase``.)
+    """
+    p.add_argument("--sensors", default=defaults.sensors, metavar=sensor_names,
+                   help=f"sensor models, seeded with the seed: {sensor_help} (default "
+                        f"{defaults.sensors})")
+    p.add_argument("--latency-ticks", type=latency_arg, default=defaults.latency_ticks,
+                   metavar="N", help="sensor-to-actuator delay in control ticks (default "
+                                     f"{defaults.latency_ticks})")
+    p.add_argument("--state", default=defaults.state, choices=STATE_SOURCES,
+                   help=f"what {acting}: the simulator's true state, or the kinematic "
+                        f"Kalman estimator's from the sensor readings, predicted over the "
+                        f"latency ({blind} either way; default {defaults.state})")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -128,11 +149,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--integrator", default="euler",
                    help=f"{one_of(INTEGRATORS)} (default euler)")
     p.add_argument("--seed", type=int, default=0, help="simulator and sensor noise seed")
-    p.add_argument("--sensors", default="ideal", metavar="ideal|realistic|FILE",
-                   help="sensor models: exact readings, the datasheet models "
-                        "(sim.sensors), or a TOML sensor file (default ideal)")
-    p.add_argument("--latency-ticks", type=_latency, default=0, metavar="N",
-                   help="sensor-to-actuator delay in control ticks (default 0)")
+    add_sensing_arguments(p, ScenarioOptions, "ideal|realistic|FILE",
+                          "exact readings, the datasheet models (sim.sensors), or a TOML "
+                          "sensor file", "wbc and mpc act on", "rnea-pd acts on its encoders")
     p.add_argument("--actuator", default="ideal", metavar="ideal|datasheet",
                    help="drive model: saturation only, or the robot's published torque-speed "
                         "envelope (solo12, go1, go2; default ideal)")
@@ -162,11 +181,12 @@ def run(args: argparse.Namespace) -> int:
         commands=args.commands, payload=args.payload, assumed_mu=args.assumed_mu,
         sensors=args.sensors,
         latency_ticks=args.latency_ticks, joint_friction=args.joint_friction,
-        actuator=args.actuator,
+        actuator=args.actuator, state=args.state,
     )
     what = f"reference {opt.reference_path}" if opt.reference_path else (
         f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")
-    print(f"quad sim: {opt.robot}, {what}, {opt.controller}, {opt.duration:g} s on "
+    print(f"quad sim: {opt.robot}, {what}, {opt.controller} on the {opt.state} state, "
+          f"{opt.sensors} sensors, {opt.latency_ticks} tick(s) latency, {opt.duration:g} s on "
           f"{opt.surface}/{opt.terrain}", file=sys.stderr)
     res = run_scenario(opt, progress=args.progress, hold_viewer=opt.viz and sys.stdin.isatty())
     print(res.summary.format())
