@@ -1,0 +1,99 @@
+"""The MPC + WBC closed loop against the fixed-reference WBC, solo12 trot, same run.
+
+Usage: .venv/bin/python benchmarks/mpc_loop.py [--duration 10] [--rounds 2]
+       [--solvers proxsuite-dense,daqp,proxsuite-sparse]
+
+Each round runs ``quad sim``'s scenario (solo12, 1.5 Hz trot at 0.3 m/s, hard flat ground,
+ideal sensors) once per controller, alternating: ``--controller wbc`` (the WBC on the
+heuristic reference) and ``--controller mpc`` with every MPC backend of ``--solvers``
+(``MPCSettings(solver=...)``; the CLI's default is proxsuite-dense). From the logs:
+
+- ordinary tick: the controller's ``tick_time_us`` on ticks without an MPC replan
+  (the WBC: every tick), median and p99 [µs];
+- replan tick: the ticks where ``mpc_replans`` rose (replan + reference + WBC), and the
+  MPC QP's own ``mpc_solve_us`` [µs];
+- real-time factor: simulated time / wall time of the run loop (``quad sim``'s summary).
+
+Every figure is pooled over the rounds; ``/ wbc`` is the median over the WBC's in the same
+process. The load average is printed at the start and the end (2 shared cores).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+
+import numpy as np
+
+from quadwbc.sim.app.options import ScenarioOptions, assumed_mu
+from quadwbc.sim.app.scenario import build_scenario, run_scenario
+from quadwbc.trajopt.mpc import MPCSettings
+from quadwbc.wbc.config.locomotion_config import LocomotionConfig
+from quadwbc.wbc.controllers.mpc_locomotion import MPCLocomotionController
+
+
+def _run(name: str, duration: float) -> dict:
+    """One run; ``name`` is ``"wbc"`` or ``"mpc:<solver>"``."""
+    controller = name.split(":")[0]
+    opt = ScenarioOptions(controller=controller, duration=duration)
+    sc = build_scenario(opt)
+    if controller == "mpc":
+        solver = name.split(":")[1]
+        base = sc.controller
+        sc = dataclasses.replace(sc, controller=MPCLocomotionController(
+            sc.robot, base.source, LocomotionConfig(mu=assumed_mu(opt, sc.robot),
+                                                    f_nominal=opt.frequency),
+            MPCSettings(solver=solver), q0=sc.q0, t0=0.0))
+    res = run_scenario(opt, progress=False, scenario=sc)
+    log = res.log
+    names = list(log.diagnostic_names)
+    tick = log.diagnostics[:, names.index("tick_time_us")]
+    out = {"rtf": res.summary.real_time_factor, "replan": np.array([]), "qp": np.array([])}
+    if controller == "mpc":
+        replans = log.diagnostics[:, names.index("mpc_replans")]
+        rose = np.diff(replans, prepend=0.0) > 0
+        out["tick"], out["replan"] = tick[~rose], tick[rose]
+        out["qp"] = log.diagnostics[rose, names.index("mpc_solve_us")]
+    else:
+        out["tick"] = tick
+    return out
+
+
+def _stats(v) -> str:
+    v = np.concatenate(v) if v else np.array([])
+    if not len(v):
+        return f"{'-':>8s} {'-':>8s}"
+    return f"{np.median(v):8.1f} {np.percentile(v, 99):8.1f}"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--duration", type=float, default=10.0)
+    ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--solvers", default="proxsuite-dense,daqp,proxsuite-sparse")
+    args = ap.parse_args()
+    print(f"load average at start: {os.getloadavg()}")
+    names = ["wbc"] + [f"mpc:{s}" for s in args.solvers.split(",")]
+    _run(names[-1], 0.5)  # compile and warm every cache once
+    runs = {n: [] for n in names}
+    for r in range(args.rounds):
+        order = names if r % 2 == 0 else names[::-1]
+        for n in order:
+            runs[n].append(_run(n, args.duration))
+    wbc_med = np.median(np.concatenate([o["tick"] for o in runs["wbc"]]))
+    print(f"\nsolo12 trot 0.3 m/s, {args.duration:g} s x {args.rounds} rounds; times in µs")
+    print(f"{'controller':24s} {'tick med':>8s} {'tick p99':>8s} {'/ wbc':>6s} "
+          f"{'replan med':>10s} {'p99':>8s} {'QP med':>8s} {'QP p99':>8s} {'RTF':>6s}")
+    for n, outs in runs.items():
+        ticks = np.concatenate([o["tick"] for o in outs])
+        rtf = np.median([o["rtf"] for o in outs])
+        label = "wbc (fixed reference)" if n == "wbc" else n.replace(":", " ")
+        print(f"{label:24s} {_stats([o['tick'] for o in outs])} "
+              f"{np.median(ticks) / wbc_med:6.2f} {_stats([o['replan'] for o in outs]):>19s} "
+              f"{_stats([o['qp'] for o in outs])} {rtf:5.2f}x")
+    print(f"\nload average at end: {os.getloadavg()}")
+
+
+if __name__ == "__main__":
+    main()
