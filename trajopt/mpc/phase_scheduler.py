@@ -80,6 +80,8 @@ class PhaseScheduler:
         t_switch: Time the latest requested pattern took or takes over [s].
         t_anchor: Anchor of the active schedule: from ``t_switch`` on (outside a leg's
             dwell) leg ``i`` is in stance iff ``gait.in_stance(t − t_anchor)[i]``.
+        revision: Counts the gait changes that re-built the intervals (a reader caching
+            :meth:`update`'s answers at one time knows they still hold while it is equal).
 
     Args:
         gait: The gait at ``t0``; it is anchored at ``t0`` (phase ``GaitSchedule.phase(t −
@@ -120,6 +122,7 @@ class PhaseScheduler:
         self.gait = gait
         self.t_switch = float(t0)
         self.t_anchor = float(t0)
+        self.revision = 0
         self._covered = -math.inf
         if gait.duty_factor < 1.0:
             e = t0 + self.blend_time
@@ -304,6 +307,7 @@ class PhaseScheduler:
         if gait == self.gait:
             return self.t_switch
         self._extend(t + self.gait.period)
+        self.revision += 1
         if _same_pattern(gait, self.gait) and t >= self.t_switch:
             self._retime(gait, t)
         else:

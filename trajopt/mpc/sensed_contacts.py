@@ -33,7 +33,10 @@ def _smoothstep(x: float) -> float:
 class SensedContacts:
     """A :class:`trajopt.ContactSource` over a planned one and the contact switches.
 
-    Call :meth:`sense` with the switches before :meth:`update` each tick.
+    Call :meth:`sense` with the switches before :meth:`update` each tick. A second
+    :meth:`update` at the same time, with no :meth:`sense` between and the planned source
+    unchanged (its ``revision``, when it has one, equal), returns at once: the MPC's tick
+    reads the contacts in the planner and again in the WBC.
 
     Args:
         planned: The planned schedule (e.g. ``trajopt.mpc.PhaseScheduler``).
@@ -57,6 +60,11 @@ class SensedContacts:
         self._was_planned = np.ones(4, bool)
         #: Planned touchdowns that waited for the switch (count per foot).
         self.late_touchdowns = np.zeros(4, int)
+        self._done = None  # (t, planned revision) of the last update, None after sense
+
+    def _key(self, t: float):
+        rev = getattr(self.planned, "revision", None)
+        return None if rev is None else (t, rev)
 
     def reset(self) -> None:
         """Every foot in stance, no waiting."""
@@ -65,15 +73,21 @@ class SensedContacts:
         self._t_planned_td[:] = -math.inf
         self._t_contact[:] = -math.inf
         self.late_touchdowns[:] = 0
+        self._done = None
 
     def sense(self, switches: np.ndarray) -> None:
         """The contact switches of this tick, ``(4,)`` bool."""
         self._switch[:] = switches
+        self._done = None
 
     def update(self, t: float) -> None:
         """Planned schedule at ``t`` [s], then each foot's wait for its switch."""
+        key = self._key(t)
+        if key is not None and key == self._done:
+            return
         p = self.planned
         p.update(t)
+        self._done = key
         for i in range(4):
             planned = bool(p.stance[i])
             if planned and not self._was_planned[i]:  # a planned touchdown now

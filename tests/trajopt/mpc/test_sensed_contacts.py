@@ -55,3 +55,52 @@ def test_a_switch_that_never_closes_waits_at_most_max_delay():
 def test_zero_delay_is_the_schedule():
     _, out = _run(switch_at=10.0, max_delay=0.0)
     assert abs(_first_stance_after(out, 0.2) - 0.3) < 1.5e-3
+
+
+
+class _CountingScheduler:
+    """A PhaseScheduler that counts its updates."""
+
+    def __new__(cls):
+        from quadwbc.trajopt import GaitSchedule
+        from quadwbc.trajopt.mpc import PhaseScheduler
+
+        class Counting(PhaseScheduler):
+            calls = 0
+
+            def update(self, t):
+                Counting.calls += 1
+                super().update(t)
+
+        return Counting(GaitSchedule.named("trot", 1.5), 0.0, 0.02)
+
+
+def test_a_repeated_update_at_one_time_is_read_once_unless_sensed_or_regaited():
+    from quadwbc.trajopt import GaitSchedule
+    from quadwbc.trajopt.mpc import PhaseScheduler
+
+    ps = _CountingScheduler()
+    sc = SensedContacts(ps, 0.02, 0.5)
+    fresh = SensedContacts(PhaseScheduler(GaitSchedule.named("trot", 1.5), 0.0, 0.02),
+                           0.02, 0.5)
+    for t in np.arange(0.0, 0.5, 0.001):
+        sw = np.array(ps.in_stance(float(t)))
+        for s in (sc, fresh):
+            s.sense(sw)
+            s.update(float(t))
+        n = type(ps).calls
+        sc.update(float(t))  # the WBC's second read of the tick: cached
+        assert type(ps).calls == n
+        assert np.array_equal(sc.activation, fresh.activation)
+        assert np.array_equal(sc.swing_progress, fresh.swing_progress)
+    assert not sc.stance.all()  # mid-trot
+    rev = ps.revision
+    ps.request_gait(GaitSchedule.named("trot", 2.5), 0.499)
+    ps.request_gait(GaitSchedule.named("trot", 2.5), 0.499)  # the same gait: no change
+    assert ps.revision == rev + 1
+    n = type(ps).calls
+    sc.update(0.499)  # the intervals were re-built: read again
+    assert type(ps).calls == n + 1
+    sc.sense(np.ones(4, bool))
+    sc.update(0.499)  # new switches: read again
+    assert type(ps).calls == n + 2
