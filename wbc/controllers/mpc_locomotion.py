@@ -189,6 +189,11 @@ class MPCLocomotionController:
         self._forces = np.array(plan.forces_world[0])
         self._plan_states = np.array(plan.states)
         self._plan_forces = np.array(plan.forces_world)
+        # per knot, once a replan (the ticks interpolate and read them): the state steps
+        # and the CoM acceleration of the plan's forces, m p̈ = Σ f + m g
+        self._plan_steps = np.diff(self._plan_states, axis=0)
+        self._plan_acc_world = (self._plan_forces.sum(axis=1) / self.body.mass_kg
+                                + self.robot.gravity)
         self._t_plan = t
         self._replans += 1
         m = self._mvals
@@ -232,8 +237,7 @@ class MPCLocomotionController:
         dt = self.mpc_settings.dt
         k_f = min(int(max(t - self._t_plan, 0.0) / dt), len(self._plan_forces) - 1)
         u = min(max((t - self._t_plan) / dt - k_f, 0.0), 1.0)
-        xs = self._plan_states
-        x = xs[k_f] + u * (xs[k_f + 1] - xs[k_f])
+        x = self._plan_states[k_f] + u * self._plan_steps[k_f]
         R = pin.rpy.rpyToMatrix(float(x[0]), float(x[1]), float(x[2]))
         c_world = R @ self.body.com_in_base
         omega = x[6:9]
@@ -244,11 +248,9 @@ class MPCLocomotionController:
         ref.v[:3] = R.T @ v_base_world
         ref.v[3:6] = R.T @ omega
         ref.v[6:] = 0.0
-        # feed-forward: the plan's CoM acceleration, m p̈ = Σ f + m g (Pinocchio's base
-        # acceleration in the base frame: v̇_b = Rᵀ p̈ − ω_b × v_b)
-        f_sum = self._plan_forces[k_f].sum(axis=0)
-        a_world = f_sum / self.body.mass_kg + self.robot.gravity
-        ref.a[:3] = R.T @ a_world - _cross(ref.v[3:6], ref.v[:3])
+        # feed-forward: the plan's CoM acceleration p̈ (Pinocchio's base acceleration in
+        # the base frame: v̇_b = Rᵀ p̈ − ω_b × v_b)
+        ref.a[:3] = R.T @ self._plan_acc_world[k_f] - _cross(ref.v[3:6], ref.v[:3])
         ref.a[3:] = 0.0
         ref.p_feet[:], ref.v_feet[:], ref.a_feet[:] = self.planner.tick(t, s.p_feet)
         stance = self.contacts.stance
