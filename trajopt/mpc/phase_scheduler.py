@@ -227,13 +227,12 @@ class PhaseScheduler:
             raise InvalidPlannerParameter("contact_plan", f"dt = {dt!r} s, n = {n!r}; "
                                           "expected dt > 0 and n >= 1")
         self._extend(t + n * dt)
-        out = np.zeros((int(n), 4), bool)
+        out = np.empty((int(n), 4), bool)
+        tk = t + np.arange(int(n)) * dt
         for i in range(4):
-            td, lo = self._td[i], self._lo[i]
-            for k in range(int(n)):
-                tk = t + k * dt
-                j = bisect.bisect_right(td, tk) - 1
-                out[k, i] = j >= 0 and tk < lo[j]
+            td, lo = np.array(self._td[i]), np.array(self._lo[i])
+            j = np.searchsorted(td, tk, side="right") - 1  # bisect_right, every knot at once
+            out[:, i] = (j >= 0) & (tk < lo[np.maximum(j, 0)])
         return out
 
     def stance_intervals(self, leg: int, t0: float, t1: float) -> list[tuple[float, float]]:

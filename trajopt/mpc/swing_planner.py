@@ -51,14 +51,19 @@ def quintic_coefficients(p0, v0, a0, p1, v1, a1, T: float) -> np.ndarray:
     ])
 
 
-def quintic_eval(c: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``p, v, a`` of the quintic ``c`` at ``τ``: ``[τ^j; j τ^(j−1); j (j−1) τ^(j−2)] c``."""
+def quintic_pva(c: np.ndarray, tau: float) -> np.ndarray:
+    """Rows ``p, v, a`` of the quintic ``c`` at ``τ``: ``[τ^j; j τ^(j−1); j (j−1) τ^(j−2)] c``."""
     t2 = tau * tau
     t3, t4 = t2 * tau, t2 * t2
     basis = np.array([[1.0, tau, t2, t3, t4, t4 * tau],
                       [0.0, 1.0, 2 * tau, 3 * t2, 4 * t3, 5 * t4],
                       [0.0, 0.0, 2.0, 6 * tau, 12 * t2, 20 * t3]])
-    pva = basis @ c
+    return basis @ c
+
+
+def quintic_eval(c: np.ndarray, tau: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """``p, v, a`` of the quintic ``c`` at ``τ`` (the rows of :func:`quintic_pva`)."""
+    pva = quintic_pva(c, tau)
     return pva[0], pva[1], pva[2]
 
 
@@ -95,12 +100,12 @@ class _Swing:
                 a[2] = self.v_td ** 2 / search_depth * e
             return p, v, a
         t = max(t, self.t_lo)
+        pva = np.empty((3, 3))  # rows p, v, a; columns x, y, z
         t0, c = self.xy
-        pxy, vxy, axy = quintic_eval(c, t - t0)
+        pva[:, :2] = quintic_pva(c, t - t0)
         t0, c = self.rise if t < self.t_mid else self.fall
-        pz, vz, az = quintic_eval(c, t - t0)
-        return (np.array([pxy[0], pxy[1], pz]), np.array([vxy[0], vxy[1], vz]),
-                np.array([axy[0], axy[1], az]))
+        pva[:, 2] = quintic_pva(c, t - t0)
+        return pva[0], pva[1], pva[2]
 
     def replan(self, t: float, target: np.ndarray, t_td: float, search_depth: float):
         p, v, a = self.sample(t, search_depth)

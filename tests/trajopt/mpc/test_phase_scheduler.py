@@ -1,5 +1,6 @@
 """PhaseScheduler: steady gaits, the MPC contact table, and gait changes without jumps."""
 
+import bisect
 import itertools
 import math
 
@@ -244,3 +245,34 @@ def test_steady_gait_agrees_with_the_wbc_contact_blender(name):
         swing = ~ps.stance
         np.testing.assert_allclose(ps.swing_duration[swing], blender.swing_duration[swing],
                                    atol=2 * h)
+
+
+def _contact_plan_oracle(ps, t, dt, n):
+    """The readable twin: one bisection per leg and knot over the kept intervals."""
+    out = np.zeros((n, 4), bool)
+    for i in range(4):
+        td, lo = ps._td[i], ps._lo[i]
+        for k in range(n):
+            tk = t + k * dt
+            j = bisect.bisect_right(td, tk) - 1
+            out[k, i] = j >= 0 and tk < lo[j]
+    return out
+
+
+def test_contact_plan_equals_the_per_knot_bisection_through_gait_changes():
+    rng = np.random.default_rng(7)
+    ps = PhaseScheduler(GaitSchedule.named("stand", 1.5), 0.0, 0.02)
+    names = ("trot", "walk", "pace", "bound", "stand")
+    checked = swings = 0
+    for k in range(3000):
+        t = k * 1e-3
+        if k % 500 == 100:
+            ps.request_gait(GaitSchedule.named(names[k // 500 % len(names)], 1.0 + rng.random()), t)
+        ps.update(t)
+        if k % 7 == 0:
+            dt, n = float(rng.uniform(0.01, 0.04)), int(rng.integers(1, 25))
+            plan = ps.contact_plan(t, dt, n)
+            assert np.array_equal(plan, _contact_plan_oracle(ps, t, dt, n))
+            checked += 1
+            swings += int((~plan).sum())
+    assert checked > 400 and swings > 1000  # the horizons do cross swings
