@@ -38,11 +38,13 @@ def srbd_state(q: np.ndarray, v: np.ndarray, body: RigidBodyModel,
     R = pin.Quaternion(q[3:7]).normalized().toRotationMatrix()
     rpy = pin.rpy.matrixToRpy(R)
     if yaw_near is not None:
-        rpy[2] += 2.0 * np.pi * np.round((yaw_near - rpy[2]) / (2.0 * np.pi))
+        rpy[2] += 2.0 * np.pi * round((yaw_near - rpy[2]) / (2.0 * np.pi))  # half to even
     c_b = body.com_in_base
     x = np.empty(12)
     x[0:3] = rpy
     x[3:6] = q[:3] + R @ c_b
     x[6:9] = R @ v[3:6]
-    x[9:12] = R @ (v[:3] + np.cross(v[3:6], c_b))
+    w = v[3:6]  # ω × c_b term by term (numpy's cross: the same products, ~10x the time)
+    x[9:12] = R @ (v[:3] + np.array([w[1] * c_b[2] - w[2] * c_b[1], w[2] * c_b[0] - w[0] * c_b[2],
+                                     w[0] * c_b[1] - w[1] * c_b[0]]))
     return x

@@ -45,3 +45,25 @@ def test_bad_state_raises():
     _, body, _, _ = solo12()
     with pytest.raises(InvalidMPCInput, match=r"^MPC input: q, v: shapes \(5,\), \(6,\)"):
         srbd_state(np.zeros(5), np.zeros(6), body)
+
+
+def _srbd_state_oracle(q, v, c_b, yaw_near):
+    """The readable twin: numpy's cross and round."""
+    R = pin.Quaternion(q[3:7]).normalized().toRotationMatrix()
+    rpy = pin.rpy.matrixToRpy(R)
+    if yaw_near is not None:
+        rpy[2] += 2.0 * np.pi * np.round((yaw_near - rpy[2]) / (2.0 * np.pi))
+    return np.concatenate([rpy, q[:3] + R @ c_b, R @ v[3:6],
+                           R @ (v[:3] + np.cross(v[3:6], c_b))])
+
+
+def test_state_equals_the_numpy_twin_bit_for_bit_at_random_states():
+    _, body, _, _ = solo12()
+    rng = np.random.default_rng(11)
+    for k in range(300):
+        q = np.concatenate([rng.normal(size=3), pin.Quaternion(*rng.normal(size=4))
+                            .normalized().coeffs(), rng.normal(size=12)])
+        v = rng.normal(size=18) * 2.0
+        yaw_near = None if k % 3 == 0 else float(rng.uniform(-20, 20))
+        got = srbd_state(q, v, body, yaw_near)
+        assert np.array_equal(got, _srbd_state_oracle(q, v, body.com_in_base, yaw_near))
