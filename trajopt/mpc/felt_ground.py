@@ -78,8 +78,10 @@ class FeltGround:
             p_feet_world: Measured foot positions [m], ``(4, 3)``.
         """
         c = np.asarray(contact, bool)
-        for leg in np.nonzero(c & ~self._in_contact)[0]:
-            self.update_touchdown(int(leg), p_feet_world[leg])
+        rose = c > self._in_contact  # most ticks: no touchdown, one comparison
+        if rose.any():
+            for leg in np.nonzero(rose)[0]:
+                self.update_touchdown(int(leg), p_feet_world[leg])
         self._in_contact[:] = c
 
     def update_touchdown(self, leg: int, p_foot_world: np.ndarray) -> None:

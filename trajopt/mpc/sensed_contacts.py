@@ -88,8 +88,12 @@ class SensedContacts:
         p = self.planned
         p.update(t)
         self._done = key
+        # the planned arrays read once as Python floats (exact: float64 either way)
+        p_stance, p_act = p.stance.tolist(), p.activation.tolist()
+        p_prog, p_dur = p.swing_progress.tolist(), p.swing_duration.tolist()
+        T = self.blend_time
         for i in range(4):
-            planned = bool(p.stance[i])
+            planned = p_stance[i]
             if planned and not self._was_planned[i]:  # a planned touchdown now
                 self._t_planned_td[i] = t
                 self._t_contact[i] = -math.inf
@@ -97,14 +101,14 @@ class SensedContacts:
             if not planned:
                 self.stance[i] = False
                 self.activation[i] = 0.0
-                self.swing_progress[i] = p.swing_progress[i]
-                self.swing_duration[i] = p.swing_duration[i]
-                self._t_liftoff[i] = t - p.swing_progress[i] * p.swing_duration[i]
+                self.swing_progress[i] = p_prog[i]
+                self.swing_duration[i] = p_dur[i]
+                self._t_liftoff[i] = t - p_prog[i] * p_dur[i]
                 continue
             if self._t_contact[i] == -math.inf:
                 waited = t - self._t_planned_td[i]
-                limit = self.max_delay * (self.swing_duration[i]
-                                          if math.isfinite(self.swing_duration[i]) else 0.0)
+                dur = self.swing_duration[i]
+                limit = self.max_delay * (dur if math.isfinite(dur) else 0.0)
                 if self._switch[i] or waited >= limit:
                     self._t_contact[i] = t
                     if 0.0 < waited < math.inf:
@@ -115,7 +119,7 @@ class SensedContacts:
                 self.activation[i] = 0.0
                 self.swing_progress[i] = (t - self._t_liftoff[i]) / self.swing_duration[i]
                 continue
-            ramp = (1.0 if self.blend_time <= 0.0 or self._t_planned_td[i] == -math.inf
-                    else _smoothstep((t - self._t_contact[i]) / self.blend_time))
-            self.activation[i] = min(float(p.activation[i]), ramp)
+            ramp = (1.0 if T <= 0.0 or self._t_planned_td[i] == -math.inf
+                    else _smoothstep((t - self._t_contact[i]) / T))
+            self.activation[i] = min(p_act[i], ramp)
             self.swing_progress[i] = 0.0
