@@ -6,7 +6,8 @@ Usage: .venv/bin/python benchmarks/mpc_loop.py [--duration 10] [--rounds 2]
 Each round runs ``quad sim``'s scenario (solo12, 1.5 Hz trot at 0.3 m/s, hard flat ground,
 ideal sensors) once per controller, alternating: ``--controller wbc`` (the WBC on the
 heuristic reference) and ``--controller mpc`` with every MPC backend of ``--solvers``
-(``MPCSettings(solver=...)``; the CLI's default is proxsuite-dense). From the logs:
+(the CLI controller's ``MPCSettings`` with ``solver`` replaced; its default is
+proxsuite-dense). From the logs:
 
 - ordinary tick: the controller's ``tick_time_us`` on ticks without an MPC replan
   (the WBC: every tick), median and p99 [µs];
@@ -28,7 +29,6 @@ import numpy as np
 
 from quadwbc.sim.app.options import ScenarioOptions, assumed_mu
 from quadwbc.sim.app.scenario import build_scenario, run_scenario
-from quadwbc.trajopt.mpc import MPCSettings
 from quadwbc.wbc.config.locomotion_config import LocomotionConfig
 from quadwbc.wbc.controllers.mpc_locomotion import MPCLocomotionController
 
@@ -44,7 +44,7 @@ def _run(name: str, duration: float) -> dict:
         sc = dataclasses.replace(sc, controller=MPCLocomotionController(
             sc.robot, base.source, LocomotionConfig(mu=assumed_mu(opt, sc.robot),
                                                     f_nominal=opt.frequency),
-            MPCSettings(solver=solver), q0=sc.q0, t0=0.0))
+            dataclasses.replace(base.mpc_settings, solver=solver), q0=sc.q0, t0=0.0))
     res = run_scenario(opt, progress=False, scenario=sc)
     log = res.log
     names = list(log.diagnostic_names)
