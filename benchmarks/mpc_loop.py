@@ -1,18 +1,20 @@
 """The MPC + WBC closed loop against the fixed-reference WBC, solo12 trot, same run.
 
 Usage: .venv/bin/python benchmarks/mpc_loop.py [--duration 10] [--rounds 2]
-       [--solvers proxsuite-dense,daqp,proxsuite-sparse]
+       [--solvers proxsuite-dense,daqp,proxsuite-sparse,proxsuite-dense:keep-swing]
 
 Each round runs ``quad sim``'s scenario (solo12, 1.5 Hz trot at 0.3 m/s, hard flat ground,
 ideal sensors) once per controller, alternating: ``--controller wbc`` (the WBC on the
 heuristic reference) and ``--controller mpc`` with every MPC backend of ``--solvers``
 (the CLI controller's ``MPCSettings`` with ``solver`` replaced; its default is
-proxsuite-dense). From the logs:
+proxsuite-dense; ``<solver>:keep-swing`` also sets ``drop_swing=False``: every foot's
+force stays a variable, bounded to zero in swing, so the QP keeps its size and ProxSuite
+is updated instead of re-built — a different plan, not a faster path). From the logs:
 
 - ordinary tick: the controller's ``tick_time_us`` on ticks without an MPC replan
   (the WBC: every tick), median and p99 [µs];
-- replan tick: the ticks where ``mpc_replans`` rose (replan + reference + WBC), and the
-  MPC QP's own ``mpc_solve_us`` [µs];
+- replan tick: the ticks where ``mpc_replans`` rose (replan + reference + WBC), and
+  ``ConvexMPC.solve`` alone (``mpc_solve_us``: QP build + solve) [µs];
 - real-time factor: simulated time / wall time of the run loop (``quad sim``'s summary).
 
 Every figure is pooled over the rounds; ``/ wbc`` is the median over the WBC's in the same
@@ -39,12 +41,14 @@ def _run(name: str, duration: float) -> dict:
     opt = ScenarioOptions(controller=controller, duration=duration)
     sc = build_scenario(opt)
     if controller == "mpc":
-        solver = name.split(":")[1]
+        _, solver, *variant = name.split(":")
         base = sc.controller
+        ms = dataclasses.replace(base.mpc_settings, solver=solver,
+                                 drop_swing="keep-swing" not in variant)
         sc = dataclasses.replace(sc, controller=MPCLocomotionController(
             sc.robot, base.source, LocomotionConfig(mu=assumed_mu(opt, sc.robot),
                                                     f_nominal=opt.frequency),
-            dataclasses.replace(base.mpc_settings, solver=solver), q0=sc.q0, t0=0.0))
+            ms, q0=sc.q0, t0=0.0))
     res = run_scenario(opt, progress=False, scenario=sc)
     log = res.log
     names = list(log.diagnostic_names)
@@ -71,7 +75,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--duration", type=float, default=10.0)
     ap.add_argument("--rounds", type=int, default=2)
-    ap.add_argument("--solvers", default="proxsuite-dense,daqp,proxsuite-sparse")
+    ap.add_argument("--solvers", default="proxsuite-dense,daqp,proxsuite-sparse,"
+                    "proxsuite-dense:keep-swing")
     args = ap.parse_args()
     print(f"load average at start: {os.getloadavg()}")
     names = ["wbc"] + [f"mpc:{s}" for s in args.solvers.split(",")]
@@ -84,11 +89,11 @@ def main():
     wbc_med = np.median(np.concatenate([o["tick"] for o in runs["wbc"]]))
     print(f"\nsolo12 trot 0.3 m/s, {args.duration:g} s x {args.rounds} rounds; times in µs")
     print(f"{'controller':24s} {'tick med':>8s} {'tick p99':>8s} {'/ wbc':>6s} "
-          f"{'replan med':>10s} {'p99':>8s} {'QP med':>8s} {'QP p99':>8s} {'RTF':>6s}")
+          f"{'replan med':>10s} {'p99':>8s} {'MPC med':>8s} {'MPC p99':>8s} {'RTF':>6s}")
     for n, outs in runs.items():
         ticks = np.concatenate([o["tick"] for o in outs])
         rtf = np.median([o["rtf"] for o in outs])
-        label = "wbc (fixed reference)" if n == "wbc" else n.replace(":", " ")
+        label = "wbc (fixed reference)" if n == "wbc" else n[4:].replace(":", " ")
         print(f"{label:24s} {_stats([o['tick'] for o in outs])} "
               f"{np.median(ticks) / wbc_med:6.2f} {_stats([o['replan'] for o in outs]):>19s} "
               f"{_stats([o['qp'] for o in outs])} {rtf:5.2f}x")

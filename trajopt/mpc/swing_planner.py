@@ -229,12 +229,14 @@ class SwingPlanner:
         swing is re-targeted to ``p_target_world[leg]`` (and the scheduler's touchdown
         time); a leg in stance is stopped.
         """
+        stance, durations = scheduler.stance.tolist(), scheduler.swing_duration.tolist()
+        progress = scheduler.swing_progress.tolist()
         for leg in range(4):
-            if scheduler.stance[leg]:
+            if stance[leg]:
                 self._swings[leg] = None
                 continue
-            dur = float(scheduler.swing_duration[leg])
-            t_lo = t - float(scheduler.swing_progress[leg]) * dur
+            dur = durations[leg]
+            t_lo = t - progress[leg] * dur
             s = self._swings[leg]
             if s is None or abs(s.t_lo - t_lo) > 1e-6 and t_lo > s.t_lo:
                 self.start(leg, t_lo, t_lo + dur, p_feet_world[leg], p_target_world[leg])

@@ -56,8 +56,8 @@ MPC_DIAGNOSTICS = ("mpc_solve_us", "mpc_iterations", "mpc_fallbacks", "mpc_repla
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``a × b`` for 3-vectors (numpy's ``cross`` costs ~10 µs a call; this ~1 µs)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2],
-                     a[0] * b[1] - a[1] * b[0]])
+    (a0, a1, a2), (b0, b1, b2) = a.tolist(), b.tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 def _mpc_wbc_config(mu: float) -> WBCConfig:
@@ -186,9 +186,11 @@ class MPCLocomotionController:
         plan = self.mpc.solve(MPCInput(x0=x0, x_ref=hp.x_ref, contact=hp.contact,
                                        r_feet_world=r, normals_world=self._normals.copy(),
                                        mu=self._mu_plan))
-        self._forces = np.array(plan.forces_world[0])
-        self._plan_states = np.array(plan.states)
-        self._plan_forces = np.array(plan.forces_world)
+        # the plan's arrays are the MPC's fresh ones (it keeps them for its warm start
+        # and never writes them): read, not copied
+        self._forces = plan.forces_world[0]
+        self._plan_states = plan.states
+        self._plan_forces = plan.forces_world
         # per knot, once a replan (the ticks interpolate and read them): the state steps
         # and the CoM acceleration of the plan's forces, m p̈ = Σ f + m g
         self._plan_steps = np.diff(self._plan_states, axis=0)
