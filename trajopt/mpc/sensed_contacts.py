@@ -33,7 +33,10 @@ def _smoothstep(x: float) -> float:
 class SensedContacts:
     """A :class:`trajopt.ContactSource` over a planned one and the contact switches.
 
-    Call :meth:`sense` with the switches before :meth:`update` each tick.
+    Call :meth:`sense` with the switches before :meth:`update` each tick. A second
+    :meth:`update` at the same time, with no :meth:`sense` between and the planned source
+    unchanged (its ``revision``, when it has one, equal), returns at once: the MPC's tick
+    reads the contacts in the planner and again in the WBC.
 
     Args:
         planned: The planned schedule (e.g. ``trajopt.mpc.PhaseScheduler``).
@@ -57,6 +60,11 @@ class SensedContacts:
         self._was_planned = np.ones(4, bool)
         #: Planned touchdowns that waited for the switch (count per foot).
         self.late_touchdowns = np.zeros(4, int)
+        self._done = None  # (t, planned revision) of the last update, None after sense
+
+    def _key(self, t: float):
+        rev = getattr(self.planned, "revision", None)
+        return None if rev is None else (t, rev)
 
     def reset(self) -> None:
         """Every foot in stance, no waiting."""
@@ -65,17 +73,27 @@ class SensedContacts:
         self._t_planned_td[:] = -math.inf
         self._t_contact[:] = -math.inf
         self.late_touchdowns[:] = 0
+        self._done = None
 
     def sense(self, switches: np.ndarray) -> None:
         """The contact switches of this tick, ``(4,)`` bool."""
         self._switch[:] = switches
+        self._done = None
 
     def update(self, t: float) -> None:
         """Planned schedule at ``t`` [s], then each foot's wait for its switch."""
+        key = self._key(t)
+        if key is not None and key == self._done:
+            return
         p = self.planned
         p.update(t)
+        self._done = key
+        # the planned arrays read once as Python floats (exact: float64 either way)
+        p_stance, p_act = p.stance.tolist(), p.activation.tolist()
+        p_prog, p_dur = p.swing_progress.tolist(), p.swing_duration.tolist()
+        T = self.blend_time
         for i in range(4):
-            planned = bool(p.stance[i])
+            planned = p_stance[i]
             if planned and not self._was_planned[i]:  # a planned touchdown now
                 self._t_planned_td[i] = t
                 self._t_contact[i] = -math.inf
@@ -83,14 +101,14 @@ class SensedContacts:
             if not planned:
                 self.stance[i] = False
                 self.activation[i] = 0.0
-                self.swing_progress[i] = p.swing_progress[i]
-                self.swing_duration[i] = p.swing_duration[i]
-                self._t_liftoff[i] = t - p.swing_progress[i] * p.swing_duration[i]
+                self.swing_progress[i] = p_prog[i]
+                self.swing_duration[i] = p_dur[i]
+                self._t_liftoff[i] = t - p_prog[i] * p_dur[i]
                 continue
             if self._t_contact[i] == -math.inf:
                 waited = t - self._t_planned_td[i]
-                limit = self.max_delay * (self.swing_duration[i]
-                                          if math.isfinite(self.swing_duration[i]) else 0.0)
+                dur = self.swing_duration[i]
+                limit = self.max_delay * (dur if math.isfinite(dur) else 0.0)
                 if self._switch[i] or waited >= limit:
                     self._t_contact[i] = t
                     if 0.0 < waited < math.inf:
@@ -101,7 +119,7 @@ class SensedContacts:
                 self.activation[i] = 0.0
                 self.swing_progress[i] = (t - self._t_liftoff[i]) / self.swing_duration[i]
                 continue
-            ramp = (1.0 if self.blend_time <= 0.0 or self._t_planned_td[i] == -math.inf
-                    else _smoothstep((t - self._t_contact[i]) / self.blend_time))
-            self.activation[i] = min(float(p.activation[i]), ramp)
+            ramp = (1.0 if T <= 0.0 or self._t_planned_td[i] == -math.inf
+                    else _smoothstep((t - self._t_contact[i]) / T))
+            self.activation[i] = min(p_act[i], ramp)
             self.swing_progress[i] = 0.0
