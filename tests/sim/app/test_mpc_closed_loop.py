@@ -62,12 +62,14 @@ def test_trot_tracks_the_speed_and_replans_at_50_hz():
     assert log.diagnostics[-1, names.index("mpc_fallbacks")] == 0
 
 
-@pytest.mark.parametrize("direction, dv", [((0.0, 1.0), 0.5), ((1.0, 0.0), 1.0)],
-                         ids=["lateral 0.5", "forward 1.0"])
+@pytest.mark.parametrize("direction, dv", [((0.0, 1.0), 0.5), ((0.0, 1.0), 1.0),
+                                           ((1.0, 0.0), 1.0), ((-1.0, 0.0), 1.0)],
+                         ids=["lateral 0.5", "lateral 1.0", "forward 1.0", "backward 1.0"])
 def test_push_is_recovered_without_drift(direction, dv):
     """The README's lateral push (Δv 0.5 m/s, which the fixed-reference WBC does not
-    survive) and a forward Δv of 1 m/s; the margins measured by benchmarks/robustness.py:
-    lateral 0.4–0.7 and forward 0.9–1.1 m/s recover."""
+    survive) and Δv = 1 m/s lateral, forward and backward. Margins measured on this
+    controller: lateral 0.4–1.0 m/s recover and 1.1 falls; backward 0.8–1.2 and forward
+    0.9–1.1 recover."""
     f = dv * 2.5 / 0.1  # impulse = Δv · m over 0.1 s (solo12: 2.5 kg)
     res, v = _run(duration=10.0, pushes=(sim.Push(3.0, 0.1, (direction[0] * f,
                                                              direction[1] * f, 0.0)),))
