@@ -46,8 +46,7 @@ from quadwbc.trajopt.reference import OnlineReference
 from quadwbc.wbc.config import WBCConfig
 from quadwbc.wbc.config.locomotion_config import LocomotionConfig
 from quadwbc.wbc.controllers.whole_body import WholeBodyController
-from quadwbc.wbc.errors import EstimatorDiverged, MissingGroundTruth, WBCConfigError
-from quadwbc.wbc.kernels.solution import all_finite
+from quadwbc.wbc.errors import WBCConfigError
 
 #: Diagnostics this controller adds to the WBC's.
 MPC_DIAGNOSTICS = ("mpc_solve_us", "mpc_iterations", "mpc_fallbacks", "mpc_replans",
@@ -114,7 +113,6 @@ class MPCLocomotionController:
         self.body = rigid_body_model(robot)
         self.mpc = ConvexMPC(self.body, self.mpc_settings, tuple(robot.gravity))
         self.source = commands
-        self.estimator = estimator
         self.t0 = float(t0)
         self.q0 = np.array(robot.q_nominal if q0 is None else q0, float)
         self._p_feet0 = foot_positions(robot, self.q0)
@@ -122,7 +120,7 @@ class MPCLocomotionController:
         self._make_planner()
         self.wbc = WholeBodyController(
             robot, _mpc_wbc_config(c.mu) if wbc_config is None else wbc_config,
-            self.reference, contacts=self.contacts)
+            self.reference, contacts=self.contacts, estimator=estimator)
         #: The μ the MPC plans with: the WBC's, with its safety margin (a plan at the full
         #: assumed μ would slide wherever the true μ is a little lower).
         self._mu_plan = float(self.wbc.config.mu_effective)
@@ -131,6 +129,11 @@ class MPCLocomotionController:
         self._row = np.zeros(len(self.diagnostic_names))
         self._mvals = np.zeros(len(MPC_DIAGNOSTICS))
         self.reset()
+
+    @property
+    def estimator(self):
+        """The state estimator (the WBC's; None: ground truth)."""
+        return self.wbc.estimator
 
     def _make_planner(self) -> None:
         c = self.config
@@ -150,8 +153,6 @@ class MPCLocomotionController:
         self._make_planner()
         self.wbc.blender = self.contacts
         self.wbc.reset()
-        if self.estimator is not None:
-            self.estimator.reset()
         self.mpc.reset()
         w = self.body.mass_kg * float(np.linalg.norm(self.robot.gravity))
         self._forces = np.tile([0.0, 0.0, w / 4], (4, 1))
@@ -168,15 +169,7 @@ class MPCLocomotionController:
         """Estimate, (re)plan, write the WBC's reference, run the WBC."""
         t0 = time.perf_counter()
         wbc = self.wbc
-        if self.estimator is not None:
-            st = self.estimator.update(readings, self.contacts.stance, wbc._last_tau)
-            if not all_finite(st.q, st.v):
-                raise EstimatorDiverged(readings.t, type(self.estimator).__name__)
-        else:
-            st = readings.ground_truth
-            if st is None:
-                raise MissingGroundTruth()
-        if not wbc.set_state(st.q, st.v):
+        if not wbc.update_state(readings):  # the estimator's state, or the truth
             return wbc.hold(t0)
         self.contacts.sense(readings.contact)
         if t >= self._next_plan - 1e-9:
