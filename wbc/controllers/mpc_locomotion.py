@@ -6,18 +6,20 @@ controller, as in Kim et al. 2019 (MPC + WBIC), built from quadwbc's pieces:
 - a command source (a schedule, a callback) through a rate limiter
   (``trajopt.mpc.CommandFilter``) gives ``(vx, vy, yaw rate, gait)`` at every tick;
 - a ``trajopt.mpc.PhaseScheduler`` keeps the gait phase continuous through gait changes;
-  the contact switches confirm late touchdowns (:class:`wbc.sensed_contacts.SensedContacts`);
+  the contact switches confirm late touchdowns (``trajopt.mpc.SensedContacts``);
 - the ground is what the feet felt (``trajopt.mpc.FeltGround``: a plane through the
   touchdowns): the controller never reads the simulator's terrain;
 - every ``1 / mpc_rate_hz`` the MPC (``trajopt.mpc.ConvexMPC``) replans the stance forces
-  over its horizon from the current state, toward the commanded twist integrated from
-  the current pose (``trajopt.mpc.desired_base_states``), with the footholds of
+  over its horizon from the current state, toward the commanded twist integrated from a
+  desired heading and position kept near the measured ones
+  (``trajopt.mpc.desired_base_states``), with the footholds of
   ``trajopt.mpc.FootholdPlanner`` (Raibert + capture point) and friction cones about the
   felt ground's normal;
 - every tick the swing feet follow ``trajopt.mpc.SwingPlanner`` (re-planned when the
   footholds move) and the WBC (:class:`WholeBodyController`, on an
-  ``trajopt.OnlineReference``) tracks the base plan, the swing feet and the MPC's forces
-  with full-body dynamics and torque limits.
+  ``trajopt.OnlineReference``) tracks the MPC's predicted base state (with its CoM
+  acceleration ``Σ f / m + g`` as feed-forward), the swing feet and the MPC's forces with
+  full-body dynamics and torque limits.
 """
 
 from __future__ import annotations
