@@ -34,7 +34,6 @@ from quadwbc.wbc.controllers import (
 )
 from quadwbc.wbc.default_stack import default_stack
 from quadwbc.wbc.errors import (
-    EstimatorDiverged,
     MissingGroundTruth,
     QPInfeasible,
     UnknownSolver,
@@ -64,7 +63,6 @@ __all__ = [
     "JointFrictionConfig",
     "InequalityConstraint",
     "InverseDynamics",
-    "EstimatorDiverged",
     "MissingGroundTruth",
     "PostureConfig",
     "Problem",

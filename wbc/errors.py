@@ -60,21 +60,6 @@ class MissingGroundTruth(WBCError):
     def __init__(self):
         super().__init__(
             "wbc: SensorReadings.ground_truth is None; the controller needs the true state "
-            "(no state estimator yet) - run it with a simulator that passes ground truth"
+            "or an estimator (estimator=, wbc.estimation) - run it with a simulator that "
+            "passes ground truth"
         )
-
-
-class EstimatorDiverged(WBCError):
-    """The state estimator returned a non-finite state: the controller cannot act on it.
-
-    Attributes:
-        t: Time of the readings [s].
-        estimator: The estimator's class name.
-    """
-
-    def __init__(self, t: float, estimator: str):
-        self.t = t
-        self.estimator = estimator
-        super().__init__(
-            f"wbc: the state estimator {estimator} returned a non-finite state at "
-            f"t = {t:.4f} s; the run stops here (the readings it was given are in the log)")

@@ -8,6 +8,7 @@ from wbc_helpers import readings_for
 
 from quadwbc import wbc
 from quadwbc.wbc import MissingGroundTruth, UnknownSolver, WBCConfig, WBCConfigError
+from quadwbc.wbc.estimation import NonFiniteEstimate
 
 
 @pytest.mark.parametrize("mu", [0.0, -0.3, float("nan")])
@@ -112,6 +113,6 @@ class _DivergingEstimator:
 
 def test_a_non_finite_estimate_stops_with_the_estimator_named(solo12):
     ref = wbc.standing_reference(solo12)
-    with pytest.raises(wbc.EstimatorDiverged, match=r"the state estimator _DivergingEstimator "
-                       r"returned a non-finite state at t = 0.0000 s"):
+    with pytest.raises(NonFiniteEstimate, match=r"wbc: _DivergingEstimator estimate at "
+                       r"t = 0.0000 s is not finite \(q\[0\] = nan\)"):
         wbc.WholeBodyController(solo12, reference=ref, estimator=_DivergingEstimator())

@@ -171,7 +171,8 @@ class RneaPdController:
             gt = readings.ground_truth
             if gt is None:
                 raise WBCConfigError(
-                    "feedforward", "'measured' needs readings.ground_truth (no estimator yet)"
+                    "feedforward",
+                    "'measured' needs readings.ground_truth (the base state it feeds forward)"
                 )
             q = np.array(gt.q)
         else:

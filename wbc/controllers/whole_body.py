@@ -25,7 +25,8 @@ from quadwbc.wbc.controllers.wbc_diagnostics import (
     task_error_names,
 )
 from quadwbc.wbc.default_stack import default_stack, joint_torque_limits, robot_layout
-from quadwbc.wbc.errors import EstimatorDiverged, MissingGroundTruth, WBCConfigError
+from quadwbc.wbc.errors import MissingGroundTruth, WBCConfigError
+from quadwbc.wbc.estimation.estimator import require_finite
 from quadwbc.wbc.fallback import relaxed_problem
 from quadwbc.wbc.friction_compensation import FrictionCompensation
 from quadwbc.wbc.kernels.solution import all_finite, clip_torques
@@ -282,12 +283,13 @@ class WholeBodyController:
 
         Raises:
             MissingGroundTruth: No estimator and ``readings.ground_truth`` is None.
-            EstimatorDiverged: The estimator returned a non-finite state.
+            wbc.estimation.NonFiniteEstimate: The estimator returned a non-finite state
+                (named, with the first bad entry; ``sim.run`` stops and keeps the log).
         """
         if self.estimator is not None:
-            gt = self.estimator.update(readings, self.blender.stance, self._last_tau)
-            if not all_finite(gt.q, gt.v):
-                raise EstimatorDiverged(readings.t, type(self.estimator).__name__)
+            gt = require_finite(
+                self.estimator.update(readings, self.blender.stance, self._last_tau),
+                type(self.estimator).__name__)
         else:
             gt = readings.ground_truth
             if gt is None:
