@@ -36,6 +36,7 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc import models, sim
+from quadwbc.sim.analysis.heading import heading_velocity
 from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.sim.app.scenario import run_scenario
 from quadwbc.sim.payload import Payload
@@ -111,17 +112,6 @@ def _fell(log, robot, terrain) -> bool:
     return False
 
 
-def _heading_velocity(log) -> np.ndarray:
-    out = np.empty((len(log.t), 3))
-    for k, (q, v) in enumerate(zip(log.q, log.v)):
-        R = pin.Quaternion(q[3:7]).matrix()
-        yaw = math.atan2(R[1, 0], R[0, 0])
-        vw = R @ v[:3]
-        c, s = math.cos(yaw), math.sin(yaw)
-        out[k] = (c * vw[0] + s * vw[1], -s * vw[0] + c * vw[1], (R @ v[3:6])[2])
-    return out
-
-
 def evaluate(case: Case, robot_name: str, controller: str) -> dict:
     """Run one case; ``{"ok", "detail", "wall_s"}``."""
     robot = models.load(robot_name)
@@ -146,7 +136,7 @@ def evaluate(case: Case, robot_name: str, controller: str) -> dict:
     if res.diverged is not None or _fell(log, robot, terrain):
         t_end = float(log.t[-1]) if len(log.t) else 0.0
         return {"ok": False, "detail": f"fell at {t_end:.1f} s", "wall_s": wall}
-    v = _heading_velocity(log)
+    v = heading_velocity(log.q, log.v)
     cmd = np.array(opt.speed)
     t = log.t
     if case.kind == "track":

@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 
 from quadwbc.sim.analysis.force_tracking import ForceTracking, force_tracking
+from quadwbc.sim.analysis.heading import heading_velocity
 from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.wbc import WBCConfig
 
@@ -155,12 +156,7 @@ def summarize(log, opt: ScenarioOptions, mu: float, t_steady: float = 0.0,
     rpy = np.array([pin.rpy.matrixToRpy(pin.Quaternion(qq[3:7]).matrix()) for qq in q])
     steady = t >= t_steady
     if steady.sum() >= 2:
-        # forward speed in the heading frame: world velocity rotated by -yaw
-        v_world = np.array([pin.Quaternion(qq[3:7]).matrix() @ vv[:3]
-                            for qq, vv in zip(q[steady], log.v[steady])])
-        yaw = rpy[steady, 2]
-        vfwd = np.cos(yaw) * v_world[:, 0] + np.sin(yaw) * v_world[:, 1]
-        steady_speed = float(np.mean(vfwd))
+        steady_speed = float(np.mean(heading_velocity(q[steady], log.v[steady])[:, 0]))
     else:
         steady_speed = math.nan
     F = log.f_contact

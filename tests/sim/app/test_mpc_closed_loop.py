@@ -14,21 +14,11 @@ import pinocchio as pin
 import pytest
 
 from quadwbc import sim
+from quadwbc.sim.analysis.heading import heading_velocity
 from quadwbc.sim.app.errors import ScenarioError
 from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.sim.app.scenario import run_scenario
 from quadwbc.sim.payload import Payload
-
-
-def _heading_velocity(log) -> np.ndarray:
-    out = np.empty((len(log.t), 3))
-    for k, (q, v) in enumerate(zip(log.q, log.v)):
-        R = pin.Quaternion(q[3:7]).matrix()
-        yaw = math.atan2(R[1, 0], R[0, 0])
-        vw = R @ v[:3]
-        c, s = math.cos(yaw), math.sin(yaw)
-        out[k] = (c * vw[0] + s * vw[1], -s * vw[0] + c * vw[1], (R @ v[3:6])[2])
-    return out
 
 
 def _run(**kw):
@@ -43,7 +33,7 @@ def _run(**kw):
         rpy = pin.rpy.matrixToRpy(pin.Quaternion(q[3:7]).matrix())
         assert abs(rpy[0]) < math.radians(45) and abs(rpy[1]) < math.radians(45)
         assert q[2] - terrain.height(q[0], q[1]) > 0.5 * h_nom
-    return res, _heading_velocity(log)
+    return res, heading_velocity(log.q, log.v)
 
 
 def _mean_last(res, v, seconds=3.0):
