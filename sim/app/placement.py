@@ -15,16 +15,6 @@ import pinocchio as pin
 from quadwbc.models.kinematics import foot_positions
 
 
-def _rotation_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """The smallest rotation taking unit vector ``a`` to unit vector ``b``."""
-    v = np.cross(a, b)
-    c = float(np.dot(a, b))
-    s = float(np.linalg.norm(v))
-    if s < 1e-12:
-        return np.eye(3)
-    return pin.exp3(v / s * np.arctan2(s, c))
-
-
 def place_on_terrain(robot, q: np.ndarray, terrain) -> np.ndarray:
     """``q`` tilted onto the terrain's plane under the feet and resting on it.
 
@@ -48,7 +38,7 @@ def place_on_terrain(robot, q: np.ndarray, terrain) -> np.ndarray:
         A = np.column_stack([np.ones(4), p[:, 0], p[:, 1]])
         _, b, c = np.linalg.lstsq(A, h, rcond=None)[0]
         n = np.array([-b, -c, 1.0]) / np.sqrt(1.0 + b * b + c * c)
-        R_tilt = _rotation_between(np.array([0.0, 0.0, 1.0]), n)
+        R_tilt = pin.Quaternion.FromTwoVectors(np.array([0.0, 0.0, 1.0]), n).matrix()
         centre = p.mean(axis=0)
         R = pin.Quaternion(q[3:7]).matrix()
         q[:3] = centre + R_tilt @ (q[:3] - centre)

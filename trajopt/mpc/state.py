@@ -9,6 +9,16 @@ from quadwbc.trajopt.errors import InvalidMPCInput
 from quadwbc.trajopt.mpc.rigid_body import RigidBodyModel
 
 
+def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a × b`` for two 3-vectors, term by term.
+
+    The same six products as numpy's ``cross``, at about a tenth of its time.
+    """
+    a0, a1, a2 = float(a[0]), float(a[1]), float(a[2])
+    b0, b1, b2 = float(b[0]), float(b[1]), float(b[2])
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
 def srbd_state(q: np.ndarray, v: np.ndarray, body: RigidBodyModel,
                yaw_near: float | None = None) -> np.ndarray:
     """The 12-vector of the MPC for the base state ``q[:7], v[:6]`` (Pinocchio's layout).
@@ -44,7 +54,5 @@ def srbd_state(q: np.ndarray, v: np.ndarray, body: RigidBodyModel,
     x[0:3] = rpy
     x[3:6] = q[:3] + R @ c_b
     x[6:9] = R @ v[3:6]
-    w = v[3:6]  # ω × c_b term by term (numpy's cross: the same products, ~10x the time)
-    x[9:12] = R @ (v[:3] + np.array([w[1] * c_b[2] - w[2] * c_b[1], w[2] * c_b[0] - w[0] * c_b[2],
-                                     w[0] * c_b[1] - w[1] * c_b[0]]))
+    x[9:12] = R @ (v[:3] + cross3(v[3:6], c_b))
     return x

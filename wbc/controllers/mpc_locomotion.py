@@ -44,6 +44,7 @@ from quadwbc.trajopt.mpc import (
     srbd_state,
 )
 from quadwbc.trajopt.mpc.sensed_contacts import SensedContacts
+from quadwbc.trajopt.mpc.state import cross3
 from quadwbc.trajopt.reference import OnlineReference
 from quadwbc.wbc.config import WBCConfig
 from quadwbc.wbc.config.locomotion_config import LocomotionConfig
@@ -54,12 +55,6 @@ from quadwbc.wbc.errors import WBCConfigError
 MPC_DIAGNOSTICS = ("mpc_solve_us", "mpc_iterations", "mpc_fallbacks", "mpc_replans",
                    "command_vx", "command_vy", "command_yaw_rate", "gait_frequency",
                    "late_touchdowns")
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """``a × b`` for 3-vectors (numpy's ``cross`` costs ~10 µs a call; this ~1 µs)."""
-    (a0, a1, a2), (b0, b1, b2) = a.tolist(), b.tolist()
-    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 #: The MPC's state weights under the WBC, ``[Θ, p, ω, v]``: Di Carlo et al. 2018's, with
@@ -252,7 +247,7 @@ class MPCLocomotionController:
         R = pin.rpy.rpyToMatrix(float(x[0]), float(x[1]), float(x[2]))
         c_world = R @ self.body.com_in_base
         omega = x[6:9]
-        v_base_world = x[9:12] - _cross(omega, c_world)
+        v_base_world = x[9:12] - cross3(omega, c_world)
         ref.q[:3] = x[3:6] - c_world
         ref.q[3:7] = pin.Quaternion(R).coeffs()
         ref.q[7:] = self.q0[7:]
@@ -261,7 +256,7 @@ class MPCLocomotionController:
         ref.v[6:] = 0.0
         # feed-forward: the plan's CoM acceleration p̈ (Pinocchio's base acceleration in
         # the base frame: v̇_b = Rᵀ p̈ − ω_b × v_b)
-        ref.a[:3] = R.T @ self._plan_acc_world[k_f] - _cross(ref.v[3:6], ref.v[:3])
+        ref.a[:3] = R.T @ self._plan_acc_world[k_f] - cross3(ref.v[3:6], ref.v[:3])
         ref.a[3:] = 0.0
         ref.p_feet[:], ref.v_feet[:], ref.a_feet[:] = self.planner.tick(t, s.p_feet)
         stance = self.contacts.stance

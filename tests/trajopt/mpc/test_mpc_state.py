@@ -8,7 +8,7 @@ import pytest
 from _mpc_fixtures import solo12
 
 from quadwbc.trajopt.errors import InvalidMPCInput
-from quadwbc.trajopt.mpc.state import srbd_state
+from quadwbc.trajopt.mpc.state import cross3, srbd_state
 
 
 def test_state_velocities_are_the_derivatives_of_the_pose():
@@ -67,3 +67,10 @@ def test_state_equals_the_numpy_twin_bit_for_bit_at_random_states():
         yaw_near = None if k % 3 == 0 else float(rng.uniform(-20, 20))
         got = srbd_state(q, v, body, yaw_near)
         assert np.array_equal(got, _srbd_state_oracle(q, v, body.com_in_base, yaw_near))
+
+
+def test_cross3_equals_numpy_cross():
+    rng = np.random.default_rng(11)
+    for _ in range(200):
+        a, b = rng.normal(size=3), rng.normal(size=3)
+        np.testing.assert_allclose(cross3(a, b), np.cross(a, b), rtol=0, atol=1e-15)
