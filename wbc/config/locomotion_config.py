@@ -20,8 +20,6 @@ class LocomotionConfig:
         mpc_rate_hz: Replans per second [Hz] (the MPC runs every ``1/mpc_rate_hz``,
             rounded to whole control ticks), in [10, 1000].
         mu: Friction coefficient the controller assumes (MPC and WBC cones), in (0, 2].
-        height: Centre-of-mass height above the felt ground (foot-centre plane) [m];
-            None: the robot's nominal standing height.
         f_nominal: Gait frequency at low speed [Hz] for commands that leave it free (it
             grows with the commanded or measured speed where the strides would exceed
             the legs' reach), in (0, 5].
@@ -48,7 +46,6 @@ class LocomotionConfig:
 
     mpc_rate_hz: float = 50.0
     mu: float = 0.6
-    height: float | None = None
     f_nominal: float = 1.5
     blend_time: float = 0.02
     max_acceleration: float = 1.5
@@ -67,8 +64,6 @@ class LocomotionConfig:
             raise WBCConfigError("mu", f"{self.mu!r}; allowed: a friction coefficient in (0, 2]")
         if not (_positive(self.f_nominal) and self.f_nominal <= 5.0):
             raise WBCConfigError("f_nominal", f"{self.f_nominal!r}; allowed: (0, 5] Hz")
-        if self.height is not None and not _positive(self.height):
-            raise WBCConfigError("height", f"{self.height!r}; allowed: a height > 0 m or None")
         if not (isinstance(self.blend_time, (int, float)) and 0 <= self.blend_time < 0.2):
             raise WBCConfigError("blend_time", f"{self.blend_time!r}; allowed: 0 to 0.2 s")
         for name in ("max_acceleration", "max_yaw_acceleration", "max_heading_error",
