@@ -8,6 +8,7 @@ from quadwbc.models.errors import (
     ParameterTableError,
     UnknownRobot,
 )
+from quadwbc.models.height_scan import HeightScan
 from quadwbc.models.legs import LEG_NAMES, Leg, Legs
 from quadwbc.models.loader import available, load
 from quadwbc.models.robot import LimitSources, LoopClosure, Robot
@@ -21,6 +22,7 @@ __all__ = [
     "LEG_NAMES",
     "DescriptionFileError",
     "FrameNotFound",
+    "HeightScan",
     "Leg",
     "Legs",
     "LimitSources",

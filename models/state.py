@@ -10,6 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from quadwbc.models.height_scan import HeightScan
+
 
 @dataclass(frozen=True)
 class State:
@@ -69,6 +71,8 @@ class SensorReadings:
         contact: Contact switches, ``(4,)`` bool in leg order.
         ground_truth: The true state, passed through for controllers that do not run
             an estimator yet (the seam where a state estimator plugs in).
+        height_scan: The latest scan of the virtual depth sensor, or None when the robot
+            has none (blind); the same scan repeats until the sensor takes a new one.
     """
 
     t: float
@@ -80,3 +84,4 @@ class SensorReadings:
     foot_force_normal: np.ndarray
     contact: np.ndarray
     ground_truth: State | None = None
+    height_scan: HeightScan | None = None
