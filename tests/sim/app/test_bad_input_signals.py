@@ -6,6 +6,7 @@ log or change the exit code.
 """
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -21,18 +22,25 @@ RUN = ["sim", "--controller", "rnea-pd", "--gait", "stand", "--speed", "0", "--d
 
 
 def _signal_mid_run(out, *signals, run=RUN):
-    """Start a long ``quad`` run, wait for its first simulated ticks, send ``signals``."""
+    """Start a long ``quad`` run, wait for its first simulated ticks, send ``signals``.
+
+    The bar's first frame ("0.00/60.00 s") is drawn before any tick runs, so the wait is
+    for a frame with simulated time on it: a loaded machine may take seconds to get there.
+    """
     p = subprocess.Popen([sys.executable, "-m", "quadwbc.sim.app.cli", *run, "--out", str(out)],
                          stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                          env={**os.environ, "OMP_NUM_THREADS": "1"})
     seen = ""
     deadline = time.monotonic() + 300
-    while "real time" not in seen and time.monotonic() < deadline:  # the bar: ticks run
+    ran = re.compile(r"(\d+\.\d\d)/\d+\.\d\d s .*real time")
+    while time.monotonic() < deadline:  # the bar shows simulated time: ticks run
         ch = p.stderr.read(1)
         if not ch:
             break
         seen += ch
-    assert "real time" in seen, seen
+        if ch in "\r\n" and any(float(m) > 0 for m in ran.findall(seen[-200:])):
+            break
+    assert any(float(m) > 0 for m in ran.findall(seen)), seen
     time.sleep(0.5)
     for s in signals:
         p.send_signal(s)
