@@ -4,7 +4,7 @@ For foot ``i`` with sphere centre ``p``, radius ``r``, terrain height ``h`` and 
 ``n`` at ``(p_x, p_y)``:
 
 * penetration ``delta = r - (p_z - h) n_z``, contact point ``c = p - r n``
-  (:func:`foot_geometry`); on a solid terrain (a staircase, ``sim.terrain.solid``)
+  (:func:`foot_geometry`); on a solid terrain (a staircase, stepping stones; ``sim.terrain.solid``)
   ``delta = r - phi(p)`` and ``n = grad phi`` from the signed distance ``phi`` of the
   centre to the solid, faces and edges included (:func:`solid_geometry`);
   :func:`sphere_geometry` chooses by the terrain's ``contact_geometry`` code;
@@ -28,7 +28,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from quadwbc.sim.terrain.solid import GEOMETRY_STAIRCASE, staircase_distance
+from quadwbc.sim.terrain.solid import GEOMETRY_HEIGHT, column_distance
 
 # column layout of ContactModel.fa / .ba
 FA_N, FA_H, FA_PAR, FA_E, FA_EN, FA_F, FA_FS, FA_C, FA_D = 0, 3, 4, 10, 13, 16, 19, 22, 25
@@ -78,10 +78,11 @@ def contact_point(fa, i, d, px, py, pz, nx, ny, nz, radius):  # pragma: no cover
 def solid_geometry(fa, i, px, py, pz, radius, tg):  # pragma: no cover - compiled
     """Penetration ``delta = r - phi(p)``, normal ``n = grad phi``, contact point ``p - r n``.
 
-    ``phi`` is the signed distance of the centre to the staircase solid described by
-    ``tg`` (``sim.terrain.solid.staircase_distance``); the normal is written to ``fa``.
+    ``phi`` is the signed distance of the centre to the solid column profile (a
+    staircase, the stepping stones) described by ``tg``
+    (``sim.terrain.solid.column_distance``); the normal is written to ``fa``.
     """
-    phi, nx, nz = staircase_distance(px, pz, tg[1], tg[2], tg[3], tg[4])
+    phi, nx, nz = column_distance(px, pz, tg[0], tg[1], tg[2], tg[3], tg[4], tg[5])
     fa[i, FA_N] = nx
     fa[i, FA_N + 1] = 0.0
     fa[i, FA_N + 2] = nz
@@ -90,8 +91,8 @@ def solid_geometry(fa, i, px, py, pz, radius, tg):  # pragma: no cover - compile
 
 @njit(cache=True, nogil=True)
 def sphere_geometry(fa, i, px, py, pz, radius, tg):  # pragma: no cover - compiled
-    """:func:`solid_geometry` for a staircase ``tg``, else :func:`foot_geometry`."""
-    if tg[0] == GEOMETRY_STAIRCASE:
+    """:func:`solid_geometry` for a solid ``tg``, else :func:`foot_geometry`."""
+    if tg[0] != GEOMETRY_HEIGHT:
         return solid_geometry(fa, i, px, py, pz, radius, tg)
     return foot_geometry(fa, i, px, py, pz, radius)
 

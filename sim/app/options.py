@@ -183,6 +183,9 @@ class ScenarioOptions:
             TOML sensor file (``sim.sensors.sensor_suite``), seeded with ``seed``.
         latency_ticks: Sensor-to-actuator delay in control ticks (``sim.run``; default
             1).
+        scan: Mount the depth sensor with its defaults (``sim.sensors.HeightScanModel``)
+            and fill ``readings.height_scan``; a sensor file's ``[height_scan]`` table
+            wins. Default False: blind.
         joint_friction: Simulate the URDF's joint damping and friction.
         actuator: ``"ideal"`` (saturation only), ``"datasheet"`` (the robot's published
             torque-speed envelope, ``sim.actuator_data``) or ``"hydraulic"`` (valve,
@@ -226,6 +229,7 @@ class ScenarioOptions:
     assumed_mu: float | None = None
     sensors: str = "realistic"
     latency_ticks: int = 1
+    scan: bool = False
     joint_friction: bool = True
     actuator: str = "ideal"
     state: str = "estimated"

@@ -47,7 +47,7 @@ from quadwbc.sim.hydraulic import HYDRAULIC_ROBOTS
 from quadwbc.sim.payload import with_payload
 from quadwbc.sim.progress import Activity
 from quadwbc.sim.run import run
-from quadwbc.sim.sensors import sensor_suite
+from quadwbc.sim.sensors import HeightScanModel, sensor_suite
 from quadwbc.sim.simulator import Simulator
 from quadwbc.sim.stability import STABILITY_SAFETY
 from quadwbc.sim.surface import resolve_surface
@@ -248,7 +248,8 @@ def run_scenario(opt: ScenarioOptions, progress: bool | None = None,
         log = run(sc.simulator, controller, opt.duration, opt.control_dt,
                       realtime=opt.realtime or opt.viz, pushes=opt.pushes,
                       progress=progress, log_path=opt.out,
-                      sensors=sensor_suite(opt.sensors, sc.robot, opt.seed),
+                      sensors=sensor_suite(opt.sensors, sc.robot, opt.seed,
+                                           HeightScanModel() if opt.scan else None),
                       latency_ticks=opt.latency_ticks,
                       fall=FALL if opt.stop_on_fall else None,
                       metadata=gait_metadata(opt, sc.reference))

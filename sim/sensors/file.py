@@ -12,6 +12,9 @@ One table per sensor, its keys the fields of the model's dataclass in the same u
     noise_std = 0.5
     [contact_switch]           # sim.sensors.ContactSwitch
     threshold = 5.0
+    [height_scan]              # sim.sensors.HeightScanModel (the depth sensor; off if absent)
+    resolution_deg = 2.5
+    rate_hz = 20.0
 
 An unknown table or key, a wrong type or a value out of range is refused in one line that
 names the file, the table and the key.
@@ -28,6 +31,7 @@ from quadwbc.models import Robot
 from quadwbc.sim.errors import InvalidParameter, SimError
 from quadwbc.sim.sensors.encoder import EncoderModel
 from quadwbc.sim.sensors.foot import ContactSwitch, FootForceSensor
+from quadwbc.sim.sensors.height_scan import HeightScanModel
 from quadwbc.sim.sensors.imu import ImuModel
 from quadwbc.sim.sensors.suite import SensorSuite
 
@@ -35,7 +39,7 @@ from quadwbc.sim.sensors.suite import SensorSuite
 SENSOR_MODES: tuple[str, ...] = ("ideal", "realistic")
 #: Table name -> model dataclass (the ``SensorSuite`` argument of the same name).
 TABLES = {"encoders": EncoderModel, "imu": ImuModel, "foot_force": FootForceSensor,
-          "contact_switch": ContactSwitch}
+          "contact_switch": ContactSwitch, "height_scan": HeightScanModel}
 
 
 class SensorFileError(SimError, ValueError):
@@ -86,21 +90,29 @@ def check_sensor_spec(spec: str) -> None:
         load_sensor_file(spec)
 
 
-def sensor_suite(spec: str, robot: Robot, seed: int = 0) -> SensorSuite:
+def sensor_suite(spec: str, robot: Robot, seed: int = 0,
+                 height_scan: HeightScanModel | None = None) -> SensorSuite:
     """``"ideal"``, ``"realistic"`` or a sensor file's path -> the ``SensorSuite``.
+
+    ``height_scan`` adds the depth sensor (``quad sim --scan``) unless the file has its
+    own ``[height_scan]`` table, which wins.
 
     Raises:
         SensorFileError: See :func:`load_sensor_file`, or a spec that is neither.
     """
     check_sensor_spec(spec)
-    if spec == "ideal":
-        return SensorSuite.ideal(robot, seed)
-    if spec == "realistic":
-        return SensorSuite.realistic(robot, seed)
+    if spec in SENSOR_MODES:
+        suite = SensorSuite.ideal(robot, seed) if spec == "ideal" else \
+            SensorSuite.realistic(robot, seed)
+        if height_scan is None:
+            return suite
+        return SensorSuite(robot, suite.encoders, suite.imu, suite.foot_force,
+                           suite.contact_switch, seed=seed, height_scan=height_scan)
     tables = load_sensor_file(spec)
     models = {t: TABLES[t](**v) for t, v in tables.items() if t != "foot_force"}
     if "foot_force" in tables:
         v = tables["foot_force"]
         models["foot_force"] = FootForceSensor(**v) if "range_max" in v else \
             FootForceSensor.for_robot(robot, **v)
+    models.setdefault("height_scan", height_scan)
     return SensorSuite(robot, seed=seed, **models)

@@ -1,6 +1,7 @@
 """``SensorSuite``: the virtual sensors of one robot, the bionic-robot paper's Virtual Sensor.
 
-Encoders, IMU, foot force sensors, contact switches (the Virtual Sensor Model).
+Encoders, IMU, foot force sensors, contact switches and, when given, a depth sensor
+(the Virtual Sensor Model).
 
 ``SensorSuite.read(simulator)`` returns ``models.SensorReadings`` with ``ground_truth``
 filled. A sensor left as None reads exactly (``SensorSuite.ideal(robot)``, the same as
@@ -20,7 +21,9 @@ What each reading means with a model on:
 * ``imu_orientation_xyzw``: the AHRS attitude (true attitude times a slowly varying error);
 * ``foot_force_normal``: the foot force sensors; ``contact``: the switches on the true
   normal force;
-* ``ground_truth``: always the true state (for logs and a truth-fed controller).
+* ``ground_truth``: always the true state (for logs and a truth-fed controller);
+* ``height_scan``: the depth sensor's latest scan (``sim.sensors.height_scan``) from the
+  true base pose against the simulator's terrain, or None without one (blind).
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ from quadwbc.sim.sensors.exact import (
     specific_force,
 )
 from quadwbc.sim.sensors.foot import ContactSwitch, FootForceSensor, FootForceState
+from quadwbc.sim.sensors.height_scan import HeightScanModel, HeightScanner
 from quadwbc.sim.sensors.imu import ImuModel, ImuState
 from quadwbc.sim.sensors.sampling import Held
 from quadwbc.sim.views import readonly_view
@@ -54,16 +58,20 @@ class SensorSuite:
         foot_force: Foot force sensor model (None: exact normal force).
         contact_switch: Contact switch model (None: the simulator's penetration flags).
         seed: Seed of the noise streams.
+        height_scan: Depth sensor model (None: no depth sensor, ``height_scan`` is None).
     """
 
     def __init__(self, robot: Robot, encoders: EncoderModel | None = None,
                  imu: ImuModel | None = None, foot_force: FootForceSensor | None = None,
-                 contact_switch: ContactSwitch | None = None, seed: int = 0):
+                 contact_switch: ContactSwitch | None = None, seed: int = 0,
+                 height_scan: HeightScanModel | None = None):
         self.robot = robot
         self.encoders = encoders
         self.imu = imu
         self.foot_force = foot_force
         self.contact_switch = contact_switch
+        self.height_scan = height_scan
+        self.scanner = None if height_scan is None else HeightScanner(height_scan, robot)
         self.seed = int(seed)
         self._g = np.ascontiguousarray(robot.gravity, dtype=float)
         nq, nv = robot.nq, robot.nv
@@ -80,6 +88,7 @@ class SensorSuite:
             "imu": Held(imu.rate_hz if imu else None),
             "fsr": Held(foot_force.rate_hz if foot_force else None),
             "sw": Held(contact_switch.rate_hz if contact_switch else None),
+            "scan": Held(height_scan.rate_hz if height_scan else None),
         }
         self.reset()
 
@@ -102,8 +111,9 @@ class SensorSuite:
 
     def reset(self) -> None:
         """Restart the noise streams, redraw the biases and gains, clear held samples."""
-        streams = np.random.SeedSequence(self.seed).spawn(4)
-        self.rng_enc, self.rng_imu, self.rng_fsr, self.rng_sw = (
+        # the depth sensor's stream is the fifth child: the first four are unchanged by it
+        streams = np.random.SeedSequence(self.seed).spawn(5)
+        self.rng_enc, self.rng_imu, self.rng_fsr, self.rng_sw, self.rng_scan = (
             np.random.default_rng(s) for s in streams
         )
         nj = self.robot.nj
@@ -180,10 +190,14 @@ class SensorSuite:
             contact = self._sample("sw", t, lambda: fn > thr).copy()
         if self._fsr is not None:
             fn = self._sample("fsr", t, lambda: self._fsr.measure(t, fn)).copy()
+        scan = None
+        if self.scanner is not None:  # read-only arrays: the held scan is shared, not copied
+            scan = self._sample("scan", t, lambda: self.scanner.measure(
+                t, q_gt, sim.terrain, self.rng_scan))
         return SensorReadings(
             t=t, q_joints=qj, v_joints=vj, imu_angular_velocity_in_imu=gyro,
             imu_specific_force_in_imu=acc, imu_orientation_xyzw=quat, foot_force_normal=fn,
-            contact=contact, ground_truth=State(t, q_gt, v_gt))
+            contact=contact, ground_truth=State(t, q_gt, v_gt), height_scan=scan)
 
     def describe(self) -> dict:
         """JSON-able description."""
@@ -191,5 +205,8 @@ class SensorSuite:
         def d(x):
             return None if x is None else asdict(x)
 
-        return {"seed": self.seed, "encoders": d(self.encoders), "imu": d(self.imu),
-                "foot_force": d(self.foot_force), "contact_switch": d(self.contact_switch)}
+        out = {"seed": self.seed, "encoders": d(self.encoders), "imu": d(self.imu),
+               "foot_force": d(self.foot_force), "contact_switch": d(self.contact_switch)}
+        if self.height_scan is not None:  # absent when blind: older logs stay the same
+            out["height_scan"] = d(self.height_scan)
+        return out

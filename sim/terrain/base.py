@@ -60,7 +60,7 @@ class Terrain:
     def contact_geometry(self) -> np.ndarray:
         """How the compiled contact meets this terrain (``sim.terrain.solid``), read-only.
 
-        A height function here: ``[GEOMETRY_HEIGHT, 0, 0, 0, 0]``.
+        A height function here: ``[GEOMETRY_HEIGHT, 0, 0, 0, 0, 0]``.
         """
         return _HEIGHT_FUNCTION
 

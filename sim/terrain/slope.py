@@ -45,6 +45,11 @@ class Slope(Terrain):
         """Inclination [rad]."""
         return math.radians(self.slope_deg)
 
+    @property
+    def gradient_xy(self) -> tuple[float, float]:
+        """``(gx, gy) = tan(theta) (cos(a), sin(a))``: the constant ``(dh/dx, dh/dy)``."""
+        return self._gx, self._gy
+
     def height(self, x, y):
         """``h = height + gx x + gy y``."""
         return self.height0 + self._gx * np.asarray(x) + self._gy * np.asarray(y)

@@ -3,8 +3,9 @@
 ``LiveViewController`` wraps any controller of the ``sim.run`` protocol: on
 each control tick it first draws the simulator's true state (robot, contact
 forces, and the reference's foot targets and base pose if given) in a live
-``sim.viz.Viewer`` — at most ``style.fps`` frames per simulated second — then
-returns the wrapped controller's command. Run with ``realtime=True`` to watch
+``sim.viz.Viewer`` — at most ``style.fps`` frames per simulated second — and,
+when the readings carry a new depth-sensor scan, its points (``sim.viz.scan``),
+then returns the wrapped controller's command. Run with ``realtime=True`` to watch
 at the speed of the simulated time.
 
 Example::
@@ -20,6 +21,7 @@ from __future__ import annotations
 import numpy as np
 
 from quadwbc.models import DiagnosedController, RowDiagnosedController
+from quadwbc.sim.viz.scan import draw_scan
 from quadwbc.sim.viz.viewer import Viewer, VizStyle
 
 
@@ -40,6 +42,8 @@ class LiveViewController:
         self._viewer = viewer
         self._reference = reference
         self.frames_drawn = 0
+        self.scans_drawn = 0
+        self._scan_t = None
         # The run loop's protocols are checked on the instance (Python >= 3.12 looks them
         # up statically, past __getattr__): forward the wrapped controller's explicitly.
         if isinstance(controller, DiagnosedController):
@@ -64,6 +68,11 @@ class LiveViewController:
                                contact=np.asarray(sim_.contact_flags),
                                p_feet_target=p_target, q_base_ref=q_ref):
             self.frames_drawn += 1
+        scan = readings.height_scan
+        if scan is not None and scan.t != self._scan_t:  # a new scan: taken at this pose
+            draw_scan(self._viewer.vis, scan, np.asarray(sim_.state.q))
+            self._scan_t = scan.t
+            self.scans_drawn += 1
         return self._controller(t, readings)
 
     def __getattr__(self, name):

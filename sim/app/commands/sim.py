@@ -205,6 +205,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                           "exact readings, the datasheet models (sim.sensors), or a TOML "
                           "sensor file ('help' or quad sensors lists the models and keys)",
                           "wbc and mpc act on", "rnea-pd acts on its encoders")
+    p.add_argument("--scan", action="store_true",
+                   help="mount the depth sensor (sim.sensors.HeightScanModel: 60x50 deg at "
+                        "2.5 deg from the front of the base, 45 deg down, 20 Hz) and fill "
+                        "the readings' height_scan (default: blind; a sensor file's "
+                        "[height_scan] table sets its parameters)")
     p.add_argument("--estimator", default=None, choices=ESTIMATOR_NAMES,
                    help="the estimator of --state estimated: the invariant EKF (Hartley et "
                         "al. 2020) or the linear Kalman filter with the IMU's attitude "
@@ -285,7 +290,7 @@ def run(args: argparse.Namespace) -> int:
         integrator=args.integrator, seed=args.seed, out=args.out, viz=args.viz,
         viz_port=args.viz_port, realtime=args.realtime, terrain_known=args.terrain_known,
         commands=args.commands, payload=args.payload, assumed_mu=args.assumed_mu,
-        sensors=args.sensors,
+        sensors=args.sensors, scan=args.scan,
         latency_ticks=args.latency_ticks, joint_friction=args.joint_friction,
         actuator=args.actuator, state=args.state, contact=args.contact,
         stop_on_fall=args.stop_on_fall, estimator=args.estimator or DEFAULT_ESTIMATOR,

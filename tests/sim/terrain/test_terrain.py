@@ -95,7 +95,8 @@ def test_make_terrain_builds_every_name():
     for name in sim.TERRAIN_NAMES:
         t = make_terrain(name)
         assert np.isfinite(t.height(0.3, 0.2))
-        assert t.describe()["kind"] in ("flat", "slope", "steps", "heightfield", "patches")
+        assert t.describe()["kind"] in ("flat", "slope", "steps", "heightfield", "patches",
+                                        "stones")
 
 
 @pytest.mark.parametrize("terrain", [Slope(10.0), Steps(step_height=0.03, x_start=0.1),
@@ -120,7 +121,7 @@ def test_terrain_names_come_from_the_registry():
 
     assert sim.TERRAIN_NAMES == registry.terrain_names()
     assert sim.TERRAIN_NAMES == ("flat", "slope", "steps", "stairs", "heightfield", "rough",
-                                 "ice_patch", "friction_patch")
+                                 "ice_patch", "friction_patch", "stones")
 
 
 def test_a_terrain_registers_itself():

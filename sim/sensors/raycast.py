@@ -1,0 +1,213 @@
+"""Exact ray casts against the terrains: the first point of the ground along each ray.
+
+A ray ``p(t) = o + t d`` (``|d| = 1``, ``t`` the range [m]) meets the ground solid
+``{z <= h(x, y)}`` at the smallest ``t`` in ``[0, t_max]`` with ``z(t) <= h(x(t), y(t))``
+(``t = 0`` when the origin is inside); ``inf`` when none. By terrain:
+
+* a plane (``Flat``, ``Slope``): ``h = h_0 + g_x x + g_y y``, so
+  ``f(t) = z(t) - h(t) = f_0 + f_1 t`` and ``t = -f_0 / f_1`` when ``f_0 > 0 > f_1``;
+* a column profile along x (``Steps``, ``Stones``; ``sim.terrain.solid``): the ray's
+  x walks through the columns; in column ``j`` (top ``h_j``) it hits the vertical face
+  at entry when ``z(t_in) <= h_j``, else the top at ``t = (h_j - o_z) / d_z`` if that is
+  before its exit — the riser faces and the edges are hit exactly;
+* a ``Heightfield``: the ray is marched from where it comes down to the grid's highest
+  point, in steps of a quarter cell, and the first sign change of ``f`` is bisected to
+  machine precision (on a bilinear cell ``f`` is quadratic in ``t``, so only a dip
+  narrower than a quarter cell between two samples can be missed);
+* ``Patches``: their base terrain; any other ``Terrain``: the same march on its
+  ``height`` (steps ``march_step`` [m]) with bisection, vectorised over the rays.
+
+The compiled kernels are cached by numba like the simulator's (``models.cache``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from quadwbc.sim.terrain.flat import Flat
+from quadwbc.sim.terrain.heightfield import Heightfield
+from quadwbc.sim.terrain.patches import Patches
+from quadwbc.sim.terrain.slope import Slope
+from quadwbc.sim.terrain.solid import GEOMETRY_STAIRCASE, column_box, column_count, column_index
+from quadwbc.sim.terrain.steps import Steps
+from quadwbc.sim.terrain.stones import Stones
+
+#: Bisection steps of a bracketed root (the bracket shrinks by 2^-60: to rounding).
+BISECTIONS = 60
+
+
+@njit(cache=True, nogil=True)
+def plane_ranges(o, d, h0, gx, gy, t_max, out):  # pragma: no cover - compiled
+    """Ranges [m] to the plane ``z = h0 + gx x + gy y`` (module docstring) into ``out``."""
+    f0 = o[2] - h0 - gx * o[0] - gy * o[1]
+    for i in range(d.shape[0]):
+        if f0 <= 0.0:
+            out[i] = 0.0
+            continue
+        f1 = d[i, 2] - gx * d[i, 0] - gy * d[i, 1]
+        t = -f0 / f1 if f1 < 0.0 else math.inf
+        out[i] = t if t <= t_max else math.inf
+
+
+@njit(cache=True, nogil=True)
+def column_ray(ox, oz, dx, dz, t_max, code, p1, p2, p3, p4, p5):  # pragma: no cover
+    """Range [m] of one ray to a column profile (module docstring), ``inf`` if none."""
+    n = column_count(code, p1, p2, p3, p4, p5)
+    k = column_index(ox, code, p1, p2, p3, p4, p5)
+    a, b, h = column_box(k, code, p1, p2, p3, p4, p5)
+    if oz <= h:
+        return 0.0
+    step = 1 if dx > 0.0 else -1
+    while True:
+        if dx > 0.0:
+            t_out = (b - ox) / dx
+        elif dx < 0.0:
+            t_out = (a - ox) / dx
+        else:
+            t_out = math.inf
+        if dz < 0.0:
+            t_top = (h - oz) / dz
+            if t_top <= t_out:
+                return t_top if t_top <= t_max else math.inf
+        if t_out >= t_max:
+            return math.inf
+        k += step
+        if k < 0 or k > n:
+            return math.inf
+        a, b, h = column_box(k, code, p1, p2, p3, p4, p5)
+        if oz + t_out * dz <= h:
+            return t_out  # the vertical face of column k
+
+
+@njit(cache=True, nogil=True)
+def column_ranges(o, d, t_max, tg, out):  # pragma: no cover - compiled
+    """:func:`column_ray` of every row of ``d`` from ``o`` into ``out``."""
+    for i in range(d.shape[0]):
+        out[i] = column_ray(o[0], o[2], d[i, 0], d[i, 2], t_max, tg[0], tg[1], tg[2],
+                            tg[3], tg[4], tg[5])
+
+
+@njit(cache=True, nogil=True)
+def grid_height(H, x0, y0, res, x, y):  # pragma: no cover - compiled
+    """The bilinear height of ``Heightfield`` (clamped to the grid) at ``(x, y)`` [m]."""
+    nx, ny = H.shape
+    u = min(max((x - x0) / res, 0.0), nx - 1.0)
+    w = min(max((y - y0) / res, 0.0), ny - 1.0)
+    i = min(int(math.floor(u)), nx - 2)
+    j = min(int(math.floor(w)), ny - 2)
+    s, t = u - i, w - j
+    return ((1 - s) * (1 - t) * H[i, j] + s * (1 - t) * H[i + 1, j]
+            + (1 - s) * t * H[i, j + 1] + s * t * H[i + 1, j + 1])
+
+
+@njit(cache=True, nogil=True)
+def grid_ranges(o, d, t_max, H, x0, y0, res, h_max, out):  # pragma: no cover - compiled
+    """Ranges [m] to a heightfield by march and bisection (module docstring) into ``out``."""
+    dt = 0.25 * res
+    for i in range(d.shape[0]):
+        dx, dy, dz = d[i, 0], d[i, 1], d[i, 2]
+        out[i] = math.inf
+        f = o[2] - grid_height(H, x0, y0, res, o[0], o[1])
+        if f <= 0.0:
+            out[i] = 0.0
+            continue
+        t0 = 0.0
+        if o[2] > h_max:  # nothing to meet above the highest point
+            if dz >= 0.0:
+                continue
+            t0 = (h_max - o[2]) / dz
+        t_prev = t0
+        f_prev = o[2] + t0 * dz - grid_height(H, x0, y0, res, o[0] + t0 * dx, o[1] + t0 * dy)
+        while t_prev < t_max:
+            t = min(t_prev + dt, t_max)
+            f = o[2] + t * dz - grid_height(H, x0, y0, res, o[0] + t * dx, o[1] + t * dy)
+            if f <= 0.0:
+                lo, hi = t_prev, t
+                if f_prev <= 0.0:
+                    hi = t_prev
+                for _ in range(BISECTIONS):
+                    mid = 0.5 * (lo + hi)
+                    fm = o[2] + mid * dz - grid_height(H, x0, y0, res, o[0] + mid * dx,
+                                                       o[1] + mid * dy)
+                    if fm <= 0.0:
+                        hi = mid
+                    else:
+                        lo = mid
+                out[i] = hi
+                break
+            if dz >= 0.0 and o[2] + t * dz > h_max:
+                break
+            t_prev, f_prev = t, f
+
+
+def march_ranges(terrain, o: np.ndarray, d: np.ndarray, t_max: float, march_step: float,
+                 out: np.ndarray) -> None:
+    """Ranges [m] to any terrain's ``height`` by march and bisection, vectorised."""
+    n = d.shape[0]
+    out.fill(math.inf)
+    f0 = o[2] - float(terrain.height(o[0], o[1]))
+    if f0 <= 0.0:
+        out.fill(0.0)
+        return
+    lo = np.zeros(n)
+    hi = np.full(n, math.inf)
+    open_ = np.ones(n, dtype=bool)
+    t = 0.0
+    while t < t_max and open_.any():
+        t_prev, t = t, min(t + march_step, t_max)
+        p = o + t * d[open_]
+        below = p[:, 2] <= terrain.height(p[:, 0], p[:, 1])
+        idx = np.flatnonzero(open_)[below]
+        lo[idx], hi[idx] = t_prev, t
+        open_[idx] = False
+    found = np.isfinite(hi)
+    a, b, dd = lo[found], hi[found], d[found]
+    for _ in range(BISECTIONS):
+        mid = 0.5 * (a + b)
+        p = o + mid[:, None] * dd
+        below = p[:, 2] <= terrain.height(p[:, 0], p[:, 1])
+        b = np.where(below, mid, b)
+        a = np.where(below, a, mid)
+    out[found] = b
+
+
+def profile_geometry(terrain) -> np.ndarray | None:
+    """The column-profile array of a ``Steps`` (solid or not) or ``Stones``, else None."""
+    if isinstance(terrain, Stones):
+        return np.asarray(terrain.contact_geometry, dtype=float)
+    if isinstance(terrain, Steps):
+        return np.array([GEOMETRY_STAIRCASE, terrain.x_start, terrain.step_length,
+                         terrain.step_height, float(terrain.n_steps), 0.0])
+    return None
+
+
+def cast_rays(terrain, o_world: np.ndarray, d_world: np.ndarray, t_max: float,
+              march_step: float = 0.01, out: np.ndarray | None = None) -> np.ndarray:
+    """Range [m] along each unit ray ``d_world`` ``(N, 3)`` from ``o_world`` to the ground.
+
+    ``inf`` where the ground is farther than ``t_max`` [m] or never met; 0 when the origin
+    is in the ground (module docstring for the method per terrain).
+    """
+    o = np.ascontiguousarray(o_world, dtype=float)
+    d = np.ascontiguousarray(d_world, dtype=float)
+    out = np.empty(d.shape[0]) if out is None else out
+    while isinstance(terrain, Patches):
+        terrain = terrain.base
+    if type(terrain) is Flat:
+        plane_ranges(o, d, terrain.height0, 0.0, 0.0, t_max, out)
+    elif type(terrain) is Slope:
+        gx, gy = terrain.gradient_xy
+        plane_ranges(o, d, terrain.height0, gx, gy, t_max, out)
+    elif (tg := profile_geometry(terrain)) is not None:
+        column_ranges(o, d, t_max, tg, out)
+    elif type(terrain) is Heightfield:
+        H = np.ascontiguousarray(terrain.heights)
+        grid_ranges(o, d, t_max, H, terrain.x0, terrain.y0, terrain.resolution,
+                    float(H.max()), out)
+    else:
+        march_ranges(terrain, o, d, t_max, march_step, out)
+    return out
+
