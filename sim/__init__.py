@@ -24,7 +24,14 @@ from quadwbc.sim.fall import FALL, FallCriterion
 from quadwbc.sim.log import Log
 from quadwbc.sim.push import Push
 from quadwbc.sim.run import DivergenceLimits, run
-from quadwbc.sim.sensors import ContactSwitch, EncoderModel, FootForceSensor, ImuModel, SensorSuite
+from quadwbc.sim.sensors import (
+    ContactSwitch,
+    EncoderModel,
+    FootForceSensor,
+    HeightScanModel,
+    ImuModel,
+    SensorSuite,
+)
 from quadwbc.sim.simulator import Simulator, SimWarning
 from quadwbc.sim.surface import SURFACE_NAMES, Surface
 from quadwbc.sim.terrain import (
@@ -35,6 +42,7 @@ from quadwbc.sim.terrain import (
     Patches,
     Slope,
     Steps,
+    Stones,
     Terrain,
     ice_patch,
     make_terrain,
@@ -50,6 +58,7 @@ __all__ = [
     "EncoderModel",
     "Flat",
     "FootForceSensor",
+    "HeightScanModel",
     "ForwardDynamics",
     "Heightfield",
     "ImuModel",
@@ -71,6 +80,7 @@ __all__ = [
     "Simulator",
     "Slope",
     "Steps",
+    "Stones",
     "Surface",
     "TERRAIN_NAMES",
     "Terrain",

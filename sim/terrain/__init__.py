@@ -22,6 +22,7 @@ from quadwbc.sim.terrain.slope import Slope
 from quadwbc.sim.terrain.steps import Steps
 from quadwbc.sim.terrain.heightfield import Heightfield
 from quadwbc.sim.terrain.patches import Patch, Patches, ice_patch
+from quadwbc.sim.terrain.stones import Stones
 
 # The terrains not imported by name above register themselves on import.
 for _module in pkgutil.iter_modules(__path__):
@@ -38,6 +39,7 @@ __all__ = [
     "Patches",
     "Slope",
     "Steps",
+    "Stones",
     "Terrain",
     "ice_patch",
     "make_terrain",
