@@ -98,7 +98,7 @@ def test_steps_tread_riser_face_and_edge():
     d = unit(1.0, 0.0, -0.15)
     r = cast_rays(down, np.array([0.0, 0.0, 0.1]), np.array([d]), 5.0)[0]
     p = np.array([0.0, 0.0, 0.1]) + r * d
-    assert down.height(p[0], 0.0) == -0.15  # the bottom tread, past every edge
+    assert p[0] > 1.1 + 0.5  # the bottom tread, past every edge
     assert p[2] == pytest.approx(-0.15, abs=1e-12)
 
 
