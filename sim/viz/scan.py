@@ -34,5 +34,5 @@ def draw_scan(vis, scan: HeightScan, q: np.ndarray) -> int:
     """Replace the scan points under :data:`SCAN_NODE` of ``vis``; returns how many."""
     pts = scan_points_world(scan, q)
     vis[SCAN_NODE].set_object(scan_geometry(pts),
-                              mg.PointsMaterial(size=SCAN_POINT_SIZE, vertexColors=True))
+                              mg.PointsMaterial(size=SCAN_POINT_SIZE))
     return len(pts)
