@@ -38,11 +38,16 @@ def actuator_listing() -> str:
 def sensor_listing() -> str:
     """The ``--sensors`` modes and the TOML tables of a sensor file with their keys."""
     lines = [f"--sensors {'|'.join(SENSOR_MODES)}|FILE.toml",
-             "ideal: exact readings; realistic: every model below at its defaults;",
-             "FILE.toml: one table per sensor (a missing table: exact), keys as below:"]
+             "ideal: exact readings; realistic: every model below but the depth sensor at "
+             "its defaults;",
+             "FILE.toml: one table per sensor (a missing table: exact; no [height_scan]: no "
+             "depth sensor, or --scan's defaults), keys as below:"]
     for table, model in TABLES.items():
         lines.append(f"[{table}]  # sim.sensors.{model.__name__}")
         lines += [f"    {p.line(28)}" for p in parameters_of(model)]
+        if table == "height_scan":  # a default of None is not listed by parameters_of
+            lines.append("    position_in_base_m = [x, y, z]  the mounting [m] (default: "
+                         "the front of the base)")
     return "\n".join(lines)
 
 
