@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from quadwbc.models import HeightScan, Robot
 from quadwbc.models.kinematics import hip_positions_in_base
@@ -137,13 +138,64 @@ class HeightScanModel:
         return np.array([float(np.max(hip_positions_in_base(robot)[:, 0])), 0.0, 0.0])
 
 
+@njit(cache=True, nogil=True)
+def _rotation(qx, qy, qz, qw, R):  # pragma: no cover - compiled
+    """The rotation matrix of the unit quaternion ``(x, y, z, w)`` into ``R`` ``(3, 3)``."""
+    R[0, 0] = 1 - 2 * (qy * qy + qz * qz)
+    R[0, 1] = 2 * (qx * qy - qz * qw)
+    R[0, 2] = 2 * (qx * qz + qy * qw)
+    R[1, 0] = 2 * (qx * qy + qz * qw)
+    R[1, 1] = 1 - 2 * (qx * qx + qz * qz)
+    R[1, 2] = 2 * (qy * qz - qx * qw)
+    R[2, 0] = 2 * (qx * qz - qy * qw)
+    R[2, 1] = 2 * (qy * qz + qx * qw)
+    R[2, 2] = 1 - 2 * (qx * qx + qy * qy)
+
+
 def rotation_from_xyzw(quat: np.ndarray) -> np.ndarray:
     """The rotation matrix of the unit quaternion ``(x, y, z, w)`` ``(3, 3)``."""
-    x, y, z, w = (float(c) for c in quat)
-    return np.array([
-        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
-        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
-        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+    R = np.empty((3, 3))
+    _rotation(float(quat[0]), float(quat[1]), float(quat[2]), float(quat[3]), R)
+    return R
+
+
+@njit(cache=True, nogil=True)
+def rays_in_world(q, p_sensor_in_base, R_base_sensor, d_sensor, o, d_world
+                  ):  # pragma: no cover - compiled
+    """``o = p + R p_sensor_in_base`` and ``d_world = R R_base_sensor d`` per ray.
+
+    ``(p, R)`` is the base pose ``q[:7]`` (position, quaternion xyzw); ``o`` ``(3,)`` and
+    ``d_world`` ``(N, 3)`` are written in place.
+    """
+    R = np.empty((3, 3))
+    _rotation(q[3], q[4], q[5], q[6], R)
+    M = np.zeros((3, 3))
+    for a in range(3):
+        for b in range(3):
+            for c in range(3):
+                M[a, b] += R[a, c] * R_base_sensor[c, b]
+    for a in range(3):
+        o[a] = q[a] + R[a, 0] * p_sensor_in_base[0] + R[a, 1] * p_sensor_in_base[1] \
+            + R[a, 2] * p_sensor_in_base[2]
+    for i in range(d_sensor.shape[0]):
+        for a in range(3):
+            d_world[i, a] = M[a, 0] * d_sensor[i, 0] + M[a, 1] * d_sensor[i, 1] \
+                + M[a, 2] * d_sensor[i, 2]
+
+
+@njit(cache=True, nogil=True)
+def scan_points(r, noise, keep, std, r_min, d_sensor, points, hit):  # pragma: no cover
+    """The read-out of the module docstring: ``hit``, and ``points = (r + std n) d`` or NaN.
+
+    ``hit_i = r_min <= r_i < inf`` and ``keep_i`` (not dropped out); ``r`` [m] the exact
+    ranges, ``noise`` standard normal draws, ``std`` [m] the range noise.
+    """
+    for i in range(r.shape[0]):
+        ok = keep[i] and r[i] >= r_min and r[i] < math.inf
+        hit[i] = ok
+        rm = r[i] + std * noise[i] if ok else math.nan
+        for a in range(3):
+            points[i, a] = rm * d_sensor[i, a]
 
 
 class HeightScanner:
@@ -161,28 +213,38 @@ class HeightScanner:
         self.p_sensor_in_base = model.mounting(robot)
         for a in (self.d_sensor, self.R_base_sensor, self.p_sensor_in_base):
             a.flags.writeable = False
-        self._ranges = np.empty(len(self.d_sensor))
+        n = len(self.d_sensor)
+        self._ranges = np.empty(n)
+        self._o = np.empty(3)
+        self._d_world = np.empty((n, 3))
+        self._keep = np.ones(n, dtype=bool)
 
-    def true_ranges(self, q: np.ndarray, terrain) -> np.ndarray:
-        """The exact range [m] of every ray from the base pose in ``q`` (``inf``: no ground)."""
-        R = rotation_from_xyzw(q[3:7])
-        o = np.asarray(q[:3], dtype=float) + R @ self.p_sensor_in_base
-        d_world = self.d_sensor @ (R @ self.R_base_sensor).T
-        return cast_rays(terrain, o, d_world, self.model.max_range_m, out=self._ranges).copy()
+    def true_ranges(self, q: np.ndarray, terrain, copy: bool = True) -> np.ndarray:
+        """The exact range [m] of every ray from the base pose in ``q`` (``inf``: no ground).
+
+        ``copy=False`` returns the scanner's own buffer (overwritten by the next call).
+        """
+        rays_in_world(np.ascontiguousarray(q[:7], dtype=float), self.p_sensor_in_base,
+                      self.R_base_sensor, self.d_sensor, self._o, self._d_world)
+        r = cast_rays(terrain, self._o, self._d_world, self.model.max_range_m,
+                      out=self._ranges)
+        return r.copy() if copy else r
 
     def measure(self, t: float, q: np.ndarray, terrain, rng: np.random.Generator
                 ) -> HeightScan:
         """The scan at time ``t`` [s] from the true base pose ``q[:7]`` (module docstring)."""
         m = self.model
-        r = self.true_ranges(q, terrain)
-        hit = np.isfinite(r) & (r >= m.min_range_m)
-        r_meas = r + m.range_noise_std_m * rng.standard_normal(len(r))
-        if m.dropout_probability > 0.0:
-            hit &= rng.random(len(r)) >= m.dropout_probability
-        r_meas[~hit] = np.nan
-        points = r_meas[:, None] * self.d_sensor
-        for a in (points, hit):
-            a.flags.writeable = False
+        r = self.true_ranges(q, terrain, copy=False)
+        n = len(r)
+        noise = rng.standard_normal(n)
+        keep = rng.random(n) >= m.dropout_probability if m.dropout_probability > 0.0 \
+            else self._keep
+        points = np.empty((n, 3))
+        hit = np.empty(n, dtype=bool)
+        scan_points(r, noise, keep, float(m.range_noise_std_m), float(m.min_range_m),
+                    self.d_sensor, points, hit)
+        points.flags.writeable = False
+        hit.flags.writeable = False
         return HeightScan(t=float(t), p_points_in_sensor=points, hit=hit,
                           range_noise_std_m=float(m.range_noise_std_m),
                           p_sensor_in_base=self.p_sensor_in_base,
