@@ -86,3 +86,12 @@ def test_a_scan_goes_to_a_real_meshcat_scene(solo):
     with Viewer.live(solo) as v:
         # serialised and sent to the server without error
         assert draw_scan(v.vis, scan, np.asarray(s.state.q)) == scan.hit.sum()
+
+
+def test_the_stones_are_drawn_with_their_pits_and_walls():
+    from quadwbc.sim.viz.terrain import terrain_items
+
+    st = sim.Stones(x_start=0.5, stone_length=0.12, gap=0.1, depth=0.4, n_stones=3)
+    (item,) = terrain_items(st, "hard", extent=(0.0, 2.0, -0.5, 0.5))
+    z = np.unique(np.round(item.geometry.vertices[:, 2], 9))
+    np.testing.assert_allclose(z, [-0.4, 0.0])  # tops and pit floors, joined by walls
