@@ -60,6 +60,11 @@ def test_a_noiseless_scan_lies_exactly_on_the_true_terrain(solo):
         assert scan.hit.sum() > 0.9 * m.n_rays
         np.testing.assert_allclose(phi, 0.0, atol=1e-12)
     assert np.all(np.isnan(scan.p_points_in_sensor[~scan.hit]))
+    hf = sim.Heightfield(amplitude=0.04, seed=5, flat_radius=0.0)
+    scan = scanner.measure(0.0, q, hf, rng)
+    p = scan_points_world(scan, q)
+    assert scan.hit.all()
+    np.testing.assert_allclose(p[:, 2], hf.height(p[:, 0], p[:, 1]), atol=1e-12)
 
 
 @pytest.mark.parametrize("terrain", [sim.Flat(), sim.Stones(x_start=0.4),
