@@ -10,11 +10,10 @@ A ray ``p(t) = o + t d`` (``|d| = 1``, ``t`` the range [m]) meets the ground sol
   x walks through the columns; in column ``j`` (top ``h_j``) it hits the vertical face
   at entry when ``z(t_in) <= h_j``, else the top at ``t = (h_j - o_z) / d_z`` if that is
   before its exit — the riser faces and the edges are hit exactly;
-* a ``Heightfield``: the ray is marched from where it comes down to the grid's highest
-  point, in steps of a quarter cell; the first sign change of ``f`` is bisected until
-  its bracket lies in one cell, where ``f`` is quadratic in ``t`` (bilinear heights
-  along a line) and its first root is solved exactly — only a dip of the ground
-  between two samples that the ray enters and leaves within a quarter cell is missed;
+* a ``Heightfield``: from where the ray comes down to the grid's highest point it walks
+  the cells it crosses (a DDA over the grid lines); on each cell the bilinear height
+  along the ray is quadratic in ``t``, so ``f`` is, and its first root in the cell is
+  solved exactly — the exact first hit, a bump the ray only grazes included;
 * ``Patches``: their base terrain; any other ``Terrain``: the same march on its
   ``height`` (steps ``march_step`` [m]) with bisection, vectorised over the rays.
 
@@ -112,104 +111,97 @@ def grid_height(H, x0, y0, res, x, y):  # pragma: no cover - compiled
 
 @njit(cache=True, nogil=True)
 def _local(x0, res, o, d, t, lo_idx, n):  # pragma: no cover - compiled
-    """``(s_0, s_1, clamped)``: the local coordinate ``s = s_0 + s_1 t`` of one axis.
+    """``(s_0, s_1)``: the local coordinate ``s = s_0 + s_1 t`` of one axis in its cell.
 
-    Clamped outside the grid: ``s`` is constant there (``s_1 = 0``).
+    Clamped outside the grid (``Heightfield._cell``), where ``s`` is constant.
     """
     u = (o + t * d - x0) / res
     if u <= 0.0 or u >= n - 1.0:
-        return min(max(u, 0.0), n - 1.0) - lo_idx, 0.0, True
-    return (o - x0) / res - lo_idx, d / res, False
+        return min(max(u, 0.0), n - 1.0) - lo_idx, 0.0
+    return (o - x0) / res - lo_idx, d / res
 
 
 @njit(cache=True, nogil=True)
-def _cell_root(H, x0, y0, res, o, d, lo, hi):  # pragma: no cover - compiled
-    """The first root in ``[lo, hi]`` of ``f = z - h`` on one bilinear cell, or -1.
+def _next_line(x0, res, o, d, t, n):  # pragma: no cover - compiled
+    """The ``t`` after ``t`` where the ray crosses the next grid line of one axis (or inf)."""
+    if d == 0.0:
+        return math.inf
+    u = (o + t * d - x0) / res
+    if d > 0.0:
+        if u >= n - 1.0:
+            return math.inf
+        k = 0.0 if u < 0.0 else math.floor(u) + 1.0
+    else:
+        if u <= 0.0:
+            return math.inf
+        k = n - 1.0 if u > n - 1.0 else math.ceil(u) - 1.0
+    return (x0 + k * res - o) / d
 
-    ``f(t) = F_0 + F_1 t + F_2 t^2`` with ``h = h_00 + a s + b w + c s w`` and
-    ``s, w`` linear in ``t`` (``_local``); -1 when the bracket spans two cells (or a
-    clamped and an open part), or when rounding leaves no root inside it.
+
+@njit(cache=True, nogil=True)
+def _segment_root(H, x0, y0, res, o, d, a, b):  # pragma: no cover - compiled
+    """The first ``t`` in ``[a, b]`` with ``z(t) <= h(t)`` on one cell, or -1.
+
+    On the cell of the segment's midpoint ``h = h_00 + p s + q w + c s w`` with ``s, w``
+    linear in ``t`` (``_local``), so ``f = z - h = F_0 + F_1 t + F_2 t^2``: ``a`` if
+    ``f(a) <= 0``, else its smallest root in ``[a, b]`` (a dip between the ends included).
     """
-    i, j, _, _ = _grid_cell(H, x0, y0, res, o[0] + lo * d[0], o[1] + lo * d[1])
-    i2, j2, _, _ = _grid_cell(H, x0, y0, res, o[0] + hi * d[0], o[1] + hi * d[1])
-    if i != i2 or j != j2:
-        return -1.0
+    tm = 0.5 * (a + b)
+    i, j, _, _ = _grid_cell(H, x0, y0, res, o[0] + tm * d[0], o[1] + tm * d[1])
     nx, ny = H.shape
-    s0, s1, cs = _local(x0, res, o[0], d[0], lo, i, nx)
-    s0b, _, cs2 = _local(x0, res, o[0], d[0], hi, i, nx)
-    w0, w1, cw = _local(y0, res, o[1], d[1], lo, j, ny)
-    w0b, _, cw2 = _local(y0, res, o[1], d[1], hi, j, ny)
-    if cs != cs2 or cw != cw2 or (cs and s0 != s0b) or (cw and w0 != w0b):
-        return -1.0
+    s0, s1 = _local(x0, res, o[0], d[0], tm, i, nx)
+    w0, w1 = _local(y0, res, o[1], d[1], tm, j, ny)
     h00, h10, h01, h11 = H[i, j], H[i + 1, j], H[i, j + 1], H[i + 1, j + 1]
-    a, b, c = h10 - h00, h01 - h00, h00 - h10 - h01 + h11
-    f0 = o[2] - h00 - a * s0 - b * w0 - c * s0 * w0
-    f1 = d[2] - a * s1 - b * w1 - c * (s0 * w1 + s1 * w0)
+    p, q, c = h10 - h00, h01 - h00, h00 - h10 - h01 + h11
+    f0 = o[2] - h00 - p * s0 - q * w0 - c * s0 * w0
+    f1 = d[2] - p * s1 - q * w1 - c * (s0 * w1 + s1 * w0)
     f2 = -c * s1 * w1
-    tol = 1e-12 * (1.0 + hi)
+    if f0 + a * (f1 + a * f2) <= 0.0:
+        return a
     best = math.inf
-    if abs(f2) * (hi + 1.0) < 1e-14 * (abs(f1) + 1e-300):
-        if f1 != 0.0:
+    if f2 == 0.0:
+        if f1 < 0.0:
             best = -f0 / f1
     else:
         disc = f1 * f1 - 4.0 * f2 * f0
-        if disc < 0.0:
-            disc = 0.0
-        q = -0.5 * (f1 + math.copysign(math.sqrt(disc), f1))
-        for r in (q / f2, f0 / q if q != 0.0 else math.inf):
-            if lo - tol <= r <= hi + tol and r < best:
-                best = r
-    if not (lo - tol <= best <= hi + tol):
-        return -1.0
-    return min(max(best, lo), hi)
-
-
-@njit(cache=True, nogil=True)
-def _f_grid(H, x0, y0, res, o, d, t):  # pragma: no cover - compiled
-    """``f(t) = z(t) - h(x(t), y(t))`` along the ray."""
-    return o[2] + t * d[2] - grid_height(H, x0, y0, res, o[0] + t * d[0], o[1] + t * d[1])
+        if disc >= 0.0:
+            r = -0.5 * (f1 + math.copysign(math.sqrt(disc), f1))
+            for t in (r / f2, f0 / r if r != 0.0 else math.inf):
+                if a <= t < best:
+                    best = t
+    return best if best <= b else -1.0
 
 
 @njit(cache=True, nogil=True)
 def grid_ranges(o, d, t_max, H, x0, y0, res, h_max, out):  # pragma: no cover - compiled
-    """Ranges [m] to a heightfield (module docstring) into ``out``.
+    """Ranges [m] to a heightfield, cell by cell (module docstring), into ``out``.
 
-    The march brackets the first sign change of ``f``; the bracket is halved until it
-    lies in one cell, where the quadratic ``f`` is solved exactly (``_cell_root``).
+    From where the ray comes down to the grid's highest point it walks the cells it
+    crosses (the next x or y grid line, as a DDA), solving each cell's quadratic ``f``
+    exactly (``_segment_root``); it stops past ``t_max`` or rising above ``h_max``.
     """
-    dt = 0.25 * res
+    nx, ny = H.shape
     ray = np.empty(3)
     for i in range(d.shape[0]):
         ray[0], ray[1], ray[2] = d[i, 0], d[i, 1], d[i, 2]
         out[i] = math.inf
-        if _f_grid(H, x0, y0, res, o, ray, 0.0) <= 0.0:
-            out[i] = 0.0
-            continue
-        t0 = 0.0
+        t = 0.0
         if o[2] > h_max:  # nothing to meet above the highest point
             if ray[2] >= 0.0:
                 continue
-            t0 = (h_max - o[2]) / ray[2]
-        t_prev = t0
-        while t_prev < t_max:
-            t = min(t_prev + dt, t_max)
-            if _f_grid(H, x0, y0, res, o, ray, t) <= 0.0:
-                lo, hi = t_prev, t
-                for _ in range(BISECTIONS):
-                    r = _cell_root(H, x0, y0, res, o, ray, lo, hi)
-                    if r >= 0.0:
-                        hi = r
-                        break
-                    mid = 0.5 * (lo + hi)
-                    if _f_grid(H, x0, y0, res, o, ray, mid) <= 0.0:
-                        hi = mid
-                    else:
-                        lo = mid
-                out[i] = hi
+            t = (h_max - o[2]) / ray[2]
+        while t <= t_max:
+            t_next = min(_next_line(x0, res, o[0], ray[0], t, nx),
+                         _next_line(y0, res, o[1], ray[1], t, ny), t_max)
+            if t_next <= t:  # on a line to rounding: step past it
+                t_next = min(t + 1e-12 * (1.0 + t), t_max) if t < t_max else math.inf
+            r = _segment_root(H, x0, y0, res, o, ray, t, min(t_next, t_max))
+            if r >= 0.0:
+                out[i] = r
                 break
-            if ray[2] >= 0.0 and o[2] + t * ray[2] > h_max:
+            if t_next >= t_max or (ray[2] >= 0.0 and o[2] + t_next * ray[2] > h_max):
                 break
-            t_prev = t
+            t = t_next
 
 
 def march_ranges(terrain, o: np.ndarray, d: np.ndarray, t_max: float, march_step: float,

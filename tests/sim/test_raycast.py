@@ -183,3 +183,20 @@ def test_the_generic_march_is_exact_on_a_plane_and_matches_a_dense_scan():
     hit = np.isfinite(r)
     assert hit.sum() > 15
     np.testing.assert_allclose(r[hit], ref[hit], atol=3e-5)
+
+
+def test_a_heightfield_ray_grazing_a_narrow_peak_hits_it_exactly():
+    """A peak 2 cm wide at the ray's height: found by the cell walk (a quarter-cell march
+    would step over it)."""
+    H = np.zeros((11, 11))
+    H[5, 5] = 0.1  # the node at the origin; bilinear: h = 0.1 s on the cell before it
+    hf = sim.Heightfield(resolution=0.1, heights=H)
+    o = np.array([-0.5, 0.0, 0.09])
+    r = cast_rays(hf, o, np.array([[1.0, 0.0, 0.0], [1.0, 0.0, 0.0]]), 2.0)
+    np.testing.assert_allclose(r, 0.49, rtol=1e-14)  # z = 0.1 s = 0.09 at x = -0.01
+    above = cast_rays(hf, o + [0.0, 0.0, 0.0101], np.array([[1.0, 0.0, 0.0]]), 2.0)
+    assert np.isinf(above[0])
+    d = np.array([unit(1.0, 0.3, -0.05)])
+    o2 = np.array([-0.4, -0.12, 0.1])
+    np.testing.assert_allclose(cast_rays(hf, o2, d, 1.0), dense_oracle(hf, o2, d, 1.0),
+                               atol=3e-5)
