@@ -14,8 +14,9 @@ A ray ``p(t) = o + t d`` (``|d| = 1``, ``t`` the range [m]) meets the ground sol
   the cells it crosses (a DDA over the grid lines); on each cell the bilinear height
   along the ray is quadratic in ``t``, so ``f`` is, and its first root in the cell is
   solved exactly — the exact first hit, a bump the ray only grazes included;
-* ``Patches``: their base terrain; any other ``Terrain``: the same march on its
-  ``height`` (steps ``march_step`` [m]) with bisection, vectorised over the rays.
+* ``Patches``: their base terrain; any other ``Terrain``: its ``height`` sampled every
+  ``march_step`` [m] along the ray, the first bracket of ``f <= 0`` bisected to rounding,
+  vectorised over the rays (a feature thinner than ``march_step`` can be missed).
 
 The compiled kernels are cached by numba like the simulator's (``models.cache``).
 """
