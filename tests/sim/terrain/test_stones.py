@@ -149,3 +149,12 @@ def test_bad_parameters_are_refused_in_one_line(kwargs, name):
     with pytest.raises(InvalidParameter, match=name) as err:
         Stones(**kwargs)
     assert "\n" not in str(err.value)
+
+
+def test_quad_terrains_lists_the_stones_with_their_parameters():
+    from quadwbc.sim.terrain.registry import terrain_listing
+
+    text = terrain_listing()
+    block = text[text.index("\nstones: ") + 1:].splitlines()[1:6]
+    assert [line.split()[0] for line in block] == ["x_start", "stone_length", "gap", "depth",
+                                                   "n_stones"]
