@@ -56,6 +56,11 @@ class LocomotionConfig:
             sideways drift the position weight alone left uncorrected where the friction
             pyramids were often saturated, e.g. planning with μ 0.3); only while the
             controller's μ is at most ``mpc_locomotion.PULL_MAX_MU``, ≥ 0.
+        replan_on_contact_switch: Replan also on the tick after a foot touches down or
+            lifts off (counted apart, ``mpc_contact_replans``): the first forces of a plan
+            made before the switch put the lifted feet's share on no foot, or none on the
+            landed ones, until the next periodic replan (go1's 0.3 m/s + 0.5 rad/s turn
+            got two thirds of its planned centripetal force in the four-feet phases).
 
     Raises:
         WBCConfigError: A value out of range (one line naming it).
@@ -78,6 +83,7 @@ class LocomotionConfig:
     slip_speed: float = 0.0
     friction_recovery_rate: float = 0.2
     position_velocity_gain: float = 2.0
+    replan_on_contact_switch: bool = True
 
     def __post_init__(self):
         if not (_positive(self.mpc_rate_hz) and 10.0 <= self.mpc_rate_hz <= 1000.0):
@@ -112,6 +118,9 @@ class LocomotionConfig:
                 and self.position_velocity_gain >= 0):
             raise WBCConfigError("position_velocity_gain",
                                  f"{self.position_velocity_gain!r}; allowed: a gain >= 0 1/s")
+        if not isinstance(self.replan_on_contact_switch, bool):
+            raise WBCConfigError("replan_on_contact_switch", f"{self.replan_on_contact_switch!r}"
+                                 "; allowed: True or False")
         if not _positive(self.friction_recovery_rate):
             raise WBCConfigError("friction_recovery_rate",
                                  f"{self.friction_recovery_rate!r}; allowed: a rate > 0 1/s")

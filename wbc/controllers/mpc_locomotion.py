@@ -47,7 +47,7 @@ from quadwbc.trajopt.mpc.friction_estimate import FrictionEstimator
 from quadwbc.trajopt.mpc.sensed_contacts import SensedContacts
 from quadwbc.trajopt.mpc.state import cross3
 from quadwbc.trajopt.reference import OnlineReference
-from quadwbc.wbc.config import WBCConfig
+from quadwbc.wbc.config import FrictionConfig, WBCConfig
 from quadwbc.wbc.config.locomotion_config import LocomotionConfig
 from quadwbc.wbc.controllers.whole_body import WholeBodyController
 from quadwbc.wbc.errors import WBCConfigError
@@ -55,7 +55,7 @@ from quadwbc.wbc.errors import WBCConfigError
 #: Diagnostics this controller adds to the WBC's.
 MPC_DIAGNOSTICS = ("mpc_solve_us", "mpc_iterations", "mpc_fallbacks", "mpc_replans",
                    "command_vx", "command_vy", "command_yaw_rate", "gait_frequency",
-                   "late_touchdowns", "mu_estimate", "slipping_feet")
+                   "late_touchdowns", "mu_estimate", "slipping_feet", "mpc_contact_replans")
 
 
 #: The MPC's state weights under the WBC, ``[Θ, p, ω, v]``: Di Carlo et al. 2018's, with
@@ -78,10 +78,23 @@ PULL_HOLD_OFF = 2.5
 PULL_MAX_MU = 0.45
 
 
+#: The WBC's clip of the desired horizontal base acceleration under an MPC, as a multiple
+#: of the level-ground friction bound ``μ_eff cos(π/4) g`` (the WBC's own default, which
+#: assumes the feet carry ``m g``). The MPC buys tangential force with normal force: in
+#: the four-feet phases of a lateral trot it plans ``Σ f_z`` up to 1.2 ``m g`` and
+#: accelerations above that bound, and the clip cut them (solo12's 0.2 m/s sideways
+#: command reached 0.14). The plan's accelerations are inside its own friction pyramids;
+#: the clip still bounds the PD part after a push.
+PLAN_ACCELERATION_FACTOR = 2.0
+
+
 def _mpc_wbc_config(mu: float) -> WBCConfig:
     """The WBC settings under an MPC: the planner chooses footholds, the MPC the forces."""
+    a_per_g = (PLAN_ACCELERATION_FACTOR * mu * (1.0 - FrictionConfig().margin)
+               * math.cos(math.pi / FrictionConfig().facets))
     return WBCConfig(mu=mu, foothold_kp=0.0, foothold_kv=0.0, w_force=10.0, w_posture=1e-4,
-                     base_kp_lin=100.0, base_kd_lin=20.0)
+                     base_kp_lin=100.0, base_kd_lin=20.0,
+                     base_max_horizontal_acceleration_per_g=a_per_g)
 
 
 class MPCLocomotionController:
@@ -181,6 +194,9 @@ class MPCLocomotionController:
         self._normals = np.tile([0.0, 0.0, 1.0], (4, 1))
         self._mvals[:] = 0.0
         self._replans = 0
+        self._contact_replans = 0
+        self._switched = False
+        self._stance = np.ones(4, bool)
         self._v_bias = np.zeros(2)
         self._t_last: float | None = None
         self._t_pull = -math.inf
@@ -199,12 +215,24 @@ class MPCLocomotionController:
         self.contacts.sense(readings.contact)
         if self.friction is not None:
             self._estimate_friction(t)
-        if t >= self._next_plan - 1e-9:
+        due = t >= self._next_plan - 1e-9
+        if due or self._switched:
             self._replan(t)
-            period = 1.0 / self.config.mpc_rate_hz
-            self._next_plan = (t + period if self._next_plan == -math.inf
-                               else max(self._next_plan + period, t))
+            if due:
+                period = 1.0 / self.config.mpc_rate_hz
+                self._next_plan = (t + period if self._next_plan == -math.inf
+                                   else max(self._next_plan + period, t))
+                self._replans += 1
+            else:
+                self._contact_replans += 1
+            self._switched = False
         self._write_reference(t)
+        stance = self.contacts.stance
+        if self.config.replan_on_contact_switch and not np.array_equal(stance, self._stance):
+            # a foot touched down or lifted off: the plan's first forces assumed the old
+            # stance set (for up to a replan period); replan on the next tick
+            self._switched = True
+            self._stance[:] = stance
         wbc.ctx.normals = self._normals
         return wbc.tick(t, t0)
 
@@ -276,7 +304,6 @@ class MPCLocomotionController:
         self._plan_acc_world = (self._plan_forces.sum(axis=1) / self.body.mass_kg
                                 + self.robot.gravity)
         self._t_plan = t
-        self._replans += 1
         m = self._mvals
         m[0] = plan.solve_time_s * 1e6
         m[1] = plan.iterations
@@ -375,6 +402,7 @@ class MPCLocomotionController:
         m[8] = int(self.contacts.late_touchdowns.sum())
         m[9] = self._mu_now
         m[10] = 0 if self.friction is None else int(self.friction.slipping.sum())
+        m[11] = self._contact_replans
         row[self._n_wbc:] = m
         return row
 
