@@ -40,8 +40,9 @@ def test_mu_03_told_03_tracks_without_lateral_drift(robot):
     assert abs(mean[0] - 0.3) <= 0.03 and abs(mean[1]) <= 0.03 and abs(mean[2]) <= 0.03
 
 
-@pytest.mark.xfail(strict=True, reason="not yet: lateral -0.033 m/s (limit 0.03); the "
-                   "position pull is off at the told mu 0.6 (with it the drift was +0.06)")
+@pytest.mark.xfail(strict=True, reason="not yet: on the estimate solo12 drifts sideways "
+                   "(-0.13 m/s) and falls at 2.3 s, with and without the contact replans; on "
+                   "the true state it walks with -0.03 m/s lateral (limit 0.03)")
 def test_mu_04_told_06_tracks_without_lateral_drift():
     res, v = run_mpc(robot="solo12", duration=10.0, assumed_mu=0.6,
                   terrain="friction_patch:x_start=-5,length=100,mu=0.4,width=100")
