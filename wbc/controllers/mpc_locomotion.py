@@ -14,7 +14,8 @@ controller, as in Kim et al. 2019 (MPC + WBIC), built from quadwbc's pieces:
   desired heading and position kept near the measured ones
   (``trajopt.mpc.desired_base_states``), with the footholds of
   ``trajopt.mpc.FootholdPlanner`` (Raibert + capture point) and friction cones about the
-  felt ground's normal;
+  felt ground's normal; and on the tick after a touchdown or lift-off
+  (``LocomotionConfig.replan_on_contact_switch``), so the first forces match the stance;
 - every tick the swing feet follow ``trajopt.mpc.SwingPlanner`` (re-planned when the
   footholds move) and the WBC (:class:`WholeBodyController`, on an
   ``trajopt.OnlineReference``) tracks the MPC's predicted base state (with its CoM
