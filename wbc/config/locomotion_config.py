@@ -43,7 +43,9 @@ class LocomotionConfig:
             At each replan ``b += k Δt clip(v_cmd − v, ±b_max / 2)`` (world frame) and the
             MPC's desired states move at ``v_cmd + b`` (``|b| ≤ b_max``): a constant
             unmodelled force (an attitude estimate tilted by ε puts ``m g ε`` sideways in
-            the plan's frame) no longer leaves a steady drift. ``quad sim --state
+            the plan's frame) no longer leaves a steady drift. ``Δt = 1 / mpc_rate_hz``
+            at every replan, also those after a contact switch (at the 1.5 Hz trot
+            ~13 % more steps than the periodic ones alone). ``quad sim --state
             estimated`` turns it on (``sim.app.locomotion``).
         velocity_integral_max: ``b_max`` [m/s], > 0.
         slip_speed: A loaded stance foot whose filtered tangential speed exceeds this
