@@ -39,7 +39,8 @@ class OCPResult:
         solve_cpu_time: CPU time of this process during the solve [s] (IPOPT is
             single-threaded here; on a loaded machine it is below the wall time).
         constraint_violation: ``max`` over rows and bounds of the violation, in the
-            constraints' own units (m, m/s, N/(m g), N·m).
+            constraints' own units (m, m/s, N/(m g), N·m; torque limits in units of
+            ``τ_max``).
         worst_constraint: Name of the row with that violation (``"variable bounds"``
             when a bound is the worst).
         objective: Final objective value.
