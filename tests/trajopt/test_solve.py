@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from _rnea import rnea_with_foot_forces  # noqa: E402
 from _solo12_trot import optimizer  # noqa: E402
 
-CASES = [("solo12", "trot", 2), ("go1", "trot", 1), ("anymal_c", "trot", 1),
+CASES = [("solo12", "trot", 2), ("go1", "trot", 1), ("anymal_c", "trot", 1), ("hyq", "trot", 1),
          ("bionic16", "trot", 1), ("solo12", "pace", 1), ("solo12", "bound", 1)]
 FREQUENCY, SPEED, MU = 1.5, (0.3, 0.0, 0.0), 0.6
 
