@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ from quadwbc import models, trajopt
 from quadwbc.models.kinematics import leg_length
 from quadwbc.trajopt import heuristic
 from quadwbc.trajopt.ocp import KinodynamicSettings
+from quadwbc.trajopt.ocp.numeric_coordinates import to_pinocchio
 
 sys.path.insert(0, str(Path(__file__).parent))
 from _rnea import rnea_with_foot_forces  # noqa: E402
@@ -31,9 +33,41 @@ def scaled_speed(robot) -> float:
     return 0.3 * leg_length(robot) / leg_length(models.load("solo12"))
 
 
-def test_solo12_cold_trot_within_12_iterations():
-    _, report = optimizer().solve(FREQUENCY, (0.3, 0.0, 0.0), warm=False)
+@pytest.fixture(scope="module")
+def solo12_solved():
+    opt = optimizer()
+    ref, report = opt.solve(FREQUENCY, (0.3, 0.0, 0.0), warm=False)
+    return opt, opt._last.w.copy(), report
+
+
+def test_solo12_cold_trot_within_12_iterations(solo12_solved):
+    _, _, report = solo12_solved
     assert report.success and 0 < report.iterations <= 12, report.summary()
+
+
+def test_torque_rows_are_pinocchio_rnea_in_units_of_the_limits(solo12_solved):
+    """Row ``torque[k]`` = RNEA(q_k, v_k, (v_{k+1} − v_k)/dt, m g f_k)[6:] / τ_max ∈ ±margin."""
+    opt, w, _ = solo12_solved
+    robot, problem = opt.robot, opt.problem
+    N, T = opt.schedule.n_intervals, opt.solved_cycles / FREQUENCY
+    dt = T / N
+    p = problem.parameters(dt=dt, vx=0.3, vy=0.0, yaw_rate=0.0, dx=0.3 * T, dy=0.0, dyaw=0.0,
+                           clearance=opt.default_clearance(), mu=0.6 / np.sqrt(2.0),
+                           height=robot.q_nominal[2])
+    g = problem._g_function(w, p).full().ravel()
+    sol = problem.ctx.var.unpack(w)
+    names = np.array(problem.row_names)
+    margin = opt.settings.torque_margin
+    for k in (3, 11):
+        q0, v0 = to_pinocchio(sol["x"][k], sol["u"][k])
+        _, v1 = to_pinocchio(sol["x"][k + 1], sol["u"][k + 1])
+        knot = SimpleNamespace(q=q0[None], v=v0[None], a=((v1 - v0) / dt)[None],
+                               f_feet=robot.weight * sol["f"][k][None])
+        tau = rnea_with_foot_forces(robot, knot, 0)[6:]
+        rows = names == f"torque[{k}]"
+        np.testing.assert_allclose(g[rows], tau / robot.tau_max, atol=1e-9)
+        np.testing.assert_array_equal(problem.lbg[rows], -margin)
+        np.testing.assert_array_equal(problem.ubg[rows], margin)
 
 
 @pytest.fixture(scope="module")
