@@ -10,9 +10,12 @@ hits all alike). Contenders:
   torques (Pinocchio joint Jacobians + frame placements + generalized gravity, then one
   compiled tick);
 * ``KF, no torques``: the same without ``tau_joints`` (no gravity call, no force estimate);
-* ``KF, AHRS``: attitude from the IMU's orientation output (``quad sim --estimator kf``);
+* ``KF, AHRS``: attitude from the IMU's orientation output (``quad sim --estimator kf``,
+  ``KF_CLOSED_LOOP``, torques unused); ``KF, AHRS, flat rows``: the same before the level
+  test (``level_gate_deg=None``: the height rows at ``ground_height`` everywhere);
 * ``InEKF``: ``InvariantEKFEstimator`` (Hartley et al. 2020; ``quad sim``'s default) with
-  the planned stance (joint Jacobians + frame placements, then one compiled tick);
+  the planned stance (joint Jacobians + frame placements, then one compiled tick; the
+  footholds' plane and its level test in it); ``InEKF, flat rows``: before the level test;
 * ``InEKF, no v rows``: the same without the stance-velocity rows (frame placements only);
 * ``numpy twin``: the same filter written with numpy (Pinocchio's ``getFrameJacobian``,
   batch ``K = P Hᵀ S⁻¹`` update) — the readable version the kernels replace;
@@ -24,6 +27,7 @@ Usage: ``.venv/bin/python benchmarks/estimator.py [--robots solo12 bionic16] [--
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 
 import numpy as np
@@ -35,6 +39,7 @@ from quadwbc.sim.app.options import TRUTH_STATE, ScenarioOptions
 from quadwbc.sim.app.scenario import build_scenario
 from quadwbc.sim.run import run
 from quadwbc.wbc.estimation import (
+    KF_CLOSED_LOOP,
     EstimatorSettings,
     GroundTruthEstimator,
     InvariantEKFEstimator,
@@ -123,15 +128,18 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=2.0)
     ap.add_argument("--passes", type=int, default=3)
     args = ap.parse_args()
-    print(f"{'robot':<10}{'estimator':<18}{'median us':>10}{'p99 us':>9}{'x default':>10}")
+    print(f"{'robot':<10}{'estimator':<22}{'median us':>10}{'p99 us':>9}{'x default':>10}")
     for name in args.robots:
         robot, inputs = record(name, args.duration)
         contenders = {
             "KF (default)": (KinematicKalmanEstimator(robot), True),
             "KF, no torques": (KinematicKalmanEstimator(robot), False),
-            "KF, AHRS": (KinematicKalmanEstimator(robot, EstimatorSettings(attitude="ahrs")),
-                         True),
+            "KF, AHRS": (KinematicKalmanEstimator(robot, KF_CLOSED_LOOP), True),
+            "KF, AHRS, flat rows": (KinematicKalmanEstimator(robot, dataclasses.replace(
+                KF_CLOSED_LOOP, level_gate_deg=None)), True),
             "InEKF": (InvariantEKFEstimator(robot), True),
+            "InEKF, flat rows": (InvariantEKFEstimator(
+                robot, InvariantEKFSettings(level_gate_deg=None)), True),
             "InEKF, no v rows": (InvariantEKFEstimator(
                 robot, InvariantEKFSettings(kinematic_velocity_std=None)), True),
             "numpy twin": (NumpyTwin(robot, EstimatorSettings()), True),
@@ -150,7 +158,7 @@ def main() -> None:
         us = {k: np.asarray(ts) / 1e3 for k, ts in times.items()}
         base = np.median(us["KF (default)"])
         for label, ts in us.items():
-            print(f"{name:<10}{label:<18}{np.median(ts):10.1f}{np.percentile(ts, 99):9.1f}"
+            print(f"{name:<10}{label:<22}{np.median(ts):10.1f}{np.percentile(ts, 99):9.1f}"
                   f"{np.median(ts) / base:10.2f}")
 
 

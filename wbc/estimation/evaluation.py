@@ -32,11 +32,16 @@ def planned_stance_of(reference) -> Callable[[float], np.ndarray]:
 
 
 class EstimatorRecord:
-    """Per tick: time, estimate, truth, estimated and true contact, update time."""
+    """Per tick: time, estimate, truth, contact, update time, whether level ground.
+
+    ``ground_level`` is recorded for an estimator that has it (whether it took the
+    ground for level: its height rows on).
+    """
 
     def __init__(self):
         self.t, self.truth, self.estimate, self.contact_est, self.contact_true = [], [], [], [], []
         self.update_time_s: list[float] = []
+        self.ground_level: list[bool] = []
 
     def feed(self, estimator: StateEstimator, readings: models.SensorReadings,
              plan: np.ndarray | None, tau: np.ndarray | None,
@@ -53,6 +58,9 @@ class EstimatorRecord:
             self.contact_est.append(np.array(c, bool))
         if true_contact is not None:
             self.contact_true.append(np.array(true_contact, bool))
+        level = getattr(estimator, "ground_level", None)
+        if level is not None:  # whether it took the ground for level (its height rows)
+            self.ground_level.append(bool(level))
         return est
 
 

@@ -11,6 +11,7 @@ from quadwbc.wbc.estimation.settings import (
     _nonneg,
     _positive,
     check_ground_and_contact,
+    check_level_gate,
 )
 
 DEG = math.pi / 180.0
@@ -44,7 +45,16 @@ class InvariantEKFSettings:
             the accelerometer bias) observable from the stance feet: without them a
             straight trot cannot tell a tilt from an accelerometer bias (``b_a / g`` rad).
         height_gate: A height row whose innovation exceeds ``height_gate`` standard
-            deviations is skipped (a step or a slope under the foot); 0: no gate.
+            deviations is skipped (a step under the foot); 0: no gate.
+        level_gate_deg: The height rows are used only while the ground the feet felt is
+            level: the angle between the accelerometer's low-passed "up" and the normal
+            of the plane through the four legs' last stance points at most this [deg]
+            (:mod:`~wbc.estimation.ground_kernels`; an accelerometer bias ``b_a`` adds
+            ``|b_a| / g`` rad to it). On a steeper slope the filter runs without them,
+            as Hartley et al. 2020 publish it: roll and pitch from gravity through the
+            IMU model, with the accelerometer bias learnt on level ground. None: always
+            (the flat-ground prior everywhere).
+        level_time: Time constant of the low-passes of that test [s].
         ground_height: Height of the flat ground [m].
         distrust_gain: A foot's measurement and slip variances are scaled by
             ``1 + (1 - trust) distrust_gain``.
@@ -67,6 +77,8 @@ class InvariantEKFSettings:
     kinematic_velocity_std: float | None = 0.1
     foot_height_std: float | None = 0.005
     height_gate: float = 4.0
+    level_gate_deg: float | None = 3.0
+    level_time: float = 1.0
     ground_height: float = 0.0
     distrust_gain: float = 1e3
     initial_tilt_std: float = 2.0 * DEG
@@ -81,13 +93,14 @@ class InvariantEKFSettings:
         for name in ("gyro_noise_std", "accel_noise_std", "gyro_bias_walk_std",
                      "accel_bias_walk_std", "foot_slip_std", "kinematic_position_std",
                      "initial_tilt_std", "initial_yaw_std", "initial_velocity_std",
-                     "initial_gyro_bias_std", "initial_accel_bias_std"):
+                     "initial_gyro_bias_std", "initial_accel_bias_std", "level_time"):
             _positive(o, name, getattr(self, name))
         for name in ("height_gate", "distrust_gain"):
             _nonneg(o, name, getattr(self, name))
         for name in ("kinematic_velocity_std", "foot_height_std"):
             if getattr(self, name) is not None:
                 _positive(o, name, getattr(self, name))
+        check_level_gate(o, self.level_gate_deg)
         check_ground_and_contact(o, self.ground_height, self.contact)
         if self.contact.use_torque_estimate:
             raise WBCConfigError(f"{o}.contact.use_torque_estimate",

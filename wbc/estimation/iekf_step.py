@@ -1,10 +1,12 @@
 """One tick of :class:`InvariantEKFEstimator` after Pinocchio's kinematics: one kernel.
 
 Contact fusion (:func:`~wbc.estimation.contact_kernels.fuse_contacts`), the IMU
-propagation of the mean and covariance, the stance legs' kinematics and flat-ground rows
-as sequential scalar updates, the correction on ``SE_{2+4}(3)``, the swing feet re-anchored
-(:mod:`~wbc.estimation.iekf_kernels`). Its working arrays live in one float buffer laid
-out by :data:`IEKF_BLOCKS` (few arguments: numba's per-argument call cost).
+propagation of the mean and covariance, the level-ground test of the felt footholds
+(:mod:`~wbc.estimation.ground_kernels`), the stance legs' kinematics and, on level ground,
+the height rows as sequential scalar updates, the correction on ``SE_{2+4}(3)``, the swing
+feet re-anchored (:mod:`~wbc.estimation.iekf_kernels`). Its working arrays live in one
+float buffer laid out by :data:`IEKF_BLOCKS` (few arguments: numba's per-argument call
+cost).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import numba
 import numpy as np
 
 from quadwbc.wbc.estimation.contact_kernels import fuse_contacts
+from quadwbc.wbc.estimation.ground_kernels import fit_plane, level_test, measured_up
 from quadwbc.wbc.estimation.iekf_kernels import (
     I_BA,
     I_BG,
@@ -39,17 +42,19 @@ IEKF_BLOCKS = (("R", 9), ("v", 3), ("p", 3), ("d", 12), ("bg", 3), ("ba", 3),
                ("P", N_ERR * N_ERR), ("W", N_ERR * N_ERR), ("V", N_ERR * N_ERR),
                ("delta", N_ERR), ("u", N_ERR), ("quat", 4), ("r_feet", 12),
                ("p_contact", 4), ("trust", 4), ("fz", 4), ("blocks", 63), ("q_diag", N_ERR),
-               ("work3", 3), ("rdot_feet", 12), ("w_feet", 12))
+               ("work3", 3), ("rdot_feet", 12), ("w_feet", 12), ("holds", 12), ("f_lp", 3),
+               ("v_lp", 3), ("plane", 3), ("up", 3), ("level", 2))
 _OFF = np.cumsum([0] + [n for _, n in IEKF_BLOCKS])
 OFFSETS = {name: (int(_OFF[k]), int(_OFF[k + 1])) for k, (name, _) in enumerate(IEKF_BLOCKS)}
 (_R, _V, _P, _D, _BG, _BA, _PP, _W, _VV, _DE, _U, _Q, _RF, _PC, _TR, _FZ, _BL, _QD, _W3, _RD,
- _WF) = (
+ _WF, _HO, _FL, _VL, _PL, _UP, _LV) = (
     OFFSETS[n][0] for n, _ in IEKF_BLOCKS)
 BUFFER_SIZE = int(_OFF[-1])
 #: Parameter vector of :func:`iekf_tick`.
 IEKF_PARAMS = ("gx", "gy", "gz", "var_gyro", "var_acc", "var_bg", "var_ba", "var_foot",
                "var_kin", "var_height", "foot_height", "height_gate2", "distrust_gain",
-               "confidence", "f0", "fw", "max_lo", "p_on", "p_off", "var_vel", "foot_radius")
+               "confidence", "f0", "fw", "max_lo", "p_on", "p_off", "var_vel", "foot_radius",
+               "level_gate", "level_time")
 
 
 @numba.njit(**NJIT)
@@ -93,7 +98,9 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
     stance foot's sphere centre [m], the squared Mahalanobis gate of the height rows).
     ``p0..p3`` are the feet relative to the base in the base frame (``r_i``). A stance foot
     ``i`` gives ``z = R̂ r_i - (d̂_i - p̂) = ξ_p - ξ_d_i + R̂ n`` (3 rows, Hartley et al. 2020)
-    and, on flat ground, ``z = d̂_i,z - h = (ξ_R × d̂_i)_z + ξ_d_i,z + n`` (1 row); its
+    and, while the ground is level (the angle between the measured "up" and the normal of
+    the plane through the four footholds within ``level_gate`` [rad]; ``level_gate < 0``:
+    always), ``z = d̂_i,z - h = (ξ_R × d̂_i)_z + ξ_d_i,z + n`` (1 row); its
     variances are scaled by ``1 + (1 - trust) distrust_gain``. The stance legs' base
     velocity ``v = -R (ω × r_i + ṙ_i - ρ (ω + w_i) × n)`` (the foot sphere rolling, as in
     the linear filter) gives ``z = v̂ + R̂ u_i = ξ_v + R̂ n``: every foot has the same ``h``,
@@ -137,7 +144,19 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
         error_dynamics_blocks(R, v, p, d, blocks)
         propagate_covariance(P, blocks, g, dt, q_diag, par[3], R, v, p, d, W, V)
         propagate_mean(R, v, p, bg, ba, gyro, f_imu, g, dt, work3)
-    # stance legs: kinematics and flat ground
+    # is the felt ground level? (ground_kernels: the footholds' plane against gravity)
+    level = par[9] > 0.0
+    if level and par[21] >= 0.0:
+        holds = buf[_HO:_HO + 12].reshape((4, 3))
+        plane, up = buf[_PL:_PL + 3], buf[_UP:_UP + 3]
+        if predict:
+            measured_up(R, f_imu, v, dt / (par[22] + dt), par[22], buf[_FL:_FL + 3],
+                        buf[_VL:_VL + 3], up)
+        fit_plane(holds, plane)  # a degenerate stance keeps the last plane
+        buf[_LV + 1] = level_test(up, plane, par[21])
+        level = buf[_LV + 1] <= par[21]
+    buf[_LV] = 1.0 if level else 0.0
+    # stance legs: kinematics and, on level ground, its height
     for k in range(N_ERR):
         delta[k] = 0.0
     cols = np.empty(3, np.int64)
@@ -154,7 +173,7 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
             cols[0], cols[1] = I_P + k, o + k
             vals[0], vals[1] = 1.0, -1.0
             any_row |= scalar_update(P, delta, cols, vals, 2, z, par[8] * scale, 0.0, u)
-        if par[9] > 0.0:
+        if level:
             cols[0], cols[1], cols[2] = I_R, I_R + 1, o + 2
             vals[0], vals[1], vals[2] = d[i, 1], -d[i, 0], 1.0
             any_row |= scalar_update(P, delta, cols, vals, 3, d[i, 2] - par[10],
@@ -188,9 +207,12 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
                                          par[19] / wsum, 0.0, u)
     if any_row:
         apply_correction(R, v, p, d, bg, ba, delta)
-    for i in range(4):  # swing feet follow the kinematics
+    for i in range(4):  # swing feet follow the kinematics; stance feet are the footholds
         if not contact[i]:
             anchor_foot(P, R, p, d, r_feet[i], i, par[8])
+        else:
+            for k in range(3):
+                buf[_HO + 3 * i + k] = d[i, k]
     # output
     rot_to_quat(R, quat)
     for k in range(3):

@@ -2,8 +2,9 @@
 
 The base attitude, velocity and position and the four foot points form one element of
 ``SE_{2+4}(3)``, with the gyro and accelerometer biases beside it; the IMU propagates it,
-the stance legs' forward kinematics (and, on flat ground, the stance feet's height)
-correct it, with the right-invariant error of :mod:`~wbc.estimation.iekf_kernels`. Unlike
+the stance legs' forward kinematics (and, while the ground the feet felt is level against
+gravity, :mod:`~wbc.estimation.ground_kernels`, the stance feet's height) correct it, with
+the right-invariant error of :mod:`~wbc.estimation.iekf_kernels`. Unlike
 the linear filter (:class:`~wbc.estimation.kinematic_kf.KinematicKalmanEstimator`) the
 attitude is part of the state, so the legs correct it and the accelerometer is used only
 to predict: the trot's accelerations do not tilt it, and the gyro bias is estimated all
@@ -14,6 +15,8 @@ Pinocchio's frame placements of the encoder angles, then one compiled call
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pinocchio as pin
@@ -68,7 +71,9 @@ def _params(robot: models.Robot, s: InvariantEKFSettings) -> np.ndarray:
          "fw": c.force_width * load, "max_lo": c.max_log_odds, "p_on": c.p_on,
          "p_off": c.p_off,
          "var_vel": -1.0 if s.kinematic_velocity_std is None else s.kinematic_velocity_std ** 2,
-         "foot_radius": robot.foot_radius}
+         "foot_radius": robot.foot_radius,
+         "level_gate": -1.0 if s.level_gate_deg is None else math.radians(s.level_gate_deg),
+         "level_time": s.level_time}
     return np.array([float(p[k]) for k in IEKF_PARAMS])
 
 
@@ -86,6 +91,8 @@ class InvariantEKFEstimator:
             foot points (4 × 3, world) — views into the filter's buffer.
         gyro_bias, accel_bias: The estimated IMU biases [rad/s], [m/s²].
         P: The covariance of the error ``[ξ_R, ξ_v, ξ_p, ξ_d1..4, ζ_g, ζ_a]``, ``(27, 27)``.
+        footholds: Each leg's last stance point (world, estimated), ``(4, 3)``.
+        ground_plane: ``(a, b, c)`` of the plane ``z = a + b x + c y`` through them.
     """
 
     def __init__(self, robot: models.Robot, settings: InvariantEKFSettings | None = None):
@@ -112,6 +119,10 @@ class InvariantEKFEstimator:
         self.gyro_bias, self.accel_bias = view["bg"], view["ba"]
         self.P = view["P"].reshape(N_ERR, N_ERR)
         self.contact_probability = view["p_contact"]
+        self.footholds = view["holds"].reshape(4, 3)
+        self.ground_plane = view["plane"]
+        self._f_lp, self._v_lp, self._up = view["f_lp"], view["v_lp"], view["up"]
+        self._level = view["level"]
         self.contact = np.zeros(4, bool)
         self._flags = np.zeros(3, np.int64)
         self._flags[2] = settings.contact.use_force_sensor
@@ -132,13 +143,24 @@ class InvariantEKFEstimator:
             ("q_joints", nj), ("v_joints", nj), ("imu_angular_velocity_in_imu", 3),
             ("imu_specific_force_in_imu", 3), ("foot_force_normal", 4)])
 
+    @property
+    def ground_level(self) -> bool:
+        """Whether the last update took the ground for level (its height rows on)."""
+        return bool(self._level[0])
+
+    @property
+    def ground_tilt_deg(self) -> float:
+        """The last level test's angle [deg]: measured "up" against the footholds' normal."""
+        return math.degrees(float(self._level[1]))
+
     def _initialize(self, readings: models.SensorReadings, plan: np.ndarray | None) -> None:
         """Roll and pitch from the feet or the accelerometer, yaw 0, at rest, on the ground.
 
         With the flat-ground rows on and all four feet planned in stance (or loaded), the
-        base's "up" is the normal of the plane through the feet (:func:`feet_plane_normal`):
-        the accelerometer's bias (20 mg: 1.1°) does not tilt the start; otherwise it is the
-        measured specific force.
+        base's "up" is the normal of the plane through the feet (:func:`feet_plane_normal`)
+        if it is within ``level_gate_deg`` of the measured specific force (level ground:
+        the accelerometer's bias, 20 mg: 1.1°, does not tilt the start); otherwise it is
+        the measured specific force (on a slope the feet's plane is not level).
 
         The covariance is set in the standard errors ``e = (δθ, δv, δp, n_1..4, δb)``
         (independent) and mapped to the right-invariant ones: ``ξ_v = δv + v̂×δθ``,
@@ -150,9 +172,13 @@ class InvariantEKFEstimator:
         r_feet = np.array([p.copy() for p in self._p_views])
         standing = plan is not None and bool(np.all(plan > 0.5)) or bool(
             np.all(readings.foot_force_normal > self._par[IEKF_PARAMS.index("f0")]))
+        f = np.asarray(readings.imu_specific_force_in_imu, float)
         flat = s.foot_height_std is not None and standing
-        up = feet_plane_normal(r_feet) if flat else np.asarray(
-            readings.imu_specific_force_in_imu, float)
+        if flat and s.level_gate_deg is not None:
+            n = feet_plane_normal(r_feet)
+            c = float(n @ f) / max(float(np.linalg.norm(f)), 1e-12)
+            flat = math.degrees(math.acos(min(1.0, max(-1.0, c)))) <= s.level_gate_deg
+        up = feet_plane_normal(r_feet) if flat else f
         quat = np.zeros(4)
         quat_from_gravity(up, quat)
         quat_to_rot(quat / np.linalg.norm(quat), self.R)
@@ -161,6 +187,11 @@ class InvariantEKFEstimator:
         self.p[2] = s.ground_height + self.robot.foot_radius - float(np.min(d_feet[:, 2]))
         self.v[:] = 0.0
         self.d[:] = self.p + d_feet
+        self.footholds[:] = self.d
+        self._f_lp[:] = self.R @ f
+        self._v_lp[:] = 0.0
+        self._up[:] = self._f_lp
+        self.ground_plane[:] = (float(np.mean(self.d[:, 2])), 0.0, 0.0)
         self.gyro_bias[:] = 0.0
         self.accel_bias[:] = 0.0
         sigma = np.r_[s.initial_tilt_std, s.initial_tilt_std, s.initial_yaw_std,

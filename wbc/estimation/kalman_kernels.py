@@ -101,7 +101,8 @@ def kf_measurements(R: np.ndarray, r_feet_base: np.ndarray, rdot_feet_base: np.n
     ``w_i`` relative to the base: ``p_foot_i - p_base = R r_i`` (3 rows); in stance the
     sphere rolls without slipping, its lowest point still, so with ``n = Rᵀ e_z``
     ``v_base_world = -R (ω × r_i + ṙ_i - ρ (ω + w_i) × n)`` (3 rows); and
-    ``p_foot_i,z = foot_height`` (1 row; the flat-ground assumption). Variances are scaled by
+    ``p_foot_i,z = foot_height`` (1 row; level ground: on a slope the caller puts the felt
+    plane's height in ``y``). Variances are scaled by
     ``1 + (1 - trust_i) distrust_gain``; a foot with ``trust_i = 0`` keeps only its
     position rows, and ``var_height <= 0`` drops the height rows (``r = -1``: skipped).
     """

@@ -11,6 +11,8 @@ after Pinocchio is one compiled call (:func:`~wbc.estimation.step_kernel.estimat
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
@@ -46,7 +48,8 @@ def _params(robot: models.Robot, s: EstimatorSettings) -> np.ndarray:
          "foot_radius": robot.foot_radius, "gx": g[0], "gy": g[1], "gz": g[2],
          "accel_lp_time": -1.0 if s.accel_compensation_time is None
          else s.accel_compensation_time, "cal_time": s.gyro_calibration_time,
-         "still_rate": s.still_rate, "still_accel": s.still_accel}
+         "still_rate": s.still_rate, "still_accel": s.still_accel,
+         "level_gate": -1.0 if s.level_gate_deg is None else math.radians(s.level_gate_deg)}
     return np.array([float(p[k]) for k in PARAMS])
 
 
@@ -64,6 +67,8 @@ class KinematicKalmanEstimator:
         gyro_bias: Estimated gyro bias [rad/s] (complementary attitude only).
         x: Filter state ``[p_base_world, v_base_world, p_foot_world (4 × 3)]``.
         P: Its covariance, ``(18, 18)``.
+        footholds: Each leg's last stance point (world, estimated), ``(4, 3)``.
+        ground_plane: ``(a, b, c)`` of the plane ``z = a + b x + c y`` through them.
     """
 
     def __init__(self, robot: models.Robot, settings: EstimatorSettings | None = None):
@@ -104,6 +109,7 @@ class KinematicKalmanEstimator:
         self.contact_probability, self.foot_force_estimate = b.p_contact, b.fz
         self.r_feet, self.rdot_feet, self.J_feet = b.r_feet, b.rdot_feet, b.J_feet
         self._quat, self._R = b.quat, b.R
+        self.footholds, self.ground_plane, self._level = b.holds, b.plane, b.level
         self.contact = np.zeros(4, bool)
         self._flags = np.zeros(5, np.int64)
         self._flags[1] = settings.attitude == "ahrs"
@@ -112,6 +118,11 @@ class KinematicKalmanEstimator:
         self._no_quat = np.array([0.0, 0.0, 0.0, 1.0])
         self._no_tau = np.zeros(robot.nj)
         self.reset()
+
+    @property
+    def ground_level(self) -> bool:
+        """Whether the last update held the stance feet at ``ground_height`` (level ground)."""
+        return self.settings.level_gate_deg is None or bool(self._level[0])
 
     def reset(self) -> None:
         """Forget the state: the next update initialises from its readings."""
@@ -147,6 +158,7 @@ class KinematicKalmanEstimator:
         x[:] = 0.0
         x[2] = s.ground_height + self.robot.foot_radius - float(np.min(d_feet[:, 2]))
         x[6:] = (x[:3] + d_feet).ravel()
+        self._buffers.holds[:] = x[6:].reshape(4, 3)
         var_k = s.kinematic_position_std ** 2
         self.P[:] = np.diag(np.r_[np.full(3, var_k), np.full(3, s.initial_velocity_std ** 2),
                                   np.full(12, 2.0 * var_k)])

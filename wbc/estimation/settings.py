@@ -37,6 +37,14 @@ def check_ground_and_contact(owner: str, ground_height, contact) -> None:
                              f"{type(contact).__name__}")
 
 
+def check_level_gate(owner: str, level_gate_deg) -> None:
+    """``level_gate_deg`` None or an angle in (0, 90) [deg]."""
+    if level_gate_deg is not None and not (isinstance(level_gate_deg, (int, float))
+                                           and 0.0 < level_gate_deg < 90.0):
+        raise WBCConfigError(f"{owner}.level_gate_deg", "must be an angle in (0, 90) [deg] or "
+                             f"None, got {level_gate_deg!r}")
+
+
 @dataclass(frozen=True)
 class ContactFusionSettings:
     """How the contact probability of each foot is formed (after Bledt et al. 2018).
@@ -121,6 +129,10 @@ class EstimatorSettings:
         foot_height_std: A stance foot's height above ``ground_height`` [m]; None: no
             height rows (no flat-ground assumption; height then drifts slowly).
         ground_height: Height of the flat ground under the feet [m].
+        level_gate_deg: The height rows hold the stance feet at ``ground_height`` while
+            the plane through the four legs' last stance points is within this angle of
+            level [deg]; on a steeper slope they hold them on that plane (the ground the
+            feet felt) instead. None: at ``ground_height`` everywhere.
         distrust_gain: Noise scale of a foot with trust 0 is ``1 + distrust_gain``.
         swing_process_std: Swing foot position [m/√s] (it is free).
         initial_velocity_std: Initial base velocity [m/s].
@@ -142,6 +154,7 @@ class EstimatorSettings:
     kinematic_velocity_std: float = 0.3
     foot_height_std: float | None = 0.005
     ground_height: float = 0.0
+    level_gate_deg: float | None = 3.0
     distrust_gain: float = 1e3
     swing_process_std: float = 10.0
     initial_velocity_std: float = 0.5
@@ -162,4 +175,5 @@ class EstimatorSettings:
         for name in ("foot_height_std", "accel_compensation_time"):
             if getattr(self, name) is not None:
                 _positive(o, name, getattr(self, name))
+        check_level_gate(o, self.level_gate_deg)
         check_ground_and_contact(o, self.ground_height, self.contact)

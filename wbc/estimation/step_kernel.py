@@ -18,6 +18,7 @@ import numpy as np
 
 from quadwbc.wbc.estimation.attitude_kernels import mahony_step
 from quadwbc.wbc.estimation.contact_kernels import fuse_contacts, leg_force_estimate
+from quadwbc.wbc.estimation.ground_kernels import fit_plane, level_test, plane_height
 from quadwbc.wbc.estimation.kalman_kernels import (
     N_STATE,
     ROWS_PER_FOOT,
@@ -39,12 +40,13 @@ _BLOCKS = (("x", lambda nv: N_STATE), ("P", lambda nv: N_STATE * N_STATE),
            ("r", lambda nv: 4 * ROWS_PER_FOOT), ("q_diag", lambda nv: N_STATE),
            ("v_kin", lambda nv: nv), ("dummy_nn", lambda nv: nv * nv),
            ("dummy_n", lambda nv: nv), ("a", lambda nv: 3), ("a_lp", lambda nv: 3),
-           ("v_prev", lambda nv: 3), ("f_comp", lambda nv: 3), ("cal", lambda nv: 5))
+           ("v_prev", lambda nv: 3), ("f_comp", lambda nv: 3), ("cal", lambda nv: 5),
+           ("holds", lambda nv: 12), ("plane", lambda nv: 3), ("level", lambda nv: 2))
 #: Parameter vector: attitude, contact fusion, filter (see :func:`estimator_tick`).
 PARAMS = ("g", "kp", "ki", "gate", "confidence", "f0", "fw", "t0", "tw", "max_lo", "max_lo_t",
           "p_on", "p_off", "var_p", "var_v", "var_foot", "var_swing", "var_pos", "var_vel",
           "var_height", "distrust_gain", "foot_height", "foot_radius", "gx", "gy", "gz",
-          "accel_lp_time", "cal_time", "still_rate", "still_accel")
+          "accel_lp_time", "cal_time", "still_rate", "still_accel", "level_gate")
 
 
 class TickBuffers:
@@ -62,10 +64,14 @@ class TickBuffers:
         self.nv = nv
         shapes = {"P": (N_STATE, N_STATE), "R": (3, 3), "r_feet": (4, 3),
                   "rdot_feet": (4, 3), "w_feet": (4, 3), "J_feet": (4, 3, nv),
-                  "dummy_nn": (nv, nv)}
+                  "dummy_nn": (nv, nv), "holds": (4, 3)}
         for k, (name, _) in enumerate(_BLOCKS):
             v = self.buf[self.offsets[k]:self.offsets[k + 1]]
             setattr(self, name, v.reshape(shapes[name]) if name in shapes else v)
+
+
+#: The world's "up": the linear filter's attitude is referenced to gravity.
+_UP = np.array([0.0, 0.0, 1.0])
 
 
 @numba.njit(**NJIT)
@@ -115,7 +121,11 @@ def estimator_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.nda
     the origin (``r_i`` = ``p0..p3``; ``J_i``, ``ṙ_i`` by :func:`state_terms` at a zero
     base velocity; ``w_i = Σ_c J_ang[:, c] v_c`` over the foot's chain). Writes
     ``q_out = [p_base_world, quat, q_joints]``, ``v_out = [Rᵀ v_base_world, ω, v_joints]``.
-    A non-finite input returns False at once, leaving the state as it was.
+    The stance feet's height rows hold them at ``foot_height`` while the plane through the
+    four legs' last stance points (``holds``) is level within ``level_gate`` [rad] of the
+    world's vertical (``< 0``: always), else on that plane
+    (:func:`~wbc.estimation.ground_kernels.plane_height`). A non-finite input returns False
+    at once, leaving the state as it was.
     """
     nv = v_out.shape[0]
     x = _block(buf, off, 0)
@@ -200,7 +210,20 @@ def estimator_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.nda
         kf_predict(x, P, a, dt, q_diag)
     kf_measurements(R, r_feet, rdot, w_feet, omega, trust, par[21], par[22], par[17], par[18],
                     par[19], par[20], y, r)
+    if par[19] > 0.0 and par[30] >= 0.0:  # the height rows: on level ground only
+        holds = _block(buf, off, 25).reshape((4, 3))
+        plane, level = _block(buf, off, 26), _block(buf, off, 27)
+        fit_plane(holds, plane)  # a degenerate stance keeps the last plane
+        level[1] = level_test(_UP, plane, par[30])
+        level[0] = 1.0 if level[1] <= par[30] else 0.0
+        if level[0] == 0.0:  # a slope: the stance feet on the plane the footholds felt
+            for i in range(4):
+                y[7 * i + 6] = plane_height(plane, x[6 + 3 * i], x[7 + 3 * i])
     kf_update(x, P, y, r, idx_a, idx_b, work)
+    for i in range(4):  # the stance feet are the footholds
+        if trust[i] > 0.0:
+            for k in range(3):
+                buf[off[25] + 3 * i + k] = x[6 + 3 * i + k]
     if predict and par[26] > 0.0:
         alpha = dt / (par[26] + dt)
         for k in range(3):
