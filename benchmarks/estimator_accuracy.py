@@ -210,7 +210,7 @@ def slope_table(seed: int, latency_ticks: int, estimators=(None,)) -> None:
           "|dz|: base height above the terrain about the nominal; roll/pitch: the base's "
           "true attitude [deg]; level: ticks the estimator held the ground for level")
     print(f"{'case':<21}{'est':<9}{'stop':<10}{'t end':>6}{'|dz|':>7}{'roll':>6}{'pitch':>6}"
-          f"{'v mean':>7}{'v RMS':>7}{'rp max':>7}{'|ez|':>8}{'level':>7}{'wall':>6}")
+          f"{'v mean':>7}{'v RMS':>7}{'rp max':>7}{'drift':>8}{'level':>7}{'wall':>6}")
     for (label, name, kw), est in [(c, e) for c in SLOPE_CASES for e in estimators]:
         kw = dict(kw)
         speed, log, wall, (done, dz, roll, pitch, vm), e, level = run_closed_loop(
@@ -218,7 +218,7 @@ def slope_table(seed: int, latency_ticks: int, estimators=(None,)) -> None:
             speed=(0.3, 0.0, 0.0), **kw)
         print(f"{label:<21}{est or 'run':<9}{log.metadata['stop_reason']:<10}{log.t[-1]:6.1f}"
               f"{100 * dz:5.1f}cm{roll:6.1f}{pitch:6.1f}{vm:7.3f}{e.velocity_rms:7.3f}"
-              f"{e.roll_pitch_max_deg:7.2f}{1e3 * e.height_error_max:6.1f}mm"
+              f"{e.roll_pitch_max_deg:7.2f}{1e3 * e.height_drift:6.1f}mm"
               f"{100 * level:6.0f}%{wall:6.0f}", flush=True)
 
 

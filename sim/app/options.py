@@ -194,7 +194,7 @@ class ScenarioOptions:
         contact: The simulator's contact model (``sim.rigid.CONTACT_MODELS``):
             ``"penalty"`` (default) or ``"rigid"`` (exact Coulomb cone, Euler only).
         estimator: Which estimator ``"estimated"`` runs (``wbc.estimation.ESTIMATORS``:
-            ``"kf"``, the default, or ``"iekf"``, level ground only).
+            ``"iekf"``, the default, or ``"kf"``).
     """
 
     robot: str = "solo12"

@@ -1,17 +1,16 @@
 """The estimators a closed-loop run can choose by name (``quad sim --estimator``).
 
-``"iekf"``: the contact-aided invariant EKF (Hartley et al. 2020,
+``"iekf"`` (the default): the contact-aided invariant EKF (Hartley et al. 2020,
 :class:`InvariantEKFEstimator`), attitude and IMU biases in its state; ``"kf"``: the linear
 filter of Bledt et al. 2018 (:class:`KinematicKalmanEstimator`) with the IMU unit's attitude
 output (:data:`KF_CLOSED_LOOP`). On level ground the invariant EKF is the more accurate
 (the 30 s closed-loop trots of ``benchmarks/estimator_accuracy.py --closed-loop
---estimators kf iekf``: roll/pitch error max 0.13–0.34° against 1.5°, the simulated AHRS's
-own error), because it takes roll and pitch from the stance feet lying on a level plane at
-``ground_height``. That is a terrain prior a blind robot cannot make: on a 15° side slope
-it levels the feet, puts the base 15° off gravity, and go1 under the MPC rolls over at
-1.1 s, where the linear filter walks the slope (0.298 m/s). So the default is ``"kf"``,
-which assumes nothing of the ground for its attitude; ``"iekf"`` is the choice on level
-ground (``InvariantEKFSettings.foot_height_std=None`` drops the prior).
+--estimators kf iekf``: roll/pitch error max 0.19–0.34° against 1.52°, the simulated
+AHRS's own error), because on level ground it takes roll and pitch from the stance feet.
+That prior is used only while the ground the feet felt is level against the accelerometer's
+gravity (:mod:`~wbc.estimation.ground_kernels`, ``level_gate_deg``): on go1's 15° side
+slope it walks at 0.301 m/s under the MPC, where the filter with the prior everywhere
+rolled over at 1.2 s (``estimator_accuracy.py --slopes``).
 """
 
 from __future__ import annotations
@@ -42,7 +41,7 @@ ESTIMATORS: dict[str, Callable[[models.Robot], StateEstimator]] = {
 #: The estimator names.
 ESTIMATOR_NAMES: tuple[str, ...] = tuple(ESTIMATORS)
 #: What ``quad sim --state estimated`` uses unless told otherwise.
-DEFAULT_ESTIMATOR = "kf"
+DEFAULT_ESTIMATOR = "iekf"
 
 
 def make_estimator(name: str, robot: models.Robot) -> StateEstimator:

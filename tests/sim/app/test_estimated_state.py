@@ -27,12 +27,12 @@ def test_estimated_state_gives_the_controller_the_estimator(controller):
     est = build_scenario(ScenarioOptions(controller=controller, duration=1.0,
                                          state="estimated", latency_ticks=0)).controller
     assert truth.estimator is None
-    assert isinstance(est.estimator, KinematicKalmanEstimator)  # the default
-    assert est.estimator.settings == CLOSED_LOOP_ESTIMATOR
-    iekf = build_scenario(ScenarioOptions(controller=controller, duration=1.0,
-                                          state="estimated", latency_ticks=0,
-                                          estimator="iekf")).controller
-    assert isinstance(iekf.estimator, InvariantEKFEstimator)
+    assert isinstance(est.estimator, InvariantEKFEstimator)  # the default
+    kf = build_scenario(ScenarioOptions(controller=controller, duration=1.0,
+                                        state="estimated", latency_ticks=0,
+                                        estimator="kf")).controller
+    assert isinstance(kf.estimator, KinematicKalmanEstimator)
+    assert kf.estimator.settings == CLOSED_LOOP_ESTIMATOR
 
 
 def test_unknown_estimator_is_one_clear_line():
@@ -44,7 +44,7 @@ def test_with_latency_the_estimate_is_predicted_over_it():
     opt = ScenarioOptions(state="estimated", latency_ticks=2, control_dt=2e-3)
     est = build_scenario(opt).controller.estimator
     assert isinstance(est, LatencyCompensated) and est.latency_s == pytest.approx(4e-3)
-    assert isinstance(est.estimator, KinematicKalmanEstimator)
+    assert isinstance(est.estimator, InvariantEKFEstimator)
 
 
 def test_rnea_pd_needs_no_estimator():

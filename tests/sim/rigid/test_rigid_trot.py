@@ -47,8 +47,11 @@ def test_wbc_climbs_a_slope_on_rigid_contact():
     the commanded speed, every tick's force in the cone about the slope's normal.
 
     On the simulator's true state (``TRUTH_STATE``): the contact model is under test. On
-    the default estimate the fixed-reference WBC falls on this slope at 5.9 s with either
-    contact model (the linear filter's height rows assume flat ground)."""
+    the estimate the fixed-reference WBC still falls on this slope (penalty contact: 3.5 s
+    with ``iekf``, 2.4 s with ``kf``, ``benchmarks/estimator_accuracy.py --slopes``): the
+    blind start puts the lowest foot at ``ground_height`` where the known slope is 1.7 cm
+    lower, and off level ground the accelerometer's bias tilt lets the height drift with
+    the distance walked, while the reference is the known terrain's."""
     opt = ScenarioOptions(robot="solo12", contact="rigid", duration=6.0,
                           terrain="slope:slope_deg=5", terrain_known=True, **TRUTH_STATE)
     res = run_scenario(opt, progress=False)
