@@ -55,6 +55,13 @@ class InvariantEKFSettings:
             IMU model, with the accelerometer bias learnt on level ground. None: always
             (the flat-ground prior everywhere).
         level_time: Time constant of the low-passes of that test [s].
+        ahrs_tilt_std_deg: Off level ground, the roll and pitch of the IMU unit's attitude
+            output (``readings.imu_orientation_xyzw``, when it has one) correct the
+            filter's, each update with this standard deviation [deg] (its error is
+            correlated: 0.5° over ~1 s, a VN-100's, is ``0.5 √(2 · 1 s / dt)`` ≈ 22° per
+            1 kHz update as white noise); the gravity reference a calibrated AHRS gives
+            where the accelerometer's own bias cannot be told from the slope. None: not
+            used.
         ground_height: Height of the flat ground [m].
         distrust_gain: A foot's measurement and slip variances are scaled by
             ``1 + (1 - trust) distrust_gain``.
@@ -79,6 +86,7 @@ class InvariantEKFSettings:
     height_gate: float = 4.0
     level_gate_deg: float | None = 3.0
     level_time: float = 1.0
+    ahrs_tilt_std_deg: float | None = 22.0
     ground_height: float = 0.0
     distrust_gain: float = 1e3
     initial_tilt_std: float = 2.0 * DEG
@@ -97,7 +105,7 @@ class InvariantEKFSettings:
             _positive(o, name, getattr(self, name))
         for name in ("height_gate", "distrust_gain"):
             _nonneg(o, name, getattr(self, name))
-        for name in ("kinematic_velocity_std", "foot_height_std"):
+        for name in ("kinematic_velocity_std", "foot_height_std", "ahrs_tilt_std_deg"):
             if getattr(self, name) is not None:
                 _positive(o, name, getattr(self, name))
         check_level_gate(o, self.level_gate_deg)

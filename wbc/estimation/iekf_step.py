@@ -36,6 +36,7 @@ from quadwbc.wbc.estimation.iekf_kernels import (
 )
 from quadwbc.wbc.estimation.step_kernel import _finite
 from quadwbc.wbc.kernels.options import NJIT
+from quadwbc.wbc.kernels.rotation import quat_to_rot
 
 #: Names and sizes of the blocks of the float buffer (fixed: the error state is 27 long).
 IEKF_BLOCKS = (("R", 9), ("v", 3), ("p", 3), ("d", 12), ("bg", 3), ("ba", 3),
@@ -43,18 +44,18 @@ IEKF_BLOCKS = (("R", 9), ("v", 3), ("p", 3), ("d", 12), ("bg", 3), ("ba", 3),
                ("delta", N_ERR), ("u", N_ERR), ("quat", 4), ("r_feet", 12),
                ("p_contact", 4), ("trust", 4), ("fz", 4), ("blocks", 63), ("q_diag", N_ERR),
                ("work3", 3), ("rdot_feet", 12), ("w_feet", 12), ("holds", 12), ("f_lp", 3),
-               ("v_lp", 3), ("plane", 3), ("up", 3), ("level", 2))
+               ("v_lp", 3), ("plane", 3), ("up", 3), ("level", 2), ("R_ahrs", 9))
 _OFF = np.cumsum([0] + [n for _, n in IEKF_BLOCKS])
 OFFSETS = {name: (int(_OFF[k]), int(_OFF[k + 1])) for k, (name, _) in enumerate(IEKF_BLOCKS)}
 (_R, _V, _P, _D, _BG, _BA, _PP, _W, _VV, _DE, _U, _Q, _RF, _PC, _TR, _FZ, _BL, _QD, _W3, _RD,
- _WF, _HO, _FL, _VL, _PL, _UP, _LV) = (
+ _WF, _HO, _FL, _VL, _PL, _UP, _LV, _RA) = (
     OFFSETS[n][0] for n, _ in IEKF_BLOCKS)
 BUFFER_SIZE = int(_OFF[-1])
 #: Parameter vector of :func:`iekf_tick`.
 IEKF_PARAMS = ("gx", "gy", "gz", "var_gyro", "var_acc", "var_bg", "var_ba", "var_foot",
                "var_kin", "var_height", "foot_height", "height_gate2", "distrust_gain",
                "confidence", "f0", "fw", "max_lo", "p_on", "p_off", "var_vel", "foot_radius",
-               "level_gate", "level_time")
+               "level_gate", "level_time", "var_tilt")
 
 
 @numba.njit(**NJIT)
@@ -86,14 +87,37 @@ def leg_velocities(J_world: np.ndarray, legs: np.ndarray, v_joints: np.ndarray,
 
 
 @numba.njit(**NJIT)
+def tilt_log(R: np.ndarray, Rm: np.ndarray, phi: np.ndarray) -> None:
+    """``φ = Log(R Rmᵀ)``, the rotation from ``Rm`` to ``R`` in the world frame, into ``phi``.
+
+    ``φ = θ / (2 sin θ) vee(E - Eᵀ)``, ``θ = acos((tr E - 1) / 2)``, ``E = R Rmᵀ``
+    (``½ vee`` below 1e-6 rad).
+    """
+    tr = 0.0
+    for k in range(3):
+        tr += R[k, 0] * Rm[k, 0] + R[k, 1] * Rm[k, 1] + R[k, 2] * Rm[k, 2]
+    # E_ij = Σ_k R_ik Rm_jk
+    e21 = R[2, 0] * Rm[1, 0] + R[2, 1] * Rm[1, 1] + R[2, 2] * Rm[1, 2]
+    e12 = R[1, 0] * Rm[2, 0] + R[1, 1] * Rm[2, 1] + R[1, 2] * Rm[2, 2]
+    e02 = R[0, 0] * Rm[2, 0] + R[0, 1] * Rm[2, 1] + R[0, 2] * Rm[2, 2]
+    e20 = R[2, 0] * Rm[0, 0] + R[2, 1] * Rm[0, 1] + R[2, 2] * Rm[0, 2]
+    e10 = R[1, 0] * Rm[0, 0] + R[1, 1] * Rm[0, 1] + R[1, 2] * Rm[0, 2]
+    e01 = R[0, 0] * Rm[1, 0] + R[0, 1] * Rm[1, 1] + R[0, 2] * Rm[1, 2]
+    th = math.acos(min(1.0, max(-1.0, 0.5 * (tr - 1.0))))
+    c = 0.5 if th < 1e-6 else 0.5 * th / math.sin(th)
+    phi[0], phi[1], phi[2] = c * (e21 - e12), c * (e02 - e20), c * (e10 - e01)
+
+
+@numba.njit(**NJIT)
 def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
-              fn: np.ndarray, plan: np.ndarray, q_joints: np.ndarray, v_joints: np.ndarray,
+              fn: np.ndarray, plan: np.ndarray, quat_ahrs: np.ndarray, q_joints: np.ndarray,
+              v_joints: np.ndarray,
               p0: np.ndarray, p1: np.ndarray, p2: np.ndarray, p3: np.ndarray,
               J_world: np.ndarray, legs: np.ndarray, par: np.ndarray, contact: np.ndarray,
               buf: np.ndarray, q_out: np.ndarray, v_out: np.ndarray) -> bool:
     """Contacts, predict, update, re-anchor, output; False (state untouched) if not finite.
 
-    ``flags = (predict, has_plan, use_force)``; ``par`` follows :data:`IEKF_PARAMS`
+    ``flags = (predict, has_plan, use_force, has_ahrs)``; ``par`` follows :data:`IEKF_PARAMS`
     (noise densities squared [unit²·s], measurement variances [m²], ``foot_height`` of a
     stance foot's sphere centre [m], the squared Mahalanobis gate of the height rows).
     ``p0..p3`` are the feet relative to the base in the base frame (``r_i``). A stance foot
@@ -104,13 +128,17 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
     variances are scaled by ``1 + (1 - trust) distrust_gain``. The stance legs' base
     velocity ``v = -R (ω × r_i + ṙ_i - ρ (ω + w_i) × n)`` (the foot sphere rolling, as in
     the linear filter) gives ``z = v̂ + R̂ u_i = ξ_v + R̂ n``: every foot has the same ``h``,
-    so their weighted mean is one 3-row measurement of variance ``var_vel / Σ w_i``.
+    so their weighted mean is one 3-row measurement of variance ``var_vel / Σ w_i``. Off
+    level ground, with an AHRS attitude ``R_m = Exp(n) R`` (``quat_ahrs``, ``var_tilt > 0``):
+    ``z = Log(R̂ R_mᵀ) = ξ_R - n``, its world x and y rows (roll and pitch; the yaw is free).
     Writes ``q_out = [p̂, quat(R̂), q_joints]``, ``v_out = [R̂ᵀ v̂, ω - b̂_g, v_joints]``.
     """
     nv = v_out.shape[0]
     predict, has_plan, use_force = flags[0] != 0, flags[1] != 0, flags[2] != 0
+    has_ahrs = flags[3] != 0
     if not (_finite(gyro) and _finite(f_imu) and _finite(fn) and _finite(q_joints)
-            and _finite(v_joints) and (not has_plan or _finite(plan)) and math.isfinite(dt)):
+            and _finite(v_joints) and (not has_plan or _finite(plan)) and math.isfinite(dt)
+            and (not has_ahrs or _finite(quat_ahrs))):
         return False
     R = buf[_R:_R + 9].reshape((3, 3))
     v, p = buf[_V:_V + 3], buf[_P:_P + 3]
@@ -205,6 +233,14 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
                 vals[0] = 1.0
                 any_row |= scalar_update(P, delta, cols, vals, 1, work3[k] / wsum,
                                          par[19] / wsum, 0.0, u)
+    if not level and has_ahrs and par[23] > 0.0:  # off level ground: the AHRS's tilt
+        Rm = buf[_RA:_RA + 9].reshape((3, 3))
+        quat_to_rot(quat_ahrs, Rm)
+        tilt_log(R, Rm, work3)
+        for k in range(2):
+            cols[0] = I_R + k
+            vals[0] = 1.0
+            any_row |= scalar_update(P, delta, cols, vals, 1, work3[k], par[23], 0.0, u)
     if any_row:
         apply_correction(R, v, p, d, bg, ba, delta)
     for i in range(4):  # swing feet follow the kinematics; stance feet are the footholds

@@ -73,7 +73,9 @@ def _params(robot: models.Robot, s: InvariantEKFSettings) -> np.ndarray:
          "var_vel": -1.0 if s.kinematic_velocity_std is None else s.kinematic_velocity_std ** 2,
          "foot_radius": robot.foot_radius,
          "level_gate": -1.0 if s.level_gate_deg is None else math.radians(s.level_gate_deg),
-         "level_time": s.level_time}
+         "level_time": s.level_time,
+         "var_tilt": -1.0 if s.ahrs_tilt_std_deg is None
+         else math.radians(s.ahrs_tilt_std_deg) ** 2}
     return np.array([float(p[k]) for k in IEKF_PARAMS])
 
 
@@ -124,9 +126,10 @@ class InvariantEKFEstimator:
         self._f_lp, self._v_lp, self._up = view["f_lp"], view["v_lp"], view["up"]
         self._level = view["level"]
         self.contact = np.zeros(4, bool)
-        self._flags = np.zeros(3, np.int64)
+        self._flags = np.zeros(4, np.int64)
         self._flags[2] = settings.contact.use_force_sensor
         self._no_plan = np.zeros(4)
+        self._no_quat = np.array([0.0, 0.0, 0.0, 1.0])
         self.reset()
 
     def reset(self) -> None:
@@ -160,7 +163,8 @@ class InvariantEKFEstimator:
         base's "up" is the normal of the plane through the feet (:func:`feet_plane_normal`)
         if it is within ``level_gate_deg`` of the measured specific force (level ground:
         the accelerometer's bias, 20 mg: 1.1°, does not tilt the start); otherwise it is
-        the measured specific force (on a slope the feet's plane is not level).
+        the measured specific force (on a slope the feet's plane is not level), or the AHRS's
+        "up" when it reports an attitude (``ahrs_tilt_std_deg``).
 
         The covariance is set in the standard errors ``e = (δθ, δv, δp, n_1..4, δb)``
         (independent) and mapped to the right-invariant ones: ``ξ_v = δv + v̂×δθ``,
@@ -179,6 +183,9 @@ class InvariantEKFEstimator:
             c = float(n @ f) / max(float(np.linalg.norm(f)), 1e-12)
             flat = math.degrees(math.acos(min(1.0, max(-1.0, c)))) <= s.level_gate_deg
         up = feet_plane_normal(r_feet) if flat else f
+        if not flat and s.ahrs_tilt_std_deg is not None \
+                and readings.imu_orientation_xyzw is not None:  # the AHRS's up, body frame
+            up = pin.Quaternion(np.asarray(readings.imu_orientation_xyzw, float)).matrix()[2]
         quat = np.zeros(4)
         quat_from_gravity(up, quat)
         quat_to_rot(quat / np.linalg.norm(quat), self.R)
@@ -240,16 +247,22 @@ class InvariantEKFEstimator:
             plan = planned_stance
         else:
             plan = np.asarray(planned_stance, float)
+        quat = readings.imu_orientation_xyzw
+        flags[3] = quat is not None and self._par[IEKF_PARAMS.index("var_tilt")] > 0.0
+        if not flags[3]:
+            quat = self._no_quat
+        elif not (type(quat) is np.ndarray and quat.dtype == _F64):
+            quat = np.asarray(quat, float)
         q = np.empty(self._nq)
         v = np.empty(self._nv)
         pv = self._p_views
         ok = iekf_tick(dt, flags, readings.imu_angular_velocity_in_imu,
                        readings.imu_specific_force_in_imu, readings.foot_force_normal, plan,
-                       readings.q_joints, readings.v_joints, pv[0], pv[1], pv[2], pv[3],
+                       quat, readings.q_joints, readings.v_joints, pv[0], pv[1], pv[2], pv[3],
                        self._J_view, self._legs, self._par, self.contact, self._buf, q, v)
         if not ok:
             raise NonFiniteEstimate(t, type(self).__name__, non_finite_input(
-                readings, (("planned_stance", plan),)))
+                readings, (("planned_stance", plan), ("readings.imu_orientation_xyzw", quat))))
         self._t_prev = t
         return models.State(t, q, v)
 

@@ -27,6 +27,7 @@ from quadwbc.wbc.estimation.ground_kernels import (
     plane_height,
     plane_normal,
 )
+from quadwbc.wbc.estimation.iekf_step import tilt_log
 
 
 @pytest.fixture(scope="module")
@@ -170,3 +171,35 @@ def test_bad_level_gate_is_one_clear_line(cls, value):
     with pytest.raises(WBCConfigError, match=rf"{cls.__name__}.level_gate_deg: must be an "
                        r"angle in \(0, 90\) \[deg\] or None"):
         cls(level_gate_deg=value)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_tilt_log_is_pinocchios_log3(seed):
+    rng = np.random.default_rng(seed)
+    Rm = pin.exp3(rng.normal(0, 1.0, 3))
+    R = pin.exp3(rng.normal(0, 0.3, 3)) @ Rm
+    phi = np.zeros(3)
+    tilt_log(R, Rm, phi)
+    np.testing.assert_allclose(phi, pin.log3(R @ Rm.T), atol=1e-10)
+
+
+def test_off_level_ground_the_ahrs_tilt_replaces_the_biased_accelerometer(robot):
+    """On a 15° slope with a 2° accelerometer bias: with the IMU unit's attitude output the
+    roll/pitch error stays under 0.2°; without it (``imu_orientation_xyzw=None``) the
+    filter has only the biased accelerometer and sits near 2° off."""
+    R = pin.exp3(math.radians(15.0) * np.array([1.0, 0.0, 0.0]))
+    q, f = _standing(robot, R)
+    ba = 9.81 * math.tan(math.radians(2.0)) * np.array([1.0, 0.0, 0.0])
+    errs = []
+    for ahrs in (True, False):
+        est = InvariantEKFEstimator(robot)
+        s = None
+        for k in range(5000):
+            r = _readings(robot, k * 1e-3, q, f + ba)
+            if not ahrs:
+                r = dataclasses.replace(r, imu_orientation_xyzw=None)
+            s = est.update(r, np.ones(4))
+        assert not est.ground_level
+        errs.append(math.degrees(np.abs(_roll_pitch(s.q[None, 3:7])
+                                        - _roll_pitch(q[None, 3:7])).max()))
+    assert errs[0] < 0.2 and 1.5 < errs[1] < 2.5
