@@ -2,7 +2,7 @@
 
 Each run is a ``quad sim`` scenario (``ScenarioOptions``) of solo12 at the 1.5 Hz trot,
 on the simulator's true state (``TRUTH_STATE``; the estimated state:
-``test_mpc_sensed.py``);
+``test_mpc_sensed.py``, and the slopes here);
 "recovered" means every gait-period mean of the planar velocity within 0.1 m/s of the
 command from 2 s after the push to the end of the run (no drift after).
 """
@@ -57,11 +57,15 @@ def test_unknown_payload_of_half_the_mass_keeps_the_height():
     assert abs(z.mean() - res.scenario.robot.base_height_nominal) <= 0.02
 
 
-def test_blind_20_degree_slope_up_with_the_base_pitched_like_the_ground():
-    res, v = _run(duration=8.0, terrain="slope:slope_deg=20")
+@pytest.mark.parametrize("slope_deg", [20.0, -20.0], ids=["up", "down"])
+def test_blind_20_degree_slope_with_the_base_pitched_like_the_ground(slope_deg):
+    """On the default estimate (realistic sensors, 1 tick latency; the invariant EKF off
+    level ground: no flat-ground rows, roll and pitch from the IMU unit's attitude)."""
+    res, v = run_mpc(tilt_deg=45.0, every=20, duration=8.0,
+                     terrain=f"slope:slope_deg={slope_deg:g}")
     pitch = [pin.rpy.matrixToRpy(pin.Quaternion(q[3:7]).matrix())[1]
              for q in res.log.q[res.log.t > 3.0]]
-    assert abs(np.degrees(np.mean(pitch)) + 20.0) < 5.0  # nose up: negative pitch
+    assert abs(np.degrees(np.mean(pitch)) + slope_deg) < 5.0  # up: nose up, negative pitch
     assert mean_last(res, v)[0] > 0.2
 
 

@@ -11,7 +11,7 @@ import pinocchio as pin
 import pytest
 
 from quadwbc.sim.analysis.heading import heading_velocity
-from quadwbc.sim.app.options import TRUTH_STATE, ScenarioOptions
+from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.sim.app.scenario import run_scenario
 
 
@@ -46,14 +46,11 @@ def test_wbc_climbs_a_slope_on_rigid_contact():
     """solo12 up a 5° slope (the planner told the terrain), 6 s: completed, upright, at
     the commanded speed, every tick's force in the cone about the slope's normal.
 
-    On the simulator's true state (``TRUTH_STATE``): the contact model is under test. On
-    the estimate the fixed-reference WBC still falls on this slope (penalty contact: 3.5 s
-    with ``iekf``, 2.4 s with ``kf``, ``benchmarks/estimator_accuracy.py --slopes``): the
-    blind start puts the lowest foot at ``ground_height`` where the known slope is 1.7 cm
-    lower, and off level ground the accelerometer's bias tilt lets the height drift with
-    the distance walked, while the reference is the known terrain's."""
+    On the default estimate (the invariant EKF: off level ground its roll and pitch from the
+    IMU unit's attitude, no flat-ground rows; before the level test the linear filter's
+    flat-ground rows made the WBC fall here at 5.9 s)."""
     opt = ScenarioOptions(robot="solo12", contact="rigid", duration=6.0,
-                          terrain="slope:slope_deg=5", terrain_known=True, **TRUTH_STATE)
+                          terrain="slope:slope_deg=5", terrain_known=True)
     res = run_scenario(opt, progress=False)
     assert res.diverged is None, res.summary.stop_reason
     log = res.log
