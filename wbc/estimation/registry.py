@@ -8,9 +8,11 @@ output (:data:`KF_CLOSED_LOOP`). On level ground the invariant EKF is the more a
 --estimators kf iekf``: roll/pitch error max 0.19–0.34° against 1.52°, the simulated
 AHRS's own error), because on level ground it takes roll and pitch from the stance feet.
 That prior is used only while the ground the feet felt is level against the accelerometer's
-gravity (:mod:`~wbc.estimation.ground_kernels`, ``level_gate_deg``): on go1's 15° side
-slope it walks at 0.301 m/s under the MPC, where the filter with the prior everywhere
-rolled over at 1.2 s (``estimator_accuracy.py --slopes``).
+gravity (:mod:`~wbc.estimation.ground_kernels`, ``level_gate_deg``); off level ground
+roll and pitch come from the IMU unit's attitude output (``ahrs_tilt_std_deg``). On go1's
+15° side slope it walks at 0.300 m/s under the MPC (roll/pitch error 0.86°), where the
+filter with the prior everywhere rolled over at 1.2 s, and solo12 walks 20° up and down
+(``estimator_accuracy.py --slopes``).
 """
 
 from __future__ import annotations
