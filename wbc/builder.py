@@ -6,6 +6,7 @@ import numpy as np
 
 from quadwbc.wbc.context import TickContext
 from quadwbc.wbc.errors import WBCError
+from quadwbc.wbc.fused_build import FusedBuild
 from quadwbc.wbc.kernels.hessian import hessian
 from quadwbc.wbc.layout import VariableLayout
 from quadwbc.wbc.problem import Problem
@@ -22,16 +23,25 @@ class ProblemBuilder:
     to the diagonal of ``H``. Equalities and inequalities are written directly into
     ``A, b`` and ``C, l, u``. Constant blocks are written once by ``setup``.
 
+    ``build`` takes the fused path (:class:`wbc.fused_build.FusedBuild`: one compiled
+    call over the same kernels, the same problem to the bit) when the stack is made of
+    exactly the default terms, else :meth:`build_readable`.
+
     Args:
         layout: Decision-vector layout.
         stack: The registered tasks and constraints.
+        fused: Allow the fused path (False: always the readable one).
 
     Attributes:
         tasks, equalities, inequalities: The registered objects in row order.
+        task_names, eq_names, in_names: ``(name, object)`` of each, in row order.
         s: Registration weight of each task row, ``(m,)``.
+        m_dense: Number of rows of the dense tasks (the first rows of ``T``).
+        diag_cols, diag_coef: Column and coefficient of each diagonal task row.
+        fused: The fused build, or None (the readable build runs).
     """
 
-    def __init__(self, layout: VariableLayout, stack: Stack):
+    def __init__(self, layout: VariableLayout, stack: Stack, fused: bool = True):
         self.layout = layout
         # Dense tasks first: their rows form the block T[:m_dense] multiplied out.
         entries = sorted(stack.tasks, key=lambda e: e.task.diagonal)
@@ -39,6 +49,9 @@ class ProblemBuilder:
         eqs, ins = stack.equalities, stack.inequalities
         self.equalities = tuple(e.constraint for e in eqs)
         self.inequalities = tuple(e.constraint for e in ins)
+        self.task_names = tuple((e.name, e.task) for e in entries)
+        self.eq_names = tuple((e.name, e.constraint) for e in eqs)
+        self.in_names = tuple((e.name, e.constraint) for e in ins)
         n = layout.n
         m = sum(t.dim for t in self.tasks)
         n_eq = sum(c.dim for c in self.equalities)
@@ -104,8 +117,17 @@ class ProblemBuilder:
         self.problem = Problem(H=H, g=g, A=A, b=b, C=C, l=l, u=u, layout=layout,
                                eq_rows=eq_rows, in_rows=in_rows, task_rows=task_rows,
                                soft_eq=soft_eq, soft_in=soft_in)
+        self.m_dense, self.diag_cols, self.diag_coef = md, self._diag_cols, self._diag_coef
+        self.fused = FusedBuild.of(self) if fused else None
 
     def build(self, ctx: TickContext) -> Problem:
+        """This tick's problem: the fused build when it applies, else the readable one."""
+        f = self.fused
+        if f is not None and f.build(ctx):
+            return self.problem
+        return self.build_readable(ctx)
+
+    def build_readable(self, ctx: TickContext) -> Problem:
         """Let every term write its rows for this tick, then form ``H`` and ``g``."""
         for task, views in self._task_views:
             task.update(ctx, *views)

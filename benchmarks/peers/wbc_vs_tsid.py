@@ -86,9 +86,14 @@ def tick_arrays(robot, ref, ticks, cfg) -> dict:
     return out
 
 
-def quadwbc_times(robot, ref, cfg, ticks) -> np.ndarray:
-    """Per-call wall time [µs] of a fresh ``WholeBodyController`` replaying ``ticks``."""
+def quadwbc_times(robot, ref, cfg, ticks, readable: bool = False) -> np.ndarray:
+    """Per-call wall time [µs] of a fresh ``WholeBodyController`` replaying ``ticks``.
+
+    ``readable``: the QP built by the per-term Python path (the fused build switched off).
+    """
     c = wbc.WholeBodyController(robot, cfg, reference=ref)
+    if readable:
+        c.builder.fused = None
     c.reset()
     times = []
     pc = time.perf_counter
@@ -115,8 +120,10 @@ def main():
     ap.add_argument("--tsid-python", default=".venv-tsid/bin/python")
     ap.add_argument("--duration", type=float, default=2.0)
     ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--wbc-solvers", default="proxsuite",
-                    help="comma-separated WBCConfig solver names replayed (e.g. proxsuite,daqp)")
+    ap.add_argument("--wbc-solvers", default="proxsuite:readable,proxsuite,daqp-reduced",
+                    help="comma-separated WBCConfig solver names replayed (e.g. "
+                    "proxsuite,daqp); a ':readable' suffix switches the fused QP build off "
+                    "(the tree before it: per-term Python updates)")
     a = ap.parse_args()
     solvers = a.wbc_solvers.split(",")
     print(f"load average at start: {os.getloadavg()}")
@@ -137,8 +144,10 @@ def main():
     for _ in range(a.rounds):
         for name, (ref, ticks, path) in cases.items():
             for s in solvers:
+                solver, _, variant = s.partition(":")
                 res[name, f"quadwbc {s}"].append(
-                    quadwbc_times(robot, ref, wbc.WBCConfig(solver=s), ticks))
+                    quadwbc_times(robot, ref, wbc.WBCConfig(solver=solver), ticks,
+                                  readable=variant == "readable"))
             t, sizes[name] = tsid_times(a.tsid_python, path)
             res[name, "tsid"].append(t)
     print(f"\nsolo12, {a.duration:g} s recorded per case, {a.rounds} alternated rounds; "

@@ -82,6 +82,12 @@ class FrictionPyramid(InequalityConstraint):
 
     def update(self, ctx: TickContext, C: np.ndarray, l: np.ndarray, u: np.ndarray) -> None:
         """The rows of feet whose normal changed; with ``swing_rows_free``: swing bounds."""
+        self.refresh_rows(ctx, C)
+        if self.swing_rows_free:
+            facet_bounds(ctx.stance, self.facets, True, u)
+
+    def refresh_rows(self, ctx: TickContext, C: np.ndarray) -> None:
+        """Rebuild every foot's rows after :meth:`set_mu`, else those whose normal changed."""
         normals = ctx.normals
         if self._stale:  # a new mu: every foot's rows, about the last (or new) normals
             self._stale = False
@@ -90,8 +96,6 @@ class FrictionPyramid(InequalityConstraint):
             self.set_normals(keep, C)
         elif normals is not None and not np.array_equal(normals, self._normals):
             self.set_normals(normals, C)
-        if self.swing_rows_free:
-            facet_bounds(ctx.stance, self.facets, True, u)
 
     def set_mu(self, mu: float) -> None:
         """Use ``mu`` (margin included) from the next :meth:`update` on, every foot's rows.

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from quadwbc.wbc.errors import UnknownSolver
 from quadwbc.wbc.solvers.backend import QPBackend, QPSolution
+from quadwbc.wbc.solvers.daqp_backend import DaqpReducedBackend
 from quadwbc.wbc.solvers.proxsuite_backend import ProxSuiteBackend
 from quadwbc.wbc.solvers.qpsolvers_backend import QpsolversBackend, available_names, to_qpsolvers
 
@@ -12,16 +13,20 @@ def make_backend(name: str, eps_abs: float = 1e-7, max_iter: int = 200) -> QPBac
     """The backend called ``name``.
 
     Args:
-        name: ``"proxsuite"`` (persistent warm-started dense ProxQP) or a qpsolvers
-            backend name (``"proxqp"``, ``"osqp"``, ``"daqp"``, ``"quadprog"``...).
+        name: ``"proxsuite"`` (persistent warm-started dense ProxQP), ``"daqp-reduced"``
+            (DAQP called directly on the QP without its fixed variables, warm-started
+            from the last working set) or a qpsolvers backend name (``"proxqp"``,
+            ``"osqp"``, ``"daqp"``, ``"quadprog"``...).
         eps_abs: Tolerance for ``proxsuite`` (and for qpsolvers' proxqp/osqp).
-        max_iter: Iteration cap for ``proxsuite``.
+        max_iter: Iteration cap for ``proxsuite`` and ``daqp-reduced``.
 
     Raises:
         UnknownSolver: ``name`` is not available.
     """
     if name == "proxsuite":
         return ProxSuiteBackend(eps_abs=eps_abs, max_iter=max_iter)
+    if name == DaqpReducedBackend.name:
+        return DaqpReducedBackend(max_iter=max_iter)
     if name not in available_names():
         raise UnknownSolver(name, available_names())
     options: dict = {}
@@ -36,6 +41,7 @@ def make_backend(name: str, eps_abs: float = 1e-7, max_iter: int = 200) -> QPBac
 
 
 __all__ = [
+    "DaqpReducedBackend",
     "ProxSuiteBackend",
     "QPBackend",
     "QPSolution",

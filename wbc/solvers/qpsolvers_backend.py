@@ -106,4 +106,4 @@ def available_names() -> tuple[str, ...]:
     # only a comparison backend needs qpsolvers (it loads scipy.linalg and every solver)
     import qpsolvers
 
-    return ("proxsuite", *qpsolvers.available_solvers)
+    return ("proxsuite", "daqp-reduced", *qpsolvers.available_solvers)
