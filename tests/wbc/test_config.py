@@ -16,7 +16,7 @@ OLD_FLAT_DEFAULTS = {
     "foothold_max_offset_per_leg_length": 0.5, "foothold_deadband_position": None,
     "foothold_deadband_velocity": None, "w_base_lin": 10.0, "w_base_ang": 10.0,
     "w_swing": 10.0, "w_posture": 0.05, "w_force": 1e-2, "w_reg_dv": 1e-5, "w_reg_f": 1e-5,
-    "tau_max": None, "solver": "proxsuite", "eps_abs": 1e-7, "max_iter": 200,
+    "tau_max": None, "solver": "daqp-reduced", "eps_abs": 1e-7, "max_iter": 200,
     "fallback_slack_weight": 1e4, "closure_omega": 20.0,
 }
 

@@ -124,3 +124,17 @@ def test_the_controller_trots_on_it(solo12, solo12_trot_reference):
     d = log.diagnostic("qp_status")
     assert np.all(d == 0)
     assert abs(log.q[-1, 2] - solo12_trot_reference.q[0, 2]) < 0.03
+
+
+def test_when_daqp_fails_the_proxqp_rescue_runs():
+    """An infeasible QP: DAQP fails, the cold ProxQP is asked, and the failure is reported."""
+    rng = np.random.default_rng(9)
+    p = _random_problem(rng, n=6, fixed=(), n_in=4)
+    C = np.zeros((3, 6))
+    C[0, 0], C[1, 0], C[2, 0] = 1.0, 1.0, -1.0  # x0 <= 2e-26 and x0 >= 1: infeasible
+    l = np.array([1e-29, 1.0, -INF])
+    u = np.array([2e-26, INF, -1.0])
+    bad = Problem(H=p.H, g=p.g, A=p.A[:1] * 0.0, b=p.b[:1] * 0.0, C=C, l=l, u=u,
+                  layout=p.layout)
+    sol = DaqpReducedBackend().solve(bad)
+    assert sol.cold_retry and "ProxQP" in sol.status and not sol.found

@@ -7,6 +7,7 @@ AVX-512) builds, whose answers depend on heap alignment; wbc loads the SSE2 buil
 import dataclasses
 
 import numpy as np
+import pytest
 from wbc_helpers import physics_dt_for
 
 from quadwbc import sim, wbc
@@ -43,12 +44,15 @@ def test_loaded_proxsuite_build_is_the_deterministic_one():
     assert proxsuite_backend.PROXSUITE_BUILD == "proxsuite.proxsuite_pywrap"
 
 
-def test_two_runs_and_a_reset_rerun_are_bit_identical(solo12, solo12_trot_reference):
+@pytest.mark.parametrize("solver", ["proxsuite", "daqp-reduced"])
+def test_two_runs_and_a_reset_rerun_are_bit_identical(solo12, solo12_trot_reference, solver):
     ref = solo12_trot_reference
-    first = wbc.WholeBodyController(solo12, wbc.WBCConfig(), reference=ref)
+    cfg = wbc.WBCConfig(solver=solver)
+    first = wbc.WholeBodyController(solo12, cfg, reference=ref)
     log1 = _run(solo12, first, ref)
-    log2 = _run(solo12, wbc.WholeBodyController(solo12, wbc.WBCConfig(), reference=ref), ref)
-    assert log1.diagnostic("qp_cold_retries")[-1] > 0  # warm starts and re-solves exercised
+    log2 = _run(solo12, wbc.WholeBodyController(solo12, cfg, reference=ref), ref)
+    if solver == "proxsuite":  # its warm starts and re-solves exercised
+        assert log1.diagnostic("qp_cold_retries")[-1] > 0
     _assert_identical(log1, log2)
     # sim.run calls reset(): the used controller must behave like a fresh one
     log3 = _run(solo12, first, ref)

@@ -122,7 +122,11 @@ class SolverConfig:
     """The QP backend and the relaxed fallback QP.
 
     Attributes:
-        name: ``"proxsuite"`` (a persistent, warm-started ``proxqp.dense.QP``) or a
+        name: ``"daqp-reduced"`` (the default: DAQP called directly on the QP without
+            the variables its equalities fix — a swing foot's force —, an exact
+            active-set answer, 0.25-0.3x the ProxQP backend's solve time on solo12's
+            trot and stand, ``benchmarks/peers/wbc_vs_tsid.py``), ``"proxsuite"`` (a
+            persistent, warm-started ``proxqp.dense.QP``, the default before) or a
             qpsolvers backend name (``"proxqp"``, ``"osqp"``, ``"daqp"``, ``"quadprog"``).
         eps_abs: Absolute tolerance of the ProxQP backend. 1e-7: at 1e-5 a warm start
             can report SOLVED with forces 1-5 N off the optimum.
@@ -130,7 +134,7 @@ class SolverConfig:
         fallback_slack_weight: Weight of the slacks of the relaxed fallback QP.
     """
 
-    name: str = "proxsuite"
+    name: str = "daqp-reduced"
     eps_abs: float = 1e-7
     max_iter: int = 200
     fallback_slack_weight: float = 1e4

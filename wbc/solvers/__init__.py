@@ -26,7 +26,7 @@ def make_backend(name: str, eps_abs: float = 1e-7, max_iter: int = 200) -> QPBac
     if name == "proxsuite":
         return ProxSuiteBackend(eps_abs=eps_abs, max_iter=max_iter)
     if name == DaqpReducedBackend.name:
-        return DaqpReducedBackend(max_iter=max_iter)
+        return DaqpReducedBackend(max_iter=max_iter, eps_abs=eps_abs)
     if name not in available_names():
         raise UnknownSolver(name, available_names())
     options: dict = {}

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import ctypes
 import math
 import time
+from dataclasses import replace
 
 import daqp
 import numpy as np
@@ -11,9 +13,86 @@ import numpy as np
 from quadwbc.wbc.kernels.reduce import expand, reduce_qp
 from quadwbc.wbc.problem import Problem
 from quadwbc.wbc.solvers.backend import QPBackend, QPSolution
+from quadwbc.wbc.solvers.proxsuite_backend import ProxSuiteBackend
 
 #: DAQP's exit flags that mean an optimum (1: optimal, 2: optimal with soft constraints).
 _SOLVED = (1, 2)
+_STATUS = {1: "DAQP optimal", 2: "DAQP optimal (soft)"}
+_PAD = ctypes.c_char * 256  # room for fields a newer DAQP appends to its structs
+
+
+class _DaqpProblem(ctypes.Structure):
+    """DAQP's ``DAQPProblem`` (types.h)."""
+
+    _fields_ = [("n", ctypes.c_int), ("m", ctypes.c_int), ("ms", ctypes.c_int),
+                ("H", ctypes.c_void_p), ("f", ctypes.c_void_p), ("A", ctypes.c_void_p),
+                ("bupper", ctypes.c_void_p), ("blower", ctypes.c_void_p),
+                ("sense", ctypes.c_void_p), ("break_points", ctypes.c_void_p),
+                ("nh", ctypes.c_int), ("problem_type", ctypes.c_int), ("_pad", _PAD)]
+
+
+class _DaqpResult(ctypes.Structure):
+    """DAQP's ``DAQPResult`` (api.h)."""
+
+    _fields_ = [("x", ctypes.c_void_p), ("lam", ctypes.c_void_p), ("fval", ctypes.c_double),
+                ("soft_slack", ctypes.c_double), ("exitflag", ctypes.c_int),
+                ("iter", ctypes.c_int), ("nodes", ctypes.c_int),
+                ("solve_time", ctypes.c_double), ("setup_time", ctypes.c_double),
+                ("_pad", _PAD)]
+
+
+class _NativeDaqp:
+    """``daqp_quadprog`` of the library ``daqp`` loaded, called on fixed buffers.
+
+    The Python wrapper ``daqp.solve`` costs about 13 µs per call whatever the size (its
+    keyword settings, array conversions and result dict; measured on a 2-variable QP);
+    the C call on buffers set up once costs about 1 µs. DAQP's default settings.
+    """
+
+    def __init__(self, n: int, m: int):
+        fn = ctypes.CDLL(daqp.__file__).daqp_quadprog
+        fn.restype = None
+        fn.argtypes = [ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p]
+        self._fn = fn
+        self.H, self.f = np.zeros(n * n), np.zeros(n)
+        self.M, self.upper, self.lower = np.zeros(m * n), np.zeros(m), np.zeros(m)
+        self.sense = np.zeros(m, np.int32)
+        self.x, self.lam = np.zeros(n), np.zeros(max(m, 1))
+        self.prob = _DaqpProblem(0, 0, 0, self.H.ctypes.data, self.f.ctypes.data,
+                                 self.M.ctypes.data, self.upper.ctypes.data,
+                                 self.lower.ctypes.data, self.sense.ctypes.data, None, 0, 0)
+        self.res = _DaqpResult(self.x.ctypes.data, self.lam.ctypes.data)
+        self._p, self._r = ctypes.addressof(self.prob), ctypes.addressof(self.res)
+
+    def solve(self, n: int, m: int) -> tuple[int, int]:
+        """Solve the QP in the buffers (``n`` variables, ``m`` rows); (exit flag, iterations)."""
+        prob = self.prob
+        prob.n, prob.m = n, m
+        self._fn(self._r, self._p, None)
+        return self.res.exitflag, self.res.iter
+
+
+def _native_agrees() -> bool:
+    """Whether the C call gives ``daqp.solve``'s answer on a small QP (the structs match)."""
+    try:
+        nat = _NativeDaqp(3, 3)
+    except (OSError, AttributeError):
+        return False
+    H = np.array([[4.0, 1.0, 0.0], [1.0, 3.0, 0.5], [0.0, 0.5, 2.0]])
+    f, M = np.array([1.0, -2.0, 0.5]), np.array([[1.0, 1.0, 1.0], [1.0, -1.0, 0.0],
+                                                  [0.0, 0.0, 1.0]])
+    up, lo = np.array([1.0, 0.2, 0.1]), np.array([1.0, -0.2, -1.0])
+    sense = np.array([5, 0, 0], np.int32)
+    nat.H[:], nat.f[:], nat.M[:] = H.ravel(), f, M.ravel()
+    nat.upper[:], nat.lower[:], nat.sense[:] = up, lo, sense
+    flag, _ = nat.solve(3, 3)
+    x, _, ref_flag, info = daqp.solve(H, f, M, up, lo, sense.copy())
+    return (flag == ref_flag == 1 and bool(np.allclose(nat.x, x, atol=1e-12))
+            and bool(np.allclose(nat.lam[:3], info["lam"], atol=1e-12)))
+
+
+#: Whether :class:`DaqpReducedBackend` calls DAQP's C function directly.
+NATIVE = _native_agrees()
 
 
 class DaqpReducedBackend(QPBackend):
@@ -28,8 +107,19 @@ class DaqpReducedBackend(QPBackend):
     no faster (16 µs either way on 500 solo12 trot QPs, one or two iterations) and makes
     an answer depend on the previous tick's.
 
+    DAQP is called through its C function ``daqp_quadprog`` on buffers set up once
+    (:data:`NATIVE`, checked against ``daqp.solve`` at import; its default settings),
+    else through ``daqp.solve``.
+
+    When DAQP fails (measured once in 5 s of a solo12 pace: exit flag -1, "infeasible",
+    on a foot whose blended normal-force bounds were [9e-29, 2e-26] N), the full problem
+    is solved again by a cold ProxQP (:class:`ProxSuiteBackend`, ``eps_abs``;
+    ``QPSolution.cold_retry``), which solved it.
+
     Args:
-        max_iter: DAQP's iteration limit.
+        max_iter: DAQP's iteration limit (``daqp.solve`` only; the C call keeps DAQP's
+            default) and the rescue ProxQP's.
+        eps_abs: The rescue ProxQP's absolute tolerance.
 
     Attributes:
         sizes: ``(variables, equality rows, inequality rows)`` of the last reduced QP.
@@ -37,8 +127,10 @@ class DaqpReducedBackend(QPBackend):
 
     name = "daqp-reduced"
 
-    def __init__(self, max_iter: int = 200):
+    def __init__(self, max_iter: int = 200, eps_abs: float = 1e-7):
         self.max_iter = int(max_iter)
+        self._rescue = ProxSuiteBackend(eps_abs=eps_abs, max_iter=max(self.max_iter, 1000),
+                                        warm_start=False)
         self.sizes = (0, 0, 0)
         self._n = None
 
@@ -46,12 +138,13 @@ class DaqpReducedBackend(QPBackend):
         n, m = p.n, p.n_eq + p.n_in
         self._x_fixed = np.zeros(n)
         self._free = np.zeros(n, np.int64)
-        self._Hr = np.zeros(n * n)
-        self._gr = np.zeros(n)
-        self._Mr = np.zeros(m * n)
-        self._upper = np.zeros(m)
-        self._lower = np.zeros(m)
-        self._sense = np.zeros(m, np.int32)
+        self._native = _NativeDaqp(n, m) if NATIVE else None
+        if self._native is not None:  # the reduced QP is written into DAQP's buffers
+            d = self._native
+            self._buffers = (d.H, d.f, d.M, d.upper, d.lower, d.sense)
+        else:
+            self._buffers = (np.zeros(n * n), np.zeros(n), np.zeros(m * n), np.zeros(m),
+                             np.zeros(m), np.zeros(m, np.int32))
         self._n = (p.n, p.n_eq, p.n_in)
 
     def solve(self, problem: Problem) -> QPSolution:
@@ -61,23 +154,33 @@ class DaqpReducedBackend(QPBackend):
         if self._n != (p.n, p.n_eq, p.n_in):
             self._alloc(p)
         nr, m_eq, m = reduce_qp(p.H, p.g, p.A, p.b, p.C, p.l, p.u, self._x_fixed,
-                                self._free, self._Hr, self._gr, self._Mr, self._upper,
-                                self._lower, self._sense)
+                                self._free, *self._buffers)
         x = np.empty(p.n)
         if nr < 0:
             x[:] = np.nan
             return QPSolution(found=False, x=x, status="inconsistent fixed rows",
                               iterations=0, solve_time=time.perf_counter() - t0)
         self.sizes = (nr, m_eq, m - m_eq)
-        xr, _, flag, info = daqp.solve(
-            self._Hr[:nr * nr].reshape(nr, nr), self._gr[:nr],
-            self._Mr[:m * nr].reshape(m, nr), self._upper[:m], self._lower[:m],
-            self._sense[:m], iter_limit=self.max_iter)
-        finite, pri, n_active = expand(xr, info["lam"], self._free, nr, m_eq, m,
-                                       self._x_fixed, p.A, p.b, p.C, p.l, p.u, x)
+        d = self._native
+        if d is not None:
+            flag, iterations = d.solve(nr, m)
+            xr, lam = d.x, d.lam
+        else:
+            H, f, M, up, lo, sense = self._buffers
+            xr, _, flag, info = daqp.solve(H[:nr * nr].reshape(nr, nr), f[:nr],
+                                           M[:m * nr].reshape(m, nr), up[:m], lo[:m],
+                                           sense[:m], iter_limit=self.max_iter)
+            iterations, lam = int(info["iterations"]), info["lam"]
+        finite, pri, n_active = expand(xr, lam, self._free, nr, m_eq, m, self._x_fixed,
+                                       p.A, p.b, p.C, p.l, p.u, x)
         found = flag in _SOLVED and finite
-        return QPSolution(found=found, x=x, status=f"DAQP exit flag {flag}",
-                          iterations=int(info["iterations"]),
-                          solve_time=time.perf_counter() - t0,
+        if not found:
+            self._rescue.reset()
+            sol = self._rescue.solve(p)
+            return replace(sol, status=f"DAQP exit flag {flag}; ProxQP {sol.status}",
+                           iterations=iterations + sol.iterations, cold_retry=True,
+                           solve_time=time.perf_counter() - t0)
+        return QPSolution(found=found, x=x, status=_STATUS.get(flag, "DAQP failed"),
+                          iterations=iterations, solve_time=time.perf_counter() - t0,
                           primal_residual=float(pri) if found else math.inf,
                           n_active=n_active)
