@@ -3,16 +3,20 @@
 Usage: benchmarks/peers/make_tsid_venv.sh .venv-tsid   (once)
        OMP_NUM_THREADS=1 .venv/bin/python benchmarks/peers/wbc_vs_tsid.py
        [--tsid-python .venv-tsid/bin/python] [--duration 2] [--rounds 3]
+       [--wbc-solvers proxsuite:readable,proxsuite,daqp-reduced]
 
 1. Records two closed loops of ``--duration`` s with quadwbc's WholeBodyController (1 kHz,
    hard ground, ideal sensors): a heuristic 1.5 Hz trot at 0.3 m/s and a stand. Per tick:
    the true state, the reference sample (base pose and rates, joints, feet, contacts,
    forces).
-2. Each round replays both recordings with a fresh ``WholeBodyController`` (readings ->
-   torques, timed per call) and then with TSID (``tsid_worker.py`` in its own venv, a
-   child process: TSID 1.7.1 needs Pinocchio 3.4): the same tasks and gains (base pose,
-   swing feet, posture, force regularization), rigid point contacts with the friction
-   pyramid and normal-force bounds, torque bounds; timed per tick inside the child.
+2. Each round replays both recordings with a fresh ``WholeBodyController`` per
+   ``--wbc-solvers`` entry (readings -> torques, timed per call; default: the tree
+   before the fused build and the reduced backend, ``proxsuite:readable``, the fused
+   build alone, ``proxsuite``, and the default now, ``daqp-reduced``) and then with
+   TSID (``tsid_worker.py`` in its own venv, a child process: TSID 1.7.1 needs
+   Pinocchio 3.4): the same tasks and gains (base pose, swing feet, posture, force
+   regularization), rigid point contacts with the friction pyramid and normal-force
+   bounds, torque bounds; timed per tick inside the child.
 3. Prints per case the median and p99 [µs] of both and the ratio of the medians
    (quadwbc / TSID; the target is <= 0.7), and the load average at the start and end.
 
