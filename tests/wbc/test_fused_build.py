@@ -11,20 +11,21 @@ from quadwbc import sim, wbc
 from quadwbc.wbc.tasks.posture import PostureTask
 
 
-class _Recorder:
-    def __init__(self, inner):
-        self.inner, self.ticks = inner, []
+class _Recording(wbc.WholeBodyController):
+    """The controller, keeping (t, readings) of every tick after construction."""
 
-    def reset(self):
-        self.inner.reset()
+    def __init__(self, *args, **kwargs):
+        self.ticks = []
+        super().__init__(*args, **kwargs)
+        self.ticks.clear()  # the warm-up tick
 
     def __call__(self, t, readings):
         self.ticks.append((t, readings))
-        return self.inner(t, readings)
+        return super().__call__(t, readings)
 
 
 def _recorded_ticks(robot, ref, duration=0.6, push=True):
-    c = _Recorder(wbc.WholeBodyController(robot, wbc.WBCConfig(), reference=ref))
+    c = _Recording(robot, wbc.WBCConfig(), reference=ref)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", sim.SimWarning)
         s = sim.Simulator(robot, surface="hard", physics_dt=physics_dt_for(robot))
