@@ -124,8 +124,8 @@ class SolverConfig:
     Attributes:
         name: ``"daqp-reduced"`` (the default: DAQP called directly on the QP without
             the variables its equalities fix — a swing foot's force —, an exact
-            active-set answer, 0.25-0.3x the ProxQP backend's solve time on solo12's
-            trot and stand, ``benchmarks/peers/wbc_vs_tsid.py``), ``"proxsuite"`` (a
+            active-set answer; solo12's trot: 24 µs per solve against the ProxQP
+            backend's 90, ``benchmarks/README.md``), ``"proxsuite"`` (a
             persistent, warm-started ``proxqp.dense.QP``, the default before) or a
             qpsolvers backend name (``"proxqp"``, ``"osqp"``, ``"daqp"``, ``"quadprog"``).
         eps_abs: Absolute tolerance of the ProxQP backend. 1e-7: at 1e-5 a warm start
