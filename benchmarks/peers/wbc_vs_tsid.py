@@ -3,16 +3,20 @@
 Usage: benchmarks/peers/make_tsid_venv.sh .venv-tsid   (once)
        OMP_NUM_THREADS=1 .venv/bin/python benchmarks/peers/wbc_vs_tsid.py
        [--tsid-python .venv-tsid/bin/python] [--duration 2] [--rounds 3]
+       [--wbc-solvers proxsuite:readable,proxsuite,daqp-reduced]
 
 1. Records two closed loops of ``--duration`` s with quadwbc's WholeBodyController (1 kHz,
    hard ground, ideal sensors): a heuristic 1.5 Hz trot at 0.3 m/s and a stand. Per tick:
    the true state, the reference sample (base pose and rates, joints, feet, contacts,
    forces).
-2. Each round replays both recordings with a fresh ``WholeBodyController`` (readings ->
-   torques, timed per call) and then with TSID (``tsid_worker.py`` in its own venv, a
-   child process: TSID 1.7.1 needs Pinocchio 3.4): the same tasks and gains (base pose,
-   swing feet, posture, force regularization), rigid point contacts with the friction
-   pyramid and normal-force bounds, torque bounds; timed per tick inside the child.
+2. Each round replays both recordings with a fresh ``WholeBodyController`` per
+   ``--wbc-solvers`` entry (readings -> torques, timed per call; default: the tree
+   before the fused build and the reduced backend, ``proxsuite:readable``, the fused
+   build alone, ``proxsuite``, and the default now, ``daqp-reduced``) and then with
+   TSID (``tsid_worker.py`` in its own venv, a child process: TSID 1.7.1 needs
+   Pinocchio 3.4): the same tasks and gains (base pose, swing feet, posture, force
+   regularization), rigid point contacts with the friction pyramid and normal-force
+   bounds, torque bounds; timed per tick inside the child.
 3. Prints per case the median and p99 [µs] of both and the ratio of the medians
    (quadwbc / TSID; the target is <= 0.7), and the load average at the start and end.
 
@@ -86,9 +90,14 @@ def tick_arrays(robot, ref, ticks, cfg) -> dict:
     return out
 
 
-def quadwbc_times(robot, ref, cfg, ticks) -> np.ndarray:
-    """Per-call wall time [µs] of a fresh ``WholeBodyController`` replaying ``ticks``."""
+def quadwbc_times(robot, ref, cfg, ticks, readable: bool = False) -> np.ndarray:
+    """Per-call wall time [µs] of a fresh ``WholeBodyController`` replaying ``ticks``.
+
+    ``readable``: the QP built by the per-term Python path (the fused build switched off).
+    """
     c = wbc.WholeBodyController(robot, cfg, reference=ref)
+    if readable:
+        c.builder.fused = None
     c.reset()
     times = []
     pc = time.perf_counter
@@ -115,8 +124,10 @@ def main():
     ap.add_argument("--tsid-python", default=".venv-tsid/bin/python")
     ap.add_argument("--duration", type=float, default=2.0)
     ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--wbc-solvers", default="proxsuite",
-                    help="comma-separated WBCConfig solver names replayed (e.g. proxsuite,daqp)")
+    ap.add_argument("--wbc-solvers", default="proxsuite:readable,proxsuite,daqp-reduced",
+                    help="comma-separated WBCConfig solver names replayed (e.g. "
+                    "proxsuite,daqp); a ':readable' suffix switches the fused QP build off "
+                    "(the tree before it: per-term Python updates)")
     a = ap.parse_args()
     solvers = a.wbc_solvers.split(",")
     print(f"load average at start: {os.getloadavg()}")
@@ -137,8 +148,10 @@ def main():
     for _ in range(a.rounds):
         for name, (ref, ticks, path) in cases.items():
             for s in solvers:
+                solver, _, variant = s.partition(":")
                 res[name, f"quadwbc {s}"].append(
-                    quadwbc_times(robot, ref, wbc.WBCConfig(solver=s), ticks))
+                    quadwbc_times(robot, ref, wbc.WBCConfig(solver=solver), ticks,
+                                  readable=variant == "readable"))
             t, sizes[name] = tsid_times(a.tsid_python, path)
             res[name, "tsid"].append(t)
     print(f"\nsolo12, {a.duration:g} s recorded per case, {a.rounds} alternated rounds; "
