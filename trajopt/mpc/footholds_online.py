@@ -86,6 +86,9 @@ class FootholdPlanner:
         self.z_nominal = p_nom[:, 2].copy()
         #: Largest horizontal offset of a foothold from its neutral point [m].
         self.reach_radius = reach_margin * 0.5 * leg_limits(robot).sweep_max
+        #: A map that chooses the footholds about the nominal ones
+        #: (``trajopt.perception.MappedGround``); None: blind.
+        self.perception = None
 
     def foothold(self, leg: int, t: float, t_td: float, stance_time: float,
                  p_base_world: np.ndarray, yaw: float, v_base_world: np.ndarray,
@@ -131,6 +134,10 @@ class FootholdPlanner:
         if r > self.reach_radius:
             ox, oy = ox * self.reach_radius / r, oy * self.reach_radius / r
         x, y = px + ox, py + oy
+        if self.perception is not None:  # the mapped terrain's best cell about (x, y)
+            p = self.perception.choose_foothold(x, y)
+            if p is not None:
+                return p
         z = self.z_nominal[leg] if ground is None else ground.foothold_height(x, y)
         return np.array([x, y, z])
 

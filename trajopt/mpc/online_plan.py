@@ -100,6 +100,15 @@ class OnlinePlanner:
         #: :class:`SensedContacts` over it (late touchdowns wait for the switch).
         self.contacts = self.scheduler
 
+    def use_map(self, ground) -> None:
+        """Plan on a mapped ground (``trajopt.perception.MappedGround``).
+
+        The footholds are chosen on its map, the base height and attitude follow its
+        plane; it replaces the felt ground.
+        """
+        self.ground = ground
+        self.footholds.perception = ground
+
     def base_position(self, x_now: np.ndarray) -> np.ndarray:
         """Base origin from the MPC state's CoM: ``p_com − Rz(yaw) com_in_base`` [m]."""
         c, s = math.cos(x_now[2]), math.sin(x_now[2])

@@ -46,6 +46,8 @@ from quadwbc.trajopt.mpc import (
 from quadwbc.trajopt.mpc.friction_estimate import FrictionEstimator
 from quadwbc.trajopt.mpc.sensed_contacts import SensedContacts
 from quadwbc.trajopt.mpc.state import cross3
+from quadwbc.trajopt.perception import PerceptionSettings, mapped_ground
+from quadwbc.trajopt.perception.pose_history import PoseHistory
 from quadwbc.trajopt.reference import OnlineReference
 from quadwbc.wbc.config import WBCConfig
 from quadwbc.wbc.config.locomotion_config import LocomotionConfig
@@ -105,6 +107,9 @@ class MPCLocomotionController:
         q0: The configuration the run starts from (default ``robot.q_nominal``); the felt
             ground starts as the plane through its feet.
         t0: Start time [s].
+        perception: Plan on an elevation map fused from ``readings.height_scan``
+            (``trajopt.perception.MappedGround``: footholds on its best cells, base height
+            and attitude from its plane); None: blind, on the felt ground.
 
     Raises:
         WBCConfigError: A command source that is not callable, bad settings.
@@ -113,7 +118,8 @@ class MPCLocomotionController:
     def __init__(self, robot: Robot, commands: CommandSource,
                  config: LocomotionConfig | None = None,
                  mpc_settings: MPCSettings | None = None, wbc_config: WBCConfig | None = None,
-                 estimator=None, q0: np.ndarray | None = None, t0: float = 0.0):
+                 estimator=None, q0: np.ndarray | None = None, t0: float = 0.0,
+                 perception: PerceptionSettings | None = None):
         if not callable(commands):
             raise WBCConfigError("commands", f"a {type(commands).__name__} is not a command "
                                  "source (t -> trajopt.mpc.VelocityCommand)")
@@ -124,6 +130,8 @@ class MPCLocomotionController:
         self.body = rigid_body_model(robot)
         self.mpc = ConvexMPC(self.body, self.mpc_settings, tuple(robot.gravity))
         self.source = commands
+        self.perception = perception
+        self._poses = PoseHistory()
         self.t0 = float(t0)
         self.q0 = np.array(robot.q_nominal if q0 is None else q0, float)
         self._p_feet0 = foot_positions(robot, self.q0)
@@ -165,6 +173,10 @@ class MPCLocomotionController:
             search_depth=c.search_depth_per_leg_length * L)
         self.contacts = SensedContacts(self.planner.scheduler, c.blend_time, c.late_touchdown)
         self.planner.contacts = self.contacts
+        if self.perception is not None:
+            self.planner.use_map(mapped_ground(self.robot, self._p_feet0, self.perception))
+        self._poses.reset()
+        self._t_scan = -math.inf
 
     def reset(self) -> None:
         """Back to the start: standing on the initial feet, no plan, no warm start."""
@@ -197,6 +209,8 @@ class MPCLocomotionController:
         if not wbc.update_state(readings):  # the estimator's state, or the truth
             return wbc.hold(t0)
         self.contacts.sense(readings.contact)
+        if self.perception is not None:
+            self._map_scan(readings)
         if self.friction is not None:
             self._estimate_friction(t)
         if t >= self._next_plan - 1e-9:
@@ -207,6 +221,16 @@ class MPCLocomotionController:
         self._write_reference(t)
         wbc.ctx.normals = self._normals
         return wbc.tick(t, t0)
+
+    def _map_scan(self, readings: SensorReadings) -> None:
+        """Fuse a new scan into the map, seen from the estimated pose at its time."""
+        s = self.wbc.state
+        self._poses.push(readings.t, s.p_base, s.R_base)
+        scan = readings.height_scan
+        if scan is not None and scan.t != self._t_scan:
+            self._t_scan = scan.t
+            p, R = self._poses.nearest(scan.t)
+            self.planner.ground.integrate_scan(scan, p, R)
 
     def _estimate_friction(self, t: float) -> None:
         """Slip detection on the loaded stance feet; a lower μ for the MPC and the WBC.

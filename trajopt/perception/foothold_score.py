@@ -1,0 +1,98 @@
+"""``FootholdScore``: every cell of the map's window scored as a foothold, and the choice.
+
+The terms (:mod:`trajopt.perception.score_kernels`, Wermelinger et al. 2016; Fankhauser
+et al. 2018 use the same slope/roughness/edge traversability for footholds): the slope
+``θ`` and roughness ``ρ`` of the plane fitted about the cell, the distance ``d_edge`` to
+the nearest height discontinuity, one cost (:class:`FootholdScoreSettings`) and a hard
+reject of unknown or unsafe cells. The choice (Jenelten et al. 2020 search the same way
+about the nominal foothold) is the safe cell within the search radius of the nominal
+foothold minimizing ``cost + w_d (d / r)²``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from quadwbc.trajopt.perception.elevation_map import ElevationMap
+from quadwbc.trajopt.perception.errors import InvalidPerceptionParameter
+from quadwbc.trajopt.perception.score_kernels import best_cell, score_cells
+from quadwbc.trajopt.perception.settings import FootholdScoreSettings
+
+
+class FootholdScore:
+    """The score arrays of the map's dense window, refreshed by :meth:`update`.
+
+    Args:
+        elevation_map: The map it scores (its window's size and resolution).
+        settings: Score and choice settings.
+
+    Attributes:
+        slope: Slope ``θ`` [rad] per cell (NaN: unknown).
+        roughness: ``ρ`` [m].
+        edge_distance: ``d_edge`` [m] (capped at the search window).
+        cost: The combined cost (``inf``: unsafe).
+        safe: Safe cells.
+        plane_height: The fitted plane's height at the cell centre [m].
+        gradient: ``(n, n, 2)`` the plane's ``(∂z/∂x, ∂z/∂y)``.
+    """
+
+    def __init__(self, elevation_map: ElevationMap, settings: FootholdScoreSettings | None = None):
+        self.settings = s = FootholdScoreSettings() if settings is None else settings
+        if not isinstance(s, FootholdScoreSettings):
+            raise InvalidPerceptionParameter("settings", f"a {type(s).__name__}; expected "
+                                             "a FootholdScoreSettings")
+        self.map = elevation_map
+        n, res = elevation_map.n, elevation_map.resolution
+        self.k_plane = max(1, int(round(s.plane_radius_m / res)))
+        self.k_edge = int(math.ceil(s.safe_edge_m / res))
+        self.slope = np.full((n, n), np.nan)
+        self.roughness = np.full((n, n), np.nan)
+        self.edge_distance = np.zeros((n, n))
+        self.cost = np.full((n, n), np.inf)
+        self.safe = np.zeros((n, n), bool)
+        self.plane_height = np.full((n, n), np.nan)
+        self.gradient = np.zeros((n, n, 2))
+        self.origin_index = elevation_map.origin_index
+
+    def update(self) -> None:
+        """Score the map's current window."""
+        s, m = self.settings, self.map
+        score_cells(m.heights, m.resolution, self.k_plane, s.min_known_fraction,
+                    s.edge_height_m, self.k_edge, math.radians(s.max_slope_deg),
+                    s.max_roughness_m, s.min_edge_m, s.safe_edge_m, s.w_slope, s.w_rough,
+                    s.w_edge, self.slope, self.roughness, self.edge_distance, self.cost,
+                    self.safe, self.plane_height, self.gradient)
+        self.origin_index = m.origin_index
+
+    def choose(self, x: float, y: float) -> tuple[float, float, float] | None:
+        """The chosen foothold ``(x, y, z_ground)`` [m] about the nominal ``(x, y)``.
+
+        ``(x, y)`` itself if its own cell wins (so on even ground the nominal foothold is
+        kept exactly), else the winning cell's centre; ``z`` is that cell's plane at the
+        point. None: no safe cell within the search radius (the caller falls back).
+        """
+        s, res = self.settings, self.map.resolution
+        i0, j0 = self.origin_index
+        a, b, _ = best_cell(self.cost, self.safe, res, i0, j0, float(x), float(y),
+                            s.search_radius_m, s.w_distance)
+        if a < 0:
+            return None
+        if (math.floor(x / res) - i0, math.floor(y / res) - j0) != (a, b):
+            x, y = (i0 + a + 0.5) * res, (j0 + b + 0.5) * res
+        return x, y, self._plane_at(a, b, x, y)
+
+    def ground_height(self, x: float, y: float) -> float:
+        """The mapped ground at ``(x, y)`` [m]: the cell's plane; NaN where unknown."""
+        ab = self.map.dense_index(x, y)
+        if ab is None:
+            return math.nan
+        return self._plane_at(ab[0], ab[1], x, y)
+
+    def _plane_at(self, a: int, b: int, x: float, y: float) -> float:
+        res = self.map.resolution
+        i0, j0 = self.origin_index
+        g = self.gradient[a, b]
+        return float(self.plane_height[a, b] + g[0] * (x - (i0 + a + 0.5) * res)
+                     + g[1] * (y - (j0 + b + 0.5) * res))
