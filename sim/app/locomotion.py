@@ -12,6 +12,7 @@ from __future__ import annotations
 from quadwbc.sim.app.errors import ScenarioError
 from quadwbc.trajopt.errors import TrajoptError
 from quadwbc.trajopt.mpc import CommandSchedule, SpeedLimit, schedule_from_argument
+from quadwbc.trajopt.perception import PerceptionSettings
 from quadwbc.wbc.config.locomotion_config import LocomotionConfig
 from quadwbc.wbc.controllers.mpc_locomotion import MPCLocomotionController
 
@@ -59,7 +60,10 @@ def command_schedule(opt, robot=None) -> CommandSchedule:
 
 
 def mpc_controller(robot, opt, q0, mu: float, estimator=None) -> MPCLocomotionController:
-    """The MPC locomotion controller of a run: blind, told ``mu``, starting at ``q0``.
+    """The MPC locomotion controller of a run, told ``mu``, starting at ``q0``.
+
+    Blind unless ``opt.perception`` (then on the elevation map of the scans, with
+    ``trajopt.perception.PerceptionSettings.for_robot``).
 
     ``estimator``: the state it acts on (None: the readings' ground truth). On an
     estimate the controller integrates its velocity error
@@ -69,4 +73,5 @@ def mpc_controller(robot, opt, q0, mu: float, estimator=None) -> MPCLocomotionCo
     return MPCLocomotionController(
         robot, command_schedule(opt, robot),
         LocomotionConfig(mu=mu, f_nominal=opt.frequency, velocity_integral_rate=k), q0=q0,
-        t0=0.0, estimator=estimator)
+        t0=0.0, estimator=estimator,
+        perception=PerceptionSettings.for_robot(robot) if opt.perception else None)

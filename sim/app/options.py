@@ -186,6 +186,9 @@ class ScenarioOptions:
         scan: Mount the depth sensor with its defaults (``sim.sensors.HeightScanModel``)
             and fill ``readings.height_scan``; a sensor file's ``[height_scan]`` table
             wins. Default False: blind.
+        perception: ``--controller mpc`` with ``scan`` only: plan on an elevation map of
+            the scans (``trajopt.perception``: footholds on its best cells, base height
+            and attitude from it). Default False: the blind felt ground.
         joint_friction: Simulate the URDF's joint damping and friction.
         actuator: ``"ideal"`` (saturation only), ``"datasheet"`` (the robot's published
             torque-speed envelope, ``sim.actuator_data``) or ``"hydraulic"`` (valve,
@@ -230,6 +233,7 @@ class ScenarioOptions:
     sensors: str = "realistic"
     latency_ticks: int = 1
     scan: bool = False
+    perception: bool = False
     joint_friction: bool = True
     actuator: str = "ideal"
     state: str = "estimated"
@@ -305,6 +309,12 @@ class ScenarioOptions:
         elif self.commands is not None:
             raise ScenarioError(f"--commands needs --controller mpc (the {self.controller} "
                                 "controller tracks a fixed reference: use --gait/--speed)")
+        if self.perception and self.controller != "mpc":
+            raise ScenarioError(f"--perception needs --controller mpc (the {self.controller} "
+                                "controller does not plan footholds)")
+        if self.perception and not self.scan:
+            raise ScenarioError("--perception needs --scan (the elevation map is built from "
+                                "the depth sensor's scans)")
         if self.out is not None:
             check_writable(self.out)
             if Path(self.out).suffix != ".npz":

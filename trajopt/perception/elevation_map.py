@@ -25,7 +25,12 @@ import numpy as np
 
 from quadwbc.models.height_scan import HeightScan
 from quadwbc.trajopt.perception.errors import InvalidPerceptionParameter
-from quadwbc.trajopt.perception.map_kernels import fuse_points, grow_variance, window_heights
+from quadwbc.trajopt.perception.map_kernels import (
+    fuse_points,
+    grow_variance,
+    trace_rays,
+    window_heights,
+)
 from quadwbc.trajopt.perception.settings import ElevationMapSettings
 
 
@@ -48,9 +53,12 @@ class ElevationMap:
         self._t_update = np.full((n, n), -np.inf)
         self._owner = np.zeros((n, n, 2), np.int64)
         self._last_scan = np.full((n, n), -1, np.int64)
+        self._upper = np.full((n, n), np.inf)
         #: Dense window in global order (``window_heights``), refreshed by each update.
         self.heights = np.full((n, n), np.nan)
         self.variances = np.full((n, n), np.nan)
+        #: The rays' upper bound of the ground per dense cell [m] (inf: none).
+        self.upper_bounds = np.full((n, n), np.inf)
         self.reset()
 
     def reset(self) -> None:
@@ -58,12 +66,14 @@ class ElevationMap:
         self._var[:] = np.nan
         self._t_update[:] = -np.inf
         self._last_scan[:] = -1
+        self._upper[:] = np.inf
         self._owner[:] = np.iinfo(np.int64).min
         self.center = (0, 0)
         self.n_scans = 0
         self.t_last: float | None = None
         self.heights[:] = np.nan
         self.variances[:] = np.nan
+        self.upper_bounds[:] = np.inf
 
     # -- geometry -----------------------------------------------------------------
     @property
@@ -87,11 +97,13 @@ class ElevationMap:
         self.center = self.cell_of(x, y)
 
     # -- fusion -------------------------------------------------------------------
-    def fuse(self, points_map: np.ndarray, var_z: np.ndarray, t: float) -> int:
+    def fuse(self, points_map: np.ndarray, var_z: np.ndarray, t: float,
+             sensor_world: np.ndarray | None = None) -> int:
         """Fuse measured points ``(k, 3)`` [m] of height variance ``var_z`` ``(k,)`` [m²].
 
-        One call is one scan (the higher-point rule acts within it). Returns the number
-        of points fused.
+        One call is one scan (the higher-point rule acts within it). With the sensor's
+        position ``sensor_world`` [m] the rays also bound the ground they passed over
+        (``trace_rays``). Returns the number of points fused.
 
         Raises:
             InvalidPerceptionParameter: Mismatched shapes, a non-finite or past time.
@@ -111,10 +123,13 @@ class ElevationMap:
         used = fuse_points(p, vz, self.resolution, self.center[0], self.center[1],
                            self.n_scans, float(t), s.mahalanobis_gate, s.multi_height_var,
                            s.min_var, self._height, self._var, self._t_update, self._owner,
-                           self._last_scan)
+                           self._last_scan, self._upper)
+        if sensor_world is not None:
+            trace_rays(p, np.asarray(sensor_world, float), self.resolution, self.center[0],
+                       self.center[1], s.trace_rise_m, self._var, self._owner, self._upper)
         self.t_last = float(t)
-        window_heights(self._height, self._var, self._owner, self.center[0], self.center[1],
-                       self.heights, self.variances)
+        window_heights(self._height, self._var, self._owner, self._upper, self.center[0],
+                       self.center[1], self.heights, self.variances, self.upper_bounds)
         return int(used)
 
     def integrate_scan(self, scan: HeightScan, p_base_world: np.ndarray,
@@ -147,7 +162,7 @@ class ElevationMap:
         uz = ray[:, 2] / np.maximum(rng, 1e-9)
         lever2 = ray[:, 0] ** 2 + ray[:, 1] ** 2
         var_z = (scan.range_noise_std_m ** 2) * uz * uz + base_height_var + tilt_var * lever2
-        return self.fuse(pts, var_z, float(scan.t))
+        return self.fuse(pts, var_z, float(scan.t), p_sensor)
 
     # -- queries ------------------------------------------------------------------
     def dense_index(self, x: float, y: float) -> tuple[int, int] | None:

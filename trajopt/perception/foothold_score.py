@@ -34,6 +34,7 @@ class FootholdScore:
         edge_distance: ``d_edge`` [m] (capped at the search window).
         cost: The combined cost (``inf``: unsafe).
         safe: Safe cells.
+        known: Known cells.
         plane_height: The fitted plane's height at the cell centre [m].
         gradient: ``(n, n, 2)`` the plane's ``(∂z/∂x, ∂z/∂y)``.
     """
@@ -52,6 +53,7 @@ class FootholdScore:
         self.edge_distance = np.zeros((n, n))
         self.cost = np.full((n, n), np.inf)
         self.safe = np.zeros((n, n), bool)
+        self.known = np.zeros((n, n), bool)
         self.plane_height = np.full((n, n), np.nan)
         self.gradient = np.zeros((n, n, 2))
         self.origin_index = elevation_map.origin_index
@@ -59,11 +61,12 @@ class FootholdScore:
     def update(self) -> None:
         """Score the map's current window."""
         s, m = self.settings, self.map
-        score_cells(m.heights, m.resolution, self.k_plane, s.min_known_fraction,
+        score_cells(m.heights, m.upper_bounds, m.resolution, self.k_plane, s.min_known_fraction,
                     s.edge_height_m, self.k_edge, math.radians(s.max_slope_deg),
                     s.max_roughness_m, s.min_edge_m, s.safe_edge_m, s.w_slope, s.w_rough,
                     s.w_edge, self.slope, self.roughness, self.edge_distance, self.cost,
                     self.safe, self.plane_height, self.gradient)
+        np.isfinite(m.heights, out=self.known)
         self.origin_index = m.origin_index
 
     def choose(self, x: float, y: float) -> tuple[float, float, float] | None:
@@ -71,12 +74,12 @@ class FootholdScore:
 
         ``(x, y)`` itself if its own cell wins (so on even ground the nominal foothold is
         kept exactly), else the winning cell's centre; ``z`` is that cell's plane at the
-        point. None: no safe cell within the search radius (the caller falls back).
+        point. None where no safe cell lies within the radius (the caller plans blind).
         """
         s, res = self.settings, self.map.resolution
         i0, j0 = self.origin_index
-        a, b, _ = best_cell(self.cost, self.safe, res, i0, j0, float(x), float(y),
-                            s.search_radius_m, s.w_distance)
+        a, b, _, _ = best_cell(self.cost, self.safe, self.known, res, i0, j0, float(x),
+                               float(y), s.search_radius_m, s.w_distance)
         if a < 0:
             return None
         if (math.floor(x / res) - i0, math.floor(y / res) - j0) != (a, b):

@@ -14,6 +14,11 @@ measurement ``z`` of variance ``σ_z²``:
 gated by the Mahalanobis distance ``|z − h| / σ`` (elevation_mapping's rule for several
 heights in one cell: beyond the gate the same scan's higher point replaces the cell, a
 lower one is ignored — the ray passed above it — and a later scan's adds variance).
+
+Every ray also bounds the ground it passed over (elevation_mapping's visibility check):
+a cell under the ray at height ``z_ray`` has its ground at most there, ``u ← min(u,
+z_ray)``. An unseen cell with such a bound well below its neighbour is a drop (the
+occluded side of a pit), one without is merely unseen (outside the field of view).
 """
 
 from __future__ import annotations
@@ -31,7 +36,7 @@ def in_window(gi: int, gj: int, ci: int, cj: int, n: int) -> bool:
 
 @numba.njit(cache=True, nogil=True)
 def fuse_points(points, var_z, res, ci, cj, scan_id, t, gate, multi_height_var, min_var,
-                height, var, t_update, owner, last_scan):
+                height, var, t_update, owner, last_scan, upper):
     """Fuse the rows ``(x, y, z)`` of ``points`` [m] (variances ``var_z`` [m²]) into the map.
 
     Args:
@@ -50,6 +55,7 @@ def fuse_points(points, var_z, res, ci, cj, scan_id, t, gate, multi_height_var, 
         t_update: ``(n, n)`` their times of last update [s].
         owner: ``(n, n, 2)`` the global index each slot holds.
         last_scan: ``(n, n)`` the scan that last wrote each slot.
+        upper: ``(n, n)`` the rays' upper bounds of the ground [m] (reset with a slot).
 
     Returns:
         The number of points fused (initialised, replaced or averaged in).
@@ -65,8 +71,11 @@ def fuse_points(points, var_z, res, ci, cj, scan_id, t, gate, multi_height_var, 
             continue
         si, sj = gi % n, gj % n
         vz = max(var_z[k], min_var)
-        if owner[si, sj, 0] != gi or owner[si, sj, 1] != gj or not np.isfinite(var[si, sj]):
+        if owner[si, sj, 0] != gi or owner[si, sj, 1] != gj:
             owner[si, sj, 0], owner[si, sj, 1] = gi, gj
+            height[si, sj], var[si, sj] = z, vz
+            upper[si, sj] = np.inf
+        elif not np.isfinite(var[si, sj]):
             height[si, sj], var[si, sj] = z, vz
         else:
             h, v = height[si, sj], var[si, sj]
@@ -89,6 +98,41 @@ def fuse_points(points, var_z, res, ci, cj, scan_id, t, gate, multi_height_var, 
 
 
 @numba.njit(cache=True, nogil=True)
+def trace_rays(points, origin, res, ci, cj, rise, var, owner, upper):
+    """Bound the ground under each ray from ``origin`` to ``points`` (module docstring).
+
+    Each ray is walked back from its end point in steps of half a cell, for as long as it
+    is less than ``rise`` [m] above the end point; a slot meeting a new cell is claimed
+    unknown (``var`` NaN) with the bound alone.
+    """
+    n = var.shape[0]
+    step = 0.5 * res
+    for k in range(points.shape[0]):
+        px, py, pz = points[k, 0], points[k, 1], points[k, 2]
+        if not (np.isfinite(px) and np.isfinite(py) and np.isfinite(pz)):
+            continue
+        dx, dy, dz = origin[0] - px, origin[1] - py, origin[2] - pz
+        length = np.sqrt(dx * dx + dy * dy + dz * dz)
+        if length <= step or dz <= 0.0:
+            continue
+        ux, uy, uz = dx / length, dy / length, dz / length
+        m = min(int((rise / uz) / step), int(length / step))
+        for s in range(2, m + 1):
+            d = s * step
+            zr = pz + uz * d
+            gi, gj = int(np.floor((px + ux * d) / res)), int(np.floor((py + uy * d) / res))
+            if not in_window(gi, gj, ci, cj, n):
+                continue
+            si, sj = gi % n, gj % n
+            if owner[si, sj, 0] != gi or owner[si, sj, 1] != gj:
+                owner[si, sj, 0], owner[si, sj, 1] = gi, gj
+                var[si, sj] = np.nan
+                upper[si, sj] = zr
+            elif zr < upper[si, sj]:
+                upper[si, sj] = zr
+
+
+@numba.njit(cache=True, nogil=True)
 def grow_variance(var, dvar):
     """``σ² += dvar`` for every known slot (the process noise of one update)."""
     n = var.shape[0]
@@ -99,8 +143,8 @@ def grow_variance(var, dvar):
 
 
 @numba.njit(cache=True, nogil=True)
-def window_heights(height, var, owner, ci, cj, out_h, out_var):
-    """The window as dense arrays in global order; NaN where unknown.
+def window_heights(height, var, owner, upper, ci, cj, out_h, out_var, out_upper):
+    """The window as dense arrays in global order; NaN where unknown (bounds: inf).
 
     ``out[a, b]`` is the cell ``(ci − n/2 + a, cj − n/2 + b)``.
     """
@@ -112,7 +156,9 @@ def window_heights(height, var, owner, ci, cj, out_h, out_var):
         for b in range(n):
             gj = cj - h0 + b
             sj = gj % n
-            if owner[si, sj, 0] == gi and owner[si, sj, 1] == gj and np.isfinite(var[si, sj]):
+            mine = owner[si, sj, 0] == gi and owner[si, sj, 1] == gj
+            out_upper[a, b] = upper[si, sj] if mine else np.inf
+            if mine and np.isfinite(var[si, sj]):
                 out_h[a, b] = height[si, sj]
                 out_var[a, b] = var[si, sj]
             else:

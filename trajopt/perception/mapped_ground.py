@@ -9,11 +9,15 @@ this one unchanged:
 - the footholds themselves (:meth:`choose_foothold`, what ``FootholdPlanner`` asks when
   given a map): the best safe cell about the nominal foothold (:class:`FootholdScore`);
 - the plane the base height and attitude follow (``coefficients``, ``normal``,
-  ``pitch_roll_for_yaw``): the least-squares plane ``z = a + b x + c y`` (with the felt
-  ground's ridge ``ρ`` on the slope) through the plane heights of the *safe* cells under
-  the robot's footprint and ``ahead_m`` ahead of it (a gap's floor or a riser does not
-  pull the base down), refitted after every scan; the felt plane until a scan has seen
-  ``min_plane_cells`` safe cells there.
+  ``pitch_roll_for_yaw``): in the heading frame ``(f, s)``, ``z = a + b_f f + c_s s``
+  with ``a, b_f`` the least-squares fit through the plane heights of the *safe* cells
+  under the robot's footprint and ``ahead_m`` ahead of it (a gap's floor or a riser does
+  not pull the base down) and the lateral slope ``c_s`` the felt plane's (the sensor
+  looks ahead: across the path its strip is too narrow for a slope), refitted after
+  every scan; the felt plane until a scan has seen ``min_plane_cells`` safe cells there.
+- before the first scan the map assumes what the robot stands on: the rectangle of its
+  feet, ``support_margin_m`` wider, at the feet's height (variance ``support_std_m²``),
+  so the first steps do not fall back to blind for want of seen cells under the robot.
 """
 
 from __future__ import annotations
@@ -42,6 +46,8 @@ class MappedGround(FeltGround):
         map_settings: The elevation map's settings.
         score_settings: The foothold score's settings.
         min_plane_cells: Safe cells the map plane needs.
+        support_margin_m: Margin of the assumed support about the first stance [m].
+        support_std_m: Height uncertainty of the assumed support [m].
         **felt: :class:`FeltGround` settings.
 
     Raises:
@@ -52,9 +58,12 @@ class MappedGround(FeltGround):
                  half_width_m: float, ahead_m: float = 0.0,
                  map_settings: ElevationMapSettings | None = None,
                  score_settings: FootholdScoreSettings | None = None,
-                 min_plane_cells: int = 20, **felt):
+                 min_plane_cells: int = 20, support_margin_m: float = 0.05,
+                 support_std_m: float = 0.01, **felt):
         for name, v in (("foot_radius_m", foot_radius_m), ("half_length_m", half_length_m),
-                        ("half_width_m", half_width_m), ("ahead_m", ahead_m)):
+                        ("half_width_m", half_width_m), ("ahead_m", ahead_m),
+                        ("support_margin_m", support_margin_m),
+                        ("support_std_m", support_std_m)):
             if not (math.isfinite(v) and v >= 0):
                 raise InvalidPerceptionParameter(name, f"{v!r}; expected a finite length "
                                                  ">= 0 [m]")
@@ -66,6 +75,7 @@ class MappedGround(FeltGround):
         self.foot_radius = float(foot_radius_m)
         self.footprint = (float(half_length_m), float(half_width_m), float(ahead_m))
         self.min_plane_cells = min_plane_cells
+        self.support = (float(support_margin_m), float(support_std_m))
         self.mapped_plane = False
         self._p_base: np.ndarray | None = None  # the base at the last scan
         self._yaw = 0.0
@@ -86,12 +96,28 @@ class MappedGround(FeltGround):
         Returns:
             The number of points fused.
         """
+        if self.map.n_scans == 0:
+            self._assume_support(p_base_world, float(scan.t))
         used = self.map.integrate_scan(scan, p_base_world, R_base_world, base_height_var,
                                        tilt_var)
         self.score.update()
         R = np.asarray(R_base_world, float)
         self.refit(p_base_world, math.atan2(R[1, 0], R[0, 0]))
         return used
+
+    def _assume_support(self, p_base_world: np.ndarray, t: float) -> None:
+        """Fuse the first stance's rectangle (module docstring) as a map measurement."""
+        feet = np.array([h[0] for h in self._hist])
+        margin, std = self.support
+        self.map.move_to(float(p_base_world[0]), float(p_base_world[1]))
+        res = self.map.resolution
+        lo, hi = feet[:, :2].min(axis=0) - margin, feet[:, :2].max(axis=0) + margin
+        gx = np.arange(lo[0], hi[0] + 1e-9, res)
+        gy = np.arange(lo[1], hi[1] + 1e-9, res)
+        X, Y = np.meshgrid(gx, gy, indexing="ij")
+        z = feet[:, 2].mean() - self.foot_radius
+        pts = np.c_[X.ravel(), Y.ravel(), np.full(X.size, z)]
+        self.map.fuse(pts, np.full(len(pts), std * std), t)
 
     def refit(self, p_base_world: np.ndarray, yaw: float) -> None:
         """Refit the base plane over the footprint at ``p_base_world`` [m] (x, y) and ``yaw``."""
@@ -114,15 +140,17 @@ class MappedGround(FeltGround):
         k = int(m.sum())
         if k < self.min_plane_cells:
             return
-        X = np.broadcast_to(dx, m.shape)[m]
-        Y = np.broadcast_to(dy, m.shape)[m]
-        Z = self.score.plane_height[m] + self.foot_radius
-        xm, ym, zm = X.mean(), Y.mean(), Z.mean()
-        X, Y, Zc = X - xm, Y - ym, Z - zm
-        A = np.array([[X @ X + self.ridge, X @ Y], [X @ Y, Y @ Y + self.ridge]])
-        b, cy = np.linalg.solve(A, [X @ Zc, Y @ Zc])
-        x0, y0 = xm + self._p_base[0], ym + self._p_base[1]
-        self.coefficients = np.array([zm - b * x0 - cy * y0, b, cy])
+        F, S = fwd[m], side[m]
+        _, bw, cw = self.coefficients  # the felt plane's slope, in the heading frame:
+        c_side = -s * bw + c * cw
+        Z = self.score.plane_height[m] + self.foot_radius - c_side * S
+        fm, zm = F.mean(), Z.mean()
+        Fc = F - fm
+        b_fwd = (Fc @ (Z - zm)) / (Fc @ Fc + self.ridge)
+        # back to the world: z = a0 + b_fwd f + c_side s about the base
+        b, cy = c * b_fwd - s * c_side, s * b_fwd + c * c_side
+        a0 = zm - b_fwd * fm
+        self.coefficients = np.array([a0 - b * self._p_base[0] - cy * self._p_base[1], b, cy])
         n = np.array([-b, -cy, 1.0])
         self._normal = n / math.sqrt(n @ n)
         self.mapped_plane = True

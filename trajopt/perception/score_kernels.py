@@ -4,8 +4,11 @@ For every known cell of the dense window ``H`` (NaN: unknown), over the
 ``(2k+1)²`` window about it, the least-squares plane ``z = z̄ + g_x (x − x̄) + g_y (y − ȳ)``
 of its known cells (centred sums ``C``: ``g = C_xy⁻¹ [C_xz, C_yz]``), its slope
 ``θ = atan ‖g‖`` and roughness ``ρ = √(RSS / m)``, ``RSS = C_zz − g_x C_xz − g_y C_yz``
-(Wermelinger et al. 2016); an edge is a cell with an 8-neighbour unknown or more than
-``edge_h`` higher or lower, and ``d_edge`` the distance to the nearest edge cell.
+(Wermelinger et al. 2016); an edge is a cell with an 8-neighbour more than ``edge_h``
+higher or lower, or unseen but bounded by a ray more than ``edge_h / 4`` below it (a
+drop: the occluded side of a pit, where a ray grazing the edge is only a fraction of a
+cell below it one cell on), and ``d_edge`` the distance to the nearest edge cell; an
+unseen neighbour without a bound is no edge (outside the field of view).
 """
 
 from __future__ import annotations
@@ -17,8 +20,12 @@ import numpy as np
 
 
 @numba.njit(cache=True, nogil=True)
-def edge_cells(H, edge_h, out_edge):
-    """``out_edge[a, b]``: known cell with an unknown or ``> edge_h`` different 8-neighbour."""
+def edge_cells(H, U, edge_h, out_edge):
+    """Edge cells (module docstring) into ``out_edge``.
+
+    A known cell with an 8-neighbour ``> edge_h`` higher or lower, or unknown with a ray
+    bound ``U`` more than ``edge_h / 4`` below it.
+    """
     n, m = H.shape
     for a in range(n):
         for b in range(m):
@@ -31,23 +38,27 @@ def edge_cells(H, edge_h, out_edge):
                         if (da == 0 and db == 0) or aa < 0 or bb < 0 or aa >= n or bb >= m:
                             continue
                         hn = H[aa, bb]
-                        if not np.isfinite(hn) or abs(hn - h) > edge_h:
+                        if np.isfinite(hn):
+                            if abs(hn - h) > edge_h:
+                                e = True
+                        elif h - U[aa, bb] > 0.25 * edge_h:
                             e = True
             out_edge[a, b] = e
 
 
 @numba.njit(cache=True, nogil=True)
-def score_cells(H, res, k_plane, min_known, edge_h, k_edge, max_slope, max_rough, min_edge,
+def score_cells(H, U, res, k_plane, min_known, edge_h, k_edge, max_slope, max_rough, min_edge,
                 safe_edge, w_slope, w_rough, w_edge, out_slope, out_rough, out_dedge,
                 out_cost, out_safe, out_zc, out_g):
     """Slope [rad], roughness [m], edge distance [m], cost and safety of every cell.
 
-    ``out_zc`` is the plane's height at the cell centre [m] (the raw height where the fit
-    failed), ``out_g`` ``(n, m, 2)`` its gradient. Unknown cells: NaN, unsafe.
+    ``U`` holds the rays' upper bounds of unseen cells (:func:`edge_cells`); ``out_zc`` is
+    the plane's height at the cell centre [m] (the raw height where the fit failed),
+    ``out_g`` ``(n, m, 2)`` its gradient. Unknown cells: NaN, unsafe.
     """
     n, m = H.shape
     edge = np.zeros((n, m), np.bool_)
-    edge_cells(H, edge_h, edge)
+    edge_cells(H, U, edge_h, edge)
     full = (2 * k_plane + 1) ** 2
     for a in range(n):
         for b in range(m):
@@ -119,7 +130,7 @@ def score_cells(H, res, k_plane, min_known, edge_h, k_edge, max_slope, max_rough
 
 
 @numba.njit(cache=True, nogil=True)
-def best_cell(cost, safe, res, i0, j0, x, y, radius, w_distance):
+def best_cell(cost, safe, known, res, i0, j0, x, y, radius, w_distance):
     """The safe cell minimizing ``cost + w_distance (d / radius)²`` near ``(x, y)``.
 
     Over the cells within ``radius`` of ``(x, y)`` [m]; ``d`` from the cell centre, 0 for
@@ -128,6 +139,7 @@ def best_cell(cost, safe, res, i0, j0, x, y, radius, w_distance):
     Args:
         cost: ``(n, m)`` dense window; cell ``(a, b)`` is global ``(i0 + a, j0 + b)``.
         safe: ``(n, m)`` its safe cells.
+        known: ``(n, m)`` its known cells.
         res: Cell side [m].
         i0: Global x index of the window's first cell.
         j0: Its y index.
@@ -137,17 +149,17 @@ def best_cell(cost, safe, res, i0, j0, x, y, radius, w_distance):
         w_distance: Weight of the distance term.
 
     Returns:
-        ``(a, b, objective)``; ``a = -1`` if no safe cell lies within the radius.
+        ``(a, b, objective, known_fraction)``: ``a = -1`` if no safe cell lies within the
+        radius; the share of the cells within the radius that are known.
     """
     n, m = cost.shape
     ga, gb = int(np.floor(x / res)) - i0, int(np.floor(y / res)) - j0
     k = int(np.ceil(radius / res)) + 1
     best_a, best_b, best = -1, -1, np.inf
     r2 = radius * radius
+    n_in, n_known = 0, 0
     for a in range(max(ga - k, 0), min(ga + k + 1, n)):
         for b in range(max(gb - k, 0), min(gb + k + 1, m)):
-            if not safe[a, b]:
-                continue
             if a == ga and b == gb:
                 d2 = 0.0
             else:
@@ -156,7 +168,12 @@ def best_cell(cost, safe, res, i0, j0, x, y, radius, w_distance):
                 d2 = dx * dx + dy * dy
                 if d2 > r2:
                     continue
+            n_in += 1
+            if known[a, b]:
+                n_known += 1
+            if not safe[a, b]:
+                continue
             f = cost[a, b] + w_distance * d2 / r2
             if f < best:
                 best_a, best_b, best = a, b, f
-    return best_a, best_b, best
+    return best_a, best_b, best, n_known / max(n_in, 1)

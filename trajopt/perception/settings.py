@@ -47,6 +47,8 @@ class ElevationMapSettings:
             odometry's drift; 0: heights never forget).
         min_var: Floor of a cell's variance [m²] (0: none).
         max_range_m: Scan points farther than this from the sensor are dropped [m].
+        trace_rise_m: How far above its end point a ray bounds the ground it passed
+            over [m].
     """
 
     resolution_m: float = 0.02
@@ -56,9 +58,11 @@ class ElevationMapSettings:
     process_var_per_s: float = 1e-6
     min_var: float = 1e-8
     max_range_m: float = 3.0
+    trace_rise_m: float = 0.1
 
     def __post_init__(self):
-        _positive(self, ("resolution_m", "size_m", "mahalanobis_gate", "max_range_m"))
+        _positive(self, ("resolution_m", "size_m", "mahalanobis_gate", "max_range_m",
+                         "trace_rise_m"))
         _non_negative(self, ("multi_height_var", "process_var_per_s", "min_var"))
         _check("size_m", self.size_m, self.size_m >= 4 * self.resolution_m,
                f">= 4 cells of {self.resolution_m} m")
@@ -108,8 +112,8 @@ class FootholdScoreSettings:
     safe_edge_m: float = 0.06
     min_known_fraction: float = 0.6
     search_radius_m: float = 0.12
-    w_slope: float = 1.0
-    w_rough: float = 1.0
+    w_slope: float = 0.1
+    w_rough: float = 0.1
     w_edge: float = 1.0
     w_distance: float = 1.0
 
@@ -127,7 +131,7 @@ class FootholdScoreSettings:
 
 #: Leg length the defaults are for [m].
 REFERENCE_LEG_M = 0.32
-_MAP_LENGTHS = ("resolution_m", "size_m", "max_range_m")
+_MAP_LENGTHS = ("resolution_m", "size_m", "max_range_m", "trace_rise_m")
 _SCORE_LENGTHS = ("plane_radius_m", "min_edge_m", "safe_edge_m", "search_radius_m")
 
 

@@ -210,6 +210,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "2.5 deg from the front of the base, 45 deg down, 20 Hz) and fill "
                         "the readings' height_scan (default: blind; a sensor file's "
                         "[height_scan] table sets its parameters)")
+    p.add_argument("--perception", action="store_true",
+                   help="--controller mpc with --scan: plan footholds and base height on an "
+                        "elevation map of the scans (trajopt.perception; default: blind)")
     p.add_argument("--estimator", default=None, choices=ESTIMATOR_NAMES,
                    help="the estimator of --state estimated: the invariant EKF (Hartley et "
                         "al. 2020) or the linear Kalman filter with the IMU's attitude "
@@ -290,7 +293,7 @@ def run(args: argparse.Namespace) -> int:
         integrator=args.integrator, seed=args.seed, out=args.out, viz=args.viz,
         viz_port=args.viz_port, realtime=args.realtime, terrain_known=args.terrain_known,
         commands=args.commands, payload=args.payload, assumed_mu=args.assumed_mu,
-        sensors=args.sensors, scan=args.scan,
+        sensors=args.sensors, scan=args.scan, perception=args.perception,
         latency_ticks=args.latency_ticks, joint_friction=args.joint_friction,
         actuator=args.actuator, state=args.state, contact=args.contact,
         stop_on_fall=args.stop_on_fall, estimator=args.estimator or DEFAULT_ESTIMATOR,

@@ -81,12 +81,25 @@ def test_step_edge_distance_and_the_choice_steps_back_from_it():
 
 
 def test_a_gap_is_jumped_to_the_nearest_stone_and_unknown_is_rejected():
+    """An unseen 10 cm gap is a drop where the rays passed below the stones (their bounds),
+    and merely unseen (no edge) where no ray passed."""
     gap = lambda x, y: np.where((x > 0.2) & (x < 0.3), np.nan, 0.0)  # noqa: E731
-    s = scored(gap)
+    s = FootholdScore(exact_map(gap), FootholdScoreSettings())
+    s.update()
+    x, _, _ = s.choose(0.24, 0.0)
+    assert 0.19 <= x <= 0.21 or 0.29 <= x <= 0.31  # unseen, unbounded: the edge cells pass
+    ys = np.linspace(-0.3, 0.3, 61)
+    # rays from above the near stone into the gap (down at 45°): bounds below the tops
+    ends = np.array([[x_end, y, 0.2 - x_end] for y in ys for x_end in (0.25, 0.27, 0.29)])
+    s.map.fuse(ends, np.full(len(ends), 1e-6), 1.0)
+    for e, y in zip(ends, np.repeat(ys, 3)):
+        s.map.fuse(np.array([e]), np.array([1e-6]), 1.0 + 1e-3 * (y + 1.0),
+                   sensor_world=e + 0.3 * np.array([-1.0, 0.0, 1.0]))
+    s.update()
     x, y, _ = s.choose(0.24, 0.0)
     assert (x <= 0.2 - 0.03 or x >= 0.3 + 0.03) and abs(x - 0.24) < 0.12
+    assert x < 0.2  # the near side (0.24 is closer to it)
     assert not s.safe[np.isnan(s.map.heights)].any()
-    assert s.choose(0.24, 0.0)[0] < 0.2  # the near side (0.24 is closer to it)
     far = scored(lambda x, y: np.where(np.abs(x) < 0.5, np.nan, 0.0), search_radius_m=0.1)
     assert far.choose(0.0, 0.0) is None  # nothing safe within the radius
 
@@ -94,8 +107,8 @@ def test_a_gap_is_jumped_to_the_nearest_stone_and_unknown_is_rejected():
 def test_distance_weight_trades_against_score():
     """A slightly rough near cell loses to a smooth one further only when distance is cheap."""
     rough = lambda x, y: np.where(x < 0.1, 0.003 * (-1.0) ** np.floor(y / 0.02), 0.0)  # noqa
-    cheap = scored(rough, w_distance=0.1).choose(0.06, 0.0)
-    dear = scored(rough, w_distance=50.0).choose(0.06, 0.0)
+    cheap = scored(rough, w_rough=1.0, w_distance=0.1).choose(0.06, 0.0)
+    dear = scored(rough, w_rough=1.0, w_distance=50.0).choose(0.06, 0.0)
     assert cheap[0] > 0.1 and dear[0] == 0.06
 
 
