@@ -8,7 +8,8 @@ controller, as in Kim et al. 2019 (MPC + WBIC), built from quadwbc's pieces:
 - a ``trajopt.mpc.PhaseScheduler`` keeps the gait phase continuous through gait changes;
   the contact switches confirm late touchdowns (``trajopt.mpc.SensedContacts``);
 - the ground is what the feet felt (``trajopt.mpc.FeltGround``: a plane through the
-  touchdowns): the controller never reads the simulator's terrain;
+  touchdowns), or with ``perception`` an elevation map of the depth sensor's scans
+  (``trajopt.perception.MappedGround``): the controller never reads the simulator's terrain;
 - every ``1 / mpc_rate_hz`` the MPC (``trajopt.mpc.ConvexMPC``) replans the stance forces
   over its horizon from the current state, toward the commanded twist integrated from a
   desired heading and position kept near the measured ones

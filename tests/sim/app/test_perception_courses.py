@@ -1,0 +1,106 @@
+"""Perception closed loop: the MPC on the elevation map crosses what the blind MPC cannot.
+
+Each run is a ``quad sim --controller mpc --scan [--perception]`` scenario (solo12,
+1.5 Hz trot, realistic sensors, one tick of latency, seeded) run to the end of its course;
+all runs are made once, in the module's fixture. The stones course is the default
+``stones`` terrain (12 cm stones over 10 cm pits 0.4 m deep); the trot at 0.33 m/s
+strides one stone (22 cm) per period. The estimate is the invariant EKF's (``--estimator
+iekf``): on the linear filter's the odometry drifts about 1 cm/s forward, so the platform
+edge mapped 1–2 s earlier lies that much off under the hind feet (a hind foot fell into
+the first pit). The stairs (5 steps of 5 cm by 30 cm) run on the true state: the IEKF's
+attitude assumes level ground and the linear filter's height jumped 2 cm at the first
+riser, so there the estimate, not the map, is what fails.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from mpc_runs import run_mpc
+
+from quadwbc.models.kinematics import foot_positions
+from quadwbc.sim.app.options import TRUTH_STATE, ScenarioOptions
+from quadwbc.sim.app.scenario import run_scenario
+
+STONES = {"terrain": "stones", "speed": (0.33, 0.0, 0.0), "duration": 10.0, "scan": True,
+          "estimator": "iekf", "robot": "solo12"}
+STAIRS = {"terrain": "stairs", "speed": (0.3, 0.0, 0.0), "duration": 9.0, "scan": True,
+          "robot": "solo12", **TRUTH_STATE}
+
+
+def _feet_z_min(res) -> float:
+    robot = res.scenario.robot
+    return min(float(foot_positions(robot, q)[:, 2].min()) for q in res.log.q[::10])
+
+
+@pytest.fixture(scope="module")
+def runs():
+    out = {"stones": run_mpc(perception=True, **STONES)[0],
+           "stairs": run_mpc(perception=True, **STAIRS)[0]}
+    out["blind stones"] = run_scenario(ScenarioOptions(controller="mpc", **STONES),
+                                       progress=False)
+    return out
+
+
+def test_perception_crosses_the_stepping_stones(runs):
+    res = runs["stones"]  # run_mpc: no fall at any logged tick, run to its end
+    terrain = res.scenario.simulator.terrain
+    assert _feet_z_min(res) > -0.01  # no foot ever below the stones' tops: none in a pit
+    feet = foot_positions(res.scenario.robot, res.log.q[-1])
+    assert np.all(feet[:, 0] > terrain.x_end)  # all four feet on the far platform
+
+
+def test_blind_mpc_fails_on_the_same_stones(runs):
+    res = runs["blind stones"]
+    fell = res.log.stop_reason == "fell"
+    assert fell or _feet_z_min(res) < -0.05, res.log.stop_reason
+    assert res.log.q[-1, 0] < res.scenario.simulator.terrain.x_end  # it did not get across
+
+
+def test_perception_climbs_five_stairs(runs):
+    res = runs["stairs"]
+    terrain = res.scenario.simulator.terrain
+    top = terrain.n_steps * terrain.step_height
+    last = res.log.t > res.log.t[-1] - 1.0  # every foot's lowest point: the top tread
+    z = np.array([foot_positions(res.scenario.robot, q)[:, 2] for q in res.log.q[last]])
+    assert np.allclose(z.min(axis=0), top + res.scenario.robot.foot_radius, atol=0.01)
+    assert res.log.q[-1, 2] - top == pytest.approx(res.scenario.robot.base_height_nominal,
+                                                   abs=0.03)
+
+
+@pytest.mark.parametrize("course", ["stairs", "stones"])
+def test_the_map_is_within_a_centimetre_where_seen_in_the_last_second(runs, course):
+    """Cells updated in the last second of the run, against the true terrain.
+
+    The map lives in the odometry frame: a cell's centre and height are brought into the
+    world with the last tick's estimated and true base poses, ``p_w = R_t R_eᵀ (p_o −
+    p_e) + p_t`` (the identity on the true state). Cells within a cell of a drop or a
+    riser hold two heights and are left out. The range noise is 5 mm, so a cell seen by
+    one ray can be off by 1.5 cm (3σ): the bound is on 99 % of the cells, and every
+    cell's error is within 4σ of its own variance (plus, on the estimate, 5 mm of pose
+    error the map does not know of).
+    """
+    res = runs[course]
+    ctrl = res.scenario.controller
+    m = ctrl.planner.ground.map
+    terrain = res.scenario.simulator.terrain
+    q = res.log.q[-1]
+    R_t = pin.Quaternion(q[3:7]).matrix()
+    s = ctrl.wbc.state
+    xs, ys = m.cell_centers()
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    recent = m.update_times() > res.log.t[-1] - 1.0
+    P = np.stack([X[recent], Y[recent], m.heights[recent]], -1)
+    Pw = (P - s.p_base) @ (R_t @ s.R_base.T).T + q[:3]
+    near = [terrain.height(Pw[:, 0] + dx, Pw[:, 1]) for dx in (-m.resolution, 0.0,
+                                                              m.resolution)]
+    flat = np.ptp(near, axis=0) < 1e-3
+    assert flat.sum() > 200
+    err = np.abs(Pw[:, 2] - terrain.height(Pw[:, 0], Pw[:, 1]))[flat]
+    sigma = np.sqrt(m.variances[recent][flat])
+    pose = 0.0 if res.scenario.options.state == "truth" else 0.005
+    p99 = np.percentile(err, 99)
+    assert p99 <= 0.01, f"p99 {p99:.4f} m, max {err.max():.4f} m"
+    worst = np.max(err - 4 * sigma - pose)
+    assert worst <= 0.0, f"{worst:.4f} m beyond 4σ; max {err.max():.4f} m"
