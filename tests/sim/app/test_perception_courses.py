@@ -2,9 +2,10 @@
 
 Each run is a ``quad sim --controller mpc --scan [--perception]`` scenario (solo12,
 1.5 Hz trot, realistic sensors, one tick of latency, seeded) run to the end of its course;
-all runs are made once, in the module's fixture. The stones course is the default
-``stones`` terrain (12 cm stones over 10 cm pits 0.4 m deep); the trot at 0.33 m/s
-strides one stone (22 cm) per period. The estimate is the invariant EKF's (``--estimator
+all runs are made once, in the module's fixture. The stones course is
+the default ``stones`` for solo12 (12 cm stones over 10 cm pits 0.4 m deep) and
+``sim.terrain.courses.stones_for`` for go1 (a third larger); the trot strides one stone per
+period (solo12 0.33 m/s, go1 0.44 m/s). The estimate is the invariant EKF's (``--estimator
 iekf``): on the linear filter's the odometry drifts about 1 cm/s forward, so the platform
 edge mapped 1–2 s earlier lies that much off under the hind feet (a hind foot fell into
 the first pit). The stairs (5 steps of 5 cm by 30 cm) run on the true state: the IEKF's
@@ -19,12 +20,13 @@ import pinocchio as pin
 import pytest
 from mpc_runs import run_mpc
 
+from quadwbc import models, sim
 from quadwbc.models.kinematics import foot_positions
 from quadwbc.sim.app.options import TRUTH_STATE, ScenarioOptions
 from quadwbc.sim.app.scenario import run_scenario
+from quadwbc.sim.terrain.courses import stones_for
 
-STONES = {"terrain": "stones", "speed": (0.33, 0.0, 0.0), "duration": 10.0, "scan": True,
-          "estimator": "iekf", "robot": "solo12"}
+ROBOTS = ("solo12", "go1")
 STAIRS = {"terrain": "stairs", "speed": (0.3, 0.0, 0.0), "duration": 9.0, "scan": True,
           "robot": "solo12", **TRUTH_STATE}
 
@@ -34,25 +36,43 @@ def _feet_z_min(res) -> float:
     return min(float(foot_positions(robot, q)[:, 2].min()) for q in res.log.q[::10])
 
 
+def stones(robot: str) -> dict:
+    """The stones scenario of ``robot``: its course, one stone per 1.5 Hz stride.
+
+    solo12 walks the default ``stones`` (its course to 1.4 %), go1 its scaled course.
+    """
+    t = sim.Stones() if robot == "solo12" else stones_for(models.load(robot))
+    spec = "stones" if robot == "solo12" else (
+        f"stones:x_start={t.x_start!r},stone_length={t.stone_length!r},gap={t.gap!r},"
+        f"depth={t.depth!r},n_stones={t.n_stones}")
+    v = round(1.5 * (t.stone_length + t.gap), 2)
+    return {"terrain": spec, "speed": (v, 0.0, 0.0), "duration": 10.0, "scan": True,
+            "estimator": "iekf", "robot": robot}
+
+
 @pytest.fixture(scope="module")
 def runs():
-    out = {"stones": run_mpc(perception=True, **STONES)[0],
-           "stairs": run_mpc(perception=True, **STAIRS)[0]}
-    out["blind stones"] = run_scenario(ScenarioOptions(controller="mpc", **STONES),
-                                       progress=False)
+    out = {"stairs": run_mpc(perception=True, **STAIRS)[0]}
+    for robot in ROBOTS:
+        out[f"stones {robot}"] = run_mpc(perception=True, **stones(robot))[0]
+        out[f"blind stones {robot}"] = run_scenario(
+            ScenarioOptions(controller="mpc", **stones(robot)), progress=False)
+    out["stones"] = out["stones solo12"]
     return out
 
 
-def test_perception_crosses_the_stepping_stones(runs):
-    res = runs["stones"]  # run_mpc: no fall at any logged tick, run to its end
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_perception_crosses_the_stepping_stones(runs, robot):
+    res = runs[f"stones {robot}"]  # run_mpc: no fall at any logged tick, run to its end
     terrain = res.scenario.simulator.terrain
     assert _feet_z_min(res) > -0.01  # no foot ever below the stones' tops: none in a pit
     feet = foot_positions(res.scenario.robot, res.log.q[-1])
     assert np.all(feet[:, 0] > terrain.x_end)  # all four feet on the far platform
 
 
-def test_blind_mpc_fails_on_the_same_stones(runs):
-    res = runs["blind stones"]
+@pytest.mark.parametrize("robot", ROBOTS)
+def test_blind_mpc_fails_on_the_same_stones(runs, robot):
+    res = runs[f"blind stones {robot}"]
     fell = res.log.stop_reason == "fell"
     assert fell or _feet_z_min(res) < -0.05, res.log.stop_reason
     assert res.log.q[-1, 0] < res.scenario.simulator.terrain.x_end  # it did not get across
