@@ -13,10 +13,11 @@ solo12 with the default depth sensor (``sim.sensors.HeightScanModel``: 60° x 50
   the MPC's 50 Hz replans plus 10 in its horizon (``50 · 14 t_choice``).
 
 Then the closed loop: ``quad sim --controller mpc --scan --perception`` (the IEKF
-estimate, as in ``tests/sim/app/test_perception_courses.py``) against the same run
-blind (``--scan`` only: the sensor costs the same, the map is not built) in the same
-process, interleaved: simulated over wall-clock time (the real-time factor; ≥ 1 is
-faster than real time) and the ratio of their wall times.
+estimate, 0.33 m/s, as in ``tests/sim/app/test_perception_courses.py``) on the stones and
+on flat ground, against the same run blind on flat ground (``--scan`` only: the sensor
+costs the same, the map is not built; on the stones the blind robot falls) in the same
+process, interleaved: simulated over wall-clock time of the run loop (the real-time
+factor; ≥ 1 is faster than real time) and the blind run's factor over each.
 
 Usage: ``.venv/bin/python benchmarks/perception.py [--calls 200] [--rounds 5]
 [--duration 4] [--loops 2]``
@@ -32,7 +33,7 @@ import numpy as np
 from quadwbc import models, sim
 from quadwbc.models.kinematics import foot_positions
 from quadwbc.sim.app.options import ScenarioOptions
-from quadwbc.sim.app.scenario import run_scenario
+from quadwbc.sim.app.scenario import build_scenario, run_scenario
 from quadwbc.sim.sensors import HeightScanModel, HeightScanner
 from quadwbc.sim.sensors.height_scan import rotation_from_xyzw
 from quadwbc.trajopt.perception import mapped_ground
@@ -83,23 +84,26 @@ def per_call(calls: int, rounds: int) -> None:
 
 def closed_loop(duration: float, loops: int) -> None:
     """The closed loop's real-time factor with and without the map."""
-    common = {"controller": "mpc", "terrain": "stones", "speed": (0.33, 0.0, 0.0),
-              "duration": duration, "scan": True, "estimator": "iekf"}
-    wall = {"perception": [], "blind": []}
+    cases = {"stones, perception": ("stones", True), "flat, perception": ("flat", True),
+             "flat, blind": ("flat", False)}
+    wall = {k: [] for k in cases}
     for _ in range(loops):
-        for name in wall:
-            opt = ScenarioOptions(perception=name == "perception", **common)
+        for name, (terrain, perception) in cases.items():
+            opt = ScenarioOptions(controller="mpc", terrain=terrain, speed=(0.33, 0.0, 0.0),
+                                  duration=duration, scan=True, estimator="iekf",
+                                  perception=perception)
+            sc = build_scenario(opt)
             t0 = time.perf_counter()
-            res = run_scenario(opt, progress=False)
+            res = run_scenario(opt, progress=False, scenario=sc)
             wall[name].append((time.perf_counter() - t0, res.log.t[-1]))
-    print(f"\nclosed loop, {duration:g} s of the stones course, {loops} interleaved runs each "
-          "(wall time includes building the scenario)")
-    print(f"{'':<14}{'wall s':>9}{'sim s':>8}{'real-time x':>13}{'vs blind':>10}")
-    med = {k: float(np.median([w for w, _ in v])) for k, v in wall.items()}
+    print(f"\nclosed loop (--scan, 20 Hz), {duration:g} s each, {loops} interleaved runs, "
+          "the run loop's wall time (the scenario built before)")
+    print(f"{'':<20}{'wall s':>9}{'sim s':>8}{'real-time x':>13}{'vs flat blind':>15}")
+    rtf = {k: float(np.median([s_ / w for w, s_ in v])) for k, v in wall.items()}
     for name, v in wall.items():
-        simt = float(np.median([s for _, s in v]))
-        print(f"{name:<14}{med[name]:>9.2f}{simt:>8.2f}{simt / med[name]:>13.2f}"
-              f"{med[name] / med['blind']:>10.2f}")
+        print(f"{name:<20}{np.median([w for w, _ in v]):>9.2f}"
+              f"{np.median([s_ for _, s_ in v]):>8.2f}{rtf[name]:>13.2f}"
+              f"{rtf['flat, blind'] / rtf[name]:>15.2f}")
 
 
 def main() -> None:

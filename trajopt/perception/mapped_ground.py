@@ -133,17 +133,20 @@ class MappedGround(FeltGround):
         xs, ys = self.map.cell_centers()
         L, W, ahead = self.footprint
         c, s = math.cos(self._yaw), math.sin(self._yaw)
-        dx = xs[:, None] - self._p_base[0]
-        dy = ys[None, :] - self._p_base[1]
+        r = math.hypot(L + ahead, W)  # the footprint's rows and columns only
+        ia = slice(*np.searchsorted(xs, [self._p_base[0] - r, self._p_base[0] + r]))
+        jb = slice(*np.searchsorted(ys, [self._p_base[1] - r, self._p_base[1] + r]))
+        dx = xs[ia, None] - self._p_base[0]
+        dy = ys[None, jb] - self._p_base[1]
         fwd, side = c * dx + s * dy, -s * dx + c * dy
-        m = self.score.safe & (fwd >= -L) & (fwd <= L + ahead) & (np.abs(side) <= W)
+        m = self.score.safe[ia, jb] & (fwd >= -L) & (fwd <= L + ahead) & (np.abs(side) <= W)
         k = int(m.sum())
         if k < self.min_plane_cells:
             return
         F, S = fwd[m], side[m]
         _, bw, cw = self.coefficients  # the felt plane's slope, in the heading frame:
         c_side = -s * bw + c * cw
-        Z = self.score.plane_height[m] + self.foot_radius - c_side * S
+        Z = self.score.plane_height[ia, jb][m] + self.foot_radius - c_side * S
         fm, zm = F.mean(), Z.mean()
         Fc = F - fm
         b_fwd = (Fc @ (Z - zm)) / (Fc @ Fc + self.ridge)
