@@ -3,7 +3,8 @@
 Rays from the sensor's origin in a fan (``n_rows × n_cols`` directions between the given
 pitch and yaw angles, sensor frame x forward), each marched in ``step_m`` steps until it
 first passes below ``height(x, y)``, then bisected to 1e-6 m; range noise (seeded) is
-added along the ray. The independent reference the map is tested against.
+added along the ray. The independent reference the map is tested against; and
+:func:`exact_map`, a map holding a height function at its cell centres.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from quadwbc.models.height_scan import HeightScan
+from quadwbc.trajopt.perception import ElevationMap, ElevationMapSettings
 
 
 def ray_directions(n_rows=24, n_cols=24, pitch_deg=(20.0, 70.0), yaw_deg=(-40.0, 40.0)):
@@ -57,3 +59,14 @@ def rot_y(angle):
     """Rotation about y by ``angle`` [rad] (positive: nose down for a forward x)."""
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]])
+
+
+def exact_map(height, settings=None) -> ElevationMap:
+    """A map holding ``height`` at every cell centre of its window (NaN heights: unknown)."""
+    m = ElevationMap(ElevationMapSettings() if settings is None else settings)
+    xs, ys = m.cell_centers()
+    X, Y = np.meshgrid(xs, ys, indexing="ij")
+    Z = np.broadcast_to(height(X, Y), X.shape)
+    pts = np.c_[X.ravel(), Y.ravel(), Z.ravel()]
+    m.fuse(pts, np.full(len(pts), 1e-6), 0.0)
+    return m

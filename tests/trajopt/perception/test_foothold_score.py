@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+from ray_scans import exact_map
 
 from quadwbc import models
 from quadwbc.trajopt.perception import (
@@ -20,17 +21,6 @@ from quadwbc.trajopt.perception import (
     mapped_ground,
     settings_for_leg,
 )
-
-
-def exact_map(height, settings=None) -> ElevationMap:
-    """A map holding ``height`` at every cell centre of its window (NaN heights: unknown)."""
-    m = ElevationMap(ElevationMapSettings() if settings is None else settings)
-    xs, ys = m.cell_centers()
-    X, Y = np.meshgrid(xs, ys, indexing="ij")
-    Z = np.broadcast_to(height(X, Y), X.shape)
-    pts = np.c_[X.ravel(), Y.ravel(), Z.ravel()]
-    m.fuse(pts, np.full(len(pts), 1e-6), 0.0)
-    return m
 
 
 def scored(height, **kw) -> FootholdScore:
