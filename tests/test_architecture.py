@@ -145,7 +145,8 @@ def test_no_import_cycles():
 
 #: casadi: only the optimizer (trajopt.solve, SymbolicModel) needs it; trajopt exports
 #: those lazily so that a run on a heuristic reference starts without loading it.
-HEAVY = ("matplotlib", "meshcat", "dask", "distributed", "casadi")
+#: cyclonedds: only a bridged run (quad sim --serve, quad client) needs the DDS library.
+HEAVY = ("matplotlib", "meshcat", "dask", "distributed", "casadi", "cyclonedds")
 
 
 def _third_party_at_top(path: pathlib.Path) -> set[str]:

@@ -13,6 +13,7 @@ from quadwbc.sim.app.names import one_of
 from quadwbc.sim.app.options import CONTROLLERS, STATE_SOURCES, ScenarioOptions
 from quadwbc.sim.app.progress_options import add_progress_arguments, progress_choice
 from quadwbc.sim.app.scenario import run_scenario
+from quadwbc.sim.app.serve import add_serve_arguments, bridge_line, serve_scenario, serve_settings
 from quadwbc.sim.errors import InvalidParameter
 from quadwbc.sim.hydraulic import HydraulicActuator
 from quadwbc.sim.integrators import INTEGRATORS
@@ -147,6 +148,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         description="Simulate a robot with the whole-body QP controller (or the "
                     "bionic-robot paper's RNEA-PD baseline) tracking a heuristic gait "
                     "reference or a saved trajopt reference; print a summary and save the log.")
+    add_scenario_arguments(p)
+    add_serve_arguments(p)
+    add_progress_arguments(p)
+    p.set_defaults(func=run)
+
+
+def add_scenario_arguments(p: argparse.ArgumentParser) -> None:
+    """The options of one scenario (``quad sim`` and ``quad client`` share them)."""
     p.add_argument("--robot", default="solo12",
                    help=f"registry name: {one_of(models.available())} (default solo12)")
     p.add_argument("--gait", default=None, help=f"{one_of(GAIT_NAMES)} (default trot)")
@@ -229,8 +238,6 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="keep simulating after a fall (default: a fall (base below half its "
                         "standing height, |roll| or |pitch| > 60 deg) ends the run with stop "
                         "reason 'fell', the log kept and exit status 0: a fall is a result)")
-    add_progress_arguments(p)
-    p.set_defaults(func=run)
 
 
 #: Options of a generated reference: ``quad sim`` flag -> ``ScenarioOptions`` field.
@@ -275,9 +282,25 @@ def run(args: argparse.Namespace) -> int:
             print(listing())
             return 0
     refuse_contradictions(args)
+    opt = scenario_options(args)
+    what = f"reference {opt.reference_path}" if opt.reference_path else (
+        f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")
+    print(f"quad sim: {opt.robot}, {what}, {opt.controller} on the {opt.state} state, "
+          f"{opt.sensors} sensors, {opt.latency_ticks} tick(s) latency, {opt.duration:g} s on "
+          f"{opt.surface}/{opt.terrain}", file=sys.stderr)
+    progress = progress_choice(args)
+    if getattr(args, "serve", False):
+        res = serve_scenario(opt, serve_settings(args), progress=progress)
+    else:
+        res = run_scenario(opt, progress=progress, hold_viewer=opt.viz and sys.stdin.isatty())
+    return report(res, opt)
+
+
+def scenario_options(args: argparse.Namespace) -> ScenarioOptions:
+    """The ``ScenarioOptions`` of parsed ``quad sim`` (or ``quad client``) arguments."""
     generated = {field: getattr(args, field) for field in GENERATED_REFERENCE_OPTIONS.values()
                  if getattr(args, field) is not None}
-    opt = ScenarioOptions(
+    return ScenarioOptions(
         robot=args.robot, duration=args.duration, **generated,
         surface=args.surface, terrain=args.terrain, controller=args.controller,
         pushes=tuple(args.push) + _delta_v_pushes(args), reference_path=args.reference,
@@ -290,14 +313,14 @@ def run(args: argparse.Namespace) -> int:
         actuator=args.actuator, state=args.state, contact=args.contact,
         stop_on_fall=args.stop_on_fall, estimator=args.estimator or DEFAULT_ESTIMATOR,
     )
-    what = f"reference {opt.reference_path}" if opt.reference_path else (
-        f"{opt.gait} at {opt.frequency:g} Hz, speed {opt.speed}")
-    print(f"quad sim: {opt.robot}, {what}, {opt.controller} on the {opt.state} state, "
-          f"{opt.sensors} sensors, {opt.latency_ticks} tick(s) latency, {opt.duration:g} s on "
-          f"{opt.surface}/{opt.terrain}", file=sys.stderr)
-    progress = progress_choice(args)
-    res = run_scenario(opt, progress=progress, hold_viewer=opt.viz and sys.stdin.isatty())
+
+
+def report(res, opt: ScenarioOptions) -> int:
+    """Print the summary and what went wrong; the exit code (1: diverged or not saved)."""
     print(res.summary.format())
+    bridge = res.log.metadata.get("bridge") if res.log is not None else None
+    if bridge is not None:
+        print(bridge_line(bridge))
     if isinstance(res.scenario.simulator.actuator, HydraulicActuator):
         print(res.scenario.simulator.actuator.saturation_line())
     where = log_location(res.log, opt.out)

@@ -1,0 +1,123 @@
+"""``quad sim --serve`` and ``quad client``: the scenario split over the DDS bridge.
+
+The server builds the scenario as ``quad sim`` does and runs it with a
+``sim.bridge.server.RemoteController`` in place of the controller; the client builds the
+same scenario (the same options) and runs its controller in ``serve_controller``. The
+log of the server is the run's log, with ``metadata["bridge"]`` (round trips, refused
+commands, the watchdog).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import logging
+import sys
+
+from quadwbc.sim.app.errors import CLIError
+from quadwbc.sim.app.options import ScenarioOptions
+from quadwbc.sim.app.scenario import ScenarioResult, build_scenario, run_scenario
+from quadwbc.sim.bridge import LOCKSTEP, MODES, REALTIME, BridgeSettings
+from quadwbc.sim.interrupt import saving
+from quadwbc.sim.log_fallback import save_log
+
+logger = logging.getLogger(__name__)
+
+
+def add_bridge_arguments(p: argparse.ArgumentParser) -> None:
+    """``--domain``, ``--address``, ``--topic-prefix``, ``--connect-timeout``."""
+    d = BridgeSettings()
+    p.add_argument("--domain", type=int, default=d.domain, metavar="ID",
+                   help=f"DDS domain id 0..232 of the bridge (default {d.domain}; the server "
+                        "takes the port 7410 + 250 ID)")
+    p.add_argument("--address", default=d.address,
+                   help="IPv4 address of the one interface the bridge uses (default "
+                        f"{d.address}: loopback only; name another only on purpose)")
+    p.add_argument("--topic-prefix", default=d.topic_prefix, metavar="PREFIX",
+                   help="prefix of the topics rt/lowstate and rt/lowcmd (default none)")
+    p.add_argument("--connect-timeout", type=float, default=d.connect_timeout_s,
+                   metavar="S", help="how long to wait for the other side [s] (default "
+                                     f"{d.connect_timeout_s:g})")
+
+
+def add_serve_arguments(p: argparse.ArgumentParser) -> None:
+    """``--serve`` and its bridge options on ``quad sim``."""
+    d = BridgeSettings()
+    g = p.add_argument_group("bridge (--serve)")
+    g.add_argument("--serve", action="store_true",
+                   help="run the simulator as a DDS server: publish rt/lowstate, apply the "
+                        "rt/lowcmd of a separate controller process (quad client, or any "
+                        "client of sim.bridge.messages)")
+    g.add_argument("--bridge-mode", default=d.mode, choices=MODES,
+                   help="lockstep: wait for each command (deterministic); realtime: wall "
+                        f"clock, hold the last command (default {d.mode})")
+    g.add_argument("--watchdog", type=float, default=d.watchdog_s, metavar="S",
+                   help="no valid command for S seconds of wall time: safe mode, the joints "
+                        f"damped while the robot lies down (default {d.watchdog_s:g})")
+    add_bridge_arguments(g)
+
+
+def bridge_settings(args: argparse.Namespace, mode: str = LOCKSTEP,
+                    watchdog_s: float | None = None) -> BridgeSettings:
+    """The ``BridgeSettings`` of parsed arguments (``BridgeError`` on bad values)."""
+    d = BridgeSettings()
+    return BridgeSettings(domain=args.domain, address=args.address,
+                          topic_prefix=args.topic_prefix, mode=mode,
+                          watchdog_s=d.watchdog_s if watchdog_s is None else watchdog_s,
+                          connect_timeout_s=args.connect_timeout)
+
+
+def serve_settings(args: argparse.Namespace) -> BridgeSettings:
+    """The server's settings (``quad sim --serve``); bridge options need ``--serve``."""
+    return bridge_settings(args, args.bridge_mode, args.watchdog)
+
+
+def serve_scenario(opt: ScenarioOptions, settings: BridgeSettings,
+                   progress: bool | None = None) -> ScenarioResult:
+    """Build the scenario, wait for a client, run it over the bridge, keep the log.
+
+    Raises:
+        BridgeError: The port is in use or no client connected in time.
+        CLIError: ``--viz`` with ``--serve``.
+    """
+    # heavy: cyclonedds (the DDS library) only for a bridged run, not for quad --help
+    from quadwbc.sim.bridge.server import RemoteController
+
+    if opt.viz:
+        raise CLIError("--viz cannot be used with --serve (watch the client's side instead)")
+    if settings.mode == REALTIME and not opt.realtime:
+        opt = dataclasses.replace(opt, realtime=True)
+    sc = build_scenario(opt, progress)
+    remote = RemoteController(sc.simulator, settings)
+    print(f"quad sim --serve: {settings.mode} on {settings.address}, DDS domain "
+          f"{settings.domain}, topics {settings.topic('rt/lowstate')} and "
+          f"{settings.topic('rt/lowcmd')}; waiting for a client", file=sys.stderr, flush=True)
+    if not remote.wait_for_client():
+        raise CLIError(f"no client connected within {settings.connect_timeout_s:g} s "
+                       "(start quad client with the same options, or raise "
+                       "--connect-timeout)")
+    try:
+        res = run_scenario(opt, progress=progress,
+                           scenario=dataclasses.replace(sc, controller=remote))
+    finally:
+        remote.finish()
+    meta = {**res.log.metadata, "bridge": remote.describe()}
+    log = dataclasses.replace(res.log, metadata=meta)
+    if opt.out is not None:
+        with saving():  # the bridge's numbers join the log already saved by sim.run
+            log = save_log(log, opt.out)
+    return dataclasses.replace(res, log=log)
+
+
+def bridge_line(bridge: dict) -> str:
+    """One summary line of a bridged run: round trips, refusals, the watchdog."""
+    rt = bridge["round_trip"]
+    parts = [f"bridge ({bridge['mode']}): round trip median {rt['median_ms']:.3f} ms, "
+             f"p99 {rt['p99_ms']:.3f} ms, jitter (std) {rt['jitter_ms']:.3f} ms over "
+             f"{rt['n']} commands"]
+    if bridge["refused"]:
+        parts.append("refused " + ", ".join(f"{n} x {k}" for k, n in bridge["refused"].items()))
+    wd = bridge["watchdog"]
+    if wd is not None:
+        parts.append(f"watchdog fired at t = {wd['t']:.3f} s after {wd['waited_s']:.3f} s")
+    return "; ".join(parts)

@@ -1,0 +1,186 @@
+"""``RemoteController``: a controller in another process, reached over the bridge.
+
+To ``sim.run`` it is a ``models.Controller`` like any other, so the run loop, the
+latency ring, the fall and divergence checks, the log and its save on every stop are the
+in-process ones. Each tick it publishes the ``LowState`` of the readings and then
+
+* **lockstep**: waits for the ``LowCmd`` answering this tick (the simulated time stands
+  still meanwhile: deterministic, as fast as the controller);
+* **real-time** (``sim.run(..., realtime=True)``): takes the newest command that arrived
+  and holds the last one otherwise, as a drive does.
+
+The watchdog: no valid command for ``watchdog_s`` of wall time switches to the safe mode
+(``sim.bridge.safe_mode``) for the rest of the run. A bad command (wrong length, NaN,
+negative gains, from a second publisher, of another type) is refused with one warning
+line per kind and counted; the robot keeps the last good command meanwhile.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+
+from quadwbc.models import Command, SensorReadings
+from quadwbc.sim.bridge.convert import command_of, command_problem, state_message
+from quadwbc.sim.bridge.latency import RoundTrips
+from quadwbc.sim.bridge.messages import MODE_DAMPING, MODE_ENDED, MODE_RUNNING
+from quadwbc.sim.bridge.safe_mode import SafeMode
+from quadwbc.sim.bridge.settings import LOCKSTEP, BridgeSettings
+from quadwbc.sim.bridge.transport import ServerEndpoint
+
+logger = logging.getLogger(__name__)
+#: How often the discovery data is checked for writers of another type [s].
+DISCOVERY_PERIOD_S = 0.2
+
+
+class RemoteController:
+    """The ``models.Controller`` whose commands come over the bridge (module docstring).
+
+    Args:
+        simulator: The ``sim.Simulator`` (its applied torques go into ``tau_est``).
+        settings: The bridge's address, mode and watchdog.
+        endpoint: An open ``ServerEndpoint`` (default: opened from ``settings``).
+    """
+
+    diagnostic_names = ("bridge_rtt_s", "bridge_safe_mode")
+
+    def __init__(self, simulator, settings: BridgeSettings,
+                 endpoint: ServerEndpoint | None = None):
+        self.simulator = simulator
+        self.settings = settings
+        self.nj = simulator.robot.nj
+        self.endpoint = ServerEndpoint(settings) if endpoint is None else endpoint
+        self.safe = SafeMode(simulator.robot, settings.damping_kd)
+        self.trips = RoundTrips()
+        self.refused: dict[str, int] = {}
+        self._zero = Command(np.zeros(self.nj))
+        self.reset()
+
+    def reset(self) -> None:
+        """Start a run: tick 0, no command yet, the watchdog's clock from now."""
+        self._tick = 0
+        self._held = self._zero
+        self._publisher: int | None = None
+        self._last_good = time.perf_counter()
+        self._next_discovery = 0.0
+        self._rtt = float("nan")
+        self._last_state = None
+        self.watchdog: dict | None = None
+        self.stale = 0
+
+    # -- the bridge ------------------------------------------------------------------
+    def wait_for_client(self) -> bool:
+        """Block until a client is matched both ways (``settings.connect_timeout_s``)."""
+        ok = self.endpoint.wait_connected(self.settings.connect_timeout_s)
+        self._last_good = time.perf_counter()
+        return ok
+
+    def _refuse(self, kind: str, text: str) -> None:
+        n = self.refused.get(kind, 0)
+        self.refused[kind] = n + 1
+        if n == 0:
+            logger.warning("quad sim --serve: refused a command: %s; the robot keeps its "
+                           "last command (further ones of this kind are counted)", text)
+
+    def _check_foreign(self, now: float) -> None:
+        if now < self._next_discovery:
+            return
+        self._next_discovery = now + DISCOVERY_PERIOD_S
+        for type_name, who in self.endpoint.foreign_publications():
+            self._refuse(f"type {type_name}",
+                         f"a writer ({who}) on {self.settings.topic('rt/lowcmd')} sends "
+                         f"{type_name}, not quadwbc::msg::LowCmd")
+
+    def _accept(self, sample, tick: int) -> Command | None:
+        """The command of ``sample`` if it is good and answers ``tick`` (else None)."""
+        who = self.endpoint.publisher_of(sample)
+        if self._publisher is not None and who != self._publisher:
+            self._refuse(f"publisher {who}",
+                         f"a second publisher ({self.endpoint.describe_publisher(who)}) "
+                         f"sends commands; only the first "
+                         f"({self.endpoint.describe_publisher(self._publisher)}) drives "
+                         "the robot")
+            return None
+        problem = command_problem(sample, self.nj)
+        if problem is not None:
+            self._refuse(problem.split(" ")[0], problem)
+            return None
+        self._publisher = who
+        if sample.tick > tick:
+            self._refuse("future", f"it answers tick {sample.tick}, not sent yet (now "
+                                   f"{tick})")
+            return None
+        rtt = self.trips.answered(int(sample.tick), time.perf_counter())
+        if sample.tick != tick:
+            self.stale += 1  # late: real-time takes it, lockstep waits for its own
+            if self.settings.mode == LOCKSTEP:
+                return None
+        self._rtt = float("nan") if rtt is None else rtt
+        return command_of(sample)
+
+    def _receive(self, tick: int) -> Command | None:
+        """The newest good command received for ``tick`` (None: none arrived)."""
+        now = time.perf_counter()
+        self._check_foreign(now)
+        got = None
+        for sample in self.endpoint.take():
+            cmd = self._accept(sample, tick)
+            if cmd is not None:
+                got = cmd
+        return got
+
+    # -- the controller ----------------------------------------------------------------
+    def __call__(self, t: float, readings: SensorReadings) -> Command:
+        """Publish the state of this tick; the command that answers it (module docstring)."""
+        tick = self._tick
+        self._tick += 1
+        mode = MODE_DAMPING if self.safe.active else MODE_RUNNING
+        msg = state_message(tick, readings, self.simulator.tick_tau, mode)
+        self._last_state = msg
+        self._rtt = float("nan")
+        self.trips.sent(tick, time.perf_counter())
+        self.endpoint.writer.write(msg)
+        if self.safe.active:
+            self.endpoint.take()  # drained: the safe mode holds to the end
+            return self.safe.command(t)
+        cmd = self._receive(tick)
+        if self.settings.mode == LOCKSTEP:
+            while cmd is None:
+                left = self._last_good + self.settings.watchdog_s - time.perf_counter()
+                if left <= 0 or not self.endpoint.wait(left):
+                    break
+                cmd = self._receive(tick)
+        now = time.perf_counter()
+        if cmd is not None:
+            self._held, self._last_good = cmd, now
+        elif now - self._last_good >= self.settings.watchdog_s:
+            self._fire(t, readings, now)
+            return self.safe.command(t)
+        return self._held
+
+    def _fire(self, t: float, readings: SensorReadings, now: float) -> None:
+        self.safe.fire(t, readings.q_joints)
+        waited = now - self._last_good
+        self.watchdog = {"t": float(t), "tick": self._tick - 1, "waited_s": float(waited)}
+        logger.warning("quad sim --serve: watchdog: no valid command for %.3f s (limit "
+                       "%g s) at t = %.3f s; safe mode: the joints damped (kd = %.3g N m s/"
+                       "rad), the robot lies down", waited, self.settings.watchdog_s, t,
+                       self.safe.kd[0])
+
+    def diagnostics(self) -> dict[str, float]:
+        """The last tick's round trip [s] (NaN: no answer this tick) and the safe mode."""
+        return {"bridge_rtt_s": self._rtt, "bridge_safe_mode": float(self.safe.active)}
+
+    def finish(self) -> None:
+        """Tell the client the run is over (a last ``LowState`` with ``MODE_ENDED``)."""
+        if self._last_state is not None and self.endpoint.writer is not None:
+            self._last_state.mode = MODE_ENDED
+            self.endpoint.writer.write(self._last_state)
+
+    def describe(self) -> dict:
+        """JSON-able summary of the bridge's run (log metadata ``bridge``)."""
+        return {**self.settings.describe(), "round_trip": self.trips.summary(),
+                "refused": dict(self.refused), "stale_commands": self.stale,
+                "watchdog": self.watchdog, "safe_mode": self.safe.describe()}
