@@ -75,6 +75,8 @@ def command_problem(msg, nj: int) -> str | None:
             return f"{name} has non-finite entries (NaN/Inf)"
         if name in ("kp", "kd") and any(v < 0 for v in x):
             return f"{name} has negative gains (allowed: >= 0)"
+    if msg.kp and not msg.q_des:
+        return "kp without q_des (a position gain needs a target)"
     return None
 
 

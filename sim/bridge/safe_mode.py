@@ -23,11 +23,11 @@ from quadwbc.models import Command, Robot
 from quadwbc.models.ik import whole_body_ik
 
 #: The lying posture's base height as a fraction of the standing height.
-LIE_FRACTION = 0.6
+LIE_FRACTION = 0.65
 #: Position gain of the safe mode over ``m g h`` [1/rad].
-KP_SCALE = 0.5
+KP_SCALE = 2.0
 #: Damping of the safe mode over ``m g h`` [s/rad].
-KD_SCALE = 0.1
+KD_SCALE = 0.15
 #: Time the target takes from the joints' positions to the lying posture [s].
 LIE_DOWN_S = 1.5
 
