@@ -34,7 +34,7 @@ from quadwbc.sim.bridge.settings import BridgeSettings
 
 #: Samples kept per reader and writer (reliable: none is dropped within it).
 HISTORY = 64
-_QOS = Qos(Policy.Reliability.Reliable(duration(seconds=1)), Policy.History.KeepLast(HISTORY),
+QOS = Qos(Policy.Reliability.Reliable(duration(seconds=1)), Policy.History.KeepLast(HISTORY),
            Policy.Durability.Volatile)
 
 
@@ -80,8 +80,8 @@ class _Endpoint:
         self.settings = settings
         self.domain, self.participant = open_participant(settings, index)
         p = self.participant
-        self.writer = DataWriter(p, Topic(p, settings.topic(out_topic), out_type), qos=_QOS)
-        self.reader = DataReader(p, Topic(p, settings.topic(in_topic), in_type), qos=_QOS)
+        self.writer = DataWriter(p, Topic(p, settings.topic(out_topic), out_type), qos=QOS)
+        self.reader = DataReader(p, Topic(p, settings.topic(in_topic), in_type), qos=QOS)
         self._new = ReadCondition(self.reader, ViewState.Any | InstanceState.Any
                                   | SampleState.NotRead)
         self._waitset = WaitSet(p)

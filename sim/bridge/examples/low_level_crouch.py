@@ -49,7 +49,7 @@ def main(argv=None) -> int:
     ap.add_argument("--crouch", type=float, default=0.25, help="extra bend, fraction of q0")
     ap.add_argument("--ramp", type=float, default=1.0, help="s")
     args = ap.parse_args(argv)
-    Domain(args.domain, LOOPBACK)
+    _domain = Domain(args.domain, LOOPBACK)  # kept: the participant lives in it
     dp = DomainParticipant(args.domain)
     qos = Qos(Policy.Reliability.Reliable(duration(seconds=1)), Policy.History.KeepLast(64))
     reader = DataReader(dp, Topic(dp, args.topic_prefix + STATE_TOPIC, LowState), qos=qos)

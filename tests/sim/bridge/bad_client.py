@@ -17,8 +17,8 @@ from cyclonedds.topic import Topic
 from cyclonedds.util import duration
 
 from quadwbc.sim.bridge import BridgeSettings
-from quadwbc.sim.bridge.transport import _QOS as qos
 from quadwbc.sim.bridge.messages import COMMAND_TOPIC, MODE_RUNNING, STATE_TOPIC, LowCmd, LowState
+from quadwbc.sim.bridge.transport import QOS
 
 
 @dataclass
@@ -28,12 +28,12 @@ class NotACommand(IdlStruct, typename="test::NotACommand"):
 
 def main(domain: int, prefix: str) -> int:
     st = BridgeSettings(domain=domain, topic_prefix=prefix)
-    Domain(domain, st.dds_config(None))
+    _domain = Domain(domain, st.dds_config(None))  # kept: the participant lives in it
     dp = DomainParticipant(domain)
-    reader = DataReader(dp, Topic(dp, st.topic(STATE_TOPIC), LowState), qos=qos)
+    reader = DataReader(dp, Topic(dp, st.topic(STATE_TOPIC), LowState), qos=QOS)
     cmd_topic = Topic(dp, st.topic(COMMAND_TOPIC), LowCmd)
-    writer = DataWriter(dp, cmd_topic, qos=qos)
-    intruder = DataWriter(dp, cmd_topic, qos=qos)
+    writer = DataWriter(dp, cmd_topic, qos=QOS)
+    intruder = DataWriter(dp, cmd_topic, qos=QOS)
     dp2 = DomainParticipant(domain)
     DataWriter(dp2, Topic(dp2, st.topic(COMMAND_TOPIC), NotACommand))
     for s in reader.take_iter(timeout=duration(seconds=60)):
