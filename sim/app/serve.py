@@ -29,7 +29,7 @@ def add_bridge_arguments(p: argparse.ArgumentParser) -> None:
     d = BridgeSettings()
     p.add_argument("--domain", type=int, default=d.domain, metavar="ID",
                    help=f"DDS domain id 0..232 of the bridge (default {d.domain}; the server "
-                        "takes the port 7410 + 250 ID)")
+                        "takes the port 7444 + 250 ID)")
     p.add_argument("--address", default=d.address,
                    help="IPv4 address of the one interface the bridge uses (default "
                         f"{d.address}: loopback only; name another only on purpose)")

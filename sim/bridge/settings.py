@@ -21,8 +21,11 @@ REALTIME = "realtime"
 MODES = (LOCKSTEP, REALTIME)
 #: Largest DDS domain id whose ports fit (RTPS port mapping: 7400 + 250 d + ...).
 MAX_DOMAIN = 232
-#: Participant indices a process may take (the server takes 0, clients the next free).
+#: Participant indices clients take (the first free of 0..16).
 MAX_PARTICIPANTS = 16
+#: The server's fixed participant index, above the clients' range: a client started first
+#: never takes the server's port.
+SERVER_INDEX = MAX_PARTICIPANTS + 1
 _PREFIX = re.compile(r"^[A-Za-z0-9_]*$")
 
 
@@ -32,7 +35,7 @@ class BridgeSettings:
 
     Attributes:
         domain: DDS domain id, 0..232 (the RTPS ports: ``7400 + 250 domain + 10 + 2 i``
-            for participant index ``i``; the server is index 0).
+            for participant index ``i``; the server is index ``SERVER_INDEX``).
         address: The IP address of the one interface used (default loopback). Another
             address is used only when the user names it.
         topic_prefix: Prepended to the topic names ``rt/lowstate`` / ``rt/lowcmd``
@@ -50,7 +53,7 @@ class BridgeSettings:
     topic_prefix: str = ""
     mode: str = LOCKSTEP
     watchdog_s: float = 0.5
-    connect_timeout_s: float = 30.0
+    connect_timeout_s: float = 120.0
     damping_kd: float | None = None
 
     def __post_init__(self):
@@ -83,7 +86,7 @@ class BridgeSettings:
         """Whether the bridge stays on this machine's loopback."""
         return ipaddress.IPv4Address(self.address).is_loopback
 
-    def port(self, participant_index: int = 0) -> int:
+    def port(self, participant_index: int = SERVER_INDEX) -> int:
         """The RTPS unicast discovery port of a participant (the DDS spec's mapping).
 
         ``7400 + 250 domain + 10 + 2 participant_index`` (its user-data port is one above).
@@ -98,15 +101,18 @@ class BridgeSettings:
         """The Cyclone DDS XML: one interface, no multicast, ``address`` the only peer.
 
         Args:
-            participant_index: A fixed index (the server: 0), or None: the first free.
+            participant_index: A fixed index (the server: ``SERVER_INDEX``), or None: the
+                first free of ``0..MAX_PARTICIPANTS``. Every participant also lists the
+                server's own port as a peer.
         """
         index = "auto" if participant_index is None else str(int(participant_index))
+        server = f"<Peer address=\"{self.address}:{self.port()}\"/>"
         return ("<CycloneDDS><Domain id=\"any\"><General><Interfaces>"
                 f"<NetworkInterface address=\"{self.address}\"/></Interfaces>"
                 "<AllowMulticast>false</AllowMulticast></General><Discovery>"
                 f"<ParticipantIndex>{index}</ParticipantIndex>"
                 f"<MaxAutoParticipantIndex>{MAX_PARTICIPANTS}</MaxAutoParticipantIndex>"
-                f"<Peers><Peer address=\"{self.address}\"/></Peers></Discovery>"
+                f"<Peers><Peer address=\"{self.address}\"/>{server}</Peers></Discovery>"
                 "</Domain></CycloneDDS>")
 
     def describe(self) -> dict:

@@ -1,6 +1,6 @@
 """The DDS endpoints of the bridge: one participant, its writer and reader (Cyclone DDS).
 
-The server is participant index 0 of its domain, so its port is fixed and a second
+The server is participant index ``SERVER_INDEX`` of its domain, so its port is fixed and a second
 server on the same domain (or anything else holding the port) is refused with one line
 before DDS starts; clients take the next free index. Reliable delivery, a history of a
 few samples: a lockstep run loses no message, a real-time one reads the newest.
@@ -30,7 +30,7 @@ from cyclonedds.util import duration
 
 from quadwbc.sim.bridge.errors import BridgeError
 from quadwbc.sim.bridge.messages import COMMAND_TOPIC, STATE_TOPIC, LowCmd, LowState
-from quadwbc.sim.bridge.settings import BridgeSettings
+from quadwbc.sim.bridge.settings import SERVER_INDEX, BridgeSettings
 
 #: Samples kept per reader and writer (reliable: none is dropped within it).
 HISTORY = 64
@@ -38,7 +38,7 @@ QOS = Qos(Policy.Reliability.Reliable(duration(seconds=1)), Policy.History.KeepL
            Policy.Durability.Volatile)
 
 
-def check_port_free(settings: BridgeSettings, participant_index: int = 0) -> None:
+def check_port_free(settings: BridgeSettings, participant_index: int = SERVER_INDEX) -> None:
     """Refuse a port that something already holds (one line naming it).
 
     Raises:
@@ -118,10 +118,10 @@ class _Endpoint:
 
 
 class ServerEndpoint(_Endpoint):
-    """The simulator's side: writes ``LowState``, reads ``LowCmd`` (participant 0)."""
+    """The simulator's side: writes ``LowState``, reads ``LowCmd`` (``SERVER_INDEX``)."""
 
     def __init__(self, settings: BridgeSettings):
-        super().__init__(settings, 0, STATE_TOPIC, LowState, COMMAND_TOPIC, LowCmd)
+        super().__init__(settings, SERVER_INDEX, STATE_TOPIC, LowState, COMMAND_TOPIC, LowCmd)
         self._publications = BuiltinDataReader(self.participant, BuiltinTopicDcpsPublication)
         self._command_topic = settings.topic(COMMAND_TOPIC)
 

@@ -14,7 +14,7 @@ _COUNTER = itertools.count()
 
 
 def _free(domain: int) -> bool:
-    for port in (7410 + 250 * domain, 7411 + 250 * domain):
+    for port in (7444 + 250 * domain, 7445 + 250 * domain):
         with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
             try:
                 s.bind(("127.0.0.1", port))

@@ -95,11 +95,11 @@ def test_bad_settings_raise_one_line(kw, says):
 
 def test_the_dds_configuration_stays_on_loopback():
     st = BridgeSettings(domain=5)
-    xml = st.dds_config(0)
+    xml = st.dds_config(None)
     assert st.loopback and 'address="127.0.0.1"' in xml
     assert "<AllowMulticast>false</AllowMulticast>" in xml
-    assert xml.count("127.0.0.1") == 2  # the interface and the only peer
-    assert st.port(0) == 7400 + 250 * 5 + 10
+    assert xml.count("127.0.0.1") == 3  # the interface and the peers: any index, the server
+    assert st.port() == 7400 + 250 * 5 + 10 + 2 * 17 and f"127.0.0.1:{st.port()}" in xml
     assert not BridgeSettings(address="192.0.2.2").loopback  # only when named
 
 
@@ -107,10 +107,10 @@ def test_a_port_in_use_is_refused_in_one_line():
     st = BridgeSettings(domain=11)
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         try:
-            s.bind(("127.0.0.1", st.port(0)))
+            s.bind(("127.0.0.1", st.port()))
         except OSError:
             pytest.skip("the port is taken by another test's server")
-        with pytest.raises(BridgeError, match=rf"port {st.port(0)} on 127.0.0.1 .* in use"):
+        with pytest.raises(BridgeError, match=rf"port {st.port()} on 127.0.0.1 .* in use"):
             check_port_free(st)
 
 

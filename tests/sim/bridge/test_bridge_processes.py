@@ -18,7 +18,7 @@ PHYSICS = ("t", "q", "v", "tau", "f_contact", "contact", "sensor_q_joints",
 
 
 def _bridge(domain, pre):
-    return ["--domain", str(domain), "--topic-prefix", pre]
+    return ["--domain", str(domain), "--topic-prefix", pre, "--connect-timeout", "600"]
 
 
 def _load(path):
