@@ -18,6 +18,7 @@ line per kind and counted; the robot keeps the last good command meanwhile.
 from __future__ import annotations
 
 import logging
+import re
 import time
 
 import numpy as np
@@ -105,7 +106,7 @@ class RemoteController:
             return None
         problem = command_problem(sample, self.nj)
         if problem is not None:
-            self._refuse(problem.split(" ")[0], problem)
+            self._refuse(re.sub(r"\d+", "N", problem), problem)  # one line per kind
             return None
         self._publisher = who
         if sample.tick > tick:
@@ -174,7 +175,13 @@ class RemoteController:
         return {"bridge_rtt_s": self._rtt, "bridge_safe_mode": float(self.safe.active)}
 
     def finish(self) -> None:
-        """Tell the client the run is over (a last ``LowState`` with ``MODE_ENDED``)."""
+        """Tell the client the run is over (a last ``LowState`` with ``MODE_ENDED``).
+
+        The discovery data is checked a last time: a writer of another type seen during
+        the run is reported even when the run was shorter than the discovery period.
+        """
+        self._next_discovery = 0.0
+        self._check_foreign(time.perf_counter())
         if self._last_state is not None and self.endpoint.writer is not None:
             self._last_state.mode = MODE_ENDED
             self.endpoint.writer.write(self._last_state)

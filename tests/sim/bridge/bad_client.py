@@ -6,6 +6,7 @@ topic. Each bad one is followed by the good command of the same tick.
 """
 
 import sys
+import time
 from dataclasses import dataclass
 
 from cyclonedds.domain import Domain, DomainParticipant
@@ -30,12 +31,13 @@ def main(domain: int, prefix: str) -> int:
     st = BridgeSettings(domain=domain, topic_prefix=prefix)
     _domain = Domain(domain, st.dds_config(None))  # kept: the participant lives in it
     dp = DomainParticipant(domain)
+    dp2 = DomainParticipant(domain)
+    foreign = DataWriter(dp2, Topic(dp2, st.topic(COMMAND_TOPIC), NotACommand))
+    time.sleep(1.0)  # discovered before the run starts
     reader = DataReader(dp, Topic(dp, st.topic(STATE_TOPIC), LowState), qos=QOS)
     cmd_topic = Topic(dp, st.topic(COMMAND_TOPIC), LowCmd)
     writer = DataWriter(dp, cmd_topic, qos=QOS)
     intruder = DataWriter(dp, cmd_topic, qos=QOS)
-    dp2 = DomainParticipant(domain)
-    DataWriter(dp2, Topic(dp2, st.topic(COMMAND_TOPIC), NotACommand))
     for s in reader.take_iter(timeout=duration(seconds=60)):
         if s.mode != MODE_RUNNING:
             return 0 if s.mode == 2 else 1
@@ -50,6 +52,7 @@ def main(domain: int, prefix: str) -> int:
         if s.tick == 20:
             intruder.write(good)
         writer.write(good)
+        foreign.write(NotACommand(1.0))
     return 1
 
 
