@@ -1,6 +1,6 @@
 """The HIL bridge's speed: lockstep ticks/s over DDS vs in-process, and round trips.
 
-1. ``quad sim`` in-process vs ``quad sim --serve`` + ``quad client`` (lockstep) on the
+1. ``quad sim`` in-process vs ``quad sim --serve`` + ``quad sim --connect`` (lockstep) on the
    same scenario: control ticks per second of wall time (``wall_time_s`` of the logs).
 2. The transport alone: a ``LowState``-sized ping answered by a ``LowCmd``-sized pong
    from a second process, Cyclone DDS on loopback (the bridge's configuration), and LCM
@@ -117,7 +117,7 @@ def lockstep(duration: float) -> None:
             server = subprocess.Popen(QUAD + ["sim", *args, "--serve", *br, "--out",
                                               f"{tmp}/served.npz"], env=ENV,
                                       stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-            client = subprocess.run(QUAD + ["client", *args, *br], env=ENV,
+            client = subprocess.run(QUAD + ["sim", *args, "--connect", *br], env=ENV,
                                     capture_output=True)
             server.communicate()
             assert server.returncode == 0 and client.returncode == 0

@@ -15,7 +15,6 @@ import sys
 
 from quadwbc.models.errors import ModelError
 from quadwbc.sim.app.commands import (
-    client,
     demo,
     listings,
     plot,
@@ -39,7 +38,7 @@ from quadwbc.trajopt.errors import TrajoptError
 from quadwbc.wbc.errors import WBCError
 
 #: The sub-command modules, in ``quad --help`` order.
-COMMANDS = (robots, listings, trajopt, sim, client, view, plot, demo, study, sweep)
+COMMANDS = (robots, listings, trajopt, sim, view, plot, demo, study, sweep)
 #: The exceptions ``quad`` reports as one line (exit code 2).
 ERROR_ROOTS: tuple[type[BaseException], ...] = (CLIError, ModelError, SimError, WBCError,
                                                 TrajoptError)

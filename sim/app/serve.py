@@ -1,4 +1,4 @@
-"""``quad sim --serve`` and ``quad client``: the scenario split over the DDS bridge.
+"""``quad sim --serve`` and ``quad sim --connect``: the scenario split over the DDS bridge.
 
 The server builds the scenario as ``quad sim`` does and runs it with a
 ``sim.bridge.server.RemoteController`` in place of the controller; the client builds the
@@ -41,13 +41,22 @@ def add_bridge_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def add_serve_arguments(p: argparse.ArgumentParser) -> None:
-    """``--serve`` and its bridge options on ``quad sim``."""
+    """``--serve`` / ``--connect`` and their bridge options on ``quad sim``."""
     d = BridgeSettings()
-    g = p.add_argument_group("bridge (--serve)")
-    g.add_argument("--serve", action="store_true",
-                   help="run the simulator as a DDS server: publish rt/lowstate, apply the "
-                        "rt/lowcmd of a separate controller process (quad client, or any "
-                        "client of sim.bridge.messages)")
+    g = p.add_argument_group("bridge (--serve, --connect)")
+    side = g.add_mutually_exclusive_group()
+    side.add_argument("--serve", action="store_true",
+                      help="run the simulator as a DDS server: publish rt/lowstate, apply the "
+                           "rt/lowcmd of a separate controller process (quad sim --connect "
+                           "with the same options, or any client of sim.bridge.messages)")
+    side.add_argument("--connect", action="store_true",
+                      help="run only the controller, as a client of a quad sim --serve given "
+                           "the same scenario options; the server keeps the log")
+    g.add_argument("--stop-after", type=int, default=None, metavar="TICKS",
+                   help="--connect: stop sending after this many commands (to try the "
+                        "server's watchdog)")
+    g.add_argument("--idle-timeout", type=float, default=10.0, metavar="S",
+                   help="--connect: end when no state arrives for S seconds (default 10)")
     g.add_argument("--bridge-mode", default=d.mode, choices=MODES,
                    help="lockstep: wait for each command (deterministic); realtime: wall "
                         f"clock, hold the last command (default {d.mode})")
@@ -72,6 +81,29 @@ def serve_settings(args: argparse.Namespace) -> BridgeSettings:
     return bridge_settings(args, args.bridge_mode, args.watchdog)
 
 
+def connect_scenario(opt: ScenarioOptions, settings: BridgeSettings, stop_after: int | None,
+                     idle_timeout_s: float, progress: bool | None = None) -> int:
+    """Build the scenario's controller and answer the server's states; the exit code.
+
+    0 when the server ended the run (or ``stop_after`` commands were sent, or its
+    watchdog took over), 1 when it went silent.
+
+    Raises:
+        BridgeError: No server answered within ``settings.connect_timeout_s``.
+    """
+    # heavy: cyclonedds (the DDS library) only for a bridged run, not for quad --help
+    from quadwbc.sim.bridge.client import serve_controller
+
+    sc = build_scenario(opt, progress)
+    print(f"quad sim --connect: {opt.controller} for {opt.robot} on {settings.address}, DDS "
+          f"domain {settings.domain}; waiting for quad sim --serve", file=sys.stderr, flush=True)
+    res = serve_controller(sc.controller, settings, idle_timeout_s=idle_timeout_s,
+                           stop_after_ticks=stop_after)
+    print(f"quad sim --connect: {res.stop_reason} after {res.ticks} commands (t = "
+          f"{res.t_last:.3f} s)", file=sys.stderr)
+    return 0 if res.stop_reason in ("ended", "stopped", "safe mode") else 1
+
+
 def serve_scenario(opt: ScenarioOptions, settings: BridgeSettings,
                    progress: bool | None = None) -> ScenarioResult:
     """Build the scenario, wait for a client, run it over the bridge, keep the log.
@@ -92,9 +124,12 @@ def serve_scenario(opt: ScenarioOptions, settings: BridgeSettings,
     print(f"quad sim --serve: {settings.mode} on {settings.address}, DDS domain "
           f"{settings.domain}, topics {settings.topic('rt/lowstate')} and "
           f"{settings.topic('rt/lowcmd')}; waiting for a client", file=sys.stderr, flush=True)
+    if not settings.loopback:
+        logger.warning("quad sim --serve: the bridge is on %s, not loopback: reachable from "
+                       "that network", settings.address)
     if not remote.wait_for_client():
         raise CLIError(f"no client connected within {settings.connect_timeout_s:g} s "
-                       "(start quad client with the same options, or raise "
+                       "(start quad sim --connect with the same options, or raise "
                        "--connect-timeout)")
     try:
         res = run_scenario(opt, progress=progress,

@@ -13,7 +13,14 @@ from quadwbc.sim.app.names import one_of
 from quadwbc.sim.app.options import CONTROLLERS, STATE_SOURCES, ScenarioOptions
 from quadwbc.sim.app.progress_options import add_progress_arguments, progress_choice
 from quadwbc.sim.app.scenario import run_scenario
-from quadwbc.sim.app.serve import add_serve_arguments, bridge_line, serve_scenario, serve_settings
+from quadwbc.sim.app.serve import (
+    add_serve_arguments,
+    bridge_line,
+    bridge_settings,
+    connect_scenario,
+    serve_scenario,
+    serve_settings,
+)
 from quadwbc.sim.errors import InvalidParameter
 from quadwbc.sim.hydraulic import HydraulicActuator
 from quadwbc.sim.integrators import INTEGRATORS
@@ -155,7 +162,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def add_scenario_arguments(p: argparse.ArgumentParser) -> None:
-    """The options of one scenario (``quad sim`` and ``quad client`` share them)."""
+    """The options of one scenario (the server and the client of a bridged run share them)."""
     p.add_argument("--robot", default="solo12",
                    help=f"registry name: {one_of(models.available())} (default solo12)")
     p.add_argument("--gait", default=None, help=f"{one_of(GAIT_NAMES)} (default trot)")
@@ -289,7 +296,10 @@ def run(args: argparse.Namespace) -> int:
           f"{opt.sensors} sensors, {opt.latency_ticks} tick(s) latency, {opt.duration:g} s on "
           f"{opt.surface}/{opt.terrain}", file=sys.stderr)
     progress = progress_choice(args)
-    if getattr(args, "serve", False):
+    if args.connect:
+        return connect_scenario(opt, bridge_settings(args), args.stop_after,
+                                args.idle_timeout, progress)
+    if args.serve:
         res = serve_scenario(opt, serve_settings(args), progress=progress)
     else:
         res = run_scenario(opt, progress=progress, hold_viewer=opt.viz and sys.stdin.isatty())
@@ -297,7 +307,7 @@ def run(args: argparse.Namespace) -> int:
 
 
 def scenario_options(args: argparse.Namespace) -> ScenarioOptions:
-    """The ``ScenarioOptions`` of parsed ``quad sim`` (or ``quad client``) arguments."""
+    """The ``ScenarioOptions`` of parsed ``quad sim`` arguments."""
     generated = {field: getattr(args, field) for field in GENERATED_REFERENCE_OPTIONS.values()
                  if getattr(args, field) is not None}
     return ScenarioOptions(

@@ -31,7 +31,7 @@ def test_lockstep_trot_10s_as_a_separate_process_is_the_in_process_run(tmp_path)
     with started(QUAD + ["sim", *run, "--out", str(tmp_path / "in.npz")],
                  QUAD + ["sim", *run, "--serve", *_bridge(d, pre), "--out",
                          str(tmp_path / "served.npz")],
-                 QUAD + ["client", *run, *_bridge(d, pre)]) as (inproc, server, client):
+                 QUAD + ["sim", *run, "--connect", *_bridge(d, pre)]) as (inproc, server, client):
         assert finish(inproc)[0] == 0
         code, out, err = finish(server)
         assert code == 0, err
@@ -66,7 +66,8 @@ def test_the_watchdog_fires_in_time_and_the_robot_lies_down_without_a_fall(tmp_p
     run = SCENARIO + ["--duration", "4"]
     with started(QUAD + ["sim", *run, "--serve", "--watchdog", "0.25", *_bridge(d, pre),
                          "--out", str(tmp_path / "served.npz")],
-                 QUAD + ["client", *run, *_bridge(d, pre), "--stop-after", "500"]) as procs:
+                 QUAD + ["sim", *run, "--connect", *_bridge(d, pre),
+                         "--stop-after", "500"]) as procs:
         code, out, err = finish(procs[0])
         assert code == 0, err
         assert finish(procs[1])[0] == 0
@@ -91,7 +92,7 @@ def test_realtime_mode_reports_the_round_trip_median_and_p99(tmp_path):
            "--sensors", "ideal", "--duration", "1.5", "-q", "--control-dt", "0.002"]
     with started(QUAD + ["sim", *run, "--serve", "--bridge-mode", "realtime", "--watchdog",
                          "2", *_bridge(d, pre), "--out", str(tmp_path / "rt.npz")],
-                 QUAD + ["client", *run, *_bridge(d, pre)]) as procs:
+                 QUAD + ["sim", *run, "--connect", *_bridge(d, pre)]) as procs:
         code, out, err = finish(procs[0])
         assert code == 0, err
         finish(procs[1])
