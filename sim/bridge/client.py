@@ -1,7 +1,9 @@
 """``serve_controller``: run a ``models.Controller`` as a client of the bridge.
 
-The loop of a controller process: take each ``LowState``, turn it into
-``SensorReadings``, call the controller, publish the ``LowCmd`` answering that tick. It
+The loop of a controller process: take the newest ``LowState``, turn it into
+``SensorReadings``, call the controller, publish the ``LowCmd`` answering that tick (a
+lockstep server has one state outstanding at a time, so that is every state; a client
+behind a real-time server skips the states it had no time for). It
 ends when the server sends ``MODE_ENDED`` (or goes silent for ``idle_timeout_s``), or
 after ``stop_after_ticks`` (a client that stops sending: the watchdog's test). In the
 server's safe mode the client keeps reading but sends nothing.
@@ -62,16 +64,16 @@ def serve_controller(controller, settings: BridgeSettings, idle_timeout_s: float
             ep.wait(min(0.5, idle_timeout_s))
             continue
         last_seen = time.monotonic()
-        for msg in samples:
-            t_last = float(msg.t)
-            if msg.mode == MODE_ENDED:
-                return ClientResult(sent, "ended", t_last)
-            if msg.mode == MODE_DAMPING:
-                reason = "safe mode"
-                continue
-            if stop_after_ticks is not None and sent >= stop_after_ticks:
-                return ClientResult(sent, "stopped", t_last)
-            cmd = controller(float(msg.t), readings_of(msg))
-            ep.writer.write(command_message(msg.tick, cmd))
-            sent += 1
+        msg = samples[-1]  # the newest: a real-time client that fell behind skips ahead
+        t_last = float(msg.t)
+        if any(m.mode == MODE_ENDED for m in samples):
+            return ClientResult(sent, "ended", t_last)
+        if msg.mode == MODE_DAMPING:
+            reason = "safe mode"
+            continue
+        if stop_after_ticks is not None and sent >= stop_after_ticks:
+            return ClientResult(sent, "stopped", t_last)
+        cmd = controller(float(msg.t), readings_of(msg))
+        ep.writer.write(command_message(msg.tick, cmd))
+        sent += 1
     return ClientResult(sent, reason, t_last)

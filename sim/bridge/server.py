@@ -10,9 +10,10 @@ in-process ones. Each tick it publishes the ``LowState`` of the readings and the
   and holds the last one otherwise, as a drive does.
 
 The watchdog: no valid command for ``watchdog_s`` of wall time switches to the safe mode
-(``sim.bridge.safe_mode``) for the rest of the run. A bad command (wrong length, NaN,
-negative gains, from a second publisher, of another type) is refused with one warning
-line per kind and counted; the robot keeps the last good command meanwhile.
+(``sim.bridge.safe_mode``) for the rest of the run; it is armed by the first good command
+(until then the client has ``connect_timeout_s``, as it had to connect). A bad command
+(wrong length, NaN, negative gains, from a second publisher, of another type) is refused
+with one warning line per kind and counted; the robot keeps the last good command.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import re
 import time
 
 import numpy as np
+from cyclonedds.util import duration
 
 from quadwbc.models import Command, SensorReadings
 from quadwbc.sim.bridge.convert import command_of, command_problem, state_message
@@ -147,19 +149,29 @@ class RemoteController:
             self.endpoint.take()  # drained: the safe mode holds to the end
             return self.safe.command(t)
         cmd = self._receive(tick)
+        limit = self._limit()
         if self.settings.mode == LOCKSTEP:
             while cmd is None:
-                left = self._last_good + self.settings.watchdog_s - time.perf_counter()
+                left = self._last_good + limit - time.perf_counter()
                 if left <= 0 or not self.endpoint.wait(left):
                     break
                 cmd = self._receive(tick)
         now = time.perf_counter()
         if cmd is not None:
             self._held, self._last_good = cmd, now
-        elif now - self._last_good >= self.settings.watchdog_s:
+        elif now - self._last_good >= limit:
             self._fire(t, readings, now)
             return self.safe.command(t)
         return self._held
+
+    def _limit(self) -> float:
+        """The watchdog's time [s]: armed by the first good command.
+
+        Before it, the client may still be loading (its first tick compiles): it has
+        ``connect_timeout_s``, as it had to connect.
+        """
+        return self.settings.watchdog_s if self._publisher is not None else \
+            self.settings.connect_timeout_s
 
     def _fire(self, t: float, readings: SensorReadings, now: float) -> None:
         self.safe.fire(t, readings.q_joints)
@@ -167,7 +179,7 @@ class RemoteController:
         self.watchdog = {"t": float(t), "tick": self._tick - 1, "waited_s": float(waited)}
         logger.warning("quad sim --serve: watchdog: no valid command for %.3f s (limit "
                        "%g s) at t = %.3f s; safe mode: the joints damped (kd = %.3g N m s/"
-                       "rad), the robot lies down", waited, self.settings.watchdog_s, t,
+                       "rad), the robot lies down", waited, self._limit(), t,
                        self.safe.kd[0])
 
     def diagnostics(self) -> dict[str, float]:
@@ -185,6 +197,7 @@ class RemoteController:
         if self._last_state is not None and self.endpoint.writer is not None:
             self._last_state.mode = MODE_ENDED
             self.endpoint.writer.write(self._last_state)
+            self.endpoint.writer.wait_for_acks(duration(seconds=1))  # delivered before exit
 
     def describe(self) -> dict:
         """JSON-able summary of the bridge's run (log metadata ``bridge``)."""

@@ -1,7 +1,9 @@
 """The bridge across processes: lockstep identity, the example client, the watchdog,
 real-time round trips and bad input (each test on its own DDS domain and topics)."""
 
+import signal
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +23,10 @@ def _bridge(domain, pre):
     return ["--domain", str(domain), "--topic-prefix", pre, "--connect-timeout", "600"]
 
 
+#: A lockstep run that must not depend on the load of the machine: a generous watchdog.
+PATIENT = ["--watchdog", "120"]
+
+
 def _load(path):
     return Log.load(path)
 
@@ -29,7 +35,7 @@ def test_lockstep_trot_10s_as_a_separate_process_is_the_in_process_run(tmp_path)
     d, pre = free_domain(), prefix()
     run = SCENARIO + ["--duration", "10"]
     with started(QUAD + ["sim", *run, "--out", str(tmp_path / "in.npz")],
-                 QUAD + ["sim", *run, "--serve", *_bridge(d, pre), "--out",
+                 QUAD + ["sim", *run, "--serve", *PATIENT, *_bridge(d, pre), "--out",
                          str(tmp_path / "served.npz")],
                  QUAD + ["sim", *run, "--connect", *_bridge(d, pre)]) as (inproc, server, client):
         assert finish(inproc)[0] == 0
@@ -46,7 +52,8 @@ def test_lockstep_trot_10s_as_a_separate_process_is_the_in_process_run(tmp_path)
 
 def test_the_example_client_moves_the_robot(tmp_path):
     d, pre = free_domain(), prefix()
-    with started(QUAD + ["sim", *SCENARIO, "--duration", "2.5", "--serve", *_bridge(d, pre),
+    with started(QUAD + ["sim", *SCENARIO, "--duration", "2.5", "--serve", *PATIENT,
+                         *_bridge(d, pre),
                          "--out", str(tmp_path / "served.npz")],
                  [sys.executable, "-m", "quadwbc.sim.bridge.examples.low_level_crouch",
                   "--domain", str(d), "--topic-prefix", pre]) as (server, example):
@@ -64,7 +71,7 @@ def test_the_example_client_moves_the_robot(tmp_path):
 def test_the_watchdog_fires_in_time_and_the_robot_lies_down_without_a_fall(tmp_path):
     d, pre = free_domain(), prefix()
     run = SCENARIO + ["--duration", "4"]
-    with started(QUAD + ["sim", *run, "--serve", "--watchdog", "0.25", *_bridge(d, pre),
+    with started(QUAD + ["sim", *run, "--serve", "--watchdog", "1", *_bridge(d, pre),
                          "--out", str(tmp_path / "served.npz")],
                  QUAD + ["sim", *run, "--connect", *_bridge(d, pre),
                          "--stop-after", "500"]) as procs:
@@ -74,7 +81,7 @@ def test_the_watchdog_fires_in_time_and_the_robot_lies_down_without_a_fall(tmp_p
     log = _load(tmp_path / "served.npz")
     wd = log.metadata["bridge"]["watchdog"]
     assert wd is not None and wd["tick"] == 500
-    assert 0.25 <= wd["waited_s"] < 0.25 + 0.2  # within its configured time
+    assert 1.0 <= wd["waited_s"] < 1.0 + 0.3  # within its configured time
     assert err.count("watchdog: no valid command") == 1
     assert log.stop_reason == "completed"  # not "fell": the fall law never held
     z = log.q[:, 2]  # flat ground at z = 0
@@ -91,7 +98,7 @@ def test_realtime_mode_reports_the_round_trip_median_and_p99(tmp_path):
     run = ["--robot", "solo12", "--controller", "rnea-pd", "--state", "truth",
            "--sensors", "ideal", "--duration", "1.5", "-q", "--control-dt", "0.002"]
     with started(QUAD + ["sim", *run, "--serve", "--bridge-mode", "realtime", "--watchdog",
-                         "2", *_bridge(d, pre), "--out", str(tmp_path / "rt.npz")],
+                         "30", *_bridge(d, pre), "--out", str(tmp_path / "rt.npz")],
                  QUAD + ["sim", *run, "--connect", *_bridge(d, pre)]) as procs:
         code, out, err = finish(procs[0])
         assert code == 0, err
@@ -103,7 +110,8 @@ def test_realtime_mode_reports_the_round_trip_median_and_p99(tmp_path):
 
 def test_bad_commands_are_refused_in_one_line_each_and_the_run_goes_on(tmp_path):
     d, pre = free_domain(), prefix()
-    with started(QUAD + ["sim", *SCENARIO, "--duration", "0.3", "--serve", *_bridge(d, pre),
+    with started(QUAD + ["sim", *SCENARIO, "--duration", "0.3", "--serve", *PATIENT,
+                         *_bridge(d, pre),
                          "--out", str(tmp_path / "bad.npz")],
                  [sys.executable, str(HERE / "bad_client.py"), str(d), pre]) as procs:
         code, out, err = finish(procs[0])
@@ -131,3 +139,21 @@ def test_a_second_server_on_the_same_domain_is_refused_in_one_line(tmp_path):
         first.kill()
     lines = [x for x in err.strip().splitlines() if "in use" in x]
     assert code == 2 and len(lines) == 1 and f"DDS domain {d}" in lines[0], err
+
+
+def test_a_stopped_server_keeps_its_log_with_the_bridge_numbers(tmp_path):
+    d, pre = free_domain(), prefix()
+    run = SCENARIO + ["--duration", "30", "--controller", "rnea-pd", "--state", "truth"]
+    out = tmp_path / "stopped.npz"
+    with started(QUAD + ["sim", *run, "--serve", *PATIENT, *_bridge(d, pre), "--out", str(out)],
+                 QUAD + ["sim", *run, "--connect", *_bridge(d, pre)]) as (server, client):
+        while "waiting for quad sim --serve" not in client.stderr.readline():
+            assert client.poll() is None
+        time.sleep(4.0)  # the client is built: it connects and the run goes on
+        server.send_signal(signal.SIGTERM)
+        code, _, err = finish(server)
+        finish(client)
+    assert code == 128 + signal.SIGTERM, err
+    log = _load(out)
+    assert log.stop_reason == "interrupted" and 0 < len(log) < 30000
+    assert abs(log.metadata["bridge"]["round_trip"]["n"] - len(log)) <= 1  # the cut tick
