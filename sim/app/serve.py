@@ -81,6 +81,24 @@ def serve_settings(args: argparse.Namespace) -> BridgeSettings:
     return bridge_settings(args, args.bridge_mode, args.watchdog)
 
 
+def refuse_bridge_contradictions(args: argparse.Namespace) -> None:
+    """Refuse what a bridged side would ignore (one line naming both).
+
+    Raises:
+        CLIError: ``--out``, ``--viz`` or ``--realtime`` with ``--connect`` (the server
+            keeps the log, paces the run and is what a viewer would show), or
+            ``--stop-after`` without ``--connect``.
+    """
+    if args.connect:
+        for flag, given in (("--out", args.out is not None), ("--viz", args.viz),
+                            ("--realtime", args.realtime)):
+            if given:
+                raise CLIError(f"{flag} cannot be used with --connect: the server (quad sim "
+                               "--serve) keeps the log and the clock")
+    elif args.stop_after is not None:
+        raise CLIError("--stop-after needs --connect (only a client stops sending)")
+
+
 def connect_scenario(opt: ScenarioOptions, settings: BridgeSettings, stop_after: int | None,
                      idle_timeout_s: float, progress: bool | None = None) -> int:
     """Build the scenario's controller and answer the server's states; the exit code.

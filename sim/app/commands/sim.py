@@ -18,6 +18,7 @@ from quadwbc.sim.app.serve import (
     bridge_line,
     bridge_settings,
     connect_scenario,
+    refuse_bridge_contradictions,
     serve_scenario,
     serve_settings,
 )
@@ -279,6 +280,7 @@ def refuse_contradictions(args: argparse.Namespace) -> None:
                        f"{args.state} state no estimator runs)")
     if args.viz_port is not None and not args.viz:
         raise CLIError("--viz-port needs --viz (there is no live view without it)")
+    refuse_bridge_contradictions(args)
 
 
 def run(args: argparse.Namespace) -> int:

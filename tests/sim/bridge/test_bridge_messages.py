@@ -8,6 +8,7 @@ import pytest
 
 from quadwbc import models
 from quadwbc.models import Command, SensorReadings, State
+from quadwbc.sim.app.cli import main
 from quadwbc.sim.bridge import BridgeError, BridgeSettings
 from quadwbc.sim.bridge.convert import (
     command_message,
@@ -142,3 +143,21 @@ def test_round_trips_median_and_p99():
     assert s["p99_ms"] == pytest.approx(np.percentile(np.arange(1, 101), 99))
     trips.sent(200, 0.0)
     assert trips.answered(192, 1.0) is None  # overwritten in the ring
+
+
+@pytest.mark.parametrize("args, says", [
+    (["--connect", "--out", "x.npz"], "--out cannot be used with --connect"),
+    (["--connect", "--viz"], "--viz cannot be used with --connect"),
+    (["--connect", "--realtime"], "--realtime cannot be used with --connect"),
+    (["--stop-after", "5"], "--stop-after needs --connect"),
+    (["--serve", "--connect"], "not allowed with argument"),
+    (["--serve", "--domain", "300"], "domain = 300 is invalid"),
+    (["--serve", "--address", "example.org"], "not an IPv4 address"),
+])
+def test_bridge_options_that_contradict_are_refused_in_one_line(args, says, capsys):
+    try:
+        code = main(["sim", "--duration", "0.01", *args])
+    except SystemExit as exc:  # a usage error of the parser itself
+        code = exc.code
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 2 and says in err[-1], err
