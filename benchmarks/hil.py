@@ -8,7 +8,7 @@
    ``unshare -n`` works and ``lcm`` is installed — LCM's UDP multicast would otherwise
    use the machine's default interface.
 
-    .venv/bin/python benchmarks/hil.py [--duration 2] [--n 2000]
+    .venv/bin/python benchmarks/hil.py [--duration 2] [--n 2000] [--rounds 3]
 """
 
 import argparse
@@ -40,11 +40,12 @@ if kind == "dds":
     from cyclonedds.sub import DataReader
     from quadwbc.sim.bridge import BridgeSettings
     from quadwbc.sim.bridge.transport import QOS, HISTORY
+    from quadwbc.sim.bridge.settings import SERVER_INDEX
     from quadwbc.sim.bridge.messages import LowCmd, LowState
     from cyclonedds.core import WaitSet, ReadCondition, ViewState, InstanceState, SampleState
     from cyclonedds.util import duration
     st = BridgeSettings(domain=int(sys.argv[4]))
-    _domain = Domain(st.domain, st.dds_config(0 if role == "echo" else None))
+    _domain = Domain(st.domain, st.dds_config(SERVER_INDEX if role == "echo" else None))
     dp = DomainParticipant(st.domain)
     nj = 12
     state = LowState(0, 0.0, 0, [0.1] * nj, [0.1] * nj, [0.1] * nj, [0, 0, 0, 1.0], [0.0] * 3,
@@ -102,7 +103,25 @@ def _stats(rtt_s) -> str:
     return f"{np.median(x):9.3f} {np.percentile(x, 99):9.3f} {x.size:6d}"
 
 
-def lockstep(duration: float) -> None:
+def _pair(args: list[str], tmp: str, domain: int) -> tuple[float, float, dict, bool]:
+    """One in-process run and one over the bridge: ticks/s of each, the round trips."""
+    subprocess.run(QUAD + ["sim", *args, "--out", f"{tmp}/in.npz"], env=ENV, check=True,
+                   capture_output=True)
+    br = ["--domain", str(domain)]
+    server = subprocess.Popen(QUAD + ["sim", *args, "--serve", "--watchdog", "60", *br,
+                                      "--out", f"{tmp}/served.npz"], env=ENV,
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    client = subprocess.run(QUAD + ["sim", *args, "--connect", *br], env=ENV,
+                            capture_output=True)
+    server.communicate()
+    assert server.returncode == 0 and client.returncode == 0
+    a, b = Log.load(f"{tmp}/in.npz"), Log.load(f"{tmp}/served.npz")
+    same = all(np.array_equal(getattr(a, k), getattr(b, k)) for k in ("q", "v", "tau"))
+    return (len(a) / a.metadata["wall_time_s"], len(b) / b.metadata["wall_time_s"],
+            b.metadata["bridge"]["round_trip"], same)
+
+
+def lockstep(duration: float, rounds: int) -> None:
     run = ["--robot", "solo12", "--duration", str(duration), "--seed", "1", "-q"]
     domain = 150 + os.getpid() % 50
     rows = []
@@ -111,23 +130,16 @@ def lockstep(duration: float) -> None:
             args = run + ["--controller", controller]
             if controller == "rnea-pd":
                 args += ["--state", "truth"]
-            subprocess.run(QUAD + ["sim", *args, "--out", f"{tmp}/in.npz"], env=ENV,
-                           check=True, capture_output=True)
-            br = ["--domain", str(domain)]
-            server = subprocess.Popen(QUAD + ["sim", *args, "--serve", *br, "--out",
-                                              f"{tmp}/served.npz"], env=ENV,
-                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE)
-            client = subprocess.run(QUAD + ["sim", *args, "--connect", *br], env=ENV,
-                                    capture_output=True)
-            server.communicate()
-            assert server.returncode == 0 and client.returncode == 0
-            a, b = Log.load(f"{tmp}/in.npz"), Log.load(f"{tmp}/served.npz")
-            ra, rb = len(a) / a.metadata["wall_time_s"], len(b) / b.metadata["wall_time_s"]
-            same = all(np.array_equal(getattr(a, k), getattr(b, k)) for k in ("q", "v", "tau"))
-            rt = b.metadata["bridge"]["round_trip"]
+            res = [_pair(args, tmp, domain) for _ in range(rounds)]  # alternated
+            ra = float(np.median([r[0] for r in res]))
+            rb = float(np.median([r[1] for r in res]))
+            med = float(np.median([r[2]["median_ms"] for r in res]))
+            p99 = float(np.median([r[2]["p99_ms"] for r in res]))
+            same = all(r[3] for r in res)
             rows.append(f"{controller:8s} {ra:12.0f} {rb:12.0f} {rb / ra:7.2f} "
-                        f"{rt['median_ms']:9.3f} {rt['p99_ms']:9.3f} {str(same):>9s}")
-    print(f"lockstep, solo12 trot {duration:g} s (control 1 kHz): ticks/s of wall time")
+                        f"{med:9.3f} {p99:9.3f} {str(same):>9s}")
+    print(f"lockstep, solo12 trot {duration:g} s (control 1 kHz), median of {rounds} "
+          "alternated rounds: ticks/s of wall time")
     print("ctrl      in-process   over DDS   ratio  rtt med ms  p99 ms  identical")
     print("\n".join(rows))
 
@@ -165,12 +177,13 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=2.0)
     ap.add_argument("--n", type=int, default=2000)
+    ap.add_argument("--rounds", type=int, default=3)
     args = ap.parse_args()
     BridgeSettings()  # the bridge imports
     t0 = time.perf_counter()
     transport(args.n)
     print()
-    lockstep(args.duration)
+    lockstep(args.duration, args.rounds)
     print(f"\n({time.perf_counter() - t0:.0f} s)")
 
 
