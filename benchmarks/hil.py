@@ -8,7 +8,7 @@
    ``unshare -n`` works and ``lcm`` is installed — LCM's UDP multicast would otherwise
    use the machine's default interface.
 
-    .venv/bin/python benchmarks/hil.py [--duration 2] [--n 2000] [--rounds 3]
+    .venv/bin/python benchmarks/hil.py [--duration 2] [--n 2000] [--rounds 3] [--skip-lockstep]
 """
 
 import argparse
@@ -144,6 +144,29 @@ def lockstep(duration: float, rounds: int) -> None:
     print("\n".join(rows))
 
 
+def realtime(duration: float) -> None:
+    """A real-time run over the bridge: the round trips the server measured."""
+    args = ["--robot", "solo12", "--duration", str(duration), "--seed", "1", "-q",
+            "--controller", "rnea-pd", "--state", "truth", "--sensors", "ideal"]
+    domain = 100 + os.getpid() % 50
+    print(f"\nreal-time, solo12 rnea-pd {duration:g} s: the server's round trips")
+    print("control    median ms   p99 ms  jitter ms  max ms  commands  ticks")
+    with tempfile.TemporaryDirectory() as tmp:
+        for dt in ("0.002", "0.001"):
+            br = ["--domain", str(domain), "--control-dt", dt]
+            server = subprocess.Popen(QUAD + ["sim", *args, *br, "--serve", "--bridge-mode",
+                                              "realtime", "--watchdog", "5", "--out",
+                                              f"{tmp}/rt.npz"], env=ENV,
+                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+            subprocess.run(QUAD + ["sim", *args, *br, "--connect"], env=ENV,
+                           capture_output=True)
+            server.communicate()
+            log = Log.load(f"{tmp}/rt.npz")
+            rt = log.metadata["bridge"]["round_trip"]
+            print(f"{1 / float(dt):5.0f} Hz {rt['median_ms']:11.3f} {rt['p99_ms']:8.3f} "
+                  f"{rt['jitter_ms']:10.3f} {rt['max_ms']:7.2f} {rt['n']:9d} {len(log):6d}")
+
+
 def transport(n: int) -> None:
     print(f"\ntransport round trip (LowState ~760 B out, LowCmd ~520 B back), {n} pings")
     print("middleware              median ms   p99 ms      n")
@@ -178,12 +201,15 @@ def main() -> None:
     ap.add_argument("--duration", type=float, default=2.0)
     ap.add_argument("--n", type=int, default=2000)
     ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--skip-lockstep", action="store_true")
     args = ap.parse_args()
     BridgeSettings()  # the bridge imports
     t0 = time.perf_counter()
     transport(args.n)
-    print()
-    lockstep(args.duration, args.rounds)
+    realtime(args.duration)
+    if not args.skip_lockstep:
+        print()
+        lockstep(args.duration, args.rounds)
     print(f"\n({time.perf_counter() - t0:.0f} s)")
 
 
