@@ -7,6 +7,8 @@
    (``lcm``, udpm multicast) in a private network namespace with only ``lo`` when
    ``unshare -n`` works and ``lcm`` is installed — LCM's UDP multicast would otherwise
    use the machine's default interface.
+3. A real-time run over the bridge at 500 Hz and 1 kHz: the round trips the server
+   measured (median, p99, jitter) and how many ticks got a fresh command.
 
     .venv/bin/python benchmarks/hil.py [--duration 2] [--n 2000] [--rounds 3] [--skip-lockstep]
 """
