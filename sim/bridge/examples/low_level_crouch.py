@@ -7,7 +7,7 @@ example for a real robot: read ``rt/lowstate``, write ``rt/lowcmd`` with
 ``q0``, to ``q0 (1 + crouch)`` (every joint bent further: the base goes down) and back,
 each over ``ramp_s``, then holds. It answers every state (a lockstep server waits for
 it) and stops when the server ends the run. Run it against ``quad sim --serve --robot
-solo12 --controller rnea-pd --state true``::
+solo12 --duration 3``::
 
     python -m quadwbc.sim.bridge.examples.low_level_crouch --domain 0
 """
