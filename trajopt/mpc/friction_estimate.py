@@ -6,19 +6,32 @@ low-pass filtered with time constant ``τ``,
 
     s_i ← s_i + (Δt / τ) (‖v_t,i‖ − s_i),   v_t = v − (v·n) n,
 
-exceeds ``slip_speed`` while the foot carries a normal force ``f_n ≥ f_min``. A sliding
-foot's friction is saturated, ``‖f_t‖ = μ f_n`` (Coulomb), so the force ratio the foot
-was asked for bounds the friction from above: while slipping
+exceeds ``slip_speed`` while the foot carries a normal force ``f_n ≥ f_min``; the slip
+lasts (hysteresis) until ``s_i`` falls below ``release · slip_speed`` or the foot lifts.
+A sliding foot's friction is saturated, ``‖f_t‖ = μ f_n`` (Coulomb), so the force ratio
+``ρ_i = ‖f_t,i‖ / f_n,i`` the foot was asked for while it slid bounds the friction from
+above. The filter lags the slide by ~``τ``, so the ratio that made the foot slide is a
+held peak that decays with the same ``τ``,
 
-    μ̂_i ← max(μ_min, min(μ̂_i, γ ‖f_t,i‖ / f_n,i)),
+    ρ̄_i ← max(ρ_i, ρ̄_i + (Δt / τ) (ρ_i − ρ̄_i)),
 
-with ``γ < 1`` so that a controller that plans inside the new estimate asks for less
-than the ratio that slipped (a contraction: the estimate descends until the slip
-stops). Without slip the estimate recovers toward the assumed μ at ``recovery_rate``
-[1/s]: ``μ̂_i ← min(μ_0, μ̂_i + r Δt)`` (the robot walks off the slippery patch).
-The force-ratio bound is the friction estimate of Focchi et al. 2018 (slip detection
-and recovery for quadrupeds: stance-foot velocity from kinematics, μ from ``f_t / f_n``
-at slip), here per foot and with the plan's forces.
+and at the slip's onset the estimate is lowered to it; later in the slip only on ticks
+where the foot is still sliding (its unfiltered speed ``‖v_t,i‖ > slip_speed``), to the
+ratio of that tick; never below the floor:
+
+    onset: μ̂_i ← max(μ_min, min(μ̂_i, ρ̄_i)),   sliding: μ̂_i ← max(μ_min, min(μ̂_i, ρ_i)).
+
+There is no factor below one on the ratio and no lowering once the foot stopped (with a
+factor 0.8 and a slip flag that outlived the slide, the estimate contracted to its floor
+within a stance): it stops at the last ratio at which the foot slid. Without slip on
+that foot for ``recovery_delay`` [s] it recovers toward the assumed μ at
+``recovery_rate`` [1/s], ``μ̂_i ← min(μ_0, μ̂_i + r Δt)`` (the
+robot walks off the slippery patch). The floor ``μ_min`` is the friction of wet ice on
+rubber (≈ 0.05, the lowest a legged robot's feet meet): a slide at a smaller asked ratio
+is not a Coulomb slide but a foot dragged by the body, and says nothing below it. The
+force-ratio bound is the friction estimate of Focchi et al. 2018 (slip detection and
+recovery for quadrupeds: stance-foot velocity from kinematics, μ from ``f_t / f_n`` at
+slip), here per foot and with the plan's forces.
 """
 
 from __future__ import annotations
@@ -28,6 +41,9 @@ import math
 import numpy as np
 
 from quadwbc.trajopt.errors import InvalidPlannerParameter
+
+#: Friction of wet ice on rubber: the estimate's default floor.
+MU_WET_ICE = 0.05
 
 
 def _check(name: str, value, low: float, high: float = math.inf, open_low: bool = True):
@@ -46,33 +62,39 @@ class FrictionEstimator:
     Args:
         mu_assumed: ``μ_0``, the friction the controller is told, in (0, 2].
         slip_speed: Filtered tangential foot speed counted as a slip [m/s], > 0.
-        time_constant: ``τ`` of the speed filter [s], > 0.
+        time_constant: ``τ`` of the speed filter and of the ratio's peak [s], > 0.
         f_min: Smallest normal force of a foot whose ratio is used [N], ≥ 0.
-        shrink: ``γ`` in (0, 1], factor on the slipping ratio.
         mu_min: ``μ_min``, the estimate's floor, in (0, μ_0].
         recovery_rate: ``r`` [1/s] of the recovery without slip, > 0.
+        release: A slip ends when the filtered speed is below ``release · slip_speed``,
+            in (0, 1].
+        recovery_delay: Time [s] without slip on a foot before its estimate recovers,
+            ≥ 0.
 
     Raises:
         InvalidPlannerParameter: A setting out of range (one line naming it).
     """
 
     def __init__(self, mu_assumed: float, slip_speed: float = 0.05,
-                 time_constant: float = 0.01, f_min: float = 1.0, shrink: float = 0.8,
-                 mu_min: float = 0.05, recovery_rate: float = 0.1):
+                 time_constant: float = 0.01, f_min: float = 1.0,
+                 mu_min: float = MU_WET_ICE, recovery_rate: float = 0.1,
+                 release: float = 0.5, recovery_delay: float = 0.0):
         _check("mu_assumed", mu_assumed, 0.0, 2.0)
         _check("slip_speed", slip_speed, 0.0)
         _check("time_constant", time_constant, 0.0)
         _check("f_min", f_min, 0.0, open_low=False)
-        _check("shrink", shrink, 0.0, 1.0)
         _check("mu_min", mu_min, 0.0, float(mu_assumed))
         _check("recovery_rate", recovery_rate, 0.0)
+        _check("release", release, 0.0, 1.0)
+        _check("recovery_delay", recovery_delay, 0.0, open_low=False)
         self.mu_assumed = float(mu_assumed)
         self.slip_speed = float(slip_speed)
         self.time_constant = float(time_constant)
         self.f_min = float(f_min)
-        self.shrink = float(shrink)
         self.mu_min = float(mu_min)
         self.recovery_rate = float(recovery_rate)
+        self.release = float(release)
+        self.recovery_delay = float(recovery_delay)
         self.reset()
 
     def reset(self) -> None:
@@ -81,8 +103,12 @@ class FrictionEstimator:
         self.mu = np.full(4, self.mu_assumed)
         #: ``(4,)`` filtered tangential speed of the stance feet [m/s].
         self.speed = np.zeros(4)
+        #: ``(4,)`` held peak ``ρ̄`` of the asked force ratio.
+        self.ratio_peak = np.zeros(4)
         #: ``(4,)`` bool, the feet slipping at the last update.
         self.slipping = np.zeros(4, bool)
+        #: ``(4,)`` time since each foot last slipped [s].
+        self.since_slip = np.full(4, math.inf)
         #: Number of (foot, tick) slip detections since the reset.
         self.slip_count = 0
 
@@ -112,14 +138,20 @@ class FrictionEstimator:
         self.speed = np.where(st, self.speed + a * (v_t - self.speed), 0.0)
         fn = np.sum(f * n, axis=1)
         loaded = st & (fn >= max(self.f_min, 1e-9))
-        slip = loaded & (self.speed > self.slip_speed)
+        f_t = np.linalg.norm(f - fn[:, None] * n, axis=1)
+        ratio = np.where(loaded, f_t / np.where(loaded, fn, 1.0), 0.0)
+        peak = self.ratio_peak + a * (ratio - self.ratio_peak)
+        self.ratio_peak = np.where(loaded, np.maximum(ratio, peak), 0.0)
+        threshold = np.where(self.slipping, self.release * self.slip_speed, self.slip_speed)
+        slip = loaded & (self.speed > threshold)
+        onset = slip & ~self.slipping
+        sliding = slip & ~onset & (v_t > self.slip_speed)
         self.slipping = slip
         if slip.any():
-            f_t = np.linalg.norm(f - fn[:, None] * n, axis=1)
-            ratio = f_t / np.where(loaded, fn, 1.0)
-            bound = np.maximum(self.mu_min, self.shrink * ratio)
-            self.mu = np.where(slip, np.minimum(self.mu, bound), self.mu)
+            bound = np.where(onset, self.ratio_peak, np.where(sliding, ratio, np.inf))
+            self.mu = np.minimum(self.mu, np.maximum(self.mu_min, bound))
             self.slip_count += int(slip.sum())
-        rec = ~slip
+        self.since_slip = np.where(slip, 0.0, self.since_slip + float(dt))
+        rec = ~slip & (self.since_slip >= self.recovery_delay)
         self.mu[rec] = np.minimum(self.mu_assumed, self.mu[rec] + self.recovery_rate * dt)
         return self.mu

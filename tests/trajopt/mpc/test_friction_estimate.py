@@ -24,18 +24,19 @@ def test_feet_at_rest_keep_the_assumed_mu_and_never_slip():
     assert np.all(mu == 0.6) and not est.slipping.any() and est.slip_count == 0
 
 
-def test_a_sliding_foot_gets_shrink_times_its_force_ratio():
+def test_a_sliding_foot_gets_its_force_ratio():
     """Foot 1 slides at 0.2 m/s under a ratio 0.3: after the filter has risen above
-    the threshold, μ̂_1 = γ · 0.3 exactly; the other feet keep μ_0 (no recovery above μ_0)."""
-    est = FrictionEstimator(0.6, slip_speed=0.05, time_constant=0.01, shrink=0.8)
+    the threshold, μ̂_1 = 0.3 exactly (Coulomb: a sliding foot's ratio is μ); the other
+    feet keep μ_0 (no recovery above μ_0)."""
+    est = FrictionEstimator(0.6, slip_speed=0.05, time_constant=0.01)
     v = np.zeros((4, 3))
     v[1] = (0.2, 0.0, 0.0)
     for _ in range(100):
         est.update(1e-3, STANCE, v, _forces(0.3), Z)
     assert est.slipping.tolist() == [False, True, False, False]
-    assert est.mu[1] == pytest.approx(0.8 * 0.3, abs=1e-12)
+    assert est.mu[1] == pytest.approx(0.3, abs=1e-12)
     assert np.all(est.mu[[0, 2, 3]] == 0.6)
-    assert est.mu_robot == pytest.approx(0.24)
+    assert est.mu_robot == pytest.approx(0.3)
 
 
 def test_speed_filter_is_first_order_with_time_constant_tau():
@@ -66,7 +67,7 @@ def test_swing_and_unloaded_feet_are_ignored():
     for _ in range(100):
         est.update(1e-3, stance, v, f, Z)
     assert est.slipping.tolist() == [False, False, False, True]
-    assert est.speed[0] == 0.0 and est.mu[3] == pytest.approx(0.8 * 0.2)
+    assert est.speed[0] == 0.0 and est.mu[3] == pytest.approx(0.2)
 
 
 def test_estimate_is_floored_and_recovers_linearly_without_slip():
@@ -84,16 +85,22 @@ def test_estimate_is_floored_and_recovers_linearly_without_slip():
 
 
 def test_random_slips_never_raise_the_estimate_above_the_slipping_ratio():
-    """Seeded: whatever the slip history, a slipping foot's μ̂ ≤ γ · its ratio (or μ_min)."""
+    """Seeded: whatever the slip history, a foot whose slip begins has μ̂ ≤ its held
+    ratio peak, one still sliding on this tick (unfiltered speed above the threshold) μ̂
+    ≤ this tick's ratio (or μ_min)."""
     rng = np.random.default_rng(7)
     est = FrictionEstimator(0.8, slip_speed=0.05, time_constant=0.005, recovery_rate=0.2)
+    was = est.slipping.copy()
     for _ in range(2000):
         v = rng.normal(0.0, 0.1, (4, 3))
         ratio = rng.uniform(0.0, 1.0, 4)
         f = np.column_stack([ratio * 10.0, np.zeros(4), np.full(4, 10.0)])
         est.update(1e-3, rng.random(4) < 0.7, v, f, Z)
-        s = est.slipping
-        assert np.all(est.mu[s] <= np.maximum(0.8 * ratio[s], est.mu_min) + 1e-12)
+        on = est.slipping & ~was
+        s = est.slipping & was & (np.linalg.norm(v[:, :2], axis=1) > 0.05)
+        was = est.slipping.copy()
+        assert np.all(est.mu[on] <= np.maximum(est.ratio_peak[on], est.mu_min) + 1e-12)
+        assert np.all(est.mu[s] <= np.maximum(ratio[s], est.mu_min) + 1e-12)
         assert np.all((est.mu >= est.mu_min) & (est.mu <= 0.8))
     assert est.slip_count > 0
 
@@ -108,10 +115,57 @@ def test_reset_restores_the_assumed_mu():
 
 @pytest.mark.parametrize("kw", [{"mu_assumed": 0.0}, {"mu_assumed": 3.0},
                                 {"slip_speed": 0.0}, {"time_constant": -1.0},
-                                {"f_min": -1.0}, {"shrink": 0.0}, {"shrink": 1.5},
+                                {"f_min": -1.0}, {"release": 0.0}, {"release": 1.5},
+                                {"recovery_delay": -0.1},
                                 {"mu_min": 0.9}, {"recovery_rate": 0.0},
                                 {"slip_speed": float("nan")}, {"mu_min": True}])
 def test_bad_settings_are_refused(kw):
     args = {"mu_assumed": 0.6, **kw}
     with pytest.raises(InvalidPlannerParameter):
         FrictionEstimator(**args)
+
+
+def _controlled_slip(est: FrictionEstimator, mu_true: float, steps: int, dt: float = 1e-3,
+                     ratio_wanted: float = 0.5, margin: float = 0.9):
+    """A synthetic closed loop: every foot is asked ``min(ratio_wanted, margin · μ̂)`` and
+    slides at 0.2 m/s exactly while that exceeds ``mu_true`` (Coulomb); returns the
+    history of ``μ̂`` ``(steps, 4)``."""
+    out = np.empty((steps, 4))
+    for k in range(steps):
+        asked = np.minimum(ratio_wanted, margin * est.mu)
+        v = np.zeros((4, 3))
+        v[:, 0] = np.where(asked > mu_true, 0.2, 0.0)
+        f = np.column_stack([asked * 10.0, np.zeros(4), np.full(4, 10.0)])
+        out[k] = est.update(dt, STANCE, v, f, Z)
+    return out
+
+
+def test_a_slip_lowers_the_estimate_to_the_ratio_that_slid_and_no_further():
+    """Ground of μ 0.3, a controller asking 0.5 within 0.9 μ̂: the estimate falls to
+    where 0.9 μ̂ no longer slides, (0.3, 0.3 / 0.9], and stays there while the filtered
+    speed still flags the slip (the old 0.8× law contracted to its floor here)."""
+    est = FrictionEstimator(0.6, slip_speed=0.05, time_constant=0.04, recovery_rate=0.1,
+                            recovery_delay=1.0)
+    mu = _controlled_slip(est, 0.3, 600)
+    assert mu[0, 0] == 0.6 and mu[-1, 0] < 0.6
+    assert np.all(mu[-1] > 0.3) and np.all(mu[-1] <= 0.3 / 0.9 + 1e-9)
+    assert np.all(mu >= 0.3 - 1e-12)  # never below the friction the feet slid at
+
+
+def test_the_estimate_recovers_slowly_once_no_slip_is_seen_and_never_goes_below_its_floor():
+    """After the slip: μ̂ holds for ``recovery_delay``, then rises at ``recovery_rate`` to
+    μ_0; on ice of μ 0.01 (below the floor) it never goes below μ_min."""
+    est = FrictionEstimator(0.6, slip_speed=0.05, time_constant=0.04, recovery_rate=0.1,
+                            recovery_delay=1.0, mu_min=0.05)
+    low = _controlled_slip(est, 0.3, 600)[-1, 0]
+    hold = 1.0 - est.since_slip[0]  # the delay left since the last slipping tick
+    assert 0.0 < hold < 1.0
+    mu = _controlled_slip(est, 10.0, 4000)  # a grippy floor: never slides
+    t = 1e-3 * np.arange(1, 4001)
+    assert np.all(mu[t < hold - 2e-3, 0] == low)
+    assert mu[np.searchsorted(t, 2.5), 0] == pytest.approx(low + 0.1 * (2.5 - hold),
+                                                            abs=2e-3)
+    assert np.all(mu[-1] == 0.6)
+    ice = FrictionEstimator(0.6, slip_speed=0.05, time_constant=0.04, mu_min=0.05)
+    mu = _controlled_slip(ice, 0.01, 3000)
+    assert np.all(mu >= 0.05) and np.all(mu[-1] == 0.05)
