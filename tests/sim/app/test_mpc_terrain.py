@@ -3,7 +3,7 @@
 Each run is a ``quad sim`` scenario (``ScenarioOptions``) over the full time of the
 benchmark case (``benchmarks/robustness.py``, whose criteria these are): 1.5 Hz trot,
 0.3 m/s unless stated; no controller reads the terrain (the friction estimate comes
-from the feet's slip, ``trajopt.mpc.FrictionEstimator``, when enabled).
+from the feet's slip, ``trajopt.mpc.FrictionEstimator``, on by default).
 """
 
 from __future__ import annotations
@@ -22,9 +22,10 @@ from quadwbc.wbc.controllers.mpc_locomotion import MPCLocomotionController
 ICE = "friction_patch:x_start=0.5,length=1,mu=0.1"
 
 
-@pytest.mark.xfail(strict=True, reason="not yet: on a mu 0.1 patch the trot spins in yaw "
-                   "and bounces (the MPC raises the normal forces to buy tangential ones) "
-                   "even when told mu 0.1; trajopt.mpc.FrictionEstimator detects the slip")
+@pytest.mark.xfail(strict=True, reason="not yet: with the slip detection on (the default) "
+                   "solo12 on the estimate falls at 4.5-5 s, 0.25 m onto the patch: mu_estimate "
+                   "drops to its floor 0.05 at each front-foot slip (they slide at touchdown "
+                   "with small asked force ratios) and recovers at 0.2/s between the slips")
 @pytest.mark.parametrize("robot", ["solo12", "go1"])
 def test_ice_patch_is_crossed(robot):
     """A 1 m μ = 0.1 patch at 0.2 m/s: no fall over 12 s and past its far end."""
@@ -40,9 +41,6 @@ def test_mu_03_told_03_tracks_without_lateral_drift(robot):
     assert abs(mean[0] - 0.3) <= 0.03 and abs(mean[1]) <= 0.03 and abs(mean[2]) <= 0.03
 
 
-@pytest.mark.xfail(strict=True, reason="not yet: on the estimate solo12 drifts sideways "
-                   "(-0.13 m/s) and falls at 2.3 s, with and without the contact replans; on "
-                   "the true state it walks with -0.03 m/s lateral (limit 0.03)")
 def test_mu_04_told_06_tracks_without_lateral_drift():
     res, v = run_mpc(robot="solo12", duration=10.0, assumed_mu=0.6,
                   terrain="friction_patch:x_start=-5,length=100,mu=0.4,width=100")
