@@ -87,6 +87,30 @@ def leg_velocities(J_world: np.ndarray, legs: np.ndarray, v_joints: np.ndarray,
 
 
 @numba.njit(**NJIT)
+def roll_feet(R: np.ndarray, d: np.ndarray, gyro: np.ndarray, bg: np.ndarray,
+              w_feet: np.ndarray, contact: np.ndarray, rho: float, dt: float) -> None:
+    """The stance feet's sphere centres moved by their rolling over ``dt`` [s], in place.
+
+    A sphere of radius ``ρ`` [m] rolling without slipping on ground of normal ``n = R̂ᵀ e_z``
+    (base frame) moves its centre at ``ḋ_i = R̂ (ρ (ω + w_i) × n)`` (world) — the contact
+    point is at rest, the centre is ``ρ n`` above it — with ``ω = gyro - b̂_g`` the base's
+    and ``w_i`` the foot's rate relative to the base (base frame, [rad/s]). A known input
+    of the contact model ``ḋ_i = R u_i`` (Hartley et al. 2020): the error dynamics keep
+    their form. The same law as the stance legs' velocity rows of :func:`iekf_tick`.
+    """
+    nx, ny, nz = R[2, 0], R[2, 1], R[2, 2]
+    wx, wy, wz = gyro[0] - bg[0], gyro[1] - bg[1], gyro[2] - bg[2]
+    for i in range(4):
+        if not contact[i]:
+            continue
+        ax, ay, az = rho * (wx + w_feet[i, 0]), rho * (wy + w_feet[i, 1]), \
+            rho * (wz + w_feet[i, 2])
+        ux, uy, uz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
+        for k in range(3):
+            d[i, k] += dt * (R[k, 0] * ux + R[k, 1] * uy + R[k, 2] * uz)
+
+
+@numba.njit(**NJIT)
 def tilt_log(R: np.ndarray, Rm: np.ndarray, phi: np.ndarray) -> None:
     """``φ = Log(R Rmᵀ)``, the rotation from ``Rm`` to ``R`` in the world frame, into ``phi``.
 
@@ -121,7 +145,8 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
     (noise densities squared [unit²·s], measurement variances [m²], ``foot_height`` of a
     stance foot's sphere centre [m], the squared Mahalanobis gate of the height rows).
     ``p0..p3`` are the feet relative to the base in the base frame (``r_i``). A stance foot
-    ``i`` gives ``z = R̂ r_i - (d̂_i - p̂) = ξ_p - ξ_d_i + R̂ n`` (3 rows, Hartley et al. 2020)
+    ``i``, its sphere centre ``d̂_i`` rolled over the tick (:func:`roll_feet`), gives
+    ``z = R̂ r_i - (d̂_i - p̂) = ξ_p - ξ_d_i + R̂ n`` (3 rows, Hartley et al. 2020)
     and, while the ground is level (the angle between the measured "up" and the normal of
     the plane through the four footholds within ``level_gate`` [rad]; ``level_gate < 0``:
     always), ``z = d̂_i,z - h = (ξ_R × d̂_i)_z + ξ_d_i,z + n`` (1 row); its
@@ -171,6 +196,8 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
                 q_diag[I_D + 3 * i + k] = vf
         error_dynamics_blocks(R, v, p, d, blocks)
         propagate_covariance(P, blocks, g, dt, q_diag, par[3], R, v, p, d, W, V)
+        leg_velocities(J_world, legs, v_joints, r_feet, rdot, w_feet)
+        roll_feet(R, d, gyro, bg, w_feet, contact, par[20], dt)
         propagate_mean(R, v, p, bg, ba, gyro, f_imu, g, dt, work3)
     # is the felt ground level? (ground_kernels: the footholds' plane against gravity)
     level = par[9] > 0.0
@@ -207,7 +234,8 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
             any_row |= scalar_update(P, delta, cols, vals, 3, d[i, 2] - par[10],
                                      par[9] * scale, par[11], u)
     if par[19] > 0.0:  # stance legs' velocity, one weighted mean (all rows share h = ξ_v)
-        leg_velocities(J_world, legs, v_joints, r_feet, rdot, w_feet)
+        if not predict:
+            leg_velocities(J_world, legs, v_joints, r_feet, rdot, w_feet)
         wsum = 0.0
         for k in range(3):
             work3[k] = 0.0

@@ -37,13 +37,7 @@ def test_go1_turn_tracks_speed_and_yaw_rate_without_crabbing(go1_turn):
     assert np.all(_within(mean, (0.3, 0.0, 0.5))), mean
 
 
-@pytest.mark.parametrize("robot", [
-    "solo12",
-    pytest.param("go1", marks=pytest.mark.xfail(
-        strict=True, reason="not yet: go1 reaches 0.1795 m/s (needs 0.18) while its estimate "
-        "reads 0.20: the estimate's own sideways velocity bias (+0.02 m/s, the IMU's "
-        "attitude error), which no feedback on it sees")),
-])
+@pytest.mark.parametrize("robot", ["solo12", "go1"])
 def test_lateral_command_is_tracked(robot):
     """0.2 m/s sideways: vy within 10 %, vx and the yaw rate within 0.03."""
     res, v = run_mpc(robot=robot, duration=10.0, speed=(0.0, 0.2, 0.0))
