@@ -150,13 +150,21 @@ class OnlinePlanner:
             p_feet_world: Measured foot positions [m], ``(4, 3)``.
             contact: Sensed contact flags for the felt ground (default: the schedule's).
         """
+        p, v, a = np.empty((4, 3)), np.empty((4, 3)), np.empty((4, 3))
+        self.tick_into(t, p_feet_world, p, v, a, contact)
+        return p, v, a
+
+    def tick_into(self, t: float, p_feet_world: np.ndarray, p_out: np.ndarray,
+                  v_out: np.ndarray, a_out: np.ndarray, contact: np.ndarray | None = None
+                  ) -> None:
+        """:meth:`tick` written into ``p_out, v_out, a_out`` (``(4, 3)`` each, no allocation)."""
         cs = self.contacts
         cs.update(t)
         self.swing.update(t, cs, self.targets_world, p_feet_world)
         self.ground.observe(cs.stance if contact is None else contact, p_feet_world)
-        p = np.array(p_feet_world, float)
-        v, a = np.zeros((4, 3)), np.zeros((4, 3))
-        for leg in range(4):
-            if not cs.stance[leg]:
-                p[leg], v[leg], a[leg] = self.swing.sample(leg, t)
-        return p, v, a
+        p_out[:] = p_feet_world
+        v_out.fill(0.0)
+        a_out.fill(0.0)
+        for leg, down in enumerate(cs.stance.tolist()):
+            if not down:
+                p_out[leg], v_out[leg], a_out[leg] = self.swing.sample(leg, t)

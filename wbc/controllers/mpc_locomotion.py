@@ -160,6 +160,7 @@ class MPCLocomotionController:
         self._n_wbc = len(self.wbc.diagnostic_names)
         self._row = np.zeros(len(self.diagnostic_names))
         self._mvals = np.zeros(len(MPC_DIAGNOSTICS))
+        self._v_world = np.zeros(3)
         self.reset()
 
     @property
@@ -202,6 +203,10 @@ class MPCLocomotionController:
         self._t_last: float | None = None
         self._t_pull = -math.inf
         self._mu_now = float(self.wbc.config.mu)
+        ref = self.reference.current  # the constant targets (_write_reference)
+        ref.q[7:] = self.q0[7:]
+        ref.v[6:] = 0.0
+        ref.a[3:] = 0.0
         if self.friction is not None:
             self.friction.reset()
             self._set_mu(self._mu_now)
@@ -229,7 +234,7 @@ class MPCLocomotionController:
             self._switched = False
         self._write_reference(t)
         stance = self.contacts.stance
-        if self.config.replan_on_contact_switch and not np.array_equal(stance, self._stance):
+        if self.config.replan_on_contact_switch and (stance != self._stance).any():
             # a foot touched down or lifted off: the plan's first forces assumed the old
             # stance set (for up to a replan period); replan on the next tick
             self._switched = True
@@ -363,27 +368,34 @@ class MPCLocomotionController:
         x_ref[:, 9:11] += b
 
     def _write_reference(self, t: float) -> None:
-        """The WBC's targets of this tick: base plan, swing feet, MPC forces."""
-        s, ref = self.wbc.state, self.reference.current
+        """The WBC's targets of this tick: base plan, swing feet, MPC forces.
+
+        The plan's state interpolated at ``t``, ``x = x_k + u (x_{k+1} − x_k)``; with
+        ``R = R(Θ)``, ``c = R c_b``: ``p_base = p − c``, ``v_b = Rᵀ (v − ω × c)``,
+        ``ω_b = Rᵀ ω`` and the feed-forward ``v̇_b = Rᵀ p̈ − ω_b × v_b`` (the plan's CoM
+        acceleration ``p̈``; Pinocchio's base acceleration in the base frame). The joint
+        targets (``q0``'s joints, zero velocity) and the zero angular feed-forward are
+        constants of the buffer (written by :meth:`reset`).
+        """
+        ref = self.reference.current
         dt = self.mpc_settings.dt
         k_f = min(int(max(t - self._t_plan, 0.0) / dt), len(self._plan_forces) - 1)
         u = min(max((t - self._t_plan) / dt - k_f, 0.0), 1.0)
         x = self._plan_states[k_f] + u * self._plan_steps[k_f]
-        R = pin.rpy.rpyToMatrix(float(x[0]), float(x[1]), float(x[2]))
-        c_world = R @ self.body.com_in_base
-        omega = x[6:9]
-        v_base_world = x[9:12] - cross3(omega, c_world)
-        ref.q[:3] = x[3:6] - c_world
-        ref.q[3:7] = pin.Quaternion(R).coeffs()
-        ref.q[7:] = self.q0[7:]
-        ref.v[:3] = R.T @ v_base_world
-        ref.v[3:6] = R.T @ omega
-        ref.v[6:] = 0.0
-        # feed-forward: the plan's CoM acceleration p̈ (Pinocchio's base acceleration in
-        # the base frame: v̇_b = Rᵀ p̈ − ω_b × v_b)
-        ref.a[:3] = R.T @ self._plan_acc_world[k_f] - cross3(ref.v[3:6], ref.v[:3])
-        ref.a[3:] = 0.0
-        ref.p_feet[:], ref.v_feet[:], ref.a_feet[:] = self.planner.tick(t, s.p_feet)
+        roll, pitch, yaw, px, py, pz, w0, w1, w2, vx, vy, vz = x.tolist()
+        R = pin.rpy.rpyToMatrix(roll, pitch, yaw)
+        RT = R.T
+        c0, c1, c2 = (R @ self.body.com_in_base).tolist()
+        q, v = ref.q, ref.v
+        q[0], q[1], q[2] = px - c0, py - c1, pz - c2
+        q[3:7] = pin.Quaternion(R).coeffs()
+        vw = self._v_world  # v − ω × c, world frame
+        vw[0], vw[1], vw[2] = vx - (w1 * c2 - w2 * c1), vy - (w2 * c0 - w0 * c2), \
+            vz - (w0 * c1 - w1 * c0)
+        v[:3] = RT @ vw
+        v[3:6] = RT @ x[6:9]
+        ref.a[:3] = RT @ self._plan_acc_world[k_f] - cross3(v[3:6], v[:3])
+        self.planner.tick_into(t, self.wbc.state.p_feet, ref.p_feet, ref.v_feet, ref.a_feet)
         stance = self.contacts.stance
         ref.f_feet[:] = self._forces
         ref.f_feet[~stance] = 0.0
