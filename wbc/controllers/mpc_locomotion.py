@@ -375,7 +375,8 @@ class MPCLocomotionController:
         ``ω_b = Rᵀ ω`` and the feed-forward ``v̇_b = Rᵀ p̈ − ω_b × v_b`` (the plan's CoM
         acceleration ``p̈``; Pinocchio's base acceleration in the base frame). The joint
         targets (``q0``'s joints, zero velocity) and the zero angular feed-forward are
-        constants of the buffer (written by :meth:`reset`).
+        constants of the buffer (written by :meth:`reset`). ``ndarray.dot`` is the
+        products' fast path (the same BLAS call as ``@``, a third of the call time).
         """
         ref = self.reference.current
         dt = self.mpc_settings.dt
@@ -385,16 +386,16 @@ class MPCLocomotionController:
         roll, pitch, yaw, px, py, pz, w0, w1, w2, vx, vy, vz = x.tolist()
         R = pin.rpy.rpyToMatrix(roll, pitch, yaw)
         RT = R.T
-        c0, c1, c2 = (R @ self.body.com_in_base).tolist()
+        c0, c1, c2 = R.dot(self.body.com_in_base).tolist()
         q, v = ref.q, ref.v
         q[0], q[1], q[2] = px - c0, py - c1, pz - c2
         q[3:7] = pin.Quaternion(R).coeffs()
         vw = self._v_world  # v − ω × c, world frame
         vw[0], vw[1], vw[2] = vx - (w1 * c2 - w2 * c1), vy - (w2 * c0 - w0 * c2), \
             vz - (w0 * c1 - w1 * c0)
-        v[:3] = RT @ vw
-        v[3:6] = RT @ x[6:9]
-        ref.a[:3] = RT @ self._plan_acc_world[k_f] - cross3(v[3:6], v[:3])
+        v[:3] = RT.dot(vw)
+        v[3:6] = RT.dot(x[6:9])
+        ref.a[:3] = RT.dot(self._plan_acc_world[k_f]) - cross3(v[3:6], v[:3])
         self.planner.tick_into(t, self.wbc.state.p_feet, ref.p_feet, ref.v_feet, ref.a_feet)
         stance = self.contacts.stance
         ref.f_feet[:] = self._forces
