@@ -118,3 +118,27 @@ def test_horizon_plans_are_consistent(walk):
         if plan.command.yaw_rate == 0.0:  # a straight command: one velocity all along
             np.testing.assert_allclose(plan.x_ref[:, 9:11] - plan.x_ref[0, 9:11], 0.0,
                                        atol=1e-12)
+
+
+def test_tick_into_writes_what_tick_returns():
+    """Two planners on one walk: ``tick_into``'s buffers equal ``tick``'s arrays, bit for bit."""
+    robot = models.load("solo12")
+    text = "0:0,0,0:stand;0.2:0.3,0,0:trot"
+    a, b = (OnlinePlanner(robot, CommandSchedule.parse(text, max_speed=SpeedLimit(robot)))
+            for _ in range(2))
+    p_feet = a.targets_world.copy()
+    x = np.zeros(12)
+    x[3:6] = robot.q_nominal[:3] + a.com_in_base
+    bufs = np.full((3, 4, 3), np.nan)
+    swung = 0
+    for k in range(1200):
+        t = k * TICK
+        if k % MPC_EVERY == 0:
+            a.mpc_cycle(t, x, p_feet, 0.02, 16)
+            b.mpc_cycle(t, x, p_feet, 0.02, 16)
+        p, v, acc = a.tick(t, p_feet)
+        b.tick_into(t, p_feet, bufs[0], bufs[1], bufs[2])
+        assert np.array_equal(bufs, np.stack([p, v, acc]))
+        swung += int((~a.scheduler.stance).sum())
+        p_feet = p
+    assert swung > 1000  # the walk swung feet (the swing samples were compared)
