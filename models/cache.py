@@ -12,8 +12,8 @@ another module does (a stale kernel then runs with the old value, silently). So 
 directory is ``<cache_root>/numba/<digest>``, where the digest hashes the text of every
 package module that mentions numba and of every package module those import, transitively
 (:func:`kernel_source_digest`): an upgrade or an edit of any of them starts a new cache; an
-edit elsewhere (the command line, the docs) keeps it. Older digests beyond the newest
-``KEEP_CACHES`` are removed.
+edit elsewhere (the command line, the docs) keeps it. Digests beyond the newest
+``KEEP_CACHES`` are removed once unused for ``PRUNE_AGE_S``.
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ import hashlib
 import os
 import re
 import shutil
+import time
 from pathlib import Path
 
 #: The environment variable numba reads its cache directory from (at its import).
@@ -40,8 +41,11 @@ def cache_root() -> Path:
 #: The folders installed as ``quadwbc.<name>`` (siblings in a checkout and in site-packages).
 PACKAGES = ("models", "trajopt", "wbc", "sim")
 
-#: How many source digests' caches to keep under ``<cache_root>/numba``.
+#: How many source digests' caches to keep under ``<cache_root>/numba`` at least.
 KEEP_CACHES = 3
+
+#: A cache used within this many seconds is never removed (other checkouts in use).
+PRUNE_AGE_S = 86400.0
 
 _IMPORT = re.compile(r"^\s*(?:from\s+quadwbc\.([\w.]+)\s+import\s+(\([^)]*\)|[^\n]*)"
                      r"|import\s+quadwbc\.([\w.]+))", re.MULTILINE)
@@ -95,9 +99,10 @@ _DIGEST_NAME = re.compile(r"[0-9a-f]{16}")
 
 
 def _prune(parent: Path, keep: Path) -> None:
-    """Remove all but the ``KEEP_CACHES`` newest digest folders under ``parent`` (best effort).
+    """Remove digest folders under ``parent`` beyond the ``KEEP_CACHES`` newest (best effort).
 
-    Only folders named like a digest are touched; anything else there is left alone.
+    Only folders named like a digest and untouched for ``PRUNE_AGE_S`` are removed (several
+    checkouts in use at once each keep theirs); anything else there is left alone.
     """
     try:
         dirs = sorted((d for d in parent.iterdir()
@@ -105,8 +110,13 @@ def _prune(parent: Path, keep: Path) -> None:
                       key=lambda d: d.stat().st_mtime, reverse=True)
     except OSError:
         return
+    now = time.time()
     for d in dirs[KEEP_CACHES - 1:]:
-        shutil.rmtree(d, ignore_errors=True)
+        try:
+            if now - d.stat().st_mtime > PRUNE_AGE_S:
+                shutil.rmtree(d, ignore_errors=True)
+        except OSError:
+            pass
 
 
 def _stat_key(root: Path) -> str:

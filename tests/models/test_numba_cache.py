@@ -80,13 +80,18 @@ def test_the_digest_follows_what_kernels_import_and_nothing_else(tmp_path, edit,
     assert (cache.kernel_source_digest(tmp_path) != before) is changes
 
 
-def test_pruning_keeps_the_newest_digests_and_leaves_other_folders(tmp_path):
+def test_pruning_keeps_the_newest_and_recent_digests_and_leaves_other_folders(tmp_path):
+    old = time.time() - 2 * cache.PRUNE_AGE_S
     dirs = [tmp_path / f"{i:016x}" for i in range(6)]
     for i, d in enumerate(dirs):
         d.mkdir()
-        os.utime(d, (time.time() - 100 + i, time.time() - 100 + i))
+        os.utime(d, (old + i, old + i))
+    recent = tmp_path / "00000000000000aa"  # older digest, but used within PRUNE_AGE_S: kept
+    recent.mkdir()
+    os.utime(recent, (time.time() - 60, time.time() - 60))
     (tmp_path / "kernels_0fb58a").mkdir()  # numba's own layout of an older quadwbc: kept
     keep = tmp_path / "ffffffffffffffff"
     cache._prune(tmp_path, keep)
     left = sorted(p.name for p in tmp_path.iterdir())
-    assert left == sorted(["kernels_0fb58a", *[d.name for d in dirs[-(cache.KEEP_CACHES - 1):]]])
+    kept_old = [d.name for d in dirs[-(cache.KEEP_CACHES - 2):]]  # recent is the newest
+    assert left == sorted(["kernels_0fb58a", recent.name, *kept_old])
