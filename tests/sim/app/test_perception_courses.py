@@ -5,12 +5,15 @@ Each run is a ``quad sim --controller mpc --scan [--perception]`` scenario (solo
 all runs are made once, in the module's fixture. The stones course is
 the default ``stones`` for solo12 (12 cm stones over 10 cm pits 0.4 m deep) and
 ``sim.terrain.courses.stones_for`` for go1 (a third larger); the trot strides one stone per
-period (solo12 0.33 m/s, go1 0.44 m/s). The estimate is the invariant EKF's (``--estimator
-iekf``): on the linear filter's the odometry drifts about 1 cm/s forward, so the platform
-edge mapped 1–2 s earlier lies that much off under the hind feet (a hind foot fell into
-the first pit). The stairs (5 steps of 5 cm by 30 cm) run on the true state: the IEKF's
-attitude assumes level ground and the linear filter's height jumped 2 cm at the first
-riser, so there the estimate, not the map, is what fails.
+period (solo12 0.33 m/s, go1 0.44 m/s). The stones run on the default estimate (the
+invariant EKF's): on the linear filter's (``--estimator kf``) the odometry drifts about
+1 cm/s forward, so the platform edge mapped 1–2 s earlier lies that much off under the
+hind feet (a hind foot fell into the first pit). The stairs (5 steps of 5 cm by 30 cm)
+run on the estimate too: up the flight the feet's plane is tilted, so the filter's
+flat-ground rows are off (attitude from the IMU's AHRS); on the top tread they come back,
+and held the feet at the start's level they pulled the estimated base 3.3 cm down in
+0.25 s and the robot fell at 8.6 s: with perception the controller gives the filter the
+mapped tread's height under the stance feet (``MappedGround.ground_under``).
 """
 
 from __future__ import annotations
@@ -22,13 +25,13 @@ from mpc_runs import run_mpc
 
 from quadwbc import models, sim
 from quadwbc.models.kinematics import foot_positions
-from quadwbc.sim.app.options import TRUTH_STATE, ScenarioOptions
+from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.sim.app.scenario import run_scenario
 from quadwbc.sim.terrain.courses import stones_for
 
 ROBOTS = ("solo12", "go1")
 STAIRS = {"terrain": "stairs", "speed": (0.3, 0.0, 0.0), "duration": 9.0, "scan": True,
-          "robot": "solo12", **TRUTH_STATE}
+          "robot": "solo12"}
 
 
 def _feet_z_min(res) -> float:
@@ -47,7 +50,7 @@ def stones(robot: str) -> dict:
         f"depth={t.depth!r},n_stones={t.n_stones}")
     v = round(1.5 * (t.stone_length + t.gap), 2)
     return {"terrain": spec, "speed": (v, 0.0, 0.0), "duration": 10.0, "scan": True,
-            "estimator": "iekf", "robot": robot}
+            "robot": robot}
 
 
 @pytest.fixture(scope="module")
@@ -68,10 +71,10 @@ def test_perception_crosses_the_stepping_stones(runs, robot):
     """Run to the end without a fall by ``sim.FALL`` (the base below half its standing
     height, or tilted past 60°, for 0.1 s), no foot in a pit, all four feet beyond.
 
-    Not yet robust: solo12's base sagged to 0.10 m above the stones (0.44 of its standing
-    height) for about 0.1 s at 5.3 s, as its front feet reached the last stone with a
-    0.6 m/s lateral lurch, and recovered; a check at every logged tick without the hold
-    (``mpc_runs.run_mpc``) calls that a fall.
+    With the slope-safe invariant EKF and the reduced DAQP whole-body QP, the lowest base
+    over the stones is 0.20 m for solo12 (0.85 of its standing height, at 7.1 s) and
+    0.26 m for go1 (0.94, at 7.1 s): the earlier 0.1 s sag of solo12 to 0.10 m (0.44) at
+    the last stone is gone. Both still drift sideways (solo12's feet end 0.1–0.4 m left).
     """
     res = runs[f"stones {robot}"]
     assert res.log.stop_reason == "completed", res.log.stop_reason
