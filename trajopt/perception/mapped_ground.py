@@ -165,18 +165,6 @@ class MappedGround(FeltGround):
             return z + self.foot_radius
         return super().foothold_height(x, y)
 
-    def ground_under(self, p_feet_world: np.ndarray, stance: np.ndarray) -> float:
-        """The median mapped ground under the stance feet [m]; NaN where none is mapped.
-
-        ``median_i h(x_i, y_i)`` over the legs ``i`` in ``stance`` whose cell is known:
-        the tread a state estimator's flat-ground rows should hold those feet on (the map
-        lives in the estimate's frame, so on a raised tread that is its height, not 0).
-        """
-        z = [self.score.ground_height(float(p[0]), float(p[1]))
-             for p, s in zip(np.asarray(p_feet_world, float), stance) if s]
-        z = [h for h in z if math.isfinite(h)]
-        return float(np.median(z)) if z else math.nan
-
     def choose_foothold(self, x: float, y: float) -> np.ndarray | None:
         """The foot's position [m], ``(3,)``, on the best safe cell about ``(x, y)``.
 

@@ -261,11 +261,6 @@ class MPCLocomotionController:
             self._t_scan = scan.t
             p, R = self._poses.nearest(scan.t)
             self.planner.ground.integrate_scan(scan, p, R)
-        est = self.estimator  # its flat-ground rows: the mapped tread, not the start's level
-        if est is not None and hasattr(est, "set_ground_height") and est.ground_level:
-            z = self.planner.ground.ground_under(est.footholds, self.contacts.stance)
-            if math.isfinite(z):
-                est.set_ground_height(z)
 
     def _estimate_friction(self, t: float) -> None:
         """Slip detection on the loaded stance feet; a lower μ for the MPC and the WBC.

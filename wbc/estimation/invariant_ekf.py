@@ -138,14 +138,6 @@ class InvariantEKFEstimator:
         self._buf[:] = 0.0
         self.R[:] = np.eye(3)
         self.contact[:] = False
-        self.set_ground_height(self.settings.ground_height)
-
-    def set_ground_height(self, z_m: float) -> None:
-        """Set the level ground's height ``z_m`` [m] the flat-ground rows hold feet on.
-
-        ``settings.ground_height`` after a reset; a mapped tread's off the start's level.
-        """
-        self._par[IEKF_PARAMS.index("foot_height")] = float(z_m) + self.robot.foot_radius
 
     def _check_readings(self, readings: models.SensorReadings) -> None:
         """Each array the compiled tick reads is float64 of its shape (checked once)."""

@@ -65,15 +65,3 @@ def test_a_gap_moves_the_foothold_and_the_blind_planner_does_not_see_it():
         assert np.array_equal(seen[~near, :2], nominal[~near, :2])
         moved |= near.any()
     assert moved
-
-
-def test_ground_under_is_the_median_mapped_ground_under_the_stance_feet(sloped):
-    """On ``h = 0.1 x``: feet at x = 0, 0.1, 0.2 (stance) and 0.3 (swing) -> h(0.1) = 0.01;
-    a stance foot off the map is left out; none mapped: NaN."""
-    g = sloped[1].ground
-    p = np.array([[0.0, 0.05, 0.3], [0.1, -0.05, 0.3], [0.2, 0.05, 0.3], [0.3, 0.0, 0.3]])
-    assert g.ground_under(p, [True, True, True, False]) == pytest.approx(0.01, abs=1e-6)
-    far = p.copy()
-    far[2, 0] = 50.0
-    assert g.ground_under(far, [True, True, True, False]) == pytest.approx(0.005, abs=1e-6)
-    assert math.isnan(g.ground_under(far[[2]], [True]))
