@@ -42,6 +42,7 @@ from quadwbc.sim.errors import (
     UnknownName,
 )
 from quadwbc.sim.fused import evaluate as fused_evaluate
+from quadwbc.sim.fused_step import FusedEulerStep
 from quadwbc.sim.integrators import INTEGRATORS, STEPPERS
 from quadwbc.sim.joint_friction import JointFriction
 from quadwbc.sim.rigid import RigidContact, RigidContactSettings, check_contact_model
@@ -188,6 +189,16 @@ class Simulator(SimulatorViews):
         self._stepper = STEPPERS[self.integrator](self.model, self.physics_dt, evaluate,
                                                   self.contact.advance)
         self._kargs = self._kernel_args(self._q, self._v, COMMIT_IN_PLACE) if fused else None
+        self._fused_step = None  # Euler on a tree with the ideal drive: sim.fused_step
+        if fused and self.integrator == "euler" and self._tree and self._ideal_drive:
+            dyn, con = self.dynamics, self.contact
+            self._fused_step = FusedEulerStep(
+                self.model, dyn.data, dyn.foot_views, (self._q, self._v, dyn.support, con.fa,
+                con.ba, self._sc, self._tg, self._ta, self._gen, self.joint_friction.arena),
+                self._friction, self.physics_dt,
+                None if self._flat else lambda: con.query_terrain(self.terrain, *dyn.foot_views))
+            self._fused_step.set_command(self._cmd)
+            self._step_once = self._step_fused
         if self._flat:  # queried once: the same everywhere, or unused by a solid
             self.terrain.query(np.zeros((len(self.tick_contact), 2)), self.contact.h,
                                self.contact.normal)
@@ -351,6 +362,14 @@ class Simulator(SimulatorViews):
         self._step_once()
         self._t = self._t0 + self.n_steps * self.physics_dt
 
+    def _step_fused(self) -> None:
+        """:meth:`_step_once` by ``sim.fused_step`` (the same equations; none for pushes)."""
+        if self.external_force is None:
+            self._a_last = self._fused_step()
+            self.n_steps += 1
+        else:
+            Simulator._step_once(self)
+
     def _step_once(self) -> None:
         q, v = self._q, self._v
         self._stepper.step(q, v)
@@ -375,6 +394,8 @@ class Simulator(SimulatorViews):
         self._last_cmd = cmd if isinstance(cmd, Command) else None
         if self._kargs is not None:
             self._kargs = self._kernel_args(self._q, self._v, COMMIT_IN_PLACE)
+        if self._fused_step is not None:
+            self._fused_step.set_command(self._cmd)
 
     def advance(self, n: int = 1) -> None:
         """``n`` physics steps under the held command (no re-validation).
@@ -411,28 +432,3 @@ class Simulator(SimulatorViews):
         P = self.dynamics.update(self._q)
         self.contact.geometry(P, self.terrain)
         return float(ke + pe + self.contact.potential_energy())
-
-    def contact_statistics(self) -> dict | None:
-        """The rigid contact's solver totals (``sim.rigid.SolverStatistics``); None: penalty."""
-        return None if self.rigid is None else self.rigid.statistics.describe()
-
-    def describe(self) -> dict:
-        """JSON-able description (for log metadata; rigid contact adds its settings)."""
-        out = {
-            "robot": self.robot.name,
-            "terrain": self.terrain.describe(),
-            "surfaces": [
-                {"name": s.name, "K": s.K, "B": s.B, "m": s.m, "K_t": s.K_t, "B_t": s.B_t,
-                 "mu": s.mu} for s in self.surfaces
-            ],
-            "physics_dt": self.physics_dt,
-            "integrator": self.integrator,
-            "actuator": self.actuator.describe(),
-            "joint_friction": self.joint_friction.describe() if self._friction else None,
-            "seed": self.seed,
-            "stability_dt": self.stability_dt,
-        }
-        if self.rigid is not None:
-            out["contact"] = "rigid"
-            out["rigid_contact"] = self.rigid.settings.describe()
-        return out

@@ -1,4 +1,4 @@
-"""Read-only views of the simulator's buffers (for the run loop and the sensors)."""
+"""Read-only views of the simulator's buffers (run loop, sensors) and its description."""
 
 from __future__ import annotations
 
@@ -21,13 +21,15 @@ class SimulatorViews:
 
     The views (no copy, they follow the state) are for the run loop and the sensors;
     ``_views`` holds ``(q, v, contact force, contact flags)`` made by
-    :func:`readonly_view`, ``_a_last`` the last acceleration.
+    :func:`readonly_view`, ``_a_last`` the last acceleration; :meth:`describe` is the
+    JSON-able description the logs record.
     """
 
     _views: tuple
     _a_last: np.ndarray
     _tau_applied: np.ndarray
     contact: Any  # the ContactModel (its force and flag arrays)
+    rigid: Any  # the RigidContact, or None (penalty contact)
 
     @property
     def contact_forces(self) -> np.ndarray:
@@ -85,3 +87,28 @@ class SimulatorViews:
         view = self._a_last.view()
         view.flags.writeable = False
         return view
+
+    def contact_statistics(self) -> dict | None:
+        """The rigid contact's solver totals (``sim.rigid.SolverStatistics``); None: penalty."""
+        return None if self.rigid is None else self.rigid.statistics.describe()
+
+    def describe(self) -> dict:
+        """JSON-able description (for log metadata; rigid contact adds its settings)."""
+        out = {
+            "robot": self.robot.name,
+            "terrain": self.terrain.describe(),
+            "surfaces": [
+                {"name": s.name, "K": s.K, "B": s.B, "m": s.m, "K_t": s.K_t, "B_t": s.B_t,
+                 "mu": s.mu} for s in self.surfaces
+            ],
+            "physics_dt": self.physics_dt,
+            "integrator": self.integrator,
+            "actuator": self.actuator.describe(),
+            "joint_friction": self.joint_friction.describe() if self._friction else None,
+            "seed": self.seed,
+            "stability_dt": self.stability_dt,
+        }
+        if self.rigid is not None:
+            out["contact"] = "rigid"
+            out["rigid_contact"] = self.rigid.settings.describe()
+        return out
