@@ -56,13 +56,22 @@ def evaluate(p0, p1, p2, p3, J, q, v, sup, fa, ba, sc, tg, ta, gen, tau_ff, q_de
         if d > 0.0:
             add_point_force(J, sup, i, cx, cy, cz, Fx, Fy, Fz, gen)
     if sc[2] != 0.0:
-        saturate = sc[3] != 0.0
-        commit = mode != STAGE
-        row = 0 if commit else 1
-        for j in range(ta.shape[1]):
-            t = drive_torque(tau_ff[j], kp[j], q_des[j], q[7 + j], kd[j], v_des[j], v[6 + j],
-                             ta[2, j], saturate)
-            ta[row, j] = t
-            if commit:
-                ta[3, j] += t
-            gen[6 + j] += t
+        add_drive_torques(q, v, ta, gen, tau_ff, q_des, v_des, kp, kd, sc[3] != 0.0,
+                          mode != STAGE)
+
+
+@njit(cache=True, nogil=True)
+def add_drive_torques(q, v, ta, gen, tau_ff, q_des, v_des, kp, kd, saturate, commit
+                      ):  # pragma: no cover - compiled
+    """``sim.actuators.drive_torque`` of every joint, added to ``gen[6:]``.
+
+    Written into ``ta[0]`` and summed into ``ta[3]`` when ``commit``, else into ``ta[1]``.
+    """
+    row = 0 if commit else 1
+    for j in range(ta.shape[1]):
+        t = drive_torque(tau_ff[j], kp[j], q_des[j], q[7 + j], kd[j], v_des[j], v[6 + j],
+                         ta[2, j], saturate)
+        ta[row, j] = t
+        if commit:
+            ta[3, j] += t
+        gen[6 + j] += t

@@ -190,13 +190,16 @@ class Simulator(SimulatorViews):
                                                   self.contact.advance)
         self._kargs = self._kernel_args(self._q, self._v, COMMIT_IN_PLACE) if fused else None
         self._fused_step = None  # Euler on a tree with the ideal drive: sim.fused_step
-        if fused and self.integrator == "euler" and self._tree and self._ideal_drive:
+        if (fused or self.rigid is not None and tree_feet) and self.integrator == "euler" \
+                and self._tree and self._ideal_drive:
             dyn, con = self.dynamics, self.contact
             self._fused_step = FusedEulerStep(
-                self.model, dyn.data, dyn.foot_views, (self._q, self._v, dyn.support, con.fa,
-                con.ba, self._sc, self._tg, self._ta, self._gen, self.joint_friction.arena),
+                self.model, dyn.data, dyn.foot_views, self.robot.foot_frame_ids,
+                (self._q, self._v, dyn.support, con.fa, con.ba, self._sc, self._tg, self._ta,
+                 self._gen, self.joint_friction.arena),
                 self._friction, self.physics_dt,
-                None if self._flat else lambda: con.query_terrain(self.terrain, *dyn.foot_views))
+                None if self._flat else lambda: con.query_terrain(self.terrain, *dyn.foot_views),
+                self.rigid, con)
             self._fused_step.set_command(self._cmd)
             self._step_once = self._step_fused
         if self._flat:  # queried once: the same everywhere, or unused by a solid

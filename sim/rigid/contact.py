@@ -33,13 +33,8 @@ import pinocchio as pin
 
 from quadwbc.models import Robot
 from quadwbc.sim.rigid.closures import add_closure_drift, closure_constraint_models, closure_gaps
-from quadwbc.sim.rigid.frames import write_frames
-from quadwbc.sim.rigid.kernels import (
-    cone_violation,
-    contact_outputs,
-    free_velocity_rhs,
-    impulse_force,
-)
+from quadwbc.sim.rigid.frames import frames_table, write_frames_table
+from quadwbc.sim.rigid.kernels import contact_outputs, free_velocity_rhs, impulse_step
 from quadwbc.sim.rigid.settings import RigidContactSettings
 from quadwbc.sim.rigid.statistics import SolverStatistics
 
@@ -82,7 +77,7 @@ class RigidContact:
         for cm in self.constraint_models:
             self.constraint_datas.append(cm.createData())
         # references into the vector's models (valid while it is not resized) and numpy
-        # views of their placements, written by frames.write_frames
+        # views of their placements, written by frames.write_frames_table
         self._points = [self.constraint_models[i].extract() for i in range(n)]
         pl1 = [p.joint1_placement for p in self._points]
         pl2 = [p.joint2_placement for p in self._points]
@@ -90,6 +85,9 @@ class RigidContact:
                        tuple(p.rotation for p in pl2), tuple(p.translation for p in pl2))
         self._joint_views = (tuple(data.oMi[j].rotation for j in joints),
                              tuple(data.oMi[j].translation for j in joints))
+        #: Contact rotations ``R_c = [t1 t2 n]`` of the last step, ``(4, 3, 3)``.
+        self.rotations = np.zeros((n, 3, 3))
+        self._frames = frames_table(*self._joint_views, *self._views, self.rotations)
         self._pairs = [(self.constraint_models[i], self.constraint_datas[i])
                        for i in range(len(self.constraint_models))]
         self._closure_datas = [self.constraint_datas[i] for i in range(n, n + self.n_closures)]
@@ -116,8 +114,6 @@ class RigidContact:
         ss.absolute_feasibility_tol = ss.absolute_complementarity_tol = s.tolerance_m_per_s
         ss.relative_feasibility_tol = ss.relative_complementarity_tol = s.relative_tolerance
         ss.solve_ncp = s.formulation == "ncp"
-        #: Contact rotations ``R_c = [t1 t2 n]`` of the last step, ``(4, 3, 3)``.
-        self.rotations = np.zeros((n, 3, 3))
         #: Contact-frame impulses of the last step [N s], ``(4, 3)`` (t1, t2, n).
         self._flat = np.zeros(rows)
         self.impulses = self._flat[:3 * n].reshape(n, 3)
@@ -160,9 +156,9 @@ class RigidContact:
             step's contact impulses and frames.
         """
         m, d, dt, s = self.model, self.data, self.dt, self.settings
-        write_frames(normals, points, *self._joint_views, *self._views, self.rotations)
-        self.set_friction(mu)
-        a_free = pin.aba(m, d, q, v, tau)
+        if write_frames_table(normals, points, self._frames.table, mu, self._mu):
+            self.set_friction(mu)
+        pin.aba(m, d, q, v, tau)  # the free acceleration, in data.ddq
         pin.crba(m, d, q, pin.Convention.WORLD)  # also the joint placements data.oMi
         cms, cds = self.constraint_models, self.constraint_datas
         for cm, cd in self._pairs:  # the constraint frames in the world (data.oMc1/2)
@@ -170,7 +166,7 @@ class RigidContact:
         self.chol.compute(m, d, cms, cds, self._reg)
         J = pin.getConstraintsJacobian(m, d, cms, cds)
         g = self._g
-        free_velocity_rhs(J, v, a_free, delta, s.erp, dt, self._v_free, g)
+        free_velocity_rhs(J, v, d.ddq, delta, s.erp, dt, self._v_free, g)
         if self.n_closures:
             gap = closure_gaps(self._closure_datas, self.closure_gaps)
             add_closure_drift(g, self.closure_gaps, s.erp, dt, 3 * self.n)
@@ -182,10 +178,9 @@ class RigidContact:
         if self._compliant:
             delassus.updateCompliance(self._compliance)
         self.solver.solve(delassus, g, cms, cds, self._solver_settings, res)
-        self._flat[:] = res.retrieveConstraintImpulses()  # also self.impulses (a view)
-        self.statistics.record(bool(res.converged), int(res.iterations),
-                               cone_violation(self.impulses, self._mu))
-        impulse_force(J, self._flat, tau, dt, self._tau)
+        violation = impulse_step(res.retrieveConstraintImpulses(), J, tau, dt, self._flat,
+                                 self._mu, self._tau)  # also self.impulses (a view)
+        self.statistics.record(bool(res.converged), int(res.iterations), violation)
         return pin.aba(m, d, q, v, self._tau)
 
     def step(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact) -> np.ndarray:

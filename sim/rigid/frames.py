@@ -12,14 +12,24 @@ cone ``CoulombFrictionCone(mu)`` is about the third axis, the normal.
 
 :func:`write_frames` writes the eight placements of the four feet in place, through numpy
 views of the models' ``SE3`` members (one compiled call; each Python property access costs
-microseconds).
+microseconds); :func:`write_frames_table` does the same with the arrays passed by
+address (``sim.address_table``: one table instead of twenty-five dispatched arrays) and
+says whether a foot's friction coefficient changed.
 """
 
 from __future__ import annotations
 
 import math
 
-from numba import njit
+import numpy as np
+from numba import carray, njit
+
+from quadwbc.sim.address_table import ArrayTable, mat_f, vec, voidptr
+
+#: The table rows of :func:`write_frames_table`: joint rotations 0-3, joint positions 4-7,
+#: frame-1 rotations 8-11 and positions 12-15, frame-2 rotations 16-19 and positions
+#: 20-23, the contact rotations ``(4, 3, 3)``.
+ROW_ROTATIONS = 24
 
 
 @njit(cache=True, nogil=True)
@@ -72,3 +82,32 @@ def write_frames(n, c, joint_R, joint_p, R1, p1, R2, p2, R_out):  # pragma: no c
     _write_one(n, c, joint_R[1], joint_p[1], R1[1], p1[1], R2[1], p2[1], R_out, 1)
     _write_one(n, c, joint_R[2], joint_p[2], R1[2], p1[2], R2[2], p2[2], R_out, 2)
     _write_one(n, c, joint_R[3], joint_p[3], R1[3], p1[3], R2[3], p2[3], R_out, 3)
+
+
+def frames_table(joint_R, joint_p, R1, p1, R2, p2, R_out) -> ArrayTable:
+    """The :func:`write_frames_table` table of :func:`write_frames`' arrays (four each)."""
+    t = ArrayTable(ROW_ROTATIONS + 1)
+    for k, group in enumerate((joint_R, joint_p, R1, p1, R2, p2)):
+        for i, a in enumerate(group):
+            t.set(4 * k + i, a, "F" if a.ndim == 2 else "C")
+    t.set(ROW_ROTATIONS, R_out.reshape(-1, 3))
+    return t
+
+
+@njit(cache=True, nogil=True)
+def write_frames_table(n, c, tab, mu, mu_held):  # pragma: no cover - compiled
+    """:func:`write_frames` on the arrays of ``tab`` (:func:`frames_table`).
+
+    Returns:
+        Whether any foot's ``mu`` differs from ``mu_held`` (the coefficients its
+        constraint models carry), so that only then are they set.
+    """
+    R_out = carray(voidptr(tab[ROW_ROTATIONS, 0]), (4, 3, 3), np.float64)
+    for i in range(4):
+        _write_one(n, c, mat_f(tab, i), vec(tab, 4 + i), mat_f(tab, 8 + i), vec(tab, 12 + i),
+                   mat_f(tab, 16 + i), vec(tab, 20 + i), R_out, i)
+    changed = False
+    for i in range(mu.shape[0]):
+        if mu[i] != mu_held[i]:
+            changed = True
+    return changed

@@ -7,6 +7,8 @@
 * :func:`cone_violation`: how far impulses lie outside their exact Coulomb cones [N s];
 * :func:`impulse_force`: the generalized force ``tau + J^T lambda / dt`` that turns ABA's
   free acceleration into the post-impulse one, ``(v+ - v) / dt``;
+* :func:`impulse_step`: the solve's impulses adopted (the next warm start), their cone
+  violation and :func:`impulse_force`, in one call;
 * :func:`contact_outputs`: the step's mean forces on the robot ``F = R_c lambda / dt`` [N]
   (world), the contact flags (``lambda_n > 0``) and the tick accumulators.
 
@@ -75,3 +77,17 @@ def contact_outputs(R, lam, dt, force, force_sum, active, any_contact):  # pragm
             force_sum[i, a] += f
         active[i] = lam[i, 2] > 0.0
         any_contact[i] = any_contact[i] or active[i]
+
+
+@njit(cache=True, nogil=True)
+def impulse_step(lam, J, tau, dt, flat, mu, out):  # pragma: no cover - compiled
+    """``flat = lambda``; ``out = tau + J^T lambda / dt``; return the feet's cone violation.
+
+    ``flat`` holds the feet's impulses first (``(k, 3)`` rows t1, t2, n, ``k = mu.size``),
+    then any closure rows.
+    """
+    for r in range(flat.shape[0]):
+        flat[r] = lam[r]
+    impulse_force(J, flat, tau, dt, out)
+    k = mu.shape[0]
+    return cone_violation(flat[:3 * k].reshape(k, 3), mu)
