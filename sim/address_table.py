@@ -9,13 +9,15 @@ inside compiled code (:func:`vec`, :func:`mat`, :func:`mat_f`, :func:`mat_int`,
 :func:`mat_bool`: ``numba.carray`` / ``farray`` on the address).
 
 A table holds raw addresses: it is valid while the arrays it names are alive and not
-reallocated; :class:`ArrayTable` keeps a reference to each.
+reallocated; :class:`ArrayTable` keeps a reference to each. :func:`entry_point` skips the
+dispatcher's type resolution too (about half of a one-argument call's cost), for a kernel
+always called with arguments of one type.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from numba import carray, farray, njit, types
+from numba import carray, farray, njit, typeof, types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
@@ -29,6 +31,16 @@ def voidptr(typingctx, address):  # pragma: no cover - compiled
         return builder.inttoptr(args[0], cgutils.voidptr_t)
 
     return sig, codegen
+
+
+def entry_point(kernel, *example_args):
+    """The compiled function of the ``@njit`` ``kernel`` for the types of ``example_args``.
+
+    Calling it skips the dispatcher's type checks: pass arguments of exactly those types
+    (an ``ArrayTable.table`` and floats), nothing else. ``kernel`` is compiled (or loaded
+    from its cache) for them, not run.
+    """
+    return kernel.compile(tuple(typeof(a) for a in example_args))
 
 
 class ArrayTable:

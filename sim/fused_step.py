@@ -25,7 +25,15 @@ import numpy as np
 import pinocchio as pin
 from numba import njit
 
-from quadwbc.sim.address_table import ArrayTable, mat, mat_bool, mat_f, mat_int, vec
+from quadwbc.sim.address_table import (
+    ArrayTable,
+    entry_point,
+    mat,
+    mat_bool,
+    mat_f,
+    mat_int,
+    vec,
+)
 from quadwbc.sim.contact_law import BA_GEO, COMMIT_IN_PLACE, sphere_geometry
 from quadwbc.sim.fused import add_drive_torques, evaluate
 from quadwbc.sim.joint_friction import joint_friction_torques
@@ -157,6 +165,9 @@ class FusedEulerStep:
         t.set_ints(ROW_FLAGS, int(friction), int(query is None))
         self._table = t
         self.gen = arrays[8]
+        tab = t.table  # the kernels' compiled functions for the table (sim.address_table)
+        self._forces = entry_point(euler_forces if rigid is None else rigid_forces, tab)
+        self._velocity = entry_point(euler_velocity, tab, self.dt)
 
     def set_command(self, cmd: tuple) -> None:
         """Hold the command ``(tau_ff, q_des, v_des, kp, kd)`` (float arrays ``(nj,)``)."""
@@ -171,12 +182,11 @@ class FusedEulerStep:
             pin.updateFramePlacements(m, d)
             self.query()
         tab = self._table.table
+        self._forces(tab)  # euler_forces or rigid_forces
         if self.rigid is None:
-            euler_forces(tab)
             a = pin.aba(m, d, q, self.v, self.gen)
         else:
-            rigid_forces(tab)
             a = self.rigid.step(q, self.v, self.gen, self.contact)  # its last ABA: data.ddq
-        euler_velocity(tab, self.dt)
+        self._velocity(tab, self.dt)  # euler_velocity
         q[:] = pin.integrate(m, q, self.dq)
         return a
