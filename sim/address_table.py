@@ -21,6 +21,8 @@ from numba import carray, farray, njit, typeof, types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
+from quadwbc.sim.errors import InvalidParameter
+
 
 @intrinsic
 def voidptr(typingctx, address):  # pragma: no cover - compiled
@@ -57,11 +59,18 @@ class ArrayTable:
         self.table = np.zeros((n_rows, 3), dtype=np.int64)
         self._keep: list = [None] * n_rows
 
-    def set(self, row: int, array: np.ndarray, order: str = "C") -> None:
-        """Record ``array`` (float64, bool or int64; contiguous in ``order``) at ``row``."""
+    def set(self, row: int, array: np.ndarray, order: str = "C", dtype=np.float64) -> None:
+        """Record ``array`` (of ``dtype``, contiguous in ``order``, 1-D or 2-D) at ``row``.
+
+        Raises:
+            InvalidParameter: Another dtype, layout or number of dimensions (the kernel
+                would read its memory as something else).
+        """
         ok = array.flags.c_contiguous if order == "C" else array.flags.f_contiguous
-        if not ok or array.ndim > 2:
-            raise ValueError(f"row {row}: a contiguous ({order}) 1-D or 2-D array is needed")
+        if not ok or array.ndim > 2 or array.dtype != dtype:
+            raise InvalidParameter(
+                f"ArrayTable row {row}", f"a {array.dtype} array of shape {array.shape}",
+                f"a {order}-contiguous 1-D or 2-D {np.dtype(dtype)} array")
         shape = array.shape + (0,) * (2 - array.ndim)
         self.table[row] = (array.ctypes.data, shape[0], shape[1])
         self._keep[row] = array

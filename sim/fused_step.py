@@ -157,9 +157,10 @@ class FusedEulerStep:
             t.set(ROW_JP + i, data.oMi[f.parentJoint].translation)
         t.set(ROW_OFF, np.array([f.placement.translation for f in frames]))
         t.set(ROW_J, data.J, "F")
+        kinds = {ROW_SUP: np.int64, ROW_BA: np.bool_}
         for row, a in zip((ROW_Q, ROW_V, ROW_SUP, ROW_FA, ROW_BA, ROW_SC, ROW_TG, ROW_TA,
                            ROW_GEN, ROW_JF), arrays):
-            t.set(row, a)
+            t.set(row, a, dtype=kinds.get(row, np.float64))
         t.set(ROW_DDQ, data.ddq)
         t.set(ROW_DQ, self.dq)
         t.set_ints(ROW_FLAGS, int(friction), int(query is None))
