@@ -175,7 +175,7 @@ class FusedEulerStep:
         for row, a in zip((ROW_TAU_FF, ROW_Q_DES, ROW_V_DES, ROW_KP, ROW_KD), cmd):
             self._table.set(row, a)
 
-    def __call__(self) -> np.ndarray:
+    def step(self) -> np.ndarray:
         """Advance ``q``, ``v`` in place; return the step's acceleration (a new array)."""
         m, d, q = self.model, self.data, self.q
         pin.computeJointJacobians(m, d, q)

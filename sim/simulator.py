@@ -368,7 +368,7 @@ class Simulator(SimulatorViews):
     def _step_fused(self) -> None:
         """:meth:`_step_once` by ``sim.fused_step`` (the same equations; none for pushes)."""
         if self.external_force is None:
-            self._a_last = self._fused_step()
+            self._a_last = self._fused_step.step()
             self.n_steps += 1
         else:
             Simulator._step_once(self)
