@@ -16,7 +16,8 @@ calling the same ``@njit`` functions for each equation: ``"numba"``, the fused e
 ``sim.fused.evaluate`` (one compiled call per evaluation; needs the tree foot kinematics
 of ``TreeDynamics`` or ``ClosedChainDynamics``), or ``"numpy"``, the readable composition
 of the ``ForwardDynamics``, ``ContactModel`` and ``Actuator`` methods (any
-``ForwardDynamics``).
+``ForwardDynamics``). With Euler on a tree robot and the ideal drive a step (penalty or
+rigid) is ``sim.fused_step.FusedEulerStep``: the same kernels, called by address.
 """
 
 from __future__ import annotations
