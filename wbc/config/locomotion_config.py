@@ -51,9 +51,9 @@ class LocomotionConfig:
         slip_speed: A loaded stance foot whose filtered tangential speed exceeds this
             [m/s] slips, and the friction estimate (``trajopt.mpc.FrictionEstimator``)
             lowers the MPC's and the WBC's μ; 0: no slip detection (``mu`` always).
-            On by default (0.2): solo12's trot on μ 0.4 told 0.6 fell at 2.3 s on the
-            estimated state without it (the stance feet slid at the told μ's pyramid);
-            with it it tracks 0.3 m/s with −0.005 m/s lateral.
+            Off by default: with 0.2 solo12's trot on μ 0.4 told 0.6 tracked 0.3 m/s on
+            the linear filter, but the steady 10 s pace fell, and on the default InEKF
+            the μ 0.4 trot fails with it (a fall at 3.8 s) and without it.
         friction_recovery_rate: Rate [1/s] at which the estimate returns to ``mu``
             while no foot slips, > 0.
         position_velocity_gain: ``k`` [1/s] of the desired planar velocity's pull toward
@@ -85,7 +85,7 @@ class LocomotionConfig:
     late_touchdown: float = 0.8
     velocity_integral_rate: float = 0.0
     velocity_integral_max: float = 0.15
-    slip_speed: float = 0.2
+    slip_speed: float = 0.0
     friction_recovery_rate: float = 0.2
     position_velocity_gain: float = 2.0
     replan_on_contact_switch: bool = True

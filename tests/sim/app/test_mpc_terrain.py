@@ -22,10 +22,11 @@ from quadwbc.wbc.controllers.mpc_locomotion import MPCLocomotionController
 ICE = "friction_patch:x_start=0.5,length=1,mu=0.1"
 
 
-@pytest.mark.xfail(strict=True, reason="not yet: with the slip detection on (the default) "
-                   "solo12 on the estimate falls at 4.5-5 s, 0.25 m onto the patch: mu_estimate "
-                   "drops to its floor 0.05 at each front-foot slip (they slide at touchdown "
-                   "with small asked force ratios) and recovers at 0.2/s between the slips")
+@pytest.mark.xfail(strict=True, reason="not yet: even with slip detection (slip_speed "
+                   "0.2; off by default) solo12 on the estimate falls at 4.5-5 s, 0.25 m "
+                   "onto the patch: mu_estimate drops to its floor 0.05 at each front-foot "
+                   "slip (they slide at touchdown with small asked force ratios) and "
+                   "recovers at 0.2/s between the slips")
 @pytest.mark.parametrize("robot", ["solo12", "go1"])
 def test_ice_patch_is_crossed(robot):
     """A 1 m μ = 0.1 patch at 0.2 m/s: no fall over 12 s and past its far end."""
@@ -44,8 +45,8 @@ def test_mu_03_told_03_tracks_without_lateral_drift(robot):
 @pytest.mark.parametrize("estimator", [
     "kf",
     pytest.param("iekf", marks=pytest.mark.xfail(strict=True, reason=(
-        "not yet: with the slope-safe InEKF (the default) and slip detection solo12 falls "
-        "at 3.8 s; the linear filter's run tracks (0.29, 0.01, 0.00) m/s"))),
+        "not yet: on the slope-safe InEKF (the default) solo12 falls, at 3.8 s with slip "
+        "detection on; the linear filter's run tracks 0.3 m/s"))),
 ])
 def test_mu_04_told_06_tracks_without_lateral_drift(estimator):
     res, v = run_mpc(robot="solo12", duration=10.0, assumed_mu=0.6, estimator=estimator,
