@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from quadwbc.trajopt.errors import TrajoptError
+from quadwbc.trajopt.errors import _FieldError
 
 
-class InvalidPerceptionParameter(TrajoptError):
+class InvalidPerceptionParameter(_FieldError):
     """A perception setting or input out of range.
 
     Attributes:
@@ -13,7 +13,4 @@ class InvalidPerceptionParameter(TrajoptError):
         reason: What is wrong and what is allowed.
     """
 
-    def __init__(self, field: str, reason: str):
-        self.field = field
-        self.reason = reason
-        super().__init__(f"perception {field}: {reason}")
+    template = "perception {field}: "
