@@ -17,7 +17,7 @@ import sys
 from quadwbc.sim.app.errors import CLIError
 from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.sim.app.scenario import ScenarioResult, build_scenario, run_scenario
-from quadwbc.sim.bridge import LOCKSTEP, MODES, REALTIME, BridgeSettings
+from quadwbc.sim.bridge import LOCKSTEP, MODES, REALTIME, TYPES, UNITREE, BridgeSettings
 from quadwbc.sim.interrupt import saving
 from quadwbc.sim.log_fallback import save_log
 
@@ -60,6 +60,12 @@ def add_serve_arguments(p: argparse.ArgumentParser) -> None:
     g.add_argument("--bridge-mode", default=d.mode, choices=MODES,
                    help="lockstep: wait for each command (deterministic); realtime: wall "
                         f"clock, hold the last command (default {d.mode})")
+    g.add_argument("--bridge-types", default=d.types, choices=TYPES,
+                   help="--serve: the messages of rt/lowstate and rt/lowcmd: quadwbc (the "
+                        "native float64 types of sim.bridge.messages) or unitree (Unitree "
+                        "SDK2's unitree_go LowState_/LowCmd_, float32, CRC checked; for go1, "
+                        "go2, a1: an unmodified unitree_sdk2py client drives the robot) "
+                        f"(default {d.types})")
     g.add_argument("--watchdog", type=float, default=d.watchdog_s, metavar="S",
                    help="no valid command for S seconds of wall time: safe mode, the joints "
                         f"damped while the robot lies down (default {d.watchdog_s:g})")
@@ -67,18 +73,20 @@ def add_serve_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def bridge_settings(args: argparse.Namespace, mode: str = LOCKSTEP,
-                    watchdog_s: float | None = None) -> BridgeSettings:
+                    watchdog_s: float | None = None, types: str | None = None
+                    ) -> BridgeSettings:
     """The ``BridgeSettings`` of parsed arguments (``BridgeError`` on bad values)."""
     d = BridgeSettings()
     return BridgeSettings(domain=args.domain, address=args.address,
                           topic_prefix=args.topic_prefix, mode=mode,
                           watchdog_s=d.watchdog_s if watchdog_s is None else watchdog_s,
-                          connect_timeout_s=args.connect_timeout)
+                          connect_timeout_s=args.connect_timeout,
+                          types=d.types if types is None else types)
 
 
 def serve_settings(args: argparse.Namespace) -> BridgeSettings:
     """The server's settings (``quad sim --serve``); bridge options need ``--serve``."""
-    return bridge_settings(args, args.bridge_mode, args.watchdog)
+    return bridge_settings(args, args.bridge_mode, args.watchdog, args.bridge_types)
 
 
 def refuse_bridge_contradictions(args: argparse.Namespace) -> None:
@@ -86,9 +94,14 @@ def refuse_bridge_contradictions(args: argparse.Namespace) -> None:
 
     Raises:
         CLIError: ``--out``, ``--viz`` or ``--realtime`` with ``--connect`` (the server
-            keeps the log, paces the run and is what a viewer would show), or
-            ``--stop-after`` without ``--connect``.
+            keeps the log, paces the run and is what a viewer would show),
+            ``--stop-after`` without ``--connect``, or ``--bridge-types unitree`` with
+            ``--connect`` (its client is any unitree_sdk2py program).
     """
+    if args.connect and args.bridge_types == UNITREE:
+        raise CLIError("--bridge-types unitree cannot be used with --connect: the client of "
+                       "a Unitree-typed server is a unitree_sdk2py program (see "
+                       "sim/bridge/examples/unitree_stand.py)")
     if args.connect:
         for flag, given in (("--out", args.out is not None), ("--viz", args.viz),
                             ("--realtime", args.realtime)):
@@ -139,9 +152,11 @@ def serve_scenario(opt: ScenarioOptions, settings: BridgeSettings,
         opt = dataclasses.replace(opt, realtime=True)
     sc = build_scenario(opt, progress)
     remote = RemoteController(sc.simulator, settings)
-    print(f"quad sim --serve: {settings.mode} on {settings.address}, DDS domain "
-          f"{settings.domain}, topics {settings.topic('rt/lowstate')} and "
-          f"{settings.topic('rt/lowcmd')}; waiting for a client", file=sys.stderr, flush=True)
+    print(f"quad sim --serve: {settings.mode}, {settings.types} types, on "
+          f"{settings.address}, DDS domain {settings.domain}, topics "
+          f"{settings.topic('rt/lowstate')} and {settings.topic('rt/lowcmd')}; waiting for a "
+          "client",
+          file=sys.stderr, flush=True)
     if not settings.loopback:
         logger.warning("quad sim --serve: the bridge is on %s, not loopback: reachable from "
                        "that network", settings.address)

@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from quadwbc.models import Command, SensorReadings, State
-from quadwbc.sim.bridge.messages import MODE_RUNNING, LowCmd, LowState
+from quadwbc.sim.bridge.messages import MODE_ENDED, MODE_RUNNING, LowCmd, LowState
 
 #: ``LowCmd`` fields in the order of ``models.Command``'s ``(tau, q_des, v_des, kp, kd)``.
 COMMAND_FIELDS = ("tau", "q_des", "dq_des", "kp", "kd")
@@ -85,3 +85,49 @@ def command_of(msg: LowCmd) -> Command:
     tau, q_des, v_des, kp, kd = (np.array(getattr(msg, f), dtype=float) if getattr(msg, f)
                                  else None for f in COMMAND_FIELDS)
     return Command(tau, q_des, v_des, kp, kd)
+
+
+class NativeCodec:
+    """The bridge's message codec for its own float64 types (``sim.bridge.messages``).
+
+    The interface the server uses for either kind of types (``sim.bridge.unitree_convert``
+    has the other): the types, a state's message, a command's check and conversion.
+    """
+
+    state_type = LowState
+    command_type = LowCmd
+    #: The command's type name on the wire.
+    typename = LowCmd.__idl_typename__
+    #: Lockstep takes the command answering each tick (a command names its tick).
+    in_order = False
+    #: Commands the server's reader keeps.
+    command_history = 64
+
+    def __init__(self, robot):
+        self.nj = robot.nj
+
+    @staticmethod
+    def state_message(tick: int, readings: SensorReadings, tau_applied: np.ndarray,
+                      mode: int = MODE_RUNNING) -> LowState:
+        """``state_message`` of this module."""
+        return state_message(tick, readings, tau_applied, mode)
+
+    @staticmethod
+    def ended(state: LowState) -> LowState:
+        """The last message of a run: the last state with ``MODE_ENDED``."""
+        state.mode = MODE_ENDED
+        return state
+
+    @staticmethod
+    def answered_tick(msg: LowCmd, tick: int) -> int:
+        """The state tick a command answers (its own ``tick`` field)."""
+        return int(msg.tick)
+
+    def command_problem(self, msg) -> str | None:
+        """``command_problem`` of this module for the robot's joints."""
+        return command_problem(msg, self.nj)
+
+    @staticmethod
+    def command_of(msg: LowCmd) -> Command:
+        """``command_of`` of this module."""
+        return command_of(msg)

@@ -5,7 +5,9 @@ latency ring, the fall and divergence checks, the log and its save on every stop
 in-process ones. Each tick it publishes the ``LowState`` of the readings and then
 
 * **lockstep**: waits for the ``LowCmd`` answering this tick (the simulated time stands
-  still meanwhile: deterministic, as fast as the controller);
+  still meanwhile: deterministic, as fast as the controller); with Unitree SDK2's types
+  (``--bridge-types unitree``, whose commands name no tick: a client writes on its own
+  clock) it applies the commands in the order sent, one per tick;
 * **real-time** (``sim.run(..., realtime=True)``): takes the newest command that arrived
   and holds the last one otherwise, as a drive does.
 
@@ -26,12 +28,13 @@ import numpy as np
 from cyclonedds.util import duration
 
 from quadwbc.models import Command, SensorReadings
-from quadwbc.sim.bridge.convert import command_of, command_problem, state_message
+from quadwbc.sim.bridge.convert import NativeCodec
 from quadwbc.sim.bridge.latency import RoundTrips
-from quadwbc.sim.bridge.messages import MODE_DAMPING, MODE_ENDED, MODE_RUNNING
+from quadwbc.sim.bridge.messages import MODE_DAMPING, MODE_RUNNING
 from quadwbc.sim.bridge.safe_mode import SafeMode
-from quadwbc.sim.bridge.settings import LOCKSTEP, BridgeSettings
+from quadwbc.sim.bridge.settings import LOCKSTEP, UNITREE, BridgeSettings
 from quadwbc.sim.bridge.transport import ServerEndpoint
+from quadwbc.sim.bridge.unitree_convert import UnitreeCodec
 
 logger = logging.getLogger(__name__)
 #: How often the discovery data is checked for writers of another type [s].
@@ -54,7 +57,9 @@ class RemoteController:
         self.simulator = simulator
         self.settings = settings
         self.nj = simulator.robot.nj
-        self.endpoint = ServerEndpoint(settings) if endpoint is None else endpoint
+        self.codec = (UnitreeCodec if settings.types == UNITREE else NativeCodec)(
+            simulator.robot)
+        self.endpoint = ServerEndpoint(settings, self.codec) if endpoint is None else endpoint
         self.safe = SafeMode(simulator.robot, settings.damping_kd)
         self.trips = RoundTrips()
         self.refused: dict[str, int] = {}
@@ -94,7 +99,7 @@ class RemoteController:
         for type_name, who in self.endpoint.foreign_publications():
             self._refuse(f"type {type_name}",
                          f"a writer ({who}) on {self.settings.topic('rt/lowcmd')} sends "
-                         f"{type_name}, not quadwbc::msg::LowCmd")
+                         f"{type_name}, not {self.codec.typename}")
 
     def _accept(self, sample, tick: int) -> Command | None:
         """The command of ``sample`` if it is good and answers ``tick`` (else None)."""
@@ -106,29 +111,31 @@ class RemoteController:
                          f"({self.endpoint.describe_publisher(self._publisher)}) drives "
                          "the robot")
             return None
-        problem = command_problem(sample, self.nj)
+        problem = self.codec.command_problem(sample)
         if problem is not None:
             self._refuse(re.sub(r"\d+", "N", problem), problem)  # one line per kind
             return None
         self._publisher = who
-        if sample.tick > tick:
-            self._refuse("future", f"it answers tick {sample.tick}, not sent yet (now "
+        answers = self.codec.answered_tick(sample, tick)
+        if answers > tick:
+            self._refuse("future", f"it answers tick {answers}, not sent yet (now "
                                    f"{tick})")
             return None
-        rtt = self.trips.answered(int(sample.tick), time.perf_counter())
-        if sample.tick != tick:
+        rtt = self.trips.answered(answers, time.perf_counter())
+        if answers != tick:
             self.stale += 1  # late: real-time takes it, lockstep waits for its own
             if self.settings.mode == LOCKSTEP:
                 return None
         self._rtt = float("nan") if rtt is None else rtt
-        return command_of(sample)
+        return self.codec.command_of(sample)
 
     def _receive(self, tick: int) -> Command | None:
         """The newest good command received for ``tick`` (None: none arrived)."""
         now = time.perf_counter()
         self._check_foreign(now)
         got = None
-        for sample in self.endpoint.take():
+        in_order = self.codec.in_order and self.settings.mode == LOCKSTEP
+        for sample in self.endpoint.take(1) if in_order else self.endpoint.take():
             cmd = self._accept(sample, tick)
             if cmd is not None:
                 got = cmd
@@ -140,7 +147,7 @@ class RemoteController:
         tick = self._tick
         self._tick += 1
         mode = MODE_DAMPING if self.safe.active else MODE_RUNNING
-        msg = state_message(tick, readings, self.simulator.tick_tau, mode)
+        msg = self.codec.state_message(tick, readings, self.simulator.tick_tau, mode)
         self._last_state = msg
         self._rtt = float("nan")
         self.trips.sent(tick, time.perf_counter())
@@ -194,9 +201,9 @@ class RemoteController:
         """
         self._next_discovery = 0.0
         self._check_foreign(time.perf_counter())
-        if self._last_state is not None and self.endpoint.writer is not None:
-            self._last_state.mode = MODE_ENDED
-            self.endpoint.writer.write(self._last_state)
+        last = None if self._last_state is None else self.codec.ended(self._last_state)
+        if last is not None and self.endpoint.writer is not None:
+            self.endpoint.writer.write(last)
             self.endpoint.writer.wait_for_acks(duration(seconds=1))  # delivered before exit
 
     def describe(self) -> dict:

@@ -2,7 +2,10 @@
 
 Loopback only unless the user names another address: the DDS configuration pins the one
 interface of ``address``, turns multicast off and lists ``address`` as the only
-discovery peer, so nothing leaves the machine on ``127.0.0.1``.
+discovery peer, so nothing leaves the machine on ``127.0.0.1``. With Unitree SDK2's
+types (``types="unitree"``) multicast discovery is on, on that one interface: a
+``unitree_sdk2py`` client configures no peers (``ChannelFactoryInitialize(1, "lo")``
+finds its simulator by multicast on the loopback interface, which stays on the machine).
 """
 
 from __future__ import annotations
@@ -19,6 +22,11 @@ LOCKSTEP = "lockstep"
 #: ``BridgeSettings.mode``: the simulator runs on the wall clock and holds the last command.
 REALTIME = "realtime"
 MODES = (LOCKSTEP, REALTIME)
+#: ``BridgeSettings.types``: the bridge's own float64 messages (``sim.bridge.messages``).
+NATIVE = "quadwbc"
+#: ``BridgeSettings.types``: Unitree SDK2's ``unitree_go`` messages (``unitree_messages``).
+UNITREE = "unitree"
+TYPES = (NATIVE, UNITREE)
 #: Largest DDS domain id whose ports fit (RTPS port mapping: 7400 + 250 d + ...).
 MAX_DOMAIN = 232
 #: Participant indices clients take (the first free of 0..16).
@@ -46,6 +54,8 @@ class BridgeSettings:
         connect_timeout_s: How long the server waits for its client at the start [s].
         damping_kd: Joint damping of the safe mode [N m s/rad]; None: from the robot
             (``sim.bridge.watchdog.damping_gain``).
+        types: ``"quadwbc"`` (the native float64 messages) or ``"unitree"`` (Unitree
+            SDK2's ``LowState_`` / ``LowCmd_``, float32, for a Unitree robot).
     """
 
     domain: int = 0
@@ -55,6 +65,7 @@ class BridgeSettings:
     watchdog_s: float = 0.5
     connect_timeout_s: float = 120.0
     damping_kd: float | None = None
+    types: str = NATIVE
 
     def __post_init__(self):
         if not (isinstance(self.domain, int) and 0 <= self.domain <= MAX_DOMAIN):
@@ -69,6 +80,8 @@ class BridgeSettings:
         if not _PREFIX.match(self.topic_prefix):
             raise BridgeError(f"topic_prefix = {self.topic_prefix!r}: use letters, digits "
                               "and _ only")
+        if self.types not in TYPES:
+            raise BridgeError(f"types = {self.types!r}; allowed: {', '.join(TYPES)}")
         if self.mode not in MODES:
             raise BridgeError(f"mode = {self.mode!r}; allowed: {', '.join(MODES)}")
         for name in ("watchdog_s", "connect_timeout_s"):
@@ -98,7 +111,9 @@ class BridgeSettings:
         return f"{self.topic_prefix}{name}"
 
     def dds_config(self, participant_index: int | None) -> str:
-        """The Cyclone DDS XML: one interface, no multicast, ``address`` the only peer.
+        """The Cyclone DDS XML: one interface, ``address`` the only peer, no multicast.
+
+        With Unitree's types: multicast on that interface (module docstring).
 
         Args:
             participant_index: A fixed index (the server: ``SERVER_INDEX``), or None: the
@@ -109,7 +124,8 @@ class BridgeSettings:
         server = f"<Peer address=\"{self.address}:{self.port()}\"/>"
         return ("<CycloneDDS><Domain id=\"any\"><General><Interfaces>"
                 f"<NetworkInterface address=\"{self.address}\"/></Interfaces>"
-                "<AllowMulticast>false</AllowMulticast></General><Discovery>"
+                f"<AllowMulticast>{str(self.types == UNITREE).lower()}</AllowMulticast>"
+                "</General><Discovery>"
                 f"<ParticipantIndex>{index}</ParticipantIndex>"
                 f"<MaxAutoParticipantIndex>{MAX_PARTICIPANTS}</MaxAutoParticipantIndex>"
                 f"<Peers><Peer address=\"{self.address}\"/>{server}</Peers></Discovery>"
@@ -121,4 +137,4 @@ class BridgeSettings:
                 "address": self.address, "topic_prefix": self.topic_prefix,
                 "mode": self.mode, "watchdog_s": float(self.watchdog_s),
                 "connect_timeout_s": float(self.connect_timeout_s),
-                "damping_kd": self.damping_kd}
+                "damping_kd": self.damping_kd, "types": self.types}

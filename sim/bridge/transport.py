@@ -76,20 +76,23 @@ class _Endpoint:
     """A participant with one writer and one reader, and a wait on new samples."""
 
     def __init__(self, settings: BridgeSettings, index: int | None, out_topic: str,
-                 out_type, in_topic: str, in_type):
+                 out_type, in_topic: str, in_type, in_history: int = HISTORY):
         self.settings = settings
         self.domain, self.participant = open_participant(settings, index)
         p = self.participant
         self.writer = DataWriter(p, Topic(p, settings.topic(out_topic), out_type), qos=QOS)
-        self.reader = DataReader(p, Topic(p, settings.topic(in_topic), in_type), qos=QOS)
+        qos = QOS if in_history == HISTORY else Qos(
+            Policy.Reliability.Reliable(duration(seconds=1)), Policy.History.KeepLast(in_history),
+            Policy.Durability.Volatile)
+        self.reader = DataReader(p, Topic(p, settings.topic(in_topic), in_type), qos=qos)
         self._new = ReadCondition(self.reader, ViewState.Any | InstanceState.Any
                                   | SampleState.NotRead)
         self._waitset = WaitSet(p)
         self._waitset.attach(self._new)
 
-    def take(self) -> list:
-        """Every sample that arrived since the last call (oldest first)."""
-        return self.reader.take(N=HISTORY, condition=self._new)
+    def take(self, n: int = HISTORY) -> list:
+        """The samples (up to ``n``) that arrived since the last call (oldest first)."""
+        return self.reader.take(N=n, condition=self._new)
 
     def wait(self, timeout_s: float) -> bool:
         """Block until a new sample arrives or ``timeout_s`` passes; whether one did."""
@@ -118,12 +121,20 @@ class _Endpoint:
 
 
 class ServerEndpoint(_Endpoint):
-    """The simulator's side: writes ``LowState``, reads ``LowCmd`` (``SERVER_INDEX``)."""
+    """The simulator's side: writes states, reads commands (``SERVER_INDEX``).
 
-    def __init__(self, settings: BridgeSettings):
-        super().__init__(settings, SERVER_INDEX, STATE_TOPIC, LowState, COMMAND_TOPIC, LowCmd)
+    ``codec`` (``sim.bridge.convert.NativeCodec`` or ``unitree_convert.UnitreeCodec``)
+    gives the message types; None: the native ``LowState`` / ``LowCmd``.
+    """
+
+    def __init__(self, settings: BridgeSettings, codec=None):
+        state_type, command_type = (LowState, LowCmd) if codec is None else \
+            (codec.state_type, codec.command_type)
+        super().__init__(settings, SERVER_INDEX, STATE_TOPIC, state_type, COMMAND_TOPIC,
+                         command_type, HISTORY if codec is None else codec.command_history)
         self._publications = BuiltinDataReader(self.participant, BuiltinTopicDcpsPublication)
         self._command_topic = settings.topic(COMMAND_TOPIC)
+        self._command_typename = command_type.__idl_typename__.replace("::", ".")
 
     def foreign_publications(self) -> list[tuple[str, str]]:
         """``(type name, participant)`` of new writers on the command topic of another type.
@@ -133,7 +144,8 @@ class ServerEndpoint(_Endpoint):
         """
         out = []
         for pub in self._publications.take(N=HISTORY):
-            if pub.topic_name == self._command_topic and pub.type_name != LowCmd.__idl_typename__:
+            if pub.topic_name == self._command_topic and \
+                    pub.type_name.replace("::", ".") != self._command_typename:
                 out.append((pub.type_name, str(pub.participant_key)))
         return out
 
