@@ -73,7 +73,9 @@ class Stand:
         return [(1 - s) * x + s * y for x, y in zip(a, b)]
 
     def write(self, pub):
-        """One tick of the writer thread: the targets, the CRC, publish."""
+        """One tick of the writer thread: the targets, the CRC, publish (until done)."""
+        if self.done.is_set():
+            return
         if self.start is None:
             self.start = [self.state.motor_state[i].q for i in range(12)]
         for i, q in enumerate(self.targets()):
@@ -115,7 +117,7 @@ def main(argv=None) -> int:
     thread.Start()
     while not stand.done.wait(0.1):
         pass
-    time.sleep(0.1)
+    time.sleep(0.1)  # the last state in
     err = max(abs(stand.state.motor_state[i].q - STAND[i]) for i in range(12))
     print(f"unitree_stand: done after {stand.count} commands; largest joint error "
           f"{err:.3f} rad")

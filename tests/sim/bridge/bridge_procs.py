@@ -42,10 +42,14 @@ def env() -> dict:
 
 
 @contextlib.contextmanager
-def started(*commands: list[str]):
-    """Start processes; on exit, end those still running (by their own pid) and wait."""
+def started(*commands: list[str], envs: list[dict | None] | None = None):
+    """Start processes; on exit, end those still running (by their own pid) and wait.
+
+    ``envs``: each process's environment (None: ``env()``).
+    """
+    envs = [None] * len(commands) if envs is None else envs
     procs = [subprocess.Popen(c, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                              env=env()) for c in commands]
+                              env=env() if e is None else e) for c, e in zip(commands, envs)]
     try:
         yield procs
     finally:
