@@ -113,7 +113,7 @@ class RemoteController:
             return None
         problem = self.codec.command_problem(sample)
         if problem is not None:
-            self._refuse(re.sub(r"\d+", "N", problem), problem)  # one line per kind
+            self._refuse(re.sub(r"0x[0-9a-f]+|\d+", "N", problem), problem)  # a line a kind
             return None
         self._publisher = who
         answers = self.codec.answered_tick(sample, tick)
