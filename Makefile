@@ -6,7 +6,7 @@ VENV := .venv
 export OMP_NUM_THREADS ?= 1
 BIN := $(VENV)/bin
 
-.PHONY: demo test lint install
+.PHONY: demo test lint install unitree-sdk
 
 $(BIN)/quad: pyproject.toml setup.py
 	$(PY) -m venv $(VENV)
@@ -26,3 +26,8 @@ test: install
 
 lint: install
 	$(BIN)/ruff check .
+
+# Unitree SDK2 for Python beside the project, on its cyclonedds (sim/bridge/unitree_sdk.py):
+# run a Unitree script with PYTHONPATH=.unitree-sdk
+unitree-sdk: install
+	$(BIN)/python -m quadwbc.sim.bridge.unitree_sdk .unitree-sdk
