@@ -35,6 +35,9 @@ UNITREE_LEGS = ("FR", "FL", "RR", "RL")
 UNITREE_PARTS = ("hip", "thigh", "calf")
 #: ``foot_force[i]`` is the robot's foot ``FOOT_ORDER[i]`` (LF RF LH RH -> FR FL RR RL).
 FOOT_ORDER = np.array([1, 0, 3, 2])
+#: A client's contact switch from ``foot_force``: ``F_n > threshold`` [N] (``LowState_``
+#: has no switches; the simulator's ``ContactSwitch`` default).
+CONTACT_THRESHOLD_N = 1.0
 _INT16 = 32767
 
 
@@ -102,6 +105,38 @@ class UnitreeCodec:
         force = np.asarray(readings.foot_force_normal, dtype=float)[FOOT_ORDER]
         msg.foot_force = [int(v) for v in np.clip(np.rint(force), -_INT16, _INT16)]
         msg.tick = int(tick) & 0xFFFFFFFF
+        msg.crc = unitree_crc(msg)
+        return msg
+
+    def readings_of(self, msg: LowState_, t: float) -> SensorReadings:
+        """The ``SensorReadings`` a client reads from a ``LowState_`` at time ``t`` [s].
+
+        float32 widened to float64; contact ``foot_force > CONTACT_THRESHOLD_N``; no
+        ground truth (a Unitree state has none).
+        """
+        q, dq = np.zeros(self.nj), np.zeros(self.nj)
+        q[self.order] = [msg.motor_state[i].q for i in range(len(self.order))]
+        dq[self.order] = [msg.motor_state[i].dq for i in range(len(self.order))]
+        w, x, y, z = msg.imu_state.quaternion
+        force = np.zeros(4)
+        force[FOOT_ORDER] = msg.foot_force
+        return SensorReadings(
+            t=float(t), q_joints=q, v_joints=dq,
+            imu_angular_velocity_in_imu=np.array(msg.imu_state.gyroscope, dtype=float),
+            imu_specific_force_in_imu=np.array(msg.imu_state.accelerometer, dtype=float),
+            imu_orientation_xyzw=np.array([x, y, z, w], dtype=float),
+            foot_force_normal=force, contact=force > CONTACT_THRESHOLD_N)
+
+    def command_message(self, cmd: Command) -> LowCmd_:
+        """The ``LowCmd_`` of a ``models.Command`` (every leg motor on), its ``crc`` set."""
+        msg = LowCmd_()
+        zero = np.zeros(self.nj)
+        parts = [zero if x is None else np.asarray(x, dtype=float)
+                 for x in (cmd.tau, cmd.q_des, cmd.v_des, cmd.kp, cmd.kd)]
+        for i, j in enumerate(self.order):
+            m = msg.motor_cmd[i]
+            m.mode = 1
+            m.tau, m.q, m.dq, m.kp, m.kd = (float(p[j]) for p in parts)
         msg.crc = unitree_crc(msg)
         return msg
 

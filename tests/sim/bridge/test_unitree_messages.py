@@ -12,7 +12,7 @@ import pytest
 from unitree_sdk_env import import_sdk
 
 from quadwbc import models
-from quadwbc.models import SensorReadings
+from quadwbc.models import Command, SensorReadings
 from quadwbc.sim.app.cli import main
 from quadwbc.sim.bridge import BridgeError, BridgeSettings
 from quadwbc.sim.bridge import unitree_messages as ours
@@ -254,3 +254,22 @@ def test_unitree_types_with_connect_are_refused_in_one_line(capsys):
     code = main(["sim", "--duration", "0.01", "--connect", "--bridge-types", "unitree"])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and "--bridge-types unitree cannot be used with --connect" in err[-1]
+
+
+def test_a_client_reads_the_state_and_writes_a_command_within_float32():
+    robot = models.load("go1")
+    codec = UnitreeCodec(robot)
+    rd = _readings(np.random.default_rng(8))
+    msg = ours.LowState_.deserialize(codec.state_message(3, rd, np.zeros(12)).serialize())
+    back = codec.readings_of(msg, rd.t)
+    for name in ("q_joints", "v_joints", "imu_angular_velocity_in_imu",
+                 "imu_specific_force_in_imu", "imu_orientation_xyzw"):
+        a, b = getattr(rd, name), getattr(back, name)
+        assert np.allclose(a, b, rtol=1e-6, atol=1e-6) and not np.array_equal(a, b), name
+    assert np.abs(back.foot_force_normal - rd.foot_force_normal).max() <= 0.5
+    assert np.array_equal(back.contact, rd.foot_force_normal > 1.0)
+    rng = np.random.default_rng(9)
+    cmd = Command(*(rng.random(12) for _ in range(5)))
+    got = codec.command_of(ours.LowCmd_.deserialize(codec.command_message(cmd).serialize()))
+    for a, b in ((cmd.tau, got.tau), (cmd.q_des, got.q_des), (cmd.kd, got.kd)):
+        assert np.array_equal(a.astype(np.float32), b)
