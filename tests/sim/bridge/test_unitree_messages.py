@@ -5,6 +5,7 @@ import dataclasses
 import importlib
 import math
 import random
+import sys
 
 import numpy as np
 import pinocchio as pin
@@ -14,7 +15,7 @@ from unitree_sdk_env import import_sdk
 from quadwbc import models
 from quadwbc.models import Command, SensorReadings
 from quadwbc.sim.app.cli import main
-from quadwbc.sim.bridge import BridgeError, BridgeSettings
+from quadwbc.sim.bridge import BridgeError, BridgeSettings, unitree_sdk
 from quadwbc.sim.bridge import unitree_messages as ours
 from quadwbc.sim.bridge.unitree_convert import (
     FOOT_ORDER,
@@ -273,3 +274,23 @@ def test_a_client_reads_the_state_and_writes_a_command_within_float32():
     got = codec.command_of(ours.LowCmd_.deserialize(codec.command_message(cmd).serialize()))
     for a, b in ((cmd.tau, got.tau), (cmd.q_des, got.q_des), (cmd.kd, got.kd)):
         assert np.array_equal(a.astype(np.float32), b)
+
+
+def test_a_failed_install_step_is_one_line(monkeypatch, capsys):
+    with pytest.raises(RuntimeError, match=r"failed \(1\): boom$"):
+        unitree_sdk._run([sys.executable, "-c", "import sys; sys.exit('boom')"])
+
+    def fail(target):
+        raise RuntimeError("pip install ... failed (1): no network")
+
+    monkeypatch.setattr(unitree_sdk, "install", fail)
+    assert unitree_sdk.main(["/nonexistent/x"]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["unitree_sdk: pip install ... failed (1): no network"]
+
+
+def test_the_installed_sdk_has_its_two_repairs():
+    where = import_sdk()
+    assert (where / "unitree_sdk2py" / "b2" / "__init__.py").exists()
+    assert (where / "unitree_sdk2py" / "utils" / "lib" / unitree_sdk.crc_library_name()).exists()
+    assert unitree_sdk.install(where) == where  # installed once: the marker

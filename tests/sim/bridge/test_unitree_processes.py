@@ -66,7 +66,9 @@ def test_the_unmodified_unitree_stand_example_crouches_and_stands_the_robot(robo
 
 def test_the_unitree_example_in_real_time_stands_the_robot(tmp_path):
     d, out = free_domain(), tmp_path / "rt.npz"
-    with started(_serve("go2", d, 3.0, out, "--bridge-mode", "realtime", "--watchdog", "30"),
+    # the drives hold no torque until the first command (a loaded machine: it may sag)
+    with started(_serve("go2", d, 3.0, out, "--bridge-mode", "realtime", "--watchdog", "30",
+                        "--no-fall-stop"),
                  _example(d, "--crouch", "0.5", "--stand", "0.5", "--hold", "600"),
                  envs=[None, sdk_env()]) as (server, _client):
         code, text, err = finish(server)
@@ -75,7 +77,7 @@ def test_the_unitree_example_in_real_time_stands_the_robot(tmp_path):
     rt = log.metadata["bridge"]["round_trip"]
     assert log.stop_reason == "completed" and rt["n"] > 100
     assert log.metadata["bridge"]["watchdog"] is None
-    assert log.q[-1, 2] > 0.95 * log.q[0, 2] and _tilt_deg(log) < 5
+    assert log.q[-1, 2] > 0.95 * log.q[0, 2] and _tilt_deg(log) < 5, log.q[:, 2].min()
     assert "bridge (realtime): round trip median" in text
 
 
