@@ -115,3 +115,19 @@ def test_bad_unitree_commands_are_refused_in_one_line_each_and_the_run_goes_on(t
     assert log.stop_reason == "completed" and len(log) == 150
     assert log.metadata["bridge"]["watchdog"] is None
     assert sum(log.metadata["bridge"]["refused"].values()) == len(says)
+
+
+def test_a_lockstep_run_of_the_unitree_example_is_the_same_bit_for_bit(tmp_path):
+    """In order, one command per tick: the run is the client's command stream's."""
+    d1, d2 = free_domain(), free_domain()
+    outs = tmp_path / "a.npz", tmp_path / "b.npz"
+    client = ("--crouch", "0.3", "--stand", "0.3", "--hold", "0.6")
+    with started(_serve("go2", d1, 1.0, outs[0], "--watchdog", "120"), _example(d1, *client),
+                 _serve("go2", d2, 1.0, outs[1], "--watchdog", "120"), _example(d2, *client),
+                 envs=[None, sdk_env()] * 2) as procs:
+        for p in procs:
+            assert finish(p)[0] == 0
+    a, b = Log.load(outs[0]), Log.load(outs[1])
+    assert a.stop_reason == b.stop_reason == "completed" and len(a) == len(b) == 500
+    for name in ("q", "v", "tau", "f_contact"):
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name
