@@ -100,8 +100,10 @@ class NativeCodec:
     typename = LowCmd.__idl_typename__
     #: Lockstep takes the command answering each tick (a command names its tick).
     in_order = False
-    #: Commands the server's reader keeps.
-    command_history = 64
+    @staticmethod
+    def command_history(mode: str) -> int:
+        """Commands the server's reader keeps (either mode)."""
+        return 64
 
     def __init__(self, robot):
         self.nj = robot.nj

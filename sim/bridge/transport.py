@@ -131,7 +131,8 @@ class ServerEndpoint(_Endpoint):
         state_type, command_type = (LowState, LowCmd) if codec is None else \
             (codec.state_type, codec.command_type)
         super().__init__(settings, SERVER_INDEX, STATE_TOPIC, state_type, COMMAND_TOPIC,
-                         command_type, HISTORY if codec is None else codec.command_history)
+                         command_type,
+                         HISTORY if codec is None else codec.command_history(settings.mode))
         self._publications = BuiltinDataReader(self.participant, BuiltinTopicDcpsPublication)
         self._command_topic = settings.topic(COMMAND_TOPIC)
         self._command_typename = command_type.__idl_typename__.replace("::", ".")

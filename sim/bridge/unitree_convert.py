@@ -27,6 +27,7 @@ import numpy as np
 
 from quadwbc.models import Command, Robot, SensorReadings
 from quadwbc.sim.bridge.errors import BridgeError
+from quadwbc.sim.bridge.settings import LOCKSTEP
 from quadwbc.sim.bridge.unitree_crc import unitree_crc
 from quadwbc.sim.bridge.unitree_messages import LowCmd_, LowState_
 
@@ -81,8 +82,14 @@ class UnitreeCodec:
     #: Lockstep applies the commands in the order sent, one per tick (a Unitree client
     #: writes on its own clock and names no tick): the run is the command stream's.
     in_order = True
-    #: Commands the server's reader keeps (20 s at 500 Hz: a slow simulator loses none).
-    command_history = 10000
+    @staticmethod
+    def command_history(mode: str) -> int:
+        """Commands the server's reader keeps.
+
+        Lockstep: 20 s at 500 Hz (a slower simulator loses none); real time: the newest
+        few (a simulator behind its client applies the newest, not a growing backlog).
+        """
+        return 10000 if mode == LOCKSTEP else 4
 
     def __init__(self, robot: Robot):
         self.order = unitree_motor_order(robot)
