@@ -1,27 +1,26 @@
-"""Parameter sweeps of the study on dask.distributed (or serially, for reference).
+"""Parameter sweeps of the study: local worker processes, a dask cluster, or serially.
 
 A :class:`SweepSpec` is the product surfaces × gait frequency × speed × robot × seed
-of :class:`sim.app.study_case.StudyCase`. Each case runs in a worker process through
-:func:`run_case_safe`, which saves its log (when given an output directory) and
-returns the :class:`~sim.app.study_metrics.CaseResult` — or, when the case raises, the error as
-one line, so a failed case is reported and the others still finish and are saved.
-Every case is deterministic (seeded), so the distributed results equal a serial run
-field for field (wall time and file paths aside).
+of :class:`sim.app.study_case.StudyCase`. Each case runs through
+:func:`~sim.app.sweep_outcome.run_case_safe`, which saves its log (when given an output
+directory) and returns the :class:`~sim.app.study_metrics.CaseResult` — or, when the case
+raises, the error as one line, so a failed case is reported and the others still finish
+and are saved. Every case is deterministic (seeded), so every way of running a sweep gives
+the serial run's results field for field and its logs byte for byte (wall time and file
+paths aside).
 
-Scheduler: an embedded ``LocalCluster`` (worker processes, one thread each) by
-default, or an existing cluster at ``tcp://HOST:PORT``.
+Where the cases run (:func:`run_sweep`):
 
-Workers start once and run many cases. The embedded cluster forks its workers from this
-process (``multiprocessing`` "fork"), so they inherit the imported quadwbc, pinocchio and
-dask instead of re-importing them (a "spawn" worker re-runs the ``quad`` entry point's
-imports, the quadwbc CLI and distributed: ~3.5 s each, more than a short case). The workers of an
-existing cluster first run :func:`warm_up` (``Client.run``, all workers at once): one short
-case of the sweep's first robot, so quadwbc is imported and the numba kernels are loaded
-(from numba's on-disk cache) once per process, before the first case. (Locally that would
-only move the same one-off cost out of the first case of each worker, so it is skipped.)
-Workers run one thread each with ``OMP_NUM_THREADS=1`` (dask's pre-spawn environment), so
-two workers on two cores do not oversubscribe them. Each case returns its
-``CaseResult`` summary; the logs go to files, never back through dask.
+* by default on local worker processes that start once and run many cases
+  (:mod:`sim.app.sweep_pool`: forked from the warmed-up parent on Linux);
+* with ``scheduler="tcp://HOST:PORT"`` on an existing dask.distributed cluster
+  (:func:`run_distributed`; dask is the optional extra ``quadwbc[dask]``). Its workers
+  first run :func:`warm_up` (``Client.run``, all workers at once): one short case of the
+  sweep's first robot, so quadwbc is imported and the numba kernels are loaded once per
+  process, before the first case. Each case returns its ``CaseResult`` summary; the logs go
+  to files, never back through dask. ``run_distributed(scheduler=None)`` starts an
+  embedded ``LocalCluster`` whose workers are forked from this process;
+* with ``serial=True`` in this process, one after the other.
 """
 
 from __future__ import annotations
@@ -36,7 +35,8 @@ from pathlib import Path
 from quadwbc.sim.app.errors import SweepError
 from quadwbc.sim.app.study import run_case
 from quadwbc.sim.app.study_case import StudyCase
-from quadwbc.sim.app.study_metrics import CaseResult
+from quadwbc.sim.app.sweep_outcome import CaseOutcome, run_case_safe
+from quadwbc.sim.app.sweep_pool import PoolSettings, default_start_method, run_pool_report
 from quadwbc.sim.progress import Activity, steps
 
 WARM_UP_S = 0.8
@@ -85,35 +85,12 @@ class SweepSpec:
                                                        self.seeds)]
 
 
-@dataclass(frozen=True)
-class CaseOutcome:
-    """One case of a sweep: its result, or the error that stopped it."""
-
-    case: StudyCase
-    result: CaseResult | None
-    error: str | None = None
-
-    @property
-    def ok(self) -> bool:
-        """The case ran (it may still have fallen: see ``result.fell``)."""
-        return self.error is None
-
-
 def warm_up_quietly(robot: str) -> None:
     """:func:`warm_up`, any error ignored (the cases report their own errors)."""
     try:
         warm_up(robot)
     except Exception:  # noqa: BLE001 - a case that cannot run says so itself
         logging.getLogger(__name__).debug("warm-up of %s failed", robot, exc_info=True)
-
-
-def run_case_safe(case: StudyCase, out_dir: str | None = None) -> CaseOutcome:
-    """Run one case; any exception becomes ``CaseOutcome.error`` (``Type: message``)."""
-    try:
-        result, _ = run_case(case, out_dir, progress=False)
-        return CaseOutcome(case, result)
-    except Exception as exc:  # noqa: BLE001 - reported per case, the sweep goes on
-        return CaseOutcome(case, None, f"{type(exc).__name__}: {exc}")
 
 
 def run_serial(cases: list[StudyCase], out_dir: str | Path | None = None,
@@ -134,15 +111,26 @@ def quiet_dask() -> None:
             logging.getLogger(name).setLevel(logging.ERROR)
 
 
+def _dask():
+    """``dask``, ``Client``, ``LocalCluster``; a clear error when dask is not installed."""
+    try:
+        # dask.distributed is a heavy import that only a sweep on a dask cluster needs
+        import dask
+        from dask.distributed import Client, LocalCluster
+    except ImportError as exc:
+        raise SweepError(f"a sweep on dask needs dask.distributed ({exc}); install it with "
+                         "pip install 'quadwbc[dask]', or omit --scheduler to run on local "
+                         "worker processes") from None
+    return dask, Client, LocalCluster
+
+
 def connect(scheduler: str | None, n_workers: int = 2, timeout: float = 5.0):
     """A ``dask.distributed.Client``: to ``scheduler`` or to an embedded ``LocalCluster``.
 
     Raises:
         SweepError: Malformed address or a scheduler that cannot be reached.
     """
-    # dask.distributed is a heavy import that only a distributed sweep needs
-    import dask
-    from dask.distributed import Client, LocalCluster
+    dask, Client, LocalCluster = _dask()
 
     quiet_dask()
     if scheduler is None:
@@ -172,8 +160,6 @@ def run_distributed(cases: list[StudyCase], out_dir: str | Path | None = None,
     A case whose worker dies is reported with the dask error; the others still finish.
     ``progress``: a bar counting the finished cases.
     """
-    from dask.distributed import as_completed
-
     with Activity("starting the dask cluster" if scheduler is None else
                   f"connecting to {scheduler}", enabled=progress):
         client = connect(scheduler, n_workers, timeout)
@@ -183,7 +169,7 @@ def run_distributed(cases: list[StudyCase], out_dir: str | Path | None = None,
             with Activity("warming the workers", enabled=progress):
                 client.run(warm_up_quietly, cases[0].robot)
         futures = client.map(run_case_safe, cases, out_dir=out, pure=False)
-        for _ in steps(as_completed(futures), "cases", total=len(futures), enabled=progress):
+        for _ in steps(_as_completed(futures), "cases", total=len(futures), enabled=progress):
             pass
         outcomes = []
         for case, fut in zip(cases, futures):
@@ -197,6 +183,13 @@ def run_distributed(cases: list[StudyCase], out_dir: str | Path | None = None,
         client.close()
         if scheduler is None and cluster is not None:
             cluster.close()
+
+
+def _as_completed(futures):
+    # dask.distributed is a heavy import that only a sweep on a dask cluster needs
+    from dask.distributed import as_completed
+
+    return as_completed(futures)
 
 
 def sweep_table(outcomes: list[CaseOutcome]) -> str:
@@ -222,21 +215,42 @@ def sweep_table(outcomes: list[CaseOutcome]) -> str:
 
 def run_sweep(spec: SweepSpec, out_dir: str | Path, scheduler: str | None = None,
               n_workers: int = 2, serial: bool = False,
-              progress: bool | None = False) -> tuple[list[CaseOutcome], str]:
+              progress: bool | None = False,
+              start_method: str | None = None) -> tuple[list[CaseOutcome], str]:
     """Run a sweep, save ``sweep.json`` and ``sweep.txt`` in ``out_dir``; return the table.
 
-    ``progress``: bars on stderr (``sim.progress``; None: on a TTY).
+    Args:
+        spec: The grid.
+        out_dir: Output directory (logs, ``<case>.result.json``, the table).
+        scheduler: A dask scheduler's address (None: local worker processes).
+        n_workers: Local worker processes.
+        serial: Run every case in this process instead.
+        progress: Bars on stderr (``sim.progress``; None: on a TTY).
+        start_method: The local workers' (``sweep_pool.START_METHODS``; None: fork on
+            Linux, else spawn).
+
+    Raises:
+        SweepError: Bad workers or start method, an unreachable scheduler, no dask.
     """
     cases = spec.cases()
+    method = default_start_method() if start_method is None else start_method
+    settings = PoolSettings(workers=n_workers, start_method=method)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     t0 = time.perf_counter()
     if serial:
         outcomes = run_serial(cases, out, progress)
+        where = "serial"
+    elif scheduler is None:
+        report = run_pool_report(cases, out, settings, progress)
+        outcomes = report.outcomes
+        cpu = " + ".join(f"{c:.1f}" for c in report.worker_cpu_s)
+        where = (f"{n_workers} local worker process(es), {method} (CPU s: parent "
+                 f"{report.parent_cpu_s:.1f}, workers {cpu})")
     else:
-        outcomes = run_distributed(cases, out, scheduler, n_workers, progress=progress)
+        outcomes = run_distributed(cases, out, scheduler, progress=progress)
+        where = scheduler
     wall = time.perf_counter() - t0
-    where = "serial" if serial else (scheduler or f"LocalCluster({n_workers} workers)")
     table = sweep_table(outcomes) + f"\nwall time {wall:.1f} s on {where}"
     (out / "sweep.txt").write_text(table + "\n")
     (out / "sweep.json").write_text(json.dumps(

@@ -1,4 +1,4 @@
-"""``quad sweep``: study cases over surfaces × frequency × speed × robot × seed on dask."""
+"""``quad sweep``: study cases over surfaces × frequency × speed × robot × seed, in parallel."""
 
 from __future__ import annotations
 
@@ -12,6 +12,7 @@ from quadwbc.sim.app.files import writable_dir
 from quadwbc.sim.app.progress_options import add_progress_arguments, progress_choice
 from quadwbc.sim.app.study_case import StudyCase
 from quadwbc.sim.app.sweep import SweepSpec, run_sweep
+from quadwbc.sim.app.sweep_pool import START_METHODS
 from quadwbc.sim.surface import SURFACE_NAMES
 
 
@@ -35,10 +36,12 @@ def _names(text: str, name: str) -> tuple[str, ...]:
 def register(sub: argparse._SubParsersAction) -> None:
     """Add the ``sweep`` sub-command."""
     p = sub.add_parser(
-        "sweep", help="many study cases in parallel on dask.distributed",
+        "sweep", help="many study cases in parallel (local worker processes or dask)",
         description="Run the study case for every combination of the comma-separated "
-                    "values, in parallel on an embedded dask LocalCluster (default) or an "
-                    "existing scheduler. A failed case is reported; the others are saved.")
+                    "values, in parallel on local worker processes that start once and run "
+                    "many cases (default) or on an existing dask.distributed scheduler "
+                    "(--scheduler; pip install 'quadwbc[dask]'). A failed or crashed case "
+                    "is reported; the others are saved.")
     p.add_argument("--robots", default="fivebar12",
                    help=f"robot names of {', '.join(models.available())} (default fivebar12)")
     p.add_argument("--surfaces", default="hard,soft",
@@ -49,8 +52,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="simulator and sensor noise seeds (default 0)")
     add_case_arguments(p, duration=4.0, settle=1.0, per="case")
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT",
-                   help="an existing dask scheduler (default: an embedded LocalCluster)")
-    p.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes")
+                   help="an existing dask scheduler (default: local worker processes)")
+    p.add_argument("--workers", type=int, default=2, help="local worker processes (default 2)")
+    p.add_argument("--start-method", choices=START_METHODS, default=None,
+                   help="how the local workers start (default: fork on Linux, forked from "
+                        "the warmed-up parent; else spawn)")
     p.add_argument("--serial", action="store_true", help="run in this process, no dask")
     p.add_argument("--out", default="sweep", help="output directory (logs, sweep.txt/json)")
     add_progress_arguments(p)
@@ -83,7 +89,8 @@ def run(args: argparse.Namespace) -> int:
     out = writable_dir(args.out, "--out")
     print(f"sweep: {len(cases)} cases -> {out}/")
     outcomes, table = run_sweep(spec, out, scheduler=args.scheduler, n_workers=args.workers,
-                                serial=args.serial, progress=progress_choice(args))
+                                serial=args.serial, progress=progress_choice(args),
+                                start_method=args.start_method)
     print(table)
     print(f"wrote {out}/sweep.txt, {out}/sweep.json and the logs of the cases that ran")
     return 0 if all(o.ok for o in outcomes) else 1
