@@ -1,13 +1,15 @@
-"""quad sweep's workers: forked local workers inherit quadwbc's imports, an existing
-dask cluster (``--scheduler``) gives the serial results case for case after its workers are
-warmed, and a scheduler that cannot be reached is one line and exit code 2."""
+"""quad sweep on dask (the ``quadwbc[dask]`` extra): an embedded LocalCluster's workers are
+forked, an existing cluster (``--scheduler``) gives the local run's results case for case and
+its logs byte for byte after its workers are warmed, a scheduler that cannot be reached is
+one line and exit code 2, and without dask installed ``--scheduler`` says how to get it."""
 
 import sys
 
 import pytest
 from dask.distributed import LocalCluster
+from log_bytes import same_log_bytes
 
-from quadwbc.sim.app import StudyCase, StudyError
+from quadwbc.sim.app import StudyCase, StudyError, SweepError
 from quadwbc.sim.app.cli import main
 from quadwbc.sim.app.sweep import (
     SweepSpec,
@@ -17,6 +19,7 @@ from quadwbc.sim.app.sweep import (
     warm_up,
     warm_up_quietly,
 )
+from quadwbc.sim.app.sweep_pool import PoolSettings, run_pool
 
 BASE = StudyCase(frequency=2.0, duration=0.55, settle_time=0.0)
 
@@ -37,17 +40,29 @@ def test_local_workers_are_forked_not_spawned():
         cluster.close()
 
 
-def test_existing_cluster_equals_serial_for_the_same_seeds():
+def test_existing_cluster_equals_the_local_run_for_the_same_seeds(tmp_path):
     cases = SweepSpec(surfaces=("hard", "soft"), seeds=(0, 1), frequencies=(2.0,),
                       base=BASE).cases()
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1",
                       dashboard_address=None, silence_logs=40) as cluster:
-        dist = run_distributed(cases, None, scheduler=cluster.scheduler_address)
-    serial = run_serial(cases)
+        assert cluster.scheduler_address.startswith("tcp://127.0.0.1:")
+        dist = run_distributed(cases, tmp_path / "dask", scheduler=cluster.scheduler_address)
+    local = run_pool(cases, tmp_path / "local", PoolSettings(workers=2))
     assert [o.ok for o in dist] == [True] * 4
-    for d, s in zip(dist, serial):
+    for d, s in zip(dist, local):
         assert d.case == s.case and d.result == s.result  # field for field
+        name = f"{d.case.name}.npz"
+        assert same_log_bytes(tmp_path / "dask" / name, tmp_path / "local" / name)
     assert dist[0].result != dist[1].result  # the two noise seeds give two runs
+    assert [o.result for o in run_serial(cases[:1])] == [dist[0].result]
+
+
+def test_without_dask_the_scheduler_option_says_how_to_install_it(monkeypatch):
+    for name in ("dask", "dask.distributed"):
+        monkeypatch.setitem(sys.modules, name, None)  # import dask raises ImportError
+    with pytest.raises(SweepError, match=r"a sweep on dask needs dask.distributed .*"
+                                         r"pip install 'quadwbc\[dask\]'"):
+        connect("tcp://127.0.0.1:9", timeout=1.0)
 
 
 def test_cli_unreachable_scheduler_is_one_line_exit_2(tmp_path, capsys):

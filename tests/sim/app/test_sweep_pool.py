@@ -8,8 +8,8 @@ import os
 import signal
 from dataclasses import replace
 
-import numpy as np
 import pytest
+from log_bytes import same_log_bytes
 
 from quadwbc.sim.app import StudyCase, SweepError
 from quadwbc.sim.app import sweep_pool as pool_module
@@ -27,22 +27,6 @@ from quadwbc.sim.app.sweep_pool import (
 )
 
 BASE = StudyCase(frequency=2.0, duration=0.55, settle_time=0.0)
-
-
-def same_log_bytes(a, b) -> bool:
-    """Every array of two saved logs byte for byte; the metadata but the wall time."""
-    with np.load(a) as x, np.load(b) as y:
-        if sorted(x.files) != sorted(y.files):
-            return False
-        for k in x.files:
-            if k == "metadata_json":
-                mx, my = json.loads(str(x[k])), json.loads(str(y[k]))
-                mx.pop("wall_time_s"), my.pop("wall_time_s")
-                if mx != my:
-                    return False
-            elif x[k].dtype != y[k].dtype or x[k].tobytes() != y[k].tobytes():
-                return False
-    return True
 
 
 @pytest.fixture(scope="module")
