@@ -43,6 +43,7 @@ print("BUILD " + json.dumps(out), flush=True)
 
 def _child(tree: str | None, name: str, gait: str, rounds: int) -> list[float]:
     env = dict(os.environ, OMP_NUM_THREADS="1")
+    env.pop("PYTHONDONTWRITEBYTECODE", None)  # warm caches: the bytecode too
     if tree:
         env["PYTHONPATH"] = tree
     else:

@@ -73,6 +73,7 @@ cli.main()
 
 def _spawn(code: str, pythonpath: str | None, args: list[str]) -> dict:
     env = dict(os.environ, OMP_NUM_THREADS="1", STARTUP_ARGS=json.dumps(args))
+    env.pop("PYTHONDONTWRITEBYTECODE", None)  # warm caches: the bytecode too
     if pythonpath:
         env["PYTHONPATH"] = pythonpath
     else:

@@ -10,10 +10,11 @@ The cache is keyed by the sources of the compiled code: numba invalidates a cach
 only when *its own* file changes, not when a constant or an ``@njit`` function it uses from
 another module does (a stale kernel then runs with the old value, silently). So the
 directory is ``<cache_root>/numba/<digest>``, where the digest hashes the text of every
-package module that mentions numba and of every package module those import, transitively
+package module that imports numba and of every package module those import, transitively
 (:func:`kernel_source_digest`): an upgrade or an edit of any of them starts a new cache; an
-edit elsewhere (the command line, the docs) keeps it. Digests beyond the newest
-``KEEP_CACHES`` are removed once unused for ``PRUNE_AGE_S``.
+edit elsewhere (the command line, the docs, a module that only calls kernels or names
+numba in its text) keeps it, so such an edit does not recompile every kernel. Digests
+beyond the newest ``KEEP_CACHES`` are removed once unused for ``PRUNE_AGE_S``.
 """
 
 from __future__ import annotations
@@ -47,6 +48,8 @@ KEEP_CACHES = 3
 #: A cache used within this many seconds is never removed (other checkouts in use).
 PRUNE_AGE_S = 86400.0
 
+_NUMBA_IMPORT = re.compile(r"^\s*(?:import\s+numba\b|from\s+numba\b)", re.MULTILINE)
+
 _IMPORT = re.compile(r"^\s*(?:from\s+quadwbc\.([\w.]+)\s+import\s+(\([^)]*\)|[^\n]*)"
                      r"|import\s+quadwbc\.([\w.]+))", re.MULTILINE)
 
@@ -66,9 +69,9 @@ def _module_files(root: Path, dotted: str, names: str) -> list[Path]:
 def kernel_source_digest(root: Path | None = None) -> str:
     """A digest of the compiled code's sources under ``root`` (the folder holding PACKAGES).
 
-    ``D = sha256(Σ_files relpath ‖ text)`` over the closure ``C``: the modules whose text
-    mentions ``numba``, then every ``quadwbc`` module a member of ``C`` imports, until no
-    file is added.
+    ``D = sha256(Σ_files relpath ‖ text)`` over the closure ``C``: the modules with an
+    ``import numba`` or ``from numba`` statement, then every ``quadwbc`` module a member
+    of ``C`` imports, until no file is added.
 
     Args:
         root: The folder holding ``models/``, ``trajopt/``, ``wbc/``, ``sim/``; default the
@@ -80,7 +83,7 @@ def kernel_source_digest(root: Path | None = None) -> str:
     root = Path(__file__).resolve().parent.parent if root is None else Path(root)
     texts = {p: p.read_text(encoding="utf-8") for pkg in PACKAGES
              for p in (root / pkg).rglob("*.py")}
-    todo = [p for p, text in texts.items() if "numba" in text]
+    todo = [p for p, text in texts.items() if _NUMBA_IMPORT.search(text)]
     closure = set(todo)
     while todo:
         for m in _IMPORT.finditer(texts[todo.pop()]):

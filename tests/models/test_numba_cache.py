@@ -59,6 +59,8 @@ TREE = {
                       "from quadwbc.sim import (\n    helper,\n)\n"),
     "sim/helper.py": "from quadwbc.models import unused\n",
     "sim/cli.py": "import argparse\n",
+    "sim/caller.py": '"""Calls the numba kernels."""\nfrom quadwbc.sim import kernel\n',
+    "sim/lazy.py": "def f():\n    import numba.typed\n",
     "trajopt/__init__.py": "",
     "wbc/__init__.py": "",
 }
@@ -70,6 +72,8 @@ TREE = {
     ("models/unused.py", True),   # imported by the imported module: transitive
     ("sim/kernel.py", True),      # the kernel module itself
     ("sim/cli.py", False),        # no kernel reads it
+    ("sim/caller.py", False),     # names numba and calls a kernel, but no kernel reads it
+    ("sim/lazy.py", True),        # imports numba (inside a function)
 ], ids=lambda v: str(v))
 def test_the_digest_follows_what_kernels_import_and_nothing_else(tmp_path, edit, changes):
     _tree(tmp_path, TREE)
