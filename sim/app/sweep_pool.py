@@ -303,7 +303,9 @@ class _Pool:
                 yield index
 
     def close(self) -> None:
-        """Stop every worker still running (after an error or Ctrl-C)."""
+        """Stop every worker still running; one mid-case (after an error, Ctrl-C) dies now."""
         for w in self.workers:
+            if w in self.busy:
+                w.proc.kill()
             if not w.conn.closed:
                 w.stop()

@@ -4,6 +4,7 @@ the other cases complete."""
 
 import json
 import math
+import multiprocessing
 import os
 import signal
 from dataclasses import replace
@@ -86,6 +87,16 @@ def test_a_worker_that_dies_loses_only_its_case(cases, serial, tmp_path, monkeyp
     others = got[:position] + got[position + 1:-1]
     assert [o.result for o in others] == [o.result for o in expected]
     assert got[-1].result is None and got[-1].error.startswith("TimestepTooLarge: ")
+
+
+def test_ctrl_c_in_the_parent_leaves_no_worker_behind(cases, tmp_path, monkeypatch):
+    def interrupted(path):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(pool_module, "read_outcome", interrupted)  # the parent's side only
+    with pytest.raises(KeyboardInterrupt):
+        run_pool(cases, tmp_path, PoolSettings(workers=2, warm_up=False))
+    assert multiprocessing.active_children() == []
 
 
 def test_outcome_files_round_trip_exactly(cases, serial, tmp_path):
