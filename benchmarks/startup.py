@@ -16,7 +16,12 @@ process reports, from the moment the parent spawned it [s]:
 - ``first tick``: the controller's first ``__call__`` reached;
 - ``tick - ref``: ``first tick`` minus ``reference`` (the start-up outside the reference);
 - ``import cpu``, ``tick cpu``: the process's CPU time (``time.process_time``) at those
-  two points, which the other jobs on a loaded machine disturb less than wall time.
+  two points, which the other jobs on a loaded machine disturb less than wall time;
+  ``reference cpu``: the CPU time of ``make_reference``; ``cpu - ref``: ``tick cpu`` minus
+  it (the start-up outside the reference, in CPU time).
+
+The children run without ``PYTHONDONTWRITEBYTECODE`` (warm caches include the modules'
+bytecode: with it set, every start compiles quadwbc's ~280 modules from source again).
 
 With ``--before DIR`` (a tree of the same layout, ``DIR/quadwbc/{models,trajopt,wbc,sim}``,
 e.g. from ``git archive``) every round runs the current tree and that one alternately,
@@ -40,13 +45,15 @@ import json, os, sys, time
 t0 = float(os.environ["STARTUP_T0"])
 from quadwbc.sim.app import cli, scenario
 t_import = time.time() - t0
-out = {"import": t_import, "import cpu": time.process_time(), "reference": float("nan")}
+out = {"import": t_import, "import cpu": time.process_time(), "reference": float("nan"),
+       "reference cpu": float("nan")}
 make_reference, run = scenario.make_reference, scenario.run
 
 def timed_reference(*a, **k):
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     ref = make_reference(*a, **k)
     out["reference"] = time.perf_counter() - t
+    out["reference cpu"] = time.process_time() - c
     return ref
 
 class FirstTick:
@@ -90,6 +97,7 @@ def _spawn(code: str, pythonpath: str | None, args: list[str]) -> dict:
         raise SystemExit(f"child failed:\n{proc.stdout}\n{proc.stderr}")
     res = json.loads(line[0].split(" ", 1)[1])
     res["tick - ref"] = res["first tick"] - res["reference"]
+    res["cpu - ref"] = res["tick cpu"] - res["reference cpu"]
     return res
 
 
@@ -110,7 +118,8 @@ def main():
         bare.append(_spawn("pass", None, args)["python"])
         for name, path in trees:
             runs[name].append(_spawn(CHILD, path, args))
-    keys = ("import", "import cpu", "reference", "first tick", "tick cpu", "tick - ref")
+    keys = ("import", "import cpu", "reference", "reference cpu", "first tick", "tick cpu",
+            "tick - ref", "cpu - ref")
     print(f"{'tree':8s}" + "".join(f" {k + ' med':>15s} {'p90':>7s}" for k in keys))
     med = {}
     for name, _ in trees:
