@@ -1,13 +1,14 @@
 """The local sweep: worker processes that start once and run many cases.
 
-``quad sweep``'s default. The parent runs a short warm-up case first (the sweep's first
-case, one gait cycle, not saved), which imports quadwbc, builds the robot model and loads
-every numba kernel a case calls from numba's on-disk cache. With the ``fork`` start
-method (the default on Linux) the workers are then forked from that warm process: they
-inherit the imports and the loaded kernels, so none of them pays numba's per-process
-start (its typing and lowering registries, then each kernel's load), and ``gc.freeze``
-before the fork keeps the inherited objects out of the collector so their pages stay
-shared. With ``spawn`` (or ``forkserver``) each worker imports and loads for itself.
+``quad sweep``'s default. With two or more workers the parent runs a short warm-up case
+first (the sweep's first case, one gait cycle, not saved), which imports quadwbc, builds
+the robot model and loads every numba kernel a case calls from numba's on-disk cache.
+With the ``fork`` start method (the default on Linux) the workers are then forked from
+that warm process: they inherit the imports and the loaded kernels, so none of them pays
+numba's per-process start (its typing and lowering registries, then each kernel's load),
+and ``gc.freeze`` before the fork keeps the inherited objects out of the collector so
+their pages stay shared. With ``spawn`` (or ``forkserver``) each worker imports and loads
+for itself.
 
 Scheduling: one pipe per worker; the parent hands a worker the next case (a
 :class:`~sim.app.study_case.StudyCase`: a small frozen dataclass) whenever it reports the
@@ -63,7 +64,8 @@ class PoolSettings:
     Attributes:
         workers: Worker processes (>= 1).
         start_method: One of :data:`START_METHODS`.
-        warm_up: Run the warm-up case in the parent before forking (``fork`` only).
+        warm_up: Run the warm-up case in the parent before forking (``fork`` with two or
+            more workers: one worker loads the same kernels itself at no extra cost).
     """
 
     workers: int = 2
@@ -238,12 +240,15 @@ class _Pool:
         self.workers: list[_Worker] = []
         self.cpu_s: dict[_Worker, float] = {}
         self.retries = 2 * settings.workers  # cases handed back after a failed hand-over
-        warm = settings.start_method == "fork" and settings.warm_up
+        n = min(settings.workers, len(cases))
+        # one forked worker would load the same kernels itself: the warm-up only pays
+        # when two or more workers inherit it
+        warm = settings.start_method == "fork" and settings.warm_up and n >= 2
         if warm:
             run_case_safe(warm_up_case(cases[0]), None)  # errors: the cases report theirs
             gc.collect()
             gc.freeze()  # inherited objects stay out of the children's collections
-        idle = [self._start() for _ in range(min(settings.workers, len(cases)))]
+        idle = [self._start() for _ in range(n)]
         if warm:
             gc.unfreeze()
         for w in idle:
