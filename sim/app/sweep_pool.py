@@ -45,7 +45,7 @@ from quadwbc.sim.app.errors import SweepError
 from quadwbc.sim.app.study_case import StudyCase
 from quadwbc.sim.app.study_metrics import CaseResult, PeakStats
 from quadwbc.sim.app.sweep_outcome import CaseOutcome, run_case_safe
-from quadwbc.sim.progress import steps
+from quadwbc.sim.progress import Activity, steps
 
 #: Start methods of the worker processes (``multiprocessing``).
 START_METHODS = ("fork", "spawn", "forkserver")
@@ -218,7 +218,7 @@ def run_pool_report(cases: list[StudyCase], out_dir: str | Path | None = None,
         result_dir = Path(out_dir).resolve() if out_dir is not None else Path(tmp)
         result_dir.mkdir(parents=True, exist_ok=True)
         pool = _Pool(cases, None if out_dir is None else str(result_dir), result_dir,
-                     settings)
+                     settings, progress)
         try:
             for _ in steps(pool.completions(), "cases", total=len(cases), enabled=progress):
                 pass
@@ -231,7 +231,8 @@ def run_pool_report(cases: list[StudyCase], out_dir: str | Path | None = None,
 class _Pool:
     """The workers, the cases not yet given out and the outcomes so far."""
 
-    def __init__(self, cases, log_dir, result_dir: Path, settings: PoolSettings):
+    def __init__(self, cases, log_dir, result_dir: Path, settings: PoolSettings,
+                 progress: bool | None = False):
         self.cases, self.log_dir, self.result_dir = cases, log_dir, result_dir
         self.ctx = multiprocessing.get_context(settings.start_method)
         self.outcomes: list[CaseOutcome | None] = [None] * len(cases)
@@ -244,8 +245,9 @@ class _Pool:
         # one forked worker would load the same kernels itself: the warm-up only pays
         # when two or more workers inherit it
         warm = settings.start_method == "fork" and settings.warm_up and n >= 2
-        if warm:
-            run_case_safe(warm_up_case(cases[0]), None)  # errors: the cases report theirs
+        if warm:  # the activity's drawing thread has ended before the fork
+            with Activity("warming up the workers' parent (one gait cycle)", enabled=progress):
+                run_case_safe(warm_up_case(cases[0]), None)  # errors: the cases report theirs
             gc.collect()
             gc.freeze()  # inherited objects stay out of the children's collections
         idle = [self._start() for _ in range(n)]
