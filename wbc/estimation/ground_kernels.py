@@ -13,6 +13,9 @@ error of Hartley et al. 2020 is exactly such a rotation); an accelerometer bias 
 adds up to ``|b_a| / g`` rad. The flat-ground prior is used only while that angle is within
 a gate: the robust counterpart of Bloesch et al. 2013's and Hartley et al. 2020's filters,
 which make no terrain assumption at all, and of the level-ground rows of legged_control.
+On level ground the rows hold the stance feet at the level they felt last
+(:func:`felt_level`): the start's ground, or the tread the feet stood on when the ground
+turned level again after a slope or a flight of stairs, not the start's height.
 """
 
 from __future__ import annotations
@@ -112,3 +115,24 @@ def measured_up(R: np.ndarray, f_imu: np.ndarray, v_world: np.ndarray, alpha: fl
         f_lp[k] += alpha * (fw - f_lp[k])
         v_lp[k] += alpha * (v_world[k] - v_lp[k])
         up_out[k] = f_lp[k] - (v_world[k] - v_lp[k]) / tau
+
+
+@numba.njit(**NJIT)
+def felt_level(level: bool, holds: np.ndarray, felt: np.ndarray) -> float:
+    """The height [m] the level ground's rows hold a stance foot's centre at, ``felt`` in place.
+
+    ``felt = (h, off)``: while the ground is not level ``off = 1``; the first level tick
+    after it sets ``h`` to the footholds' mean height ``Σ z_i / 4``, the height at their
+    centroid of the plane through them (:func:`fit_plane`), which the level test has just
+    found level: the four legs' last stance points, each corrected by its leg's kinematics,
+    on one tread. On ground that stays level ``h`` is never changed (the start's level:
+    the rows keep bounding the height drift); off level ground there are no height rows,
+    so the new level is the height the estimate reached there, and the rows do not pull
+    the feet back to the start's level (the top of a flight of stairs).
+    """
+    if not level:
+        felt[1] = 1.0
+    elif felt[1] != 0.0:
+        felt[0] = 0.25 * (holds[0, 2] + holds[1, 2] + holds[2, 2] + holds[3, 2])
+        felt[1] = 0.0
+    return felt[0]

@@ -52,8 +52,11 @@ class InvariantEKFSettings:
             (:mod:`~wbc.estimation.ground_kernels`; an accelerometer bias ``b_a`` adds
             ``|b_a| / g`` rad to it). On a steeper slope the filter runs without them,
             as Hartley et al. 2020 publish it: roll and pitch from gravity through the
-            IMU model, with the accelerometer bias learnt on level ground. None: always
-            (the flat-ground prior everywhere).
+            IMU model, with the accelerometer bias learnt on level ground. Level again
+            (the top of a slope or of stairs), the rows hold the stance feet at the level
+            they felt there, not at ``ground_height``
+            (:func:`~wbc.estimation.ground_kernels.felt_level`). None: always (the
+            flat-ground prior everywhere, at ``ground_height``).
         level_time: Time constant of the low-passes of that test [s].
         ahrs_tilt_std_deg: Off level ground, the roll and pitch of the IMU unit's attitude
             output (``readings.imu_orientation_xyzw``, when it has one) correct the

@@ -17,7 +17,12 @@ import numba
 import numpy as np
 
 from quadwbc.wbc.estimation.contact_kernels import fuse_contacts
-from quadwbc.wbc.estimation.ground_kernels import fit_plane, level_test, measured_up
+from quadwbc.wbc.estimation.ground_kernels import (
+    felt_level,
+    fit_plane,
+    level_test,
+    measured_up,
+)
 from quadwbc.wbc.estimation.iekf_kernels import (
     I_BA,
     I_BG,
@@ -44,11 +49,12 @@ IEKF_BLOCKS = (("R", 9), ("v", 3), ("p", 3), ("d", 12), ("bg", 3), ("ba", 3),
                ("delta", N_ERR), ("u", N_ERR), ("quat", 4), ("r_feet", 12),
                ("p_contact", 4), ("trust", 4), ("fz", 4), ("blocks", 63), ("q_diag", N_ERR),
                ("work3", 3), ("rdot_feet", 12), ("w_feet", 12), ("holds", 12), ("f_lp", 3),
-               ("v_lp", 3), ("plane", 3), ("up", 3), ("level", 2), ("R_ahrs", 9))
+               ("v_lp", 3), ("plane", 3), ("up", 3), ("level", 2), ("R_ahrs", 9),
+               ("felt", 2))
 _OFF = np.cumsum([0] + [n for _, n in IEKF_BLOCKS])
 OFFSETS = {name: (int(_OFF[k]), int(_OFF[k + 1])) for k, (name, _) in enumerate(IEKF_BLOCKS)}
 (_R, _V, _P, _D, _BG, _BA, _PP, _W, _VV, _DE, _U, _Q, _RF, _PC, _TR, _FZ, _BL, _QD, _W3, _RD,
- _WF, _HO, _FL, _VL, _PL, _UP, _LV, _RA) = (
+ _WF, _HO, _FL, _VL, _PL, _UP, _LV, _RA, _FE) = (
     OFFSETS[n][0] for n, _ in IEKF_BLOCKS)
 BUFFER_SIZE = int(_OFF[-1])
 #: Parameter vector of :func:`iekf_tick`.
@@ -149,7 +155,9 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
     ``z = R̂ r_i - (d̂_i - p̂) = ξ_p - ξ_d_i + R̂ n`` (3 rows, Hartley et al. 2020)
     and, while the ground is level (the angle between the measured "up" and the normal of
     the plane through the four footholds within ``level_gate`` [rad]; ``level_gate < 0``:
-    always), ``z = d̂_i,z - h = (ξ_R × d̂_i)_z + ξ_d_i,z + n`` (1 row); its
+    always), ``z = d̂_i,z - h = (ξ_R × d̂_i)_z + ξ_d_i,z + n`` (1 row, ``h`` the felt
+    level of :func:`~wbc.estimation.ground_kernels.felt_level`, ``foot_height`` until the
+    ground has been off level once; without the level test always ``foot_height``); its
     variances are scaled by ``1 + (1 - trust) distrust_gain``. The stance legs' base
     velocity ``v = -R (ω × r_i + ṙ_i - ρ (ω + w_i) × n)`` (the foot sphere rolling, as in
     the linear filter) gives ``z = v̂ + R̂ u_i = ξ_v + R̂ n``: every foot has the same ``h``,
@@ -201,6 +209,7 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
         propagate_mean(R, v, p, bg, ba, gyro, f_imu, g, dt, work3)
     # is the felt ground level? (ground_kernels: the footholds' plane against gravity)
     level = par[9] > 0.0
+    h_level = par[10]
     if level and par[21] >= 0.0:
         holds = buf[_HO:_HO + 12].reshape((4, 3))
         plane, up = buf[_PL:_PL + 3], buf[_UP:_UP + 3]
@@ -210,6 +219,7 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
         fit_plane(holds, plane)  # a degenerate stance keeps the last plane
         buf[_LV + 1] = level_test(up, plane, par[21])
         level = buf[_LV + 1] <= par[21]
+        h_level = felt_level(level, holds, buf[_FE:_FE + 2])
     buf[_LV] = 1.0 if level else 0.0
     # stance legs: kinematics and, on level ground, its height
     for k in range(N_ERR):
@@ -231,7 +241,7 @@ def iekf_tick(dt: float, flags: np.ndarray, gyro: np.ndarray, f_imu: np.ndarray,
         if level:
             cols[0], cols[1], cols[2] = I_R, I_R + 1, o + 2
             vals[0], vals[1], vals[2] = d[i, 1], -d[i, 0], 1.0
-            any_row |= scalar_update(P, delta, cols, vals, 3, d[i, 2] - par[10],
+            any_row |= scalar_update(P, delta, cols, vals, 3, d[i, 2] - h_level,
                                      par[9] * scale, par[11], u)
     if par[19] > 0.0:  # stance legs' velocity, one weighted mean (all rows share h = ξ_v)
         if not predict:

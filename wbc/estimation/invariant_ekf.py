@@ -124,7 +124,7 @@ class InvariantEKFEstimator:
         self.footholds = view["holds"].reshape(4, 3)
         self.ground_plane = view["plane"]
         self._f_lp, self._v_lp, self._up = view["f_lp"], view["v_lp"], view["up"]
-        self._level = view["level"]
+        self._level, self._felt = view["level"], view["felt"]
         self.contact = np.zeros(4, bool)
         self._flags = np.zeros(4, np.int64)
         self._flags[2] = settings.contact.use_force_sensor
@@ -150,6 +150,11 @@ class InvariantEKFEstimator:
     def ground_level(self) -> bool:
         """Whether the last update took the ground for level (its height rows on)."""
         return bool(self._level[0])
+
+    @property
+    def felt_level(self) -> float:
+        """The height [m] the level ground's rows hold the stance feet's centres at."""
+        return float(self._felt[0])
 
     @property
     def ground_tilt_deg(self) -> float:
@@ -199,6 +204,7 @@ class InvariantEKFEstimator:
         self._v_lp[:] = 0.0
         self._up[:] = self._f_lp
         self.ground_plane[:] = (float(np.mean(self.d[:, 2])), 0.0, 0.0)
+        self._felt[:] = (self._par[IEKF_PARAMS.index("foot_height")], 0.0)
         self.gyro_bias[:] = 0.0
         self.accel_bias[:] = 0.0
         sigma = np.r_[s.initial_tilt_std, s.initial_tilt_std, s.initial_yaw_std,

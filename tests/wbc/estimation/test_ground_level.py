@@ -21,6 +21,7 @@ from quadwbc.wbc.estimation import (
 )
 from quadwbc.wbc.estimation.evaluation import _roll_pitch
 from quadwbc.wbc.estimation.ground_kernels import (
+    felt_level,
     fit_plane,
     level_test,
     measured_up,
@@ -78,6 +79,26 @@ def test_measured_up_removes_a_constant_acceleration():
     for k in range(1, 10001):
         measured_up(R, f, a * k * dt, dt / (tau + dt), tau, f_lp, v_lp, up)
     np.testing.assert_allclose(up, -g, atol=2e-3)
+
+
+def test_felt_level_is_the_footholds_height_once_the_ground_turns_level_again():
+    """Level from the start: the start's level is kept whatever the footholds (no drift);
+    after a slope, the first level tick takes the four footholds' mean height, then holds."""
+    holds = np.array([[0.2, 0.1, 0.266], [0.2, -0.1, 0.268], [-0.2, 0.1, 0.264],
+                      [-0.2, -0.1, 0.266]])
+    felt = np.array([0.016, 0.0])
+    assert felt_level(True, holds, felt) == 0.016  # never off level: the start's level
+    assert felt_level(False, holds, felt) == 0.016 and felt[1] == 1.0  # a slope: no rows
+    assert felt_level(True, holds, felt) == pytest.approx(0.266)  # level again: the tread
+    holds[:, 2] += 0.01  # the feet drift on level ground: the level does not follow them
+    assert felt_level(True, holds, felt) == pytest.approx(0.266) and felt[1] == 0.0
+
+
+def test_invariant_ekf_starts_at_the_ground_height(robot):
+    est = InvariantEKFEstimator(robot, InvariantEKFSettings(ground_height=0.1))
+    q, f = _standing(robot, np.eye(3))
+    _stand(est, robot, q, f, 0.01)
+    assert est.felt_level == pytest.approx(0.1 + robot.foot_radius)
 
 
 def _standing(robot, R):
