@@ -86,7 +86,10 @@ class FootholdScoreSettings:
     ``d_edge`` to the nearest height discontinuity); a cell is unsafe (rejected) if it
     or too much of its window is unknown, ``θ > θ_max``, ``ρ > ρ_max`` or
     ``d_edge < min_edge_m``. The choice minimizes ``cost + w_distance (d/r)²`` over the
-    safe cells within ``search_radius_m = r`` of the nominal foothold.
+    safe cells within ``search_radius_m = r`` of the nominal foothold; the cell chosen
+    last for a nominal foothold within ``keep_radius_m`` is kept while its objective is
+    within ``keep_margin`` of the best (hysteresis: a swinging foot is not re-targeted to
+    the other side of a gap as the nominal foothold crosses the middle).
 
     Attributes:
         plane_radius_m: Half side of the plane-fit window [m].
@@ -102,6 +105,10 @@ class FootholdScoreSettings:
         w_rough: Weight of the roughness term.
         w_edge: Weight of the edge term.
         w_distance: Weight of the distance from the nominal foothold.
+        keep_radius_m: A nominal foothold this close to the last one asked for is the
+            same foothold asked again [m] (less than a stride and than the feet's spacing).
+        keep_margin: How much better the best objective must be than the kept cell's
+            for the choice to change (0: no hysteresis beyond ties).
     """
 
     plane_radius_m: float = 0.03
@@ -116,12 +123,15 @@ class FootholdScoreSettings:
     w_rough: float = 0.1
     w_edge: float = 1.0
     w_distance: float = 1.0
+    keep_radius_m: float = 0.03
+    keep_margin: float = 0.5
 
     def __post_init__(self):
         _positive(self, ("plane_radius_m", "max_slope_deg", "max_roughness_m",
                          "edge_height_m", "safe_edge_m", "min_known_fraction",
                          "search_radius_m"))
-        _non_negative(self, ("min_edge_m", "w_slope", "w_rough", "w_edge", "w_distance"))
+        _non_negative(self, ("min_edge_m", "w_slope", "w_rough", "w_edge", "w_distance",
+                             "keep_radius_m", "keep_margin"))
         _check("max_slope_deg", self.max_slope_deg, self.max_slope_deg < 90, "< 90")
         _check("min_known_fraction", self.min_known_fraction, self.min_known_fraction <= 1,
                "a fraction in (0, 1]")
@@ -132,7 +142,8 @@ class FootholdScoreSettings:
 #: Leg length the defaults are for [m].
 REFERENCE_LEG_M = 0.32
 _MAP_LENGTHS = ("resolution_m", "size_m", "max_range_m", "trace_rise_m")
-_SCORE_LENGTHS = ("plane_radius_m", "min_edge_m", "safe_edge_m", "search_radius_m")
+_SCORE_LENGTHS = ("plane_radius_m", "min_edge_m", "safe_edge_m", "search_radius_m",
+                  "keep_radius_m")
 
 
 def settings_for_leg(leg_length_m: float) -> tuple[ElevationMapSettings, FootholdScoreSettings]:

@@ -5,20 +5,17 @@ Each run is a ``quad sim --controller mpc --scan [--perception]`` scenario (solo
 all runs are made once, in the module's fixture. The stones course is
 the default ``stones`` for solo12 (12 cm stones over 10 cm pits 0.4 m deep) and
 ``sim.terrain.courses.stones_for`` for go1 (a third larger); the trot strides one stone per
-period (solo12 0.33 m/s, go1 0.44 m/s). The stones run on the default estimate (the
-invariant EKF's): on the linear filter's (``--estimator kf``) the odometry drifts about
-1 cm/s forward, so the platform edge mapped 1–2 s earlier lies that much off under the
-hind feet (a hind foot fell into the first pit). The stairs (5 steps of 5 cm by 30 cm)
-run on the true state. On the estimate the climb itself works (up the flight the feet's
+period (solo12 0.33 m/s, go1 0.44 m/s). All run on the default estimate (the invariant
+EKF's): on the linear filter's (``--estimator kf``) the odometry drifts about 1 cm/s
+forward, so the platform edge mapped 1–2 s earlier lies that much off under the hind feet
+(a hind foot fell into the first pit). Up the stairs (5 steps of 5 cm by 30 cm) the feet's
 plane is tilted 8–14° against gravity, so the filter's flat-ground rows are off and roll
-and pitch come from the IMU's AHRS: height within 1.7 cm, pitch within 0.4°), but on the
-top tread (0.25 m up) the level test passes again and the rows hold the stance feet at
-the start's level: from 7.75 s to 8.0 s the estimated base fell 3.3 cm against the truth,
-its pitch 0.9° off, the map's plane tilted 6° and the robot fell at 8.6 s. Giving the
-filter the mapped tread's height under its stance feet instead (tried) climbs the stairs
-(base 0.237 m over the top tread) but drops solo12's front foot into a pit at 3.8 s on
-the stones, cause not yet found (suspected: the map is built from that same estimate, so
-a bias between mapped tread and felt foot feeds back into the height).
+and pitch come from the IMU's AHRS; the height drifts 2.5 cm up over the climb. On the top
+tread the level test passes again and the rows hold the stance feet at the level they felt
+there (``ground_kernels.felt_level``): the error stays at 2.5 cm, which the map, built in
+the same odometry frame, shares. (When the rows held them at the start's level instead,
+the estimated base fell 3 cm against the truth within 1.5 s, the map's plane tilted and
+the robot fell.)
 """
 
 from __future__ import annotations
@@ -32,13 +29,13 @@ from mpc_runs import run_mpc
 
 from quadwbc import models, sim
 from quadwbc.models.kinematics import foot_positions
-from quadwbc.sim.app.options import TRUTH_STATE, ScenarioOptions
+from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.sim.app.scenario import run_scenario
 from quadwbc.sim.terrain.courses import stones_for
 
 ROBOTS = ("solo12", "go1")
 STAIRS = {"terrain": "stairs", "speed": (0.3, 0.0, 0.0), "duration": 9.0, "scan": True,
-          "robot": "solo12", **TRUTH_STATE}
+          "robot": "solo12"}
 
 
 def _feet_z_min(res) -> float:
@@ -72,21 +69,20 @@ def runs():
     return out
 
 
-@pytest.mark.parametrize("robot", [
-    pytest.param("solo12", marks=pytest.mark.xfail(strict=True, reason=(
-        "not yet: solo12 falls into a pit since the InEKF moves a rolling stance sphere's "
-        "centre (right physics: it cut the sideways bias 10x); without that term it "
-        "crosses, lowest base 0.20 m — the crossing is this sensitive to the odometry"))),
-    "go1",
-])
+@pytest.mark.parametrize("robot", ROBOTS)
 def test_perception_crosses_the_stepping_stones(runs, robot):
     """Run to the end without a fall by ``sim.FALL`` (the base below half its standing
     height, or tilted past 60°, for 0.1 s), no foot in a pit, all four feet beyond.
 
-    With the slope-safe invariant EKF and the reduced DAQP whole-body QP, the lowest base
-    over the stones is 0.20 m for solo12 (0.85 of its standing height, at 7.1 s) and
-    0.26 m for go1 (0.94, at 7.1 s): the earlier 0.1 s sag of solo12 to 0.10 m (0.44) at
-    the last stone is gone. Both still drift sideways (solo12's feet end 0.1–0.4 m left).
+    The lowest base over the stones is 0.20 m for solo12 (0.85 of its standing height, at
+    5.1 s) and 0.25 m for go1 (0.91, at 3.8 s); solo12's feet land at least 3.1 cm from a
+    stone's edge. The foothold choice keeps its side of a gap while a swing is re-planned
+    (``FootholdScore``'s hysteresis): without it solo12's hind foot, re-targeted late in
+    its swing from the stone ahead to the one behind as the nominal foothold crossed the
+    gap's middle, landed back 2 cm behind where it took off; the trot lost its stride and
+    a hind foot fell into the next pit at 5.6 s. Both robots drift sideways (their bases
+    end 0.09 m and 0.21 m left of their line; solo12's estimate is 6.7 cm off sideways
+    there, 0.9 cm along and 0.2 cm in height).
     """
     res = runs[f"stones {robot}"]
     assert res.log.stop_reason == "completed", res.log.stop_reason
@@ -105,6 +101,9 @@ def test_blind_mpc_fails_on_the_same_stones(runs, robot):
 
 
 def test_perception_climbs_five_stairs(runs):
+    """All four feet on the top tread, the base at its standing height above it; the
+    filter's felt level is the top tread in its own frame: the estimated base's height
+    error (2.5 cm) minus that of the level it holds the feet at within 5 mm."""
     res = runs["stairs"]
     terrain = res.scenario.simulator.terrain
     top = terrain.n_steps * terrain.step_height
@@ -113,6 +112,10 @@ def test_perception_climbs_five_stairs(runs):
     assert np.allclose(z.min(axis=0), top + res.scenario.robot.foot_radius, atol=0.01)
     assert res.log.q[-1, 2] - top == pytest.approx(res.scenario.robot.base_height_nominal,
                                                    abs=0.03)
+    est = res.scenario.controller.estimator
+    err_base = res.scenario.controller.wbc.state.p_base[2] - res.log.q[-1, 2]
+    err_level = est.felt_level - (top + res.scenario.robot.foot_radius)
+    assert est.ground_level and abs(err_level - err_base) < 0.005, (err_level, err_base)
 
 
 @pytest.mark.parametrize("course", ["stairs", "stones go1"])

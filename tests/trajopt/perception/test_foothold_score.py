@@ -146,3 +146,25 @@ def test_settings_scale_with_the_leg_and_errors_are_one_line():
         MappedGround(np.zeros((4, 3)), 0.01, 0.2, 0.1, min_plane_cells=2)
     with pytest.raises(InvalidPerceptionParameter, match="settings"):
         FootholdScore(ElevationMap(), ElevationMapSettings())
+
+
+def test_the_choice_keeps_its_side_of_a_gap_as_the_nominal_crosses_its_middle():
+    """A 6 cm trench (its floor within ``min_edge_m`` of a riser: unsafe): a nominal just
+    before its middle goes to the near stone, just past it to the far one when asked
+    afresh; asked again for the moved nominal (a swing re-planned), the first choice is
+    kept — unless it is much worse than the best (``keep_margin``) or the nominal is
+    another foothold (beyond ``keep_radius_m``)."""
+    trench = lambda x, y: np.where(np.abs(x - 0.25) < 0.03, -0.4, 0.0)  # noqa: E731
+    assert scored(trench).choose(0.251, 0.0)[0] > 0.28  # afresh: the far side
+    s = scored(trench)
+    near = s.choose(0.249, 0.0)[0]
+    assert near < 0.22
+    assert s.choose(0.251, 0.0)[0] == near and s.choose(0.258, 0.0)[0] == near
+    assert scored(trench, keep_margin=0.0).choose(0.249, 0.0)[0] < 0.22
+    flip = scored(trench, keep_margin=0.0)
+    flip.choose(0.249, 0.0)
+    assert flip.choose(0.251, 0.0)[0] > 0.28
+    s.choose(0.249, 0.0)
+    assert s.choose(0.285, 0.0)[0] > 0.28  # 3.6 cm on: not the same foothold
+    with pytest.raises(InvalidPerceptionParameter, match="keep_margin"):
+        FootholdScoreSettings(keep_margin=-0.1)
