@@ -140,9 +140,10 @@ class FootholdScore:
 
     def _remember(self, x_nominal: float, y_nominal: float, x: float, y: float) -> None:
         """Record a choice over the oldest of the last :data:`_RECENT`."""
+        k = self._n_chosen % _RECENT  # a ring: the oldest slot
         self._n_chosen += 1
-        k = int(np.argmin(self._recent_stamp))
-        self._recent[k] = (x_nominal, y_nominal, x, y)
+        r = self._recent[k]
+        r[0], r[1], r[2], r[3] = x_nominal, y_nominal, x, y
         self._recent_stamp[k] = self._n_chosen
 
     def ground_height(self, x: float, y: float) -> float:
