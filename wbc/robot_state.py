@@ -7,23 +7,30 @@ import pinocchio as pin
 
 from quadwbc.models import Robot
 from quadwbc.wbc.closure_terms import ClosureTerms
+from quadwbc.wbc.kernels import robot_state as rs
+from quadwbc.wbc.kernels.addresses import AddressTable, entry_point
 from quadwbc.wbc.kernels.robot_state import state_terms, state_terms_drift
 
 LWA = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+WORLD = pin.Convention.WORLD
 _F64 = np.dtype(np.float64)
 
 
 class RobotState:
     """Model, data and every dynamic quantity the tasks and constraints read.
 
-    :meth:`update` runs Pinocchio's ``computeAllTerms`` (kinematics, ``M``, ``h``,
-    joint Jacobians, and the zero-``v̇`` accelerations) and ``updateFramePlacements``
-    once, then forms the four foot Jacobians ``J_i`` (``LOCAL_WORLD_ALIGNED``, linear
-    rows) from the joint Jacobians ``data.J`` (a kernel, equal to
+    :meth:`update` runs Pinocchio's ``crba`` (world convention: kinematics, ``M`` and
+    the joint Jacobians ``data.J`` in one pass) and ``nonLinearEffects`` (``h``) — what
+    ``computeAllTerms`` gives of them (``M``, ``J`` to the bit, ``h`` to rounding),
+    without its centroidal, energy and ``J̇`` terms — and one kernel that places the
+    feet (``oMi * placement``), then forms the four foot Jacobians ``J_i``
+    (``LOCAL_WORLD_ALIGNED``, linear rows) from the joint Jacobians ``data.J`` (a kernel, equal to
     ``getFrameJacobian``: tests/wbc/test_robot_state.py) and ``J̇_i v`` (the foot's
     classical acceleration at ``v̇ = 0``, ``getFrameClassicalAcceleration``) from the
     same Jacobians and ``v`` (:func:`wbc.kernels.foot_drift`, equal to Pinocchio's to
-    1e-14; Pinocchio's call for joints the kernel does not cover). Arrays are
+    1e-14). A robot with loop closures, or joints the kernel does not cover, takes
+    ``computeAllTerms``, ``updateFramePlacements`` and Pinocchio's ``J̇ v`` instead (its
+    closure terms read the frame placements and zero-``v̇`` accelerations). Arrays are
     preallocated and overwritten in place.
 
     Attributes:
@@ -87,16 +94,46 @@ class RobotState:
             self.phi_c, self.J_c, self.dJv_c = c.phi, c.J, c.dJv
         else:
             self.phi_c, self.J_c, self.dJv_c = np.zeros(0), np.zeros((0, nv)), np.zeros(0)
+        self._fast = self._table() if self._drift_kernel and self.closure is None else None
+
+    def _table(self):
+        """The compiled :func:`wbc.kernels.robot_state.state_terms_table` and its table."""
+        m, d = self.model, self.data
+        t = AddressTable(rs.T_ROWS)
+        t.set(rs.T_M, d.M, order="F")
+        t.set(rs.T_NLE, d.nle)
+        t.set(rs.T_J, d.J, order="F")
+        self._offsets = np.zeros((4, 3))
+        for i, fid in enumerate(self._fids):
+            j = m.frames[fid].parentJoint
+            t.set(rs.T_JR + i, d.oMi[j].rotation, order="F")
+            t.set(rs.T_JP + i, d.oMi[j].translation)
+            self._offsets[i] = m.frames[fid].placement.translation
+        t.set(rs.T_OFF, self._offsets)
+        t.set(rs.T_CHAINS, self._chains, np.bool_)
+        t.set(rs.T_START, self._joint_start, np.bool_)
+        for row, a in ((rs.T_Q, self.q), (rs.T_V, self.v), (rs.T_P, self.p_feet),
+                       (rs.T_MOUT, self.M), (rs.T_H, self.h), (rs.T_JF, self.J_stack),
+                       (rs.T_VF, self.v_feet), (rs.T_DJV, self.dJv_feet)):
+            t.set(row, a)
+        self._tab = t
+        return entry_point(rs.state_terms_table, t.table, self.q, self.v)
 
     def update(self, q: np.ndarray, v: np.ndarray) -> None:
         """Recompute every quantity at ``(q, v)``."""
         m, d = self.model, self.data
         if not (type(q) is np.ndarray and type(v) is np.ndarray and q.dtype == _F64
                 and v.dtype == _F64 and q.shape == self.q.shape and v.shape == self.v.shape
-                and q.flags.c_contiguous and v.flags.c_contiguous):
+                and q.flags.c_contiguous and v.flags.c_contiguous and q.flags.writeable
+                and v.flags.writeable):
             self.q[:] = q
             self.v[:] = v
             q, v = self.q, self.v
+        if self._fast is not None:
+            pin.crba(m, d, q, WORLD)
+            pin.nonLinearEffects(m, d, q, v)
+            self._fast(self._tab.table, q, v)
+            return
         # Pinocchio reads the caller's arrays; the kernel copies them into self.q, self.v
         pin.computeAllTerms(m, d, q, v)
         pin.updateFramePlacements(m, d)

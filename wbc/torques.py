@@ -1,4 +1,4 @@
-"""Joint torques by Pinocchio's RNEA with the solved foot forces as external forces."""
+"""Joint torques from the solved ``v̇`` and foot forces: the equations of motion (= RNEA)."""
 
 from __future__ import annotations
 
@@ -7,12 +7,14 @@ import pinocchio as pin
 
 from quadwbc.models import Robot
 from quadwbc.wbc._fast import cross
-from quadwbc.wbc.kernels.solution import minus_jt_f
+from quadwbc.wbc.kernels.solution import eom_torques
 from quadwbc.wbc.robot_state import RobotState
 
 
 class InverseDynamics:
-    """``τ = RNEA(q, v, v̇, f_ext)``, the bionic-robot paper's ``u = M q̈ + C q̇ + g − Jᵀ F``.
+    """``τ = M v̇ + h − Jᵀ f`` (= RNEA with ``f`` external), the bionic-robot paper's ``u``.
+
+    The bionic-robot paper's ``u = M q̈ + C q̇ + g − Jᵀ F``.
 
     Each foot force ``f_i`` (world frame, on the robot, at the foot-sphere centre)
     becomes a spatial force on the foot's parent joint, expressed in that joint's
@@ -39,18 +41,17 @@ class InverseDynamics:
 
     def compute(self, state: RobotState, dv: np.ndarray, forces: np.ndarray,
                 closure_forces: np.ndarray | None = None) -> np.ndarray:
-        """Full torque vector ``(nv,)``: ``RNEA(q, v, v̇) - Σ_i J_iᵀ f_i [- J_cᵀ λ]``.
+        """Full torque vector ``(nv,)``: ``M v̇ + h - Σ_i J_iᵀ f_i [- J_cᵀ λ]``.
 
         With ``closure_forces`` ``λ`` (robots with loop closures) their generalized
         force ``J_cᵀ λ`` (``state.J_c``) is removed as well.
 
-        The same quantity as :meth:`compute_with_external_forces` (RNEA adds an
-        external force on a body as ``-J_iᵀ f_i``; a test checks equality to 1e-9)
-        at a quarter of the cost from Python: one ``pin.rnea`` and one product with
-        the stacked foot Jacobians already in ``state``.
+        ``M``, ``h`` and the stacked foot Jacobians are the state's, computed once at
+        ``(q, v)`` (:class:`RobotState`): one kernel, no second dynamics pass. RNEA with
+        the forces as external forces (:meth:`compute_with_external_forces`, Pinocchio's
+        ``rnea``) is the same quantity (a test checks equality to 1e-9).
         """
-        minus_jt_f(pin.rnea(self.model, self.data, state.q, state.v, dv), state.J_stack,
-                   forces.reshape(12), self.tau)
+        eom_torques(state.M, state.h, state.J_stack, dv, forces.reshape(12), self.tau)
         if closure_forces is not None and closure_forces.size:
             self.tau -= state.J_c.T @ closure_forces
         return self.tau

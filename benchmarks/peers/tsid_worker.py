@@ -3,16 +3,17 @@
 Usage (by the driver): .venv-tsid/bin/python benchmarks/peers/tsid_worker.py TICKS.npz
 
 Reads the recorded ticks (state, reference, contact flags) and the quadwbc gains from the
-npz, builds TSID's ``InverseDynamicsFormulationAccForce`` (Del Prete et al. 2016) for
-solo12 with the same terms: the base pose (SE3 task, PD gains of the WBC's base task,
-weight ``w_position``), the swing feet (3-D position tasks, the WBC's swing gains and
-weight), the joint posture (gains, weight), rigid point contacts on the stance feet with
-the WBC's friction pyramid (``mu_effective``, 4 facets in TSID's linearized cone) and
-normal-force bounds, the force regularization towards the reference forces (the WBC's
-force-task weight), and the joint torque bounds; solved by TSID's eiquadprog
-(``SolverHQuadProgFast``). One tick = set the references, add/remove the contacts that
-switched, ``computeProblemData``, ``solve``, ``getActuatorForces``. Prints one JSON line:
-the per-tick wall times [µs] and the problem size.
+npz, builds TSID's ``InverseDynamicsFormulationAccForce`` (Del Prete et al. 2016) for solo12
+(example-robot-data's URDF) or the robot whose URDF, foot and base frame names the npz holds
+(``urdf``, ``feet``, ``base``: bionic16) with the same terms: the base pose (SE3 task, PD
+gains of the WBC's base task, weight ``w_position``), the swing feet (3-D position tasks,
+the WBC's swing gains and weight), the joint posture (gains, weight), rigid point contacts
+on the stance feet with the WBC's friction pyramid (``mu_effective``, 4 facets in TSID's
+linearized cone) and normal-force bounds, the force regularization towards the reference
+forces (the WBC's force-task weight), and the joint torque bounds; solved by TSID's
+eiquadprog (``SolverHQuadProgFast``). One tick = set the references, add/remove the contacts
+that switched, ``computeProblemData``, ``solve``, ``getActuatorForces``. Prints one JSON
+line: the per-tick wall times [µs] and the problem size.
 """
 
 import glob
@@ -31,32 +32,36 @@ FEET = ("FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT")
 def main():
     with np.load(sys.argv[1]) as f:  # into memory: an NpzFile reads the zip on every access
         d = {k: f[k] for k in f.files}
-    g = {k: float(x) for k, x in d.items() if x.ndim == 0}
-    # example-robot-data's solo12 URDF, installed by the venv script under cmeel's prefix
-    urdf = glob.glob(os.path.join(sys.prefix, "lib", "python3*", "site-packages", "cmeel.prefix",
-                                  "share", "example-robot-data", "robots", "solo_description",
-                                  "robots", "solo12.urdf"))[0]
+    g = {k: float(x) for k, x in d.items() if x.ndim == 0 and x.dtype.kind == "f"}
+    if "urdf" in d:  # the project's own URDF (bionic16), its foot and base frames
+        urdf, feet, base_frame = str(d["urdf"]), [str(x) for x in d["feet"]], str(d["base"])
+    else:  # example-robot-data's solo12 URDF, installed by the venv script under cmeel's prefix
+        urdf = glob.glob(os.path.join(sys.prefix, "lib", "python3*", "site-packages",
+                                      "cmeel.prefix", "share", "example-robot-data", "robots",
+                                      "solo_description", "robots", "solo12.urdf"))[0]
+        feet, base_frame = FEET, "base_link"
     model = pin.buildModelFromUrdf(urdf, pin.JointModelFreeFlyer())
+    nj = model.nv - 6
     robot = tsid.RobotWrapper(model, False)
     form = tsid.InverseDynamicsFormulationAccForce("tsid", robot, False)
     q, v = d["q"], d["v"]
     form.computeProblemData(0.0, q[0], v[0])
     data = form.data()
 
-    base = tsid.TaskSE3Equality("base", robot, "base_link")
+    base = tsid.TaskSE3Equality("base", robot, base_frame)
     base.setKp(np.r_[g["kp_lin"] * np.ones(3), g["kp_ang"] * np.ones(3)])
     base.setKd(np.r_[g["kd_lin"] * np.ones(3), g["kd_ang"] * np.ones(3)])
     form.addMotionTask(base, g["w_base"], 1, 0.0)
     posture = tsid.TaskJointPosture("posture", robot)
-    posture.setKp(g["kp_posture"] * np.ones(12))
-    posture.setKd(g["kd_posture"] * np.ones(12))
+    posture.setKp(g["kp_posture"] * np.ones(nj))
+    posture.setKd(g["kd_posture"] * np.ones(nj))
     form.addMotionTask(posture, g["w_posture"], 1, 0.0)
     bounds = tsid.TaskActuationBounds("tau", robot)
     bounds.setBounds(-d["tau_max"], d["tau_max"])
     form.addActuationTask(bounds, 1.0, 0, 0.0)
 
     contacts, swings = [], []
-    for foot in FEET:
+    for foot in feet:
         c = tsid.ContactPoint("c_" + foot, robot, foot, np.array([0.0, 0.0, 1.0]),
                               g["mu"], g["f_min"], g["f_max"])
         c.setKp(g["kp_swing"] * np.ones(3))
@@ -72,7 +77,7 @@ def main():
     solver = tsid.SolverHQuadProgFast("qp")
 
     base_ref = tsid.TrajectorySample(12, 6)
-    posture_ref = tsid.TrajectorySample(12)
+    posture_ref = tsid.TrajectorySample(nj)
     foot_ref = tsid.TrajectorySample(12, 6)
     active = [None] * 4
     times, sizes, last_size = [], set(), None

@@ -1,18 +1,18 @@
-"""The WBC tick against TSID's on the same recorded solo12 ticks, alternated in one run.
+"""The WBC tick against TSID's on the same recorded ticks (solo12, bionic16), alternated.
 
 Usage: benchmarks/peers/make_tsid_venv.sh .venv-tsid   (once)
        OMP_NUM_THREADS=1 .venv/bin/python benchmarks/peers/wbc_vs_tsid.py
        [--tsid-python .venv-tsid/bin/python] [--duration 2] [--rounds 3]
-       [--wbc-solvers proxsuite:readable,proxsuite,daqp-reduced]
+       [--wbc-solvers daqp-reduced:eq,daqp-reduced] [--robots solo12,bionic16]
 
 1. Records two closed loops of ``--duration`` s with quadwbc's WholeBodyController (1 kHz,
    hard ground, ideal sensors): a heuristic 1.5 Hz trot at 0.3 m/s and a stand. Per tick:
    the true state, the reference sample (base pose and rates, joints, feet, contacts,
    forces).
 2. Each round replays both recordings with a fresh ``WholeBodyController`` per
-   ``--wbc-solvers`` entry (readings -> torques, timed per call; default: the tree
-   before the fused build and the reduced backend, ``proxsuite:readable``, the fused
-   build alone, ``proxsuite``, and the default now, ``daqp-reduced``) and then with
+   ``--wbc-solvers`` entry (readings -> torques, timed per call)
+   (``:readable``: the QP built by the per-term Python path; ``:eq``: the equality
+   rows handed to DAQP instead of eliminated) and then with
    TSID (``tsid_worker.py`` in its own venv, a child process: TSID 1.7.1 needs
    Pinocchio 3.4): the same tasks and gains (base pose, swing feet, posture, force
    regularization), rigid point contacts with the friction pyramid and normal-force
@@ -23,7 +23,9 @@ Usage: benchmarks/peers/make_tsid_venv.sh .venv-tsid   (once)
 The formulations differ in detail (TSID's contacts are acceleration equalities in the QP
 like the WBC's hard contacts; its cost is a weighted sum of task errors at one priority
 level; the WBC's foothold feedback and acceleration clipping have no TSID counterpart),
-not in size: 18 accelerations + 3 forces per stance foot.
+not in size: nv accelerations + 3 forces per stance foot. bionic16 (a tree, 16 joints) runs
+TSID on the project's URDF (the same model, joint order and frames); fivebar12 has no TSID
+run here (its loop closures would need TSID's two-frame equality task and passive joints).
 """
 
 from __future__ import annotations
@@ -90,14 +92,18 @@ def tick_arrays(robot, ref, ticks, cfg) -> dict:
     return out
 
 
-def quadwbc_times(robot, ref, cfg, ticks, readable: bool = False) -> np.ndarray:
+def quadwbc_times(robot, ref, cfg, ticks, variant: str = "") -> np.ndarray:
     """Per-call wall time [µs] of a fresh ``WholeBodyController`` replaying ``ticks``.
 
-    ``readable``: the QP built by the per-term Python path (the fused build switched off).
+    ``variant``: ``"readable"``, the QP built by the per-term Python path (the fused
+    build switched off); ``"eq"``, the reduced DAQP backend with the equality rows in
+    DAQP (not eliminated).
     """
     c = wbc.WholeBodyController(robot, cfg, reference=ref)
-    if readable:
+    if variant == "readable":
         c.builder.fused = None
+    if variant == "eq":
+        c.backend.eliminate = False
     c.reset()
     times = []
     pc = time.perf_counter
@@ -106,6 +112,15 @@ def quadwbc_times(robot, ref, cfg, ticks, readable: bool = False) -> np.ndarray:
         c(t, readings)
         times.append(pc() - t0)
     return np.array(times) * 1e6
+
+
+def urdf_entries(robot) -> dict:
+    """The URDF path, foot and base frame names the TSID worker loads ``robot`` from."""
+    m = robot.model
+    base = next(f.name for f in m.frames if f.parentJoint == 1 and f.type == pin.BODY)
+    return {"urdf": os.path.join(os.path.dirname(models.__file__), "urdf", f"{robot.name}.urdf"),
+            "feet": np.array([m.frames[f].name for f in robot.foot_frame_ids]),
+            "base": np.array(base)}
 
 
 def tsid_times(python: str, path: str) -> tuple[np.ndarray, list]:
@@ -124,37 +139,40 @@ def main():
     ap.add_argument("--tsid-python", default=".venv-tsid/bin/python")
     ap.add_argument("--duration", type=float, default=2.0)
     ap.add_argument("--rounds", type=int, default=3)
-    ap.add_argument("--wbc-solvers", default="proxsuite:readable,proxsuite,daqp-reduced",
+    ap.add_argument("--robots", default="solo12,bionic16")
+    ap.add_argument("--wbc-solvers", default="daqp-reduced:eq,daqp-reduced",
                     help="comma-separated WBCConfig solver names replayed (e.g. "
                     "proxsuite,daqp); a ':readable' suffix switches the fused QP build off "
-                    "(the tree before it: per-term Python updates)")
+                    "(the tree before it: per-term Python updates), ':eq' keeps the "
+                    "equality rows in DAQP")
     a = ap.parse_args()
     solvers = a.wbc_solvers.split(",")
     print(f"load average at start: {os.getloadavg()}")
-    robot = models.load("solo12")
     cfg = wbc.WBCConfig()
     cases = {}
     tmp = tempfile.mkdtemp(prefix="wbc_vs_tsid_")
-    for name, gait, speed in (("trot", "trot", 0.3), ("stand", "stand", 0.0)):
-        ref = generate(robot, GaitSchedule.named(gait, 1.5), speed=(speed, 0.0, 0.0),
-                       dt=0.005)
-        ticks = record(robot, ref, cfg, a.duration)
-        path = os.path.join(tmp, f"{name}.npz")
-        np.savez(path, **tick_arrays(robot, ref, ticks, cfg))
-        cases[name] = (ref, ticks, path)
+    robots = {n: models.load(n) for n in a.robots.split(",")}
+    for rname, robot in robots.items():
+        for name, gait, speed in (("trot", "trot", 0.3), ("stand", "stand", 0.0)):
+            ref = generate(robot, GaitSchedule.named(gait, 1.5), speed=(speed, 0.0, 0.0),
+                           dt=0.005)
+            ticks = record(robot, ref, cfg, a.duration)
+            path = os.path.join(tmp, f"{rname}_{name}.npz")
+            extra = {} if rname == "solo12" else urdf_entries(robot)
+            np.savez(path, **tick_arrays(robot, ref, ticks, cfg), **extra)
+            cases[f"{rname} {name}"] = (robot, ref, ticks, path)
     who = [f"quadwbc {s}" for s in solvers] + ["tsid"]
     res = {(n, w): [] for n in cases for w in who}
     sizes = {}
     for _ in range(a.rounds):
-        for name, (ref, ticks, path) in cases.items():
+        for name, (robot, ref, ticks, path) in cases.items():
             for s in solvers:
                 solver, _, variant = s.partition(":")
                 res[name, f"quadwbc {s}"].append(
-                    quadwbc_times(robot, ref, wbc.WBCConfig(solver=solver), ticks,
-                                  readable=variant == "readable"))
+                    quadwbc_times(robot, ref, wbc.WBCConfig(solver=solver), ticks, variant))
             t, sizes[name] = tsid_times(a.tsid_python, path)
             res[name, "tsid"].append(t)
-    print(f"\nsolo12, {a.duration:g} s recorded per case, {a.rounds} alternated rounds; "
+    print(f"\n{a.duration:g} s recorded per case, {a.rounds} alternated rounds; "
           "per-tick wall time [µs]")
     print("| case | controller | median | p99 | / TSID |")
     print("|---|---|---|---|---|")

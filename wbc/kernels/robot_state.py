@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numba
 import numpy as np
+from numba import carray
 
+from quadwbc.wbc.kernels.addresses import mat, mat_bool, mat_f, vec, voidptr
 from quadwbc.wbc.kernels.options import NJIT
 
 
@@ -129,3 +131,42 @@ def state_terms_drift(M_upper: np.ndarray, nle: np.ndarray, J_world: np.ndarray,
         p_feet[3, k] = p3[k]
     state_terms(M_upper, nle, J_world, p_feet, chains, v, M, h, J_feet, v_feet)
     foot_drift(J_world, v, p_feet, chains, joint_start, dJv)
+
+
+#: Rows of the table :func:`state_terms_table` reads: Pinocchio's ``data.M``,
+#: ``data.nle``, ``data.J``, the feet's parent-joint rotations (4 rows) and positions
+#: (4 rows) in ``data.oMi``, the foot offsets in their joints ``(4, 3)``, the chains,
+#: the joint starts, and the state's outputs.
+(T_M, T_NLE, T_J, T_JR, T_JP, T_OFF, T_CHAINS, T_START, T_Q, T_V, T_P, T_MOUT, T_H, T_JF,
+ T_VF, T_DJV) = (0, 1, 2, 3, 7, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21)
+T_ROWS = 22
+
+
+@numba.njit(**NJIT)
+def state_terms_table(tab: np.ndarray, q_in: np.ndarray, v_in: np.ndarray) -> None:
+    """:func:`state_terms_drift` with the foot centres from the joint placements.
+
+    ``p_i = R_j p_off,i + p_j`` (Pinocchio's ``oMf = oMi * placement`` for the foot
+    frames, without ``updateFramePlacements``), then the same arithmetic on the arrays
+    of the table (rows above; :mod:`wbc.kernels.addresses`).
+    """
+    p = mat(tab, T_P)
+    off = mat(tab, T_OFF)
+    for i in range(4):
+        R = mat_f(tab, T_JR + i)
+        pj = vec(tab, T_JP + i)
+        for a in range(3):
+            p[i, a] = pj[a] + (R[a, 0] * off[i, 0] + R[a, 1] * off[i, 1] + R[a, 2] * off[i, 2])
+    q, v = vec(tab, T_Q), vec(tab, T_V)
+    for i in range(q.shape[0]):
+        q[i] = q_in[i]
+    for i in range(v.shape[0]):
+        v[i] = v_in[i]
+    J_world = mat_f(tab, T_J)
+    chains = mat_bool(tab, T_CHAINS)
+    nv = v.shape[0]
+    J_feet = carray(voidptr(tab[T_JF, 0]), (4, 3, nv), np.float64)
+    state_terms(mat_f(tab, T_M), vec(tab, T_NLE), J_world, p, chains, v, mat(tab, T_MOUT),
+                vec(tab, T_H), J_feet, mat(tab, T_VF))
+    foot_drift(J_world, v, p, chains,
+               carray(voidptr(tab[T_START, 0]), (nv,), np.bool_), mat(tab, T_DJV))

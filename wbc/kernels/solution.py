@@ -70,3 +70,22 @@ def minus_jt_f(tau_rnea: np.ndarray, J: np.ndarray, f: np.ndarray, out: np.ndarr
         for r in range(J.shape[0]):
             s += J[r, c] * f[r]
         out[c] = tau_rnea[c] - s
+
+
+@numba.njit(**NJIT)
+def eom_torques(M: np.ndarray, h: np.ndarray, J: np.ndarray, dv: np.ndarray, f: np.ndarray,
+                out: np.ndarray) -> None:
+    """``out = M v̇ + h − Jᵀ f``: the equations of motion solved for the generalized force.
+
+    What RNEA returns for ``(q, v, v̇)`` with the foot forces ``f`` (stacked ``(12,)``,
+    world frame, on the robot) as external forces, from the ``M``, ``h`` and stacked foot
+    Jacobians ``J`` ``(12, nv)`` already computed at ``(q, v)``.
+    """
+    nv = out.shape[0]
+    for i in range(nv):
+        s = h[i]
+        for j in range(nv):
+            s += M[i, j] * dv[j]
+        for r in range(J.shape[0]):
+            s -= J[r, i] * f[r]
+        out[i] = s

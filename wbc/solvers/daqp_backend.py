@@ -10,6 +10,9 @@ from dataclasses import replace
 import daqp
 import numpy as np
 
+from quadwbc.wbc.kernels import daqp_solve as ds
+from quadwbc.wbc.kernels.addresses import AddressTable, entry_point
+from quadwbc.wbc.kernels.eliminate import eliminate_equalities, recover
 from quadwbc.wbc.kernels.reduce import expand, reduce_qp
 from quadwbc.wbc.problem import Problem
 from quadwbc.wbc.solvers.backend import QPBackend, QPSolution
@@ -63,6 +66,7 @@ class _NativeDaqp:
                                  self.lower.ctypes.data, self.sense.ctypes.data, None, 0, 0)
         self.res = _DaqpResult(self.x.ctypes.data, self.lam.ctypes.data)
         self._p, self._r = ctypes.addressof(self.prob), ctypes.addressof(self.res)
+        self.fn_address = ctypes.cast(fn, ctypes.c_void_p).value
 
     def solve(self, n: int, m: int) -> tuple[int, int]:
         """Solve the QP in the buffers (``n`` variables, ``m`` rows); (exit flag, iterations)."""
@@ -126,9 +130,39 @@ class DaqpReducedBackend(QPBackend):
     """
 
     name = "daqp-reduced"
+    _entry = None  # the compiled solve_eliminated for an int64 table, shared by all
 
-    def __init__(self, max_iter: int = 200, eps_abs: float = 1e-7):
+    def _solve_compiled(self, p: Problem, t0: float) -> QPSolution:
+        """:func:`wbc.kernels.daqp_solve.solve_eliminated` on the bound problem."""
+        code, flag, iterations, nr, m_eq, n_in, finite, pri, n_active = self._entry(
+            self._tab.table)
+        if code == -2:  # dependent equality rows: the step-by-step path keeps them
+            self._bound, tab, self._tab = None, self._tab, None
+            try:
+                return self.solve(p)
+            finally:
+                self._tab = tab
+        self.sizes = (nr, m_eq, n_in)
+        if code == -1:
+            return QPSolution(found=False, x=np.full(p.n, np.nan),
+                              status="inconsistent fixed rows", iterations=0,
+                              solve_time=time.perf_counter() - t0)
+        if not (flag in _SOLVED and finite):
+            return self._rescued(p, flag, iterations, t0)
+        return QPSolution(found=True, x=self._x.copy(), status=_STATUS[flag],
+                          iterations=iterations, solve_time=time.perf_counter() - t0,
+                          primal_residual=float(pri), n_active=n_active)
+
+    def _rescued(self, p: Problem, flag: int, iterations: int, t0: float) -> QPSolution:
+        self._rescue.reset()
+        sol = self._rescue.solve(p)
+        return replace(sol, status=f"DAQP exit flag {flag}; ProxQP {sol.status}",
+                       iterations=iterations + sol.iterations, cold_retry=True,
+                       solve_time=time.perf_counter() - t0)
+
+    def __init__(self, max_iter: int = 200, eps_abs: float = 1e-7, eliminate: bool = True):
         self.max_iter = int(max_iter)
+        self.eliminate = bool(eliminate)
         self._rescue = ProxSuiteBackend(eps_abs=eps_abs, max_iter=max(self.max_iter, 1000),
                                         warm_start=False)
         self.sizes = (0, 0, 0)
@@ -139,13 +173,59 @@ class DaqpReducedBackend(QPBackend):
         self._x_fixed = np.zeros(n)
         self._free = np.zeros(n, np.int64)
         self._native = _NativeDaqp(n, m) if NATIVE else None
-        if self._native is not None:  # the reduced QP is written into DAQP's buffers
+        if self._native is not None:  # the QP DAQP solves is written into its buffers
             d = self._native
             self._buffers = (d.H, d.f, d.M, d.upper, d.lower, d.sense)
         else:
             self._buffers = (np.zeros(n * n), np.zeros(n), np.zeros(m * n), np.zeros(m),
                              np.zeros(m), np.zeros(m, np.int32))
+        # the reduced QP before its equalities are eliminated, and the elimination's work
+        self._reduced = (np.zeros(n * n), np.zeros(n), np.zeros(m * n), np.zeros(m),
+                         np.zeros(m), np.zeros(m, np.int32))
+        self._work = (np.zeros((max(p.n_eq, 1), n + 1)), np.zeros(max(p.n_eq, 1), np.int64),
+                      np.zeros(n, np.int64), np.zeros((n, n)), np.zeros(n))
+        self._xr = np.zeros(n)
+        self._x = np.zeros(n)
         self._n = (p.n, p.n_eq, p.n_in)
+        self._bound = None
+        self._tab = None
+        if self._native is not None and self.eliminate:
+            t = AddressTable(ds.N_ROWS)
+            for row, a in zip((ds.R_XFIX, ds.R_HR, ds.R_GR, ds.R_MR, ds.R_UPR, ds.R_LOR),
+                              (self._x_fixed,) + self._reduced[:5]):
+                t.set(row, a)
+            t.set(ds.R_FREE, self._free, np.int64)
+            t.set(ds.R_SENR, self._reduced[5], np.int32)
+            W, piv, fcols, HZ, gx = self._work
+            t.set(ds.R_W, W)
+            t.set(ds.R_PIV, piv, np.int64)
+            t.set(ds.R_FCOLS, fcols, np.int64)
+            t.set(ds.R_HZ, HZ)
+            t.set(ds.R_GX, gx)
+            d = self._native
+            for row, a in zip((ds.R_DH, ds.R_DF, ds.R_DM, ds.R_DU, ds.R_DL, ds.R_DX, ds.R_DLAM,
+                               ds.R_XR, ds.R_X),
+                              (d.H, d.f, d.M, d.upper, d.lower, d.x, d.lam, self._xr, self._x)):
+                t.set(row, a)
+            t.set(ds.R_DSENSE, d.sense, np.int32)
+            t.set_ints(ds.R_PROB, d._p, ctypes.sizeof(_DaqpProblem) // 4,
+                       _DaqpProblem.n.offset // 4)
+            t.set_ints(ds.R_RES, d._r, ctypes.sizeof(_DaqpResult) // 4,
+                       _DaqpResult.exitflag.offset // 4)
+            t.set_ints(ds.R_FN, d.fn_address)
+            self._tab = t
+
+    def _bind(self, p: Problem) -> bool:
+        """Record ``p``'s arrays in the table; False if one cannot be read by address."""
+        arrays = (p.H, p.g, p.A, p.b, p.C, p.l, p.u)
+        if not all(a.flags.c_contiguous and a.dtype == np.float64 for a in arrays):
+            return False
+        for row, a in zip((ds.R_H, ds.R_G, ds.R_A, ds.R_B, ds.R_C, ds.R_L, ds.R_U), arrays):
+            self._tab.set(row, a)
+        if self._entry is None:
+            DaqpReducedBackend._entry = entry_point(ds.solve_eliminated, self._tab.table)
+        self._bound = p
+        return True
 
     def solve(self, problem: Problem) -> QPSolution:
         """Reduce, solve, expand (see the class docstring)."""
@@ -153,33 +233,50 @@ class DaqpReducedBackend(QPBackend):
         t0 = time.perf_counter()
         if self._n != (p.n, p.n_eq, p.n_in):
             self._alloc(p)
+        if self.eliminate and self._tab is not None and (self._bound is p or self._bind(p)):
+            return self._solve_compiled(p, t0)
         nr, m_eq, m = reduce_qp(p.H, p.g, p.A, p.b, p.C, p.l, p.u, self._x_fixed,
-                                self._free, *self._buffers)
+                                self._free, *(self._reduced if self.eliminate
+                                              else self._buffers))
         x = np.empty(p.n)
         if nr < 0:
             x[:] = np.nan
             return QPSolution(found=False, x=x, status="inconsistent fixed rows",
                               iterations=0, solve_time=time.perf_counter() - t0)
+        nf = -1
+        if self.eliminate:
+            Hr, gr, Mr, up, lo, _ = self._reduced
+            W, piv, fcols, HZ, gx = self._work
+            H, f, M, ue, le, sense = self._buffers
+            nf, m_in = eliminate_equalities(nr, m_eq, m, Hr, gr, Mr, up, lo, W, piv, fcols,
+                                            HZ, gx, H, f, M, ue, le, sense)
+            if nf < 0:  # dependent equality rows: DAQP takes them as they are
+                nr, m_eq, m = reduce_qp(p.H, p.g, p.A, p.b, p.C, p.l, p.u, self._x_fixed,
+                                        self._free, *self._buffers)
+        n_qp, m_qp = (nf, m_in) if nf >= 0 else (nr, m)
         self.sizes = (nr, m_eq, m - m_eq)
         d = self._native
         if d is not None:
-            flag, iterations = d.solve(nr, m)
-            xr, lam = d.x, d.lam
+            flag, iterations = d.solve(n_qp, m_qp)
+            y, lam = d.x, d.lam
         else:
             H, f, M, up, lo, sense = self._buffers
-            xr, _, flag, info = daqp.solve(H[:nr * nr].reshape(nr, nr), f[:nr],
-                                           M[:m * nr].reshape(m, nr), up[:m], lo[:m],
-                                           sense[:m], iter_limit=self.max_iter)
+            y, _, flag, info = daqp.solve(H[:n_qp * n_qp].reshape(n_qp, n_qp), f[:n_qp],
+                                          M[:m_qp * n_qp].reshape(m_qp, n_qp), up[:m_qp],
+                                          lo[:m_qp], sense[:m_qp], iter_limit=self.max_iter)
             iterations, lam = int(info["iterations"]), info["lam"]
-        finite, pri, n_active = expand(xr, lam, self._free, nr, m_eq, m, self._x_fixed,
-                                       p.A, p.b, p.C, p.l, p.u, x)
+        if nf >= 0:
+            xr = self._xr
+            W, piv, fcols = self._work[:3]
+            recover(y, nf, m_eq, nr, W, piv, fcols, xr)
+            m_eq_qp = 0
+        else:
+            xr, m_eq_qp = y, m_eq
+        finite, pri, n_active = expand(xr, lam, self._free, nr, m_eq_qp, m_qp,
+                                       self._x_fixed, p.A, p.b, p.C, p.l, p.u, x)
         found = flag in _SOLVED and finite
         if not found:
-            self._rescue.reset()
-            sol = self._rescue.solve(p)
-            return replace(sol, status=f"DAQP exit flag {flag}; ProxQP {sol.status}",
-                           iterations=iterations + sol.iterations, cold_retry=True,
-                           solve_time=time.perf_counter() - t0)
+            return self._rescued(p, flag, iterations, t0)
         return QPSolution(found=found, x=x, status=_STATUS.get(flag, "DAQP failed"),
                           iterations=iterations, solve_time=time.perf_counter() - t0,
                           primal_residual=float(pri) if found else math.inf,
