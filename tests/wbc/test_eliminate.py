@@ -99,12 +99,17 @@ def test_wbc_problems_at_random_states_match_the_full_qp(name):
         sizes.add(compiled.sizes[1])
         np.testing.assert_array_equal(a.x, b.x)
         x_full = _kkt_reference(p)
-        np.testing.assert_allclose(a.x, x_full, atol=1e-7)
-        np.testing.assert_allclose(a.x, e.x, atol=1e-7)
+        # same optimum: the objective to 1e-9 (relative) with the constraints met to 1e-9;
+        # x itself to 1e-5 only: bionic16's H has a condition number ~1e11 (flat
+        # directions), where DAQP on the full QP and a tight ProxQP also differ by 4e-6
+        f_a, f_full = p.objective(a.x), p.objective(x_full)
+        assert f_a <= f_full + 1e-9 * (1.0 + abs(f_full)) and p.violation(a.x) < 1e-9
+        np.testing.assert_allclose(a.x, x_full, atol=1e-5)
+        np.testing.assert_allclose(a.x, e.x, atol=1e-5)
         tau = [c.inverse_dynamics.compute(c.state, x[:nv], x[nv:nv + 12]).copy()
                for x in (a.x, x_full)]
-        np.testing.assert_allclose(tau[0], tau[1], atol=1e-6)
-    assert {6, 12} <= sizes  # two and four stance feet were eliminated
+        np.testing.assert_allclose(tau[0], tau[1], atol=1e-4)
+    assert {12, 18} <= sizes  # two and four stance feet: 6 + 3 per foot rows eliminated
 
 
 def test_closed_loop_trot_agrees_with_the_equalities_in_daqp(solo12, solo12_trot_reference):
