@@ -5,8 +5,9 @@ Usage: benchmarks/peers/make_tsid_venv.sh .venv-tsid   (once)
        [--tsid-python .venv-tsid/bin/python] [--duration 2] [--rounds 3]
        [--wbc-solvers daqp-reduced:eq,daqp-reduced] [--robots solo12,bionic16]
 
-1. Records two closed loops of ``--duration`` s with quadwbc's WholeBodyController (1 kHz,
-   hard ground, ideal sensors): a heuristic 1.5 Hz trot at 0.3 m/s and a stand. Per tick:
+1. Records two closed loops of ``--duration`` s per robot with quadwbc's WholeBodyController
+   (1 kHz, hard ground, ideal sensors, ``wbc_tick.physics_dt``: 0.5 ms on solo12): a
+   heuristic 1.5 Hz trot at 0.3 m/s and a stand. Per tick:
    the true state, the reference sample (base pose and rates, joints, feet, contacts,
    forces).
 2. Each round replays both recordings with a fresh ``WholeBodyController`` per
@@ -48,14 +49,14 @@ from quadwbc.trajopt.heuristic import generate
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.dirname(HERE))
-from wbc_tick import Recorder  # noqa: E402  (benchmarks/wbc_tick.py: keeps every tick)
+from wbc_tick import Recorder, physics_dt  # noqa: E402  (benchmarks/wbc_tick.py)
 
 
 def record(robot, ref, cfg, duration):
     rec = Recorder(wbc.WholeBodyController(robot, cfg, reference=ref))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", sim.SimWarning)
-        s = sim.Simulator(robot, surface="hard", physics_dt=5e-4)
+        s = sim.Simulator(robot, surface="hard", physics_dt=physics_dt(robot))
     s.reset(ref.q[0], ref.v[0])
     sim.run(s, rec, duration, 1e-3, progress=False)
     return rec.ticks
