@@ -9,9 +9,12 @@ Where each is checked (seeded random inputs unless said otherwise): numpy twins 
 ``posture_rows``, ``hessian``, ``blend``, ``all_finite``, ``clip_torques``,
 ``complementarity``, ``minus_jt_f``, ``foot_rows`` and ``swing_weights``; a numpy twin
 of ``foothold_targets`` in ``tests/wbc/test_foothold_feedback.py``; ``log3``,
-``quat_to_rot`` and, through ``RobotState``, ``state_terms``, ``state_terms_drift`` and
-``foot_drift`` against Pinocchio (and finite differences) in
-``tests/wbc/test_robot_state.py``.
+``quat_to_rot`` and, through ``RobotState``, ``state_terms``, ``state_terms_drift``,
+``state_terms_table`` and ``foot_drift`` against Pinocchio (and finite differences) in
+``tests/wbc/test_robot_state.py``; ``eom_torques`` against RNEA with external forces in
+``tests/wbc/test_torques.py``; ``eliminate_equalities``, ``recover`` and
+``daqp_solve.solve_eliminated`` against DAQP on the full QP in
+``tests/wbc/test_eliminate.py``.
 """
 
 from quadwbc.wbc.kernels.base_pose import base_pose_targets, line_weights

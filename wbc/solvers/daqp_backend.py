@@ -103,9 +103,14 @@ class DaqpReducedBackend(QPBackend):
     """DAQP's dual active-set solver (Arnström, Bemporad, Axehill 2022) on the reduced QP.
 
     Every call removes the variables an equality row fixes (a swing foot's force,
-    :func:`wbc.kernels.reduce.reduce_qp`: the same optimum exactly), solves the rest with
-    ``daqp.solve`` — equalities as DAQP's immutable rows, double-sided rows as they are —
-    and puts the fixed values back. An active-set solver ends on the exact optimum of
+    :func:`wbc.kernels.reduce.reduce_qp`: the same optimum exactly), eliminates the
+    remaining equality rows (:func:`wbc.kernels.eliminate.eliminate_equalities`: the
+    null-space QP over ``nv − 6`` variables on a tree robot, inequalities only; with
+    ``eliminate=False``, or dependent rows, they go to DAQP as its immutable rows), solves
+    with DAQP — double-sided rows as they are — and puts the eliminated and fixed values
+    back. With the native call the whole solve is one compiled call on an address table
+    (:func:`wbc.kernels.daqp_solve.solve_eliminated`, DAQP called by address; the same
+    bits as the step-by-step path). An active-set solver ends on the exact optimum of
     its working set (to rounding), not within a tolerance as ProxQP. Each solve starts
     from the empty working set: a warm start from the last tick's active rows measured
     no faster (16 µs either way on 500 solo12 trot QPs, one or two iterations) and makes
@@ -124,9 +129,12 @@ class DaqpReducedBackend(QPBackend):
         max_iter: DAQP's iteration limit (``daqp.solve`` only; the C call keeps DAQP's
             default) and the rescue ProxQP's.
         eps_abs: The rescue ProxQP's absolute tolerance.
+        eliminate: Eliminate the equality rows before DAQP (False: DAQP takes them).
 
     Attributes:
-        sizes: ``(variables, equality rows, inequality rows)`` of the last reduced QP.
+        sizes: ``(variables, equality rows, inequality rows)`` of the last reduced QP
+            (before the elimination).
+        eliminate: As the argument; may be switched between solves.
     """
 
     name = "daqp-reduced"
@@ -154,6 +162,7 @@ class DaqpReducedBackend(QPBackend):
                           primal_residual=float(pri), n_active=n_active)
 
     def _rescued(self, p: Problem, flag: int, iterations: int, t0: float) -> QPSolution:
+        """The full problem by the cold ProxQP after DAQP failed (``cold_retry``)."""
         self._rescue.reset()
         sol = self._rescue.solve(p)
         return replace(sol, status=f"DAQP exit flag {flag}; ProxQP {sol.status}",
