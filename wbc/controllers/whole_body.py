@@ -1,4 +1,4 @@
-"""``WholeBodyController``: readings + reference sample → QP of a stack → RNEA torques."""
+"""``WholeBodyController``: readings + reference sample → QP of a stack → torques `Mv̇ + h − Jᵀf`."""
 
 from __future__ import annotations
 
@@ -51,8 +51,8 @@ class WholeBodyController:
     estimator) and updates Pinocchio terms once (:class:`RobotState`);
     :meth:`sample_reference` samples the reference; :meth:`update_contacts` blends the
     contact schedule; :meth:`build` lets the registered tasks and constraints write
-    their blocks (:class:`ProblemBuilder`); :meth:`solve` solves (warm-started ProxQP by
-    default, with the relaxed fallback); :meth:`torques` computes torques by RNEA with
+    their blocks (:class:`ProblemBuilder`); :meth:`solve` solves (DAQP on the reduced QP by
+    default, with the relaxed fallback); :meth:`torques` computes ``τ = Mv̇ + h − Jᵀf`` (= RNEA) with
     the solved ``v̇`` and foot forces (:class:`InverseDynamics`). Decision vector
     ``x = [v̇ (nv), f_LF, f_RF, f_LH, f_RH, λ]`` (world-frame forces on the robot).
 
@@ -329,7 +329,7 @@ class WholeBodyController:
         return sol, (RELAXED if sol is not None else HELD), viol
 
     def torques(self, sol: QPSolution) -> np.ndarray | None:
-        """Joint torques by RNEA (+ friction compensation), clipped; None if not finite.
+        """Torques ``M v̇ + h − Jᵀ f`` (= RNEA) + friction compensation, clipped; None if not finite.
 
         Also keeps the solved foot forces and the base wrench residual ``|τ_base|``.
         """
