@@ -15,11 +15,21 @@ The step's arrays never move (the state buffers, ``ContactModel``'s arenas, Pino
   ``v <- v + dt a`` and the increment ``dq = dt v`` that ``pin.integrate`` applies,
   ``q <- q (+) dq`` (semi-implicit Euler, ``sim.integrators.EulerStepper``).
 
+Where Pinocchio's compiled algorithms can be called from the kernels
+(``sim.pinocchio_calls``: checked bit-identical to the bindings at construction), they are:
+a flat-terrain penalty step is then one call from Python, :func:`native_step`
+(``computeJointJacobians``, the forces, ``aba``, the velocity update, ``integrate``);
+on other terrain :func:`native_kinematics`, the query, :func:`native_dynamics`; a rigid
+step :func:`native_rigid_forces`, the solve, :func:`native_finish`. Otherwise the five
+calls below go through the Python bindings.
+
 The same ``@njit`` equations as the readable path, in the same order: the state after a
 step is bit-identical to ``EulerStepper`` over ``Simulator._evaluate_fused``.
 """
 
 from __future__ import annotations
+
+from functools import partial
 
 import numpy as np
 import pinocchio as pin
@@ -37,13 +47,16 @@ from quadwbc.sim.address_table import (
 from quadwbc.sim.contact_law import BA_GEO, COMMIT_IN_PLACE, sphere_geometry
 from quadwbc.sim.fused import add_drive_torques, evaluate
 from quadwbc.sim.joint_friction import joint_friction_torques
+from quadwbc.sim.pinocchio_calls import NativeCalls, aba, frame_placements, integrate, jacobians
+from quadwbc.sim.pinocchio_calls import native_calls as find_native_calls
 
 #: The table's rows, one per array: foot centres 0-3, then these.
 (ROW_J, ROW_Q, ROW_V, ROW_SUP, ROW_FA, ROW_BA, ROW_SC, ROW_TG, ROW_TA, ROW_GEN, ROW_TAU_FF,
  ROW_Q_DES, ROW_V_DES, ROW_KP, ROW_KD, ROW_JF, ROW_DDQ, ROW_DQ, ROW_FLAGS) = range(4, 23)
-#: The feet's parent-joint rotations (4 rows), positions (4 rows), the foot offsets (4, 3).
-ROW_JR, ROW_JP, ROW_OFF = 23, 27, 31
-N_ROWS = 32
+#: The feet's parent-joint rotations (4 rows), positions (4 rows), the foot offsets (4, 3),
+#: the integrated configuration, the step [s] (1,), the table of ``sim.pinocchio_calls``.
+ROW_JR, ROW_JP, ROW_OFF, ROW_Q_OUT, ROW_DT, ROW_CALLS = 23, 27, 31, 32, 33, 34
+N_ROWS = 35
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -64,8 +77,8 @@ def _foot_centres(tab):  # pragma: no cover - compiled
             p[a] = pj[a] + (R[a, 0] * off[i, 0] + R[a, 1] * off[i, 1] + R[a, 2] * off[i, 2])
 
 
-@njit(cache=True, nogil=True)
-def euler_forces(tab):  # pragma: no cover - compiled
+@njit(cache=True, nogil=True, inline="always")
+def _euler_forces(tab):  # pragma: no cover - compiled
     """``gen`` of the step's committed evaluation (module docstring), in place."""
     _foot_centres(tab)
     J = mat_f(tab, ROW_J)
@@ -79,6 +92,12 @@ def euler_forces(tab):  # pragma: no cover - compiled
              vec(tab, ROW_V_DES), vec(tab, ROW_KP), vec(tab, ROW_KD), COMMIT_IN_PLACE)
     if tab[ROW_FLAGS, 0] != 0:
         joint_friction_torques(q, v, mat(tab, ROW_JF), COMMIT_IN_PLACE, gen)
+
+
+@njit(cache=True, nogil=True)
+def euler_forces(tab):  # pragma: no cover - compiled
+    """``gen`` of the step's committed evaluation (module docstring), in place."""
+    _euler_forces(tab)
 
 
 @njit(cache=True, nogil=True)
@@ -105,9 +124,8 @@ def rigid_forces(tab):  # pragma: no cover - compiled
         joint_friction_torques(q, v, mat(tab, ROW_JF), COMMIT_IN_PLACE, gen)
 
 
-@njit(cache=True, nogil=True)
-def euler_velocity(tab, dt):  # pragma: no cover - compiled
-    """``v <- v + dt a`` with ``a = data.ddq``, and ``dq = dt v`` (in place)."""
+@njit(cache=True, nogil=True, inline="always")
+def _euler_velocity(tab, dt):  # pragma: no cover - compiled
     v = vec(tab, ROW_V)
     a = vec(tab, ROW_DDQ)
     dq = vec(tab, ROW_DQ)
@@ -116,8 +134,69 @@ def euler_velocity(tab, dt):  # pragma: no cover - compiled
         dq[j] = dt * v[j]
 
 
+@njit(cache=True, nogil=True)
+def euler_velocity(tab, dt):  # pragma: no cover - compiled
+    """``v <- v + dt a`` with ``a = data.ddq``, and ``dq = dt v`` (in place)."""
+    _euler_velocity(tab, dt)
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _finish(tab, calls):  # pragma: no cover - compiled
+    """:func:`euler_velocity`, then ``q <- integrate(q, dq)`` (Pinocchio's, by address)."""
+    _euler_velocity(tab, vec(tab, ROW_DT)[0])
+    integrate(calls)
+    q = vec(tab, ROW_Q)
+    q_out = vec(tab, ROW_Q_OUT)
+    for j in range(q.shape[0]):
+        q[j] = q_out[j]
+
+
+@njit(cache=True, nogil=True)
+def native_step(tab):  # pragma: no cover - compiled
+    """A whole flat-terrain penalty step in one call (``a`` left in ``data.ddq``).
+
+    ``computeJointJacobians``, :func:`euler_forces`, ``aba``, :func:`euler_velocity`,
+    ``integrate``: ``FusedEulerStep``'s five calls, Pinocchio's by address.
+    """
+    calls = mat_int(tab, ROW_CALLS)
+    jacobians(calls)
+    _euler_forces(tab)
+    aba(calls)
+    _finish(tab, calls)
+
+
+@njit(cache=True, nogil=True)
+def native_kinematics(tab):  # pragma: no cover - compiled
+    """``computeJointJacobians`` and ``updateFramePlacements`` (before a terrain query)."""
+    calls = mat_int(tab, ROW_CALLS)
+    jacobians(calls)
+    frame_placements(calls)
+
+
+@njit(cache=True, nogil=True)
+def native_dynamics(tab):  # pragma: no cover - compiled
+    """The rest of a penalty step after the terrain query: forces, ABA, Euler."""
+    calls = mat_int(tab, ROW_CALLS)
+    _euler_forces(tab)
+    aba(calls)
+    _finish(tab, calls)
+
+
+@njit(cache=True, nogil=True)
+def native_rigid_forces(tab):  # pragma: no cover - compiled
+    """``computeJointJacobians``, then :func:`rigid_forces` (flat terrain)."""
+    jacobians(mat_int(tab, ROW_CALLS))
+    rigid_forces(tab)
+
+
+@njit(cache=True, nogil=True)
+def native_finish(tab):  # pragma: no cover - compiled
+    """:func:`euler_velocity` and Pinocchio's ``integrate`` after the rigid solve."""
+    _finish(tab, mat_int(tab, ROW_CALLS))
+
+
 class FusedEulerStep:
-    """One semi-implicit Euler step of the fused evaluation: five calls from Python.
+    """One semi-implicit Euler step of the fused evaluation: one to five calls from Python.
 
     ``computeJointJacobians`` (Pinocchio; then ``updateFramePlacements`` and the terrain
     query unless the terrain is flat, else the foot centres come from the joint
@@ -138,10 +217,13 @@ class FusedEulerStep:
         rigid: A ``sim.rigid.RigidContact`` (its step instead of the penalty law, on
             ``contact``, the ``ContactModel``), or None.
         contact: The ``ContactModel`` (with ``rigid``).
+        native: Call Pinocchio from the kernels when its direct calls are bit-identical to
+            the bindings (``sim.pinocchio_calls``; :attr:`native` says whether they are):
+            a flat-terrain penalty step is then one call from Python, a rigid one three.
     """
 
     def __init__(self, model, data, foot_views, foot_frame_ids, arrays, friction: bool,
-                 dt: float, query=None, rigid=None, contact=None):
+                 dt: float, query=None, rigid=None, contact=None, native: bool = True):
         self.model, self.data = model, data
         self.q, self.v, *_ = arrays
         self.dt = float(dt)
@@ -169,6 +251,28 @@ class FusedEulerStep:
         tab = t.table  # the kernels' compiled functions for the table (sim.address_table)
         self._forces = entry_point(euler_forces if rigid is None else rigid_forces, tab)
         self._velocity = entry_point(euler_velocity, tab, self.dt)
+        addresses = find_native_calls(model) if native else None
+        #: Whether Pinocchio is called from the kernels (``sim.pinocchio_calls``).
+        self.native = addresses is not None
+        if self.native:
+            self._ddq = data.ddq
+            self.q_out = np.zeros(model.nq)
+            t.set(ROW_Q_OUT, self.q_out)
+            t.set(ROW_DT, np.array([self.dt]))
+            self._calls = NativeCalls(model, data, addresses, self.q, self.v, self.gen,
+                                      self.dq, self.q_out)
+            t.set(ROW_CALLS, self._calls.table, dtype=np.int64)
+            if rigid is not None:
+                self._native = (entry_point(native_rigid_forces, tab),
+                                entry_point(native_finish, tab))
+                self.step = self._step_native_rigid
+            elif query is None:  # one call: the compiled function on the table
+                self._native = (partial(entry_point(native_step, tab), tab),)
+                self.step = self._step_native
+            else:
+                self._native = (entry_point(native_kinematics, tab),
+                                entry_point(native_dynamics, tab))
+                self.step = self._step_native_query
 
     def set_command(self, cmd: tuple) -> None:
         """Hold the command ``(tau_ff, q_des, v_des, kp, kd)`` (float arrays ``(nj,)``)."""
@@ -190,4 +294,31 @@ class FusedEulerStep:
             a = self.rigid.step(q, self.v, self.gen, self.contact)  # its last ABA: data.ddq
         self._velocity(tab, self.dt)  # euler_velocity
         q[:] = pin.integrate(m, q, self.dq)
+        return a
+
+    def _step_native(self) -> np.ndarray:
+        """:meth:`step` in one kernel call (flat terrain, penalty, ``native``)."""
+        self._native[0]()
+        return self._ddq.copy()
+
+    def _step_native_query(self) -> np.ndarray:
+        """:meth:`step` around the terrain query (penalty, ``native``)."""
+        tab = self._table.table
+        self._native[0](tab)
+        self.query()
+        self._native[1](tab)
+        return self._ddq.copy()
+
+    def _step_native_rigid(self) -> np.ndarray:
+        """:meth:`step` with the rigid solve between two kernel calls (``native``)."""
+        tab = self._table.table
+        if self.query is None:
+            self._native[0](tab)
+        else:
+            pin.computeJointJacobians(self.model, self.data, self.q)
+            pin.updateFramePlacements(self.model, self.data)
+            self.query()
+            self._forces(tab)
+        a = self.rigid.step(self.q, self.v, self.gen, self.contact)
+        self._native[1](tab)
         return a

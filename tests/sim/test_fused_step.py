@@ -92,3 +92,15 @@ def test_euler_velocity_by_table_and_entry_point():
     entry_point(euler_velocity, t.table, 0.01)(t.table, 0.01)
     np.testing.assert_array_equal(v, v0 + a * 0.01)
     np.testing.assert_array_equal(dq, 0.01 * v)
+
+
+@pytest.mark.parametrize("terrain, contact", [(None, "penalty"), ("slope", "penalty"),
+                                              (None, "rigid")])
+def test_the_python_calls_fallback_is_bit_identical_too(solo, monkeypatch, terrain, contact):
+    """Without the direct Pinocchio calls (sim.pinocchio_calls) the step is the same."""
+    new = _run(solo, terrain, True, contact, True, 200)
+    from quadwbc.sim import fused_step as fs
+    monkeypatch.setattr(fs, "find_native_calls", lambda model: None)
+    fallback = _run(solo, terrain, True, contact, True, 200)
+    for a, b in zip(new, fallback):
+        assert np.array_equal(a, b)
