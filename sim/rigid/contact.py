@@ -34,7 +34,12 @@ import pinocchio as pin
 from quadwbc.models import Robot
 from quadwbc.sim.rigid.closures import add_closure_drift, closure_constraint_models, closure_gaps
 from quadwbc.sim.rigid.frames import frames_table, write_frames_table
-from quadwbc.sim.rigid.kernels import contact_outputs, free_velocity_rhs, impulse_step
+from quadwbc.sim.rigid.kernels import (
+    add_impulse_acceleration,
+    contact_outputs,
+    free_velocity_rhs,
+    impulse_step,
+)
 from quadwbc.sim.rigid.settings import RigidContactSettings
 from quadwbc.sim.rigid.statistics import SolverStatistics
 
@@ -114,17 +119,23 @@ class RigidContact:
         ss.absolute_feasibility_tol = ss.absolute_complementarity_tol = s.tolerance_m_per_s
         ss.relative_feasibility_tol = ss.relative_complementarity_tol = s.relative_tolerance
         ss.solve_ncp = s.formulation == "ncp"
+        if s.solver == "admm":
+            # rho starts from the last solve's instead of the spectral rule's, which needs
+            # a Lanczos estimate of the Delassus's largest eigenvalue every solve
+            ss.warmstart_rho_with_previous_result = True
         #: Contact-frame impulses of the last step [N s], ``(4, 3)`` (t1, t2, n).
         self._flat = np.zeros(rows)
         self.impulses = self._flat[:3 * n].reshape(n, 3)
         self._g = np.zeros(rows)
         self._v_free = np.zeros(m.nv)
-        self._tau = np.zeros(m.nv)
+        self._jtl = np.zeros(m.nv)
+        self._ddq = data.ddq  # the free acceleration, then the post-impulse one
         self.statistics = SolverStatistics()
 
     def reset(self) -> None:
-        """Forget the warm start and the statistics."""
+        """Forget the warm start (impulses, ADMM's rho) and the statistics."""
         self._flat.fill(0.0)
+        self.result = type(self.result)()
         self.statistics = SolverStatistics()
 
     def set_friction(self, mu: np.ndarray) -> None:
@@ -178,10 +189,12 @@ class RigidContact:
         if self._compliant:
             delassus.updateCompliance(self._compliance)
         self.solver.solve(delassus, g, cms, cds, self._solver_settings, res)
-        violation = impulse_step(res.retrieveConstraintImpulses(), J, tau, dt, self._flat,
-                                 self._mu, self._tau)  # also self.impulses (a view)
+        violation = impulse_step(res.retrieveConstraintImpulses(), J, self._flat, self._mu,
+                                 self._jtl)  # also self.impulses (a view)
         self.statistics.record(bool(res.converged), int(res.iterations), violation)
-        return pin.aba(m, d, q, v, self._tau)
+        pin.cholesky.decompose(m, d)  # M = U D U^T from crba's M (Featherstone 2005)
+        add_impulse_acceleration(self._ddq, pin.cholesky.solve(m, d, self._jtl), dt)
+        return self._ddq.copy()
 
     def step(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact) -> np.ndarray:
         """:meth:`acceleration` on a ``ContactModel``'s geometry; its forces and flags set.

@@ -8,7 +8,9 @@
 * :func:`impulse_force`: the generalized force ``tau + J^T lambda / dt`` that turns ABA's
   free acceleration into the post-impulse one, ``(v+ - v) / dt``;
 * :func:`impulse_step`: the solve's impulses adopted (the next warm start), their cone
-  violation and :func:`impulse_force`, in one call;
+  violation and ``J^T lambda``, in one call;
+* :func:`add_impulse_acceleration`: ``a = a_f + M^-1 J^T lambda / dt`` from the
+  velocity change ``M^-1 J^T lambda`` (Pinocchio's sparse Cholesky of ``M``);
 * :func:`contact_outputs`: the step's mean forces on the robot ``F = R_c lambda / dt`` [N]
   (world), the contact flags (``lambda_n > 0``) and the tick accumulators.
 
@@ -80,14 +82,25 @@ def contact_outputs(R, lam, dt, force, force_sum, active, any_contact):  # pragm
 
 
 @njit(cache=True, nogil=True)
-def impulse_step(lam, J, tau, dt, flat, mu, out):  # pragma: no cover - compiled
-    """``flat = lambda``; ``out = tau + J^T lambda / dt``; return the feet's cone violation.
+def impulse_step(lam, J, flat, mu, jtl):  # pragma: no cover - compiled
+    """``flat = lambda``; ``jtl = J^T lambda`` [N s]; return the feet's cone violation.
 
     ``flat`` holds the feet's impulses first (``(k, 3)`` rows t1, t2, n, ``k = mu.size``),
     then any closure rows.
     """
     for r in range(flat.shape[0]):
         flat[r] = lam[r]
-    impulse_force(J, flat, tau, dt, out)
+    for j in range(jtl.shape[0]):
+        acc = 0.0
+        for r in range(J.shape[0]):
+            acc += J[r, j] * flat[r]
+        jtl[j] = acc
     k = mu.shape[0]
     return cone_violation(flat[:3 * k].reshape(k, 3), mu)
+
+
+@njit(cache=True, nogil=True)
+def add_impulse_acceleration(a, dv, dt):  # pragma: no cover - compiled
+    """``a <- a + dv / dt``: the free acceleration plus the impulses' ``M^-1 J^T lambda / dt``."""
+    for j in range(a.shape[0]):
+        a[j] += dv[j] / dt

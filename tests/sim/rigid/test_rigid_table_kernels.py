@@ -5,7 +5,7 @@ import numpy as np
 from quadwbc import sim
 from quadwbc.models import Command
 from quadwbc.sim.rigid.frames import frames_table, write_frames, write_frames_table
-from quadwbc.sim.rigid.kernels import impulse_step
+from quadwbc.sim.rigid.kernels import add_impulse_acceleration, impulse_step
 
 
 def _placements(rng):
@@ -52,9 +52,12 @@ def test_impulse_step_adopts_impulses_maps_them_and_measures_the_cone():
     lam[9] = 5.0  # foot 3 outside its cone: |lam_t| = |(5, lam_10)| > mu lam_n
     mu = np.full(4, 0.8)
     flat, out = np.zeros(12), np.zeros(18)
-    violation = impulse_step(lam, J, tau, 5e-4, flat, mu, out)
+    violation = impulse_step(lam, J, flat, mu, out)
     np.testing.assert_array_equal(flat, lam)
-    np.testing.assert_allclose(out, tau + J.T @ lam / 5e-4, rtol=1e-13)
+    np.testing.assert_allclose(out, J.T @ lam, rtol=1e-13)
+    a, dv = tau.copy(), rng.normal(size=18)
+    add_impulse_acceleration(a, dv, 5e-4)
+    np.testing.assert_allclose(a, tau + dv / 5e-4, rtol=1e-13)
     L = lam.reshape(4, 3)
     twin = max(0.0, *(np.hypot(L[:, 0], L[:, 1]) - mu * L[:, 2]), *(-L[:, 2]))
     assert violation > 0.0 and abs(violation - twin) < 1e-14
