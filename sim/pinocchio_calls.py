@@ -61,6 +61,8 @@ SYMBOLS = {
 LOCAL = int(pin.Convention.LOCAL)
 #: Words of a vector header (pointer, size, then zeros: room for an ``Eigen::Ref``'s rest).
 HEADER_WORDS = 8
+#: Words of a ``DataTpl`` searched for ``ddq`` (:func:`_data_layout_ok`).
+DATA_SCAN_WORDS = 512
 
 
 def _library():
@@ -106,10 +108,15 @@ def _model_layout_ok(model) -> bool:
 
 
 def _data_layout_ok(data, nv: int) -> bool:
-    """``data.ddq`` (a ``VectorXd``: pointer, size) lies inside the held ``DataTpl``."""
-    words = np.ctypeslib.as_array((ctypes.c_int64 * 4096).from_address(held_address(data)))
+    """``data.ddq`` (a ``VectorXd``: pointer, then size ``nv``) lies inside the held ``DataTpl``.
+
+    Only the first :data:`DATA_SCAN_WORDS` words are read (``ddq`` sits at about word 260 in
+    Pinocchio 4.1); another array pointing at the same buffer is not followed by ``nv``.
+    """
+    words = np.ctypeslib.as_array((ctypes.c_int64 * DATA_SCAN_WORDS).from_address(
+        held_address(data)))
     hits = np.nonzero(words[:-1] == data.ddq.ctypes.data)[0]
-    return hits.size == 1 and words[hits[0] + 1] == nv
+    return bool(np.any(words[hits + 1] == nv))
 
 
 def vector_header(a: np.ndarray) -> np.ndarray:

@@ -16,7 +16,13 @@ the second-order cones ``|lambda_t| <= mu lambda_n`` and ``Γ`` the De Saxcé co
 relaxation). ``g = J v_f + b``, with ``b_n = phi / dt`` for a gap ``phi > 0`` (a
 speculative contact) and ``b_n = -erp delta / dt`` for a penetration ``delta = -phi``
 (Baumgarte's stabilisation). The problem goes to ``pin.ADMMConstraintSolver`` or
-``pin.PGSConstraintSolver``, warm-started with the last step's impulses of each foot.
+``pin.PGSConstraintSolver``, warm-started with the last step's impulses of each foot (and
+ADMM with the last solve's proximal parameter rho: ``warmstart_rho_with_previous_result``,
+so that the Lanczos estimate of the Delassus's largest eigenvalue, which only sets the
+first solve's rho by the spectral rule, runs once; the tolerances and the convergence
+test are unchanged, only the starting rho of each solve differs). The post-impulse
+acceleration is ``a_f + M^-1 J^T lambda / dt`` with ``M^-1 J^T lambda`` from Pinocchio's
+sparse Cholesky of ``M`` (``pin.cholesky``, Featherstone 2005), not a second ABA.
 A closed-chain robot's loop closures are bilateral rows after the feet's in the same
 problem (``sim.rigid.closures``: ``g_c = J_c v_f + erp e / dt`` on the closure gap ``e``).
 
