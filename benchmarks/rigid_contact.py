@@ -132,6 +132,10 @@ def main(argv=None):
             print(f"| {name} | {case} | {med[case]:.1f} ({1e3 / med[case]:.0f}) | "
                   f"{np.percentile(v, 99):.1f} | {r:.2f}× |")
         st = rigid.contact_statistics()
+        notes.append(f"{name}: against MuJoCo native-PD (the like-for-like peer: the PD is "
+                     f"compiled inside both steps) sim rigid "
+                     f"{med['mujoco native-PD'] / med['sim rigid']:.2f}×, sim penalty "
+                     f"{med['mujoco native-PD'] / med['sim penalty']:.2f}× (medians)")
         notes.append(f"{name}: rigid ADMM {st['mean_iterations']:.2f} iterations per solve "
                      f"(max {st['max_iterations_used']}, {st['non_converged']} of "
                      f"{st['solves']} not converged); ΣFz rigid "
