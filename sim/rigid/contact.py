@@ -16,7 +16,13 @@ the second-order cones ``|lambda_t| <= mu lambda_n`` and ``Γ`` the De Saxcé co
 relaxation). ``g = J v_f + b``, with ``b_n = phi / dt`` for a gap ``phi > 0`` (a
 speculative contact) and ``b_n = -erp delta / dt`` for a penetration ``delta = -phi``
 (Baumgarte's stabilisation). The problem goes to ``pin.ADMMConstraintSolver`` or
-``pin.PGSConstraintSolver``, warm-started with the last step's impulses of each foot.
+``pin.PGSConstraintSolver``, warm-started with the last step's impulses of each foot (and
+ADMM with the last solve's proximal parameter rho: ``warmstart_rho_with_previous_result``,
+so that the Lanczos estimate of the Delassus's largest eigenvalue, which only sets the
+first solve's rho by the spectral rule, runs once; the tolerances and the convergence
+test are unchanged, only the starting rho of each solve differs). The post-impulse
+acceleration is ``a_f + M^-1 J^T lambda / dt`` with ``M^-1 J^T lambda`` from Pinocchio's
+sparse Cholesky of ``M`` (``pin.cholesky``, Featherstone 2005), not a second ABA.
 A closed-chain robot's loop closures are bilateral rows after the feet's in the same
 problem (``sim.rigid.closures``: ``g_c = J_c v_f + erp e / dt`` on the closure gap ``e``).
 
@@ -34,7 +40,12 @@ import pinocchio as pin
 from quadwbc.models import Robot
 from quadwbc.sim.rigid.closures import add_closure_drift, closure_constraint_models, closure_gaps
 from quadwbc.sim.rigid.frames import frames_table, write_frames_table
-from quadwbc.sim.rigid.kernels import contact_outputs, free_velocity_rhs, impulse_step
+from quadwbc.sim.rigid.kernels import (
+    add_impulse_acceleration,
+    contact_outputs,
+    free_velocity_rhs,
+    impulse_step,
+)
 from quadwbc.sim.rigid.settings import RigidContactSettings
 from quadwbc.sim.rigid.statistics import SolverStatistics
 
@@ -114,17 +125,23 @@ class RigidContact:
         ss.absolute_feasibility_tol = ss.absolute_complementarity_tol = s.tolerance_m_per_s
         ss.relative_feasibility_tol = ss.relative_complementarity_tol = s.relative_tolerance
         ss.solve_ncp = s.formulation == "ncp"
+        if s.solver == "admm":
+            # rho starts from the last solve's instead of the spectral rule's, which needs
+            # a Lanczos estimate of the Delassus's largest eigenvalue every solve
+            ss.warmstart_rho_with_previous_result = True
         #: Contact-frame impulses of the last step [N s], ``(4, 3)`` (t1, t2, n).
         self._flat = np.zeros(rows)
         self.impulses = self._flat[:3 * n].reshape(n, 3)
         self._g = np.zeros(rows)
         self._v_free = np.zeros(m.nv)
-        self._tau = np.zeros(m.nv)
+        self._jtl = np.zeros(m.nv)
+        self._ddq = data.ddq  # the free acceleration, then the post-impulse one
         self.statistics = SolverStatistics()
 
     def reset(self) -> None:
-        """Forget the warm start and the statistics."""
+        """Forget the warm start (impulses, ADMM's rho) and the statistics."""
         self._flat.fill(0.0)
+        self.result = type(self.result)()
         self.statistics = SolverStatistics()
 
     def set_friction(self, mu: np.ndarray) -> None:
@@ -178,10 +195,12 @@ class RigidContact:
         if self._compliant:
             delassus.updateCompliance(self._compliance)
         self.solver.solve(delassus, g, cms, cds, self._solver_settings, res)
-        violation = impulse_step(res.retrieveConstraintImpulses(), J, tau, dt, self._flat,
-                                 self._mu, self._tau)  # also self.impulses (a view)
+        violation = impulse_step(res.retrieveConstraintImpulses(), J, self._flat, self._mu,
+                                 self._jtl)  # also self.impulses (a view)
         self.statistics.record(bool(res.converged), int(res.iterations), violation)
-        return pin.aba(m, d, q, v, self._tau)
+        pin.cholesky.decompose(m, d)  # M = U D U^T from crba's M (Featherstone 2005)
+        add_impulse_acceleration(self._ddq, pin.cholesky.solve(m, d, self._jtl), dt)
+        return self._ddq.copy()
 
     def step(self, q: np.ndarray, v: np.ndarray, tau: np.ndarray, contact) -> np.ndarray:
         """:meth:`acceleration` on a ``ContactModel``'s geometry; its forces and flags set.
