@@ -23,6 +23,16 @@ from quadwbc.wbc.controllers.mpc_locomotion import MPCLocomotionController
 #: state: −0.01 m/s). Off on the truth state (the truth-state runs stay as they were).
 ESTIMATED_VELOCITY_INTEGRAL_RATE = 2.0
 
+#: ``LocomotionConfig.slip_speed`` on the estimated state [m/s]: slip detection and the
+#: friction estimate (``trajopt.mpc.FrictionEstimator``) on the estimate's stance-foot
+#: velocities. A foot sliding under an estimate that assumes it still biases the base
+#: velocity by the slide (solo12 on μ 0.4 told 0.6 without it: 0.27 m/s for 0.30
+#: estimated); with it the plan's μ comes down to the ratio the feet slid at and the
+#: slides stop. 0.2 m/s is above the estimate's stance-foot speed when no foot slides
+#: (99th percentile 0.2 m/s there, touchdown transients included). Off on the truth
+#: state (the truth-state runs stay as they were).
+ESTIMATED_SLIP_SPEED = 0.2
+
 
 def default_schedule_text(gait: str, speed: tuple[float, float, float],
                           stand_time: float) -> str:
@@ -67,11 +77,14 @@ def mpc_controller(robot, opt, q0, mu: float, estimator=None) -> MPCLocomotionCo
 
     ``estimator``: the state it acts on (None: the readings' ground truth). On an
     estimate the controller integrates its velocity error
-    (:data:`ESTIMATED_VELOCITY_INTEGRAL_RATE`).
+    (:data:`ESTIMATED_VELOCITY_INTEGRAL_RATE`) and detects slips
+    (:data:`ESTIMATED_SLIP_SPEED`).
     """
     k = 0.0 if estimator is None else ESTIMATED_VELOCITY_INTEGRAL_RATE
+    slip = 0.0 if estimator is None else ESTIMATED_SLIP_SPEED
     return MPCLocomotionController(
         robot, command_schedule(opt, robot),
-        LocomotionConfig(mu=mu, f_nominal=opt.frequency, velocity_integral_rate=k), q0=q0,
+        LocomotionConfig(mu=mu, f_nominal=opt.frequency, velocity_integral_rate=k,
+                         slip_speed=slip), q0=q0,
         t0=0.0, estimator=estimator,
         perception=PerceptionSettings.for_robot(robot) if opt.perception else None)

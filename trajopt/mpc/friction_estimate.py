@@ -15,20 +15,31 @@ held peak that decays with the same ``τ``,
 
     ρ̄_i ← max(ρ_i, ρ̄_i + (Δt / τ) (ρ_i − ρ̄_i)),
 
-and at the slip's onset the estimate is lowered to it; later in the slip only on ticks
-where the foot is still sliding (its unfiltered speed ``‖v_t,i‖ > slip_speed``), to the
-ratio of that tick; never below the floor:
+and at the slip's onset the estimate is lowered to it, never below the floor:
 
-    onset: μ̂_i ← max(μ_min, min(μ̂_i, ρ̄_i)),   sliding: μ̂_i ← max(μ_min, min(μ̂_i, ρ_i)).
+    onset: μ̂_i ← max(μ_min, min(μ̂_i, ρ̄_i)).
 
-There is no factor below one on the ratio and no lowering once the foot stopped (with a
-factor 0.8 and a slip flag that outlived the slide, the estimate contracted to its floor
-within a stance): it stops at the last ratio at which the foot slid. Without slip on
-that foot for ``recovery_delay`` [s] it recovers toward the assumed μ at
-``recovery_rate`` [1/s], ``μ̂_i ← min(μ_0, μ̂_i + r Δt)`` (the
-robot walks off the slippery patch). The floor ``μ_min`` is the friction of wet ice on
-rubber (≈ 0.05, the lowest a legged robot's feet meet): a slide at a smaller asked ratio
-is not a Coulomb slide but a foot dragged by the body, and says nothing below it. The
+Only the onset lowers it. While the slide lasts, the force a foot is asked for is not
+the one it gets (a sliding foot gets ``μ f_n`` whatever it is asked), and the asked
+ratio falls with the estimate itself (the pyramids shrink to the new μ̂) while the foot
+is still decelerating to a stop. Lowering to each tick's ratio during the slide, as an
+earlier law did, took solo12's μ̂ from 0.51 to the floor within 8 ms of one slip on
+μ 0.4 (asked ratio 0.12 → 0.05 while the foot slowed from 0.88 m/s), and the trot then
+planned on μ 0.05 fell. A foot that slides again after its slip ended (filtered speed
+below ``release · slip_speed``) starts a new onset at its new, lower ratio, and so does
+a slide that goes on for ``sustain_time`` after its onset with the foot still moving
+(``‖v_t,i‖ > slip_speed``; a foot on ice slides through its stance, a stopping foot
+has slowed below that within ~``2τ``): repeated and lasting slides walk the estimate
+down, by the plan's margin each time. There is no factor below one on the ratio: it
+stops at the ratio at which the foot slid. Without slip on that foot for
+``recovery_delay`` [s] it recovers toward the assumed μ at ``recovery_rate`` [1/s],
+``μ̂_i ← min(μ_0, μ̂_i + r Δt)`` (the robot walks off the slippery patch); the default
+delay, 2 s (three strides of a 1.5 Hz trot), keeps an estimate learnt on uniformly
+slippery ground from climbing back into the slip range within a stride (with no delay
+solo12 on μ 0.4 told 0.6 slid again every ~1.3 s, each slip a kick to the state
+estimate). The floor ``μ_min`` is the friction of wet ice on rubber (≈ 0.05, the
+lowest a legged robot's feet meet): a slide at a smaller asked ratio is not a Coulomb
+slide but a foot dragged by the body, and says nothing below it. The
 force-ratio bound is the friction estimate of Focchi et al. 2018 (slip detection and
 recovery for quadrupeds: stance-foot velocity from kinematics, μ from ``f_t / f_n`` at
 slip), here per foot and with the plan's forces.
@@ -70,6 +81,8 @@ class FrictionEstimator:
             in (0, 1].
         recovery_delay: Time [s] without slip on a foot before its estimate recovers,
             ≥ 0.
+        sustain_time: A slip whose foot still slides (unfiltered speed above
+            ``slip_speed``) this long [s] after its onset is a new onset, > 0.
 
     Raises:
         InvalidPlannerParameter: A setting out of range (one line naming it).
@@ -78,7 +91,8 @@ class FrictionEstimator:
     def __init__(self, mu_assumed: float, slip_speed: float = 0.05,
                  time_constant: float = 0.01, f_min: float = 1.0,
                  mu_min: float = MU_WET_ICE, recovery_rate: float = 0.1,
-                 release: float = 0.5, recovery_delay: float = 0.0):
+                 release: float = 0.5, recovery_delay: float = 2.0,
+                 sustain_time: float = 0.1):
         _check("mu_assumed", mu_assumed, 0.0, 2.0)
         _check("slip_speed", slip_speed, 0.0)
         _check("time_constant", time_constant, 0.0)
@@ -87,6 +101,7 @@ class FrictionEstimator:
         _check("recovery_rate", recovery_rate, 0.0)
         _check("release", release, 0.0, 1.0)
         _check("recovery_delay", recovery_delay, 0.0, open_low=False)
+        _check("sustain_time", sustain_time, 0.0)
         self.mu_assumed = float(mu_assumed)
         self.slip_speed = float(slip_speed)
         self.time_constant = float(time_constant)
@@ -95,6 +110,7 @@ class FrictionEstimator:
         self.recovery_rate = float(recovery_rate)
         self.release = float(release)
         self.recovery_delay = float(recovery_delay)
+        self.sustain_time = float(sustain_time)
         self.reset()
 
     def reset(self) -> None:
@@ -107,6 +123,8 @@ class FrictionEstimator:
         self.ratio_peak = np.zeros(4)
         #: ``(4,)`` bool, the feet slipping at the last update.
         self.slipping = np.zeros(4, bool)
+        #: ``(4,)`` time since the onset of each foot's current slip [s] (0: none).
+        self.slip_time = np.zeros(4)
         #: ``(4,)`` time since each foot last slipped [s].
         self.since_slip = np.full(4, math.inf)
         #: Number of (foot, tick) slip detections since the reset.
@@ -144,12 +162,16 @@ class FrictionEstimator:
         self.ratio_peak = np.where(loaded, np.maximum(ratio, peak), 0.0)
         threshold = np.where(self.slipping, self.release * self.slip_speed, self.slip_speed)
         slip = loaded & (self.speed > threshold)
-        onset = slip & ~self.slipping
-        sliding = slip & ~onset & (v_t > self.slip_speed)
+        self.slip_time = np.where(slip & self.slipping, self.slip_time + float(dt), 0.0)
+        # a slide still moving after sustain_time counts as a new onset (a foot on ice)
+        onset = slip & (~self.slipping | ((self.slip_time >= self.sustain_time)
+                                          & (v_t > self.slip_speed)))
+        self.slip_time[onset] = 0.0
         self.slipping = slip
-        if slip.any():
-            bound = np.where(onset, self.ratio_peak, np.where(sliding, ratio, np.inf))
+        if onset.any():
+            bound = np.where(onset, self.ratio_peak, np.inf)
             self.mu = np.minimum(self.mu, np.maximum(self.mu_min, bound))
+        if slip.any():
             self.slip_count += int(slip.sum())
         self.since_slip = np.where(slip, 0.0, self.since_slip + float(dt))
         rec = ~slip & (self.since_slip >= self.recovery_delay)

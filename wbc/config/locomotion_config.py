@@ -51,9 +51,9 @@ class LocomotionConfig:
         slip_speed: A loaded stance foot whose filtered tangential speed exceeds this
             [m/s] slips, and the friction estimate (``trajopt.mpc.FrictionEstimator``)
             lowers the MPC's and the WBC's μ; 0: no slip detection (``mu`` always).
-            Off by default: with 0.2 solo12's trot on μ 0.4 told 0.6 tracked 0.3 m/s on
-            the linear filter, but the steady 10 s pace fell, and on the default InEKF
-            the μ 0.4 trot fails with it (a fall at 3.8 s) and without it.
+            Off by default (with an earlier estimator law and 0.2, solo12's steady 10 s
+            pace on the true state fell); ``quad sim`` turns it on on the estimated
+            state (``sim.app.locomotion.ESTIMATED_SLIP_SPEED``).
         friction_recovery_rate: Rate [1/s] at which the estimate returns to ``mu``
             while no foot slips, > 0.
         position_velocity_gain: ``k`` [1/s] of the desired planar velocity's pull toward

@@ -13,7 +13,7 @@ import pytest
 from mpc_runs import mean_last, run_mpc
 
 from quadwbc import models, sim
-from quadwbc.sim.app.locomotion import command_schedule
+from quadwbc.sim.app.locomotion import ESTIMATED_SLIP_SPEED, command_schedule
 from quadwbc.sim.app.options import ScenarioOptions
 from quadwbc.sim.app.scenario import build_scenario, run_scenario
 from quadwbc.wbc.config.locomotion_config import LocomotionConfig
@@ -22,11 +22,24 @@ from quadwbc.wbc.controllers.mpc_locomotion import MPCLocomotionController
 ICE = "friction_patch:x_start=0.5,length=1,mu=0.1"
 
 
-@pytest.mark.xfail(strict=True, reason="not yet: even with slip detection (slip_speed "
-                   "0.2; off by default) solo12 on the estimate falls at 4.5-5 s, 0.25 m "
-                   "onto the patch: mu_estimate drops to its floor 0.05 at each front-foot "
-                   "slip (they slide at touchdown with small asked force ratios) and "
-                   "recovers at 0.2/s between the slips")
+def test_the_estimated_state_turns_slip_detection_on():
+    """On the estimate the controller detects slips (``FrictionEstimator``); on the true
+    state it keeps the assumed μ (the truth-state runs as they were)."""
+    truth = build_scenario(ScenarioOptions(controller="mpc", duration=1.0, state="truth",
+                                           sensors="ideal", latency_ticks=0)).controller
+    est = build_scenario(ScenarioOptions(controller="mpc", duration=1.0)).controller
+    assert truth.config.slip_speed == 0.0 and truth.friction is None
+    assert est.config.slip_speed == ESTIMATED_SLIP_SPEED > 0
+    assert est.friction.slip_speed == ESTIMATED_SLIP_SPEED
+
+
+@pytest.mark.xfail(strict=True, reason="not yet: with slip detection on the estimate "
+                   "solo12 falls at ~6.4 s and go1 at 2.5-2.8 s: the first front-foot slip on "
+                   "the patch sets mu_estimate to the ratio asked at its onset (0.15-0.17, "
+                   "above the ice's 0.1), the plan at 0.9 of it keeps the front feet sliding, "
+                   "the sliding stance feet put the estimated base velocity up to 0.2 m/s off "
+                   "(go1 pitches -12 deg and sinks to 0.18 m at 2.25 s), and the hind feet on "
+                   "mu 0.8 plan with the lowest foot's estimate too")
 @pytest.mark.parametrize("robot", ["solo12", "go1"])
 def test_ice_patch_is_crossed(robot):
     """A 1 m μ = 0.1 patch at 0.2 m/s: no fall over 12 s and past its far end."""
@@ -42,12 +55,7 @@ def test_mu_03_told_03_tracks_without_lateral_drift(robot):
     assert abs(mean[0] - 0.3) <= 0.03 and abs(mean[1]) <= 0.03 and abs(mean[2]) <= 0.03
 
 
-@pytest.mark.parametrize("estimator", [
-    "kf",
-    pytest.param("iekf", marks=pytest.mark.xfail(strict=True, reason=(
-        "not yet: on the slope-safe InEKF (the default) solo12 falls, at 3.8 s with slip "
-        "detection on; the linear filter's run tracks 0.3 m/s"))),
-])
+@pytest.mark.parametrize("estimator", ["kf", "iekf"])
 def test_mu_04_told_06_tracks_without_lateral_drift(estimator):
     res, v = run_mpc(robot="solo12", duration=10.0, assumed_mu=0.6, estimator=estimator,
                   terrain="friction_patch:x_start=-5,length=100,mu=0.4,width=100")
@@ -59,8 +67,13 @@ def test_go1_walks_a_15_degree_side_slope():
     run_mpc(robot="go1", duration=10.0, terrain="slope:slope_deg=15,direction_deg=90")
 
 
-@pytest.mark.xfail(strict=True, reason="not yet: after a 1.5 m/s lateral push go1's "
-                   "stance feet fall 0.4 m behind the base before the next touchdown")
+@pytest.mark.xfail(strict=True, reason="not yet: the push ends 25 ms before RF/LH touch "
+                   "down, so they land 0.06 m outboard (capture offset sqrt(h/g) dv = 0.26 m); "
+                   "LF/RH land 0.33 s later, when the base is 0.45 m past the stance feet, its "
+                   "lateral speed grown from 1.5 to 1.8 m/s (the inverted pendulum diverging "
+                   "from a support line left behind): roll -23 deg at 3.45 s, fall at 3.55 s. "
+                   "Missing: a shorter swing after a push (gait frequency raised with the "
+                   "capture-point error)")
 def test_go1_survives_a_lateral_push_of_1_5_m_per_s():
     f = 1.5 * models.load("go1").mass / 0.1  # impulse Δv · m over 0.1 s
     res, _ = run_mpc(robot="go1", duration=10.0,

@@ -71,7 +71,7 @@ def test_swing_and_unloaded_feet_are_ignored():
 
 
 def test_estimate_is_floored_and_recovers_linearly_without_slip():
-    est = FrictionEstimator(0.5, mu_min=0.05, recovery_rate=0.1)
+    est = FrictionEstimator(0.5, mu_min=0.05, recovery_rate=0.1, recovery_delay=0.0)
     v = np.tile([0.5, 0.0, 0.0], (4, 1))
     for _ in range(100):
         est.update(1e-3, STANCE, v, _forces(0.01), Z)  # ratio 0.01: floored at μ_min
@@ -86,8 +86,7 @@ def test_estimate_is_floored_and_recovers_linearly_without_slip():
 
 def test_random_slips_never_raise_the_estimate_above_the_slipping_ratio():
     """Seeded: whatever the slip history, a foot whose slip begins has μ̂ ≤ its held
-    ratio peak, one still sliding on this tick (unfiltered speed above the threshold) μ̂
-    ≤ this tick's ratio (or μ_min)."""
+    ratio peak (or μ_min), and no tick of a slip after its onset lowers μ̂."""
     rng = np.random.default_rng(7)
     est = FrictionEstimator(0.8, slip_speed=0.05, time_constant=0.005, recovery_rate=0.2)
     was = est.slipping.copy()
@@ -95,14 +94,27 @@ def test_random_slips_never_raise_the_estimate_above_the_slipping_ratio():
         v = rng.normal(0.0, 0.1, (4, 3))
         ratio = rng.uniform(0.0, 1.0, 4)
         f = np.column_stack([ratio * 10.0, np.zeros(4), np.full(4, 10.0)])
+        before = est.mu.copy()
         est.update(1e-3, rng.random(4) < 0.7, v, f, Z)
         on = est.slipping & ~was
-        s = est.slipping & was & (np.linalg.norm(v[:, :2], axis=1) > 0.05)
         was = est.slipping.copy()
         assert np.all(est.mu[on] <= np.maximum(est.ratio_peak[on], est.mu_min) + 1e-12)
-        assert np.all(est.mu[s] <= np.maximum(ratio[s], est.mu_min) + 1e-12)
+        assert np.all(est.mu[~on] >= before[~on])
         assert np.all((est.mu >= est.mu_min) & (est.mu <= 0.8))
     assert est.slip_count > 0
+
+
+def test_a_slide_lowers_the_estimate_at_its_onset_only():
+    """A foot slides for 100 ms; its asked ratio drops from 0.5 to 0.05 once the slip is
+    flagged (the plan's pyramid shrinks, the foot still decelerates): μ̂ stays at the
+    ratio that made it slide, not the small ratios asked during the slide."""
+    est = FrictionEstimator(0.6, slip_speed=0.05, time_constant=0.01)
+    v = np.zeros((4, 3))
+    v[0] = (0.3, 0.0, 0.0)
+    for _ in range(100):
+        asked = 0.05 if est.slipping[0] else 0.5
+        est.update(1e-3, STANCE, v, _forces(asked), Z)
+    assert est.slipping[0] and est.mu[0] == pytest.approx(0.5, abs=1e-12)
 
 
 def test_reset_restores_the_assumed_mu():
@@ -116,7 +128,7 @@ def test_reset_restores_the_assumed_mu():
 @pytest.mark.parametrize("kw", [{"mu_assumed": 0.0}, {"mu_assumed": 3.0},
                                 {"slip_speed": 0.0}, {"time_constant": -1.0},
                                 {"f_min": -1.0}, {"release": 0.0}, {"release": 1.5},
-                                {"recovery_delay": -0.1},
+                                {"recovery_delay": -0.1}, {"sustain_time": 0.0},
                                 {"mu_min": 0.9}, {"recovery_rate": 0.0},
                                 {"slip_speed": float("nan")}, {"mu_min": True}])
 def test_bad_settings_are_refused(kw):
