@@ -34,7 +34,8 @@ def test_the_estimated_state_turns_slip_detection_on():
 
 
 @pytest.mark.xfail(strict=True, reason="not yet: with slip detection on the estimate "
-                   "solo12 falls at ~6.4 s and go1 at 2.5-2.8 s: the first front-foot slip on "
+                   "solo12 falls at 7.6 s (sinking to 0.135 m at 5.5 s) and go1 diverges at 2.7 s "
+                   "(pitch -16 deg at 2.4 s): the first front-foot slip on "
                    "the patch sets mu_estimate to the ratio asked at its onset (0.15-0.17, "
                    "above the ice's 0.1), the plan at 0.9 of it keeps the front feet sliding, "
                    "the sliding stance feet put the estimated base velocity up to 0.2 m/s off "
