@@ -92,7 +92,7 @@ def twist_displacement(speed, u: float) -> tuple[float, float, float]:
     ``S = sin(ω u) / ω`` and ``C = (1 − cos(ω u)) / ω`` (their series as ω u → 0), in
     the frame of the heading at ``u = 0``. ``u`` is time for a steady command.
     """
-    vx, vy, w = (float(c) for c in speed)
+    vx, vy, w = float(speed[0]), float(speed[1]), float(speed[2])
     wu = w * u
     if abs(wu) < 1e-6:  # series: error below 1e-19 u
         S, C = u * (1.0 - wu * wu / 6.0), u * wu * (0.5 - wu * wu / 24.0)

@@ -271,5 +271,14 @@ class CommandFilter:
         gait, freq = target.gait, target.frequency
         if gait == "stand" and (vx, vy, wz) != (0.0, 0.0, 0.0) and c.gait != "stand":
             gait, freq = c.gait, c.frequency
-        self.command = replace(target, vx=vx, vy=vy, yaw_rate=wz, gait=gait, frequency=freq)
+        if not (type(c) is type(target) and gait == c.gait and freq == c.frequency
+                and _same(vx, c.vx) and _same(vy, c.vy) and _same(wz, c.yaw_rate)):
+            # (a steady command stays the same object: nothing new to build or check)
+            self.command = replace(target, vx=vx, vy=vy, yaw_rate=wz, gait=gait,
+                                   frequency=freq)
         return self.command
+
+
+def _same(a: float, b: float) -> bool:
+    """``a`` and ``b`` are the same float (``0.0`` and ``-0.0`` are not)."""
+    return a == b and (a != 0.0 or math.copysign(1.0, a) == math.copysign(1.0, b))

@@ -68,6 +68,7 @@ class FeltGround:
         for leg in range(4):
             self._hist[leg].appendleft(p[leg].copy())
         self._in_contact = np.ones(4, bool)
+        self._flags = [True] * 4  # _in_contact as a list
         self._fit()
 
     def observe(self, contact: np.ndarray, p_feet_world: np.ndarray) -> None:
@@ -77,12 +78,16 @@ class FeltGround:
             contact: ``(4,)`` contact flags (sensed contact, or the schedule's stance).
             p_feet_world: Measured foot positions [m], ``(4, 3)``.
         """
-        c = np.asarray(contact, bool)
-        rose = c > self._in_contact  # most ticks: no touchdown, one comparison
+        flags = contact.tolist() if isinstance(contact, np.ndarray) else list(contact)
+        if flags == self._flags:  # most ticks: no change, one list comparison
+            return
+        c = np.asarray(flags, bool)
+        rose = c > self._in_contact
         if rose.any():
             for leg in np.nonzero(rose)[0]:
                 self.update_touchdown(int(leg), p_feet_world[leg])
         self._in_contact[:] = c
+        self._flags = flags
 
     def update_touchdown(self, leg: int, p_foot_world: np.ndarray) -> None:
         """Add a touchdown of ``leg`` at ``p_foot_world`` [m] and refit the plane."""

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import numbers
 from dataclasses import dataclass
 
@@ -53,11 +54,11 @@ class MPCInput:
         self.r_feet_world = _finite("r_feet_world", r, (N, 4, 3))
         n = _finite("normals_world", self.normals_world, (4, 3))
         norm = np.linalg.norm(n, axis=1, keepdims=True)
-        if np.any(norm < 1e-9):
+        if (norm < 1e-9).any():
             raise InvalidMPCInput("normals_world", "a zero normal; nonzero vectors are allowed")
         self.normals_world = n / norm
         if not (isinstance(self.mu, numbers.Real) and not isinstance(self.mu, bool)
-                and np.isfinite(self.mu) and self.mu > 0):
+                and math.isfinite(self.mu) and self.mu > 0):
             raise InvalidMPCInput("mu", f"{self.mu!r}; a finite coefficient > 0 is allowed")
         self.mu = float(self.mu)
         if self.yaw_ref is None:
@@ -75,6 +76,6 @@ def _finite(name: str, value, shape: tuple[int, ...]) -> np.ndarray:
     arr = np.asarray(value, dtype=float)
     if arr.shape != shape:
         raise InvalidMPCInput(name, f"shape {arr.shape}; {shape} is allowed")
-    if not np.all(np.isfinite(arr)):
+    if not np.isfinite(arr).all():
         raise InvalidMPCInput(name, "non-finite entries; finite values are allowed")
     return arr

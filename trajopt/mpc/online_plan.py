@@ -95,6 +95,7 @@ class OnlinePlanner:
         #: Desired CoM height above the felt ground (of the foot centres) [m].
         self.height = float(com[2] - foot_positions(robot, qn)[:, 2].mean())
         self.command = self.commands(t0)
+        self._gait_of = (None, None)  # (command, gait_for_command(command)) of the last cycle
         self.targets_world = feet.copy()
         #: The stance flags the swing feet and the felt ground follow: the schedule, or a
         #: :class:`SensedContacts` over it (late touchdowns wait for the switch).
@@ -130,7 +131,9 @@ class OnlinePlanner:
         """
         cmd = self.command = self.commands(t)
         ps = self.scheduler
-        ps.request_gait(gait_for_command(cmd, self.robot, self.f_nominal), t)
+        if cmd != self._gait_of[0]:  # the gait is a function of the command
+            self._gait_of = (cmd, gait_for_command(cmd, self.robot, self.f_nominal))
+        ps.request_gait(self._gait_of[1], t)
         ps.update(t)
         p_base = self.base_position(x_now) if p_base_world is None else p_base_world
         yaw, v = float(x_now[2]), np.asarray(x_now[9:12], float)

@@ -117,7 +117,7 @@ class PhaseScheduler:
         self.activation = np.ones(4)
         self.swing_progress = np.zeros(4)
         self.swing_duration = np.full(4, math.inf)
-        self.phase = np.zeros(4)
+        self._phase_of = (gait, 0.0)  # (gait, t − t_anchor) of the last update
         self.t = float(t0)
         self.gait = gait
         self.t_switch = float(t0)
@@ -191,11 +191,7 @@ class PhaseScheduler:
         self._extend(t)
         if self._td[0] and self._lo[0][0] < t - HISTORY_S:
             self._prune(t)
-        g = self.gait
-        if g.duty_factor < 1.0:
-            self.phase[:] = g.phase(t - self.t_anchor)
-        else:
-            self.phase[:] = 0.0
+        self._phase_of = (self.gait, t - self.t_anchor)  # :attr:`phase`, on demand
         T = self.blend_time
         for i in range(4):
             k, inside = self._locate(i, t)
@@ -211,6 +207,16 @@ class PhaseScheduler:
                 self.activation[i] = 0.0
                 self.swing_progress[i] = (t - lo) / span
                 self.swing_duration[i] = span
+
+    @property
+    def phase(self) -> np.ndarray:
+        """``(4,)`` phase of the gait active at the last :meth:`update`, at its time.
+
+        ``gait.phase(t − t_anchor)`` (zeros for ``stand``), computed when read: the
+        control tick never needs it.
+        """
+        g, tau = self._phase_of
+        return g.phase(tau) if g.duty_factor < 1.0 else np.zeros(4)
 
     def in_stance(self, t: float) -> np.ndarray:
         """Whether each leg is in stance at ``t`` [s], ``(4,)`` bool (no state change)."""

@@ -53,11 +53,12 @@ class SensedContacts:
         self.activation = np.ones(4)
         self.swing_progress = np.zeros(4)
         self.swing_duration = np.full(4, math.inf)
-        self._switch = np.ones(4, bool)
-        self._t_planned_td = np.full(4, -math.inf)
-        self._t_contact = np.full(4, -math.inf)
-        self._t_liftoff = np.full(4, -math.inf)
-        self._was_planned = np.ones(4, bool)
+        # per-foot state as Python lists (read and written per foot, every tick)
+        self._switch = [True] * 4
+        self._t_planned_td = [-math.inf] * 4
+        self._t_contact = [-math.inf] * 4
+        self._t_liftoff = [-math.inf] * 4
+        self._was_planned = [True] * 4
         #: Planned touchdowns that waited for the switch (count per foot).
         self.late_touchdowns = np.zeros(4, int)
         self._done = None  # (t, planned revision) of the last update, None after sense
@@ -69,15 +70,15 @@ class SensedContacts:
     def reset(self) -> None:
         """Every foot in stance, no waiting."""
         self.stance[:] = True
-        self._was_planned[:] = True
-        self._t_planned_td[:] = -math.inf
-        self._t_contact[:] = -math.inf
+        self._was_planned = [True] * 4
+        self._t_planned_td = [-math.inf] * 4
+        self._t_contact = [-math.inf] * 4
         self.late_touchdowns[:] = 0
         self._done = None
 
     def sense(self, switches: np.ndarray) -> None:
         """The contact switches of this tick, ``(4,)`` bool."""
-        self._switch[:] = switches
+        self._switch = np.asarray(switches, bool).tolist()
         self._done = None
 
     def update(self, t: float) -> None:
@@ -92,34 +93,36 @@ class SensedContacts:
         p_stance, p_act = p.stance.tolist(), p.activation.tolist()
         p_prog, p_dur = p.swing_progress.tolist(), p.swing_duration.tolist()
         T = self.blend_time
+        t_td, t_contact, t_lo = self._t_planned_td, self._t_contact, self._t_liftoff
+        was, dur_now = self._was_planned, self.swing_duration.tolist()
         for i in range(4):
             planned = p_stance[i]
-            if planned and not self._was_planned[i]:  # a planned touchdown now
-                self._t_planned_td[i] = t
-                self._t_contact[i] = -math.inf
-            self._was_planned[i] = planned
+            if planned and not was[i]:  # a planned touchdown now
+                t_td[i] = t
+                t_contact[i] = -math.inf
+            was[i] = planned
             if not planned:
                 self.stance[i] = False
                 self.activation[i] = 0.0
                 self.swing_progress[i] = p_prog[i]
                 self.swing_duration[i] = p_dur[i]
-                self._t_liftoff[i] = t - p_prog[i] * p_dur[i]
+                t_lo[i] = t - p_prog[i] * p_dur[i]
                 continue
-            if self._t_contact[i] == -math.inf:
-                waited = t - self._t_planned_td[i]
-                dur = self.swing_duration[i]
+            if t_contact[i] == -math.inf:
+                waited = t - t_td[i]
+                dur = dur_now[i]
                 limit = self.max_delay * (dur if math.isfinite(dur) else 0.0)
                 if self._switch[i] or waited >= limit:
-                    self._t_contact[i] = t
+                    t_contact[i] = t
                     if 0.0 < waited < math.inf:
                         self.late_touchdowns[i] += 1
-            down = self._t_contact[i] > -math.inf
+            down = t_contact[i] > -math.inf
             self.stance[i] = down
             if not down:  # still swinging past the planned touchdown (may exceed 1)
                 self.activation[i] = 0.0
-                self.swing_progress[i] = (t - self._t_liftoff[i]) / self.swing_duration[i]
+                self.swing_progress[i] = (t - t_lo[i]) / dur_now[i]
                 continue
-            ramp = (1.0 if T <= 0.0 or self._t_planned_td[i] == -math.inf
-                    else _smoothstep((t - self._t_contact[i]) / T))
+            ramp = (1.0 if T <= 0.0 or t_td[i] == -math.inf
+                    else _smoothstep((t - t_contact[i]) / T))
             self.activation[i] = min(p_act[i], ramp)
             self.swing_progress[i] = 0.0

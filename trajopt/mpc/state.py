@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
@@ -17,6 +19,39 @@ def cross3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a0, a1, a2 = float(a[0]), float(a[1]), float(a[2])
     b0, b1, b2 = float(b[0]), float(b[1]), float(b[2])
     return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
+
+
+def quaternion_xyzw(R: np.ndarray) -> list[float]:
+    """The unit quaternion ``(x, y, z, w)`` of a rotation matrix ``R`` (Shepperd 1978).
+
+    Eigen's ``Quaternion(Matrix3)`` (what ``pin.Quaternion(R).coeffs()`` returns), step
+    for step in plain floats: with ``t = R₀₀ + (R₁₁ + R₂₂)`` (Eigen's order), if ``t > 0``:
+    ``w = √(t + 1) / 2``, ``(x, y, z) = (R₂₁ − R₁₂, R₀₂ − R₂₀, R₁₀ − R₀₁) / (4w)``; else
+    from the largest diagonal entry ``i`` (``j, k`` the next two, cyclic):
+    ``q_i = √(R_ii − R_jj − R_kk + 1) / 2``, ``w = (R_kj − R_jk) / (4 q_i)``, ``q_j = (R_ji +
+    R_ij) / (4 q_i)``, ``q_k = (R_ki + R_ik) / (4 q_i)``. The same operations in the same
+    order, so the same bits, without the Python binding's overload resolution.
+    """
+    m = R.tolist()
+    t = m[0][0] + (m[1][1] + m[2][2])
+    if t > 0.0:
+        t = math.sqrt(t + 1.0)
+        w = 0.5 * t
+        t = 0.5 / t
+        return [(m[2][1] - m[1][2]) * t, (m[0][2] - m[2][0]) * t, (m[1][0] - m[0][1]) * t, w]
+    i = 1 if m[1][1] > m[0][0] else 0
+    if m[2][2] > m[i][i]:
+        i = 2
+    j = (i + 1) % 3
+    k = (j + 1) % 3
+    t = math.sqrt(m[i][i] - m[j][j] - m[k][k] + 1.0)
+    q = [0.0, 0.0, 0.0, 0.0]
+    q[i] = 0.5 * t
+    t = 0.5 / t
+    q[3] = (m[k][j] - m[j][k]) * t
+    q[j] = (m[j][i] + m[i][j]) * t
+    q[k] = (m[k][i] + m[i][k]) * t
+    return q
 
 
 def srbd_state(q: np.ndarray, v: np.ndarray, body: RigidBodyModel,

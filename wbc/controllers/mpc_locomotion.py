@@ -47,7 +47,7 @@ from quadwbc.trajopt.mpc import (
 )
 from quadwbc.trajopt.mpc.friction_estimate import FrictionEstimator
 from quadwbc.trajopt.mpc.sensed_contacts import SensedContacts
-from quadwbc.trajopt.mpc.state import cross3
+from quadwbc.trajopt.mpc.state import cross3, quaternion_xyzw
 from quadwbc.trajopt.perception import PerceptionSettings, mapped_ground
 from quadwbc.trajopt.perception.pose_history import PoseHistory
 from quadwbc.trajopt.reference import OnlineReference
@@ -168,7 +168,7 @@ class MPCLocomotionController:
         self.diagnostic_names = (*self.wbc.diagnostic_names, *MPC_DIAGNOSTICS)
         self._n_wbc = len(self.wbc.diagnostic_names)
         self._row = np.zeros(len(self.diagnostic_names))
-        self._mvals = np.zeros(len(MPC_DIAGNOSTICS))
+        self._mvals = [0.0, 0.0, 0.0]  # the last replan's solve time, iterations, fallbacks
         self._v_world = np.zeros(3)
         self.reset()
 
@@ -207,11 +207,11 @@ class MPCLocomotionController:
         self._t_plan = -math.inf
         self._next_plan = -math.inf
         self._normals = np.tile([0.0, 0.0, 1.0], (4, 1))
-        self._mvals[:] = 0.0
+        self._mvals = [0.0, 0.0, 0.0]
         self._replans = 0
         self._contact_replans = 0
         self._switched = False
-        self._stance = np.ones(4, bool)
+        self._stance = [True] * 4  # the stance flags of the last tick
         self._v_bias = np.zeros(2)
         self._t_last: float | None = None
         self._t_pull = -math.inf
@@ -248,12 +248,13 @@ class MPCLocomotionController:
                 self._contact_replans += 1
             self._switched = False
         self._write_reference(t)
-        stance = self.contacts.stance
-        if self.config.replan_on_contact_switch and (stance != self._stance).any():
-            # a foot touched down or lifted off: the plan's first forces assumed the old
-            # stance set (for up to a replan period); replan on the next tick
-            self._switched = True
-            self._stance[:] = stance
+        if self.config.replan_on_contact_switch:
+            stance = self.contacts.stance.tolist()
+            if stance != self._stance:
+                # a foot touched down or lifted off: the plan's first forces assumed the
+                # old stance set (for up to a replan period); replan on the next tick
+                self._switched = True
+                self._stance = stance
         wbc.ctx.normals = self._normals
         return wbc.tick(t, t0)
 
@@ -414,7 +415,7 @@ class MPCLocomotionController:
         c0, c1, c2 = R.dot(self.body.com_in_base).tolist()
         q, v = ref.q, ref.v
         q[0], q[1], q[2] = px - c0, py - c1, pz - c2
-        q[3:7] = pin.Quaternion(R).coeffs()
+        q[3:7] = quaternion_xyzw(R)  # pin.Quaternion(R)'s bits, without its binding
         vw = self._v_world  # v − ω × c, world frame
         vw[0], vw[1], vw[2] = vx - (w1 * c2 - w2 * c1), vy - (w2 * c0 - w0 * c2), \
             vz - (w0 * c1 - w1 * c0)
@@ -429,26 +430,22 @@ class MPCLocomotionController:
         ref.t = t
 
     # -- diagnostics ----------------------------------------------------------------
-    def _fill(self) -> np.ndarray:
-        row = self._row
+    def _fill(self, row: np.ndarray) -> np.ndarray:
+        """Write the diagnostics into ``row`` (the WBC's, then :data:`MPC_DIAGNOSTICS`)."""
         self.wbc.diagnostics_into(row[:self._n_wbc])
-        m = self._mvals
-        m[3] = self._replans
-        c = self.planner.command
-        m[4], m[5], m[6] = c.vx, c.vy, c.yaw_rate
-        g = self.planner.scheduler.gait
-        m[7] = 0.0 if g.duty_factor >= 1 else g.frequency
-        m[8] = int(self.contacts.late_touchdowns.sum())
-        m[9] = self._mu_now
-        m[10] = 0 if self.friction is None else int(self.friction.slipping.sum())
-        m[11] = self._contact_replans
-        row[self._n_wbc:] = m
+        m, c, g = self._mvals, self.planner.command, self.planner.scheduler.gait
+        row[self._n_wbc:] = [  # one assignment of the twelve (m: the last replan's)
+            m[0], m[1], m[2], self._replans, c.vx, c.vy, c.yaw_rate,
+            0.0 if g.duty_factor >= 1 else g.frequency,
+            int(self.contacts.late_touchdowns.sum()), self._mu_now,
+            0 if self.friction is None else int(self.friction.slipping.sum()),
+            self._contact_replans]
         return row
 
     def diagnostics(self) -> Mapping[str, float]:
         """The WBC's diagnostics and :data:`MPC_DIAGNOSTICS` of the last tick."""
-        return dict(zip(self.diagnostic_names, self._fill().tolist()))
+        return dict(zip(self.diagnostic_names, self._fill(self._row).tolist()))
 
     def diagnostics_into(self, row: np.ndarray) -> None:
         """:meth:`diagnostics` in ``diagnostic_names`` order, written into ``row``."""
-        row[:] = self._fill()
+        self._fill(row)

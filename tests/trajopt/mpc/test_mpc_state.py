@@ -8,7 +8,7 @@ import pytest
 from _mpc_fixtures import solo12
 
 from quadwbc.trajopt.errors import InvalidMPCInput
-from quadwbc.trajopt.mpc.state import cross3, srbd_state
+from quadwbc.trajopt.mpc.state import cross3, quaternion_xyzw, srbd_state
 
 
 def test_state_velocities_are_the_derivatives_of_the_pose():
@@ -74,3 +74,19 @@ def test_cross3_equals_numpy_cross():
     for _ in range(200):
         a, b = rng.normal(size=3), rng.normal(size=3)
         np.testing.assert_allclose(cross3(a, b), np.cross(a, b), rtol=0, atol=1e-15)
+
+
+def test_quaternion_equals_pinocchios_bit_for_bit():
+    """Both branches (trace > 0, and each largest diagonal entry); a unit quaternion of R."""
+    rng = np.random.default_rng(5)
+    branches = set()
+    for k in range(4000):
+        rpy = rng.uniform(-3.3, 3.3, 3) if k % 2 else rng.uniform(-0.3, 0.3, 3) + [0, 0, 7 * k]
+        R = pin.rpy.rpyToMatrix(*rpy)
+        q = quaternion_xyzw(R)
+        assert np.array_equal(q, pin.Quaternion(R).coeffs())
+        np.testing.assert_allclose(pin.Quaternion(np.array(q)).toRotationMatrix(), R,
+                                   atol=1e-12)
+        d = np.diag(R)
+        branches.add(-1 if d.sum() > 0 else int(np.argmax(d)))
+    assert branches == {-1, 0, 1, 2}
