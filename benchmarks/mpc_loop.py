@@ -3,6 +3,7 @@
 Usage: .venv/bin/python benchmarks/mpc_loop.py [--duration 10] [--rounds 2]
        [--solvers proxsuite-dense,daqp,proxsuite-sparse,proxsuite-dense:keep-swing]
        [--wbc-variants default] [--truth | --estimated]
+       [--components [--baseline-rev 8ce7302]]
 
 Each round runs ``quad sim``'s scenario (solo12, 1.5 Hz trot at 0.3 m/s, hard flat ground,
 ideal sensors) once per controller, alternating: ``--controller wbc`` (the WBC on the
@@ -26,6 +27,12 @@ pair: ``default`` (the config's solver, the fused build) and ``old`` (``solver=
 "proxsuite"`` with the readable per-term build: the tree before the fused build and the
 reduced DAQP backend). ``--estimated``: ``quad sim``'s defaults (the estimator on
 realistic sensors, one tick of latency) instead of the ideal sensors and true state.
+
+``--components``: instead, the per-component table of the MPC controller's tick
+(``benchmarks/mpc_components.py``: estimator, friction estimate, periodic and
+contact-switch replans with the horizon plan, the QP build and the QP solve, the reference
+and the swing feet, the WBC tick; thread CPU time), with ``--baseline-rev`` the same for
+another commit side by side (before / after).
 """
 
 from __future__ import annotations
@@ -33,6 +40,9 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -100,7 +110,17 @@ def main():
                     help="comma-separated: default, old (ProxSuite + the readable build)")
     ap.add_argument("--estimated", action="store_true",
                     help="quad sim's default state estimate on realistic sensors")
+    ap.add_argument("--components", action="store_true",
+                    help="the per-component table (benchmarks/mpc_components.py)")
+    ap.add_argument("--baseline-rev", default=None,
+                    help="--components: a commit measured alongside (before / after)")
     args = ap.parse_args()
+    if args.components:
+        cmd = [sys.executable, str(Path(__file__).with_name("mpc_components.py")),
+               "--duration", str(args.duration), "--rounds", str(args.rounds)]
+        subprocess.run(cmd + (["--baseline-rev", args.baseline_rev] if args.baseline_rev
+                              else []), check=True)
+        return
     truth = not args.estimated
     print(f"load average at start: {os.getloadavg()}")
     names = []
