@@ -271,7 +271,8 @@ class CommandFilter:
         gait, freq = target.gait, target.frequency
         if gait == "stand" and (vx, vy, wz) != (0.0, 0.0, 0.0) and c.gait != "stand":
             gait, freq = c.gait, c.frequency
-        if not (type(c) is type(target) and gait == c.gait and freq == c.frequency
+        if not (type(c) is type(target) is VelocityCommand and gait == c.gait
+                and freq == c.frequency
                 and _same(vx, c.vx) and _same(vy, c.vy) and _same(wz, c.yaw_rate)):
             # (a steady command stays the same object: nothing new to build or check)
             self.command = replace(target, vx=vx, vy=vy, yaw_rate=wz, gait=gait,

@@ -117,3 +117,13 @@ def test_filter_turns_steps_into_ramps_of_bounded_acceleration():
     assert g(1.25).vx == pytest.approx(0.25) and g(1.6).vx == pytest.approx(0.5)
     with pytest.raises(InvalidCommand, match="max_acceleration"):
         CommandFilter(s, max_acceleration=0.0)
+
+
+def test_filter_returns_a_steady_command_unchanged_and_keeps_the_sign_of_zero():
+    f = CommandFilter(CommandSchedule.parse("0:0.3,0,0:trot"), max_acceleration=10.0)
+    f(0.0)
+    b = f(0.1)
+    assert (b.vx, b.gait) == (0.3, "trot")
+    assert f(0.2) is b and f(0.3) is b  # nothing new: the same object
+    g = CommandFilter(CallbackCommandSource(lambda t: VelocityCommand(-0.0, 0.0, 0.0)))
+    assert math.copysign(1.0, g(0.0).vx) == -1.0  # -0.0 is not the initial 0.0
