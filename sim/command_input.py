@@ -17,10 +17,12 @@ from quadwbc.sim.errors import InvalidCommand
 _PARTS = ("tau", "q_des", "v_des", "kp", "kd")
 
 
-def normalise_command(cmd, nj: int, robot_name: str) -> tuple:
+def normalise_command(cmd, nj: int, robot_name: str, copy: bool = True) -> tuple:
     """``(tau_ff, q_des, v_des, kp, kd)``, each ``(nj,)`` floats or None (absent: 0).
 
-    A scalar part of a ``Command`` is broadcast to every joint.
+    A scalar part of a ``Command`` is broadcast to every joint. ``copy`` False: a part that
+    is already a float array of shape ``(nj,)`` is returned as it is (for a caller that
+    copies the parts itself, e.g. into the simulator's held command).
 
     Raises:
         InvalidCommand: A wrong length, non-finite entries, or ``kp`` without ``q_des``.
@@ -32,7 +34,8 @@ def normalise_command(cmd, nj: int, robot_name: str) -> tuple:
             if x is None:
                 parts.append(None)
                 continue
-            x = np.array(x, dtype=float)  # a copy: later changes by the caller do not leak in
+            # a copy: later changes by the caller do not leak in
+            x = np.array(x, dtype=float) if copy else np.asarray(x, dtype=float)
             if x.shape != (nj,):
                 if x.ndim != 0:
                     raise InvalidCommand(f"Command.{name} has shape {x.shape}; {robot_name} "
@@ -44,7 +47,7 @@ def normalise_command(cmd, nj: int, robot_name: str) -> tuple:
         if parts[3] is not None and parts[1] is None:
             raise InvalidCommand("Command.kp given without q_des")
         return tuple(parts)
-    tau = np.array(cmd, dtype=float)
+    tau = np.array(cmd, dtype=float) if copy else np.asarray(cmd, dtype=float)
     if tau.shape != (nj,):
         raise InvalidCommand(f"tau has shape {tau.shape}; {robot_name} needs ({nj},), "
                              f"one torque per joint (or a models.Command)")

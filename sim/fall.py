@@ -18,17 +18,51 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+from numba import njit
+
 from quadwbc.sim.errors import InvalidParameter
 
+#: :func:`fall_code`'s verdicts.
+STANDING, LOW, ROLLED, PITCHED = range(4)
 
-def roll_pitch(quat_xyzw) -> tuple[float, float]:
+
+@njit(cache=True, nogil=True)
+def roll_pitch_of(x: float, y: float, z: float, w: float
+                  ) -> tuple[float, float]:  # pragma: no cover - compiled
     """Roll and pitch [rad] of the base orientation ``(x, y, z, w)`` (module docstring)."""
-    x, y, z, w = (float(c) for c in quat_xyzw)
     n = x * x + y * y + z * z + w * w
     r20 = 2.0 * (x * z - w * y) / n
     r21 = 2.0 * (y * z + w * x) / n
     r22 = 1.0 - 2.0 * (x * x + y * y) / n
     return math.atan2(r21, r22), math.asin(max(-1.0, min(1.0, -r20)))
+
+
+def roll_pitch(quat_xyzw) -> tuple[float, float]:
+    """Roll and pitch [rad] of the base orientation ``(x, y, z, w)`` (module docstring)."""
+    x, y, z, w = (float(c) for c in quat_xyzw)
+    return roll_pitch_of(x, y, z, w)
+
+
+@njit(cache=True, nogil=True)
+def fall_code(q: np.ndarray, ground_height: float, h_min: float, tilt_deg: float
+              ) -> tuple[int, float]:  # pragma: no cover - compiled
+    """The fall law at ``q`` (module docstring) as ``(verdict, value)``.
+
+    ``(STANDING, 0)``, ``(LOW, h)`` (the base ``h`` [m] above the ground, below ``h_min``
+    [m]), ``(ROLLED, |roll|)`` or ``(PITCHED, |pitch|)`` [deg] beyond ``tilt_deg``.
+    """
+    h = q[2] - ground_height
+    if h < h_min:
+        return LOW, h
+    roll, pitch = roll_pitch_of(q[3], q[4], q[5], q[6])
+    r = abs(math.degrees(roll))
+    if r > tilt_deg:
+        return ROLLED, r
+    p = abs(math.degrees(pitch))
+    if p > tilt_deg:
+        return PITCHED, p
+    return STANDING, 0.0
 
 
 @dataclass(frozen=True)
@@ -65,16 +99,16 @@ class FallCriterion:
             ground_height: Terrain height under the base [m].
             nominal_height: The robot's nominal standing base height [m].
         """
-        h = float(q[2]) - float(ground_height)
         h_min = self.height_fraction * float(nominal_height)
-        if h < h_min:
-            return (f"base {h:.3f} m above the ground < {self.height_fraction:g} x the "
+        code, value = fall_code(np.asarray(q, dtype=float), float(ground_height), h_min,
+                                float(self.tilt_deg))
+        if code == STANDING:
+            return None
+        if code == LOW:
+            return (f"base {value:.3f} m above the ground < {self.height_fraction:g} x the "
                     f"standing height {nominal_height:.3f} m")
-        roll, pitch = roll_pitch(q[3:7])
-        for name, angle in (("roll", roll), ("pitch", pitch)):
-            if abs(math.degrees(angle)) > self.tilt_deg:
-                return f"|{name}| {abs(math.degrees(angle)):.1f} deg > {self.tilt_deg:g} deg"
-        return None
+        name = "roll" if code == ROLLED else "pitch"
+        return f"|{name}| {value:.1f} deg > {self.tilt_deg:g} deg"
 
     def describe(self) -> dict:
         """JSON-able description."""

@@ -223,12 +223,26 @@ class LogRecorder:
         return self.buf["diagnostics"][self.n]
 
     def append(self, t, q, v, readings, tau, f_contact, contact, diagnostics=None) -> None:
-        """Record one tick."""
+        """Record one tick: :meth:`begin` then :meth:`finish`."""
+        self.begin(t, q, v)
+        self.finish(readings, tau, f_contact, contact, diagnostics)
+
+    def begin(self, t, q, v) -> None:
+        """Write the time and the state at the start of the tick being recorded.
+
+        (Copied now: the run loop passes the simulator's views before it steps.) The
+        row counts once :meth:`finish` has run.
+        """
         k = self.n
         b = self.buf
         b["t"][k] = t
         b["q"][k] = q
         b["v"][k] = v
+
+    def finish(self, readings, tau, f_contact, contact, diagnostics=None) -> None:
+        """Write the rest of the row :meth:`begin` started and count it."""
+        k = self.n
+        b = self.buf
         b["tau"][k] = tau
         b["f_contact"][k] = f_contact
         b["contact"][k] = contact

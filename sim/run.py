@@ -98,28 +98,35 @@ def _state_code(q: np.ndarray, v: np.ndarray, v_joint_max: np.ndarray, base_spee
 
 
 def _check(sim, limits: DivergenceLimits, e0: float, e_scale: float, v_joint_max,
-           with_energy: bool) -> str | None:
+           with_energy: bool) -> tuple[str | None, float]:
+    """``(why the run diverged or None, the terrain height under the base [m])``.
+
+    The height is NaN when the state is not finite or a velocity runs away (checked
+    first); the fall check reuses it.
+    """
     q, v = sim.q_view, sim.v_view
     code, value, j = _state_code(q, v, v_joint_max, limits.base_speed, limits.base_rate)
     if code == 1:
-        return "NaN/Inf in the state"
+        return "NaN/Inf in the state", math.nan
     if code == 2:
-        return f"runaway velocity: base speed {value:.3g} m/s > {limits.base_speed:g} m/s"
+        return (f"runaway velocity: base speed {value:.3g} m/s > {limits.base_speed:g} m/s",
+                math.nan)
     if code == 3:
-        return f"runaway velocity: base rate {value:.3g} rad/s > {limits.base_rate:g} rad/s"
+        return (f"runaway velocity: base rate {value:.3g} rad/s > {limits.base_rate:g} "
+                "rad/s", math.nan)
     if code == 4:
         return (f"runaway velocity: joint {sim.robot.joint_names[j]} at {value:.3g} rad/s > "
-                f"{v_joint_max[j]:.3g} rad/s")
+                f"{v_joint_max[j]:.3g} rad/s", math.nan)
     h = float(sim.terrain.height(q[0], q[1]))
     if q[2] < h:
-        return f"base below the terrain (z = {q[2]:.4f} m < h = {h:.4f} m)"
+        return f"base below the terrain (z = {q[2]:.4f} m < h = {h:.4f} m)", h
     if not with_energy:
-        return None
+        return None, h
     e = sim.energy()
     if not math.isfinite(e) or e - e0 > limits.energy_factor * e_scale:
         return (f"runaway energy: E - E0 = {e - e0:.4g} J > {limits.energy_factor:g} x "
-                f"m g h = {limits.energy_factor * e_scale:.4g} J")
-    return None
+                f"m g h = {limits.energy_factor * e_scale:.4g} J", h)
+    return None, h
 
 
 def _diagnostics_of(controller) -> tuple:
@@ -227,6 +234,7 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
         **(metadata or {}),
     }
     bar = Progress(duration, enabled=progress)
+    bar_on = bar.enabled
     e0 = simulator.energy()
     e_scale = robot.weight * max(robot.base_height_nominal, 0.1)
     v_joint_max = limits.joint_speed_factor * np.asarray(robot.v_max, dtype=float)
@@ -236,6 +244,8 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     # load the compiled divergence check now (from numba's cache), not in the first tick
     _state_code(simulator.q_view, simulator.v_view, v_joint_max, limits.base_speed,
                 limits.base_rate)
+    if fall is not None:  # and the fall law's
+        fall.reason(simulator.q_view, 0.0, robot.base_height_nominal)
     wall0 = time.perf_counter()
     t_start = simulator.t
     stop = "completed"
@@ -246,7 +256,7 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
     try:
         for k in range(n_ticks):
             t = simulator.t
-            q0, v0 = simulator.q, simulator.v
+            rec.begin(t, simulator.q_view, simulator.v_view)  # the state at the tick's start
             readings = sensors.read(simulator)
             cmd = controller(t, readings)
             if not isinstance(cmd, Command):
@@ -271,18 +281,16 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
             else:
                 simulator.external_force = None
                 simulator.advance(n_sub)
-            rec.append(t, q0, v0, readings, simulator.tick_tau, simulator.tick_force,
+            rec.finish(readings, simulator.tick_tau, simulator.tick_force,
                        simulator.tick_contact, diag)
-            reason = _check(simulator, limits, e0, e_scale, v_joint_max,
-                            k % energy_every == 0 or k == n_ticks - 1)
+            reason, h = _check(simulator, limits, e0, e_scale, v_joint_max,
+                               k % energy_every == 0 or k == n_ticks - 1)
             if reason is not None:
                 diverged = (simulator.t, reason)
                 stop = f"diverged: {reason}"
                 break
             if fall is not None:
-                q_now = simulator.q_view
-                why = fall.reason(q_now, simulator.terrain.height(q_now[0], q_now[1]),
-                                  robot.base_height_nominal)
+                why = fall.reason(simulator.q_view, h, robot.base_height_nominal)
                 if why is None:
                     down = None
                 elif down is None:
@@ -292,7 +300,8 @@ def run(simulator, controller, duration: float, control_dt: float, realtime: boo
                     meta["fall"] = {"t": down[0], "reason": down[1]}
                     logger.debug("the robot fell at t = %.3f s (%s)", *down)
                     break
-            bar.update(simulator.t - t_start)
+            if bar_on:
+                bar.update(simulator.t - t_start)
             if realtime:
                 lag = (simulator.t - t_start) - (time.perf_counter() - wall0)
                 if lag > 0:
@@ -374,6 +383,8 @@ def check_latency_ticks(latency_ticks) -> None:
 def _frozen_copy(cmd):
     """``cmd`` with its arrays copied (a ``Command`` or a torque array)."""
     if isinstance(cmd, Command):
+        if cmd.q_des is None and cmd.v_des is None and cmd.kp is None and cmd.kd is None:
+            return Command(np.array(cmd.tau, dtype=float))  # a torque command
         return Command(*(None if x is None else np.array(x, dtype=float) for x in
                          (cmd.tau, cmd.q_des, cmd.v_des, cmd.kp, cmd.kd)))
     return cmd.copy()

@@ -146,8 +146,11 @@ class Simulator(SimulatorViews):
         nv, nj, k = robot.nv, robot.nj, len(robot.foot_frame_ids)
         self._q, self._v = np.zeros(robot.nq), np.zeros(nv)  # the state buffers (fixed)
         self._zero_j = np.zeros(nj)
-        #: The held command ``(tau_ff, q_des, v_des, kp, kd)``, zeros for absent parts.
-        self._cmd = (self._zero_j,) * 5
+        #: The held command ``(tau_ff, q_des, v_des, kp, kd)``, zeros for absent parts: the
+        #: rows of one fixed buffer (the kernels hold their addresses), written in place.
+        self._cmd_buf = np.zeros((5, nj))
+        self._cmd = tuple(self._cmd_buf)
+        self._cmd_present = [False] * 5
         self._last_cmd = None
         #: Joint torque rows: applied at the committed evaluation, stage, tau_max, sum.
         self._ta = np.zeros((4, nj))
@@ -388,18 +391,18 @@ class Simulator(SimulatorViews):
 
     def set_command(self, cmd) -> None:
         """Validate and hold ``cmd`` for the following :meth:`step` / :meth:`advance` calls."""
-        z = self._zero_j
-        if cmd is None:
-            self._cmd = (z,) * 5
-        else:
-            self._cmd = tuple(z if x is None else x
-                              for x in normalise_command(cmd, self.robot.nj, self.robot.name))
+        parts = (None,) * 5 if cmd is None else normalise_command(
+            cmd, self.robot.nj, self.robot.name, copy=False)  # copied into the rows below
+        present = self._cmd_present
+        for i, x in enumerate(parts):  # the kernels read these rows (fixed addresses)
+            if x is not None:
+                self._cmd[i][:] = x
+                present[i] = True
+            elif present[i]:
+                self._cmd[i].fill(0.0)
+                present[i] = False
         # a Command object is validated once (it is frozen); arrays are re-validated
         self._last_cmd = cmd if isinstance(cmd, Command) else None
-        if self._kargs is not None:
-            self._kargs = self._kernel_args(self._q, self._v, COMMIT_IN_PLACE)
-        if self._fused_step is not None:
-            self._fused_step.set_command(self._cmd)
 
     def advance(self, n: int = 1) -> None:
         """``n`` physics steps under the held command (no re-validation).

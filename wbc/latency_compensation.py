@@ -42,6 +42,7 @@ class LatencyCompensated:
         self.estimator = estimator
         self.latency_s = float(latency_s)
         self._model = robot.model
+        self._dq = np.empty(robot.model.nv)
 
     def reset(self) -> None:
         """Reset the wrapped estimator."""
@@ -56,9 +57,9 @@ class LatencyCompensated:
         s = self.estimator.update(readings, planned_stance, tau_joints)
         if self.latency_s == 0.0:
             return s
-        q = pin.integrate(self._model, np.asarray(s.q, float), np.asarray(s.v, float)
-                          * self.latency_s)
-        return models.State(s.t, q, s.v)
+        dq = self._dq  # v Δ, into a buffer: pin.integrate returns a new q
+        np.multiply(s.v, self.latency_s, out=dq)
+        return models.State(s.t, pin.integrate(self._model, np.asarray(s.q, float), dq), s.v)
 
     def __getattr__(self, name: str):
         # the wrapped estimator's attributes (contact, settings, x, P, ...)

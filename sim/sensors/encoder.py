@@ -25,6 +25,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from quadwbc.sim.errors import InvalidParameter
 from quadwbc.sim.sensors.sampling import check_nonneg, check_positive, check_rate, lowpass_gain
@@ -66,6 +67,26 @@ class EncoderModel:
         return 2.0 * math.pi / (self.counts_per_rev * self.gear_ratio)
 
 
+@njit(cache=True, nogil=True)
+def encoder_sample(q_true, noise, res, a, elapsed, q_last, v_filtered, q_out, v_out
+                   ) -> None:  # pragma: no cover - compiled
+    """One encoder sample (module docstring) into ``q_out``, ``v_out`` (``(nj,)`` each).
+
+    ``q_meas = res rint((q + n) / res)`` (``res`` 0: no quantisation; ``noise`` empty: no
+    ``n``); when ``elapsed`` > 0, ``v += a ((q_meas - q_last) / elapsed - v)``; then
+    ``q_last = q_meas``. ``q_out`` may be ``q_true`` (element by element, in place).
+    """
+    for j in range(q_true.shape[0]):
+        x = q_true[j] + noise[j] if noise.shape[0] else q_true[j]
+        if res:
+            x = res * np.rint(x / res)
+        if elapsed > 0.0:
+            v_filtered[j] += a * ((x - q_last[j]) / elapsed - v_filtered[j])
+        q_last[j] = x
+        q_out[j] = x
+        v_out[j] = v_filtered[j]
+
+
 class EncoderState:
     """The last quantised sample and the filtered velocity of every joint.
 
@@ -81,18 +102,24 @@ class EncoderState:
         self.q_last = np.zeros(nj)
         self.v_filtered = np.zeros(nj)
         self.t_last = -math.inf
+        self._res = float(model.resolution)
+        self._no_noise = np.zeros(0)
 
     def measure(self, t: float, q_j: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``(q_meas, v_meas)`` at ``t`` [s] from the true joint positions."""
+        qm, vm = np.empty(q_j.shape[0]), np.empty(q_j.shape[0])
+        self.sample_into(t, q_j, qm, vm)
+        return qm, vm
+
+    def sample_into(self, t: float, q_j: np.ndarray, q_out: np.ndarray, v_out: np.ndarray
+                    ) -> None:
+        """:meth:`measure` into ``q_out``, ``v_out`` (``q_out`` may be ``q_j``)."""
         m = self.model
-        qm = q_j + self.rng.normal(0.0, m.noise_std, q_j.shape) if m.noise_std else q_j.copy()
-        res = m.resolution
-        if res:
-            qm = res * np.round(qm / res)
+        noise = self.rng.normal(0.0, m.noise_std, q_j.shape) if m.noise_std else self._no_noise
         elapsed = t - self.t_last
-        if math.isfinite(elapsed) and elapsed > 0:
-            a = lowpass_gain(m.velocity_cutoff_hz, elapsed)
-            self.v_filtered += a * ((qm - self.q_last) / elapsed - self.v_filtered)
-        self.q_last = qm
+        if not (math.isfinite(elapsed) and elapsed > 0):
+            elapsed = 0.0
+        a = lowpass_gain(m.velocity_cutoff_hz, elapsed) if elapsed else 0.0
+        encoder_sample(q_j, noise, self._res, a, elapsed, self.q_last, self.v_filtered, q_out,
+                       v_out)
         self.t_last = t
-        return qm, self.v_filtered.copy()

@@ -16,6 +16,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from quadwbc.models import Robot
 from quadwbc.sim.errors import InvalidParameter
@@ -68,6 +69,25 @@ class FootForceSensor:
         return cls(range_max=headroom * robot.weight / 2.0, **kw)
 
 
+@njit(cache=True, nogil=True)
+def fsr_sample(fs, gain, z_rel, noise_rel, n_abs, range_min, range_max, out
+               ) -> None:  # pragma: no cover - compiled
+    """``y = clip(g_i F_s + z F_s noise_rel + n, 0, range_max)``, 0 below ``range_min``.
+
+    ``z_rel`` standard normal draws (empty: no relative noise), ``n_abs`` the absolute
+    noise (empty: none); ``out`` may be ``fs`` (element by element, in place).
+    """
+    for i in range(fs.shape[0]):
+        f = fs[i]
+        y = gain[i] * f
+        if z_rel.shape[0]:
+            y = y + z_rel[i] * noise_rel * f
+        if n_abs.shape[0]:
+            y = y + n_abs[i]
+        y = min(max(y, 0.0), range_max)
+        out[i] = 0.0 if f < range_min else y
+
+
 class FootForceState:
     """Gains and filtered forces of the four sensors.
 
@@ -83,9 +103,16 @@ class FootForceState:
         self.gain = rng.uniform(1.0 - e, 1.0 + e, 4)
         self.filtered = None
         self.t_last = -math.inf
+        self._none = np.zeros(0)
 
     def measure(self, t: float, fn: np.ndarray) -> np.ndarray:
         """Readings [N] ``(4,)`` at ``t`` [s] from the true normal forces ``fn``."""
+        y = np.empty(4)
+        self.sample_into(t, fn, y)
+        return y
+
+    def sample_into(self, t: float, fn: np.ndarray, out: np.ndarray) -> None:
+        """:meth:`measure` into ``out`` (which may be ``fn``)."""
         m = self.model
         if math.isinf(m.bandwidth_hz):
             fs = fn
@@ -97,14 +124,10 @@ class FootForceState:
                 self.filtered += lowpass_gain(m.bandwidth_hz, elapsed) * (fn - self.filtered)
             fs = self.filtered
         self.t_last = t
-        y = self.gain * fs
-        if m.noise_rel:
-            y = y + self.rng.normal(0.0, 1.0, 4) * m.noise_rel * fs
-        if m.noise_std:
-            y = y + self.rng.normal(0.0, m.noise_std, 4)
-        y = np.clip(y, 0.0, m.range_max)
-        y[fs < m.range_min] = 0.0
-        return y
+        z_rel = self.rng.normal(0.0, 1.0, 4) if m.noise_rel else self._none
+        n_abs = self.rng.normal(0.0, m.noise_std, 4) if m.noise_std else self._none
+        fsr_sample(fs, self.gain, z_rel, float(m.noise_rel), n_abs, float(m.range_min),
+                   float(m.range_max), out)
 
 
 @dataclass(frozen=True)

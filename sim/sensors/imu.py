@@ -139,6 +139,7 @@ class ImuState:
                             m.orientation_noise_std, m.gyro_noise_density * sq,
                             m.accel_noise_density * sq, m.gyro_range, m.accel_range])
         self._x = np.empty(10)
+        self._w = np.empty(15)  # the sample's standard normal draws
         self.t_last = -math.inf
 
     @property
@@ -159,12 +160,21 @@ class ImuState:
     def measure(self, t: float, gyro: np.ndarray, acc: np.ndarray, quat: np.ndarray
                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(gyro, specific force, quat xyzw)`` readings at ``t`` [s] from the true values."""
-        c, x = self._c, self._x
+        x = np.empty(10)
+        x[:3], x[3:6], x[6:] = gyro, acc, quat
+        out = np.empty(10)
+        self.sample_into(t, x, out)
+        return out[:3], out[3:6], out[6:]
+
+    def sample_into(self, t: float, x: np.ndarray, out: np.ndarray) -> None:
+        """:meth:`measure` of ``x = [gyro, specific force, quat xyzw]`` (10,) into ``out``.
+
+        ``out`` may be ``x`` (the true values are copied first).
+        """
+        c = self._c
         elapsed = t - self.t_last
         c[0] = elapsed if math.isfinite(elapsed) and elapsed > 0 else 0.0
         c[3] = math.exp(-c[0] / self.model.orientation_correlation_time)
         self.t_last = t
-        x[:3], x[3:6], x[6:] = gyro, acc, quat
-        out = np.empty(10)
-        imu_sample(self.state, x, self.rng.standard_normal(15), c, out)
-        return out[:3], out[3:6], out[6:]
+        self._x[:] = x
+        imu_sample(self.state, self._x, self.rng.standard_normal(out=self._w), c, out)

@@ -76,6 +76,10 @@ class SensorSuite:
         self._g = np.ascontiguousarray(robot.gravity, dtype=float)
         nq, nv = robot.nq, robot.nv
         self._n_flat = flat_size(nq, nv)
+        self._o_imu = 2 * (nv - 6)  # where the gyro starts in the flat readings
+        self._imu_last = np.empty(10)  # the last IMU and foot force samples (held)
+        self._fsr_last = np.empty(4)
+        self._sw_last = np.zeros(4, dtype=bool)
         # load the compiled reader now (numba's cache), not in the first tick: with the
         # argument types of read() (read-only state views, per-foot arena column views)
         q0 = np.zeros(nq)
@@ -160,6 +164,15 @@ class SensorSuite:
             h.t_last = t
         return h.value
 
+    def _due(self, key: str, t: float) -> bool:
+        """Whether sensor ``key`` samples at ``t`` (else it holds its last sample)."""
+        h = self._held[key]
+        if h.due(t):
+            h.value = True  # the sample itself is kept by the sensor's state
+            h.t_last = t
+            return True
+        return False
+
     @property
     def is_ideal(self) -> bool:
         """Whether every sensor reads exactly (no model set)."""
@@ -170,7 +183,8 @@ class SensorSuite:
         """Readings at the simulator's current state (each sensor at its own rate).
 
         One path: the exact readings (one compiled call into one fresh array), then each
-        sensor that has a model replaces its exact value by its held model sample.
+        sensor that has a model replaces its exact value, in place, by its sample (when
+        due: its compiled sample of the exact value; else the last one, held).
         """
         t = sim.t
         q, v = sim.q_view, sim.v_view
@@ -181,15 +195,29 @@ class SensorSuite:
         qj, vj, gyro, acc, quat, fn, q_gt, v_gt = reading_views(flat, nq, nv)
         contact = sim.contact_flags
         if self._enc is not None:
-            qj, vj = (x.copy() for x in self._sample("enc", t, lambda: self._enc.measure(t, qj)))
+            enc = self._enc
+            if self._due("enc", t):
+                enc.sample_into(t, qj, qj, vj)
+            else:
+                qj[:] = enc.q_last
+                vj[:] = enc.v_filtered
         if self._imu is not None:
-            gyro, acc, quat = (x.copy() for x in self._sample(
-                "imu", t, lambda: self._imu.measure(t, gyro, acc, quat)))
-        if self.contact_switch is not None:
-            thr = self.contact_switch.threshold
-            contact = self._sample("sw", t, lambda: fn > thr).copy()
+            imu_out = flat[self._o_imu:self._o_imu + 10]  # gyro, specific force, quat
+            if self._due("imu", t):
+                self._imu.sample_into(t, imu_out, imu_out)
+                self._imu_last[:] = imu_out
+            else:
+                imu_out[:] = self._imu_last
+        if self.contact_switch is not None:  # on the true normal force (before the FSR's)
+            if self._due("sw", t):
+                self._sw_last = fn > self.contact_switch.threshold
+            contact = self._sw_last.copy()
         if self._fsr is not None:
-            fn = self._sample("fsr", t, lambda: self._fsr.measure(t, fn)).copy()
+            if self._due("fsr", t):
+                self._fsr.sample_into(t, fn, fn)
+                self._fsr_last[:] = fn
+            else:
+                fn[:] = self._fsr_last
         scan = None
         if self.scanner is not None:  # read-only arrays: the held scan is shared, not copied
             scan = self._sample("scan", t, lambda: self.scanner.measure(

@@ -287,9 +287,11 @@ class WholeBodyController:
                 (named, with the first bad entry; ``sim.run`` stops and keeps the log).
         """
         if self.estimator is not None:
-            gt = require_finite(
-                self.estimator.update(readings, self.blender.stance, self._last_tau),
-                type(self.estimator).__name__)
+            gt = self.estimator.update(readings, self.blender.stance, self._last_tau)
+            if all_finite(gt.q, gt.v) and math.isfinite(gt.t):  # require_finite's test
+                self.state.update(gt.q, gt.v)
+                return True
+            require_finite(gt, type(self.estimator).__name__)  # raises, naming the entry
         else:
             gt = readings.ground_truth
             if gt is None:
