@@ -18,7 +18,7 @@ warm), then:
 
 With ``--callgrind`` (valgrind on PATH, a C compiler for the three client requests) the
 table is in instructions per tick instead, load-independent: the process runs under
-``valgrind --tool=callgrind`` with instrumentation off until the walk is steady (1.5 s),
+``valgrind --tool=callgrind`` with instrumentation off until the trot has begun (1 s),
 then one block of ``BLOCK`` ticks per component with only that component collected (each
 block half a period of solo12's 1.5 Hz trot), and one block with the whole loop
 collected (``tick``). Medians over the rounds; the load average at the start and the end.
@@ -72,7 +72,7 @@ def go(duration):
                        latency_ticks=opt.latency_ticks, fall=FALL)
 
 
-if cg is None:  # (under callgrind the walk's first 1.5 s, not instrumented, warm up)
+if cg is None:  # (under callgrind the walk's first second, not instrumented, warms up)
     go(0.3)
 out = {"physics_steps_per_tick": round(opt.control_dt / simulator.physics_dt)}
 if cg is None:
@@ -101,7 +101,7 @@ names = list(dict.fromkeys(["sensors", "controller"] + [p[2] for p in phases]
                            + [t[2] for t in targets]))
 acc = {n: 0.0 for n in names}
 state = {"tick": 0, "collect": None}
-first_block = int(1.5 / opt.control_dt)
+first_block = int(1.0 / opt.control_dt)  # callgrind: in the trot (after 0.5 s standing)
 
 
 def timed(fn, name):
@@ -130,9 +130,11 @@ for owner, attr, name in targets + phases:
     setattr(owner, attr, timed(getattr(owner, attr), name))
 cls = type(ctrl)
 ctrl.__class__ = type(cls.__name__, (cls,), {"__call__": timed(cls.__call__, "controller")})
-#: The blocks of a callgrind run: the whole tick, then one per component (fewer phases).
-blocks = ["tick"] + [n for n in names if n.strip() not in (
-    "sample_reference", "update_contacts", "torques", "progress", "filter")]
+#: The blocks of a callgrind run: the whole tick, then one per top-level component and the
+#: controller's state update (its estimator).
+blocks = ["tick"] + [n for n in names if n.strip() in (
+    "sensors", "controller", "update_state", "estimator", "set_command", "advance",
+    "log append", "divergence check", "fall check")]
 
 
 class Suite:  # the sensor suite's read, wrapped; the tick counter and the block switch
@@ -257,12 +259,13 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--before", default=None, help="a tree to compare against")
+    ap.add_argument("--after", default=None, help="the tree to measure (default: this one)")
     ap.add_argument("--duration", type=float, default=3.0, help="simulated seconds per run")
     ap.add_argument("--args", default="--robot solo12", help="quad sim arguments")
     ap.add_argument("--callgrind", action="store_true", help="instructions per tick")
     a = ap.parse_args()
     args = a.args.split()
-    trees = [("after", None)] + ([("before", a.before)] if a.before else [])
+    trees = [("after", a.after)] + ([("before", a.before)] if a.before else [])
     print(f"load average at start: {os.getloadavg()}  quad sim {a.args}")
     with tempfile.TemporaryDirectory() as tmp:
         lib = _cg_lib(tmp) if a.callgrind else None

@@ -9,12 +9,24 @@ copies (a caller changing its arrays afterwards changes nothing the simulator ho
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+from numba import njit
 
 from quadwbc.models import Command
 from quadwbc.sim.errors import InvalidCommand
 
 _PARTS = ("tau", "q_des", "v_des", "kp", "kd")
+
+
+@njit(cache=True, nogil=True)
+def all_finite(x: np.ndarray) -> bool:  # pragma: no cover - compiled
+    """Whether every entry of the 1-D float array ``x`` is finite."""
+    for value in x:
+        if not math.isfinite(value):
+            return False
+    return True
 
 
 def normalise_command(cmd, nj: int, robot_name: str, copy: bool = True) -> tuple:
@@ -41,7 +53,7 @@ def normalise_command(cmd, nj: int, robot_name: str, copy: bool = True) -> tuple
                     raise InvalidCommand(f"Command.{name} has shape {x.shape}; {robot_name} "
                                          f"needs ({nj},), one value per joint")
                 x = np.full(nj, float(x))
-            if not np.isfinite(x).all():
+            if not all_finite(x):
                 raise InvalidCommand(f"Command.{name} has non-finite entries (NaN/Inf)")
             parts.append(x)
         if parts[3] is not None and parts[1] is None:
@@ -51,6 +63,6 @@ def normalise_command(cmd, nj: int, robot_name: str, copy: bool = True) -> tuple
     if tau.shape != (nj,):
         raise InvalidCommand(f"tau has shape {tau.shape}; {robot_name} needs ({nj},), "
                              f"one torque per joint (or a models.Command)")
-    if not np.isfinite(tau).all():
+    if not all_finite(tau):
         raise InvalidCommand("tau has non-finite entries (NaN/Inf)")
     return tau, None, None, None, None

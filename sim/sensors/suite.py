@@ -193,7 +193,6 @@ class SensorSuite:
         exact_readings(q, v, sim.acceleration_view, sim.contact_forces_view,
                        sim.contact.normal, self._g, flat)
         qj, vj, gyro, acc, quat, fn, q_gt, v_gt = reading_views(flat, nq, nv)
-        contact = sim.contact_flags
         if self._enc is not None:
             enc = self._enc
             if self._due("enc", t):
@@ -212,6 +211,8 @@ class SensorSuite:
             if self._due("sw", t):
                 self._sw_last = fn > self.contact_switch.threshold
             contact = self._sw_last.copy()
+        else:
+            contact = sim.contact_flags
         if self._fsr is not None:
             if self._due("fsr", t):
                 self._fsr.sample_into(t, fn, fn)
