@@ -33,15 +33,16 @@ def test_the_estimated_state_turns_slip_detection_on():
     assert est.friction.slip_speed == ESTIMATED_SLIP_SPEED
 
 
-@pytest.mark.xfail(strict=True, reason="not yet: with slip detection on the estimate "
-                   "solo12 falls at 7.6 s (sinking to 0.135 m at 5.5 s) and go1 diverges at 2.7 s "
-                   "(pitch -16 deg at 2.4 s): the first front-foot slip on "
-                   "the patch sets mu_estimate to the ratio asked at its onset (0.15-0.17, "
-                   "above the ice's 0.1), the plan at 0.9 of it keeps the front feet sliding, "
-                   "the sliding stance feet put the estimated base velocity up to 0.2 m/s off "
-                   "(go1 pitches -12 deg and sinks to 0.18 m at 2.25 s), and the hind feet on "
-                   "mu 0.8 plan with the lowest foot's estimate too")
-@pytest.mark.parametrize("robot", ["solo12", "go1"])
+@pytest.mark.parametrize("robot", [
+    "solo12",
+    pytest.param("go1", marks=pytest.mark.xfail(strict=True, reason=(
+        "not yet: with slip detection on the estimate go1 diverges at 2.7 s (pitch -16 deg "
+        "at 2.4 s, sinking to 0.18 m at 2.25 s): the first front-foot slip on the patch sets "
+        "mu_estimate to the ratio asked at its onset (0.15-0.17, above the ice's 0.1), the "
+        "plan at 0.9 of it keeps the front feet sliding, the sliding stance feet put the "
+        "estimated base velocity up to 0.2 m/s off, and the hind feet on mu 0.8 plan with "
+        "the lowest foot's estimate too"))),
+])
 def test_ice_patch_is_crossed(robot):
     """A 1 m μ = 0.1 patch at 0.2 m/s: no fall over 12 s and past its far end."""
     res, _ = run_mpc(robot=robot, terrain=ICE, speed=(0.2, 0.0, 0.0), duration=12.0)
