@@ -110,8 +110,8 @@ class RobotState:
             t.set(rs.T_JP + i, d.oMi[j].translation)
             self._offsets[i] = m.frames[fid].placement.translation
         t.set(rs.T_OFF, self._offsets)
-        t.set(rs.T_CHAINS, self._chains, np.bool_)
-        t.set(rs.T_START, self._joint_start, np.bool_)
+        t.set(rs.T_CHAINS, self._chains, dtype=np.bool_)
+        t.set(rs.T_START, self._joint_start, dtype=np.bool_)
         for row, a in ((rs.T_Q, self.q), (rs.T_V, self.v), (rs.T_P, self.p_feet),
                        (rs.T_MOUT, self.M), (rs.T_H, self.h), (rs.T_JF, self.J_stack),
                        (rs.T_VF, self.v_feet), (rs.T_DJV, self.dJv_feet)):

@@ -203,12 +203,12 @@ class DaqpReducedBackend(QPBackend):
             for row, a in zip((ds.R_XFIX, ds.R_HR, ds.R_GR, ds.R_MR, ds.R_UPR, ds.R_LOR),
                               (self._x_fixed,) + self._reduced[:5]):
                 t.set(row, a)
-            t.set(ds.R_FREE, self._free, np.int64)
-            t.set(ds.R_SENR, self._reduced[5], np.int32)
+            t.set(ds.R_FREE, self._free, dtype=np.int64)
+            t.set(ds.R_SENR, self._reduced[5], dtype=np.int32)
             W, piv, fcols, HZ, gx = self._work
             t.set(ds.R_W, W)
-            t.set(ds.R_PIV, piv, np.int64)
-            t.set(ds.R_FCOLS, fcols, np.int64)
+            t.set(ds.R_PIV, piv, dtype=np.int64)
+            t.set(ds.R_FCOLS, fcols, dtype=np.int64)
             t.set(ds.R_HZ, HZ)
             t.set(ds.R_GX, gx)
             d = self._native
@@ -216,7 +216,7 @@ class DaqpReducedBackend(QPBackend):
                                ds.R_XR, ds.R_X),
                               (d.H, d.f, d.M, d.upper, d.lower, d.x, d.lam, self._xr, self._x)):
                 t.set(row, a)
-            t.set(ds.R_DSENSE, d.sense, np.int32)
+            t.set(ds.R_DSENSE, d.sense, dtype=np.int32)
             t.set_ints(ds.R_PROB, d._p, ctypes.sizeof(_DaqpProblem) // 4,
                        _DaqpProblem.n.offset // 4)
             t.set_ints(ds.R_RES, d._r, ctypes.sizeof(_DaqpResult) // 4,
